@@ -1,0 +1,64 @@
+#include "engine/conform.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/error.h"
+
+namespace kpe {
+
+UpAxis up_axis_from_id(std::string_view id) {
+  if (id == "z" || id == "Z") return UpAxis::z;
+  if (id == "y" || id == "Y") return UpAxis::y;
+  throw Error("unknown up_axis '" + std::string(id) + "' (expected z or y)");
+}
+
+double metres_per_unit(std::string_view units) {
+  if (units == "m") return 1.0;
+  if (units == "cm") return 0.01;
+  if (units == "mm") return 0.001;
+  if (units == "in") return 0.0254;
+  throw Error("unknown units '" + std::string(units) + "' (expected m, cm, mm or in)");
+}
+
+int64_t resampled_length(int64_t frames, double fps) {
+  if (frames <= 0) return 0;
+  return static_cast<int64_t>(std::floor((frames - 1) * (30.0 / fps) + 1e-6)) + 1;
+}
+
+std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int width, double fps) {
+  const int64_t out_frames = resampled_length(frames, fps);
+  std::vector<float> out(static_cast<size_t>(out_frames) * width);
+  for (int64_t k = 0; k < out_frames; ++k) {
+    // Source position of time k/30, in source frames.
+    const double t = static_cast<double>(k) * fps / 30.0;
+    int64_t i0 = std::min<int64_t>(static_cast<int64_t>(std::floor(t)), frames - 1);
+    const double w = std::min(1.0, std::max(0.0, t - static_cast<double>(i0)));
+    const int64_t i1 = std::min<int64_t>(i0 + 1, frames - 1);
+    const float* a = rows + i0 * width;
+    const float* b = rows + i1 * width;
+    float* dst = out.data() + k * width;
+    for (int c = 0; c < width; ++c)
+      dst[c] = static_cast<float>((1.0 - w) * a[c] + w * b[c]);
+  }
+  return out;
+}
+
+std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,
+                                    int num_joints, const SourceFormat& format) {
+  std::vector<float> kp = gather_kp_joints(skeleton, joints, frames, num_joints);
+  const float scale = static_cast<float>(format.metres_per_unit);
+  for (size_t p = 0; p < kp.size(); p += 3) {
+    const float x = kp[p] * scale, y = kp[p + 1] * scale, z = kp[p + 2] * scale;
+    if (format.up == UpAxis::y) {
+      kp[p] = x; kp[p + 1] = -z; kp[p + 2] = y;
+    } else {
+      kp[p] = x; kp[p + 1] = y; kp[p + 2] = z;
+    }
+  }
+  if (format.fps == 30.0) return kp;
+  return resample_to_kp_fps(kp.data(), frames, kNumJoints * 3, format.fps);
+}
+
+}  // namespace kpe

@@ -1,0 +1,28 @@
+// A catalog regrouped by indicator type for evaluation: each entry keeps the
+// KP column it fills. Unavailable columns are left out (they stay 0). Both the
+// CPU extractor and the shader generator walk this plan, so the two paths
+// evaluate the same list.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/catalog.h"
+
+namespace kpe {
+
+struct PlanEntry {
+  int column;
+  int a = -1, b = -1;  // joint indices (pp: a; pdp, prpp, lop: a, b)
+  int axis = 0;        // 0 right, 1 forward, 2 up
+  int limb = 0;        // lap
+};
+
+struct PhrasePlan {
+  std::vector<PlanEntry> pp, pdp, relative, lap, gvp;  // relative = prpp and lop
+};
+
+PhrasePlan make_phrase_plan(const Catalog& catalog, std::span<const uint8_t> available);
+
+}  // namespace kpe

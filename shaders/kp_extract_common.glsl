@@ -1,0 +1,113 @@
+// Hand-written part of the extraction kernel: bindings, frame loading, the
+// egocentric axes and the per-type indicator formulas. The per-profile
+// kernels kp_extract_<profile>.comp are generated from the engine catalog by
+// shaders/kp_shader_gen.cpp and include this file; they unroll the 392
+// columns with constant joint indices (a compile-time table ran ~9x faster on
+// lavapipe than one read from a buffer).
+//
+// One invocation computes one output frame. A dispatch covers a list of
+// pieces: consecutive output frames of one sequence, whose joints sit in the
+// joints buffer with one halo frame before/after when the piece does not start
+// or end its sequence (long sequences are split across dispatches that way).
+
+layout(local_size_x_id = 0) in;
+layout(constant_id = 1) const bool WRITE_INDICATORS = false;
+
+const uint kJoints = 17u;
+const uint kColumns = 392u;
+const uint kWordsPerRow = kColumns / 4u;
+const uint kHasPrev = 1u;  // piece flags: a halo frame precedes / follows
+const uint kHasNext = 2u;
+
+layout(std430, binding = 0) readonly buffer Joints { float joints[]; };
+// x: first output frame, y: end output frame, z: joints frame of x, w: flags
+layout(std430, binding = 1) readonly buffer Pieces { uvec4 pieces[]; };
+// Per 4 columns, 0xFF in each byte of an available column.
+layout(std430, binding = 2) readonly buffer Available { uint available[]; };
+layout(std430, binding = 3) writeonly buffer Kp { uint kp[]; };
+layout(std430, binding = 4) writeonly buffer Indicators { float indicators[]; };
+
+layout(push_constant) uniform Params {
+  uint frame_count;
+  uint piece_count;
+  float threshold;
+} params;
+
+vec3 joint_at(uint frame, uint j) {
+  const uint b = (frame * kJoints + j) * 3u;
+  return vec3(joints[b], joints[b + 1u], joints[b + 2u]);
+}
+
+// A zero vector stays zero, as on the CPU path (degenerate hips give class 0).
+vec3 normalized_or_zero(vec3 v) {
+  const float n = length(v);
+  return n > 0.0 ? v / n : vec3(0.0);
+}
+
+struct Frame {
+  vec3 x[17];     // joints
+  vec3 p[17];     // joints minus pelvis, projected on (right, forward, up)
+  vec3 axis[3];   // right, forward, up
+};
+
+Frame load_frame(uint frame) {
+  Frame s;
+  for (uint j = 0u; j < kJoints; ++j) s.x[j] = joint_at(frame, j);
+  s.axis[0] = normalized_or_zero(s.x[2] - s.x[1]);  // right hip - left hip
+  s.axis[2] = vec3(0.0, 0.0, 1.0);
+  s.axis[1] = normalized_or_zero(cross(s.axis[2], s.axis[0]));
+  for (uint j = 0u; j < kJoints; ++j) {
+    const vec3 q = s.x[j] - s.x[0];
+    s.p[j] = vec3(dot(q, s.axis[0]), dot(q, s.axis[1]), q.z);
+  }
+  return s;
+}
+
+// Pairwise distance change |b| - |a| as (b - a).(b + a) / (|b| + |a|): no
+// cancellation between two nearly equal lengths in float32.
+float distance_change(vec3 a, vec3 b) {
+  const float sum = length(a) + length(b);
+  return sum > 0.0 ? dot(b - a, b + a) / sum : 0.0;
+}
+
+// Limb angle change between frames as one atan2 of the rotation between them:
+// with (sin, cos) of each angle from atan2's stable form, the difference is
+// atan2(s1 c0 - c1 s0, c1 c0 + s1 s0), accurate where the difference is small.
+vec2 angle_sin_cos(vec3 v1, vec3 v2) {
+  const vec2 sc = vec2(length(cross(v1, v2)), dot(v1, v2));
+  const float n = length(sc);
+  return n > 0.0 ? sc / n : vec2(0.0, 1.0);
+}
+
+float angle_change(vec3 a1, vec3 a2, vec3 b1, vec3 b2) {
+  const vec2 a = angle_sin_cos(a1, a2), b = angle_sin_cos(b1, b2);
+  return atan(b.x * a.y - b.y * a.x, b.y * a.y + b.x * a.x);
+}
+
+int classify(float v) { return int(v >= params.threshold) - int(v <= -params.threshold); }
+
+uint pack_classes(float v0, float v1, float v2, float v3) {
+  return (uint(classify(v0)) & 0xFFu) | ((uint(classify(v1)) & 0xFFu) << 8) |
+         ((uint(classify(v2)) & 0xFFu) << 16) | ((uint(classify(v3)) & 0xFFu) << 24);
+}
+
+uint find_piece(uint f) {
+  uint lo = 0u, hi = params.piece_count - 1u;
+  while (lo < hi) {
+    const uint mid = (lo + hi + 1u) / 2u;
+    if (pieces[mid].x <= f) lo = mid; else hi = mid - 1u;
+  }
+  return lo;
+}
+
+void store_row(uint f, uint word, float v0, float v1, float v2, float v3) {
+  const uint mask = available[word];
+  kp[f * kWordsPerRow + word] = pack_classes(v0, v1, v2, v3) & mask;
+  if (WRITE_INDICATORS) {
+    const uint c = f * kColumns + word * 4u;
+    indicators[c] = (mask & 0xFFu) != 0u ? v0 : 0.0;
+    indicators[c + 1u] = (mask & 0xFF00u) != 0u ? v1 : 0.0;
+    indicators[c + 2u] = (mask & 0xFF0000u) != 0u ? v2 : 0.0;
+    indicators[c + 3u] = (mask & 0xFF000000u) != 0u ? v3 : 0.0;
+  }
+}
