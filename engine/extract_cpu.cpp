@@ -50,6 +50,9 @@ class FrameEvaluator {
     for (const PlanEntry& e : plan.lap) limbs_.push_back(limb_vectors(static_cast<Limb>(e.limb)));
   }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+  __attribute__((target_clones("avx2", "default")))
+#endif
   void evaluate(const float* frame, FrameState& s) const {
     Vec3 x[kNumJoints];
     for (int j = 0; j < kNumJoints; ++j) x[j] = joint_at(frame, j);

@@ -1,0 +1,19 @@
+// Each subcommand registers its options and a callback on the CLI11 app. A
+// callback reports failure through exit_status() (kpe::Error propagates to
+// main, which prints it as one line).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace kpe::cli {
+
+void add_extract_command(CLI::App& app);
+void add_verify_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_sample_command(CLI::App& app);
+
+// The status the run ends with (verify sets 1 when the paths disagree).
+int exit_status();
+void set_exit_status(int status);
+
+}  // namespace kpe::cli

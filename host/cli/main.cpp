@@ -1,0 +1,26 @@
+// The kpe command line: extract, verify, info, sample.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "engine/error.h"
+#include "host/cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"kpe: the Kinematic Phrase Engine (motion -> Kinematic Phrases)"};
+  app.set_version_flag("--version", std::string("kpe ") + KPE_VERSION);
+  app.require_subcommand(1);
+  kpe::cli::add_extract_command(app);
+  kpe::cli::add_verify_command(app);
+  kpe::cli::add_info_command(app);
+  kpe::cli::add_sample_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kpe: %s\n", e.what());
+    return 1;
+  }
+  return kpe::cli::exit_status();
+}

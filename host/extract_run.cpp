@@ -1,0 +1,172 @@
+#include "host/extract_run.h"
+
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "engine/conform.h"
+#include "engine/error.h"
+#include "engine/skeleton.h"
+#include "host/batch_plan.h"
+#include "host/bounded_queue.h"
+#include "host/extractor_factory.h"
+#include "host/hdf5/corpus_file.h"
+#include "host/progress.h"
+
+namespace kpe {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct ExtractedBatch {
+  MotionBatch motion;
+  std::vector<int8_t> kp;
+  std::vector<float> indicators;
+};
+
+// Batches in memory at once: one being read, one queued, one computing, one
+// queued for the writer and one being written.
+constexpr int64_t kBatchesInFlight = 5;
+
+int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) {
+  const double source_per_kp = reader.format().fps / kKpFps;
+  const double bytes_per_frame = source_per_kp * reader.num_joints() * 3 * sizeof(float) +
+                                 kNumJoints * 3 * sizeof(float) + kNumPhrases +
+                                 (request.indicators ? kNumPhrases * sizeof(float) : 0);
+  return std::max<int64_t>(1, static_cast<int64_t>(request.memory_budget / kBatchesInFlight / bytes_per_frame));
+}
+
+std::vector<int64_t> kp_frames_per_sequence(const CorpusReader& reader) {
+  const std::vector<int64_t>& offsets = reader.source_offsets();
+  std::vector<int64_t> frames(offsets.size() - 1);
+  for (size_t n = 0; n + 1 < offsets.size(); ++n)
+    frames[n] = resampled_length(offsets[n + 1] - offsets[n], reader.format().fps);
+  return frames;
+}
+
+// Resampling can shorten a sequence below the 2 frames KP needs: refuse
+// before any output exists.
+void check_lengths(const std::string& corpus, const std::vector<int64_t>& kp_frames,
+                   const std::vector<std::string>& names) {
+  for (size_t n = 0; n < kp_frames.size(); ++n)
+    if (kp_frames[n] < 2)
+      throw Error(corpus + ": sequence '" + names[n] + "': " + std::to_string(kp_frames[n]) +
+                  " frame(s) at 30 fps; Kinematic Phrases need at least 2");
+}
+
+// Runs `body` and, if it throws, keeps the first exception and closes the
+// queues so every other stage stops instead of waiting.
+class StageErrors {
+ public:
+  template <typename Body, typename... Queues>
+  void guard(Body&& body, Queues&... queues) {
+    try {
+      body();
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      if (!first_) first_ = std::current_exception();
+      (queues.close(), ...);
+    }
+  }
+  void rethrow() {
+    if (first_) std::rethrow_exception(first_);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::exception_ptr first_;
+};
+
+}  // namespace
+
+ExtractSummary run_extract(const ExtractRequest& request) {
+  const auto t0 = Clock::now();
+  CorpusReader reader = CorpusReader::open(request.corpus);
+  const Catalog& catalog = Catalog::get(request.profile);
+  ExtractSettings settings{request.profile, request.threshold.value_or(default_threshold(request.profile)),
+                           phrase_availability(reader.skeleton(), catalog)};
+  std::unique_ptr<Extractor> extractor = make_extractor(request.device, settings, request.threads);
+
+  const std::vector<int64_t> kp_frames = kp_frames_per_sequence(reader);
+  check_lengths(request.corpus, kp_frames, reader.names());
+  const std::vector<SequenceRange> batches = plan_batches(kp_frames, frame_budget(request, reader));
+  int64_t total_frames = 0;
+  for (const SequenceRange& b : batches) total_frames += b.frames;
+
+  KpFileHeader header;
+  for (const Phrase& p : catalog.phrases()) header.phrases.push_back(p.id());
+  header.available = settings.available;
+  header.threshold = settings.threshold;
+  header.profile = profile_id(request.profile);
+  header.device = extractor->device_name();
+  header.engine_version = KPE_VERSION;
+  header.skeleton = reader.skeleton().name;
+  header.source = request.corpus;
+  header.with_indicators = request.indicators;
+  header.compression = request.compression;
+  header.total_frames = total_frames;
+  KpWriter writer(request.output, header, request.force, request.threads > 0 ? request.threads : 2);
+
+  ExtractSummary summary;
+  summary.device = header.device;
+  summary.sequences = reader.sequences();
+  summary.frames = total_frames;
+  summary.batches = static_cast<int64_t>(batches.size());
+
+  BoundedQueue<ExtractedBatch> to_compute(1), to_write(1);
+  StageErrors errors;
+  Progress progress("extract", total_frames, request.quiet);
+
+  std::thread read_stage([&] {
+    errors.guard([&] {
+      for (const SequenceRange& b : batches) {
+        const auto t = Clock::now();
+        ExtractedBatch batch{reader.read(b.first, b.count), {}, {}};
+        summary.read_seconds += seconds_since(t);
+        if (!to_compute.push(std::move(batch))) return;
+      }
+      to_compute.close();
+    }, to_compute, to_write);
+  });
+  std::thread write_stage([&] {
+    errors.guard([&] {
+      while (std::optional<ExtractedBatch> batch = to_write.pop()) {
+        const auto t = Clock::now();
+        writer.append(batch->kp.data(), request.indicators ? batch->indicators.data() : nullptr,
+                      batch->motion.frames(), batch->motion.offsets, batch->motion.names);
+        summary.write_seconds += seconds_since(t);
+        progress.advance(batch->motion.frames());
+      }
+    }, to_compute, to_write);
+  });
+  errors.guard([&] {
+    while (std::optional<ExtractedBatch> batch = to_compute.pop()) {
+      const auto t = Clock::now();
+      const size_t cells = static_cast<size_t>(batch->motion.frames()) * kNumPhrases;
+      batch->kp.resize(cells);
+      if (request.indicators) batch->indicators.resize(cells);
+      extractor->extract(view_of(batch->motion),
+                         {batch->kp.data(), request.indicators ? batch->indicators.data() : nullptr});
+      summary.compute_seconds += seconds_since(t);
+      if (!to_write.push(std::move(*batch))) return;
+    }
+    to_write.close();
+  }, to_compute, to_write);
+  read_stage.join();
+  write_stage.join();
+  errors.rethrow();
+
+  const auto t = Clock::now();
+  writer.commit();
+  summary.write_seconds += seconds_since(t);
+  progress.finish();
+  summary.total_seconds = seconds_since(t0);
+  return summary;
+}
+
+}  // namespace kpe
