@@ -20,10 +20,13 @@ std::vector<Dispatch> plan_dispatches(std::span<const int64_t> offsets, int64_t 
       const bool has_prev = pos > begin, has_next = pos + count < end;
       const int64_t in_first = pos - (has_prev ? 1 : 0);
       const int64_t in_count = count + (has_prev ? 1 : 0) + (has_next ? 1 : 0);
-      current.pieces.push_back({static_cast<uint32_t>(current.out_frames),
-                                static_cast<uint32_t>(current.out_frames + count),
-                                static_cast<uint32_t>(current.in_frames + (has_prev ? 1 : 0)),
-                                (has_prev ? kPieceHasPrev : 0u) | (has_next ? kPieceHasNext : 0u)});
+      const int64_t in_pos = current.in_frames + (has_prev ? 1 : 0);
+      for (int64_t k = 0; k < count; ++k) {
+        uint32_t info = static_cast<uint32_t>(in_pos + k);
+        if (pos + k == begin) info |= kFrameStartsSequence;
+        if (pos + k == end - 1) info |= kFrameEndsSequence;
+        current.frame_info.push_back(info);
+      }
       // Consecutive whole sequences are one contiguous copy.
       if (!current.inputs.empty() && !has_prev &&
           current.inputs.back().first + current.inputs.back().count == in_first)

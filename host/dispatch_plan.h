@@ -2,8 +2,10 @@
 // covers at most `max_frames` output frames, as pieces of sequences. A piece
 // that does not start (end) its sequence carries one halo frame before
 // (after) it, so a sequence of any length can span several dispatches and
-// still see its neighbouring frames. Matches the piece layout of
-// shaders/kp_extract_common.glsl.
+// still see its neighbouring frames. Each output frame gets one word of frame
+// info, the layout shaders/kp_extract_common.glsl reads: where its joints
+// are in the dispatch input and whether it starts or ends its sequence (a
+// per-frame word is cheaper on the device than searching a piece table).
 #pragma once
 
 #include <cstdint>
@@ -12,13 +14,10 @@
 
 namespace kpe {
 
-inline constexpr uint32_t kPieceHasPrev = 1u, kPieceHasNext = 2u;
-
-struct Piece {
-  uint32_t out_begin, out_end;  // output frames, relative to the dispatch
-  uint32_t in_first;            // joints frame (in the dispatch input) of out_begin
-  uint32_t flags;               // kPieceHasPrev | kPieceHasNext
-};
+// Frame info word: joints frame index in the dispatch input, and flags.
+inline constexpr uint32_t kFrameStartsSequence = 1u << 30;
+inline constexpr uint32_t kFrameEndsSequence = 1u << 31;
+inline constexpr uint32_t kFrameIndexMask = kFrameStartsSequence - 1;
 
 struct InputRange {
   int64_t first, count;  // frames of the batch copied, in order, to the dispatch input
@@ -27,11 +26,12 @@ struct InputRange {
 struct Dispatch {
   int64_t out_first = 0, out_frames = 0;  // output frames of the batch it computes
   int64_t in_frames = 0;                  // joints frames it reads (with halos)
-  std::vector<Piece> pieces;
+  std::vector<uint32_t> frame_info;  // [out_frames]
   std::vector<InputRange> inputs;
 };
 
 // `offsets` [n + 1] of the batch, starting at 0.
+// max_frames + 2 must stay below kFrameIndexMask.
 std::vector<Dispatch> plan_dispatches(std::span<const int64_t> offsets, int64_t max_frames);
 
 }  // namespace kpe

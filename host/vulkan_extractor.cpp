@@ -20,7 +20,6 @@ constexpr int64_t kDefaultMaxFrames = 131072;
 
 struct Params {
   uint32_t frame_count;
-  uint32_t piece_count;
   float threshold;
 };
 
@@ -71,7 +70,7 @@ void read_buffer(vk::Context& context, const vk::Buffer& buffer, void* dst, size
 
 struct VulkanExtractor::Slot {
   explicit Slot(vk::Context& context) : sequence(context, 2) {}
-  vk::Buffer joints, pieces, kp, indicators;
+  vk::Buffer joints, frame_info, kp, indicators;
   vk::CommandSequence sequence;
   uint32_t start = 0, end = 0;  // timestamp indices
   const Dispatch* pending = nullptr;
@@ -130,14 +129,14 @@ void VulkanExtractor::extract(const MotionView& view, KpOutput out) {
 void VulkanExtractor::submit(Slot& slot, const Dispatch& d, const MotionView& view, bool indicators) {
   const auto t0 = Clock::now();
   const size_t joint_bytes = d.in_frames * kJointBytesPerFrame;
-  const size_t piece_bytes = d.pieces.size() * sizeof(Piece);
+  const size_t info_bytes = d.frame_info.size() * sizeof(uint32_t);
   const size_t kp_bytes = d.out_frames * kNumPhrases;
   // Buffers grow to the largest dispatch seen, in whole MiB to avoid churn.
   auto ensure = [&](vk::Buffer& b, size_t bytes) {
     if (b.size() < bytes) b = context_.create_buffer((bytes + (1u << 20) - 1) & ~size_t{(1u << 20) - 1});
   };
   ensure(slot.joints, joint_bytes);
-  ensure(slot.pieces, piece_bytes);
+  ensure(slot.frame_info, info_bytes);
   ensure(slot.kp, kp_bytes);
   // Binding 4 must be a valid buffer even when the kernel does not write it.
   ensure(slot.indicators, indicators ? kp_bytes * sizeof(float) : sizeof(float));
@@ -147,20 +146,19 @@ void VulkanExtractor::submit(Slot& slot, const Dispatch& d, const MotionView& vi
       dst += r.count * kJointBytesPerFrame;
     }
   });
-  fill_buffer(context_, slot.pieces, piece_bytes,
-              [&](std::byte* dst) { std::memcpy(dst, d.pieces.data(), piece_bytes); });
+  fill_buffer(context_, slot.frame_info, info_bytes,
+              [&](std::byte* dst) { std::memcpy(dst, d.frame_info.data(), info_bytes); });
   times_.upload_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 
   const vk::Pipeline& pipeline = context_.pipeline(
       {std::string("kp_extract_") + std::string(profile_id(settings_.profile)), kernel_spirv(settings_.profile), 5,
        sizeof(Params), {{0, kLocalSize}, {1, indicators}}});
-  const Params params{static_cast<uint32_t>(d.out_frames), static_cast<uint32_t>(d.pieces.size()),
-                      static_cast<float>(settings_.threshold)};
+  const Params params{static_cast<uint32_t>(d.out_frames), static_cast<float>(settings_.threshold)};
   vk::CommandSequence& seq = slot.sequence;
   seq.begin();
   seq.bind_pipeline(pipeline);
   seq.bind_buffers({{slot.joints, 0, joint_bytes},
-                    {slot.pieces, 0, piece_bytes},
+                    {slot.frame_info, 0, info_bytes},
                     {available_},
                     {slot.kp, 0, kp_bytes},
                     {slot.indicators, 0, indicators ? kp_bytes * sizeof(float) : sizeof(float)}});

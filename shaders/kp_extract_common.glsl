@@ -5,10 +5,10 @@
 // columns with constant joint indices (a compile-time table ran ~9x faster on
 // lavapipe than one read from a buffer).
 //
-// One invocation computes one output frame. A dispatch covers a list of
-// pieces: consecutive output frames of one sequence, whose joints sit in the
-// joints buffer with one halo frame before/after when the piece does not start
-// or end its sequence (long sequences are split across dispatches that way).
+// One invocation computes one output frame. Its frame info word (see
+// host/dispatch_plan.h) says where its joints sit in the joints buffer and
+// whether it starts or ends its sequence; frames of a sequence cut between
+// dispatches find their neighbours in halo frames.
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const bool WRITE_INDICATORS = false;
@@ -16,12 +16,12 @@ layout(constant_id = 1) const bool WRITE_INDICATORS = false;
 const uint kJoints = 17u;
 const uint kColumns = 392u;
 const uint kWordsPerRow = kColumns / 4u;
-const uint kHasPrev = 1u;  // piece flags: a halo frame precedes / follows
-const uint kHasNext = 2u;
+const uint kStartsSequence = 1u << 30;  // frame info flags
+const uint kEndsSequence = 1u << 31;
+const uint kFrameIndexMask = kStartsSequence - 1u;
 
 layout(std430, binding = 0) readonly buffer Joints { float joints[]; };
-// x: first output frame, y: end output frame, z: joints frame of x, w: flags
-layout(std430, binding = 1) readonly buffer Pieces { uvec4 pieces[]; };
+layout(std430, binding = 1) readonly buffer FrameInfo { uint frame_info[]; };
 // Per 4 columns, 0xFF in each byte of an available column.
 layout(std430, binding = 2) readonly buffer Available { uint available[]; };
 layout(std430, binding = 3) writeonly buffer Kp { uint kp[]; };
@@ -29,7 +29,6 @@ layout(std430, binding = 4) writeonly buffer Indicators { float indicators[]; };
 
 layout(push_constant) uniform Params {
   uint frame_count;
-  uint piece_count;
   float threshold;
 } params;
 
@@ -89,15 +88,6 @@ int classify(float v) { return int(v >= params.threshold) - int(v <= -params.thr
 uint pack_classes(float v0, float v1, float v2, float v3) {
   return (uint(classify(v0)) & 0xFFu) | ((uint(classify(v1)) & 0xFFu) << 8) |
          ((uint(classify(v2)) & 0xFFu) << 16) | ((uint(classify(v3)) & 0xFFu) << 24);
-}
-
-uint find_piece(uint f) {
-  uint lo = 0u, hi = params.piece_count - 1u;
-  while (lo < hi) {
-    const uint mid = (lo + hi + 1u) / 2u;
-    if (pieces[mid].x <= f) lo = mid; else hi = mid - 1u;
-  }
-  return lo;
 }
 
 void store_row(uint f, uint word, float v0, float v1, float v2, float v3) {
