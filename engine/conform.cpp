@@ -23,6 +23,7 @@ double metres_per_unit(std::string_view units) {
 }
 
 int64_t resampled_length(int64_t frames, double fps) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) throw Error("fps " + std::to_string(fps) + " is not a positive number");
   if (frames <= 0) return 0;
   return static_cast<int64_t>(std::floor((frames - 1) * (30.0 / fps) + 1e-6)) + 1;
 }
@@ -47,6 +48,9 @@ std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int wid
 
 std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,
                                     int num_joints, const SourceFormat& format) {
+  if (!skeleton.accepts(num_joints))
+    throw Error("skeleton '" + skeleton.name + "' does not take " + std::to_string(num_joints) +
+                " joints per frame");
   std::vector<float> kp = gather_kp_joints(skeleton, joints, frames, num_joints);
   const float scale = static_cast<float>(format.metres_per_unit);
   for (size_t p = 0; p < kp.size(); p += 3) {

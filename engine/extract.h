@@ -25,6 +25,10 @@ struct KpOutput {
   float* indicators = nullptr;
 };
 
+// Throws kpe::Error unless the threshold is a non-negative number and the
+// availability mask is empty or has 392 entries.
+void check_settings(const ExtractSettings& settings);
+
 // Throws kpe::Error naming the first sequence shorter than 2 frames.
 void check_extractable(const MotionView& view, std::span<const std::string> names = {});
 

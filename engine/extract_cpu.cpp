@@ -176,7 +176,9 @@ void extract_item(const WorkItem& item, const float* joints, const PhrasePlan& p
 
 CpuExtractor::CpuExtractor(ExtractSettings settings, int threads)
     : settings_(std::move(settings)),
-      threads_(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())) {}
+      threads_(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())) {
+  check_settings(settings_);
+}
 
 void CpuExtractor::extract(const MotionView& view, KpOutput out) {
   check_extractable(view);

@@ -23,6 +23,7 @@ struct PhrasePlan {
   std::vector<PlanEntry> pp, pdp, relative, lap, gvp;  // relative = prpp and lop
 };
 
+// `available` is empty or has one entry per column (see check_settings).
 PhrasePlan make_phrase_plan(const Catalog& catalog, std::span<const uint8_t> available);
 
 }  // namespace kpe

@@ -145,9 +145,9 @@ TEST_F(VulkanExtract, BatchSplitAcrossDispatches) {
   // 1,000-frame dispatches cut most sequences, so pieces with halo frames on
   // either side are exercised, including a 2-frame sequence cut in two.
   const MotionBatch batch = synthetic_corpus({40, 2, 700, 31});
-  const KpComparison c = expect_agreement(batch, settings_for(Profile::paper), 1000);
+  expect_agreement(batch, settings_for(Profile::paper), 1000);
   VulkanExtractor gpu(context(), settings_for(Profile::paper), 1000);
-  Extraction unused = run(gpu, batch);
+  run(gpu, batch);
   EXPECT_GT(gpu.last_times().dispatches, batch.frames() / 1000);
   MotionBatch pairs = random_batch(7, 2, 2, 33);
   expect_agreement(pairs, settings_for(Profile::paper), 3);

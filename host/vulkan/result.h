@@ -1,0 +1,29 @@
+// VkResult handling: every failing Vulkan call becomes a kpe::Error with a
+// one-line message naming the call, the result and what was being done, e.g.
+// "vulkan: vkCreateBuffer failed: VK_ERROR_OUT_OF_DEVICE_MEMORY (allocating
+// 300 MiB storage buffer)".
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace kpe::vk {
+
+// "VK_ERROR_OUT_OF_DEVICE_MEMORY"; "VkResult(-42)" for codes not listed.
+std::string result_name(VkResult result);
+
+// Throws kpe::Error unless result is VK_SUCCESS. `what` (optional) says what
+// the call was for and is shown in parentheses.
+void check(VkResult result, std::string_view call, std::string_view what = {});
+
+// Throws kpe::Error("vulkan: " + message).
+[[noreturn]] void fail(std::string_view message);
+
+// Sizes in messages: "17 bytes", "4 KiB", "300 MiB", and the exact count
+// where rounding would hide it: "4.0 KiB (4097 bytes)".
+std::string format_bytes(uint64_t bytes);
+
+}  // namespace kpe::vk

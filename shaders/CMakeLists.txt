@@ -1,0 +1,21 @@
+# Shader libraries: GLSL compiled to SPIR-V at build time and embedded in C++
+# (see cmake/KpeShaders.cmake). Link a library and include "<target>.h".
+include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
+
+# Extraction kernels: one per profile, generated from the engine catalog.
+add_executable(kp_shader_gen kp_shader_gen.cpp)
+target_link_libraries(kp_shader_gen PRIVATE kpe_engine)
+
+set(kp_extract_sources "")
+foreach(profile paper official)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/kp_extract_${profile}.comp)
+  add_custom_command(OUTPUT ${out}
+                     COMMAND kp_shader_gen ${profile} ${out}
+                     DEPENDS kp_shader_gen
+                     COMMENT "Generating kp_extract_${profile}.comp")
+  list(APPEND kp_extract_sources ${out})
+endforeach()
+kpe_add_spirv_library(kpe_shaders
+                      SOURCES ${kp_extract_sources}
+                      INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kp_extract_common.glsl)
