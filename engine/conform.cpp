@@ -46,23 +46,53 @@ std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int wid
   return out;
 }
 
-std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,
-                                    int num_joints, const SourceFormat& format) {
+namespace {
+
+// Gathers the KP joints of `frames` frames into dst ([frames, 17, 3]),
+// scaled to metres and rotated to z up; absent joints are 0.
+void gather_scaled(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                   const SourceFormat& format, float* dst) {
+  const float scale = static_cast<float>(format.metres_per_unit);
+  const bool y_up = format.up == UpAxis::y;
+  for (int64_t f = 0; f < frames; ++f) {
+    const float* src = joints + f * num_joints * 3;
+    for (int j = 0; j < kNumJoints; ++j, dst += 3) {
+      const int s = skeleton.kp_index[j];
+      if (s < 0) {
+        dst[0] = dst[1] = dst[2] = 0.0f;
+        continue;
+      }
+      const float x = src[3 * s] * scale, y = src[3 * s + 1] * scale, z = src[3 * s + 2] * scale;
+      dst[0] = x;
+      dst[1] = y_up ? -z : y;
+      dst[2] = y_up ? y : z;
+    }
+  }
+}
+
+}  // namespace
+
+void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                  const SourceFormat& format, float* out) {
   if (!skeleton.accepts(num_joints))
     throw Error("skeleton '" + skeleton.name + "' does not take " + std::to_string(num_joints) +
                 " joints per frame");
-  std::vector<float> kp = gather_kp_joints(skeleton, joints, frames, num_joints);
-  const float scale = static_cast<float>(format.metres_per_unit);
-  for (size_t p = 0; p < kp.size(); p += 3) {
-    const float x = kp[p] * scale, y = kp[p + 1] * scale, z = kp[p + 2] * scale;
-    if (format.up == UpAxis::y) {
-      kp[p] = x; kp[p + 1] = -z; kp[p + 2] = y;
-    } else {
-      kp[p] = x; kp[p + 1] = y; kp[p + 2] = z;
-    }
+  constexpr int kWidth = kNumJoints * 3;
+  if (format.fps == kKpFps) {
+    gather_scaled(skeleton, joints, frames, num_joints, format, out);
+    return;
   }
-  if (format.fps == 30.0) return kp;
-  return resample_to_kp_fps(kp.data(), frames, kNumJoints * 3, format.fps);
+  std::vector<float> kp(static_cast<size_t>(frames) * kWidth);
+  gather_scaled(skeleton, joints, frames, num_joints, format, kp.data());
+  const std::vector<float> resampled = resample_to_kp_fps(kp.data(), frames, kWidth, format.fps);
+  std::copy(resampled.begin(), resampled.end(), out);
+}
+
+std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,
+                                    int num_joints, const SourceFormat& format) {
+  std::vector<float> out(static_cast<size_t>(resampled_length(frames, format.fps)) * kNumJoints * 3);
+  conform_into(skeleton, joints, frames, num_joints, format, out.data());
+  return out;
 }
 
 }  // namespace kpe

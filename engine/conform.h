@@ -28,8 +28,15 @@ int64_t resampled_length(int64_t frames, double fps);
 // Linear interpolation of [frames, width] rows at times k/30.
 std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int width, double fps);
 
-// [T, num_joints, 3] source array -> [T30, 17, 3] KP joints. Y-up input is
-// rotated by (x, y, z) -> (x, -z, y), which keeps handedness.
+// [T, num_joints, 3] source array -> [T30, 17, 3] KP joints written to `out`
+// (room for resampled_length(T, fps) frames). Y-up input is rotated by
+// (x, y, z) -> (x, -z, y), which keeps handedness. At 30 fps the KP joints
+// are gathered, scaled and rotated in one pass straight into `out` (the
+// bulk-extraction case).
+void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                  const SourceFormat& format, float* out);
+
+// The same, as a new array.
 std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,
                                     int num_joints, const SourceFormat& format);
 

@@ -66,19 +66,4 @@ std::vector<uint8_t> phrase_availability(const Skeleton& skeleton, const Catalog
   return available;
 }
 
-std::vector<float> gather_kp_joints(const Skeleton& skeleton, const float* joints,
-                                    int64_t frames, int num_joints) {
-  std::vector<float> out(static_cast<size_t>(frames) * kNumJoints * 3, 0.0f);
-  for (int64_t f = 0; f < frames; ++f) {
-    const float* src = joints + f * num_joints * 3;
-    float* dst = out.data() + f * kNumJoints * 3;
-    for (int j = 0; j < kNumJoints; ++j) {
-      const int s = skeleton.kp_index[j];
-      if (s < 0) continue;
-      std::copy_n(src + s * 3, 3, dst + j * 3);
-    }
-  }
-  return out;
-}
-
 }  // namespace kpe

@@ -31,9 +31,4 @@ std::vector<std::string> skeleton_names();
 // 1 where every joint the phrase reads exists in the skeleton.
 std::vector<uint8_t> phrase_availability(const Skeleton& skeleton, const Catalog& catalog);
 
-// Gathers the KP joints of `frames` frames of a [frames, num_joints, 3] array
-// into [frames, 17, 3]; absent joints are set to 0 (their phrases are masked).
-std::vector<float> gather_kp_joints(const Skeleton& skeleton, const float* joints,
-                                    int64_t frames, int num_joints);
-
 }  // namespace kpe

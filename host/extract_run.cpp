@@ -30,7 +30,8 @@ struct ExtractedBatch {
 };
 
 // Batches in memory at once: one being read, one queued, one computing, one
-// queued for the writer and one being written.
+// queued for the writer and one being written. They circulate: the writer
+// hands each one back to the reader, whose next read reuses its storage.
 constexpr int64_t kBatchesInFlight = 5;
 
 int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) {
@@ -47,6 +48,18 @@ std::vector<int64_t> kp_frames_per_sequence(const CorpusReader& reader) {
   for (size_t n = 0; n + 1 < offsets.size(); ++n)
     frames[n] = resampled_length(offsets[n + 1] - offsets[n], reader.format().fps);
   return frames;
+}
+
+// Storage for a batch of up to `frames` frames, reserved once so that batches
+// recycled through the pipeline never reallocate (a fresh allocation costs
+// page faults on every first touch).
+ExtractedBatch empty_batch(int64_t frames, bool indicators) {
+  ExtractedBatch batch;
+  const size_t cells = static_cast<size_t>(frames) * kNumPhrases;
+  batch.motion.joints.reserve(static_cast<size_t>(frames) * kNumJoints * 3);
+  batch.kp.reserve(cells);
+  if (indicators) batch.indicators.reserve(cells);
+  return batch;
 }
 
 // Resampling can shorten a sequence below the 2 frames KP needs: refuse
@@ -94,7 +107,8 @@ ExtractSummary run_extract(const ExtractRequest& request) {
 
   const std::vector<int64_t> kp_frames = kp_frames_per_sequence(reader);
   check_lengths(request.corpus, kp_frames, reader.names());
-  const std::vector<SequenceRange> batches = plan_batches(kp_frames, frame_budget(request, reader));
+  const int64_t budget = frame_budget(request, reader);
+  const std::vector<SequenceRange> batches = plan_batches(kp_frames, budget);
   int64_t total_frames = 0;
   for (const SequenceRange& b : batches) total_frames += b.frames;
 
@@ -118,20 +132,23 @@ ExtractSummary run_extract(const ExtractRequest& request) {
   summary.frames = total_frames;
   summary.batches = static_cast<int64_t>(batches.size());
 
-  BoundedQueue<ExtractedBatch> to_compute(1), to_write(1);
+  BoundedQueue<ExtractedBatch> free_batches(kBatchesInFlight), to_compute(1), to_write(1);
+  for (int64_t b = 0; b < kBatchesInFlight; ++b) free_batches.push(empty_batch(budget, request.indicators));
   StageErrors errors;
   Progress progress("extract", total_frames, request.quiet);
 
   std::thread read_stage([&] {
     errors.guard([&] {
       for (const SequenceRange& b : batches) {
+        std::optional<ExtractedBatch> batch = free_batches.pop();
+        if (!batch) return;
         const auto t = Clock::now();
-        ExtractedBatch batch{reader.read(b.first, b.count), {}, {}};
+        reader.read_into(b.first, b.count, batch->motion);
         summary.read_seconds += seconds_since(t);
-        if (!to_compute.push(std::move(batch))) return;
+        if (!to_compute.push(std::move(*batch))) return;
       }
       to_compute.close();
-    }, to_compute, to_write);
+    }, free_batches, to_compute, to_write);
   });
   std::thread write_stage([&] {
     errors.guard([&] {
@@ -141,8 +158,9 @@ ExtractSummary run_extract(const ExtractRequest& request) {
                       batch->motion.frames(), batch->motion.offsets, batch->motion.names);
         summary.write_seconds += seconds_since(t);
         progress.advance(batch->motion.frames());
+        free_batches.push(std::move(*batch));
       }
-    }, to_compute, to_write);
+    }, free_batches, to_compute, to_write);
   });
   errors.guard([&] {
     while (std::optional<ExtractedBatch> batch = to_compute.pop()) {
@@ -156,7 +174,7 @@ ExtractSummary run_extract(const ExtractRequest& request) {
       if (!to_write.push(std::move(*batch))) return;
     }
     to_write.close();
-  }, to_compute, to_write);
+  }, free_batches, to_compute, to_write);
   read_stage.join();
   write_stage.join();
   errors.rethrow();

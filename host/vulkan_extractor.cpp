@@ -80,6 +80,7 @@ struct VulkanExtractor::Slot {
 VulkanExtractor::VulkanExtractor(vk::Context& context, ExtractSettings settings,
                                  int64_t max_frames_per_dispatch)
     : context_(context), settings_(std::move(settings)) {
+  check_settings(settings_);
   const int64_t limit = device_frame_limit(context_, true);
   max_frames_ = std::min(limit, max_frames_per_dispatch > 0 ? max_frames_per_dispatch : kDefaultMaxFrames);
   if (max_frames_ < 1) throw Error("vulkan: device limits leave no room for a dispatch");

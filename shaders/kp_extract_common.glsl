@@ -43,25 +43,6 @@ vec3 normalized_or_zero(vec3 v) {
   return n > 0.0 ? v / n : vec3(0.0);
 }
 
-struct Frame {
-  vec3 x[17];     // joints
-  vec3 p[17];     // joints minus pelvis, projected on (right, forward, up)
-  vec3 axis[3];   // right, forward, up
-};
-
-Frame load_frame(uint frame) {
-  Frame s;
-  for (uint j = 0u; j < kJoints; ++j) s.x[j] = joint_at(frame, j);
-  s.axis[0] = normalized_or_zero(s.x[2] - s.x[1]);  // right hip - left hip
-  s.axis[2] = vec3(0.0, 0.0, 1.0);
-  s.axis[1] = normalized_or_zero(cross(s.axis[2], s.axis[0]));
-  for (uint j = 0u; j < kJoints; ++j) {
-    const vec3 q = s.x[j] - s.x[0];
-    s.p[j] = vec3(dot(q, s.axis[0]), dot(q, s.axis[1]), q.z);
-  }
-  return s;
-}
-
 // Pairwise distance change |b| - |a| as (b - a).(b + a) / (|b| + |a|): no
 // cancellation between two nearly equal lengths in float32.
 float distance_change(vec3 a, vec3 b) {

@@ -16,34 +16,54 @@ namespace {
 using kpe::Phrase;
 using kpe::PhraseType;
 
+// Every per-frame quantity is a named scalar or vec3 (no local arrays), so
+// the driver's compiler keeps them in registers: a0..a16 and b0..b16 are the
+// joints of the differenced frame pair, pa<j>_<axis>/pb<j>_<axis> the joints
+// relative to the pelvis projected on that frame's axes, s<j>_<axis> the same
+// for the frame static types read.
 std::string j(kpe::Joint joint) { return std::to_string(kpe::index(joint)); }
+std::string ax(kpe::Axis axis) { return std::to_string(static_cast<int>(axis)); }
 
 std::string column_expression(const Phrase& p, kpe::Profile profile) {
-  const std::string ax = std::to_string(static_cast<int>(p.axis));
   switch (p.type) {
     case PhraseType::pp:
-      return "b.p[" + j(p.a) + "][" + ax + "] - a.p[" + j(p.a) + "][" + ax + "]";
+      return "pb" + j(p.a) + "_" + ax(p.axis) + " - pa" + j(p.a) + "_" + ax(p.axis);
     case PhraseType::pdp: {
-      const std::string da = "a.x[" + j(p.a) + "] - a.x[" + j(p.b) + "]";
-      const std::string db = "b.x[" + j(p.a) + "] - b.x[" + j(p.b) + "]";
+      const std::string da = "a" + j(p.a) + " - a" + j(p.b);
+      const std::string db = "b" + j(p.a) + " - b" + j(p.b);
       if (profile == kpe::Profile::paper) return "distance_change(" + da + ", " + db + ")";
       return "dot((" + db + ") - (" + da + "), vec3(0.57735026918962576))";
     }
     case PhraseType::prpp:
     case PhraseType::lop:
-      return "sp[" + j(p.a) + "][" + ax + "] - sp[" + j(p.b) + "][" + ax + "]";
+      return "s" + j(p.a) + "_" + ax(p.axis) + " - s" + j(p.b) + "_" + ax(p.axis);
     case PhraseType::lap: {
       const kpe::LimbVectors v = kpe::limb_vectors(p.limb);
       auto vec = [&](const char* f, kpe::Joint head, kpe::Joint tail) {
-        return std::string(f) + ".x[" + j(head) + "] - " + f + ".x[" + j(tail) + "]";
+        return std::string(f) + j(head) + " - " + f + j(tail);
       };
       return "angle_change(" + vec("a", v.v1_head, v.v1_tail) + ", " + vec("a", v.v2_head, v.v2_tail) +
              ", " + vec("b", v.v1_head, v.v1_tail) + ", " + vec("b", v.v2_head, v.v2_tail) + ")";
     }
     case PhraseType::gvp:
-      return "dot(step, gaxis[" + ax + "])";
+      return "dot(step, gaxis" + ax(p.axis) + ")";
   }
   throw kpe::Error("unknown phrase type");
+}
+
+// Joints, axes and projections of frame `f` ("a" or "b") at joints index `index`.
+void emit_frame(std::ostream& out, const std::string& f, const std::string& index) {
+  for (int k = 0; k < kpe::kNumJoints; ++k)
+    out << "  const vec3 " << f << k << " = joint_at(" << index << ", " << k << "u);\n";
+  out << "  const vec3 " << f << "_axis0 = normalized_or_zero(" << f << "2 - " << f << "1);\n"
+      << "  const vec3 " << f << "_axis1 = normalized_or_zero(cross(vec3(0.0, 0.0, 1.0), " << f << "_axis0));\n";
+  for (int k = 0; k < kpe::kNumJoints; ++k) {
+    const std::string q = f + std::to_string(k) + " - " + f + "0";
+    const std::string p = "p" + f + std::to_string(k);
+    out << "  const float " << p << "_0 = dot(" << q << ", " << f << "_axis0);\n"
+        << "  const float " << p << "_1 = dot(" << q << ", " << f << "_axis1);\n"
+        << "  const float " << p << "_2 = " << f << k << ".z - " << f << "0.z;\n";
+  }
 }
 
 std::string kernel_source(kpe::Profile profile) {
@@ -62,16 +82,20 @@ std::string kernel_source(kpe::Profile profile) {
       << "  const bool at_start = (info & kStartsSequence) != 0u;\n"
       << "  const bool at_end = (info & kEndsSequence) != 0u;\n"
       << "  // Differenced types use frames (i-1, i); frame 0 of a sequence takes (0, 1).\n"
-      << "  const uint i0 = at_start ? i : i - 1u;\n"
-      << "  const Frame a = load_frame(i0);\n"
-      << "  const Frame b = load_frame(i0 + 1u);\n"
-      << "  vec3 sp[17];  // static types read frame i\n"
-      << "  for (uint k = 0u; k < kJoints; ++k) sp[k] = at_start ? a.p[k] : b.p[k];\n"
-      << "  // Global velocity is forward: frames (i, i+1); the last frame takes (i-1, i).\n"
+      << "  const uint i0 = at_start ? i : i - 1u;\n";
+  emit_frame(out, "a", "i0");
+  emit_frame(out, "b", "i0 + 1u");
+  out << "  // Static types read frame i: a at the start of a sequence, else b.\n";
+  for (int k = 0; k < kpe::kNumJoints; ++k)
+    for (int a = 0; a < 3; ++a)
+      out << "  const float s" << k << "_" << a << " = at_start ? pa" << k << "_" << a << " : pb" << k << "_"
+          << a << ";\n";
+  out << "  // Global velocity is forward: frames (i, i+1); the last frame takes (i-1, i).\n"
       << "  const bool gvp_from_a = at_start || at_end;\n"
-      << "  const vec3 step = gvp_from_a ? b.x[0] - a.x[0] : joint_at(i + 1u, 0u) - b.x[0];\n"
-      << "  vec3 gaxis[3];\n"
-      << "  for (uint k = 0u; k < 3u; ++k) gaxis[k] = gvp_from_a ? a.axis[k] : b.axis[k];\n\n";
+      << "  const vec3 step = gvp_from_a ? b0 - a0 : joint_at(i + 1u, 0u) - b0;\n"
+      << "  const vec3 gaxis0 = gvp_from_a ? a_axis0 : b_axis0;\n"
+      << "  const vec3 gaxis1 = gvp_from_a ? a_axis1 : b_axis1;\n"
+      << "  const vec3 gaxis2 = vec3(0.0, 0.0, 1.0);\n\n";
   for (int c = 0; c < catalog.size(); ++c) {
     out << "  const float v" << c << " = " << column_expression(catalog[c], profile) << ";  // "
         << catalog[c].id() << "\n";

@@ -277,7 +277,7 @@ void check_gather(const char* name, int num_joints, bool eyes) {
       src[(f * num_joints + s) * 3 + 1] = static_cast<float>(100 + s);
       src[(f * num_joints + s) * 3 + 2] = static_cast<float>(1000 * f);
     }
-  const auto out = kpe::gather_kp_joints(skeleton, src.data(), frames, num_joints);
+  const auto out = kpe::conform_sequence(skeleton, src.data(), frames, num_joints, kpe::SourceFormat{});
   ASSERT_EQ(out.size(), static_cast<size_t>(frames * kpe::kNumJoints * 3));
   for (int64_t f = 0; f < frames; ++f)
     for (int j = 0; j < kpe::kNumJoints; ++j) {
@@ -321,7 +321,7 @@ TEST(Skeleton, GatherKp17IsIdentity) {
   const kpe::Skeleton& kp17 = kpe::skeleton_by_name("kp17");
   std::vector<float> src(2 * kpe::kNumJoints * 3);
   for (size_t i = 0; i < src.size(); ++i) src[i] = static_cast<float>(i);
-  EXPECT_EQ(kpe::gather_kp_joints(kp17, src.data(), 2, kpe::kNumJoints), src);
+  EXPECT_EQ(kpe::conform_sequence(kp17, src.data(), 2, kpe::kNumJoints, kpe::SourceFormat{}), src);
   for (int j = 0; j < kpe::kNumJoints; ++j) EXPECT_TRUE(kp17.has(static_cast<Joint>(j)));
 }
 

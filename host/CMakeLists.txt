@@ -1,0 +1,55 @@
+# Host side: the Vulkan runtime, HDF5 I/O, the extraction scheduler and the
+# kpe command line. One library block per layer.
+
+# Vulkan compute runtime: devices, memory, pipelines, command sequences.
+add_library(kpe_vulkan STATIC
+  vulkan/allocator.cpp
+  vulkan/buffer.cpp
+  vulkan/command_sequence.cpp
+  vulkan/context.cpp
+  vulkan/descriptor_arena.cpp
+  vulkan/device.cpp
+  vulkan/device_info.cpp
+  vulkan/device_select.cpp
+  vulkan/free_list.cpp
+  vulkan/instance.cpp
+  vulkan/pipeline.cpp
+  vulkan/pipeline_cache.cpp
+  vulkan/result.cpp
+  vulkan/spec_constant.cpp
+)
+target_link_libraries(kpe_vulkan PUBLIC Vulkan::Vulkan)
+
+# HDF5 I/O: corpus and KP files, atomic outputs, our own parallel chunk
+# encoders (scale-offset, shuffle, deflate) feeding H5Dwrite_chunk.
+add_library(kpe_host_hdf5 STATIC
+  hdf5/atomic_output.cpp
+  hdf5/chunk_filters.cpp
+  hdf5/chunk_writer.cpp
+  hdf5/corpus_file.cpp
+  hdf5/file_info.cpp
+  hdf5/h5.cpp
+  hdf5/kp_file.cpp
+  hdf5/scaleoffset_int8.cpp
+  hdf5/sequence_offsets.cpp
+)
+target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine hdf5::hdf5 ZLIB::ZLIB
+  nlohmann_json::nlohmann_json Threads::Threads)
+
+# Extraction runtime: the Vulkan extractor, batch and dispatch planning, the
+# extract/verify pipelines.
+add_library(kpe_host STATIC
+  batch_plan.cpp
+  dispatch_plan.cpp
+  extract_run.cpp
+  extractor_factory.cpp
+  progress.cpp
+  verify_run.cpp
+  vulkan_extractor.cpp
+)
+target_link_libraries(kpe_host PUBLIC kpe_engine kpe_vulkan kpe_host_hdf5 kpe_shaders)
+
+# The kpe command line, built at the top of the build tree.
+add_executable(kpe cli/main.cpp cli/commands.cpp)
+target_link_libraries(kpe PRIVATE kpe_host CLI11::CLI11)
+set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

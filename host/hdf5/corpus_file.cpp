@@ -1,0 +1,298 @@
+#include "host/hdf5/corpus_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "engine/error.h"
+#include "host/hdf5/atomic_output.h"
+#include "host/hdf5/h5.h"
+#include "host/hdf5/sequence_offsets.h"
+
+namespace kpe {
+namespace {
+
+// Frames per /joints chunk when a corpus is written compressed.
+constexpr hsize_t kCorpusChunkFrames = 4096;
+
+// Runs `f`, prefixing the message of an engine error with the file and item.
+template <class F>
+decltype(auto) naming_item(const std::string& context, const std::string& item, F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    throw Error(context + ": " + item + ": " + e.what());
+  }
+}
+
+std::string joined(const std::vector<int>& values) {
+  std::string out;
+  for (int v : values) out += (out.empty() ? "" : " or ") + std::to_string(v);
+  return out;
+}
+
+std::string shape_text(const std::vector<hsize_t>& shape) {
+  std::ostringstream out;
+  out << '[';
+  for (size_t i = 0; i < shape.size(); ++i) out << (i ? ", " : "") << shape[i];
+  out << ']';
+  return out.str();
+}
+
+void check_fps(const std::string& context, double fps) {
+  if (!(fps > 0) || !std::isfinite(fps)) {
+    std::ostringstream value;
+    value << fps;
+    throw Error(context + ": attribute 'fps' must be a positive number, not " + value.str());
+  }
+}
+
+void check_joint_count(const std::string& context, const Skeleton& skeleton, int64_t joints) {
+  if (!skeleton.accepts(static_cast<int>(joints)))
+    throw Error(context + ": dataset '/joints' has " + std::to_string(joints) +
+                " joints per frame, which skeleton '" + skeleton.name + "' does not take (it takes " +
+                joined(skeleton.joint_counts) + ")");
+}
+
+void check_texts(const std::string& context, size_t texts, size_t names) {
+  if (texts != 0 && texts != names)
+    throw Error(context + ": dataset '/texts' has " + std::to_string(texts) +
+                " entries but '/names' has " + std::to_string(names));
+}
+
+// Index of the first NaN or infinity, or values.size(). Tests the exponent
+// bits in blocks, which vectorises, and looks closer only at a bad block.
+size_t first_non_finite(std::span<const float> values) {
+  constexpr size_t kBlock = 4096;
+  for (size_t start = 0; start < values.size(); start += kBlock) {
+    const size_t end = std::min(values.size(), start + kBlock);
+    uint32_t bad = 0;
+    for (size_t i = start; i < end; ++i) {
+      uint32_t bits;
+      std::memcpy(&bits, &values[i], sizeof bits);
+      bad |= (bits & 0x7f800000u) == 0x7f800000u;
+    }
+    if (bad)
+      for (size_t i = start; i < end; ++i)
+        if (!std::isfinite(values[i])) return i;
+  }
+  return values.size();
+}
+
+H5Handle open_joints(hid_t file, const std::string& context, const Skeleton& skeleton,
+                     int& num_joints, int64_t& frames) {
+  if (!has_link(file, "joints")) throw Error(context + ": missing dataset '/joints'");
+  H5Handle joints = checked_h5(H5Dopen2(file, "joints", H5P_DEFAULT), context,
+                               "cannot open dataset '/joints'");
+  const H5Handle type(H5Dget_type(joints.get()));
+  const size_t bytes = H5Tget_size(type.get());
+  if (H5Tget_class(type.get()) != H5T_FLOAT || (bytes != 4 && bytes != 8))
+    throw Error(context + ": dataset '/joints' must be float32 or float64, not " +
+                type_description(type.get()));
+  const std::vector<hsize_t> shape = dataset_shape(joints.get());
+  if (shape.size() != 3 || shape[2] != 3)
+    throw Error(context + ": dataset '/joints' must have shape [frames, joints, 3], not " +
+                shape_text(shape));
+  check_joint_count(context, skeleton, static_cast<int64_t>(shape[1]));
+  num_joints = static_cast<int>(shape[1]);
+  frames = static_cast<int64_t>(shape[0]);
+  return joints;
+}
+
+SourceFormat read_format(hid_t file, const std::string& context) {
+  SourceFormat format;
+  format.fps = read_number_attribute(file, "fps", context);
+  check_fps(context, format.fps);
+  if (const auto up = read_optional_string_attribute(file, "up_axis", context))
+    format.up = naming_item(context, "attribute 'up_axis'", [&] { return up_axis_from_id(*up); });
+  if (const auto units = read_optional_string_attribute(file, "units", context))
+    format.metres_per_unit =
+        naming_item(context, "attribute 'units'", [&] { return metres_per_unit(*units); });
+  return format;
+}
+
+// --- Writing ---
+
+int64_t checked_frame_count(const std::string& path, const CorpusData& data) {
+  const Skeleton& skeleton =
+      naming_item(path, "skeleton", [&]() -> const Skeleton& { return skeleton_by_name(data.skeleton); });
+  check_joint_count(path, skeleton, data.num_joints);
+  check_fps(path, data.fps);
+  naming_item(path, "up_axis", [&] { return up_axis_from_id(data.up_axis); });
+  naming_item(path, "units", [&] { return metres_per_unit(data.units); });
+  const size_t frame_floats = static_cast<size_t>(data.num_joints) * 3;
+  if (data.joints.size() % frame_floats != 0)
+    throw Error(path + ": joint array is not a whole number of frames of " +
+                std::to_string(data.num_joints) + " x 3 floats");
+  const auto frames = static_cast<int64_t>(data.joints.size() / frame_floats);
+  check_sequence_offsets(path, data.offsets, data.names, frames, "/joints", 2);
+  check_texts(path, data.texts.size(), data.names.size());
+  return frames;
+}
+
+void write_joints(hid_t file, const CorpusData& data, int64_t frames, int gzip_level,
+                  const std::string& context) {
+  const hsize_t dims[3] = {static_cast<hsize_t>(frames), static_cast<hsize_t>(data.num_joints), 3};
+  const H5Handle space(H5Screate_simple(3, dims, nullptr));
+  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  if (gzip_level > 0 && frames > 0) {
+    const hsize_t chunk[3] = {std::min(dims[0], kCorpusChunkFrames), dims[1], 3};
+    H5Pset_chunk(dcpl.get(), 3, chunk);
+    H5Pset_deflate(dcpl.get(), static_cast<unsigned>(gzip_level));
+  }
+  const H5Handle joints =
+      checked_h5(H5Dcreate2(file, "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                            H5P_DEFAULT),
+                 context, "cannot create dataset '/joints'");
+  if (frames == 0) return;
+  check_h5(H5Dwrite(joints.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                    data.joints.data()),
+           context, "cannot write dataset '/joints'");
+}
+
+}  // namespace
+
+struct CorpusReader::Impl {
+  std::string path;
+  H5Handle file, joints;
+  const Skeleton* skeleton = nullptr;
+  SourceFormat format;
+  int num_joints = 0;
+  int64_t frames = 0;
+  std::vector<int64_t> offsets;
+  std::vector<std::string> names, texts;
+
+  void check_range(int64_t first, int64_t count) const;
+  // Source frames of the last read, kept to reuse their storage.
+  mutable std::vector<float> source;
+
+  void read_frames(int64_t first_frame, int64_t count) const;
+  void check_finite(std::span<const float> values, int64_t first_frame) const;
+};
+
+void CorpusReader::Impl::check_range(int64_t first, int64_t count) const {
+  if (first < 0 || count < 0 || first + count > static_cast<int64_t>(names.size()))
+    throw Error(path + ": sequences " + std::to_string(first) + ".." +
+                std::to_string(first + count - 1) + " are outside the corpus (" +
+                std::to_string(names.size()) + " sequences)");
+}
+
+// One hyperslab read; HDF5 converts float64 files to float32 on the way.
+void CorpusReader::Impl::read_frames(int64_t first_frame, int64_t count) const {
+  source.resize(static_cast<size_t>(count) * num_joints * 3);
+  if (count == 0) return;
+  Hdf5Lock lock;
+  const H5Handle file_space(H5Dget_space(joints.get()));
+  const hsize_t start[3] = {static_cast<hsize_t>(first_frame), 0, 0};
+  const hsize_t size[3] = {static_cast<hsize_t>(count), static_cast<hsize_t>(num_joints), 3};
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr);
+  const H5Handle mem_space(H5Screate_simple(3, size, nullptr));
+  check_h5(H5Dread(joints.get(), H5T_NATIVE_FLOAT, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                   source.data()),
+           path, "cannot read dataset '/joints' frames " + std::to_string(first_frame) + ".." +
+                     std::to_string(first_frame + count - 1));
+}
+
+void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t first_frame) const {
+  const size_t bad = first_non_finite(values);
+  if (bad == values.size()) return;
+  const int64_t frame = first_frame + static_cast<int64_t>(bad / (num_joints * 3));
+  const int64_t joint = static_cast<int64_t>(bad / 3) % num_joints;
+  const size_t n = std::upper_bound(offsets.begin(), offsets.end(), frame) - offsets.begin() - 1;
+  throw Error(path + ": sequence '" + names[n] + "' frame " + std::to_string(frame - offsets[n]) +
+              " joint " + std::to_string(joint) + ": non-finite coordinate");
+}
+
+CorpusReader::CorpusReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+CorpusReader::~CorpusReader() = default;
+CorpusReader::CorpusReader(CorpusReader&&) noexcept = default;
+CorpusReader& CorpusReader::operator=(CorpusReader&&) noexcept = default;
+
+CorpusReader CorpusReader::open(const std::string& path) {
+  auto c = std::make_unique<Impl>();
+  c->path = path;
+  Hdf5Lock lock;
+  c->file = open_hdf5_file(path);
+  const hid_t file = c->file.get();
+  const std::string skeleton = read_string_attribute(file, "skeleton", path);
+  c->skeleton = &naming_item(path, "attribute 'skeleton'",
+                             [&]() -> const Skeleton& { return skeleton_by_name(skeleton); });
+  c->format = read_format(file, path);
+  c->joints = open_joints(file, path, *c->skeleton, c->num_joints, c->frames);
+  c->names = read_string_dataset(file, "names", path);
+  if (has_link(file, "texts")) c->texts = read_string_dataset(file, "texts", path);
+  check_texts(path, c->texts.size(), c->names.size());
+  c->offsets = read_int64_dataset(file, "offsets", path);
+  check_sequence_offsets(path, c->offsets, c->names, c->frames, "/joints", 2);
+  return CorpusReader(std::move(c));
+}
+
+const std::string& CorpusReader::path() const { return impl_->path; }
+const Skeleton& CorpusReader::skeleton() const { return *impl_->skeleton; }
+const SourceFormat& CorpusReader::format() const { return impl_->format; }
+int CorpusReader::num_joints() const { return impl_->num_joints; }
+int64_t CorpusReader::sequences() const { return static_cast<int64_t>(impl_->names.size()); }
+int64_t CorpusReader::source_frames() const { return impl_->frames; }
+const std::vector<std::string>& CorpusReader::names() const { return impl_->names; }
+const std::vector<std::string>& CorpusReader::texts() const { return impl_->texts; }
+const std::vector<int64_t>& CorpusReader::source_offsets() const { return impl_->offsets; }
+
+int64_t CorpusReader::kp_frames(int64_t first, int64_t count) const {
+  impl_->check_range(first, count);
+  int64_t total = 0;
+  for (int64_t n = first; n < first + count; ++n)
+    total += resampled_length(impl_->offsets[n + 1] - impl_->offsets[n], impl_->format.fps);
+  return total;
+}
+
+MotionBatch CorpusReader::read(int64_t first, int64_t count) const {
+  MotionBatch batch;
+  read_into(first, count, batch);
+  return batch;
+}
+
+void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch) const {
+  const Impl& c = *impl_;
+  c.check_range(first, count);
+  const int64_t first_frame = c.offsets[first];
+  c.read_frames(first_frame, c.offsets[first + count] - first_frame);
+  c.check_finite(c.source, first_frame);
+
+  // Resizing without clearing first: only growth beyond the last batch is
+  // zero-filled before being overwritten.
+  batch.joints.resize(static_cast<size_t>(kp_frames(first, count)) * kNumJoints * 3);
+  batch.offsets.assign(1, 0);
+  for (int64_t n = first; n < first + count; ++n) {
+    const float* joints = c.source.data() + (c.offsets[n] - first_frame) * c.num_joints * 3;
+    const int64_t frames = c.offsets[n + 1] - c.offsets[n];
+    conform_into(*c.skeleton, joints, frames, c.num_joints, c.format,
+                 batch.joints.data() + batch.offsets.back() * kNumJoints * 3);
+    batch.offsets.push_back(batch.offsets.back() + resampled_length(frames, c.format.fps));
+  }
+  batch.names.assign(c.names.begin() + first, c.names.begin() + first + count);
+  batch.texts.clear();
+  if (!c.texts.empty()) batch.texts.assign(c.texts.begin() + first, c.texts.begin() + first + count);
+}
+
+void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level) {
+  const int64_t frames = checked_frame_count(path, data);
+  AtomicOutput output(path, force);
+  {
+    Hdf5Lock lock;
+    H5Handle file = create_hdf5_file(output.temp_path(), path);
+    write_joints(file.get(), data, frames, gzip_level, path);
+    write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64,
+                         data.offsets.data(), data.offsets.size(), path);
+    write_string_dataset(file.get(), "names", data.names, path);
+    if (!data.texts.empty()) write_string_dataset(file.get(), "texts", data.texts, path);
+    write_string_attribute(file.get(), "skeleton", data.skeleton, path);
+    write_double_attribute(file.get(), "fps", data.fps, path);
+    write_string_attribute(file.get(), "up_axis", data.up_axis, path);
+    write_string_attribute(file.get(), "units", data.units, path);
+    check_h5(H5Fclose(file.release()), path, "cannot finish writing the file");
+  }
+  output.commit();
+}
+
+}  // namespace kpe

@@ -1,0 +1,83 @@
+// Corpus files: source motion of many sequences in one HDF5 file, as
+// importers and h5py scripts write it.
+//
+// Layout:
+//   /joints   float32 or float64 [F, J, 3]   all sequences' frames, concatenated
+//   /offsets  any integer type [N + 1]       sequence n is frames offsets[n] .. offsets[n+1]-1
+//   /names    strings [N]                    variable (h5py's default) or fixed length
+//   /texts    strings [N]                    optional
+//   root attributes: skeleton (string, an engine skeleton name), fps (int or
+//   float), up_axis ("z" default, or "y"), units ("m" default, "cm", "mm", "in")
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/conform.h"
+#include "engine/motion.h"
+#include "engine/skeleton.h"
+
+namespace kpe {
+
+// Reads a corpus file, checked whole on open, in batches of sequences.
+class CorpusReader {
+ public:
+  // Checks that the file is readable HDF5, that every required dataset and
+  // attribute is there with the right shape and type, that the skeleton
+  // accepts J joints and that offsets run from 0 to F giving every sequence
+  // at least 2 frames. Errors name the file and the item.
+  static CorpusReader open(const std::string& path);
+  ~CorpusReader();
+  CorpusReader(CorpusReader&&) noexcept;
+  CorpusReader& operator=(CorpusReader&&) noexcept;
+
+  const std::string& path() const;
+  const Skeleton& skeleton() const;
+  const SourceFormat& format() const;
+  int num_joints() const;  // J
+  int64_t sequences() const;
+  int64_t source_frames() const;  // F
+  const std::vector<std::string>& names() const;
+  const std::vector<std::string>& texts() const;  // empty when the file has no /texts
+  const std::vector<int64_t>& source_offsets() const;  // [N + 1], as in the file
+
+  // Frames of sequences first .. first+count-1 after conforming to 30 fps,
+  // so callers can size batches before reading.
+  int64_t kp_frames(int64_t first, int64_t count) const;
+
+  // Sequences first .. first+count-1 in KP form (17 KP joints, metres, z up,
+  // 30 fps), offsets relative to the batch. One read of their frame range;
+  // error "FILE: sequence 'NAME' frame K joint J: non-finite coordinate".
+  MotionBatch read(int64_t first, int64_t count) const;
+  // The same into `batch`, reusing its storage (bulk runs recycle batches
+  // instead of allocating and page-faulting fresh memory for each).
+  void read_into(int64_t first, int64_t count, MotionBatch& batch) const;
+
+ private:
+  struct Impl;
+  explicit CorpusReader(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+struct CorpusData {
+  std::string skeleton;
+  double fps = 30.0;
+  std::string up_axis = "z";  // "z" or "y"
+  std::string units = "m";    // "m", "cm", "mm" or "in"
+  int num_joints = 0;         // J
+  std::vector<float> joints;  // [F, J, 3]
+  std::vector<int64_t> offsets{0};  // [N + 1]
+  std::vector<std::string> names;   // [N]
+  std::vector<std::string> texts;   // empty, or [N]
+};
+
+// Writes a corpus file atomically (see AtomicOutput). The data is checked as
+// CorpusReader::open would before anything is written. /joints is stored
+// contiguous and uncompressed unless gzip_level > 0 (chunked, zlib at that
+// level): reading speed matters more than size for corpora, and HDF5
+// inflates on one thread.
+void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0);
+
+}  // namespace kpe

@@ -1,0 +1,344 @@
+#include "host/hdf5/h5.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+
+#include "engine/error.h"
+
+namespace kpe {
+namespace {
+
+thread_local int lock_depth = 0;
+bool error_printing_off = false;  // guarded by hdf5_mutex()
+
+herr_t keep_innermost(unsigned n, const H5E_error2_t* err, void* out) {
+  if (n == 0 && err->desc) *static_cast<std::string*>(out) = err->desc;
+  return 0;
+}
+
+H5Handle vlen_utf8_type() {
+  H5Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  return type;
+}
+
+// The memory type that reads strings stored as `file_type` without
+// conversion: same length kind and charset (HDF5 refuses to convert between
+// charsets).
+H5Handle string_memory_type(hid_t file_type) {
+  H5Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_cset(type.get(), H5Tget_cset(file_type));
+  if (H5Tis_variable_str(file_type) > 0) {
+    H5Tset_size(type.get(), H5T_VARIABLE);
+  } else {
+    H5Tset_size(type.get(), H5Tget_size(file_type));
+    H5Tset_strpad(type.get(), H5Tget_strpad(file_type));
+  }
+  return type;
+}
+
+// Fixed-length strings end at the first NUL (null-terminated or padded)
+// or are padded with spaces.
+std::string trim_fixed(const char* chars, size_t size, H5T_str_t pad) {
+  std::string s(chars, size);
+  if (const size_t nul = s.find('\0'); nul != std::string::npos) s.resize(nul);
+  if (pad == H5T_STR_SPACEPAD) s.erase(s.find_last_not_of(' ') + 1);
+  return s;
+}
+
+using RawRead = std::function<herr_t(hid_t mem_type, void* buffer)>;
+
+// Reads `count` strings stored as `file_type` through `read`.
+std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRead& read,
+                                      const std::string& context, const std::string& item) {
+  if (H5Tget_class(file_type) != H5T_STRING)
+    throw Error(context + ": " + item + " must hold strings, not " + type_description(file_type));
+  std::vector<std::string> out;
+  if (count == 0) return out;
+  const H5Handle mem_type = string_memory_type(file_type);
+  out.reserve(count);
+  if (H5Tis_variable_str(file_type) > 0) {
+    std::vector<char*> pointers(count, nullptr);
+    check_h5(read(mem_type.get(), pointers.data()), context, "cannot read " + item);
+    for (char* p : pointers) {
+      out.emplace_back(p ? p : "");
+      H5free_memory(p);
+    }
+  } else {
+    const size_t size = H5Tget_size(file_type);
+    std::vector<char> chars(size * count);
+    check_h5(read(mem_type.get(), chars.data()), context, "cannot read " + item);
+    for (size_t i = 0; i < count; ++i)
+      out.push_back(trim_fixed(chars.data() + i * size, size, H5Tget_strpad(file_type)));
+  }
+  return out;
+}
+
+H5Handle open_attribute(hid_t obj, const std::string& name, const std::string& context) {
+  if (!has_attribute(obj, name)) throw Error(context + ": missing attribute '" + name + "'");
+  return checked_h5(H5Aopen(obj, name.c_str(), H5P_DEFAULT), context,
+                    "cannot open attribute '" + name + "'");
+}
+
+void require_single_value(hid_t attribute, const std::string& name, const std::string& context) {
+  const H5Handle space(H5Aget_space(attribute));
+  if (H5Sget_simple_extent_npoints(space.get()) != 1)
+    throw Error(context + ": attribute '" + name + "' must hold a single value");
+}
+
+H5Handle open_rank1_dataset(hid_t loc, const std::string& name, const std::string& context) {
+  if (!has_link(loc, name)) throw Error(context + ": missing dataset '/" + name + "'");
+  H5Handle dataset = checked_h5(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), context,
+                                "cannot open dataset '/" + name + "'");
+  if (dataset_shape(dataset.get()).size() != 1)
+    throw Error(context + ": dataset '/" + name + "' must be one-dimensional");
+  return dataset;
+}
+
+}  // namespace
+
+std::mutex& hdf5_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+Hdf5Lock::Hdf5Lock() {
+  if (lock_depth == 0) {
+    hdf5_mutex().lock();
+    if (!error_printing_off) {
+      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+      error_printing_off = true;
+    }
+  }
+  ++lock_depth;
+}
+
+Hdf5Lock::~Hdf5Lock() {
+  if (--lock_depth == 0) hdf5_mutex().unlock();
+}
+
+H5Handle& H5Handle::operator=(H5Handle&& other) noexcept {
+  if (this != &other) {
+    reset();
+    id_ = other.release();
+  }
+  return *this;
+}
+
+hid_t H5Handle::release() {
+  const hid_t id = id_;
+  id_ = H5I_INVALID_HID;
+  return id;
+}
+
+void H5Handle::reset() {
+  if (id_ < 0) return;
+  Hdf5Lock lock;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_GROUP: H5Gclose(id_); break;
+    case H5I_DATASET: H5Dclose(id_); break;
+    case H5I_DATASPACE: H5Sclose(id_); break;
+    case H5I_DATATYPE: H5Tclose(id_); break;
+    case H5I_ATTR: H5Aclose(id_); break;
+    case H5I_GENPROP_LST: H5Pclose(id_); break;
+    default: break;  // already closed, or not ours to close
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+std::string hdf5_error_detail() {
+  std::string detail;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, keep_innermost, &detail);
+  H5Eclear2(H5E_DEFAULT);
+  return detail.empty() ? "unknown HDF5 error" : detail;
+}
+
+void check_h5(herr_t status, const std::string& context, const std::string& what) {
+  if (status < 0) throw Error(context + ": " + what + " (" + hdf5_error_detail() + ")");
+}
+
+H5Handle checked_h5(hid_t id, const std::string& context, const std::string& what) {
+  if (id < 0) throw Error(context + ": " + what + " (" + hdf5_error_detail() + ")");
+  return H5Handle(id);
+}
+
+H5Handle open_hdf5_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
+  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, not a file");
+  if (access(path.c_str(), R_OK) != 0)
+    throw Error(path + ": cannot read (" + std::strerror(errno) + ")");
+  const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+  if (is_hdf5 < 0) throw Error(path + ": cannot read (" + hdf5_error_detail() + ")");
+  if (is_hdf5 == 0) throw Error(path + ": not an HDF5 file");
+  return checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
+                    "cannot open the HDF5 file, it is truncated or damaged");
+}
+
+H5Handle create_hdf5_file(const std::string& path, const std::string& context) {
+  return checked_h5(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), context,
+                    "cannot create '" + path + "'");
+}
+
+bool has_link(hid_t loc, const std::string& name) {
+  return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+bool has_attribute(hid_t obj, const std::string& name) {
+  return H5Aexists(obj, name.c_str()) > 0;
+}
+
+std::vector<hsize_t> dataset_shape(hid_t dataset) {
+  const H5Handle space(H5Dget_space(dataset));
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> dims(rank > 0 ? rank : 0);
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return dims;
+}
+
+std::vector<std::string> dataset_filters(hid_t dataset) {
+  const H5Handle dcpl(H5Dget_create_plist(dataset));
+  std::vector<std::string> names;
+  const int count = H5Pget_nfilters(dcpl.get());
+  for (int i = 0; i < count; ++i) {
+    unsigned flags = 0, config = 0;
+    size_t values = 0;
+    const H5Z_filter_t id = H5Pget_filter2(dcpl.get(), static_cast<unsigned>(i), &flags, &values,
+                                           nullptr, 0, nullptr, &config);
+    switch (id) {
+      case H5Z_FILTER_DEFLATE: names.push_back("deflate"); break;
+      case H5Z_FILTER_SHUFFLE: names.push_back("shuffle"); break;
+      case H5Z_FILTER_FLETCHER32: names.push_back("fletcher32"); break;
+      case H5Z_FILTER_SZIP: names.push_back("szip"); break;
+      case H5Z_FILTER_NBIT: names.push_back("nbit"); break;
+      case H5Z_FILTER_SCALEOFFSET: names.push_back("scaleoffset"); break;
+      default: names.push_back("filter " + std::to_string(id)); break;
+    }
+  }
+  return names;
+}
+
+std::string type_description(hid_t type) {
+  const size_t bits = H5Tget_size(type) * 8;
+  switch (H5Tget_class(type)) {
+    case H5T_INTEGER:
+      return (H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
+    case H5T_FLOAT: return "float" + std::to_string(bits);
+    case H5T_STRING: {
+      const std::string cset = H5Tget_cset(type) == H5T_CSET_UTF8 ? "utf-8" : "ascii";
+      if (H5Tis_variable_str(type) > 0) return "string (variable, " + cset + ")";
+      return "string (fixed " + std::to_string(bits / 8) + ", " + cset + ")";
+    }
+    case H5T_COMPOUND: return "compound";
+    case H5T_ENUM: return "enum";
+    case H5T_VLEN: return "variable-length sequence";
+    case H5T_ARRAY: return "array";
+    case H5T_OPAQUE: return "opaque";
+    case H5T_BITFIELD: return "bitfield";
+    case H5T_REFERENCE: return "reference";
+    default: return "unknown type";
+  }
+}
+
+std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context) {
+  const H5Handle attribute = open_attribute(obj, name, context);
+  require_single_value(attribute.get(), name, context);
+  const H5Handle type(H5Aget_type(attribute.get()));
+  const RawRead read = [&](hid_t mem, void* buf) { return H5Aread(attribute.get(), mem, buf); };
+  return read_strings(type.get(), 1, read, context, "attribute '" + name + "'").front();
+}
+
+std::optional<std::string> read_optional_string_attribute(hid_t obj, const std::string& name,
+                                                          const std::string& context) {
+  if (!has_attribute(obj, name)) return std::nullopt;
+  return read_string_attribute(obj, name, context);
+}
+
+double read_number_attribute(hid_t obj, const std::string& name, const std::string& context) {
+  const H5Handle attribute = open_attribute(obj, name, context);
+  require_single_value(attribute.get(), name, context);
+  const H5Handle type(H5Aget_type(attribute.get()));
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT)
+    throw Error(context + ": attribute '" + name + "' must be a number, not " +
+                type_description(type.get()));
+  double value = 0;
+  check_h5(H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value), context,
+           "cannot read attribute '" + name + "'");
+  return value;
+}
+
+void write_string_attribute(hid_t obj, const std::string& name, const std::string& value,
+                            const std::string& context) {
+  const H5Handle type = vlen_utf8_type();
+  const H5Handle space(H5Screate(H5S_SCALAR));
+  const H5Handle attribute =
+      checked_h5(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 context, "cannot create attribute '" + name + "'");
+  const char* chars = value.c_str();
+  check_h5(H5Awrite(attribute.get(), type.get(), &chars), context,
+           "cannot write attribute '" + name + "'");
+}
+
+void write_double_attribute(hid_t obj, const std::string& name, double value,
+                            const std::string& context) {
+  const H5Handle space(H5Screate(H5S_SCALAR));
+  const H5Handle attribute = checked_h5(
+      H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+      context, "cannot create attribute '" + name + "'");
+  check_h5(H5Awrite(attribute.get(), H5T_NATIVE_DOUBLE, &value), context,
+           "cannot write attribute '" + name + "'");
+}
+
+std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
+                                             const std::string& context) {
+  const H5Handle dataset = open_rank1_dataset(loc, name, context);
+  const H5Handle type(H5Dget_type(dataset.get()));
+  const RawRead read = [&](hid_t mem, void* buf) {
+    return H5Dread(dataset.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+  };
+  const size_t count = dataset_shape(dataset.get())[0];
+  return read_strings(type.get(), count, read, context, "dataset '/" + name + "'");
+}
+
+void write_string_dataset(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                          const std::string& context) {
+  std::vector<const char*> pointers;
+  pointers.reserve(values.size());
+  for (const std::string& v : values) pointers.push_back(v.c_str());
+  const H5Handle type = vlen_utf8_type();
+  write_vector_dataset(loc, name, type.get(), type.get(), pointers.data(), pointers.size(), context);
+}
+
+void write_vector_dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type,
+                          const void* data, hsize_t count, const std::string& context) {
+  const H5Handle space(H5Screate_simple(1, &count, nullptr));
+  const H5Handle dataset = checked_h5(
+      H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      context, "cannot create dataset '/" + name + "'");
+  if (count == 0) return;
+  check_h5(H5Dwrite(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), context,
+           "cannot write dataset '/" + name + "'");
+}
+
+std::vector<int64_t> read_int64_dataset(hid_t loc, const std::string& name,
+                                        const std::string& context) {
+  const H5Handle dataset = open_rank1_dataset(loc, name, context);
+  const H5Handle type(H5Dget_type(dataset.get()));
+  if (H5Tget_class(type.get()) != H5T_INTEGER)
+    throw Error(context + ": dataset '/" + name + "' must hold integers, not " +
+                type_description(type.get()));
+  std::vector<int64_t> values(dataset_shape(dataset.get())[0]);
+  if (values.empty()) return values;
+  check_h5(H5Dread(dataset.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+           context, "cannot read dataset '/" + name + "'");
+  return values;
+}
+
+}  // namespace kpe

@@ -1,0 +1,122 @@
+// The small HDF5 toolkit the I/O layer is built on: an owning handle for
+// hid_t, the one lock every HDF5 call takes, and readers/writers for the
+// string and number attributes and string datasets that h5py and we write.
+//
+// The Debian libhdf5 is the serial, non-thread-safe build, so every HDF5
+// call in this layer runs while the calling thread holds hdf5_mutex()
+// (through Hdf5Lock). Functions below that take a hid_t expect the caller to
+// hold it; the classes in the other headers take it themselves.
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace kpe {
+
+// The process-wide lock for all HDF5 calls.
+std::mutex& hdf5_mutex();
+
+// Holds hdf5_mutex() for its lifetime. Nested locks on one thread are
+// allowed (only the outermost locks), so a locked function may close
+// handles or call other locked functions. The first lock also turns off
+// HDF5's own error printing: failures become kpe::Error messages instead.
+class Hdf5Lock {
+ public:
+  Hdf5Lock();
+  ~Hdf5Lock();
+  Hdf5Lock(const Hdf5Lock&) = delete;
+  Hdf5Lock& operator=(const Hdf5Lock&) = delete;
+};
+
+// Owns one HDF5 identifier (file, dataset, dataspace, datatype, attribute,
+// group or property list) and closes it with the matching H5?close, under
+// the lock. Never wrap predefined identifiers such as H5T_NATIVE_INT.
+class H5Handle {
+ public:
+  H5Handle() = default;
+  explicit H5Handle(hid_t id) : id_(id) {}
+  ~H5Handle() { reset(); }
+  H5Handle(H5Handle&& other) noexcept : id_(other.release()) {}
+  H5Handle& operator=(H5Handle&& other) noexcept;
+  H5Handle(const H5Handle&) = delete;
+  H5Handle& operator=(const H5Handle&) = delete;
+
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  explicit operator bool() const { return valid(); }
+  hid_t release();
+  void reset();
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+};
+
+// The most specific message on HDF5's error stack ("truncated file: eof =
+// ..."), then clears the stack; "unknown HDF5 error" when it is empty.
+std::string hdf5_error_detail();
+
+// Throws kpe::Error("CONTEXT: WHAT (HDF5 DETAIL)") when status < 0.
+void check_h5(herr_t status, const std::string& context, const std::string& what);
+// Wraps id in a handle; throws like check_h5 when it is negative.
+H5Handle checked_h5(hid_t id, const std::string& context, const std::string& what);
+
+// --- Files (caller holds the lock) ---
+
+// Opens an existing HDF5 file read-only. Errors say whether the path is
+// missing, a folder, unreadable, not HDF5, or HDF5 that cannot be opened
+// (truncated or damaged).
+H5Handle open_hdf5_file(const std::string& path);
+// Creates a new file at `path`, failing if it exists.
+H5Handle create_hdf5_file(const std::string& path, const std::string& context);
+
+// --- Inspection (caller holds the lock) ---
+
+bool has_link(hid_t loc, const std::string& name);
+bool has_attribute(hid_t obj, const std::string& name);
+std::vector<hsize_t> dataset_shape(hid_t dataset);
+// Filter names of a chunked dataset's pipeline, in order: "scaleoffset",
+// "deflate", "shuffle", "fletcher32", "nbit", "szip" or "filter ID".
+std::vector<std::string> dataset_filters(hid_t dataset);
+// "int8", "float32", "uint64", "string (variable, utf-8)", "compound", ...
+std::string type_description(hid_t type);
+
+// --- Attributes (caller holds the lock; `context` names the file) ---
+
+// Reads a scalar or one-element string attribute, variable or fixed length.
+std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context);
+// Reads a scalar or one-element integer or floating-point attribute.
+double read_number_attribute(hid_t obj, const std::string& name, const std::string& context);
+std::optional<std::string> read_optional_string_attribute(hid_t obj, const std::string& name,
+                                                          const std::string& context);
+
+// Writes a scalar variable-length UTF-8 string attribute (as h5py does).
+void write_string_attribute(hid_t obj, const std::string& name, const std::string& value,
+                            const std::string& context);
+void write_double_attribute(hid_t obj, const std::string& name, double value,
+                            const std::string& context);
+
+// --- String datasets (caller holds the lock) ---
+
+// Reads a rank-1 string dataset, variable or fixed length, any charset.
+std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
+                                             const std::string& context);
+// Writes a rank-1 variable-length UTF-8 string dataset.
+void write_string_dataset(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                          const std::string& context);
+
+// --- Numeric datasets (caller holds the lock) ---
+
+// Creates a contiguous rank-1 dataset of `file_type` and writes `count`
+// values of `mem_type` from `data`.
+void write_vector_dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type,
+                          const void* data, hsize_t count, const std::string& context);
+// Reads a whole rank-1 integer dataset as int64 (HDF5 converts the type).
+std::vector<int64_t> read_int64_dataset(hid_t loc, const std::string& name,
+                                        const std::string& context);
+
+}  // namespace kpe
