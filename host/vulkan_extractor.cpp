@@ -23,8 +23,17 @@ struct Params {
   float threshold;
 };
 
-std::span<const uint32_t> kernel_spirv(Profile profile) {
-  return profile == Profile::paper ? shaders::kp_extract_paper() : shaders::kp_extract_official();
+struct Kernel {
+  std::string name;
+  std::span<const uint32_t> spirv;
+};
+
+Kernel kernel_for(Profile profile, bool store_int64) {
+  if (profile == Profile::paper)
+    return store_int64 ? Kernel{"kp_extract_paper_int64", shaders::kp_extract_paper_int64()}
+                       : Kernel{"kp_extract_paper_int32", shaders::kp_extract_paper_int32()};
+  return store_int64 ? Kernel{"kp_extract_official_int64", shaders::kp_extract_official_int64()}
+                     : Kernel{"kp_extract_official_int32", shaders::kp_extract_official_int32()};
 }
 
 // The largest dispatch the device accepts: every binding within
@@ -78,8 +87,10 @@ struct VulkanExtractor::Slot {
 };
 
 VulkanExtractor::VulkanExtractor(vk::Context& context, ExtractSettings settings,
-                                 int64_t max_frames_per_dispatch)
-    : context_(context), settings_(std::move(settings)) {
+                                 int64_t max_frames_per_dispatch, ClassStore store)
+    : context_(context),
+      settings_(std::move(settings)),
+      store_int64_(store == ClassStore::best && context.info().shader_int64) {
   check_settings(settings_);
   const int64_t limit = device_frame_limit(context_, true);
   max_frames_ = std::min(limit, max_frames_per_dispatch > 0 ? max_frames_per_dispatch : kDefaultMaxFrames);
@@ -151,9 +162,9 @@ void VulkanExtractor::submit(Slot& slot, const Dispatch& d, const MotionView& vi
               [&](std::byte* dst) { std::memcpy(dst, d.frame_info.data(), info_bytes); });
   times_.upload_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 
-  const vk::Pipeline& pipeline = context_.pipeline(
-      {std::string("kp_extract_") + std::string(profile_id(settings_.profile)), kernel_spirv(settings_.profile), 5,
-       sizeof(Params), {{0, kLocalSize}, {1, indicators}}});
+  const Kernel kernel = kernel_for(settings_.profile, store_int64_);
+  const vk::Pipeline& pipeline =
+      context_.pipeline({kernel.name, kernel.spirv, 5, sizeof(Params), {{0, kLocalSize}, {1, indicators}}});
   const Params params{static_cast<uint32_t>(d.out_frames), static_cast<float>(settings_.threshold)};
   vk::CommandSequence& seq = slot.sequence;
   seq.begin();

@@ -25,8 +25,13 @@ struct VulkanTimes {
 
 class VulkanExtractor final : public Extractor {
  public:
+  // How the kernel stores classes: 64-bit words where the device has
+  // shaderInt64 (best), or 32-bit words everywhere (int32, also for tests).
+  enum class ClassStore { best, int32 };
+
   // `max_frames_per_dispatch` <= 0: as large as the device limits allow.
-  VulkanExtractor(vk::Context& context, ExtractSettings settings, int64_t max_frames_per_dispatch = 0);
+  VulkanExtractor(vk::Context& context, ExtractSettings settings, int64_t max_frames_per_dispatch = 0,
+                  ClassStore store = ClassStore::best);
   // Opens the device named by `device_spec` ("vulkan", "vulkan:N") and owns it.
   static std::unique_ptr<VulkanExtractor> open(const std::string& device_spec, ExtractSettings settings);
   ~VulkanExtractor() override;
@@ -46,6 +51,7 @@ class VulkanExtractor final : public Extractor {
   std::unique_ptr<vk::Context> owned_context_;
   vk::Context& context_;
   ExtractSettings settings_;
+  bool store_int64_;
   int64_t max_frames_;
   vk::Buffer available_;
   std::array<std::unique_ptr<Slot>, 2> slots_;

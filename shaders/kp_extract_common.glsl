@@ -24,7 +24,13 @@ layout(std430, binding = 0) readonly buffer Joints { float joints[]; };
 layout(std430, binding = 1) readonly buffer FrameInfo { uint frame_info[]; };
 // Per 4 columns, 0xFF in each byte of an available column.
 layout(std430, binding = 2) readonly buffer Available { uint available[]; };
+#ifdef KP_STORE_INT64
+// Two class words per store: lavapipe moves buffer data one lane and one
+// component at a time, so half the stores is ~20% more frames/s there.
+layout(std430, binding = 3) writeonly buffer Kp { uint64_t kp[]; };
+#else
 layout(std430, binding = 3) writeonly buffer Kp { uint kp[]; };
+#endif
 layout(std430, binding = 4) writeonly buffer Indicators { float indicators[]; };
 
 layout(push_constant) uniform Params {
@@ -71,9 +77,10 @@ uint pack_classes(float v0, float v1, float v2, float v3) {
          ((uint(classify(v2)) & 0xFFu) << 16) | ((uint(classify(v3)) & 0xFFu) << 24);
 }
 
-void store_row(uint f, uint word, float v0, float v1, float v2, float v3) {
+// Classes of columns 4*word .. 4*word+3, masked by availability; stores the
+// indicators too when asked.
+uint row_word(uint f, uint word, float v0, float v1, float v2, float v3) {
   const uint mask = available[word];
-  kp[f * kWordsPerRow + word] = pack_classes(v0, v1, v2, v3) & mask;
   if (WRITE_INDICATORS) {
     const uint c = f * kColumns + word * 4u;
     indicators[c] = (mask & 0xFFu) != 0u ? v0 : 0.0;
@@ -81,4 +88,15 @@ void store_row(uint f, uint word, float v0, float v1, float v2, float v3) {
     indicators[c + 2u] = (mask & 0xFF0000u) != 0u ? v2 : 0.0;
     indicators[c + 3u] = (mask & 0xFF000000u) != 0u ? v3 : 0.0;
   }
+  return pack_classes(v0, v1, v2, v3) & mask;
+}
+
+// Stores class words 2*pair and 2*pair+1 of frame f.
+void store_words(uint f, uint pair, uint w0, uint w1) {
+#ifdef KP_STORE_INT64
+  kp[f * (kWordsPerRow / 2u) + pair] = packUint2x32(uvec2(w0, w1));
+#else
+  kp[f * kWordsPerRow + 2u * pair] = w0;
+  kp[f * kWordsPerRow + 2u * pair + 1u] = w1;
+#endif
 }

@@ -32,9 +32,10 @@ class VulkanExtract : public vk::testing::VulkanTest {
  protected:
   // Runs both paths and checks the agreement rules; returns the comparison.
   KpComparison expect_agreement(const MotionBatch& batch, ExtractSettings settings,
-                                int64_t max_frames_per_dispatch = 0) {
+                                int64_t max_frames_per_dispatch = 0,
+                                VulkanExtractor::ClassStore store = VulkanExtractor::ClassStore::best) {
     CpuExtractor cpu(settings, 2);
-    VulkanExtractor gpu(context(), settings, max_frames_per_dispatch);
+    VulkanExtractor gpu(context(), settings, max_frames_per_dispatch, store);
     const Extraction ref = run(cpu, batch), got = run(gpu, batch);
     const KpComparison c = compare_kp(Catalog::get(settings.profile), settings.threshold, batch.frames(),
                                       ref.kp.data(), ref.indicators.data(), got.kp.data(),
@@ -76,6 +77,13 @@ MotionBatch static_batch(int frames) {
 TEST_F(VulkanExtract, RandomJointsBothProfiles) {
   const MotionBatch batch = random_batch(150, 2, 60, 11);
   for (Profile p : {Profile::paper, Profile::official}) expect_agreement(batch, settings_for(p));
+}
+
+TEST_F(VulkanExtract, Int32ClassStoreKernels) {
+  // The kernels for devices without shaderInt64 store one class word at a time.
+  const MotionBatch batch = synthetic_corpus({24, 2, 200, 13});
+  for (Profile p : {Profile::paper, Profile::official})
+    expect_agreement(batch, settings_for(p), 700, VulkanExtractor::ClassStore::int32);
 }
 
 TEST_F(VulkanExtract, SyntheticWalkersSeveralThresholds) {

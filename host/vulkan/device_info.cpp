@@ -140,6 +140,9 @@ DeviceInfo query_device_info(VkPhysicalDevice device, uint32_t index) {
   info.type = to_device_type(properties.deviceType);
   info.api_version = properties.apiVersion;
   copy_limits(properties.limits, info);
+  VkPhysicalDeviceFeatures features;
+  vkGetPhysicalDeviceFeatures(device, &features);
+  info.shader_int64 = features.shaderInt64 == VK_TRUE;
   if (info.api_version >= VK_API_VERSION_1_1) query_extended_properties(device, info);
   query_memory(device, info);
   choose_compute_queue(device, info);

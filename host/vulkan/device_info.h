@@ -55,6 +55,7 @@ struct DeviceInfo {
   bool push_descriptors = false;  // VK_KHR_push_descriptor
   uint32_t max_push_descriptors = 0;
   bool portability_subset = false;  // a portability driver (MoltenVK)
+  bool shader_int64 = false;  // 64-bit integers in shaders (enabled when present)
 
   // kpe can run on it: Vulkan 1.1+ with a compute queue.
   bool usable() const { return api_version >= VK_API_VERSION_1_1 && compute_queue_family >= 0; }
