@@ -41,3 +41,10 @@ add_executable(test_hdf5
 )
 target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
 gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5.")
+
+# The kpe command line, run as a user would.
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE kpe_host GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_cli kpe)
+gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
