@@ -6,6 +6,7 @@ add_executable(test_engine
   test_extract_closed_form.cpp
   test_extract_oracle.cpp
   test_conform.cpp
+  test_kp_compare.cpp
 )
 target_link_libraries(test_engine PRIVATE kpe_engine GTest::gtest_main)
 target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
