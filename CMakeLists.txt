@@ -20,6 +20,11 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_VAL spirv-val)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports a false -Wrestrict inside std::string concatenation at -O3
+# (GCC bug 105651, fixed in 13); it would bury real warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 include_directories(${PROJECT_SOURCE_DIR})
 # Where tests and benchmarks look for the optional reference data.
 set(KPE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "shared reference data (optional)")

@@ -3,11 +3,16 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "engine/extract_cpu.h"
 #include "engine/synthetic_motion.h"
 
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    std::printf("usage: bench_extract_cpu [sequences (4096)] [threads (0: all)] [repeats (3)]\n");
+    return 0;
+  }
   const int64_t sequences = argc > 1 ? std::atoll(argv[1]) : 4096;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 0;
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 3;

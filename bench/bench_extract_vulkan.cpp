@@ -59,8 +59,9 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--device") && i + 1 < argc) device = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_extract_vulkan [--quick] [--device vulkan:N]\n");
-      return 2;
+      const bool help = !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
+      std::fprintf(help ? stdout : stderr, "usage: bench_extract_vulkan [--quick] [--device vulkan:N]\n");
+      return help ? 0 : 2;
     }
   }
   const kpe::ExtractSettings settings{kpe::Profile::paper, 1e-4, {}};

@@ -94,6 +94,10 @@ void run(const std::string& path, kpe::KpCompression compression, int64_t frames
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    std::printf("usage: bench_kp_writer [folder (/tmp)] [frames (1000000)] [indicator_frames (200000)] [threads (2)]\n");
+    return 0;
+  }
   const std::string folder = argc > 1 ? argv[1] : "/tmp";
   const int64_t frames = argc > 2 ? std::atoll(argv[2]) : 1000000;
   const int64_t indicator_frames = argc > 3 ? std::atoll(argv[3]) : 200000;
@@ -102,8 +106,13 @@ int main(int argc, char** argv) {
   const Pattern pattern = extracted_pattern();
   const kpe::KpCompression modes[] = {kpe::KpCompression::none, kpe::KpCompression::scaleoffset,
                                       kpe::KpCompression::scaleoffset_gzip, kpe::KpCompression::gzip};
-  for (kpe::KpCompression mode : modes) run(path, mode, frames, threads, pattern, false);
-  if (indicator_frames > 0)
-    for (kpe::KpCompression mode : modes) run(path, mode, indicator_frames, threads, pattern, true);
+  try {
+    for (kpe::KpCompression mode : modes) run(path, mode, frames, threads, pattern, false);
+    if (indicator_frames > 0)
+      for (kpe::KpCompression mode : modes) run(path, mode, indicator_frames, threads, pattern, true);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_kp_writer: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }
