@@ -1,7 +1,8 @@
-// A catalog regrouped by indicator type for evaluation: each entry keeps the
-// KP column it fills. Unavailable columns are left out (they stay 0). Both the
-// CPU extractor and the shader generator walk this plan, so the two paths
-// evaluate the same list.
+// A catalog regrouped by indicator type for the CPU extractor, which
+// evaluates each type in its own loop: each entry keeps the KP column it
+// fills. Unavailable columns are left out (they stay 0). (The shader
+// generator walks the catalog in column order instead; the device masks
+// unavailable columns.)
 #pragma once
 
 #include <cstdint>

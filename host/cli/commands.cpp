@@ -31,7 +31,7 @@ void add_common_options(CLI::App* sub, CommonOptions& o) {
       ->check(CLI::IsMember({"paper", "official"}));
   sub->add_option("--threshold", o.threshold,
                   "class 0 below this |indicator| (default: paper 1e-4, official 1e-3)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--memory", o.memory_mb, "memory for batches in flight, MB (default 256)")
       ->check(CLI::Range(int64_t{16}, int64_t{1} << 20));
   sub->add_flag("-q,--quiet", o.quiet, "no progress bar");
