@@ -13,4 +13,7 @@ add_library(kpe_engine STATIC
   synthetic_motion.cpp
 )
 target_link_libraries(kpe_engine PUBLIC Eigen3::Eigen Threads::Threads)
+# errno is never read; without this, every std::sqrt keeps its errno path and
+# the extraction loops cannot vectorise.
+target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")

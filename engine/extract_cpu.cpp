@@ -83,15 +83,18 @@ void evaluate_state(const float* joints, int n, const PhrasePlan& plan,
   for (size_t e = 0; e < limbs.size(); ++e) {
     const int h1 = 3 * index(limbs[e].v1_head), t1 = 3 * index(limbs[e].v1_tail);
     const int h2 = 3 * index(limbs[e].v2_head), t2 = 3 * index(limbs[e].v2_tail);
+    double sine[kSpan], cosine[kSpan];  // |v1 x v2| and v1 . v2, in a loop that vectorises
     for (int t = 0; t < n; ++t) {
       double v1[3], v2[3];
       for (int c = 0; c < 3; ++c) v1[c] = s.x[h1 + c][t] - s.x[t1 + c][t], v2[c] = s.x[h2 + c][t] - s.x[t2 + c][t];
       const double cx = v1[1] * v2[2] - v1[2] * v2[1], cy = v1[2] * v2[0] - v1[0] * v2[2],
                    cz = v1[0] * v2[1] - v1[1] * v2[0];
-      // atan2(|v1 x v2|, v1 . v2) keeps full precision near 0 and pi, where
-      // an arccos of the cosine does not.
-      s.lap[e][t] = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), v1[0] * v2[0] + v1[1] * v2[1] + v1[2] * v2[2]);
+      sine[t] = std::sqrt(cx * cx + cy * cy + cz * cz);
+      cosine[t] = v1[0] * v2[0] + v1[1] * v2[1] + v1[2] * v2[2];
     }
+    // atan2(|v1 x v2|, v1 . v2) keeps full precision near 0 and pi, where an
+    // arccos of the cosine does not.
+    for (int t = 0; t < n; ++t) s.lap[e][t] = std::atan2(sine[t], cosine[t]);
   }
 }
 
