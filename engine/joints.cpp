@@ -20,10 +20,4 @@ constexpr std::array<std::string_view, kNumJoints> kTexts = {
 std::string_view joint_text(Joint j) { return kTexts.at(index(j)); }
 std::string_view joint_id(Joint j) { return kIds.at(index(j)); }
 
-std::optional<Joint> joint_from_id(std::string_view id) {
-  for (int i = 0; i < kNumJoints; ++i)
-    if (kIds[i] == id) return static_cast<Joint>(i);
-  return std::nullopt;
-}
-
 }  // namespace kpe

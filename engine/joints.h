@@ -2,7 +2,6 @@
 #pragma once
 
 #include <array>
-#include <optional>
 #include <string_view>
 
 namespace kpe {
@@ -20,7 +19,6 @@ inline constexpr int kNumJoints = 17;
 std::string_view joint_text(Joint j);
 // Identifier form ("left_wrist").
 std::string_view joint_id(Joint j);
-std::optional<Joint> joint_from_id(std::string_view id);
 
 inline constexpr int index(Joint j) { return static_cast<int>(j); }
 

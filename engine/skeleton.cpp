@@ -46,7 +46,7 @@ const Skeleton& skeleton_by_name(std::string_view name) {
   for (const Skeleton& s : skeletons())
     if (s.name == name) return s;
   std::string known;
-  for (const Skeleton& s : skeletons()) known += (known.empty() ? "" : ", ") + s.name;
+  for (const std::string& n : skeleton_names()) known += (known.empty() ? "" : ", ") + n;
   throw Error("unknown skeleton '" + std::string(name) + "' (known: " + known + ")");
 }
 

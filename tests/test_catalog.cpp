@@ -278,12 +278,6 @@ TEST(Catalog, IdentifierHelpers) {
   EXPECT_EQ(kpe::axis_id(Axis::up), "ud");
   EXPECT_EQ(kpe::joint_text(Joint::left_wrist), "left wrist");
   EXPECT_EQ(kpe::joint_id(Joint::right_shoulder), "right_shoulder");
-  for (int j = 0; j < kpe::kNumJoints; ++j) {
-    const auto joint = static_cast<Joint>(j);
-    ASSERT_TRUE(kpe::joint_from_id(kpe::joint_id(joint)).has_value());
-    EXPECT_EQ(*kpe::joint_from_id(kpe::joint_id(joint)), joint);
-  }
-  EXPECT_FALSE(kpe::joint_from_id("left_toe").has_value());
   // kp17 order as specified.
   const char* order[] = {"pelvis", "left hip", "right hip", "left knee", "right knee",
                          "left foot", "right foot", "neck", "left shoulder", "right shoulder",

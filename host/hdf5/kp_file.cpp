@@ -321,7 +321,6 @@ KpWriter::KpWriter(const std::string& path, KpFileHeader header, bool force, int
 
 KpWriter::~KpWriter() = default;
 
-int64_t KpWriter::frames_written() const { return impl_->frames; }
 
 void KpWriter::append(const int8_t* kp, const float* indicators, int64_t frames,
                       std::span<const int64_t> batch_offsets, std::span<const std::string> names) {

@@ -73,7 +73,6 @@ class KpWriter {
   // moves it to `path`.
   void commit();
 
-  int64_t frames_written() const;
 
  private:
   struct Impl;
