@@ -5,7 +5,6 @@
 #include <mutex>
 #include <thread>
 
-#include "engine/conform.h"
 #include "engine/error.h"
 #include "engine/skeleton.h"
 #include "host/batch_plan.h"
@@ -42,14 +41,6 @@ int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) 
   return std::max<int64_t>(1, static_cast<int64_t>(request.memory_budget / kBatchesInFlight / bytes_per_frame));
 }
 
-std::vector<int64_t> kp_frames_per_sequence(const CorpusReader& reader) {
-  const std::vector<int64_t>& offsets = reader.source_offsets();
-  std::vector<int64_t> frames(offsets.size() - 1);
-  for (size_t n = 0; n + 1 < offsets.size(); ++n)
-    frames[n] = resampled_length(offsets[n + 1] - offsets[n], reader.format().fps);
-  return frames;
-}
-
 // Storage for a batch of up to `frames` frames, reserved once so that batches
 // recycled through the pipeline never reallocate (a fresh allocation costs
 // page faults on every first touch).
@@ -60,16 +51,6 @@ ExtractedBatch empty_batch(int64_t frames, bool indicators) {
   batch.kp.reserve(cells);
   if (indicators) batch.indicators.reserve(cells);
   return batch;
-}
-
-// Resampling can shorten a sequence below the 2 frames KP needs: refuse
-// before any output exists.
-void check_lengths(const std::string& corpus, const std::vector<int64_t>& kp_frames,
-                   const std::vector<std::string>& names) {
-  for (size_t n = 0; n < kp_frames.size(); ++n)
-    if (kp_frames[n] < 2)
-      throw Error(corpus + ": sequence '" + names[n] + "': " + std::to_string(kp_frames[n]) +
-                  " frame(s) at 30 fps; Kinematic Phrases need at least 2");
 }
 
 // Runs `body` and, if it throws, keeps the first exception and closes the
@@ -105,10 +86,8 @@ ExtractSummary run_extract(const ExtractRequest& request) {
                            phrase_availability(reader.skeleton(), catalog)};
   std::unique_ptr<Extractor> extractor = make_extractor(request.device, settings, request.threads);
 
-  const std::vector<int64_t> kp_frames = kp_frames_per_sequence(reader);
-  check_lengths(request.corpus, kp_frames, reader.names());
   const int64_t budget = frame_budget(request, reader);
-  const std::vector<SequenceRange> batches = plan_batches(kp_frames, budget);
+  const std::vector<SequenceRange> batches = plan_batches(reader.kp_lengths(), budget);
   int64_t total_frames = 0;
   for (const SequenceRange& b : batches) total_frames += b.frames;
 

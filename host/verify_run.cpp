@@ -2,7 +2,6 @@
 
 #include <cstdio>
 
-#include "engine/conform.h"
 #include "engine/extract_cpu.h"
 #include "engine/skeleton.h"
 #include "host/batch_plan.h"
@@ -36,10 +35,6 @@ VerifyReport run_verify(const VerifyRequest& request) {
   CpuExtractor cpu(settings);
   std::unique_ptr<Extractor> device = make_extractor(request.device, settings, 0);
 
-  std::vector<int64_t> kp_frames;
-  const std::vector<int64_t>& offsets = reader.source_offsets();
-  for (size_t n = 0; n + 1 < offsets.size(); ++n)
-    kp_frames.push_back(resampled_length(offsets[n + 1] - offsets[n], reader.format().fps));
   // Two extractions with indicators per frame: 2 x (392 + 4 x 392) bytes.
   const int64_t budget = std::max<int64_t>(1, request.memory_budget / (2 * 5 * kNumPhrases + 1024));
 
@@ -47,10 +42,8 @@ VerifyReport run_verify(const VerifyRequest& request) {
   report.device = device->device_name();
   report.threshold = settings.threshold;
   report.sequences = reader.sequences();
-  int64_t total = 0;
-  for (int64_t f : kp_frames) total += f;
-  Progress progress("verify", total, request.quiet);
-  for (const SequenceRange& range : plan_batches(kp_frames, budget)) {
+  Progress progress("verify", reader.kp_frames(0, reader.sequences()), request.quiet);
+  for (const SequenceRange& range : plan_batches(reader.kp_lengths(), budget)) {
     const MotionBatch batch = reader.read(range.first, range.count);
     const Extraction reference = extract_with(cpu, batch);
     const Extraction other = extract_with(*device, batch);

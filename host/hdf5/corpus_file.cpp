@@ -161,15 +161,29 @@ struct CorpusReader::Impl {
   int num_joints = 0;
   int64_t frames = 0;
   std::vector<int64_t> offsets;
+  std::vector<int64_t> kp_lengths;  // frames of each sequence at 30 fps
   std::vector<std::string> names, texts;
 
   void check_range(int64_t first, int64_t count) const;
+  // Resampling can shorten a sequence below the 2 frames KP needs: refused
+  // on open, before any output exists.
+  void set_kp_lengths();
   // Source frames of the last read, kept to reuse their storage.
   mutable std::vector<float> source;
 
   void read_frames(int64_t first_frame, int64_t count) const;
   void check_finite(std::span<const float> values, int64_t first_frame) const;
 };
+
+void CorpusReader::Impl::set_kp_lengths() {
+  kp_lengths.resize(names.size());
+  for (size_t n = 0; n < names.size(); ++n) {
+    kp_lengths[n] = resampled_length(offsets[n + 1] - offsets[n], format.fps);
+    if (kp_lengths[n] < 2)
+      throw Error(path + ": sequence '" + names[n] + "': " + std::to_string(kp_lengths[n]) +
+                  " frame(s) at 30 fps; Kinematic Phrases need at least 2");
+  }
+}
 
 void CorpusReader::Impl::check_range(int64_t first, int64_t count) const {
   if (first < 0 || count < 0 || first + count > static_cast<int64_t>(names.size()))
@@ -225,6 +239,7 @@ CorpusReader CorpusReader::open(const std::string& path) {
   check_texts(path, c->texts.size(), c->names.size());
   c->offsets = read_int64_dataset(file, "offsets", path);
   check_sequence_offsets(path, c->offsets, c->names, c->frames, "/joints", 2);
+  c->set_kp_lengths();
   return CorpusReader(std::move(c));
 }
 
@@ -241,10 +256,11 @@ const std::vector<int64_t>& CorpusReader::source_offsets() const { return impl_-
 int64_t CorpusReader::kp_frames(int64_t first, int64_t count) const {
   impl_->check_range(first, count);
   int64_t total = 0;
-  for (int64_t n = first; n < first + count; ++n)
-    total += resampled_length(impl_->offsets[n + 1] - impl_->offsets[n], impl_->format.fps);
+  for (int64_t n = first; n < first + count; ++n) total += impl_->kp_lengths[n];
   return total;
 }
+
+const std::vector<int64_t>& CorpusReader::kp_lengths() const { return impl_->kp_lengths; }
 
 MotionBatch CorpusReader::read(int64_t first, int64_t count) const {
   MotionBatch batch;
@@ -268,7 +284,7 @@ void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch) c
     const int64_t frames = c.offsets[n + 1] - c.offsets[n];
     conform_into(*c.skeleton, joints, frames, c.num_joints, c.format,
                  batch.joints.data() + batch.offsets.back() * kNumJoints * 3);
-    batch.offsets.push_back(batch.offsets.back() + resampled_length(frames, c.format.fps));
+    batch.offsets.push_back(batch.offsets.back() + c.kp_lengths[n]);
   }
   batch.names.assign(c.names.begin() + first, c.names.begin() + first + count);
   batch.texts.clear();

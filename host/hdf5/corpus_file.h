@@ -46,6 +46,9 @@ class CorpusReader {
   // Frames of sequences first .. first+count-1 after conforming to 30 fps,
   // so callers can size batches before reading.
   int64_t kp_frames(int64_t first, int64_t count) const;
+  // Frames of each sequence at 30 fps (open() refused the file if any is
+  // below 2).
+  const std::vector<int64_t>& kp_lengths() const;
 
   // Sequences first .. first+count-1 in KP form (17 KP joints, metres, z up,
   // 30 fps), offsets relative to the batch. One read of their frame range;
