@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine/extract_cpu.h"
-#include "engine/synthetic_motion.h"
+#include "engine/kp/extract_cpu.h"
+#include "engine/motion/synthetic_motion.h"
 
 int main(int argc, char** argv) {
   if (argc > 1 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {

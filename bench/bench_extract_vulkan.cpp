@@ -8,9 +8,9 @@
 #include <cstring>
 #include <string>
 
-#include "engine/extract_cpu.h"
-#include "engine/synthetic_motion.h"
-#include "host/vulkan_extractor.h"
+#include "engine/kp/extract_cpu.h"
+#include "engine/motion/synthetic_motion.h"
+#include "host/extract/vulkan_extractor.h"
 
 namespace {
 

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/catalog.h"
-#include "engine/extract_cpu.h"
-#include "engine/synthetic_motion.h"
+#include "engine/kp/catalog.h"
+#include "engine/kp/extract_cpu.h"
+#include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/kp_file.h"
 
 namespace {

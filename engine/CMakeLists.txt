@@ -1,16 +1,18 @@
-# Device-independent core: joints, skeletons, the phrase catalog, the corpus
-# model and the CPU reference extraction.
+# Device-independent core, one folder per layer:
+#   base/    what every layer uses (errors)
+#   motion/  joints, skeletons, conformance to KP form, procedural sample motion
+#   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
 add_library(kpe_engine STATIC
-  catalog.cpp
-  conform.cpp
-  extract.cpp
-  extract_cpu.cpp
-  phrase_plan.cpp
-  joints.cpp
-  kp_compare.cpp
-  motion.cpp
-  skeleton.cpp
-  synthetic_motion.cpp
+  kp/catalog.cpp
+  kp/extract.cpp
+  kp/extract_cpu.cpp
+  kp/kp_compare.cpp
+  kp/phrase_plan.cpp
+  motion/conform.cpp
+  motion/joints.cpp
+  motion/motion.cpp
+  motion/skeleton.cpp
+  motion/synthetic_motion.cpp
 )
 target_link_libraries(kpe_engine PUBLIC Eigen3::Eigen Threads::Threads)
 # errno is never read; without this, every std::sqrt keeps its errno path and

@@ -36,20 +36,33 @@ add_library(kpe_host_hdf5 STATIC
 target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine hdf5::hdf5 ZLIB::ZLIB
   nlohmann_json::nlohmann_json Threads::Threads)
 
+# Pipeline pieces every bulk run uses: bounded queues between stages, batch
+# planning, progress on a terminal.
+add_library(kpe_pipeline STATIC
+  pipeline/batch_plan.cpp
+  pipeline/progress.cpp
+)
+target_link_libraries(kpe_pipeline PUBLIC Threads::Threads)
+
 # Extraction runtime: the Vulkan extractor, batch and dispatch planning, the
 # extract/verify pipelines.
 add_library(kpe_host STATIC
-  batch_plan.cpp
-  dispatch_plan.cpp
-  extract_run.cpp
-  extractor_factory.cpp
-  progress.cpp
-  verify_run.cpp
-  vulkan_extractor.cpp
+  extract/dispatch_plan.cpp
+  extract/extract_run.cpp
+  extract/extractor_factory.cpp
+  extract/verify_run.cpp
+  extract/vulkan_extractor.cpp
 )
-target_link_libraries(kpe_host PUBLIC kpe_engine kpe_vulkan kpe_host_hdf5 kpe_shaders)
+target_link_libraries(kpe_host PUBLIC kpe_engine kpe_vulkan kpe_host_hdf5 kpe_pipeline kpe_kp_shaders)
 
 # The kpe command line, built at the top of the build tree.
-add_executable(kpe cli/main.cpp cli/commands.cpp)
+add_executable(kpe
+  cli/main.cpp
+  cli/common_options.cpp
+  cli/extract_command.cpp
+  cli/info_command.cpp
+  cli/sample_command.cpp
+  cli/verify_command.cpp
+)
 target_link_libraries(kpe PRIVATE kpe_host CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

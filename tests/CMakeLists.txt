@@ -1,31 +1,33 @@
+# GoogleTest suites run by CTest, in folders that mirror the source tree; one
+# executable per layer. LP_NUM_THREADS: lavapipe's thread count, kept to the
+# machine's two cores.
 include(GoogleTest)
+include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 
 # Engine core: catalog, closed-form phrases, the float64 oracle, conformance.
 add_executable(test_engine
-  test_catalog.cpp
-  test_extract_closed_form.cpp
-  test_extract_oracle.cpp
-  test_conform.cpp
-  test_kp_compare.cpp
+  engine/kp/test_catalog.cpp
+  engine/kp/test_extract_closed_form.cpp
+  engine/kp/test_extract_oracle.cpp
+  engine/kp/test_kp_compare.cpp
+  engine/motion/test_conform.cpp
 )
 target_link_libraries(test_engine PRIVATE kpe_engine GTest::gtest_main)
 target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_engine)
 
 # Vulkan compute runtime: device choice, memory, transfers, pipelines, command
-# sequences, on test-only embedded shaders. LP_NUM_THREADS: lavapipe's thread
-# count, kept to the machine's two cores.
-include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
+# sequences, on test-only embedded shaders.
 kpe_add_spirv_library(kpe_vulkan_test_shaders
-  SOURCES shaders/runtime_saxpy.comp shaders/runtime_mirror.comp
-  INCLUDE_DIRS shaders)
-add_executable(test_vulkan_runtime test_vulkan_runtime.cpp)
+  SOURCES host/vulkan/shaders/runtime_saxpy.comp host/vulkan/shaders/runtime_mirror.comp
+  INCLUDE_DIRS host/vulkan/shaders)
+add_executable(test_vulkan_runtime host/vulkan/test_vulkan_runtime.cpp)
 target_link_libraries(test_vulkan_runtime PRIVATE kpe_vulkan kpe_vulkan_test_shaders GTest::gtest_main)
 gtest_discover_tests(test_vulkan_runtime TEST_PREFIX "vulkan_runtime."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # Extraction on Vulkan against the CPU reference, and dispatch planning.
-add_executable(test_vulkan_extract test_vulkan_extract.cpp test_dispatch_plan.cpp)
+add_executable(test_vulkan_extract host/extract/test_vulkan_extract.cpp host/extract/test_dispatch_plan.cpp)
 target_link_libraries(test_vulkan_extract PRIVATE kpe_host GTest::gtest_main)
 gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
@@ -34,17 +36,17 @@ gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
 # filter, atomic outputs, `kpe info` descriptions, h5py interoperability
 # (skipped without a Python that has h5py).
 add_executable(test_hdf5
-  test_hdf5_corpus.cpp
-  test_hdf5_h5py.cpp
-  test_hdf5_info.cpp
-  test_hdf5_kp.cpp
-  test_hdf5_scaleoffset.cpp
+  host/hdf5/test_hdf5_corpus.cpp
+  host/hdf5/test_hdf5_h5py.cpp
+  host/hdf5/test_hdf5_info.cpp
+  host/hdf5/test_hdf5_kp.cpp
+  host/hdf5/test_hdf5_scaleoffset.cpp
 )
 target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
 gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5.")
 
 # The kpe command line, run as a user would.
-add_executable(test_cli test_cli.cpp)
+add_executable(test_cli host/cli/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE kpe_host GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)

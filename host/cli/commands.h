@@ -1,6 +1,7 @@
-// Each subcommand registers its options and a callback on the CLI11 app. A
-// callback reports failure through exit_status() (kpe::Error propagates to
-// main, which prints it as one line).
+// Each subcommand registers its options and a callback on the CLI11 app, in a
+// file of its own (extract_command.cpp, ...). A callback reports failure
+// through set_exit_status() (kpe::Error propagates to main, which prints it
+// as one line).
 #pragma once
 
 #include <CLI/CLI.hpp>

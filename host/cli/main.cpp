@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "engine/error.h"
+#include "engine/base/error.h"
 #include "host/cli/commands.h"
 
 int main(int argc, char** argv) {

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <random>
 
-#include "engine/error.h"
+#include "engine/base/error.h"
 
 namespace kpe {
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "engine/error.h"
+#include "engine/base/error.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/sequence_offsets.h"

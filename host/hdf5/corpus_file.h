@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/conform.h"
-#include "engine/motion.h"
-#include "engine/skeleton.h"
+#include "engine/motion/conform.h"
+#include "engine/motion/motion.h"
+#include "engine/motion/skeleton.h"
 
 namespace kpe {
 

@@ -5,7 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "engine/error.h"
+#include "engine/base/error.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/kp_file.h"

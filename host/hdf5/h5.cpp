@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <functional>
 
-#include "engine/error.h"
+#include "engine/base/error.h"
 
 namespace kpe {
 namespace {

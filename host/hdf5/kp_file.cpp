@@ -5,8 +5,8 @@
 #include <functional>
 #include <utility>
 
-#include "engine/error.h"
-#include "engine/motion.h"
+#include "engine/base/error.h"
+#include "engine/motion/motion.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/chunk_filters.h"
 #include "host/hdf5/chunk_writer.h"

@@ -1,6 +1,6 @@
 #include "host/hdf5/sequence_offsets.h"
 
-#include "engine/error.h"
+#include "engine/base/error.h"
 
 namespace kpe {
 

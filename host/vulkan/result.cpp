@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "engine/error.h"
+#include "engine/base/error.h"
 
 namespace kpe::vk {
 
@@ -49,7 +49,7 @@ void check(VkResult result, std::string_view call, std::string_view what) {
   fail(message);
 }
 
-void fail(std::string_view message) { throw Error("vulkan: " + std::string(message)); }
+void fail(std::string_view message) { throw DeviceError("vulkan: " + std::string(message)); }
 
 std::string format_bytes(uint64_t bytes) {
   static constexpr const char* kUnits[] = {"KiB", "MiB", "GiB", "TiB"};

@@ -1,4 +1,4 @@
-// VkResult handling: every failing Vulkan call becomes a kpe::Error with a
+// VkResult handling: every failing Vulkan call becomes a kpe::DeviceError with a
 // one-line message naming the call, the result and what was being done, e.g.
 // "vulkan: vkCreateBuffer failed: VK_ERROR_OUT_OF_DEVICE_MEMORY (allocating
 // 300 MiB storage buffer)".
@@ -15,11 +15,11 @@ namespace kpe::vk {
 // "VK_ERROR_OUT_OF_DEVICE_MEMORY"; "VkResult(-42)" for codes not listed.
 std::string result_name(VkResult result);
 
-// Throws kpe::Error unless result is VK_SUCCESS. `what` (optional) says what
+// Throws kpe::DeviceError unless result is VK_SUCCESS. `what` (optional) says what
 // the call was for and is shown in parentheses.
 void check(VkResult result, std::string_view call, std::string_view what = {});
 
-// Throws kpe::Error("vulkan: " + message).
+// Throws kpe::DeviceError("vulkan: " + message).
 [[noreturn]] void fail(std::string_view message);
 
 // Sizes in messages: "17 bytes", "4 KiB", "300 MiB", and the exact count

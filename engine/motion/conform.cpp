@@ -1,0 +1,98 @@
+#include "engine/motion/conform.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/base/error.h"
+
+namespace kpe {
+
+UpAxis up_axis_from_id(std::string_view id) {
+  if (id == "z" || id == "Z") return UpAxis::z;
+  if (id == "y" || id == "Y") return UpAxis::y;
+  throw Error("unknown up_axis '" + std::string(id) + "' (expected z or y)");
+}
+
+double metres_per_unit(std::string_view units) {
+  if (units == "m") return 1.0;
+  if (units == "cm") return 0.01;
+  if (units == "mm") return 0.001;
+  if (units == "in") return 0.0254;
+  throw Error("unknown units '" + std::string(units) + "' (expected m, cm, mm or in)");
+}
+
+int64_t resampled_length(int64_t frames, double fps) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) throw Error("fps " + std::to_string(fps) + " is not a positive number");
+  if (frames <= 0) return 0;
+  return static_cast<int64_t>(std::floor((frames - 1) * (30.0 / fps) + 1e-6)) + 1;
+}
+
+std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int width, double fps) {
+  const int64_t out_frames = resampled_length(frames, fps);
+  std::vector<float> out(static_cast<size_t>(out_frames) * width);
+  for (int64_t k = 0; k < out_frames; ++k) {
+    // Source position of time k/30, in source frames.
+    const double t = static_cast<double>(k) * fps / 30.0;
+    int64_t i0 = std::min<int64_t>(static_cast<int64_t>(std::floor(t)), frames - 1);
+    const double w = std::min(1.0, std::max(0.0, t - static_cast<double>(i0)));
+    const int64_t i1 = std::min<int64_t>(i0 + 1, frames - 1);
+    const float* a = rows + i0 * width;
+    const float* b = rows + i1 * width;
+    float* dst = out.data() + k * width;
+    for (int c = 0; c < width; ++c)
+      dst[c] = static_cast<float>((1.0 - w) * a[c] + w * b[c]);
+  }
+  return out;
+}
+
+namespace {
+
+// Gathers the KP joints of `frames` frames into dst ([frames, 17, 3]),
+// scaled to metres and rotated to z up; absent joints are 0.
+void gather_scaled(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                   const SourceFormat& format, float* dst) {
+  const float scale = static_cast<float>(format.metres_per_unit);
+  const bool y_up = format.up == UpAxis::y;
+  for (int64_t f = 0; f < frames; ++f) {
+    const float* src = joints + f * num_joints * 3;
+    for (int j = 0; j < kNumJoints; ++j, dst += 3) {
+      const int s = skeleton.kp_index[j];
+      if (s < 0) {
+        dst[0] = dst[1] = dst[2] = 0.0f;
+        continue;
+      }
+      const float x = src[3 * s] * scale, y = src[3 * s + 1] * scale, z = src[3 * s + 2] * scale;
+      dst[0] = x;
+      dst[1] = y_up ? -z : y;
+      dst[2] = y_up ? y : z;
+    }
+  }
+}
+
+}  // namespace
+
+void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                  const SourceFormat& format, float* out) {
+  if (!skeleton.accepts(num_joints))
+    throw Error("skeleton '" + skeleton.name + "' does not take " + std::to_string(num_joints) +
+                " joints per frame");
+  constexpr int kWidth = kNumJoints * 3;
+  if (format.fps == kKpFps) {
+    gather_scaled(skeleton, joints, frames, num_joints, format, out);
+    return;
+  }
+  std::vector<float> kp(static_cast<size_t>(frames) * kWidth);
+  gather_scaled(skeleton, joints, frames, num_joints, format, kp.data());
+  const std::vector<float> resampled = resample_to_kp_fps(kp.data(), frames, kWidth, format.fps);
+  std::copy(resampled.begin(), resampled.end(), out);
+}
+
+std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,
+                                    int num_joints, const SourceFormat& format) {
+  std::vector<float> out(static_cast<size_t>(resampled_length(frames, format.fps)) * kNumJoints * 3);
+  conform_into(skeleton, joints, frames, num_joints, format, out.data());
+  return out;
+}
+
+}  // namespace kpe

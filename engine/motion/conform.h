@@ -1,0 +1,43 @@
+// Bringing source motion into KP form: the KP joints of a named skeleton,
+// scaled to metres, rotated to z up and resampled to 30 fps.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "engine/motion/motion.h"
+#include "engine/motion/skeleton.h"
+
+namespace kpe {
+
+enum class UpAxis { z, y };
+
+struct SourceFormat {
+  double fps = 30.0;
+  UpAxis up = UpAxis::z;
+  double metres_per_unit = 1.0;
+};
+
+UpAxis up_axis_from_id(std::string_view id);          // "z" or "y"; throws kpe::Error
+double metres_per_unit(std::string_view units);       // "m", "cm", "mm", "in"; throws
+
+// Frames at times k/30 for k = 0 .. floor((T-1) * 30 / fps + 1e-6).
+int64_t resampled_length(int64_t frames, double fps);
+
+// Linear interpolation of [frames, width] rows at times k/30.
+std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int width, double fps);
+
+// [T, num_joints, 3] source array -> [T30, 17, 3] KP joints written to `out`
+// (room for resampled_length(T, fps) frames). Y-up input is rotated by
+// (x, y, z) -> (x, -z, y), which keeps handedness. At 30 fps the KP joints
+// are gathered, scaled and rotated in one pass straight into `out` (the
+// bulk-extraction case).
+void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                  const SourceFormat& format, float* out);
+
+// The same, as a new array.
+std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,
+                                    int num_joints, const SourceFormat& format);
+
+}  // namespace kpe

@@ -1,0 +1,69 @@
+#include "engine/motion/skeleton.h"
+
+#include <algorithm>
+
+#include "engine/base/error.h"
+
+namespace kpe {
+namespace {
+
+// SMPL-family body joints: 0 pelvis, 1 l_hip, 2 r_hip, 4 l_knee, 5 r_knee,
+// 10 l_foot, 11 r_foot, 12 neck, 15 head, 16 l_shoulder, 17 r_shoulder,
+// 18 l_elbow, 19 r_elbow, 20 l_wrist, 21 r_wrist; SMPL-X adds 23/24 eyes.
+constexpr std::array<int, kNumJoints> kSmplIndex = {0, 1, 2, 4, 5, 10, 11, 12, 16, 17,
+                                                    15, 18, 19, 20, 21, -1, -1};
+
+std::array<int, kNumJoints> smplx_index() {
+  std::array<int, kNumJoints> idx = kSmplIndex;
+  idx[index(Joint::left_eye)] = 23;
+  idx[index(Joint::right_eye)] = 24;
+  return idx;
+}
+
+std::array<int, kNumJoints> identity_index() {
+  std::array<int, kNumJoints> idx{};
+  for (int i = 0; i < kNumJoints; ++i) idx[i] = i;
+  return idx;
+}
+
+const std::vector<Skeleton>& skeletons() {
+  static const std::vector<Skeleton> all = {
+      {"kp17", {kNumJoints}, identity_index()},
+      {"smplx", {25, 55, 127}, smplx_index()},
+      {"smpl", {24}, kSmplIndex},
+      {"humanml3d", {22}, kSmplIndex},
+  };
+  return all;
+}
+
+}  // namespace
+
+bool Skeleton::accepts(int num_joints) const {
+  return std::find(joint_counts.begin(), joint_counts.end(), num_joints) != joint_counts.end();
+}
+
+const Skeleton& skeleton_by_name(std::string_view name) {
+  for (const Skeleton& s : skeletons())
+    if (s.name == name) return s;
+  std::string known;
+  for (const std::string& n : skeleton_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("unknown skeleton '" + std::string(name) + "' (known: " + known + ")");
+}
+
+std::vector<std::string> skeleton_names() {
+  std::vector<std::string> names;
+  for (const Skeleton& s : skeletons()) names.push_back(s.name);
+  return names;
+}
+
+std::vector<uint8_t> phrase_availability(const Skeleton& skeleton, const Catalog& catalog) {
+  std::vector<uint8_t> available(catalog.size());
+  for (int c = 0; c < catalog.size(); ++c) {
+    const auto joints = catalog[c].joints();
+    available[c] = std::all_of(joints.begin(), joints.end(),
+                               [&](Joint j) { return skeleton.has(j); });
+  }
+  return available;
+}
+
+}  // namespace kpe

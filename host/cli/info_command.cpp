@@ -1,0 +1,30 @@
+// kpe info: what a corpus or KP file holds, or the Vulkan devices.
+#include <cstdio>
+#include <memory>
+
+#include "engine/base/error.h"
+#include "host/cli/commands.h"
+#include "host/hdf5/file_info.h"
+#include "host/vulkan/device_select.h"
+
+namespace kpe::cli {
+
+void add_info_command(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto devices = std::make_shared<bool>(false);
+  CLI::App* sub = app.add_subcommand("info", "Describe a corpus or KP file, or list Vulkan devices");
+  sub->add_option("file", *path, "corpus or KP .h5 file");
+  sub->add_flag("--json", *json, "machine-readable output");
+  sub->add_flag("--devices", *devices, "list Vulkan devices and their limits");
+  sub->callback([path, json, devices] {
+    if (*devices) {
+      std::fputs(vk::format_device_list(vk::list_devices()).c_str(), stdout);
+      return;
+    }
+    if (path->empty()) throw Error("info: give a FILE.h5 or --devices");
+    std::fputs((*json ? describe_h5(*path).dump(2) + "\n" : describe_h5_text(*path)).c_str(), stdout);
+  });
+}
+
+}  // namespace kpe::cli

@@ -1,0 +1,169 @@
+#include "host/extract/extract_run.h"
+
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "engine/base/error.h"
+#include "engine/motion/skeleton.h"
+#include "host/pipeline/batch_plan.h"
+#include "host/pipeline/bounded_queue.h"
+#include "host/extract/extractor_factory.h"
+#include "host/hdf5/corpus_file.h"
+#include "host/pipeline/progress.h"
+
+namespace kpe {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct ExtractedBatch {
+  MotionBatch motion;
+  std::vector<int8_t> kp;
+  std::vector<float> indicators;
+};
+
+// Batches in memory at once: one being read, one queued, one computing, one
+// queued for the writer and one being written. They circulate: the writer
+// hands each one back to the reader, whose next read reuses its storage.
+constexpr int64_t kBatchesInFlight = 5;
+
+int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) {
+  const double source_per_kp = reader.format().fps / kKpFps;
+  const double bytes_per_frame = source_per_kp * reader.num_joints() * 3 * sizeof(float) +
+                                 kNumJoints * 3 * sizeof(float) + kNumPhrases +
+                                 (request.indicators ? kNumPhrases * sizeof(float) : 0);
+  return std::max<int64_t>(1, static_cast<int64_t>(request.memory_budget / kBatchesInFlight / bytes_per_frame));
+}
+
+// Storage for a batch of up to `frames` frames, reserved once so that batches
+// recycled through the pipeline never reallocate (a fresh allocation costs
+// page faults on every first touch).
+ExtractedBatch empty_batch(int64_t frames, bool indicators) {
+  ExtractedBatch batch;
+  const size_t cells = static_cast<size_t>(frames) * kNumPhrases;
+  batch.motion.joints.reserve(static_cast<size_t>(frames) * kNumJoints * 3);
+  batch.kp.reserve(cells);
+  if (indicators) batch.indicators.reserve(cells);
+  return batch;
+}
+
+// Runs `body` and, if it throws, keeps the first exception and closes the
+// queues so every other stage stops instead of waiting.
+class StageErrors {
+ public:
+  template <typename Body, typename... Queues>
+  void guard(Body&& body, Queues&... queues) {
+    try {
+      body();
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      if (!first_) first_ = std::current_exception();
+      (queues.close(), ...);
+    }
+  }
+  void rethrow() {
+    if (first_) std::rethrow_exception(first_);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::exception_ptr first_;
+};
+
+}  // namespace
+
+ExtractSummary run_extract(const ExtractRequest& request) {
+  const auto t0 = Clock::now();
+  CorpusReader reader = CorpusReader::open(request.corpus);
+  const Catalog& catalog = Catalog::get(request.profile);
+  ExtractSettings settings{request.profile, request.threshold.value_or(default_threshold(request.profile)),
+                           phrase_availability(reader.skeleton(), catalog)};
+  std::unique_ptr<Extractor> extractor = make_extractor(request.device, settings, request.threads);
+
+  const int64_t budget = frame_budget(request, reader);
+  const std::vector<SequenceRange> batches = plan_batches(reader.kp_lengths(), budget);
+  int64_t total_frames = 0;
+  for (const SequenceRange& b : batches) total_frames += b.frames;
+
+  KpFileHeader header;
+  for (const Phrase& p : catalog.phrases()) header.phrases.push_back(p.id());
+  header.available = settings.available;
+  header.threshold = settings.threshold;
+  header.profile = profile_id(request.profile);
+  header.device = extractor->device_name();
+  header.engine_version = KPE_VERSION;
+  header.skeleton = reader.skeleton().name;
+  header.source = request.corpus;
+  header.with_indicators = request.indicators;
+  header.compression = request.compression;
+  header.total_frames = total_frames;
+  KpWriter writer(request.output, header, request.force, request.threads > 0 ? request.threads : 2);
+
+  ExtractSummary summary;
+  summary.device = header.device;
+  summary.sequences = reader.sequences();
+  summary.frames = total_frames;
+  summary.batches = static_cast<int64_t>(batches.size());
+
+  BoundedQueue<ExtractedBatch> free_batches(kBatchesInFlight), to_compute(1), to_write(1);
+  for (int64_t b = 0; b < kBatchesInFlight; ++b) free_batches.push(empty_batch(budget, request.indicators));
+  StageErrors errors;
+  Progress progress("extract", total_frames, request.quiet);
+
+  std::thread read_stage([&] {
+    errors.guard([&] {
+      for (const SequenceRange& b : batches) {
+        std::optional<ExtractedBatch> batch = free_batches.pop();
+        if (!batch) return;
+        const auto t = Clock::now();
+        reader.read_into(b.first, b.count, batch->motion);
+        summary.read_seconds += seconds_since(t);
+        if (!to_compute.push(std::move(*batch))) return;
+      }
+      to_compute.close();
+    }, free_batches, to_compute, to_write);
+  });
+  std::thread write_stage([&] {
+    errors.guard([&] {
+      while (std::optional<ExtractedBatch> batch = to_write.pop()) {
+        const auto t = Clock::now();
+        writer.append(batch->kp.data(), request.indicators ? batch->indicators.data() : nullptr,
+                      batch->motion.frames(), batch->motion.offsets, batch->motion.names);
+        summary.write_seconds += seconds_since(t);
+        progress.advance(batch->motion.frames());
+        free_batches.push(std::move(*batch));
+      }
+    }, free_batches, to_compute, to_write);
+  });
+  errors.guard([&] {
+    while (std::optional<ExtractedBatch> batch = to_compute.pop()) {
+      const auto t = Clock::now();
+      const size_t cells = static_cast<size_t>(batch->motion.frames()) * kNumPhrases;
+      batch->kp.resize(cells);
+      if (request.indicators) batch->indicators.resize(cells);
+      extractor->extract(view_of(batch->motion),
+                         {batch->kp.data(), request.indicators ? batch->indicators.data() : nullptr});
+      summary.compute_seconds += seconds_since(t);
+      if (!to_write.push(std::move(*batch))) return;
+    }
+    to_write.close();
+  }, free_batches, to_compute, to_write);
+  read_stage.join();
+  write_stage.join();
+  errors.rethrow();
+
+  const auto t = Clock::now();
+  writer.commit();
+  summary.write_seconds += seconds_since(t);
+  progress.finish();
+  summary.total_seconds = seconds_since(t0);
+  return summary;
+}
+
+}  // namespace kpe

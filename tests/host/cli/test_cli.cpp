@@ -1,0 +1,190 @@
+// The kpe command line as a user runs it: exit statuses, one-line errors that
+// name the file and the problem, no output left behind on failure, --force,
+// and extract on cpu and vulkan giving the same classes.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <sstream>
+
+#include "engine/kp/kp_compare.h"
+#include "engine/motion/synthetic_motion.h"
+#include "host/hdf5/corpus_file.h"
+#include "host/hdf5/kp_file.h"
+#include "tests/support/test_hdf5_support.h"
+#include "tests/support/vulkan_test_support.h"
+
+namespace kpe {
+namespace {
+
+using kpe_test::TempDir;
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs `kpe ARGS` with stdout and stderr captured to files in `dir`.
+CliRun kpe(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string command = "LP_NUM_THREADS=2 '" KPE_BINARY "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int raw = std::system(command.c_str());
+  CliRun run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return run;
+}
+
+int lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+CorpusData sample_corpus(int64_t sequences) {
+  const MotionBatch batch = synthetic_corpus({sequences, 20, 90, 17});
+  CorpusData data;
+  data.skeleton = "kp17";
+  data.num_joints = kNumJoints;
+  data.joints = batch.joints;
+  data.offsets = batch.offsets;
+  data.names = batch.names;
+  return data;
+}
+
+// A failed run: non-zero status, one line on stderr naming `mentions`, and
+// the folder holding exactly the files it held before.
+void expect_clean_failure(const TempDir& dir, const std::string& args, std::initializer_list<std::string> mentions) {
+  const auto before = dir.entries();
+  const CliRun run = kpe(dir, args);
+  EXPECT_NE(run.status, 0) << args;
+  EXPECT_EQ(lines(run.err), 1) << run.err;
+  for (const std::string& m : mentions) EXPECT_NE(run.err.find(m), std::string::npos) << m << " not in " << run.err;
+  EXPECT_EQ(dir.entries().size(), before.size()) << "files left behind by: " << args;
+}
+
+TEST(Cli, VersionAndHelp) {
+  TempDir dir;
+  const CliRun version = kpe(dir, "--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_NE(version.out.find("kpe " KPE_VERSION), std::string::npos);
+  for (const char* sub : {"extract", "verify", "info", "sample"}) {
+    const CliRun help = kpe(dir, std::string(sub) + " --help");
+    EXPECT_EQ(help.status, 0) << sub;
+    EXPECT_NE(help.out.find("Usage"), std::string::npos) << sub;
+  }
+  EXPECT_NE(kpe(dir, "").status, 0);  // a subcommand is required
+}
+
+TEST(Cli, SampleExtractInfoRoundTrip) {
+  TempDir dir;
+  const std::string corpus = dir.file("sample.h5"), out = dir.file("kp.h5");
+  ASSERT_EQ(kpe(dir, "sample -o " + corpus + " --sequences 12 --seed 4").status, 0);
+  const CliRun extract = kpe(dir, "extract " + corpus + " -o " + out + " --device cpu --quiet");
+  ASSERT_EQ(extract.status, 0) << extract.err;
+  EXPECT_TRUE(extract.err.empty()) << extract.err;  // --quiet, and no terminal anyway
+  const KpReader kp = KpReader::open(out);
+  EXPECT_EQ(kp.sequences(), 12);
+  EXPECT_EQ(kp.width(), kNumPhrases);
+  EXPECT_EQ(kp.header().profile, "paper");
+  EXPECT_EQ(kp.header().device, "cpu");
+  const CliRun info = kpe(dir, "info " + out + " --json");
+  EXPECT_EQ(info.status, 0);
+  EXPECT_NE(info.out.find("\"kp\""), std::string::npos);
+}
+
+TEST(Cli, ExistingOutputNeedsForce) {
+  TempDir dir;
+  const std::string corpus = dir.file("c.h5"), out = dir.file("kp.h5");
+  write_corpus(corpus, sample_corpus(3), false);
+  { std::ofstream(out) << "precious user data"; }
+  expect_clean_failure(dir, "extract " + corpus + " -o " + out + " --device cpu", {out, "--force"});
+  EXPECT_EQ(slurp(out), "precious user data");
+  EXPECT_EQ(kpe(dir, "extract " + corpus + " -o " + out + " --device cpu --force").status, 0);
+  EXPECT_EQ(KpReader::open(out).sequences(), 3);
+}
+
+TEST(Cli, BadInputsFailCleanly) {
+  TempDir dir;
+  const std::string out = dir.file("kp.h5");
+  expect_clean_failure(dir, "extract " + dir.file("missing.h5") + " -o " + out, {"missing.h5"});
+  const std::string text = dir.file("notes.h5");
+  { std::ofstream(text) << "not an HDF5 file"; }
+  expect_clean_failure(dir, "extract " + text + " -o " + out, {text});
+
+  CorpusData nan = sample_corpus(3);
+  nan.joints[(nan.offsets[1] + 1) * kNumJoints * 3 + 5] = std::numeric_limits<float>::quiet_NaN();
+  const std::string nan_path = dir.file("nan.h5");
+  write_corpus(nan_path, nan, false);
+  expect_clean_failure(dir, "extract " + nan_path + " -o " + out + " --device cpu",
+                       {nan_path, "'" + nan.names[1] + "'", "non-finite"});
+
+  // 2 frames at 60 fps resample to 1 frame at 30 fps: too short for KP.
+  CorpusData fast = sample_corpus(2);
+  fast.fps = 60;
+  fast.joints.resize((fast.offsets[1] + 2) * kNumJoints * 3);
+  fast.offsets = {0, fast.offsets[1], fast.offsets[1] + 2};
+  const std::string fast_path = dir.file("fast.h5");
+  write_corpus(fast_path, fast, false);
+  expect_clean_failure(dir, "extract " + fast_path + " -o " + out + " --device cpu",
+                       {fast_path, "'" + fast.names[1] + "'", "at least 2"});
+
+  const std::string good = dir.file("good.h5");
+  write_corpus(good, sample_corpus(2), false);
+  expect_clean_failure(dir, "extract " + good + " -o " + out + " --device tpu", {"tpu"});
+  expect_clean_failure(dir, "extract " + good + " -o " + out + " --device vulkan:99", {"vulkan"});
+  expect_clean_failure(dir, "extract " + good + " -o " + dir.file("no/such/folder/kp.h5") + " --device cpu",
+                       {"no/such/folder"});
+}
+
+TEST(Cli, VulkanAndCpuGiveTheSameClasses) {
+  KPE_REQUIRE_VULKAN();
+  TempDir dir;
+  const std::string corpus = dir.file("c.h5"), cpu = dir.file("cpu.h5"), gpu = dir.file("gpu.h5");
+  write_corpus(corpus, sample_corpus(40), false);
+  ASSERT_EQ(kpe(dir, "extract " + corpus + " -o " + cpu + " --device cpu --indicators").status, 0);
+  const CliRun run = kpe(dir, "extract " + corpus + " -o " + gpu + " --device vulkan --indicators");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const KpReader a = KpReader::open(cpu), b = KpReader::open(gpu);
+  ASSERT_EQ(a.frames(), b.frames());
+  EXPECT_EQ(a.offsets(), b.offsets());
+  EXPECT_EQ(a.names(), b.names());
+  EXPECT_EQ(a.header().phrases, b.header().phrases);
+  EXPECT_EQ(a.header().available, b.header().available);
+  EXPECT_NE(b.header().device.find("vulkan"), std::string::npos);
+  const KpComparison c =
+      compare_kp(Catalog::get(Profile::paper), 1e-4, a.frames(), a.read_kp(0, a.frames()).data(),
+                 a.read_indicators(0, a.frames()).data(), b.read_kp(0, b.frames()).data(),
+                 b.read_indicators(0, b.frames()).data());
+  EXPECT_TRUE(c.ok());
+
+  const CliRun verify = kpe(dir, "verify " + corpus + " --quiet");
+  EXPECT_EQ(verify.status, 0) << verify.out << verify.err;
+  EXPECT_NE(verify.out.find("OK"), std::string::npos);
+  for (const char* type : {"pp", "pdp", "prpp", "lop", "lap", "gvp"})
+    EXPECT_NE(verify.out.find(std::string("\n") + type + " "), std::string::npos) << type;
+  EXPECT_EQ(kpe(dir, "info --devices").status, 0);
+}
+
+TEST(Cli, OfficialProfileLabelsItsColumns) {
+  TempDir dir;
+  const std::string corpus = dir.file("c.h5"), out = dir.file("kp.h5");
+  write_corpus(corpus, sample_corpus(2), false);
+  ASSERT_EQ(kpe(dir, "extract " + corpus + " -o " + out + " --device cpu --profile official").status, 0);
+  const KpReader kp = KpReader::open(out);
+  EXPECT_EQ(kp.header().profile, "official");
+  EXPECT_DOUBLE_EQ(kp.header().threshold, 1e-3);
+  EXPECT_EQ(kp.header().phrases[389], "gvp:ud");
+  EXPECT_EQ(kp.header().phrases[390], "gvp:rl");
+  EXPECT_EQ(kp.header().phrases[391], "gvp:fb");
+}
+
+}  // namespace
+}  // namespace kpe

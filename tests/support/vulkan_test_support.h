@@ -1,0 +1,74 @@
+// Vulkan availability policy for tests. Without a Vulkan device, a test that
+// needs one FAILS when the CI environment variable is set (CI installs
+// lavapipe, so a missing device there is a broken setup) and is SKIPPED
+// otherwise. One Context is shared by all tests of a process: device
+// creation and pipeline compilation are paid once.
+//
+//   using VulkanExtract = kpe::vk::testing::VulkanTest;
+//   TEST_F(VulkanExtract, Foo) { kpe::vk::Context& ctx = context(); ... }
+//
+// or, outside that fixture:
+//
+//   KPE_REQUIRE_VULKAN();
+//   kpe::vk::Context& ctx = kpe::vk::testing::test_context();
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "engine/base/error.h"
+#include "host/vulkan/context.h"
+#include "host/vulkan/device_select.h"
+
+namespace kpe::vk::testing {
+
+// Empty when a Vulkan device exists; else why there is none.
+inline const std::string& missing_device_reason() {
+  static const std::string reason = []() -> std::string {
+    try {
+      return list_devices().empty() ? "no Vulkan device found" : "";
+    } catch (const kpe::Error& error) {
+      return error.what();
+    }
+  }();
+  return reason;
+}
+
+inline bool running_in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && *ci != '\0';
+}
+
+// The shared context; only after KPE_REQUIRE_VULKAN() passed. A device that
+// exists but cannot be opened throws, which fails the test.
+inline Context& test_context() {
+  static const std::unique_ptr<Context> context = Context::create("vulkan");
+  return *context;
+}
+
+}  // namespace kpe::vk::testing
+
+// Returns from the test (failing in CI, skipping elsewhere) without a device.
+#define KPE_REQUIRE_VULKAN()                                                            \
+  do {                                                                                  \
+    const std::string& kpe_reason = ::kpe::vk::testing::missing_device_reason();        \
+    if (!kpe_reason.empty()) {                                                          \
+      if (::kpe::vk::testing::running_in_ci()) {                                        \
+        GTEST_FAIL() << kpe_reason << " (CI is set, so a missing device is a failure)"; \
+      }                                                                                 \
+      GTEST_SKIP() << kpe_reason << " (set CI=1 to make this a failure)";               \
+    }                                                                                   \
+  } while (false)
+
+namespace kpe::vk::testing {
+
+class VulkanTest : public ::testing::Test {
+ protected:
+  void SetUp() override { KPE_REQUIRE_VULKAN(); }
+  Context& context() { return test_context(); }
+};
+
+}  // namespace kpe::vk::testing
