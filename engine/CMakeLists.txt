@@ -1,7 +1,12 @@
 # Device-independent core, one folder per layer:
-#   base/    what every layer uses (errors)
+#   base/    what every layer uses (errors, sizes in messages): kpe_base
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
+add_library(kpe_base STATIC
+  base/format_bytes.cpp
+)
+target_link_libraries(kpe_base PUBLIC Threads::Threads)
+
 add_library(kpe_engine STATIC
   kp/catalog.cpp
   kp/extract.cpp
@@ -14,7 +19,7 @@ add_library(kpe_engine STATIC
   motion/skeleton.cpp
   motion/synthetic_motion.cpp
 )
-target_link_libraries(kpe_engine PUBLIC Eigen3::Eigen Threads::Threads)
+target_link_libraries(kpe_engine PUBLIC kpe_base Eigen3::Eigen Threads::Threads)
 # errno is never read; without this, every std::sqrt keeps its errno path and
 # the extraction loops cannot vectorise.
 target_compile_options(kpe_engine PRIVATE -fno-math-errno)

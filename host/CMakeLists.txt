@@ -18,7 +18,7 @@ add_library(kpe_vulkan STATIC
   vulkan/result.cpp
   vulkan/spec_constant.cpp
 )
-target_link_libraries(kpe_vulkan PUBLIC Vulkan::Vulkan)
+target_link_libraries(kpe_vulkan PUBLIC kpe_base Vulkan::Vulkan)
 
 # HDF5 I/O: corpus and KP files, atomic outputs, our own parallel chunk
 # encoders (scale-offset, shuffle, deflate) feeding H5Dwrite_chunk.

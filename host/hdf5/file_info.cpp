@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/base/error.h"
+#include "engine/base/format_bytes.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/kp_file.h"
@@ -135,15 +136,6 @@ json kp_summary(const std::string& path) {
           {"source", h.source}};
 }
 
-std::string bytes_text(double bytes) {
-  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
-  int u = 0;
-  while (bytes >= 1024 && u < 4) bytes /= 1024, ++u;
-  std::ostringstream out;
-  out << std::setprecision(bytes < 10 && u > 0 ? 2 : 3) << bytes << ' ' << units[u];
-  return out.str();
-}
-
 std::string value_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 
 std::string summary_text(const json& d) {
@@ -178,8 +170,8 @@ std::string dataset_text(const json& e) {
     out << ',';
     for (const json& f : e["filters"]) out << ' ' << value_text(f);
   }
-  out << ", stored " << bytes_text(e["stored_bytes"].get<double>());
-  if (e.contains("raw_bytes")) out << " of " << bytes_text(e["raw_bytes"].get<double>());
+  out << ", stored " << format_bytes(e["stored_bytes"].get<uint64_t>());
+  if (e.contains("raw_bytes")) out << " of " << format_bytes(e["raw_bytes"].get<uint64_t>());
   return out.str() + "\n";
 }
 
@@ -208,7 +200,7 @@ json describe_h5(const std::string& path) {
 std::string describe_h5_text(const std::string& path) {
   const json d = describe_h5(path);
   const std::string kind = d["kind"] == "kp" ? "KP file" : d["kind"] == "corpus" ? "corpus" : "HDF5 file";
-  std::string out = path + ": " + kind + ", " + bytes_text(d["file_bytes"].get<double>()) + "\n";
+  std::string out = path + ": " + kind + ", " + format_bytes(d["file_bytes"].get<uint64_t>()) + "\n";
   out += summary_text(d);
   out += "datasets:\n";
   for (const json& e : d["datasets"]) out += dataset_text(e);

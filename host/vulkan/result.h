@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include "engine/base/format_bytes.h"
+
 namespace kpe::vk {
 
 // "VK_ERROR_OUT_OF_DEVICE_MEMORY"; "VkResult(-42)" for codes not listed.
@@ -22,8 +24,5 @@ void check(VkResult result, std::string_view call, std::string_view what = {});
 // Throws kpe::DeviceError("vulkan: " + message).
 [[noreturn]] void fail(std::string_view message);
 
-// Sizes in messages: "17 bytes", "4 KiB", "300 MiB", and the exact count
-// where rounding would hide it: "4.0 KiB (4097 bytes)".
-std::string format_bytes(uint64_t bytes);
 
 }  // namespace kpe::vk

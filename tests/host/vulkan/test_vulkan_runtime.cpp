@@ -189,15 +189,6 @@ TEST(VulkanResult, NamesAndMessages) {
   EXPECT_NO_THROW(check(VK_SUCCESS, "vkCreateBuffer"));
 }
 
-TEST(VulkanResult, FormatsBytes) {
-  EXPECT_EQ(format_bytes(1), "1 byte");
-  EXPECT_EQ(format_bytes(17), "17 bytes");
-  EXPECT_EQ(format_bytes(4096), "4 KiB");
-  EXPECT_EQ(format_bytes(300ull << 20), "300 MiB");
-  EXPECT_EQ(format_bytes(3ull << 29), "1.5 GiB (1610612736 bytes)");
-  EXPECT_EQ(format_bytes(4097), "4.0 KiB (4097 bytes)");
-}
-
 TEST(FreeList, AlignsAndCoalesces) {
   FreeList list(1024);
   EXPECT_EQ(list.allocate(3, 1), 0u);
