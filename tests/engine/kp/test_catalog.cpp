@@ -196,9 +196,11 @@ TEST(Catalog, MatchesReferencePerTypeLists) {
   const auto dir = reference_dir() / "KP";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no " << dir;
   const Catalog& catalog = Catalog::get(Profile::paper);
+  int lists = 0;  // the release ships some of the five lists (lap and lop here)
   for (const char* type : {"pp", "pdp", "prpp", "lop", "lap"}) {
     const auto path = dir / (std::string(type) + ".txt");
     if (!std::filesystem::exists(path)) continue;
+    ++lists;
     std::vector<std::string> listed;
     for (const auto& l : kpe_test::read_lines(path))
       if (!l.empty()) listed.push_back(l);
@@ -225,6 +227,7 @@ TEST(Catalog, MatchesReferencePerTypeLists) {
     std::sort(listed.begin(), listed.end());
     EXPECT_EQ(ours, listed) << type;
   }
+  EXPECT_GT(lists, 0) << "no per-type list in " << dir;
 }
 
 TEST(Catalog, IdsUniqueAndWellFormed) {

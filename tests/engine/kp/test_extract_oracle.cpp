@@ -152,6 +152,7 @@ std::vector<double> oracle_batch(const kpe::MotionBatch& batch, Profile profile)
 
 struct Tally {
   int64_t checked = 0, near_threshold = 0, nonzero = 0;
+  int64_t zeros() const { return checked - nonzero; }
 };
 
 Tally compare(const kpe::MotionBatch& batch, Profile profile, double threshold,
@@ -191,6 +192,24 @@ Tally compare(const kpe::MotionBatch& batch, Profile profile, double threshold,
     }
   }
   return tally;
+}
+
+// A comparison says something only about the cells it decided. The band
+// left undecided, 1e-6 on either side of +-threshold, is 4e-6 wide; smooth
+// or random motion spreads its indicators over millimetres at least (a
+// density of at most ~100 per metre), which puts well under 0.1% of the cells
+// in it (every test here measures under 0.25%, the poses built to hover at the
+// threshold included). Fewer than 99% decided means the data degenerated.
+void expect_mostly_decided(const Tally& t, int64_t cells) {
+  EXPECT_GT(t.checked, cells * 99 / 100) << t.near_threshold << " cells near the threshold";
+}
+
+// The engine's walkers, as SyntheticCorpus states it: nearly every cell
+// decided, and more than half of each row nonzero (the 266 relative
+// positions of distinct joints are millimetres apart or more).
+void expect_walker_coverage(const Tally& t, int64_t frames) {
+  EXPECT_GT(t.checked, frames * 380);
+  EXPECT_GT(t.nonzero, frames * 200);
 }
 
 // Uniform random joints in [-1, 1]^3, every frame independent.
@@ -256,19 +275,28 @@ TEST(Oracle, SyntheticCorpus) {
   const kpe::MotionBatch corpus = kpe::synthetic_corpus({48, 30, 300, 11});
   for (Profile profile : kProfiles) {
     SCOPED_TRACE(pname(profile));
-    const Tally t = compare(corpus, profile, kpe::default_threshold(profile));
-    EXPECT_GT(t.checked, corpus.frames() * 380);
-    EXPECT_GT(t.nonzero, corpus.frames() * 200);
+    expect_walker_coverage(compare(corpus, profile, kpe::default_threshold(profile)), corpus.frames());
   }
 }
 
 TEST(Oracle, SyntheticCorpusOtherThreshold) {
-  // The threshold is a setting independent of the profile.
+  // The threshold is a setting independent of the profile: each profile at
+  // both defaults, its own and the other's.
   const kpe::MotionBatch corpus = kpe::synthetic_corpus({12, 2, 120, 5});
-  SCOPED_TRACE("paper at 1e-3");
-  compare(corpus, Profile::paper, 1e-3);
-  SCOPED_TRACE("official at 1e-4");
-  compare(corpus, Profile::official, 1e-4);
+  const int64_t cells = corpus.frames() * kNumPhrases;
+  for (Profile profile : kProfiles) {
+    SCOPED_TRACE(pname(profile));
+    const Tally fine = compare(corpus, profile, 1e-4);
+    const Tally coarse = compare(corpus, profile, 1e-3);
+    expect_walker_coverage(fine, corpus.frames());
+    expect_walker_coverage(coarse, corpus.frames());
+    // The threshold must take effect: every cell with 1e-4 <= |indicator| <
+    // 1e-3 turns from +-1 into 0. The walkers' slow parts (standing
+    // stretches, bobbing, the far ends of the gait) move by tenths of a
+    // millimetre per frame in many columns, so over 1% of all cells lie
+    // there (5% measured on this corpus).
+    EXPECT_GT(coarse.zeros() - fine.zeros(), cells / 100);
+  }
 }
 
 TEST(Oracle, UniformRandomJoints) {
@@ -282,10 +310,26 @@ TEST(Oracle, UniformRandomJoints) {
 }
 
 TEST(Oracle, SmoothDriftingPoses) {
-  const kpe::MotionBatch batch = drifting_batch(77, 6, 150, 0.004);
+  const double step = 0.004;
+  const kpe::MotionBatch batch = drifting_batch(77, 6, 150, step);
+  const int64_t cells = batch.frames() * kNumPhrases;
   for (Profile profile : kProfiles) {
     SCOPED_TRACE(pname(profile));
-    compare(batch, profile, kpe::default_threshold(profile));
+    const double threshold = kpe::default_threshold(profile);
+    const Tally t = compare(batch, profile, threshold);
+    expect_mostly_decided(t, cells);
+    // Each coordinate takes Gaussian steps of sd `step`, so a frame-to-frame
+    // change of a joint relative to another has sd ~ step * sqrt(2) and a
+    // density near 0 of ~ 1 / (step * sqrt(2) * sqrt(2 pi)) ~ 70 per metre:
+    // a differenced cell is 0 with probability ~ 2 * threshold * 70 (1.4% at
+    // 1e-4, 14% at 1e-3). The 126 differenced columns are a third of a row,
+    // and the relative positions (offsets of +-0.3 m drifting by ~0.07 m)
+    // are rarely within 1e-3 of 0: zeros are ~0.5% (paper) and ~4.5%
+    // (official) of the cells (0.7% and 4.5% measured). The bounds leave a
+    // factor of two or more: zeros there, but no more than 10%.
+    const double expected_zero_fraction = 126.0 / kNumPhrases * 2 * threshold * 70;
+    EXPECT_GT(t.zeros(), cells * expected_zero_fraction / 2);
+    EXPECT_GT(t.nonzero, cells * 9 / 10);
   }
 }
 
@@ -327,13 +371,17 @@ TEST(Oracle, StepsJustAroundTheThreshold) {
       }
       batch.append("step" + std::to_string(n++), kpe_test::to_floats(poses));
     }
-    compare(batch, profile, threshold);
-    // By hand: pp left wrist ud is the step, class +-1 beyond the threshold.
+    expect_mostly_decided(compare(batch, profile, threshold), batch.frames() * kNumPhrases);
+    // By hand: pp left wrist ud and the three global velocities (the body
+    // faces +y, so right, forward and up are x, y and z) are the step, class
+    // +-1 beyond the threshold.
     const KpResult r = run_cpu(batch, profile, threshold);
-    const int ud = kpe_test::column(profile, "pp:left_wrist:ud");
     const int expected[] = {0, 0, 0, 1, 1, 1, 0, -1};
-    for (int s = 0; s < 8; ++s)
-      for (int i = 0; i < 8; ++i) EXPECT_EQ(r.cls(s * 8 + i, ud), expected[s]) << s << " " << i;
+    for (const char* id : {"pp:left_wrist:ud", "gvp:rl", "gvp:fb", "gvp:ud"}) {
+      const int c = kpe_test::column(profile, id);
+      for (int s = 0; s < 8; ++s)
+        for (int i = 0; i < 8; ++i) EXPECT_EQ(r.cls(s * 8 + i, c), expected[s]) << id << " " << s << " " << i;
+    }
   }
 }
 
@@ -358,7 +406,7 @@ TEST(Oracle, ThreadsGiveIdenticalOutput) {
           << threads;
     }
     // And the single-threaded output is the oracle's.
-    compare(batch, profile, threshold);
+    expect_walker_coverage(compare(batch, profile, threshold), batch.frames());
   }
 }
 
@@ -386,7 +434,12 @@ TEST(Oracle, Humanml3dClips) {
     const Tally t = compare(batch, profile, kpe::default_threshold(profile), available);
     EXPECT_GT(t.checked, batch.frames() * 350);
     EXPECT_GT(t.nonzero, batch.frames() * 150);
-    for (double threshold : {1e-4, 1e-3}) compare(batch, profile, threshold, available);
+    // The bounds hold at either threshold (the default is one of them).
+    for (double threshold : {1e-4, 1e-3}) {
+      const Tally at = compare(batch, profile, threshold, available);
+      EXPECT_GT(at.checked, batch.frames() * 350) << threshold;
+      EXPECT_GT(at.nonzero, batch.frames() * 150) << threshold;
+    }
   }
 }
 
