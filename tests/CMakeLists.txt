@@ -52,3 +52,8 @@ target_link_libraries(test_cli PRIVATE kpe_host GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# Pipeline pieces: the bounded queues between stages and the progress bar.
+add_executable(test_pipeline host/pipeline/test_bounded_queue.cpp host/pipeline/test_progress.cpp)
+target_link_libraries(test_pipeline PRIVATE kpe_pipeline GTest::gtest_main)
+gtest_discover_tests(test_pipeline TEST_PREFIX "pipeline.")

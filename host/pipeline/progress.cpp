@@ -7,15 +7,21 @@
 namespace kpe {
 
 Progress::Progress(std::string label, int64_t total, bool quiet)
+    : Progress(std::move(label), total, stderr, draws_on(stderr, quiet)) {}
+
+Progress::Progress(std::string label, int64_t total, std::FILE* out, bool draw)
     : label_(std::move(label)),
       total_(total),
-      enabled_(!quiet && isatty(STDERR_FILENO)),
+      out_(out),
+      enabled_(draw),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
 Progress::~Progress() {
-  if (enabled_ && !finished_) std::fputc('\n', stderr);
+  if (enabled_ && !finished_) std::fputc('\n', out_);
 }
+
+bool Progress::draws_on(std::FILE* out, bool quiet) { return !quiet && isatty(fileno(out)); }
 
 void Progress::advance(int64_t amount) {
   done_ += amount;
@@ -37,10 +43,11 @@ void Progress::draw(bool final) {
   const double fraction = total_ > 0 ? static_cast<double>(done_) / total_ : 1.0;
   constexpr int kWidth = 30;
   const int filled = static_cast<int>(fraction * kWidth);
-  std::fprintf(stderr, "\r%s [%.*s%*s] %5.1f%%  %.2f M frames/s%s", label_.c_str(), filled,
-               "##############################", kWidth - filled, "", 100.0 * fraction,
+  std::fprintf(out_, "\r%s [%.*s%*s] %5.1f%%  %lld/%lld frames  %.2f M frames/s%s", label_.c_str(),
+               filled, "##############################", kWidth - filled, "", 100.0 * fraction,
+               static_cast<long long>(done_), static_cast<long long>(total_),
                seconds > 0 ? done_ / seconds / 1e6 : 0.0, final ? "\n" : "");
-  std::fflush(stderr);
+  std::fflush(out_);
 }
 
 }  // namespace kpe
