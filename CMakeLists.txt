@@ -29,14 +29,18 @@ include_directories(${PROJECT_SOURCE_DIR})
 # Where tests and benchmarks look for the optional reference data.
 set(KPE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "shared reference data (optional)")
 
+option(KPE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(KPE_BUILD_BENCHMARKS "Build the benchmarks in bench/" ON)
+# Before any add_test: the benchmarks register their brief checked runs with
+# CTest too (label `bench`).
+if(KPE_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(shaders)
 add_subdirectory(host)
-
-option(KPE_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(KPE_BUILD_BENCHMARKS "Build the benchmarks in bench/" ON)
 if(KPE_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(KPE_BUILD_BENCHMARKS)

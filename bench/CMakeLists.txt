@@ -1,4 +1,7 @@
-# Benchmarks: throughput figures, never run by the tests.
+# Benchmarks: throughput figures, each checking its results against an
+# independent evaluation before it times them (a failed check exits 1 with
+# one line). With the tests, the CTest label `bench` runs each briefly on
+# small sizes (ctest -L bench); they belong to the default ctest run too.
 add_executable(bench_extract_cpu bench_extract_cpu.cpp)
 target_link_libraries(bench_extract_cpu PRIVATE kpe_engine)
 
@@ -7,3 +10,15 @@ target_link_libraries(bench_extract_vulkan PRIVATE kpe_host)
 
 add_executable(bench_kp_writer bench_kp_writer.cpp)
 target_link_libraries(bench_kp_writer PRIVATE kpe_host_hdf5 kpe_engine)
+
+if(KPE_BUILD_TESTS)
+  add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
+  # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
+  add_test(NAME bench.extract_vulkan COMMAND bench_extract_vulkan --quick)
+  add_test(NAME bench.kp_writer COMMAND bench_kp_writer ${CMAKE_CURRENT_BINARY_DIR} 20000 5000 2)
+  add_test(NAME bench.extract_pipeline
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_extract_pipeline.sh --quick ${CMAKE_BINARY_DIR} 64)
+  set_tests_properties(bench.extract_cpu bench.extract_vulkan bench.kp_writer bench.extract_pipeline
+    PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2)
+  set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
+endif()

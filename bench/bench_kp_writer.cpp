@@ -1,7 +1,8 @@
 // KpWriter throughput in each compression mode: the KP classes (and
 // indicators) the CPU extractor gives for the engine's synthetic walkers,
 // appended cyclically in batches of 3,000 frames (not a multiple of the
-// chunk size), timed through commit().
+// chunk size), timed through commit(). Each file is read back with KpReader
+// and compared with what was appended before its figures are printed.
 // Usage: bench_kp_writer [folder] [frames] [indicator_frames] [threads]
 // (defaults: /tmp, 1000000, 200000, 2); indicator_frames 0 skips the runs
 // that also write /indicators.
@@ -17,6 +18,7 @@
 #include "engine/kp/catalog.h"
 #include "engine/kp/extract_cpu.h"
 #include "engine/motion/synthetic_motion.h"
+#include "bench/bench_check.h"
 #include "host/hdf5/kp_file.h"
 
 namespace {
@@ -44,6 +46,62 @@ Pattern extracted_pattern() {
 
 // CPU seconds of all threads of the process: the machine is shared, so
 // frames per CPU second tells the cost apart from the wait for a core.
+constexpr const char* kBench = "bench_kp_writer";
+
+// Row of the pattern that file row `row` holds: batch k starts at file row
+// k * kBatchFrames and copies the pattern from (k * kBatchFrames) %
+// (pattern.frames - kBatchFrames).
+int64_t pattern_row(int64_t row, const Pattern& pattern) {
+  const int64_t batch_start = row / kBatchFrames * kBatchFrames;
+  return batch_start % (pattern.frames - kBatchFrames) + row - batch_start;
+}
+
+// Offsets and names of `frames` rows appended in batches of kBatchFrames,
+// each batch two sequences "a" and "b" split at its middle.
+std::vector<int64_t> expected_offsets(int64_t frames) {
+  std::vector<int64_t> offsets = {0};
+  for (int64_t done = 0; done < frames; done += kBatchFrames) {
+    const int64_t n = std::min(kBatchFrames, frames - done);
+    offsets.push_back(done + n / 2);
+    offsets.push_back(done + n);
+  }
+  return offsets;
+}
+
+void check_read_back(const std::string& path, kpe::KpCompression compression, int64_t frames,
+                     const Pattern& pattern, bool with_indicators) {
+  const std::string what = path + " (" + std::string(kpe::kp_compression_id(compression)) + ")";
+  const kpe::KpReader reader = kpe::KpReader::open(path);
+  if (reader.frames() != frames)
+    kpe_bench::fail_check(kBench, what + ": " + std::to_string(reader.frames()) + " rows, expected " +
+                                      std::to_string(frames));
+  if (reader.header().compression != compression)
+    kpe_bench::fail_check(kBench, what + ": /kp stored as " +
+                                      std::string(kpe::kp_compression_id(reader.header().compression)));
+  if (reader.header().with_indicators != with_indicators)
+    kpe_bench::fail_check(kBench, what + ": /indicators " + (with_indicators ? "missing" : "present"));
+  if (reader.offsets() != expected_offsets(frames))
+    kpe_bench::fail_check(kBench, what + ": /offsets differ from the appended batches");
+  for (int64_t n = 0; n < reader.sequences(); ++n)
+    if (reader.names()[n] != (n % 2 ? "b" : "a"))
+      kpe_bench::fail_check(kBench, what + ": /names[" + std::to_string(n) + "] is " + reader.names()[n]);
+  // Batch by batch: each is one contiguous run of the pattern.
+  const kpe::Catalog& catalog = kpe::Catalog::get(kpe::Profile::paper);
+  for (int64_t first = 0; first < frames; first += kBatchFrames) {
+    const int64_t n = std::min(kBatchFrames, frames - first);
+    const int64_t at = pattern_row(first, pattern) * kWidth;
+    const std::vector<int8_t> kp = reader.read_kp(first, n);
+    const std::string diff = kpe_bench::first_class_difference(catalog, pattern.kp.data() + at, kp.data(), n, first);
+    if (!diff.empty()) kpe_bench::fail_check(kBench, what + ": /kp " + diff);
+    if (!with_indicators) continue;
+    const std::vector<float> indicators = reader.read_indicators(first, n);
+    for (int64_t k = 0; k < n * kWidth; ++k)
+      if (indicators[k] != pattern.indicators[at + k])
+        kpe_bench::fail_check(kBench, what + ": /indicators row " + std::to_string(first + k / kWidth) + " (" +
+                                          catalog[k % kWidth].id() + ") differs from what was appended");
+  }
+}
+
 double cpu_seconds() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -72,7 +130,7 @@ void run(const std::string& path, kpe::KpCompression compression, int64_t frames
   const std::vector<std::string> names = {"a", "b"};
   for (int64_t done = 0; done < frames;) {
     const int64_t n = std::min(kBatchFrames, frames - done);
-    const int64_t at = (done % (pattern.frames - kBatchFrames)) * kWidth;
+    const int64_t at = pattern_row(done, pattern) * kWidth;
     const std::vector<int64_t> offsets = {0, n / 2, n};
     writer.append(pattern.kp.data() + at, with_indicators ? pattern.indicators.data() + at : nullptr, n,
                   offsets, names);
@@ -82,6 +140,7 @@ void run(const std::string& path, kpe::KpCompression compression, int64_t frames
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cpu = cpu_seconds() - cpu_start;
   const double bytes = static_cast<double>(std::filesystem::file_size(path));
+  check_read_back(path, compression, frames, pattern, with_indicators);
   const double raw = static_cast<double>(frames) * kWidth * (with_indicators ? 5 : 1);
   std::printf("%-16s %-11s threads=%d frames=%7lld  %6.2f s  %6.3f M frames/s  cpu %6.2f s  %6.3f M frames/cpu-s"
               "  %7.1f MB (%5.1f%% of raw)\n",
