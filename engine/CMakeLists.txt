@@ -2,6 +2,8 @@
 #   base/    what every layer uses (errors, sizes in messages): kpe_base
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
+#   import/  readers of real motion formats into source-form joints: kpe_import
+#   io/      file formats read without their home tools (restricted pickles)
 add_library(kpe_base STATIC
   base/format_bytes.cpp
 )
@@ -24,3 +26,10 @@ target_link_libraries(kpe_engine PUBLIC kpe_base Eigen3::Eigen Threads::Threads)
 # the extraction loops cannot vectorise.
 target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
+
+add_library(kpe_import STATIC
+  import/humanml3d_features.cpp
+  import/mdm_results.cpp
+  io/pickle.cpp
+)
+target_link_libraries(kpe_import PUBLIC kpe_engine)

@@ -52,3 +52,10 @@ target_link_libraries(test_cli PRIVATE kpe_host GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# Importers: HumanML3D feature recovery, the restricted unpickler, MDM's
+# results (pickles written by NumPy when /usr/bin/python3 has it).
+add_executable(test_import_hml3d engine/import/test_humanml3d.cpp engine/io/test_pickle.cpp)
+target_link_libraries(test_import_hml3d PRIVATE kpe_import GTest::gtest_main)
+target_compile_definitions(test_import_hml3d PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+gtest_discover_tests(test_import_hml3d TEST_PREFIX "import_hml3d.")
