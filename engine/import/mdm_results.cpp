@@ -3,7 +3,6 @@
 #include <cstdio>
 
 #include "engine/base/error.h"
-#include "engine/import/humanml3d_features.h"
 
 namespace kpe {
 namespace {

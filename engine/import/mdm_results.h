@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/import/humanml3d_features.h"
 #include "engine/io/pickle.h"
 #include "engine/motion/conform.h"
 
@@ -24,7 +25,7 @@ struct MdmSample {
 };
 
 inline constexpr const char* kMdmSkeleton = "humanml3d";
-inline const SourceFormat kMdmFormat{20.0, UpAxis::y, 1.0};
+inline const SourceFormat kMdmFormat{kHumanml3dFps, UpAxis::y, 1.0};
 
 // The samples of the dict read from `source` (which names it in messages).
 // Throws kpe::InputError for a missing key, a wrong shape or type, a length

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -49,21 +50,17 @@ struct Node {
   int64_t integer = 0;
   double real = 0.0;
   std::string text;                          // string, bytes; the global's name
-  std::vector<std::shared_ptr<Node>> items;  // list, tuple; dict: key, value, key, value ...
+  std::vector<Node*> items;                  // list, tuple; dict: key, value, key, value ...
   Callable callable{};
   Dtype dtype;                               // dtype, array
   bool built = false;                        // array: BUILD gave it its state
   std::vector<int64_t> shape;                // array
   std::vector<uint8_t> bytes;                // numeric array
-  std::vector<std::shared_ptr<Node>> objects;  // object array
+  std::vector<Node*> objects;                // object array
 };
-using NodePtr = std::shared_ptr<Node>;
-
-NodePtr value_node(PickleValue::Kind kind) {
-  auto n = std::make_shared<Node>();
-  n->kind = kind;
-  return n;
-}
+// Nodes point at each other (a memo can make a list hold itself), so they
+// all belong to the unpickler's arena rather than to each other.
+using NodePtr = Node*;
 
 bool is_value(const Node& n, PickleValue::Kind kind) { return n.type == Node::Type::value && n.kind == kind; }
 
@@ -94,7 +91,7 @@ class Unpickler {
   Unpickler(std::string_view bytes, const std::string& source, uint64_t base)
       : in_(bytes), source_(source), base_(base) {}
 
-  NodePtr run();
+  NodePtr run();  // the result; valid while the Unpickler lives
 
  private:
   [[noreturn]] void fail(const std::string& problem) const {
@@ -129,7 +126,7 @@ class Unpickler {
 
   NodePtr pop() {
     if (stack_.size() <= (marks_.empty() ? 0 : marks_.back())) fail("pops an empty stack");
-    NodePtr n = std::move(stack_.back());
+    NodePtr n = stack_.back();
     stack_.pop_back();
     return n;
   }
@@ -140,27 +137,36 @@ class Unpickler {
   // The objects pushed since the last MARK, which is removed.
   std::vector<NodePtr> pop_mark() {
     if (marks_.empty()) fail("has no MARK");
-    std::vector<NodePtr> items(std::make_move_iterator(stack_.begin() + marks_.back()),
-                               std::make_move_iterator(stack_.end()));
+    std::vector<NodePtr> items(stack_.begin() + marks_.back(), stack_.end());
     stack_.resize(marks_.back());
     marks_.pop_back();
     return items;
   }
-  void push(NodePtr n) { stack_.push_back(std::move(n)); }
+  NodePtr new_node(Node::Type type = Node::Type::value) {
+    nodes_.push_back(std::make_unique<Node>());
+    nodes_.back()->type = type;
+    return nodes_.back().get();
+  }
+  NodePtr value_node(PickleValue::Kind kind) {
+    NodePtr n = new_node();
+    n->kind = kind;
+    return n;
+  }
+  void push(NodePtr n) { stack_.push_back(n); }
   void push_int(int64_t v) {
     auto n = value_node(PickleValue::Kind::integer);
     n->integer = v;
-    push(std::move(n));
+    push(n);
   }
   void push_text(PickleValue::Kind kind, std::string text) {
     auto n = value_node(kind);
     n->text = std::move(text);
-    push(std::move(n));
+    push(n);
   }
   void push_tuple(std::vector<NodePtr> items) {
     auto n = value_node(PickleValue::Kind::tuple);
     n->items = std::move(items);
-    push(std::move(n));
+    push(n);
   }
   void memo_put(uint64_t index) { memo_[index] = top(); }
   void memo_get(uint64_t index) {
@@ -171,19 +177,18 @@ class Unpickler {
   void set_items(Node& dict, std::vector<NodePtr> pairs) {
     if (!is_value(dict, PickleValue::Kind::dict)) fail("sets items on a non-dict");
     if (pairs.size() % 2) fail("sets a key without a value");
-    for (auto& p : pairs) dict.items.push_back(std::move(p));
+    dict.items.insert(dict.items.end(), pairs.begin(), pairs.end());
   }
   void append(Node& list, std::vector<NodePtr> items) {
     if (!is_value(list, PickleValue::Kind::list)) fail("appends to a non-list");
-    for (auto& i : items) list.items.push_back(std::move(i));
+    list.items.insert(list.items.end(), items.begin(), items.end());
   }
   void global(const std::string& module, const std::string& name) {
-    auto n = std::make_shared<Node>();
-    n->type = Node::Type::callable;
+    NodePtr n = new_node(Node::Type::callable);
     n->text = module + "." + name;
     if (!callable_of(module, name, n->callable))
       fail("global " + n->text + " is not allowed (kpe reads only NumPy arrays, dtypes and scalars)");
-    push(std::move(n));
+    push(n);
   }
 
   Dtype dtype_of(const Node& n) {
@@ -205,6 +210,7 @@ class Unpickler {
   std::vector<NodePtr> stack_;
   std::vector<size_t> marks_;  // stack sizes at each open MARK
   std::unordered_map<uint64_t, NodePtr> memo_;
+  std::vector<std::unique_ptr<Node>> nodes_;
 };
 
 std::vector<uint8_t> Unpickler::native_bytes(const std::string& raw, const Dtype& dtype, size_t count) {
@@ -225,15 +231,13 @@ NodePtr Unpickler::reduce(const Node& callable, const Node& args) {
     case Callable::reconstruct: {
       if (a.size() != 3 || a[0]->type != Node::Type::callable || a[0]->callable != Callable::ndarray)
         fail("calls " + callable.text + " for something other than numpy.ndarray");
-      auto n = std::make_shared<Node>();
-      n->type = Node::Type::array;
+      NodePtr n = new_node(Node::Type::array);
       return n;
     }
     case Callable::dtype: {
       if (!arg_is(0, PickleValue::Kind::string)) fail("calls numpy.dtype without a type string");
       const std::string& code = a[0]->text;
-      auto n = std::make_shared<Node>();
-      n->type = Node::Type::dtype;
+      NodePtr n = new_node(Node::Type::dtype);
       n->text = code;
       n->dtype.kind = code.empty() ? 0 : code[0];
       n->dtype.itemsize = code.size() > 1 ? std::atoi(code.c_str() + 1) : 0;
@@ -388,7 +392,7 @@ NodePtr Unpickler::run() {
         for (int i = 0; i < 8; ++i) bits = (bits << 8) | p[i];
         auto n = value_node(PickleValue::Kind::real);
         n->real = std::bit_cast<double>(bits);
-        push(std::move(n));
+        push(n);
         break;
       }
       case 0x85: case 0x86: case 0x87: {  // TUPLE1, TUPLE2, TUPLE3
@@ -401,7 +405,7 @@ NodePtr Unpickler::run() {
       case 0x88: case 0x89: {  // NEWTRUE, NEWFALSE
         auto n = value_node(PickleValue::Kind::boolean);
         n->boolean = op == 0x88;
-        push(std::move(n));
+        push(n);
         break;
       }
       case 'N': push(value_node(PickleValue::Kind::none)); break;
@@ -412,7 +416,7 @@ NodePtr Unpickler::run() {
       case 'j': memo_get(unsigned_le(4)); break;
       case 's': {
         NodePtr value = pop(), key = pop();
-        set_items(*top(), {std::move(key), std::move(value)});
+        set_items(*top(), {key, value});
         break;
       }
       case 'u': {
@@ -422,7 +426,7 @@ NodePtr Unpickler::run() {
       }
       case 'a': {
         NodePtr item = pop();
-        append(*top(), {std::move(item)});
+        append(*top(), {item});
         break;
       }
       case 'e': {
@@ -470,10 +474,10 @@ class Converter {
  public:
   explicit Converter(const std::string& source) : source_(source) {}
 
-  std::shared_ptr<const PickleValue> convert(const NodePtr& node, int depth = 0) {
-    if (const auto it = done_.find(node.get()); it != done_.end()) return it->second;
+  std::shared_ptr<const PickleValue> convert(NodePtr node, int depth = 0) {
+    if (const auto it = done_.find(node); it != done_.end()) return it->second;
     if (depth > 512) fail("nests deeper than 512 levels");
-    if (!open_.insert(node.get()).second) fail("contains itself");
+    if (!open_.insert(node).second) fail("contains itself");
     auto v = std::make_shared<PickleValue>();
     switch (node->type) {
       case Node::Type::callable: fail("holds the global " + node->text + " as a value");
@@ -501,8 +505,8 @@ class Converter {
         }
         break;
     }
-    open_.erase(node.get());
-    done_.emplace(node.get(), v);
+    open_.erase(node);
+    done_.emplace(node, v);
     return v;
   }
 
@@ -582,8 +586,8 @@ const char* kind_name(PickleValue::Kind kind) {
 }
 
 PickleValue read_pickle(std::string_view bytes, const std::string& source, uint64_t base_offset) {
-  const NodePtr root = Unpickler(bytes, source, base_offset).run();
-  return *Converter(source).convert(root);
+  Unpickler unpickler(bytes, source, base_offset);
+  return *Converter(source).convert(unpickler.run());
 }
 
 PickleValue read_npy_pickle(const std::string& path) {

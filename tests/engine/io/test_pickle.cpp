@@ -128,6 +128,38 @@ TEST(Pickle, ReadsAHandAssembledDict) {
   EXPECT_EQ(v.find("none"), nullptr);
 }
 
+// Protocol 4's opcodes: FRAME, SHORT_BINUNICODE, MEMOIZE, the 8-byte
+// lengths, LONG_BINPUT / LONG_BINGET, SETITEM, APPEND, BININT2:
+// {'k': ('k', b'xy', 65535, (), False), 'long': ['ab', b'c', 'ab']}.
+TEST(Pickle, ReadsProtocol4Opcodes) {
+  PickleBytes p;
+  p.proto(4).op(0x95).le(60, 8).op('}').op(0x94);
+  p.short_str("k").op(0x94).op('(').op('h').le(1, 1).op('C').le(2, 1).s += "xy";
+  p.op('M').le(65535, 2).op(')').op(0x89).op('t').op('s');
+  p.short_str("long").op(']');
+  p.op(0x8d).le(2, 8).s += "ab";
+  p.op('r').le(7, 4).op('a').op(0x8e).le(1, 8).s += "c";
+  p.op('a').op('j').le(7, 4).op('a').op('s').op('.');
+  const PickleValue v = kpe::read_pickle(p.s, "p4.pkl");
+  ASSERT_EQ(v.kind, Kind::dict);
+  const PickleValue& k = *v.find("k");
+  ASSERT_EQ(k.kind, Kind::tuple);
+  ASSERT_EQ(k.items.size(), 5u);
+  EXPECT_EQ(k.items[0]->text, "k");
+  EXPECT_EQ(k.items[1]->kind, Kind::bytes);
+  EXPECT_EQ(k.items[1]->text, "xy");
+  EXPECT_EQ(k.items[2]->integer, 65535);
+  EXPECT_EQ(k.items[3]->kind, Kind::tuple);
+  EXPECT_TRUE(k.items[3]->items.empty());
+  EXPECT_EQ(k.items[4]->kind, Kind::boolean);
+  EXPECT_FALSE(k.items[4]->boolean);
+  const PickleValue& list = *v.find("long");
+  ASSERT_EQ(list.items.size(), 3u);
+  EXPECT_EQ(list.items[0]->text, "ab");
+  EXPECT_EQ(list.items[1]->text, "c");
+  EXPECT_EQ(list.items[2]->text, "ab");
+}
+
 TEST(Pickle, RefusesEveryTruncation) {
   const std::string full = hand_pickle();
   for (size_t n = 0; n < full.size(); ++n)
