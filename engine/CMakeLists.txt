@@ -27,6 +27,8 @@ target_link_libraries(kpe_engine PUBLIC kpe_base Eigen3::Eigen Threads::Threads)
 target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
 
+# Readers of motion formats that other tools write (the engine half of
+# `kpe import`): source-form joints, fps, axes and units for conformance.
 add_library(kpe_import STATIC
   import/humanml3d_features.cpp
   import/mdm_results.cpp
