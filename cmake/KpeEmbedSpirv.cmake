@@ -1,9 +1,10 @@
-# cmake -DSPV=x.spv -DOUT=x.spv.cpp -DNAME=x -DSOURCE=path/x.comp [-DSPIRV_VAL=spirv-val]
+# cmake -DSPV=x.spv -DOUT=x.spv.cpp -DNAME=x -DNAMESPACE=ns -DSOURCE=path/x.comp
+#       -DTARGET_ENV=vulkan1.1 [-DDEFINES="-DA -DB=1"] [-DSPIRV_VAL=spirv-val]
 #       -P KpeEmbedSpirv.cmake
-# Validates SPV with spirv-val (when given) and writes its SPIR-V words as a
-# C++ array returned by kpe::shaders::NAME().
+# Validates SPV with spirv-val (when given) for TARGET_ENV and writes its
+# SPIR-V words as a C++ array returned by kpe::shaders::NAMESPACE::NAME().
 if(SPIRV_VAL)
-  execute_process(COMMAND "${SPIRV_VAL}" --target-env vulkan1.1 "${SPV}" RESULT_VARIABLE invalid)
+  execute_process(COMMAND "${SPIRV_VAL}" --target-env ${TARGET_ENV} "${SPV}" RESULT_VARIABLE invalid)
   if(invalid)
     # A valid-looking .spv left behind would count as up to date.
     file(REMOVE "${SPV}")
@@ -23,11 +24,11 @@ set(word "0x[0-9a-f]+u,")
 string(REGEX REPLACE "(${word}${word}${word}${word}${word}${word}${word}${word})" "\\1\n"
        words "${words}")
 file(WRITE "${OUT}"
-"// Generated from ${SOURCE} by kpe_add_spirv_library; do not edit.
+"// Generated from ${SOURCE} ${DEFINES} by kpe_add_spirv_library; do not edit.
 #include <cstdint>
 #include <span>
 
-namespace kpe::shaders {
+namespace kpe::shaders::${NAMESPACE} {
 namespace {
 const uint32_t kWords[] = {
 ${words}
@@ -36,5 +37,5 @@ ${words}
 
 std::span<const uint32_t> ${NAME}() { return kWords; }
 
-}  // namespace kpe::shaders
+}  // namespace kpe::shaders::${NAMESPACE}
 ")

@@ -1,22 +1,31 @@
 # Host side: the Vulkan runtime, HDF5 I/O, the extraction scheduler and the
 # kpe command line. One library block per layer.
 
-# Vulkan compute runtime: devices, memory, pipelines, command sequences.
+# Vulkan compute runtime: devices, memory, pipelines, command sequences, and
+# the kernel layer on top (SPIR-V reflection, variants, tensor views, dispatch
+# limits).
 add_library(kpe_vulkan STATIC
   vulkan/allocator.cpp
   vulkan/buffer.cpp
+  vulkan/buffer_growth.cpp
   vulkan/command_sequence.cpp
   vulkan/context.cpp
   vulkan/descriptor_arena.cpp
   vulkan/device.cpp
+  vulkan/device_features.cpp
   vulkan/device_info.cpp
   vulkan/device_select.cpp
+  vulkan/dispatch_limits.cpp
   vulkan/free_list.cpp
+  vulkan/host_access.cpp
   vulkan/instance.cpp
+  vulkan/kernel.cpp
   vulkan/pipeline.cpp
   vulkan/pipeline_cache.cpp
   vulkan/result.cpp
   vulkan/spec_constant.cpp
+  vulkan/spirv_reflect.cpp
+  vulkan/tensor_view.cpp
 )
 target_link_libraries(kpe_vulkan PUBLIC kpe_base Vulkan::Vulkan)
 

@@ -18,12 +18,24 @@ target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}
 gtest_discover_tests(test_engine)
 
 # Vulkan compute runtime: device choice, memory, transfers, pipelines, command
-# sequences, on test-only embedded shaders.
-kpe_add_spirv_library(kpe_vulkan_test_shaders
+# sequences, and the kernel layer (reflection, variants, tensor views,
+# dispatch limits, buffer growth, host access), on test-only embedded shaders
+# and the extraction kernels.
+kpe_add_spirv_library(kpe_vulkan_test_shaders NAMESPACE vulkan_test
   SOURCES host/vulkan/shaders/runtime_saxpy.comp host/vulkan/shaders/runtime_mirror.comp
+          host/vulkan/shaders/reflect_layout.comp
   INCLUDE_DIRS host/vulkan/shaders)
-add_executable(test_vulkan_runtime host/vulkan/test_vulkan_runtime.cpp)
-target_link_libraries(test_vulkan_runtime PRIVATE kpe_vulkan kpe_vulkan_test_shaders GTest::gtest_main)
+add_executable(test_vulkan_runtime
+  host/vulkan/test_buffer_growth.cpp
+  host/vulkan/test_dispatch_limits.cpp
+  host/vulkan/test_host_access.cpp
+  host/vulkan/test_kernel_variants.cpp
+  host/vulkan/test_spirv_reflect.cpp
+  host/vulkan/test_tensor_view.cpp
+  host/vulkan/test_vulkan_runtime.cpp
+)
+target_link_libraries(test_vulkan_runtime PRIVATE kpe_vulkan kpe_vulkan_test_shaders kpe_kp_shaders
+  GTest::gtest_main)
 gtest_discover_tests(test_vulkan_runtime TEST_PREFIX "vulkan_runtime."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 

@@ -3,21 +3,26 @@
 // that does not start (end) its sequence carries one halo frame before
 // (after) it, so a sequence of any length can span several dispatches and
 // still see its neighbouring frames. Each output frame gets one word of frame
-// info, the layout shaders/kp_extract_common.glsl reads: where its joints
-// are in the dispatch input and whether it starts or ends its sequence (a
-// per-frame word is cheaper on the device than searching a piece table).
+// info (layout in shaders/kp/kp_extract_layout.h, shared with the kernels):
+// where its joints are in the dispatch input and whether it starts or ends
+// its sequence (a per-frame word is cheaper on the device than searching a
+// piece table).
 #pragma once
 
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "shaders/kp/kp_extract_layout.h"
+
 namespace kpe {
 
 // Frame info word: joints frame index in the dispatch input, and flags.
-inline constexpr uint32_t kFrameStartsSequence = 1u << 30;
-inline constexpr uint32_t kFrameEndsSequence = 1u << 31;
-inline constexpr uint32_t kFrameIndexMask = kFrameStartsSequence - 1;
+inline constexpr uint32_t kFrameStartsSequence = KP_FRAME_STARTS_SEQUENCE;
+inline constexpr uint32_t kFrameEndsSequence = KP_FRAME_ENDS_SEQUENCE;
+inline constexpr uint32_t kFrameIndexMask = KP_FRAME_INDEX_MASK;
+static_assert(kFrameIndexMask == kFrameStartsSequence - 1 && kFrameEndsSequence == kFrameStartsSequence << 1,
+              "the index takes the bits below the two flags");
 
 struct InputRange {
   int64_t first, count;  // frames of the batch copied, in order, to the dispatch input

@@ -5,14 +5,20 @@
 #include <cstring>
 
 #include "engine/base/error.h"
+#include "host/vulkan/buffer_growth.h"
+#include "host/vulkan/dispatch_limits.h"
+#include "host/vulkan/host_access.h"
+#include "host/vulkan/tensor_view.h"
 #include "kpe_kp_shaders.h"
+#include "shaders/kp/kp_extract_layout.h"
 
 namespace kpe {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using vk::ElementType;
 
-constexpr uint32_t kLocalSize = 64;
+constexpr uint32_t kLocalSize = KP_LOCAL_SIZE;
 constexpr int64_t kJointBytesPerFrame = kNumJoints * 3 * sizeof(float);
 // Large dispatches amortise submission; beyond this the two slots' buffers
 // would hold more memory than overlapping needs.
@@ -23,28 +29,31 @@ struct Params {
   float threshold;
 };
 
-struct Kernel {
-  std::string name;
-  std::span<const uint32_t> spirv;
-};
-
-Kernel kernel_for(Profile profile, bool store_int64) {
-  if (profile == Profile::paper)
-    return store_int64 ? Kernel{"kp_extract_paper_int64", shaders::kp_extract_paper_int64()}
-                       : Kernel{"kp_extract_paper_int32", shaders::kp_extract_paper_int32()};
-  return store_int64 ? Kernel{"kp_extract_official_int64", shaders::kp_extract_official_int64()}
-                     : Kernel{"kp_extract_official_int32", shaders::kp_extract_official_int32()};
+vk::Kernel extraction_kernel(Profile profile, VulkanExtractor::ClassStore store, const vk::DeviceInfo& device) {
+  const bool paper = profile == Profile::paper;
+  const std::string name = paper ? "kp_extract_paper" : "kp_extract_official";
+  std::vector<vk::KernelVariant> variants;
+  if (store == VulkanExtractor::ClassStore::best) {
+    variants.push_back({name + "_int64",
+                        paper ? shaders::kp::kp_extract_paper_int64() : shaders::kp::kp_extract_official_int64(),
+                        {.features = {.shader_int64 = true}}});
+  }
+  variants.push_back({name + "_int32",
+                      paper ? shaders::kp::kp_extract_paper_int32() : shaders::kp::kp_extract_official_int32(),
+                      {}});
+  return vk::Kernel(name, std::move(variants), device, sizeof(Params));
 }
 
-// The largest dispatch the device accepts: every binding within
-// maxStorageBufferRange and the workgroup count within its limit. Inputs
-// carry at most two halo frames per dispatch.
-int64_t device_frame_limit(const vk::Context& context, bool indicators) {
-  const int64_t range = static_cast<int64_t>(context.max_binding_bytes());
-  int64_t frames = std::min<int64_t>(range / kJointBytesPerFrame - 2, range / kNumPhrases);
-  if (indicators) frames = std::min<int64_t>(frames, range / (kNumPhrases * sizeof(float)));
-  frames = std::min<int64_t>(frames, static_cast<int64_t>(context.info().max_workgroup_count[0]) * kLocalSize);
-  return std::min<int64_t>(frames, static_cast<int64_t>(UINT32_MAX) / kNumPhrases);
+// The largest dispatch the device accepts, by the kernel's bindings: joints
+// (with at most two halo frames), frame info, classes, indicators.
+int64_t device_frame_limit(const vk::DeviceInfo& device) {
+  const vk::BindingFootprint bindings[] = {
+      {kJointBytesPerFrame, sizeof(float), 2},
+      {sizeof(uint32_t), sizeof(uint32_t)},
+      {kNumPhrases, sizeof(uint32_t)},
+      {kNumPhrases * sizeof(float), sizeof(float)},
+  };
+  return vk::max_items_per_dispatch(device, bindings, kLocalSize);
 }
 
 // The bytes of `words` available masks: 0xFF in each byte of an available column.
@@ -53,26 +62,6 @@ std::vector<uint32_t> availability_words(const std::vector<uint8_t>& available) 
   for (int c = 0; c < kNumPhrases; ++c)
     if (available.empty() || available[c]) words[c / 4] |= 0xFFu << (8 * (c % 4));
   return words;
-}
-
-// Host access to a buffer: directly where it is mapped (unified memory),
-// else through a host copy and a staged transfer.
-template <typename Fill>
-void fill_buffer(vk::Context& context, vk::Buffer& buffer, size_t bytes, Fill&& fill) {
-  if (std::byte* mapped = buffer.mapped()) {
-    fill(mapped);
-    return;
-  }
-  std::vector<std::byte> host(bytes);
-  fill(host.data());
-  context.upload(buffer, host.data(), bytes);
-}
-
-void read_buffer(vk::Context& context, const vk::Buffer& buffer, void* dst, size_t bytes) {
-  if (const std::byte* mapped = buffer.mapped())
-    std::memcpy(dst, mapped, bytes);
-  else
-    context.download(buffer, dst, bytes);
 }
 
 }  // namespace
@@ -90,9 +79,9 @@ VulkanExtractor::VulkanExtractor(vk::Context& context, ExtractSettings settings,
                                  int64_t max_frames_per_dispatch, ClassStore store)
     : context_(context),
       settings_(std::move(settings)),
-      store_int64_(store == ClassStore::best && context.info().shader_int64) {
+      kernel_(extraction_kernel(settings_.profile, store, context.info())) {
   check_settings(settings_);
-  const int64_t limit = device_frame_limit(context_, true);
+  const int64_t limit = device_frame_limit(context_.info());
   max_frames_ = std::min(limit, max_frames_per_dispatch > 0 ? max_frames_per_dispatch : kDefaultMaxFrames);
   if (max_frames_ < 1) throw Error("vulkan: device limits leave no room for a dispatch");
   const std::vector<uint32_t> words = availability_words(settings_.available);
@@ -140,40 +129,32 @@ void VulkanExtractor::extract(const MotionView& view, KpOutput out) {
 
 void VulkanExtractor::submit(Slot& slot, const Dispatch& d, const MotionView& view, bool indicators) {
   const auto t0 = Clock::now();
-  const size_t joint_bytes = d.in_frames * kJointBytesPerFrame;
-  const size_t info_bytes = d.frame_info.size() * sizeof(uint32_t);
-  const size_t kp_bytes = d.out_frames * kNumPhrases;
-  // Buffers grow to the largest dispatch seen, in whole MiB to avoid churn.
-  auto ensure = [&](vk::Buffer& b, size_t bytes) {
-    if (b.size() < bytes) b = context_.create_buffer((bytes + (1u << 20) - 1) & ~size_t{(1u << 20) - 1});
-  };
-  ensure(slot.joints, joint_bytes);
-  ensure(slot.frame_info, info_bytes);
-  ensure(slot.kp, kp_bytes);
+  const vk::TensorView joints{&slot.joints, 0, {d.in_frames, kNumJoints, 3}, ElementType::float32};
+  const vk::TensorView frame_info{&slot.frame_info, 0, {d.out_frames}, ElementType::uint32};
+  const vk::TensorView available{&available_, 0, {kNumPhrases / 4}, ElementType::uint32};
+  const vk::TensorView kp{&slot.kp, 0, {d.out_frames, kNumPhrases}, ElementType::int8};
   // Binding 4 must be a valid buffer even when the kernel does not write it.
-  ensure(slot.indicators, indicators ? kp_bytes * sizeof(float) : sizeof(float));
-  fill_buffer(context_, slot.joints, joint_bytes, [&](std::byte* dst) {
+  const vk::TensorView values{&slot.indicators, 0, {indicators ? d.out_frames * kNumPhrases : 1},
+                              ElementType::float32};
+  vk::grow_to_fit(context_, slot.joints, joints.bytes());
+  vk::grow_to_fit(context_, slot.frame_info, frame_info.bytes());
+  vk::grow_to_fit(context_, slot.kp, kp.bytes());
+  vk::grow_to_fit(context_, slot.indicators, values.bytes());
+  vk::fill_buffer(context_, slot.joints, joints.bytes(), [&](std::byte* dst) {
     for (const InputRange& r : d.inputs) {
       std::memcpy(dst, view.joints + r.first * kNumJoints * 3, r.count * kJointBytesPerFrame);
       dst += r.count * kJointBytesPerFrame;
     }
   });
-  fill_buffer(context_, slot.frame_info, info_bytes,
-              [&](std::byte* dst) { std::memcpy(dst, d.frame_info.data(), info_bytes); });
+  context_.upload(slot.frame_info, d.frame_info.data(), frame_info.bytes());
   times_.upload_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 
-  const Kernel kernel = kernel_for(settings_.profile, store_int64_);
-  const vk::Pipeline& pipeline =
-      context_.pipeline({kernel.name, kernel.spirv, 5, sizeof(Params), {{0, kLocalSize}, {1, indicators}}});
+  const vk::Pipeline& pipeline = context_.pipeline(kernel_.pipeline_desc({{0, kLocalSize}, {1, indicators}}));
   const Params params{static_cast<uint32_t>(d.out_frames), static_cast<float>(settings_.threshold)};
   vk::CommandSequence& seq = slot.sequence;
   seq.begin();
   seq.bind_pipeline(pipeline);
-  seq.bind_buffers({{slot.joints, 0, joint_bytes},
-                    {slot.frame_info, 0, info_bytes},
-                    {available_},
-                    {slot.kp, 0, kp_bytes},
-                    {slot.indicators, 0, indicators ? kp_bytes * sizeof(float) : sizeof(float)}});
+  seq.bind_buffers({joints.binding(), frame_info.binding(), available.binding(), kp.binding(), values.binding()});
   seq.push_constants(params);
   slot.timed = context_.timestamps_supported();
   if (slot.timed) slot.start = seq.write_timestamp();
@@ -190,10 +171,10 @@ void VulkanExtractor::collect(Slot& slot, KpOutput out, bool indicators) {
   slot.pending = nullptr;
   if (slot.timed) times_.kernel_seconds += slot.sequence.elapsed_seconds(slot.start, slot.end);
   const auto t0 = Clock::now();
-  read_buffer(context_, slot.kp, out.kp + d.out_first * kNumPhrases, d.out_frames * kNumPhrases);
+  context_.download(slot.kp, out.kp + d.out_first * kNumPhrases, d.out_frames * kNumPhrases);
   if (indicators)
-    read_buffer(context_, slot.indicators, out.indicators + d.out_first * kNumPhrases,
-                d.out_frames * kNumPhrases * sizeof(float));
+    context_.download(slot.indicators, out.indicators + d.out_first * kNumPhrases,
+                      d.out_frames * kNumPhrases * sizeof(float));
   times_.download_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 

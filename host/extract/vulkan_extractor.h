@@ -1,5 +1,5 @@
 // Extraction on a Vulkan device with the generated kp_extract_<profile>
-// kernels. A batch is split into dispatches that respect the device limits
+// kernels (host/vulkan/kernel.h chooses the class-store variant). A batch is split into dispatches that respect the device limits
 // (binding range, workgroup count); two buffer slots alternate so that the
 // host fills the inputs of dispatch k+1 and reads the outputs of k-1 while the
 // device computes k.
@@ -13,6 +13,7 @@
 #include "host/vulkan/buffer.h"
 #include "host/vulkan/command_sequence.h"
 #include "host/vulkan/context.h"
+#include "host/vulkan/kernel.h"
 
 namespace kpe {
 
@@ -26,7 +27,8 @@ struct VulkanTimes {
 class VulkanExtractor final : public Extractor {
  public:
   // How the kernel stores classes: 64-bit words where the device has
-  // shaderInt64 (best), or 32-bit words everywhere (int32, also for tests).
+  // shaderInt64 (best: the int64 variant first, int32 where it does not fit),
+  // or 32-bit words everywhere (int32: only that variant, also for tests).
   enum class ClassStore { best, int32 };
 
   // `max_frames_per_dispatch` <= 0: as large as the device limits allow.
@@ -51,7 +53,7 @@ class VulkanExtractor final : public Extractor {
   std::unique_ptr<vk::Context> owned_context_;
   vk::Context& context_;
   ExtractSettings settings_;
-  bool store_int64_;
+  vk::Kernel kernel_;
   int64_t max_frames_;
   vk::Buffer available_;
   std::array<std::unique_ptr<Slot>, 2> slots_;

@@ -21,13 +21,14 @@ Device::Device(VkPhysicalDevice physical, const DeviceInfo& info, bool push_desc
   // offered (MoltenVK).
   if (info.portability_subset) extensions.push_back(kPortabilitySubsetExtension);
 
-  // Optional features kernels may use when the device has them.
-  VkPhysicalDeviceFeatures features{};
-  features.shaderInt64 = info.shader_int64 ? VK_TRUE : VK_FALSE;
+  // Every optional feature the device has, so that any kernel variant it
+  // satisfies can run.
+  VulkanFeatureChain features;
+  request_features(info.features, features);
 
   VkDeviceCreateInfo device_info{};
   device_info.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
-  device_info.pEnabledFeatures = &features;
+  device_info.pNext = &features.core;
   device_info.queueCreateInfoCount = 1;
   device_info.pQueueCreateInfos = &queue_info;
   device_info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());

@@ -1,6 +1,7 @@
 #include "host/vulkan/device_info.h"
 
 #include <cstring>
+#include <utility>
 
 #include "host/vulkan/instance.h"
 
@@ -73,6 +74,8 @@ void query_extended_properties(VkPhysicalDevice device, DeviceInfo& info) {
   vkGetPhysicalDeviceProperties2(device, &properties);
 
   info.subgroup_size = subgroup.subgroupSize;
+  info.subgroup_operations = subgroup.supportedOperations;
+  info.subgroup_stages = subgroup.supportedStages;
   info.max_allocation_bytes = maintenance3.maxMemoryAllocationSize;
   if (has_driver) info.driver = std::string(driver.driverName) + " (" + driver.driverInfo + ")";
   info.max_push_descriptors = push.maxPushDescriptors;
@@ -131,6 +134,26 @@ const char* device_type_name(DeviceType type) {
   return "other";
 }
 
+std::string subgroup_operation_names(VkSubgroupFeatureFlags operations) {
+  static constexpr std::pair<VkSubgroupFeatureFlagBits, const char*> kNames[] = {
+      {VK_SUBGROUP_FEATURE_BASIC_BIT, "basic"},
+      {VK_SUBGROUP_FEATURE_VOTE_BIT, "vote"},
+      {VK_SUBGROUP_FEATURE_ARITHMETIC_BIT, "arithmetic"},
+      {VK_SUBGROUP_FEATURE_BALLOT_BIT, "ballot"},
+      {VK_SUBGROUP_FEATURE_SHUFFLE_BIT, "shuffle"},
+      {VK_SUBGROUP_FEATURE_SHUFFLE_RELATIVE_BIT, "shuffle_relative"},
+      {VK_SUBGROUP_FEATURE_CLUSTERED_BIT, "clustered"},
+      {VK_SUBGROUP_FEATURE_QUAD_BIT, "quad"},
+  };
+  std::string names;
+  for (const auto& [bit, name] : kNames) {
+    if (!(operations & bit)) continue;
+    if (!names.empty()) names += " ";
+    names += name;
+  }
+  return names.empty() ? "none" : names;
+}
+
 DeviceInfo query_device_info(VkPhysicalDevice device, uint32_t index) {
   VkPhysicalDeviceProperties properties;
   vkGetPhysicalDeviceProperties(device, &properties);
@@ -140,10 +163,10 @@ DeviceInfo query_device_info(VkPhysicalDevice device, uint32_t index) {
   info.type = to_device_type(properties.deviceType);
   info.api_version = properties.apiVersion;
   copy_limits(properties.limits, info);
-  VkPhysicalDeviceFeatures features;
-  vkGetPhysicalDeviceFeatures(device, &features);
-  info.shader_int64 = features.shaderInt64 == VK_TRUE;
-  if (info.api_version >= VK_API_VERSION_1_1) query_extended_properties(device, info);
+  if (info.api_version >= VK_API_VERSION_1_1) {
+    query_extended_properties(device, info);
+    info.features = query_device_features(device);
+  }
   query_memory(device, info);
   choose_compute_queue(device, info);
   return info;

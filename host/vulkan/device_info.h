@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "host/vulkan/device_features.h"
+
 namespace kpe::vk {
 
 class Instance;
@@ -43,6 +45,8 @@ struct DeviceInfo {
   uint32_t shared_memory_bytes = 0;
   uint32_t max_push_constant_bytes = 0;
   uint32_t subgroup_size = 0;
+  VkSubgroupFeatureFlags subgroup_operations = 0;  // VkPhysicalDeviceSubgroupProperties
+  VkShaderStageFlags subgroup_stages = 0;          // stages with those operations
 
   std::vector<MemoryHeapInfo> heaps;
   // Some memory type is DEVICE_LOCAL and HOST_VISIBLE|HOST_COHERENT.
@@ -55,11 +59,14 @@ struct DeviceInfo {
   bool push_descriptors = false;  // VK_KHR_push_descriptor
   uint32_t max_push_descriptors = 0;
   bool portability_subset = false;  // a portability driver (MoltenVK)
-  bool shader_int64 = false;  // 64-bit integers in shaders (enabled when present)
+  DeviceFeatures features;  // optional features, all enabled when present
 
   // kpe can run on it: Vulkan 1.1+ with a compute queue.
   bool usable() const { return api_version >= VK_API_VERSION_1_1 && compute_queue_family >= 0; }
 };
+
+// "basic vote arithmetic ...": the operations set; "none" when empty.
+std::string subgroup_operation_names(VkSubgroupFeatureFlags operations);
 
 DeviceInfo query_device_info(VkPhysicalDevice device, uint32_t index);
 

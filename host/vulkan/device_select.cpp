@@ -66,7 +66,11 @@ void format_device(std::ostream& out, const DeviceInfo& d, bool is_default) {
       << version_text(d.api_version) << "\n";
   out << "    workgroups: count " << triple(d.max_workgroup_count) << ", size "
       << triple(d.max_workgroup_size) << ", " << d.max_workgroup_invocations << " invocations, "
-      << format_bytes(d.shared_memory_bytes) << " shared, subgroup " << d.subgroup_size << "\n";
+      << format_bytes(d.shared_memory_bytes) << " shared\n";
+  out << "    subgroups: size " << d.subgroup_size << ", operations "
+      << subgroup_operation_names(d.subgroup_operations) << ", in compute "
+      << ((d.subgroup_stages & VK_SHADER_STAGE_COMPUTE_BIT) ? "yes" : "no") << "\n";
+  out << "    features: " << feature_names(d.features) << "\n";
   out << "    memory: storage binding max " << format_bytes(d.max_storage_buffer_range)
       << ", allocation max " << format_bytes(d.max_allocation_bytes)
       << (d.unified_memory ? ", unified" : "");

@@ -6,19 +6,21 @@
 // lavapipe than one read from a buffer).
 //
 // One invocation computes one output frame. Its frame info word (see
-// host/dispatch_plan.h) says where its joints sit in the joints buffer and
+// host/extract/dispatch_plan.h, kp_extract_layout.h) says where its joints sit in the joints buffer and
 // whether it starts or ends its sequence; frames of a sequence cut between
 // dispatches find their neighbours in halo frames.
 
-layout(local_size_x_id = 0) in;
+#include "kp_extract_layout.h"
+
+layout(local_size_x_id = 0, local_size_x = KP_LOCAL_SIZE) in;
 layout(constant_id = 1) const bool WRITE_INDICATORS = false;
 
 const uint kJoints = 17u;
 const uint kColumns = 392u;
 const uint kWordsPerRow = kColumns / 4u;
-const uint kStartsSequence = 1u << 30;  // frame info flags
-const uint kEndsSequence = 1u << 31;
-const uint kFrameIndexMask = kStartsSequence - 1u;
+const uint kStartsSequence = KP_FRAME_STARTS_SEQUENCE;
+const uint kEndsSequence = KP_FRAME_ENDS_SEQUENCE;
+const uint kFrameIndexMask = KP_FRAME_INDEX_MASK;
 
 layout(std430, binding = 0) readonly buffer Joints { float joints[]; };
 layout(std430, binding = 1) readonly buffer FrameInfo { uint frame_info[]; };

@@ -52,12 +52,12 @@ void expect_error(const std::function<void()>& action, const std::string& needle
 }
 
 PipelineDesc saxpy_desc(uint32_t local_size = kLocalSize) {
-  return {"runtime_saxpy", shaders::runtime_saxpy(), 2, sizeof(SaxpyParams), {{0, local_size}}};
+  return {"runtime_saxpy", shaders::vulkan_test::runtime_saxpy(), 2, sizeof(SaxpyParams), {{0, local_size}}};
 }
 
 PipelineDesc mirror_desc(float scale) {
   return {"runtime_mirror",
-          shaders::runtime_mirror(),
+          shaders::vulkan_test::runtime_mirror(),
           2,
           sizeof(MirrorParams),
           {{0, kLocalSize}, {1, scale}}};
@@ -493,7 +493,7 @@ TEST_F(VulkanRuntime, PipelineCacheReturnsOnePipelinePerKey) {
   EXPECT_NE(&wider, &first);
   EXPECT_NE(wider.handle(), first.handle());
   EXPECT_NE(&ctx.pipeline(mirror_desc(0.5f)), &ctx.pipeline(mirror_desc(2.0f)));
-  std::vector<uint32_t> copy(shaders::runtime_saxpy().begin(), shaders::runtime_saxpy().end());
+  std::vector<uint32_t> copy(shaders::vulkan_test::runtime_saxpy().begin(), shaders::vulkan_test::runtime_saxpy().end());
   PipelineDesc same_code = saxpy_desc(64);
   same_code.spirv = copy;
   EXPECT_EQ(&ctx.pipeline(same_code), &first);
@@ -502,7 +502,7 @@ TEST_F(VulkanRuntime, PipelineCacheReturnsOnePipelinePerKey) {
 TEST_F(VulkanRuntime, PipelineErrorsAreClear) {
   Context& ctx = context();
   PipelineDesc impostor = saxpy_desc(64);
-  impostor.spirv = shaders::runtime_mirror();
+  impostor.spirv = shaders::vulkan_test::runtime_mirror();
   ctx.pipeline(saxpy_desc(64));
   expect_error([&] { ctx.pipeline(impostor); },
                "two different shaders are both named 'runtime_saxpy'");
