@@ -42,6 +42,8 @@ class VulkanExtractor final : public Extractor {
   void extract(const MotionView& view, KpOutput out) override;
 
   int64_t max_frames_per_dispatch() const { return max_frames_; }
+  // The kernel variant chosen for the device, e.g. "kp_extract_paper_int64".
+  const std::string& kernel_variant() const { return kernel_.variant().name; }
   // Times of the last extract().
   const VulkanTimes& last_times() const { return times_; }
 

@@ -1,5 +1,7 @@
 // A compute pipeline built from embedded SPIR-V: N storage buffers at set 0
 // (bindings 0..N-1), one push-constant range, specialization constants.
+// Kernel::pipeline_desc() (host/vulkan/kernel.h) fills the description from
+// the SPIR-V itself; a hand-written PipelineDesc is for tests of this layer.
 // Build pipelines through Context::pipeline(), which caches them: drivers
 // compile at creation (lavapipe runs LLVM, ~1 s for a big kernel).
 #pragma once

@@ -147,10 +147,13 @@ struct Instruction {
   const Module& module;
   size_t at;  // word index, for messages
 
-  uint32_t operator[](size_t i) const {
-    if (i >= operands.size())
+  void require(size_t count) const {
+    if (operands.size() < count)
       module.error("instruction (opcode " + std::to_string(op) + ") at word " + std::to_string(at) +
                    " has too few operands");
+  }
+  uint32_t operator[](size_t i) const {
+    require(i + 1);
     return operands[i];
   }
 };
@@ -175,9 +178,10 @@ void record(const Instruction& in, Module& m) {
     case OpTypeRuntimeArray:
     case OpTypeStruct:
     case OpTypePointer:
-      // Reading the last operand a type's size needs checks they all exist.
-      if (in.op == OpTypeVector || in.op == OpTypeArray || in.op == OpTypePointer) in[2];
-      if (in.op == OpTypeInt || in.op == OpTypeFloat) in[1];
+      // Operands size_of() and pointee() read later.
+      in.require(in.op == OpTypeVector || in.op == OpTypeArray || in.op == OpTypePointer ? 3
+                 : in.op == OpTypeInt || in.op == OpTypeFloat                            ? 2
+                                                                                         : 1);
       m.types[in[0]] = Type{in.op, {in.operands.begin() + 1, in.operands.end()}};
       break;
     case OpConstant:

@@ -1,14 +1,16 @@
 // Hand-written part of the extraction kernel: bindings, frame loading, the
 // egocentric axes and the per-type indicator formulas. The per-profile
 // kernels kp_extract_<profile>.comp are generated from the engine catalog by
-// shaders/kp_shader_gen.cpp and include this file; they unroll the 392
-// columns with constant joint indices (a compile-time table ran ~9x faster on
-// lavapipe than one read from a buffer).
+// shaders/kp/kp_shader_gen.cpp and include this file; each is compiled once
+// per class store (with and without KP_STORE_INT64, see CMakeLists.txt).
+// They unroll the 392 columns with constant joint indices (a compile-time
+// table ran ~9x faster on lavapipe than one read from a buffer).
 //
-// One invocation computes one output frame. Its frame info word (see
-// host/extract/dispatch_plan.h, kp_extract_layout.h) says where its joints sit in the joints buffer and
-// whether it starts or ends its sequence; frames of a sequence cut between
-// dispatches find their neighbours in halo frames.
+// One invocation computes one output frame. Its frame info word (layout in
+// kp_extract_layout.h, written by host/extract/dispatch_plan.cpp) says where
+// its joints sit in the joints buffer and whether it starts or ends its
+// sequence; frames of a sequence cut between dispatches find their
+// neighbours in halo frames.
 
 #include "kp_extract_layout.h"
 

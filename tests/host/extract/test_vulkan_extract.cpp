@@ -86,6 +86,14 @@ TEST_F(VulkanExtract, Int32ClassStoreKernels) {
     expect_agreement(batch, settings_for(p), 700, VulkanExtractor::ClassStore::int32);
 }
 
+TEST_F(VulkanExtract, ClassStoreVariantFollowsTheDevice) {
+  const bool int64 = context().info().features.shader_int64;
+  VulkanExtractor best(context(), settings_for(Profile::paper));
+  EXPECT_EQ(best.kernel_variant(), int64 ? "kp_extract_paper_int64" : "kp_extract_paper_int32");
+  VulkanExtractor forced(context(), settings_for(Profile::official), 0, VulkanExtractor::ClassStore::int32);
+  EXPECT_EQ(forced.kernel_variant(), "kp_extract_official_int32");
+}
+
 TEST_F(VulkanExtract, SyntheticWalkersSeveralThresholds) {
   const MotionBatch batch = synthetic_corpus({64, 30, 300, 5});
   for (double threshold : {1e-4, 1e-3, 0.02}) {

@@ -177,6 +177,22 @@ TEST(DeviceSelect, ListingMarksTheDefault) {
   EXPECT_NE(listing.find("vulkan:1  fake 1  [discrete]  (default)"), std::string::npos) << listing;
 }
 
+TEST(DeviceSelect, ListingShowsSubgroupsAndFeatures) {
+  DeviceInfo with = fake_device(0, DeviceType::Discrete);
+  with.subgroup_size = 32;
+  with.subgroup_operations = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT;
+  with.subgroup_stages = VK_SHADER_STAGE_COMPUTE_BIT;
+  with.features.shader_int64 = true;
+  const DeviceInfo without = fake_device(1, DeviceType::Cpu);
+  std::string listing = format_device_list({with, without});
+  EXPECT_NE(listing.find("    subgroups: size 32, operations basic ballot, in compute yes\n    features: int64\n"),
+            std::string::npos)
+      << listing;
+  EXPECT_NE(listing.find("    subgroups: size 0, operations none, in compute no\n    features: none\n"),
+            std::string::npos)
+      << listing;
+}
+
 TEST(VulkanResult, NamesAndMessages) {
   EXPECT_EQ(result_name(VK_ERROR_OUT_OF_DEVICE_MEMORY), "VK_ERROR_OUT_OF_DEVICE_MEMORY");
   EXPECT_EQ(result_name(static_cast<VkResult>(-12345)), "VkResult(-12345)");
