@@ -1,8 +1,9 @@
 // Extraction on a Vulkan device with the generated kp_extract_<profile>
-// kernels (host/vulkan/kernel.h chooses the class-store variant). A batch is split into dispatches that respect the device limits
-// (binding range, workgroup count); two buffer slots alternate so that the
-// host fills the inputs of dispatch k+1 and reads the outputs of k-1 while the
-// device computes k.
+// kernels, in the class-store variant the device supports (host/vulkan/
+// kernel.h). A batch is split into dispatches that respect the device limits
+// (binding range, index range, workgroup count; host/vulkan/dispatch_limits.h);
+// two buffer slots alternate so that the host fills the inputs of dispatch
+// k+1 and reads the outputs of k-1 while the device computes k.
 #pragma once
 
 #include <array>
