@@ -52,12 +52,12 @@ void expect_error(const std::function<void()>& action, const std::string& needle
 }
 
 PipelineDesc saxpy_desc(uint32_t local_size = kLocalSize) {
-  return {"runtime_saxpy", shaders::runtime_saxpy(), 2, sizeof(SaxpyParams), {{0, local_size}}};
+  return {"runtime_saxpy", shaders::vulkan_test::runtime_saxpy(), 2, sizeof(SaxpyParams), {{0, local_size}}};
 }
 
 PipelineDesc mirror_desc(float scale) {
   return {"runtime_mirror",
-          shaders::runtime_mirror(),
+          shaders::vulkan_test::runtime_mirror(),
           2,
           sizeof(MirrorParams),
           {{0, kLocalSize}, {1, scale}}};
@@ -175,6 +175,22 @@ TEST(DeviceSelect, ListingMarksTheDefault) {
   std::string listing = format_device_list(devices);
   EXPECT_NE(listing.find("vulkan:0  fake 0  [cpu]\n"), std::string::npos) << listing;
   EXPECT_NE(listing.find("vulkan:1  fake 1  [discrete]  (default)"), std::string::npos) << listing;
+}
+
+TEST(DeviceSelect, ListingShowsSubgroupsAndFeatures) {
+  DeviceInfo with = fake_device(0, DeviceType::Discrete);
+  with.subgroup_size = 32;
+  with.subgroup_operations = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT;
+  with.subgroup_stages = VK_SHADER_STAGE_COMPUTE_BIT;
+  with.features.shader_int64 = true;
+  const DeviceInfo without = fake_device(1, DeviceType::Cpu);
+  std::string listing = format_device_list({with, without});
+  EXPECT_NE(listing.find("    subgroups: size 32, operations basic ballot, in compute yes\n    features: int64\n"),
+            std::string::npos)
+      << listing;
+  EXPECT_NE(listing.find("    subgroups: size 0, operations none, in compute no\n    features: none\n"),
+            std::string::npos)
+      << listing;
 }
 
 TEST(VulkanResult, NamesAndMessages) {
@@ -493,7 +509,7 @@ TEST_F(VulkanRuntime, PipelineCacheReturnsOnePipelinePerKey) {
   EXPECT_NE(&wider, &first);
   EXPECT_NE(wider.handle(), first.handle());
   EXPECT_NE(&ctx.pipeline(mirror_desc(0.5f)), &ctx.pipeline(mirror_desc(2.0f)));
-  std::vector<uint32_t> copy(shaders::runtime_saxpy().begin(), shaders::runtime_saxpy().end());
+  std::vector<uint32_t> copy(shaders::vulkan_test::runtime_saxpy().begin(), shaders::vulkan_test::runtime_saxpy().end());
   PipelineDesc same_code = saxpy_desc(64);
   same_code.spirv = copy;
   EXPECT_EQ(&ctx.pipeline(same_code), &first);
@@ -502,7 +518,7 @@ TEST_F(VulkanRuntime, PipelineCacheReturnsOnePipelinePerKey) {
 TEST_F(VulkanRuntime, PipelineErrorsAreClear) {
   Context& ctx = context();
   PipelineDesc impostor = saxpy_desc(64);
-  impostor.spirv = shaders::runtime_mirror();
+  impostor.spirv = shaders::vulkan_test::runtime_mirror();
   ctx.pipeline(saxpy_desc(64));
   expect_error([&] { ctx.pipeline(impostor); },
                "two different shaders are both named 'runtime_saxpy'");
