@@ -1,5 +1,6 @@
 # Device-independent core, one folder per layer:
 #   base/    what every layer uses (errors, sizes in messages): kpe_base
+#   io/      source file formats read from a ByteReader (.npy)
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
 add_library(kpe_base STATIC
@@ -8,6 +9,8 @@ add_library(kpe_base STATIC
 target_link_libraries(kpe_base PUBLIC Threads::Threads)
 
 add_library(kpe_engine STATIC
+  io/byte_reader.cpp
+  io/npy.cpp
   kp/catalog.cpp
   kp/extract.cpp
   kp/extract_cpu.cpp

@@ -26,7 +26,9 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/atomic_output.cpp
   hdf5/chunk_filters.cpp
   hdf5/chunk_writer.cpp
+  hdf5/corpus_checks.cpp
   hdf5/corpus_file.cpp
+  hdf5/corpus_writer.cpp
   hdf5/file_info.cpp
   hdf5/h5.cpp
   hdf5/kp_file.cpp

@@ -24,7 +24,7 @@ void check_extractable(const MotionView& view, std::span<const std::string> name
     else
       message.append("#").append(std::to_string(n));
     message.append(": ").append(std::to_string(length)).append(" frame(s); Kinematic Phrases need at least 2");
-    throw Error(message);
+    throw InputError(message);
   }
 }
 

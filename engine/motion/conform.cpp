@@ -11,7 +11,7 @@ namespace kpe {
 UpAxis up_axis_from_id(std::string_view id) {
   if (id == "z" || id == "Z") return UpAxis::z;
   if (id == "y" || id == "Y") return UpAxis::y;
-  throw Error("unknown up_axis '" + std::string(id) + "' (expected z or y)");
+  throw InputError("unknown up_axis '" + std::string(id) + "' (expected z or y)");
 }
 
 double metres_per_unit(std::string_view units) {
@@ -19,11 +19,12 @@ double metres_per_unit(std::string_view units) {
   if (units == "cm") return 0.01;
   if (units == "mm") return 0.001;
   if (units == "in") return 0.0254;
-  throw Error("unknown units '" + std::string(units) + "' (expected m, cm, mm or in)");
+  throw InputError("unknown units '" + std::string(units) + "' (expected m, cm, mm or in)");
 }
 
 int64_t resampled_length(int64_t frames, double fps) {
-  if (!(fps > 0.0) || !std::isfinite(fps)) throw Error("fps " + std::to_string(fps) + " is not a positive number");
+  if (!(fps > 0.0) || !std::isfinite(fps))
+    throw InputError("fps " + std::to_string(fps) + " is not a positive number");
   if (frames <= 0) return 0;
   return static_cast<int64_t>(std::floor((frames - 1) * (30.0 / fps) + 1e-6)) + 1;
 }
@@ -75,8 +76,8 @@ void gather_scaled(const Skeleton& skeleton, const float* joints, int64_t frames
 void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
                   const SourceFormat& format, float* out) {
   if (!skeleton.accepts(num_joints))
-    throw Error("skeleton '" + skeleton.name + "' does not take " + std::to_string(num_joints) +
-                " joints per frame");
+    throw InputError("skeleton '" + skeleton.name + "' does not take " + std::to_string(num_joints) +
+                     " joints per frame");
   constexpr int kWidth = kNumJoints * 3;
   if (format.fps == kKpFps) {
     gather_scaled(skeleton, joints, frames, num_joints, format, out);

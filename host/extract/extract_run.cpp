@@ -34,7 +34,7 @@ struct ExtractedBatch {
 constexpr int64_t kBatchesInFlight = 5;
 
 int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) {
-  const double source_per_kp = reader.format().fps / kKpFps;
+  const double source_per_kp = reader.max_fps() / kKpFps;
   const double bytes_per_frame = source_per_kp * reader.num_joints() * 3 * sizeof(float) +
                                  kNumJoints * 3 * sizeof(float) + kNumPhrases +
                                  (request.indicators ? kNumPhrases * sizeof(float) : 0);

@@ -31,16 +31,16 @@ void check_folder(const std::string& path) {
   const fs::path folder = folder_of(path);
   std::error_code ec;
   if (!fs::exists(folder, ec))
-    throw Error(path + ": folder '" + folder.string() + "' does not exist");
+    throw OutputError(path + ": folder '" + folder.string() + "' does not exist");
   if (!fs::is_directory(folder, ec))
-    throw Error(path + ": '" + folder.string() + "' is not a folder");
+    throw OutputError(path + ": '" + folder.string() + "' is not a folder");
   if (access(folder.c_str(), W_OK | X_OK) != 0)
-    throw Error(path + ": cannot write in folder '" + folder.string() + "' (" +
-                std::strerror(errno) + ")");
+    throw OutputError(path + ": cannot write in folder '" + folder.string() + "' (" +
+                      std::strerror(errno) + ")");
 }
 
 [[noreturn]] void throw_exists(const std::string& path) {
-  throw Error(path + ": output exists (use --force to overwrite)");
+  throw OutputError(path + ": output exists (use --force to overwrite)");
 }
 
 }  // namespace
@@ -48,7 +48,7 @@ void check_folder(const std::string& path) {
 AtomicOutput::AtomicOutput(std::string final_path, bool force)
     : final_path_(std::move(final_path)), force_(force) {
   std::error_code ec;
-  if (fs::is_directory(final_path_, ec)) throw Error(final_path_ + ": is a folder");
+  if (fs::is_directory(final_path_, ec)) throw OutputError(final_path_ + ": is a folder");
   if (fs::exists(final_path_, ec) && !force_) throw_exists(final_path_);
   check_folder(final_path_);
   const fs::path final(final_path_);
@@ -80,8 +80,8 @@ void AtomicOutput::commit() {
     }
   }
   if (status != 0)
-    throw Error(final_path_ + ": cannot move the finished output into place (" +
-                std::strerror(errno) + ")");
+    throw OutputError(final_path_ + ": cannot move the finished output into place (" +
+                      std::strerror(errno) + ")");
   committed_ = true;
 }
 

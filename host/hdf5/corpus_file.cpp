@@ -1,36 +1,15 @@
 #include "host/hdf5/corpus_file.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstring>
 #include <sstream>
 
 #include "engine/base/error.h"
-#include "host/hdf5/atomic_output.h"
+#include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/sequence_offsets.h"
 
 namespace kpe {
 namespace {
-
-// Frames per /joints chunk when a corpus is written compressed.
-constexpr hsize_t kCorpusChunkFrames = 4096;
-
-// Runs `f`, prefixing the message of an engine error with the file and item.
-template <class F>
-decltype(auto) naming_item(const std::string& context, const std::string& item, F&& f) {
-  try {
-    return f();
-  } catch (const Error& e) {
-    throw Error(context + ": " + item + ": " + e.what());
-  }
-}
-
-std::string joined(const std::vector<int>& values) {
-  std::string out;
-  for (int v : values) out += (out.empty() ? "" : " or ") + std::to_string(v);
-  return out;
-}
 
 std::string shape_text(const std::vector<hsize_t>& shape) {
   std::ostringstream out;
@@ -40,60 +19,20 @@ std::string shape_text(const std::vector<hsize_t>& shape) {
   return out.str();
 }
 
-void check_fps(const std::string& context, double fps) {
-  if (!(fps > 0) || !std::isfinite(fps)) {
-    std::ostringstream value;
-    value << fps;
-    throw Error(context + ": attribute 'fps' must be a positive number, not " + value.str());
-  }
-}
-
-void check_joint_count(const std::string& context, const Skeleton& skeleton, int64_t joints) {
-  if (!skeleton.accepts(static_cast<int>(joints)))
-    throw Error(context + ": dataset '/joints' has " + std::to_string(joints) +
-                " joints per frame, which skeleton '" + skeleton.name + "' does not take (it takes " +
-                joined(skeleton.joint_counts) + ")");
-}
-
-void check_texts(const std::string& context, size_t texts, size_t names) {
-  if (texts != 0 && texts != names)
-    throw Error(context + ": dataset '/texts' has " + std::to_string(texts) +
-                " entries but '/names' has " + std::to_string(names));
-}
-
-// Index of the first NaN or infinity, or values.size(). Tests the exponent
-// bits in blocks, which vectorises, and looks closer only at a bad block.
-size_t first_non_finite(std::span<const float> values) {
-  constexpr size_t kBlock = 4096;
-  for (size_t start = 0; start < values.size(); start += kBlock) {
-    const size_t end = std::min(values.size(), start + kBlock);
-    uint32_t bad = 0;
-    for (size_t i = start; i < end; ++i) {
-      uint32_t bits;
-      std::memcpy(&bits, &values[i], sizeof bits);
-      bad |= (bits & 0x7f800000u) == 0x7f800000u;
-    }
-    if (bad)
-      for (size_t i = start; i < end; ++i)
-        if (!std::isfinite(values[i])) return i;
-  }
-  return values.size();
-}
-
 H5Handle open_joints(hid_t file, const std::string& context, const Skeleton& skeleton,
                      int& num_joints, int64_t& frames) {
-  if (!has_link(file, "joints")) throw Error(context + ": missing dataset '/joints'");
+  if (!has_link(file, "joints")) throw InputError(context + ": missing dataset '/joints'");
   H5Handle joints = checked_h5(H5Dopen2(file, "joints", H5P_DEFAULT), context,
-                               "cannot open dataset '/joints'");
+                               "cannot open dataset '/joints'", ErrorCategory::input);
   const H5Handle type(H5Dget_type(joints.get()));
   const size_t bytes = H5Tget_size(type.get());
   if (H5Tget_class(type.get()) != H5T_FLOAT || (bytes != 4 && bytes != 8))
-    throw Error(context + ": dataset '/joints' must be float32 or float64, not " +
-                type_description(type.get()));
+    throw InputError(context + ": dataset '/joints' must be float32 or float64, not " +
+                     type_description(type.get()));
   const std::vector<hsize_t> shape = dataset_shape(joints.get());
   if (shape.size() != 3 || shape[2] != 3)
-    throw Error(context + ": dataset '/joints' must have shape [frames, joints, 3], not " +
-                shape_text(shape));
+    throw InputError(context + ": dataset '/joints' must have shape [frames, joints, 3], not " +
+                     shape_text(shape));
   check_joint_count(context, skeleton, static_cast<int64_t>(shape[1]));
   num_joints = static_cast<int>(shape[1]);
   frames = static_cast<int64_t>(shape[0]);
@@ -112,45 +51,6 @@ SourceFormat read_format(hid_t file, const std::string& context) {
   return format;
 }
 
-// --- Writing ---
-
-int64_t checked_frame_count(const std::string& path, const CorpusData& data) {
-  const Skeleton& skeleton =
-      naming_item(path, "skeleton", [&]() -> const Skeleton& { return skeleton_by_name(data.skeleton); });
-  check_joint_count(path, skeleton, data.num_joints);
-  check_fps(path, data.fps);
-  naming_item(path, "up_axis", [&] { return up_axis_from_id(data.up_axis); });
-  naming_item(path, "units", [&] { return metres_per_unit(data.units); });
-  const size_t frame_floats = static_cast<size_t>(data.num_joints) * 3;
-  if (data.joints.size() % frame_floats != 0)
-    throw Error(path + ": joint array is not a whole number of frames of " +
-                std::to_string(data.num_joints) + " x 3 floats");
-  const auto frames = static_cast<int64_t>(data.joints.size() / frame_floats);
-  check_sequence_offsets(path, data.offsets, data.names, frames, "/joints", 2);
-  check_texts(path, data.texts.size(), data.names.size());
-  return frames;
-}
-
-void write_joints(hid_t file, const CorpusData& data, int64_t frames, int gzip_level,
-                  const std::string& context) {
-  const hsize_t dims[3] = {static_cast<hsize_t>(frames), static_cast<hsize_t>(data.num_joints), 3};
-  const H5Handle space(H5Screate_simple(3, dims, nullptr));
-  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-  if (gzip_level > 0 && frames > 0) {
-    const hsize_t chunk[3] = {std::min(dims[0], kCorpusChunkFrames), dims[1], 3};
-    H5Pset_chunk(dcpl.get(), 3, chunk);
-    H5Pset_deflate(dcpl.get(), static_cast<unsigned>(gzip_level));
-  }
-  const H5Handle joints =
-      checked_h5(H5Dcreate2(file, "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
-                            H5P_DEFAULT),
-                 context, "cannot create dataset '/joints'");
-  if (frames == 0) return;
-  check_h5(H5Dwrite(joints.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                    data.joints.data()),
-           context, "cannot write dataset '/joints'");
-}
-
 }  // namespace
 
 struct CorpusReader::Impl {
@@ -163,6 +63,11 @@ struct CorpusReader::Impl {
   std::vector<int64_t> offsets;
   std::vector<int64_t> kp_lengths;  // frames of each sequence at 30 fps
   std::vector<std::string> names, texts;
+  std::vector<double> fps;  // [N] from /fps, or empty
+  double max_fps = 0;
+
+  double fps_of(size_t n) const { return fps.empty() ? format.fps : fps[n]; }
+  void read_sequence_fps();
 
   void check_range(int64_t first, int64_t count) const;
   // Resampling can shorten a sequence below the 2 frames KP needs: refused
@@ -175,14 +80,19 @@ struct CorpusReader::Impl {
   void check_finite(std::span<const float> values, int64_t first_frame) const;
 };
 
+void CorpusReader::Impl::read_sequence_fps() {
+  max_fps = format.fps;
+  if (!has_link(file.get(), "fps")) return;
+  fps = read_float64_dataset(file.get(), "fps", path);
+  check_entry_count(path, "/fps", fps.size(), names.size());
+  for (size_t n = 0; n < fps.size(); ++n) check_sequence_fps(path, names[n], fps[n]);
+  max_fps = fps.empty() ? format.fps : *std::max_element(fps.begin(), fps.end());
+}
+
 void CorpusReader::Impl::set_kp_lengths() {
   kp_lengths.resize(names.size());
-  for (size_t n = 0; n < names.size(); ++n) {
-    kp_lengths[n] = resampled_length(offsets[n + 1] - offsets[n], format.fps);
-    if (kp_lengths[n] < 2)
-      throw Error(path + ": sequence '" + names[n] + "': " + std::to_string(kp_lengths[n]) +
-                  " frame(s) at 30 fps; Kinematic Phrases need at least 2");
-  }
+  for (size_t n = 0; n < names.size(); ++n)
+    kp_lengths[n] = checked_kp_length(path, names[n], offsets[n + 1] - offsets[n], fps_of(n));
 }
 
 void CorpusReader::Impl::check_range(int64_t first, int64_t count) const {
@@ -204,8 +114,10 @@ void CorpusReader::Impl::read_frames(int64_t first_frame, int64_t count) const {
   const H5Handle mem_space(H5Screate_simple(3, size, nullptr));
   check_h5(H5Dread(joints.get(), H5T_NATIVE_FLOAT, mem_space.get(), file_space.get(), H5P_DEFAULT,
                    source.data()),
-           path, "cannot read dataset '/joints' frames " + std::to_string(first_frame) + ".." +
-                     std::to_string(first_frame + count - 1));
+           path,
+           "cannot read dataset '/joints' frames " + std::to_string(first_frame) + ".." +
+               std::to_string(first_frame + count - 1),
+           ErrorCategory::input);
 }
 
 void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t first_frame) const {
@@ -214,8 +126,7 @@ void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t fir
   const int64_t frame = first_frame + static_cast<int64_t>(bad / (num_joints * 3));
   const int64_t joint = static_cast<int64_t>(bad / 3) % num_joints;
   const size_t n = std::upper_bound(offsets.begin(), offsets.end(), frame) - offsets.begin() - 1;
-  throw Error(path + ": sequence '" + names[n] + "' frame " + std::to_string(frame - offsets[n]) +
-              " joint " + std::to_string(joint) + ": non-finite coordinate");
+  throw_non_finite(path, names[n], frame - offsets[n], joint);
 }
 
 CorpusReader::CorpusReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -236,9 +147,10 @@ CorpusReader CorpusReader::open(const std::string& path) {
   c->joints = open_joints(file, path, *c->skeleton, c->num_joints, c->frames);
   c->names = read_string_dataset(file, "names", path);
   if (has_link(file, "texts")) c->texts = read_string_dataset(file, "texts", path);
-  check_texts(path, c->texts.size(), c->names.size());
+  if (!c->texts.empty()) check_entry_count(path, "/texts", c->texts.size(), c->names.size());
   c->offsets = read_int64_dataset(file, "offsets", path);
   check_sequence_offsets(path, c->offsets, c->names, c->frames, "/joints", 2);
+  c->read_sequence_fps();
   c->set_kp_lengths();
   return CorpusReader(std::move(c));
 }
@@ -246,6 +158,14 @@ CorpusReader CorpusReader::open(const std::string& path) {
 const std::string& CorpusReader::path() const { return impl_->path; }
 const Skeleton& CorpusReader::skeleton() const { return *impl_->skeleton; }
 const SourceFormat& CorpusReader::format() const { return impl_->format; }
+const std::vector<double>& CorpusReader::sequence_fps() const { return impl_->fps; }
+double CorpusReader::max_fps() const { return impl_->max_fps; }
+
+SourceFormat CorpusReader::sequence_format(int64_t n) const {
+  SourceFormat format = impl_->format;
+  format.fps = impl_->fps_of(static_cast<size_t>(n));
+  return format;
+}
 int CorpusReader::num_joints() const { return impl_->num_joints; }
 int64_t CorpusReader::sequences() const { return static_cast<int64_t>(impl_->names.size()); }
 int64_t CorpusReader::source_frames() const { return impl_->frames; }
@@ -282,33 +202,13 @@ void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch) c
   for (int64_t n = first; n < first + count; ++n) {
     const float* joints = c.source.data() + (c.offsets[n] - first_frame) * c.num_joints * 3;
     const int64_t frames = c.offsets[n + 1] - c.offsets[n];
-    conform_into(*c.skeleton, joints, frames, c.num_joints, c.format,
+    conform_into(*c.skeleton, joints, frames, c.num_joints, sequence_format(n),
                  batch.joints.data() + batch.offsets.back() * kNumJoints * 3);
     batch.offsets.push_back(batch.offsets.back() + c.kp_lengths[n]);
   }
   batch.names.assign(c.names.begin() + first, c.names.begin() + first + count);
   batch.texts.clear();
   if (!c.texts.empty()) batch.texts.assign(c.texts.begin() + first, c.texts.begin() + first + count);
-}
-
-void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level) {
-  const int64_t frames = checked_frame_count(path, data);
-  AtomicOutput output(path, force);
-  {
-    Hdf5Lock lock;
-    H5Handle file = create_hdf5_file(output.temp_path(), path);
-    write_joints(file.get(), data, frames, gzip_level, path);
-    write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64,
-                         data.offsets.data(), data.offsets.size(), path);
-    write_string_dataset(file.get(), "names", data.names, path);
-    if (!data.texts.empty()) write_string_dataset(file.get(), "texts", data.texts, path);
-    write_string_attribute(file.get(), "skeleton", data.skeleton, path);
-    write_double_attribute(file.get(), "fps", data.fps, path);
-    write_string_attribute(file.get(), "up_axis", data.up_axis, path);
-    write_string_attribute(file.get(), "units", data.units, path);
-    check_h5(H5Fclose(file.release()), path, "cannot finish writing the file");
-  }
-  output.commit();
 }
 
 }  // namespace kpe

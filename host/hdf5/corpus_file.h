@@ -6,8 +6,12 @@
 //   /offsets  any integer type [N + 1]       sequence n is frames offsets[n] .. offsets[n+1]-1
 //   /names    strings [N]                    variable (h5py's default) or fixed length
 //   /texts    strings [N]                    optional
+//   /fps      any number type [N]            optional: each sequence's frame rate,
+//                                            overriding the root attribute fps
 //   root attributes: skeleton (string, an engine skeleton name), fps (int or
 //   float), up_axis ("z" default, or "y"), units ("m" default, "cm", "mm", "in")
+//
+// Every problem found in a file is an InputError.
 #pragma once
 
 #include <cstdint>
@@ -26,8 +30,9 @@ class CorpusReader {
  public:
   // Checks that the file is readable HDF5, that every required dataset and
   // attribute is there with the right shape and type, that the skeleton
-  // accepts J joints and that offsets run from 0 to F giving every sequence
-  // at least 2 frames. Errors name the file and the item.
+  // accepts J joints, that offsets run from 0 to F giving every sequence
+  // at least 2 frames (also at 30 fps) and that /fps, if present, holds N
+  // positive rates. Errors name the file and the item.
   static CorpusReader open(const std::string& path);
   ~CorpusReader();
   CorpusReader(CorpusReader&&) noexcept;
@@ -35,7 +40,16 @@ class CorpusReader {
 
   const std::string& path() const;
   const Skeleton& skeleton() const;
+  // Up axis and units of every sequence; fps is the root attribute, the rate
+  // of every sequence unless the file has /fps (then see sequence_format).
   const SourceFormat& format() const;
+  // [N] rates from /fps, or empty when every sequence is at format().fps.
+  const std::vector<double>& sequence_fps() const;
+  // The format of sequence n, at its own rate: what read() conforms it from.
+  SourceFormat sequence_format(int64_t n) const;
+  // The highest rate of any sequence: the most source frames per 30 fps
+  // frame, for sizing the memory of a batch (format().fps without /fps).
+  double max_fps() const;
   int num_joints() const;  // J
   int64_t sequences() const;
   int64_t source_frames() const;  // F
@@ -74,13 +88,15 @@ struct CorpusData {
   std::vector<int64_t> offsets{0};  // [N + 1]
   std::vector<std::string> names;   // [N]
   std::vector<std::string> texts;   // empty, or [N]
+  std::vector<double> sequence_fps; // empty, or [N] written as /fps
 };
 
-// Writes a corpus file atomically (see AtomicOutput). The data is checked as
-// CorpusReader::open would before anything is written. /joints is stored
-// contiguous and uncompressed unless gzip_level > 0 (chunked, zlib at that
-// level): reading speed matters more than size for corpora, and HDF5
-// inflates on one thread.
+// Writes a corpus file atomically through CorpusWriter (corpus_writer.h,
+// where it is defined). The data is checked as CorpusReader::open would
+// before any of it is written. /joints is stored contiguous and uncompressed
+// unless gzip_level > 0 (chunks of 4,096 frames, zlib at that level):
+// reading speed matters more than size for corpora, and HDF5 inflates on one
+// thread.
 void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0);
 
 }  // namespace kpe

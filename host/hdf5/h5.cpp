@@ -57,14 +57,14 @@ using RawRead = std::function<herr_t(hid_t mem_type, void* buffer)>;
 std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRead& read,
                                       const std::string& context, const std::string& item) {
   if (H5Tget_class(file_type) != H5T_STRING)
-    throw Error(context + ": " + item + " must hold strings, not " + type_description(file_type));
+    throw InputError(context + ": " + item + " must hold strings, not " + type_description(file_type));
   std::vector<std::string> out;
   if (count == 0) return out;
   const H5Handle mem_type = string_memory_type(file_type);
   out.reserve(count);
   if (H5Tis_variable_str(file_type) > 0) {
     std::vector<char*> pointers(count, nullptr);
-    check_h5(read(mem_type.get(), pointers.data()), context, "cannot read " + item);
+    check_h5(read(mem_type.get(), pointers.data()), context, "cannot read " + item, ErrorCategory::input);
     for (char* p : pointers) {
       out.emplace_back(p ? p : "");
       H5free_memory(p);
@@ -72,7 +72,7 @@ std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRe
   } else {
     const size_t size = H5Tget_size(file_type);
     std::vector<char> chars(size * count);
-    check_h5(read(mem_type.get(), chars.data()), context, "cannot read " + item);
+    check_h5(read(mem_type.get(), chars.data()), context, "cannot read " + item, ErrorCategory::input);
     for (size_t i = 0; i < count; ++i)
       out.push_back(trim_fixed(chars.data() + i * size, size, H5Tget_strpad(file_type)));
   }
@@ -80,24 +80,42 @@ std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRe
 }
 
 H5Handle open_attribute(hid_t obj, const std::string& name, const std::string& context) {
-  if (!has_attribute(obj, name)) throw Error(context + ": missing attribute '" + name + "'");
+  if (!has_attribute(obj, name)) throw InputError(context + ": missing attribute '" + name + "'");
   return checked_h5(H5Aopen(obj, name.c_str(), H5P_DEFAULT), context,
-                    "cannot open attribute '" + name + "'");
+                    "cannot open attribute '" + name + "'", ErrorCategory::input);
 }
 
 void require_single_value(hid_t attribute, const std::string& name, const std::string& context) {
   const H5Handle space(H5Aget_space(attribute));
   if (H5Sget_simple_extent_npoints(space.get()) != 1)
-    throw Error(context + ": attribute '" + name + "' must hold a single value");
+    throw InputError(context + ": attribute '" + name + "' must hold a single value");
 }
 
 H5Handle open_rank1_dataset(hid_t loc, const std::string& name, const std::string& context) {
-  if (!has_link(loc, name)) throw Error(context + ": missing dataset '/" + name + "'");
+  if (!has_link(loc, name)) throw InputError(context + ": missing dataset '/" + name + "'");
   H5Handle dataset = checked_h5(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), context,
-                                "cannot open dataset '/" + name + "'");
+                                "cannot open dataset '/" + name + "'", ErrorCategory::input);
   if (dataset_shape(dataset.get()).size() != 1)
-    throw Error(context + ": dataset '/" + name + "' must be one-dimensional");
+    throw InputError(context + ": dataset '/" + name + "' must be one-dimensional");
   return dataset;
+}
+
+// A whole rank-1 dataset of integers (or, if `reals`, any numbers), which
+// HDF5 converts to `mem_type`.
+template <class T>
+std::vector<T> read_numbers(hid_t loc, const std::string& name, const std::string& context,
+                            hid_t mem_type, bool reals) {
+  const H5Handle dataset = open_rank1_dataset(loc, name, context);
+  const H5Handle type(H5Dget_type(dataset.get()));
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls != H5T_INTEGER && !(reals && cls == H5T_FLOAT))
+    throw InputError(context + ": dataset '/" + name + "' must hold " +
+                     (reals ? "numbers" : "integers") + ", not " + type_description(type.get()));
+  std::vector<T> values(dataset_shape(dataset.get())[0]);
+  if (values.empty()) return values;
+  check_h5(H5Dread(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+           context, "cannot read dataset '/" + name + "'", ErrorCategory::input);
+  return values;
 }
 
 }  // namespace
@@ -159,26 +177,38 @@ std::string hdf5_error_detail() {
   return detail.empty() ? "unknown HDF5 error" : detail;
 }
 
-void check_h5(herr_t status, const std::string& context, const std::string& what) {
-  if (status < 0) throw Error(context + ": " + what + " (" + hdf5_error_detail() + ")");
+void throw_error(ErrorCategory category, const std::string& message) {
+  switch (category) {
+    case ErrorCategory::input: throw InputError(message);
+    case ErrorCategory::output: throw OutputError(message);
+    case ErrorCategory::device: throw DeviceError(message);
+    case ErrorCategory::usage: break;
+  }
+  throw Error(message);
 }
 
-H5Handle checked_h5(hid_t id, const std::string& context, const std::string& what) {
-  if (id < 0) throw Error(context + ": " + what + " (" + hdf5_error_detail() + ")");
+void check_h5(herr_t status, const std::string& context, const std::string& what,
+              ErrorCategory category) {
+  if (status < 0) throw_error(category, context + ": " + what + " (" + hdf5_error_detail() + ")");
+}
+
+H5Handle checked_h5(hid_t id, const std::string& context, const std::string& what,
+                    ErrorCategory category) {
+  if (id < 0) throw_error(category, context + ": " + what + " (" + hdf5_error_detail() + ")");
   return H5Handle(id);
 }
 
 H5Handle open_hdf5_file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, not a file");
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a file");
   if (access(path.c_str(), R_OK) != 0)
-    throw Error(path + ": cannot read (" + std::strerror(errno) + ")");
+    throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
-  if (is_hdf5 < 0) throw Error(path + ": cannot read (" + hdf5_error_detail() + ")");
-  if (is_hdf5 == 0) throw Error(path + ": not an HDF5 file");
+  if (is_hdf5 < 0) throw InputError(path + ": cannot read (" + hdf5_error_detail() + ")");
+  if (is_hdf5 == 0) throw InputError(path + ": not an HDF5 file");
   return checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
-                    "cannot open the HDF5 file, it is truncated or damaged");
+                    "cannot open the HDF5 file, it is truncated or damaged", ErrorCategory::input);
 }
 
 H5Handle create_hdf5_file(const std::string& path, const std::string& context) {
@@ -266,11 +296,11 @@ double read_number_attribute(hid_t obj, const std::string& name, const std::stri
   const H5Handle type(H5Aget_type(attribute.get()));
   const H5T_class_t cls = H5Tget_class(type.get());
   if (cls != H5T_INTEGER && cls != H5T_FLOAT)
-    throw Error(context + ": attribute '" + name + "' must be a number, not " +
-                type_description(type.get()));
+    throw InputError(context + ": attribute '" + name + "' must be a number, not " +
+                     type_description(type.get()));
   double value = 0;
   check_h5(H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value), context,
-           "cannot read attribute '" + name + "'");
+           "cannot read attribute '" + name + "'", ErrorCategory::input);
   return value;
 }
 
@@ -307,7 +337,7 @@ std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
   return read_strings(type.get(), count, read, context, "dataset '/" + name + "'");
 }
 
-void write_string_dataset(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+void write_string_dataset(hid_t loc, const std::string& name, std::span<const std::string> values,
                           const std::string& context) {
   std::vector<const char*> pointers;
   pointers.reserve(values.size());
@@ -329,16 +359,12 @@ void write_vector_dataset(hid_t loc, const std::string& name, hid_t file_type, h
 
 std::vector<int64_t> read_int64_dataset(hid_t loc, const std::string& name,
                                         const std::string& context) {
-  const H5Handle dataset = open_rank1_dataset(loc, name, context);
-  const H5Handle type(H5Dget_type(dataset.get()));
-  if (H5Tget_class(type.get()) != H5T_INTEGER)
-    throw Error(context + ": dataset '/" + name + "' must hold integers, not " +
-                type_description(type.get()));
-  std::vector<int64_t> values(dataset_shape(dataset.get())[0]);
-  if (values.empty()) return values;
-  check_h5(H5Dread(dataset.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-           context, "cannot read dataset '/" + name + "'");
-  return values;
+  return read_numbers<int64_t>(loc, name, context, H5T_NATIVE_INT64, false);
+}
+
+std::vector<double> read_float64_dataset(hid_t loc, const std::string& name,
+                                         const std::string& context) {
+  return read_numbers<double>(loc, name, context, H5T_NATIVE_DOUBLE, true);
 }
 
 }  // namespace kpe

@@ -13,8 +13,11 @@
 #include <cstdint>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
+
+#include "engine/base/error.h"
 
 namespace kpe {
 
@@ -60,16 +63,23 @@ class H5Handle {
 // ..."), then clears the stack; "unknown HDF5 error" when it is empty.
 std::string hdf5_error_detail();
 
-// Throws kpe::Error("CONTEXT: WHAT (HDF5 DETAIL)") when status < 0.
-void check_h5(herr_t status, const std::string& context, const std::string& what);
+// Throws the Error subclass of `category` (InputError, OutputError, ...), so
+// that callers can catch by type whatever category a layer decided on.
+[[noreturn]] void throw_error(ErrorCategory category, const std::string& message);
+
+// Throws "CONTEXT: WHAT (HDF5 DETAIL)" when status < 0, as an OutputError
+// unless the call read an input (ErrorCategory::input).
+void check_h5(herr_t status, const std::string& context, const std::string& what,
+              ErrorCategory category = ErrorCategory::output);
 // Wraps id in a handle; throws like check_h5 when it is negative.
-H5Handle checked_h5(hid_t id, const std::string& context, const std::string& what);
+H5Handle checked_h5(hid_t id, const std::string& context, const std::string& what,
+                    ErrorCategory category = ErrorCategory::output);
 
 // --- Files (caller holds the lock) ---
 
-// Opens an existing HDF5 file read-only. Errors say whether the path is
-// missing, a folder, unreadable, not HDF5, or HDF5 that cannot be opened
-// (truncated or damaged).
+// Opens an existing HDF5 file read-only. Errors (InputError) say whether the
+// path is missing, a folder, unreadable, not HDF5, or HDF5 that cannot be
+// opened (truncated or damaged).
 H5Handle open_hdf5_file(const std::string& path);
 // Creates a new file at `path`, failing if it exists.
 H5Handle create_hdf5_file(const std::string& path, const std::string& context);
@@ -86,6 +96,7 @@ std::vector<std::string> dataset_filters(hid_t dataset);
 std::string type_description(hid_t type);
 
 // --- Attributes (caller holds the lock; `context` names the file) ---
+// Readers throw InputError, writers OutputError.
 
 // Reads a scalar or one-element string attribute, variable or fixed length.
 std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context);
@@ -106,7 +117,7 @@ void write_double_attribute(hid_t obj, const std::string& name, double value,
 std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
                                              const std::string& context);
 // Writes a rank-1 variable-length UTF-8 string dataset.
-void write_string_dataset(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+void write_string_dataset(hid_t loc, const std::string& name, std::span<const std::string> values,
                           const std::string& context);
 
 // --- Numeric datasets (caller holds the lock) ---
@@ -118,5 +129,8 @@ void write_vector_dataset(hid_t loc, const std::string& name, hid_t file_type, h
 // Reads a whole rank-1 integer dataset as int64 (HDF5 converts the type).
 std::vector<int64_t> read_int64_dataset(hid_t loc, const std::string& name,
                                         const std::string& context);
+// Reads a whole rank-1 integer or floating-point dataset as float64.
+std::vector<double> read_float64_dataset(hid_t loc, const std::string& name,
+                                         const std::string& context);
 
 }  // namespace kpe

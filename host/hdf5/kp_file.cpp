@@ -129,7 +129,7 @@ H5Handle open_row_dataset(hid_t file, const char* name, const std::string& conte
   const H5Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
   H5Pset_chunk_cache(dapl.get(), 1021, kReadCacheBytes, 1.0);
   return checked_h5(H5Dopen2(file, name, dapl.get()), context,
-                    std::string("cannot open dataset '/") + name + "'");
+                    std::string("cannot open dataset '/") + name + "'", ErrorCategory::input);
 }
 
 // Checks that `dataset` holds [frames, width] values of `cls` and `bytes`.
@@ -139,11 +139,11 @@ std::vector<hsize_t> check_row_dataset(hid_t dataset, const char* name, H5T_clas
   const H5Handle type(H5Dget_type(dataset));
   const bool signed_ok = cls != H5T_INTEGER || H5Tget_sign(type.get()) == H5T_SGN_2;
   if (H5Tget_class(type.get()) != cls || H5Tget_size(type.get()) != bytes || !signed_ok)
-    throw Error(context + ": dataset '/" + name + "' must be " + expected + ", not " +
-                type_description(type.get()));
+    throw InputError(context + ": dataset '/" + name + "' must be " + expected + ", not " +
+                     type_description(type.get()));
   const std::vector<hsize_t> shape = dataset_shape(dataset);
   if (shape.size() != 2)
-    throw Error(context + ": dataset '/" + name + "' must have shape [frames, phrases]");
+    throw InputError(context + ": dataset '/" + name + "' must have shape [frames, phrases]");
   return shape;
 }
 
@@ -181,7 +181,8 @@ void read_rows(hid_t dataset, hid_t mem_type, int64_t first, int64_t count, int6
   const H5Handle mem_space(H5Screate_simple(2, size, nullptr));
   check_h5(H5Dread(dataset, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, out), context,
            std::string("cannot read dataset '/") + name + "' rows " + std::to_string(first) +
-               ".." + std::to_string(first + count - 1));
+               ".." + std::to_string(first + count - 1),
+           ErrorCategory::input);
 }
 
 }  // namespace
@@ -379,7 +380,7 @@ KpReader KpReader::open(const std::string& path) {
   r->path = path;
   Hdf5Lock lock;
   r->file = open_hdf5_file(path);
-  if (!has_link(r->file.get(), "kp")) throw Error(path + ": missing dataset '/kp' (not a KP file)");
+  if (!has_link(r->file.get(), "kp")) throw InputError(path + ": missing dataset '/kp' (not a KP file)");
   r->header = read_header(r->file.get(), path);
   r->fps = read_number_attribute(r->file.get(), "fps", path);
   r->kp = open_row_dataset(r->file.get(), "kp", path);
@@ -387,13 +388,13 @@ KpReader KpReader::open(const std::string& path) {
   r->frames = static_cast<int64_t>(shape[0]);
   const size_t width = shape[1];
   if (r->header.phrases.size() != width || r->header.available.size() != width)
-    throw Error(path + ": dataset '/kp' has " + std::to_string(width) + " columns but '/phrases' " +
-                std::to_string(r->header.phrases.size()) + " and '/available' " +
-                std::to_string(r->header.available.size()) + " entries");
+    throw InputError(path + ": dataset '/kp' has " + std::to_string(width) + " columns but '/phrases' " +
+                     std::to_string(r->header.phrases.size()) + " and '/available' " +
+                     std::to_string(r->header.available.size()) + " entries");
   if (has_link(r->file.get(), "indicators")) {
     r->indicators = open_row_dataset(r->file.get(), "indicators", path);
     if (check_row_dataset(r->indicators.get(), "indicators", H5T_FLOAT, 4, "float32", path) != shape)
-      throw Error(path + ": dataset '/indicators' does not have the shape of '/kp'");
+      throw InputError(path + ": dataset '/indicators' does not have the shape of '/kp'");
   }
   r->header.with_indicators = r->indicators.valid();
   r->header.compression = compression_of(r->kp.get());

@@ -8,28 +8,28 @@ void check_sequence_offsets(const std::string& context, std::span<const int64_t>
                             std::span<const std::string> names, int64_t frames,
                             const std::string& rows_item, int64_t min_frames) {
   if (offsets.empty())
-    throw Error(context + ": dataset '/offsets' is empty (it needs one entry more than '/names')");
+    throw InputError(context + ": dataset '/offsets' is empty (it needs one entry more than '/names')");
   const size_t sequences = offsets.size() - 1;
   if (names.size() != sequences)
-    throw Error(context + ": dataset '/names' has " + std::to_string(names.size()) +
-                " entries but '/offsets' describes " + std::to_string(sequences) + " sequences");
+    throw InputError(context + ": dataset '/names' has " + std::to_string(names.size()) +
+                     " entries but '/offsets' describes " + std::to_string(sequences) + " sequences");
   if (offsets.front() != 0)
-    throw Error(context + ": dataset '/offsets' must start at 0, not " +
-                std::to_string(offsets.front()));
+    throw InputError(context + ": dataset '/offsets' must start at 0, not " +
+                     std::to_string(offsets.front()));
   for (size_t n = 0; n < sequences; ++n) {
     const int64_t length = offsets[n + 1] - offsets[n];
     const std::string sequence = context + ": sequence '" + names[n] + "'";
     if (length < 0)
-      throw Error(sequence + ": dataset '/offsets' decreases (" + std::to_string(offsets[n]) +
-                  " then " + std::to_string(offsets[n + 1]) + ")");
+      throw InputError(sequence + ": dataset '/offsets' decreases (" + std::to_string(offsets[n]) +
+                       " then " + std::to_string(offsets[n + 1]) + ")");
     if (length < min_frames)
-      throw Error(sequence + " has " + std::to_string(length) + " frame" +
-                  (length == 1 ? "" : "s") + " (at least " + std::to_string(min_frames) +
-                  " needed)");
+      throw InputError(sequence + " has " + std::to_string(length) + " frame" +
+                       (length == 1 ? "" : "s") + " (at least " + std::to_string(min_frames) +
+                       " needed)");
   }
   if (offsets.back() != frames)
-    throw Error(context + ": dataset '/offsets' ends at " + std::to_string(offsets.back()) +
-                " but '" + rows_item + "' has " + std::to_string(frames) + " frames");
+    throw InputError(context + ": dataset '/offsets' ends at " + std::to_string(offsets.back()) +
+                     " but '" + rows_item + "' has " + std::to_string(frames) + " frames");
 }
 
 }  // namespace kpe

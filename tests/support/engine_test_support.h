@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -166,59 +165,6 @@ inline int class_of(double s, double threshold) {
 }
 
 inline constexpr kpe::Profile kProfiles[] = {kpe::Profile::paper, kpe::Profile::official};
-
-// A little-endian float32 C-order .npy file (format 1.x, 2.x or 3.x).
-struct NpyArray {
-  std::vector<int64_t> shape;
-  std::vector<float> data;
-};
-
-// Returns false (with a reason) for anything but '<f4', C order.
-inline bool read_npy_f32(const std::filesystem::path& path, NpyArray& out, std::string& why) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return why = "cannot open", false;
-  char magic[8];
-  if (!in.read(magic, 8) || std::string(magic, 6) != "\x93NUMPY") return why = "not .npy", false;
-  const int major = static_cast<unsigned char>(magic[6]);
-  uint32_t header_len = 0;
-  if (major == 1) {
-    unsigned char b[2];
-    in.read(reinterpret_cast<char*>(b), 2);
-    header_len = b[0] | (b[1] << 8);
-  } else {
-    unsigned char b[4];
-    in.read(reinterpret_cast<char*>(b), 4);
-    header_len = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<uint32_t>(b[3]) << 24);
-  }
-  std::string header(header_len, '\0');
-  if (!in.read(header.data(), header_len)) return why = "short header", false;
-  auto value_of = [&header](const std::string& key) -> std::string {
-    const size_t k = header.find("'" + key + "'");
-    if (k == std::string::npos) return {};
-    size_t v = header.find(':', k) + 1;
-    while (v < header.size() && header[v] == ' ') ++v;
-    if (header[v] == '(') return header.substr(v, header.find(')', v) - v + 1);
-    const size_t e = header.find_first_of(",}", v);
-    return header.substr(v, e - v);
-  };
-  if (value_of("descr") != "'<f4'") return why = "descr " + value_of("descr"), false;
-  if (value_of("fortran_order") != "False") return why = "fortran order", false;
-  const std::string shape = value_of("shape");
-  out.shape.clear();
-  int64_t count = 1;
-  for (size_t p = 1; p < shape.size();) {
-    while (p < shape.size() && !std::isdigit(static_cast<unsigned char>(shape[p]))) ++p;
-    if (p >= shape.size()) break;
-    size_t e = p;
-    while (e < shape.size() && std::isdigit(static_cast<unsigned char>(shape[e]))) ++e;
-    out.shape.push_back(std::stoll(shape.substr(p, e - p)));
-    count *= out.shape.back();
-    p = e;
-  }
-  out.data.resize(static_cast<size_t>(count));
-  if (!in.read(reinterpret_cast<char*>(out.data.data()), count * 4)) return why = "short data", false;
-  return true;
-}
 
 // The HumanML3D sample clips present under motion-samples/humanml3d.
 inline std::vector<std::filesystem::path> humanml3d_samples() {

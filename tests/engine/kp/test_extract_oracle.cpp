@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/npy.h"
 #include "engine/kp/catalog.h"
 #include "engine/motion/conform.h"
 #include "engine/kp/extract_cpu.h"
@@ -368,9 +369,7 @@ TEST(Oracle, Humanml3dClips) {
   const kpe::Skeleton& skeleton = kpe::skeleton_by_name("humanml3d");
   kpe::MotionBatch batch;
   for (const auto& path : samples) {
-    kpe_test::NpyArray npy;
-    std::string why;
-    ASSERT_TRUE(kpe_test::read_npy_f32(path, npy, why)) << path << ": " << why;
+    const auto npy = kpe::read_npy_file<float>(path.string());
     ASSERT_EQ(npy.shape.size(), 3u);
     ASSERT_EQ(npy.shape[1], 22);
     ASSERT_EQ(npy.shape[2], 3);

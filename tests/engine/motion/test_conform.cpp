@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/npy.h"
 #include "engine/motion/conform.h"
 #include "engine/base/error.h"
 #include "engine/motion/skeleton.h"
@@ -343,9 +344,7 @@ TEST(Conform, RealHumanml3dClip) {
   if (samples.empty()) GTEST_SKIP() << "no humanml3d samples under " << kpe_test::shared_dir();
   for (const auto& path : samples) {
     SCOPED_TRACE(path.string());
-    kpe_test::NpyArray npy;
-    std::string why;
-    ASSERT_TRUE(kpe_test::read_npy_f32(path, npy, why)) << why;
+    const auto npy = kpe::read_npy_file<float>(path.string());
     ASSERT_EQ(npy.shape.size(), 3u);
     ASSERT_EQ(npy.shape[1], 22);
     ASSERT_EQ(npy.shape[2], 3);

@@ -1,0 +1,249 @@
+#include "host/hdf5/corpus_writer.h"
+
+#include <algorithm>
+
+#include "engine/base/error.h"
+#include "engine/motion/conform.h"
+#include "engine/motion/skeleton.h"
+#include "host/hdf5/atomic_output.h"
+#include "host/hdf5/corpus_checks.h"
+#include "host/hdf5/corpus_file.h"
+#include "host/hdf5/h5.h"
+#include "host/hdf5/sequence_offsets.h"
+
+namespace kpe {
+namespace {
+
+void check_header(const std::string& path, const CorpusHeader& header) {
+  const Skeleton& skeleton = naming_item(
+      path, "skeleton", [&]() -> const Skeleton& { return skeleton_by_name(header.skeleton); });
+  check_joint_count(path, skeleton, header.num_joints);
+  check_fps(path, header.fps);
+  naming_item(path, "up_axis", [&] { return up_axis_from_id(header.up_axis); });
+  naming_item(path, "units", [&] { return metres_per_unit(header.units); });
+}
+
+H5Handle create_joints(hid_t file, const CorpusLayout& layout, int num_joints,
+                       const std::string& context) {
+  const bool fixed = layout.total_frames >= 0;
+  const hsize_t frames = fixed ? static_cast<hsize_t>(layout.total_frames) : 0;
+  const hsize_t joints = static_cast<hsize_t>(num_joints);
+  const hsize_t dims[3] = {frames, joints, 3};
+  const hsize_t max_dims[3] = {fixed ? frames : H5S_UNLIMITED, joints, 3};
+  const H5Handle space(H5Screate_simple(3, dims, max_dims));
+  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  // HDF5 cannot chunk an empty fixed-size dataset; it needs no chunks.
+  if (!fixed || (layout.gzip_level > 0 && frames > 0)) {
+    const hsize_t chunk_frames = static_cast<hsize_t>(layout.chunk_frames);
+    const hsize_t chunk[3] = {fixed ? std::min(frames, chunk_frames) : chunk_frames, joints, 3};
+    H5Pset_chunk(dcpl.get(), 3, chunk);
+    if (layout.gzip_level > 0) H5Pset_deflate(dcpl.get(), static_cast<unsigned>(layout.gzip_level));
+  }
+  return checked_h5(H5Dcreate2(file, "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
+                               dcpl.get(), H5P_DEFAULT),
+                    context, "cannot create dataset '/joints'");
+}
+
+// The per-sequence datasets; empty texts or fps are not written.
+struct SequenceTables {
+  std::span<const int64_t> offsets;
+  std::span<const std::string> names, texts;
+  std::span<const double> fps;
+};
+
+// Everything after /joints: the per-sequence datasets and the root
+// attributes; then closes the file.
+void finish_corpus_file(H5Handle& file, const std::string& path, const CorpusHeader& header,
+                        const SequenceTables& tables) {
+  const hid_t f = file.get();
+  write_vector_dataset(f, "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, tables.offsets.data(),
+                       tables.offsets.size(), path);
+  write_string_dataset(f, "names", tables.names, path);
+  if (!tables.texts.empty()) write_string_dataset(f, "texts", tables.texts, path);
+  if (!tables.fps.empty())
+    write_vector_dataset(f, "fps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, tables.fps.data(),
+                         tables.fps.size(), path);
+  write_string_attribute(f, "skeleton", header.skeleton, path);
+  write_double_attribute(f, "fps", header.fps, path);
+  write_string_attribute(f, "up_axis", header.up_axis, path);
+  write_string_attribute(f, "units", header.units, path);
+  check_h5(H5Fclose(file.release()), path, "cannot finish writing the file");
+}
+
+}  // namespace
+
+struct CorpusWriter::Impl {
+  Impl(const std::string& path, const CorpusHeader& header, bool force, const CorpusLayout& layout)
+      : path(path), header(header), layout(layout), output(path, force) {}
+
+  std::string path;
+  CorpusHeader header;
+  CorpusLayout layout;
+  // Declared before the handles: they close before the temporary file of an
+  // uncommitted output is removed.
+  AtomicOutput output;
+  H5Handle file, joints;
+  std::vector<float> buffer;  // [buffered frames, J, 3], at most layout.chunk_frames frames
+  int64_t written = 0;        // frames in /joints
+  std::vector<int64_t> offsets{0};
+  std::vector<std::string> names, texts;
+  std::vector<double> fps;
+  bool any_text = false, any_fps = false, committed = false;
+
+  size_t frame_floats() const { return static_cast<size_t>(header.num_joints) * 3; }
+  int64_t buffered() const { return static_cast<int64_t>(buffer.size() / frame_floats()); }
+  void check_sequence(const std::string& name, std::span<const float> joints, double rate) const;
+  void buffer_frames(std::span<const float> joints);
+  void flush();
+};
+
+void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const float> values,
+                                        double rate) const {
+  if (values.size() % frame_floats() != 0)
+    throw InputError(path + ": sequence '" + name + "': " + std::to_string(values.size()) +
+                     " coordinates are not a whole number of frames of " +
+                     std::to_string(header.num_joints) + " x 3");
+  const auto frames = static_cast<int64_t>(values.size() / frame_floats());
+  const int64_t range[2] = {0, frames};
+  check_sequence_offsets(path, range, std::span(&name, 1), frames, "/joints", 2);
+  checked_kp_length(path, name, frames, rate);
+  const size_t bad = first_non_finite(values);
+  if (bad != values.size())
+    throw_non_finite(path, name, static_cast<int64_t>(bad / frame_floats()),
+                     static_cast<int64_t>(bad / 3) % header.num_joints);
+  if (layout.total_frames >= 0 && offsets.back() + frames > layout.total_frames)
+    throw Error(path + ": sequence '" + name + "' goes past the " +
+                std::to_string(layout.total_frames) + " frames the writer was opened for");
+}
+
+void CorpusWriter::Impl::buffer_frames(std::span<const float> values) {
+  const size_t capacity = static_cast<size_t>(layout.chunk_frames) * frame_floats();
+  for (size_t done = 0; done < values.size();) {
+    const size_t take = std::min(values.size() - done, capacity - buffer.size());
+    buffer.insert(buffer.end(), values.begin() + done, values.begin() + done + take);
+    done += take;
+    if (buffer.size() == capacity) flush();
+  }
+}
+
+// Whole chunks at chunk boundaries, so each chunk is written (and deflated)
+// once; only the last one may be partial.
+void CorpusWriter::Impl::flush() {
+  const int64_t count = buffered();
+  if (count == 0) return;
+  Hdf5Lock lock;
+  const hsize_t joints_per_frame = static_cast<hsize_t>(header.num_joints);
+  if (layout.total_frames < 0) {
+    const hsize_t dims[3] = {static_cast<hsize_t>(written + count), joints_per_frame, 3};
+    check_h5(H5Dset_extent(joints.get(), dims), path, "cannot extend dataset '/joints'");
+  }
+  const H5Handle file_space(H5Dget_space(joints.get()));
+  const hsize_t start[3] = {static_cast<hsize_t>(written), 0, 0};
+  const hsize_t size[3] = {static_cast<hsize_t>(count), joints_per_frame, 3};
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr);
+  const H5Handle mem_space(H5Screate_simple(3, size, nullptr));
+  check_h5(H5Dwrite(joints.get(), H5T_NATIVE_FLOAT, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                    buffer.data()),
+           path, "cannot write dataset '/joints' frames " + std::to_string(written) + ".." +
+                     std::to_string(written + count - 1));
+  written += count;
+  buffer.clear();
+}
+
+CorpusWriter::CorpusWriter(const std::string& path, const CorpusHeader& header, bool force,
+                           const CorpusLayout& layout) {
+  check_header(path, header);
+  if (layout.chunk_frames < 1)
+    throw Error(path + ": chunks of " + std::to_string(layout.chunk_frames) +
+                " frames (at least 1 needed)");
+  impl_ = std::make_unique<Impl>(path, header, force, layout);
+  impl_->buffer.reserve(static_cast<size_t>(layout.chunk_frames) * impl_->frame_floats());
+  Hdf5Lock lock;
+  impl_->file = create_hdf5_file(impl_->output.temp_path(), path);
+  impl_->joints = create_joints(impl_->file.get(), layout, header.num_joints, path);
+}
+
+CorpusWriter::~CorpusWriter() = default;
+CorpusWriter::CorpusWriter(CorpusWriter&&) noexcept = default;
+CorpusWriter& CorpusWriter::operator=(CorpusWriter&&) noexcept = default;
+
+void CorpusWriter::append(const std::string& name, std::span<const float> joints,
+                          std::optional<double> fps, std::optional<std::string> text) {
+  Impl& w = *impl_;
+  if (w.committed) throw Error(w.path + ": append after commit");
+  if (fps) check_sequence_fps(w.path, name, *fps);
+  const double rate = fps.value_or(w.header.fps);
+  w.check_sequence(name, joints, rate);
+  w.names.push_back(name);
+  w.offsets.push_back(w.offsets.back() + static_cast<int64_t>(joints.size() / w.frame_floats()));
+  w.fps.push_back(rate);
+  w.any_fps |= fps.has_value();
+  w.texts.push_back(text.value_or(""));
+  w.any_text |= text.has_value();
+  w.buffer_frames(joints);
+}
+
+void CorpusWriter::commit() {
+  Impl& w = *impl_;
+  if (w.committed) throw Error(w.path + ": commit called twice");
+  w.flush();
+  if (w.layout.total_frames >= 0 && w.written != w.layout.total_frames)
+    throw Error(w.path + ": " + std::to_string(w.written) + " frames appended but the writer was "
+                "opened for " + std::to_string(w.layout.total_frames));
+  {
+    Hdf5Lock lock;
+    w.joints.reset();
+    finish_corpus_file(w.file, w.path, w.header,
+                       {w.offsets, w.names, w.any_text ? w.texts : std::span<const std::string>(),
+                        w.any_fps ? w.fps : std::span<const double>()});
+  }
+  w.output.commit();
+  w.committed = true;
+}
+
+int64_t CorpusWriter::sequences() const { return static_cast<int64_t>(impl_->names.size()); }
+int64_t CorpusWriter::frames() const { return impl_->offsets.back(); }
+int64_t CorpusWriter::buffered_frames() const { return impl_->buffered(); }
+int64_t CorpusWriter::chunk_frames() const { return impl_->layout.chunk_frames; }
+
+// --- The whole-corpus writer of corpus_file.h ---
+
+// Not a loop over CorpusWriter: it checks the structure of the data as
+// CorpusReader::open does but not each coordinate, so that tests can build
+// the bad corpora the reader must refuse, and it writes /joints in one call
+// without copying it through a chunk buffer.
+void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level) {
+  constexpr int64_t kCorpusChunkFrames = 4096;
+  const CorpusHeader header{data.skeleton, data.num_joints, data.fps, data.up_axis, data.units};
+  check_header(path, header);
+  const size_t frame_floats = static_cast<size_t>(data.num_joints) * 3;
+  if (data.joints.size() % frame_floats != 0)
+    throw InputError(path + ": joint array is not a whole number of frames of " +
+                     std::to_string(data.num_joints) + " x 3 floats");
+  const auto frames = static_cast<int64_t>(data.joints.size() / frame_floats);
+  check_sequence_offsets(path, data.offsets, data.names, frames, "/joints", 2);
+  if (!data.texts.empty()) check_entry_count(path, "/texts", data.texts.size(), data.names.size());
+  if (!data.sequence_fps.empty()) {
+    check_entry_count(path, "/fps", data.sequence_fps.size(), data.names.size());
+    for (size_t n = 0; n < data.names.size(); ++n)
+      check_sequence_fps(path, data.names[n], data.sequence_fps[n]);
+  }
+
+  AtomicOutput output(path, force);
+  {
+    Hdf5Lock lock;
+    H5Handle file = create_hdf5_file(output.temp_path(), path);
+    {
+      const H5Handle joints = create_joints(
+          file.get(), {kCorpusChunkFrames, gzip_level, frames}, data.num_joints, path);
+      if (frames > 0)
+        check_h5(H5Dwrite(joints.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                          data.joints.data()),
+                 path, "cannot write dataset '/joints'");
+    }
+    finish_corpus_file(file, path, header, {data.offsets, data.names, data.texts, data.sequence_fps});
+  }
+  output.commit();
+}
+
+}  // namespace kpe

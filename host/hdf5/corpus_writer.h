@@ -1,0 +1,76 @@
+// Writing a corpus (the layout of corpus_file.h) one sequence at a time, for
+// importers that turn many source files into one corpus without holding it
+// in memory.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+
+namespace kpe {
+
+// Root attributes, and the joints per frame of every sequence.
+struct CorpusHeader {
+  std::string skeleton;       // an engine skeleton name
+  int num_joints = 0;         // J
+  double fps = 30.0;          // of every sequence appended without its own rate
+  std::string up_axis = "z";  // "z" or "y"
+  std::string units = "m";    // "m", "cm", "mm" or "in"
+};
+
+// How /joints is stored.
+struct CorpusLayout {
+  // Frames per /joints chunk, and the most frames the writer buffers.
+  int64_t chunk_frames = 4096;
+  // > 0: chunks deflated at this zlib level.
+  int gzip_level = 0;
+  // When the caller knows the total frames up front (>= 0), /joints is
+  // created at its final size: contiguous unless gzip_level > 0, the fastest
+  // layout to read. Otherwise it is chunked and grows as sequences come.
+  int64_t total_frames = -1;
+};
+
+// Writes one corpus file atomically (see AtomicOutput): the file appears
+// whole on commit(), and a writer destroyed without commit() leaves nothing.
+// Memory: at most chunk_frames frames of joints, plus the names, texts,
+// rates and offsets (small, written on commit).
+class CorpusWriter {
+ public:
+  // Checks the header as CorpusReader::open would (InputError) and that the
+  // output can be written (OutputError; an existing file is kept unless
+  // `force`), then creates the temporary file.
+  CorpusWriter(const std::string& path, const CorpusHeader& header, bool force,
+               const CorpusLayout& layout = {});
+  ~CorpusWriter();
+  CorpusWriter(CorpusWriter&&) noexcept;
+  CorpusWriter& operator=(CorpusWriter&&) noexcept;
+
+  // Appends one sequence of joints [T, J, 3]. It is checked first as a
+  // reader would check it (T >= 2, also at 30 fps; finite coordinates; a
+  // whole number of frames of J joints; fps > 0 and finite), with an
+  // InputError "PATH: sequence 'NAME' ...". A refused sequence leaves the
+  // writer as it was, so an importer may skip it and go on. A sequence with
+  // its own `fps` makes the file carry /fps (the others get the header's
+  // rate); one with a `text` makes it carry /texts (the others get "").
+  void append(const std::string& name, std::span<const float> joints,
+              std::optional<double> fps = std::nullopt,
+              std::optional<std::string> text = std::nullopt);
+
+  // Writes the buffered frames, /offsets, /names, /texts and /fps if any
+  // sequence had them, and the root attributes, closes the file and renames
+  // it into place.
+  void commit();
+
+  int64_t sequences() const;
+  int64_t frames() const;           // appended so far
+  int64_t buffered_frames() const;  // appended but not yet written; <= chunk_frames()
+  int64_t chunk_frames() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace kpe
