@@ -4,9 +4,11 @@
 include(GoogleTest)
 include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 
-# Engine core: catalog, closed-form phrases, the float64 oracle, conformance.
+# Engine core: catalog, closed-form phrases, the float64 oracle, conformance,
+# the .npy reader.
 add_executable(test_engine
   engine/base/test_format_bytes.cpp
+  engine/io/test_npy.cpp
   engine/kp/test_catalog.cpp
   engine/kp/test_extract_closed_form.cpp
   engine/kp/test_extract_oracle.cpp
@@ -33,10 +35,11 @@ target_link_libraries(test_vulkan_extract PRIVATE kpe_host GTest::gtest_main)
 gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
-# HDF5 I/O: corpus and KP files, the scale-offset encoder against HDF5's own
+# HDF5 I/O: corpus and KP files, streamed corpora, the scale-offset encoder against HDF5's own
 # filter, atomic outputs, `kpe info` descriptions, h5py interoperability
 # (skipped without a Python that has h5py).
 add_executable(test_hdf5
+  host/hdf5/test_corpus_writer.cpp
   host/hdf5/test_hdf5_corpus.cpp
   host/hdf5/test_hdf5_h5py.cpp
   host/hdf5/test_hdf5_info.cpp

@@ -107,15 +107,22 @@ json datasets_of(hid_t file) {
 json corpus_summary(const std::string& path) {
   const CorpusReader corpus = CorpusReader::open(path);
   const SourceFormat& f = corpus.format();
-  return {{"sequences", corpus.sequences()},
-          {"source_frames", corpus.source_frames()},
-          {"kp_frames", corpus.kp_frames(0, corpus.sequences())},
-          {"skeleton", corpus.skeleton().name},
-          {"joints_per_frame", corpus.num_joints()},
-          {"fps", f.fps},
-          {"up_axis", f.up == UpAxis::y ? "y" : "z"},
-          {"metres_per_unit", f.metres_per_unit},
-          {"texts", !corpus.texts().empty()}};
+  json summary = {{"sequences", corpus.sequences()},
+                  {"source_frames", corpus.source_frames()},
+                  {"kp_frames", corpus.kp_frames(0, corpus.sequences())},
+                  {"skeleton", corpus.skeleton().name},
+                  {"joints_per_frame", corpus.num_joints()},
+                  {"fps", f.fps},
+                  {"up_axis", f.up == UpAxis::y ? "y" : "z"},
+                  {"metres_per_unit", f.metres_per_unit},
+                  {"texts", !corpus.texts().empty()}};
+  // With /fps the root rate is only a default: show the range the
+  // sequences actually have.
+  if (const std::vector<double>& rates = corpus.sequence_fps(); !rates.empty()) {
+    const auto [lowest, highest] = std::minmax_element(rates.begin(), rates.end());
+    summary["sequence_fps"] = {{"min", *lowest}, {"max", *highest}};
+  }
+  return summary;
 }
 
 json kp_summary(const std::string& path) {
@@ -144,8 +151,12 @@ std::string summary_text(const json& d) {
   const json& s = d["summary"];
   std::ostringstream out;
   if (d["kind"] == "corpus") {
-    out << "  " << s["sequences"] << " sequences, " << s["source_frames"] << " frames at "
-        << s["fps"] << " fps (" << s["kp_frames"] << " at 30 fps), skeleton "
+    out << "  " << s["sequences"] << " sequences, " << s["source_frames"] << " frames at ";
+    if (s.contains("sequence_fps"))
+      out << s["sequence_fps"]["min"] << ".." << s["sequence_fps"]["max"] << " fps per sequence";
+    else
+      out << s["fps"] << " fps";
+    out << " (" << s["kp_frames"] << " at 30 fps), skeleton "
         << value_text(s["skeleton"]) << " (" << s["joints_per_frame"] << " joints), up axis "
         << value_text(s["up_axis"]) << ", " << s["metres_per_unit"] << " m per unit, texts "
         << (s["texts"].get<bool>() ? "yes" : "no") << "\n";

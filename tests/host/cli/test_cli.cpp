@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/kp/extract_cpu.h"
 #include "engine/kp/kp_compare.h"
 #include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/corpus_file.h"
@@ -184,6 +185,55 @@ TEST(Cli, OfficialProfileLabelsItsColumns) {
   EXPECT_EQ(kp.header().phrases[389], "gvp:ud");
   EXPECT_EQ(kp.header().phrases[390], "gvp:rl");
   EXPECT_EQ(kp.header().phrases[391], "gvp:fb");
+}
+
+// Sequences at their own rates (/fps) go through extract's batches (16 MB of
+// batches: many of them) as CorpusReader conforms each one, and `kpe info`
+// shows the range of rates.
+TEST(Cli, PerSequenceRatesAreExtractedAtTheirOwnRate) {
+  TempDir dir;
+  const std::string corpus = dir.file("rates.h5"), out = dir.file("kp.h5");
+  CorpusData data = sample_corpus(200);
+  const double rates[] = {30, 60, 20, 120, 24};
+  for (size_t n = 0; n < data.names.size(); ++n) data.sequence_fps.push_back(rates[n % 5]);
+  write_corpus(corpus, data, false);
+  const CliRun extract = kpe(dir, "extract " + corpus + " -o " + out + " --device cpu --memory 16 --quiet");
+  ASSERT_EQ(extract.status, 0) << extract.err;
+
+  const CorpusReader reader = CorpusReader::open(corpus);
+  std::vector<int64_t> offsets{0};
+  for (size_t n = 0; n < data.names.size(); ++n) {
+    const int64_t frames = data.offsets[n + 1] - data.offsets[n];
+    offsets.push_back(offsets.back() + resampled_length(frames, rates[n % 5]));
+  }
+  const KpReader kp = KpReader::open(out);
+  EXPECT_EQ(kp.offsets(), offsets);
+  const MotionBatch motion = reader.read(0, reader.sequences());
+  std::vector<int8_t> expected(static_cast<size_t>(motion.frames()) * kNumPhrases);
+  CpuExtractor({Profile::paper, default_threshold(Profile::paper), {}}, 2)
+      .extract(view_of(motion), {expected.data(), nullptr});
+  EXPECT_EQ(kp.read_kp(0, kp.frames()), expected);
+
+  const CliRun info = kpe(dir, "info " + corpus);
+  EXPECT_EQ(info.status, 0);
+  EXPECT_NE(info.out.find("20.0..120.0 fps per sequence"), std::string::npos) << info.out;
+}
+
+// Input errors (a truncated corpus) and output errors (an output folder that
+// is a file) stay one line naming the file.
+TEST(Cli, InputAndOutputErrorsAreOneLine) {
+  TempDir dir;
+  const std::string corpus = dir.file("c.h5");
+  write_corpus(corpus, sample_corpus(60), false);
+  const std::string truncated = dir.file("truncated.h5");
+  std::filesystem::copy_file(corpus, truncated);
+  std::filesystem::resize_file(truncated, std::filesystem::file_size(corpus) / 2);
+  expect_clean_failure(dir, "extract " + truncated + " -o " + dir.file("kp.h5") + " --device cpu",
+                       {truncated, "truncated"});
+  expect_clean_failure(dir, "info " + truncated, {truncated});
+  expect_clean_failure(dir, "extract " + corpus + " -o " + corpus + "/kp.h5 --device cpu",
+                       {corpus + "/kp.h5", "not a folder"});
+  expect_clean_failure(dir, "sample -o " + corpus + "/s.h5", {corpus + "/s.h5", "not a folder"});
 }
 
 }  // namespace

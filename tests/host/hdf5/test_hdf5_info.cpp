@@ -30,6 +30,20 @@ TEST(Hdf5Info, DescribesACorpus) {
   expect_mentions(text, {dir.file("c.h5"), "corpus", "2 sequences", "/joints", "float32"});
 }
 
+TEST(Hdf5Info, ShowsTheRangeOfPerSequenceRates) {
+  TempDir dir;
+  kpe::CorpusData data = kp17_corpus({4, 6, 9});
+  kpe::write_corpus(dir.file("plain.h5"), data, false);
+  EXPECT_FALSE(kpe::describe_h5(dir.file("plain.h5"))["summary"].contains("sequence_fps"));
+  data.sequence_fps = {60, 24, 20};
+  kpe::write_corpus(dir.file("rates.h5"), data, false);
+  const nlohmann::json d = kpe::describe_h5(dir.file("rates.h5"));
+  EXPECT_EQ(d["summary"]["sequence_fps"]["min"], 20.0);
+  EXPECT_EQ(d["summary"]["sequence_fps"]["max"], 60.0);
+  EXPECT_EQ(d["summary"]["kp_frames"], 2 + 7 + 13);  // 4 at 60, 6 at 24, 9 at 20 fps
+  expect_mentions(kpe::describe_h5_text(dir.file("rates.h5")), {"19 frames at 20.0..60.0 fps per sequence (22 at 30 fps)"});
+}
+
 TEST(Hdf5Info, DescribesAKpFile) {
   TempDir dir;
   const std::string path = dir.file("o.kp.h5");
