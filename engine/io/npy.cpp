@@ -278,7 +278,10 @@ NpyArray<T> read_npy(ByteReader& in) {
   NpyArray<T> out;
   out.shape = header.shape;
   out.data.resize(count);
-  for (uint64_t i = 0; i < count; ++i) out.data[i] = value_at<T>(raw.data() + i * dtype.bytes, dtype);
+  if (dtype.kind == Kind::floating && dtype.bytes == sizeof(T) && !dtype.swap)
+    std::memcpy(out.data.data(), raw.data(), bytes);  // the common case: no conversion
+  else
+    for (uint64_t i = 0; i < count; ++i) out.data[i] = value_at<T>(raw.data() + i * dtype.bytes, dtype);
   if (header.fortran_order) out.data = to_c_order(out.data, out.shape);
   return out;
 }

@@ -91,12 +91,14 @@ struct CorpusData {
   std::vector<double> sequence_fps; // empty, or [N] written as /fps
 };
 
-// Writes a corpus file atomically through CorpusWriter (corpus_writer.h,
-// where it is defined). The data is checked as CorpusReader::open would
-// before any of it is written. /joints is stored contiguous and uncompressed
-// unless gzip_level > 0 (chunks of 4,096 frames, zlib at that level):
-// reading speed matters more than size for corpora, and HDF5 inflates on one
-// thread.
+// Writes a corpus file atomically, with the checks, /joints layouts and
+// attribute code of CorpusWriter (defined in corpus_writer.cpp). The
+// structure of the data (header, offsets, names, texts, rates) is checked as
+// CorpusReader::open would before any of it is written; coordinates are not
+// (CorpusWriter::append checks those), so tests can build the bad corpora the
+// reader must refuse. /joints is stored contiguous and uncompressed unless
+// gzip_level > 0 (chunks of 4,096 frames, zlib at that level): reading speed
+// matters more than size for corpora, and HDF5 inflates on one thread.
 void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0);
 
 }  // namespace kpe
