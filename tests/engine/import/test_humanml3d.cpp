@@ -8,6 +8,7 @@
 
 #include "engine/base/error.h"
 #include "engine/import/humanml3d_features.h"
+#include "engine/io/npy.h"
 #include "tests/support/engine_test_support.h"
 
 namespace {
@@ -209,9 +210,7 @@ TEST(Humanml3dFeatures, RoundTripOfTheSampleClips) {
   if (paths.empty()) GTEST_SKIP() << "no HumanML3D samples under " << kpe_test::shared_dir();
   for (const auto& path : paths) {
     SCOPED_TRACE(path.string());
-    kpe_test::NpyArray clip;
-    std::string why;
-    ASSERT_TRUE(kpe_test::read_npy_f32(path, clip, why)) << why;
+    const auto clip = kpe::read_npy_file<float>(path.string());
     ASSERT_EQ(clip.shape.size(), 3u);
     ASSERT_EQ(clip.shape[1], kJ);
     expect_round_trip(clip.data, clip.shape[0], 1e-6);
