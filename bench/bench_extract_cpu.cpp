@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
   const int64_t frames = corpus.frames();
   std::vector<int8_t> kp(static_cast<size_t>(frames) * kpe::kNumPhrases);
   for (kpe::Profile profile : {kpe::Profile::paper, kpe::Profile::official}) {
-    kpe::CpuExtractor cpu({profile, kpe::default_threshold(profile), {}}, threads);
+    kpe::ThreadPool pool(threads);
+    kpe::CpuExtractor cpu({profile, kpe::default_threshold(profile), {}}, pool);
     double best = 1e30;
     for (int r = 0; r < repeats; ++r) {
       const auto t0 = std::chrono::steady_clock::now();

@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   }
   const kpe::ExtractSettings settings{kpe::Profile::paper, 1e-4, {}};
   auto gpu = kpe::VulkanExtractor::open(device, settings);
-  kpe::CpuExtractor cpu(settings);
+  kpe::ThreadPool pool(0);
+  kpe::CpuExtractor cpu(settings, pool);
   std::printf("device %s; dispatches of up to %lld frames\n", gpu->device_name().c_str(),
               static_cast<long long>(gpu->max_frames_per_dispatch()));
   {  // First use compiles the pipeline (lavapipe: LLVM); keep it out of the figures.

@@ -37,7 +37,8 @@ Pattern extracted_pattern() {
   p.frames = corpus.frames();
   p.kp.resize(static_cast<size_t>(p.frames) * kWidth);
   p.indicators.resize(p.kp.size());
-  kpe::CpuExtractor cpu({kpe::Profile::paper, kpe::default_threshold(kpe::Profile::paper), {}});
+  kpe::ThreadPool pool(0);
+  kpe::CpuExtractor cpu({kpe::Profile::paper, kpe::default_threshold(kpe::Profile::paper), {}}, pool);
   cpu.extract(kpe::view_of(corpus), {p.kp.data(), p.indicators.data()});
   return p;
 }
@@ -68,7 +69,8 @@ void run(const std::string& path, kpe::KpCompression compression, int64_t frames
          const Pattern& pattern, bool with_indicators) {
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = cpu_seconds();
-  kpe::KpWriter writer(path, header(compression, with_indicators), true, threads);
+  kpe::ThreadPool pool(threads);
+  kpe::KpWriter writer(path, header(compression, with_indicators), true, pool);
   const std::vector<std::string> names = {"a", "b"};
   for (int64_t done = 0; done < frames;) {
     const int64_t n = std::min(kBatchFrames, frames - done);

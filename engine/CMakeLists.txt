@@ -1,9 +1,10 @@
 # Device-independent core, one folder per layer:
-#   base/    what every layer uses (errors, sizes in messages): kpe_base
+#   base/    what every layer uses (errors, sizes in messages, the thread pool): kpe_base
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
 add_library(kpe_base STATIC
   base/format_bytes.cpp
+  base/thread_pool.cpp
 )
 target_link_libraries(kpe_base PUBLIC Threads::Threads)
 

@@ -7,6 +7,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 # Engine core: catalog, closed-form phrases, the float64 oracle, conformance.
 add_executable(test_engine
   engine/base/test_format_bytes.cpp
+  engine/base/test_thread_pool.cpp
   engine/kp/test_catalog.cpp
   engine/kp/test_extract_closed_form.cpp
   engine/kp/test_extract_oracle.cpp

@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <memory>
 #include <cmath>
-#include <thread>
 
 #include "engine/base/error.h"
 #include "engine/kp/phrase_plan.h"
@@ -19,7 +17,7 @@ namespace {
 // the compiler vectorises it.
 constexpr int kBlock = 16;
 constexpr int kSpan = kBlock + 2;
-// Frames per work item handed to a thread.
+// Frames per work item, the unit the pool hands out.
 constexpr int64_t kFramesPerItem = 2048;
 constexpr int kCoords = kNumJoints * 3;
 
@@ -213,9 +211,8 @@ class ItemExtractor {
 
 }  // namespace
 
-CpuExtractor::CpuExtractor(ExtractSettings settings, int threads)
-    : settings_(std::move(settings)),
-      threads_(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())) {
+CpuExtractor::CpuExtractor(ExtractSettings settings, ThreadPool& pool)
+    : settings_(std::move(settings)), pool_(pool) {
   check_settings(settings_);
 }
 
@@ -223,15 +220,10 @@ void CpuExtractor::extract(const MotionView& view, KpOutput out) {
   check_extractable(view);
   const PhrasePlan plan = make_phrase_plan(Catalog::get(settings_.profile), settings_.available);
   const std::vector<WorkItem> items = split_work(view);
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
+  pool_.parallel_for(static_cast<int64_t>(items.size()), 1, [&](int64_t first, int64_t last) {
     auto extractor = std::make_unique<ItemExtractor>(plan, settings_);
-    for (size_t i = next++; i < items.size(); i = next++) extractor->run(items[i], view.joints, out);
-  };
-  const int workers = static_cast<int>(std::min<size_t>(threads_, items.size()));
-  std::vector<std::jthread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(worker);
-  worker();
+    for (int64_t i = first; i < last; ++i) extractor->run(items[i], view.joints, out);
+  });
 }
 
 }  // namespace kpe

@@ -3,21 +3,22 @@
 // is checked against.
 #pragma once
 
+#include "engine/base/thread_pool.h"
 #include "engine/kp/extract.h"
 
 namespace kpe {
 
 class CpuExtractor final : public Extractor {
  public:
-  // threads <= 0 uses every hardware thread.
-  CpuExtractor(ExtractSettings settings, int threads = 0);
+  // Extracts on `pool`, which must outlive the extractor.
+  CpuExtractor(ExtractSettings settings, ThreadPool& pool);
 
   std::string device_name() const override { return "cpu"; }
   void extract(const MotionView& view, KpOutput out) override;
 
  private:
   ExtractSettings settings_;
-  int threads_;
+  ThreadPool& pool_;
 };
 
 }  // namespace kpe

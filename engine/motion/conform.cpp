@@ -78,7 +78,7 @@ void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames,
     throw Error("skeleton '" + skeleton.name + "' does not take " + std::to_string(num_joints) +
                 " joints per frame");
   constexpr int kWidth = kNumJoints * 3;
-  if (format.fps == kKpFps) {
+  if (conforms_frame_by_frame(format)) {
     gather_scaled(skeleton, joints, frames, num_joints, format, out);
     return;
   }

@@ -28,6 +28,10 @@ int64_t resampled_length(int64_t frames, double fps);
 // Linear interpolation of [frames, width] rows at times k/30.
 std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int width, double fps);
 
+// At 30 fps conformance maps every frame on its own (no resampling), so a
+// sequence may be conformed in pieces of frames.
+inline bool conforms_frame_by_frame(const SourceFormat& format) { return format.fps == kKpFps; }
+
 // [T, num_joints, 3] source array -> [T30, 17, 3] KP joints written to `out`
 // (room for resampled_length(T, fps) frames). Y-up input is rotated by
 // (x, y, z) -> (x, -z, y), which keeps handedness. At 30 fps the KP joints

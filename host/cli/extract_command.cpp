@@ -34,7 +34,7 @@ void add_extract_command(CLI::App& app) {
   sub->add_flag("-f,--force", request->force, "overwrite an existing output");
   sub->add_option("--compression", *compression, "/kp storage: scaleoffset (default), scaleoffset+gzip, gzip, none")
       ->check(CLI::IsMember({"scaleoffset", "scaleoffset+gzip", "gzip", "none"}));
-  sub->add_option("--threads", request->threads, "CPU threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", request->threads, "threads for conformance, CPU extraction and chunk encoding (default 0: all cores)")->check(CLI::NonNegativeNumber);
   sub->callback([request, common, compression] {
     request->device = common->device;
     request->profile = profile_from_id(common->profile);

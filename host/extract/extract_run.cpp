@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "engine/base/error.h"
+#include "engine/base/thread_pool.h"
 #include "engine/motion/skeleton.h"
 #include "host/pipeline/batch_plan.h"
 #include "host/pipeline/bounded_queue.h"
@@ -84,7 +85,9 @@ ExtractSummary run_extract(const ExtractRequest& request) {
   const Catalog& catalog = Catalog::get(request.profile);
   ExtractSettings settings{request.profile, request.threshold.value_or(default_threshold(request.profile)),
                            phrase_availability(reader.skeleton(), catalog)};
-  std::unique_ptr<Extractor> extractor = make_extractor(request.device, settings, request.threads);
+  // Declared before every user, so it goes last.
+  ThreadPool pool(request.threads);
+  std::unique_ptr<Extractor> extractor = make_extractor(request.device, settings, pool);
 
   const int64_t budget = frame_budget(request, reader);
   const std::vector<SequenceRange> batches = plan_batches(reader.kp_lengths(), budget);
@@ -103,7 +106,7 @@ ExtractSummary run_extract(const ExtractRequest& request) {
   header.with_indicators = request.indicators;
   header.compression = request.compression;
   header.total_frames = total_frames;
-  KpWriter writer(request.output, header, request.force, request.threads > 0 ? request.threads : 2);
+  KpWriter writer(request.output, header, request.force, pool);
 
   ExtractSummary summary;
   summary.device = header.device;
@@ -122,7 +125,7 @@ ExtractSummary run_extract(const ExtractRequest& request) {
         std::optional<ExtractedBatch> batch = free_batches.pop();
         if (!batch) return;
         const auto t = Clock::now();
-        reader.read_into(b.first, b.count, batch->motion);
+        reader.read_into(b.first, b.count, batch->motion, pool);
         summary.read_seconds += seconds_since(t);
         if (!to_compute.push(std::move(*batch))) return;
       }

@@ -1,7 +1,9 @@
 // `kpe extract`: corpus HDF5 -> KP HDF5 as a three-stage pipeline. A reader
 // thread reads and conforms batch n+1 while the extractor computes batch n
 // and a writer thread compresses and stores batch n-1. Bounded queues keep at
-// most a few batches in memory, so a corpus larger than memory streams.
+// most a few batches in memory, so a corpus larger than memory streams. The
+// three stage threads are the stream; the parallel work of every stage
+// (conformance, CPU extraction, chunk encoding) runs on one thread pool.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +26,7 @@ struct ExtractRequest {
   bool quiet = false;
   int64_t memory_budget = int64_t{256} << 20;  // bytes for all batches in flight
   KpCompression compression = KpCompression::scaleoffset;
-  int threads = 0;  // CPU extraction and chunk compression threads; 0: all cores
+  int threads = 0;  // threads of the pool (conformance, CPU extraction, chunk encoding); 0: all cores
 };
 
 struct ExtractSummary {

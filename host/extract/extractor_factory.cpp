@@ -25,12 +25,12 @@ bool has_gpu() {
 }  // namespace
 
 std::unique_ptr<Extractor> make_extractor(const std::string& device, const ExtractSettings& settings,
-                                          int cpu_threads) {
-  if (device == "cpu") return std::make_unique<CpuExtractor>(settings, cpu_threads);
+                                          ThreadPool& pool) {
+  if (device == "cpu") return std::make_unique<CpuExtractor>(settings, pool);
   if (device == "vulkan" || device.rfind("vulkan:", 0) == 0) return VulkanExtractor::open(device, settings);
   if (device == "auto") {
     if (has_gpu()) return VulkanExtractor::open("vulkan", settings);
-    return std::make_unique<CpuExtractor>(settings, cpu_threads);
+    return std::make_unique<CpuExtractor>(settings, pool);
   }
   throw Error("unknown device '" + device + "' (expected cpu, vulkan, vulkan:N or auto)");
 }

@@ -6,11 +6,13 @@
 #include <memory>
 #include <string>
 
+#include "engine/base/thread_pool.h"
 #include "engine/kp/extract.h"
 
 namespace kpe {
 
+// The CPU path extracts on `pool`, which must outlive the extractor.
 std::unique_ptr<Extractor> make_extractor(const std::string& device, const ExtractSettings& settings,
-                                          int cpu_threads);
+                                          ThreadPool& pool);
 
 }  // namespace kpe

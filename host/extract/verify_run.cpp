@@ -32,8 +32,9 @@ VerifyReport run_verify(const VerifyRequest& request) {
   const ExtractSettings settings{request.profile,
                                  request.threshold.value_or(default_threshold(request.profile)),
                                  phrase_availability(reader.skeleton(), catalog)};
-  CpuExtractor cpu(settings);
-  std::unique_ptr<Extractor> device = make_extractor(request.device, settings, 0);
+  ThreadPool pool(0);
+  CpuExtractor cpu(settings, pool);
+  std::unique_ptr<Extractor> device = make_extractor(request.device, settings, pool);
 
   // Two extractions with indicators per frame: 2 x (392 + 4 x 392) bytes.
   const int64_t budget = std::max<int64_t>(1, request.memory_budget / (2 * 5 * kNumPhrases + 1024));
@@ -44,7 +45,7 @@ VerifyReport run_verify(const VerifyRequest& request) {
   report.sequences = reader.sequences();
   Progress progress("verify", reader.kp_frames(0, reader.sequences()), request.quiet);
   for (const SequenceRange& range : plan_batches(reader.kp_lengths(), budget)) {
-    const MotionBatch batch = reader.read(range.first, range.count);
+    const MotionBatch batch = reader.read(range.first, range.count, pool);
     const Extraction reference = extract_with(cpu, batch);
     const Extraction other = extract_with(*device, batch);
     report.comparison.add(compare_kp(catalog, settings.threshold, batch.frames(), reference.kp.data(),

@@ -1,6 +1,7 @@
 #include "host/hdf5/chunk_writer.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "engine/base/error.h"
 #include "host/hdf5/h5.h"
@@ -8,44 +9,38 @@
 namespace kpe {
 
 ParallelChunkWriter::ParallelChunkWriter(std::vector<ChunkTarget> targets, int64_t chunk_rows,
-                                         int64_t width, bool growable, int threads,
+                                         int64_t width, bool growable, ThreadPool& pool,
                                          std::string context)
     : targets_(std::move(targets)),
       chunk_rows_(chunk_rows),
       width_(width),
       growable_(growable),
+      pool_(pool),
       context_(std::move(context)),
       // Two chunks waiting per thread keep every thread busy while bounding
       // the memory held by chunks in flight.
-      max_in_flight_(static_cast<size_t>(std::max(threads, 1)) * 3) {
+      max_in_flight_(static_cast<size_t>(pool.threads()) * 3) {
   free_buffers_.resize(targets_.size());
-  for (int t = 0; t < std::max(threads, 1); ++t) threads_.emplace_back([this] { work(); });
 }
 
 ParallelChunkWriter::~ParallelChunkWriter() {
-  {
-    std::lock_guard lock(mutex_);
-    stopping_ = true;
-    queue_.clear();
-  }
-  work_ready_.notify_all();
-  for (std::thread& t : threads_) t.join();
+  // The jobs use this writer: those not started return at once, the others
+  // finish before it goes.
+  stopping_ = true;
+  for (std::future<void>& job : in_flight_) job.wait();
 }
 
 void ParallelChunkWriter::submit(int64_t index, int64_t rows, std::vector<std::vector<uint8_t>> raw) {
-  {
-    std::unique_lock lock(mutex_);
-    job_done_.wait(lock, [&] { return in_flight_ < max_in_flight_ || failure_; });
-    rethrow_failure();
-    queue_.push_back({index, rows, std::move(raw)});
-    ++in_flight_;
-  }
-  work_ready_.notify_one();
+  while (in_flight_.size() >= max_in_flight_) retire_oldest();
+  auto job = std::make_shared<Job>(Job{index, rows, std::move(raw)});
+  in_flight_.push_back(pool_.submit([this, job] {
+    if (!stopping_) store(*job);
+  }));
 }
 
 std::vector<uint8_t> ParallelChunkWriter::take_buffer(size_t t) {
   {
-    std::lock_guard lock(mutex_);
+    std::lock_guard lock(buffers_mutex_);
     if (!free_buffers_[t].empty()) {
       std::vector<uint8_t> buffer = std::move(free_buffers_[t].back());
       free_buffers_[t].pop_back();
@@ -58,42 +53,18 @@ std::vector<uint8_t> ParallelChunkWriter::take_buffer(size_t t) {
 
 void ParallelChunkWriter::recycle(size_t t, std::vector<uint8_t>&& buffer) {
   if (buffer.capacity() < targets_[t].chunk_bytes) return;
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(buffers_mutex_);
   if (free_buffers_[t].size() <= max_in_flight_) free_buffers_[t].push_back(std::move(buffer));
 }
 
 void ParallelChunkWriter::finish() {
-  std::unique_lock lock(mutex_);
-  job_done_.wait(lock, [&] { return in_flight_ == 0; });
-  rethrow_failure();
+  while (!in_flight_.empty()) retire_oldest();
 }
 
-void ParallelChunkWriter::rethrow_failure() {
-  if (failure_) std::rethrow_exception(failure_);
-}
-
-void ParallelChunkWriter::work() {
-  for (;;) {
-    Job job;
-    {
-      std::unique_lock lock(mutex_);
-      work_ready_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-      if (queue_.empty()) return;
-      job = std::move(queue_.front());
-      queue_.pop_front();
-    }
-    try {
-      store(job);
-    } catch (...) {
-      std::lock_guard lock(mutex_);
-      if (!failure_) failure_ = std::current_exception();
-    }
-    {
-      std::lock_guard lock(mutex_);
-      --in_flight_;
-    }
-    job_done_.notify_all();
-  }
+void ParallelChunkWriter::retire_oldest() {
+  std::future<void> oldest = std::move(in_flight_.front());
+  in_flight_.pop_front();
+  oldest.get();
 }
 
 void ParallelChunkWriter::store(Job& job) {

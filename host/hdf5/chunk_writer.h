@@ -1,20 +1,21 @@
-// Writes whole chunks of row-chunked datasets from a small pool of threads:
-// each thread runs the filter stages of one chunk (the slow part, which
-// HDF5 would run on a single thread) outside the HDF5 lock, then takes the
-// lock only to store the finished bytes with H5Dwrite_chunk.
+// Writes whole chunks of row-chunked datasets as jobs on the thread pool:
+// each job runs the filter stages of one chunk (the slow part, which HDF5
+// would run on a single thread) outside the HDF5 lock, then takes the lock
+// only to store the finished bytes with H5Dwrite_chunk.
 #pragma once
 
 #include <hdf5.h>
 
-#include <condition_variable>
+#include <atomic>
 #include <cstdint>
 #include <deque>
-#include <exception>
 #include <functional>
+#include <future>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "engine/base/thread_pool.h"
 
 namespace kpe {
 
@@ -34,9 +35,10 @@ class ParallelChunkWriter {
  public:
   // `growable`: the datasets start smaller than the data and are extended
   // (H5Dset_extent) as chunks arrive. `context` (the file) prefixes errors.
+  // `pool` runs the jobs and must outlive the writer.
   ParallelChunkWriter(std::vector<ChunkTarget> targets, int64_t chunk_rows, int64_t width,
-                      bool growable, int threads, std::string context);
-  // Stops the threads; chunks not yet written are dropped.
+                      bool growable, ThreadPool& pool, std::string context);
+  // Waits for the jobs running; chunks not yet started are dropped.
   ~ParallelChunkWriter();
   ParallelChunkWriter(const ParallelChunkWriter&) = delete;
   ParallelChunkWriter& operator=(const ParallelChunkWriter&) = delete;
@@ -48,10 +50,11 @@ class ParallelChunkWriter {
 
   // Queues chunk `index` holding `rows` rows: raw[t] is the full-chunk raw
   // data for targets[t], rows past `rows` holding the fill value. Blocks
-  // while the queue is full; rethrows the first error of a thread. The
-  // caller must not hold the HDF5 lock.
+  // while too many chunks are in flight; rethrows the error of a finished
+  // job. The caller must not hold the HDF5 lock. submit and finish are
+  // called from one thread at a time.
   void submit(int64_t index, int64_t rows, std::vector<std::vector<uint8_t>> raw);
-  // Waits until every queued chunk is stored; rethrows a thread's error.
+  // Waits until every submitted chunk is stored; rethrows a job's error.
   void finish();
 
  private:
@@ -60,28 +63,24 @@ class ParallelChunkWriter {
     int64_t rows;
     std::vector<std::vector<uint8_t>> raw;
   };
-  void work();
   void store(Job& job);
-  void rethrow_failure();  // caller holds mutex_
   void recycle(size_t t, std::vector<uint8_t>&& buffer);
+  // Waits for the oldest chunk in flight; rethrows its error.
+  void retire_oldest();
 
   std::vector<ChunkTarget> targets_;
   int64_t chunk_rows_;
   int64_t width_;
   bool growable_;
+  ThreadPool& pool_;
   std::string context_;
   int64_t extent_rows_ = 0;  // guarded by the HDF5 lock
-
-  std::mutex mutex_;
-  std::condition_variable work_ready_;
-  std::condition_variable job_done_;
-  std::deque<Job> queue_;
-  std::vector<std::vector<std::vector<uint8_t>>> free_buffers_;  // per target
-  size_t in_flight_ = 0;
   size_t max_in_flight_;
-  bool stopping_ = false;
-  std::exception_ptr failure_;
-  std::vector<std::thread> threads_;
+  std::deque<std::future<void>> in_flight_;
+  std::atomic<bool> stopping_{false};
+
+  std::mutex buffers_mutex_;
+  std::vector<std::vector<std::vector<uint8_t>>> free_buffers_;  // per target
 };
 
 }  // namespace kpe

@@ -16,6 +16,14 @@ namespace {
 // Frames per /joints chunk when a corpus is written compressed.
 constexpr hsize_t kCorpusChunkFrames = 4096;
 
+// Source frames [begin, end) of sequence `sequence`, conformed as one task:
+// a whole sequence, or a piece of one that conforms frame by frame.
+struct ConformPiece {
+  int64_t sequence, begin, end;
+};
+// Frames per piece when a sequence is split.
+constexpr int64_t kConformPieceFrames = 4096;
+
 // Runs `f`, prefixing the message of an engine error with the file and item.
 template <class F>
 decltype(auto) naming_item(const std::string& context, const std::string& item, F&& f) {
@@ -173,6 +181,10 @@ struct CorpusReader::Impl {
 
   void read_frames(int64_t first_frame, int64_t count) const;
   void check_finite(std::span<const float> values, int64_t first_frame) const;
+  // Checks and conforms the source of sequences first .. first+count-1
+  // into `out` at `out_offsets` (KP frames, relative to the batch).
+  void conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets, float* out,
+               ThreadPool& pool) const;
 };
 
 void CorpusReader::Impl::set_kp_lengths() {
@@ -216,6 +228,30 @@ void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t fir
   const size_t n = std::upper_bound(offsets.begin(), offsets.end(), frame) - offsets.begin() - 1;
   throw Error(path + ": sequence '" + names[n] + "' frame " + std::to_string(frame - offsets[n]) +
               " joint " + std::to_string(joint) + ": non-finite coordinate");
+}
+
+void CorpusReader::Impl::conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets,
+                                 float* out, ThreadPool& pool) const {
+  std::vector<ConformPiece> pieces;
+  for (int64_t n = first; n < first + count; ++n) {
+    const int64_t step = conforms_frame_by_frame(format) ? kConformPieceFrames : offsets[n + 1] - offsets[n];
+    for (int64_t f = offsets[n]; f < offsets[n + 1]; f += step)
+      pieces.push_back({n, f, std::min(offsets[n + 1], f + step)});
+  }
+  // Pieces are in frame order, and the pool reports the lowest failing one:
+  // the error names the first bad sequence, as a serial pass would.
+  const int64_t first_frame = offsets[first];
+  pool.parallel_for(static_cast<int64_t>(pieces.size()), 1, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      const ConformPiece& p = pieces[i];
+      const float* joints = source.data() + (p.begin - first_frame) * num_joints * 3;
+      const int64_t frames = p.end - p.begin;
+      check_finite({joints, static_cast<size_t>(frames) * num_joints * 3}, p.begin);
+      // A piece of a sequence is its own frames at 30 fps too.
+      const int64_t kp_frame = out_offsets[p.sequence - first] + (p.begin - offsets[p.sequence]);
+      conform_into(*skeleton, joints, frames, num_joints, format, out + kp_frame * kNumJoints * 3);
+    }
+  });
 }
 
 CorpusReader::CorpusReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -262,30 +298,24 @@ int64_t CorpusReader::kp_frames(int64_t first, int64_t count) const {
 
 const std::vector<int64_t>& CorpusReader::kp_lengths() const { return impl_->kp_lengths; }
 
-MotionBatch CorpusReader::read(int64_t first, int64_t count) const {
+MotionBatch CorpusReader::read(int64_t first, int64_t count, ThreadPool& pool) const {
   MotionBatch batch;
-  read_into(first, count, batch);
+  read_into(first, count, batch, pool);
   return batch;
 }
 
-void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch) const {
+void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch, ThreadPool& pool) const {
   const Impl& c = *impl_;
   c.check_range(first, count);
   const int64_t first_frame = c.offsets[first];
   c.read_frames(first_frame, c.offsets[first + count] - first_frame);
-  c.check_finite(c.source, first_frame);
 
   // Resizing without clearing first: only growth beyond the last batch is
   // zero-filled before being overwritten.
   batch.joints.resize(static_cast<size_t>(kp_frames(first, count)) * kNumJoints * 3);
   batch.offsets.assign(1, 0);
-  for (int64_t n = first; n < first + count; ++n) {
-    const float* joints = c.source.data() + (c.offsets[n] - first_frame) * c.num_joints * 3;
-    const int64_t frames = c.offsets[n + 1] - c.offsets[n];
-    conform_into(*c.skeleton, joints, frames, c.num_joints, c.format,
-                 batch.joints.data() + batch.offsets.back() * kNumJoints * 3);
-    batch.offsets.push_back(batch.offsets.back() + c.kp_lengths[n]);
-  }
+  for (int64_t n = first; n < first + count; ++n) batch.offsets.push_back(batch.offsets.back() + c.kp_lengths[n]);
+  c.conform(first, count, batch.offsets, batch.joints.data(), pool);
   batch.names.assign(c.names.begin() + first, c.names.begin() + first + count);
   batch.texts.clear();
   if (!c.texts.empty()) batch.texts.assign(c.texts.begin() + first, c.texts.begin() + first + count);

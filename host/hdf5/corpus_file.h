@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/thread_pool.h"
 #include "engine/motion/conform.h"
 #include "engine/motion/motion.h"
 #include "engine/motion/skeleton.h"
@@ -51,12 +52,14 @@ class CorpusReader {
   const std::vector<int64_t>& kp_lengths() const;
 
   // Sequences first .. first+count-1 in KP form (17 KP joints, metres, z up,
-  // 30 fps), offsets relative to the batch. One read of their frame range;
-  // error "FILE: sequence 'NAME' frame K joint J: non-finite coordinate".
-  MotionBatch read(int64_t first, int64_t count) const;
+  // 30 fps), offsets relative to the batch. One read of their frame range,
+  // then the sequences (pieces of frames at 30 fps) are checked and
+  // conformed in parallel on `pool`; error "FILE: sequence 'NAME' frame K
+  // joint J: non-finite coordinate", for the first bad sequence in order.
+  MotionBatch read(int64_t first, int64_t count, ThreadPool& pool) const;
   // The same into `batch`, reusing its storage (bulk runs recycle batches
   // instead of allocating and page-faulting fresh memory for each).
-  void read_into(int64_t first, int64_t count, MotionBatch& batch) const;
+  void read_into(int64_t first, int64_t count, MotionBatch& batch, ThreadPool& pool) const;
 
  private:
   struct Impl;

@@ -211,7 +211,7 @@ struct KpWriter::Impl {
       : output(path, force), context(path), header(std::move(h)),
         width(static_cast<int64_t>(header.phrases.size())) {}
 
-  void create_file(int threads);
+  void create_file(ThreadPool& pool);
   void take_rows(const int8_t* kp, const float* indicators, int64_t rows);
   void take_buffers();
   void submit_pending();
@@ -232,11 +232,11 @@ struct KpWriter::Impl {
   int64_t next_chunk = 0;
   int64_t frames = 0;
   bool committed = false;
-  // Declared last: its threads stop before the datasets close.
+  // Declared last: its jobs finish before the datasets close.
   std::unique_ptr<ParallelChunkWriter> chunks;
 };
 
-void KpWriter::Impl::create_file(int threads) {
+void KpWriter::Impl::create_file(ThreadPool& pool) {
   const bool sized = header.total_frames >= 0;
   // A file known to be short gets one short chunk instead of a 4,096-row
   // chunk of padding.
@@ -261,7 +261,7 @@ void KpWriter::Impl::create_file(int threads) {
     }
   }
   chunks = std::make_unique<ParallelChunkWriter>(std::move(targets), chunk_rows, width, !sized,
-                                                 threads, context);
+                                                 pool, context);
   take_buffers();
 }
 
@@ -286,7 +286,7 @@ void KpWriter::Impl::take_rows(const int8_t* kp_rows, const float* indicator_row
   }
 }
 
-// Hands the pending chunk to the threads and takes buffers for the next.
+// Hands the pending chunk to the encoders and takes buffers for the next.
 // The rows past the end of a last, partial chunk get the fill value 0.
 void KpWriter::Impl::submit_pending() {
   const int64_t unused_rows = chunk_rows - pending_rows;
@@ -313,10 +313,10 @@ void KpWriter::Impl::close_file() {
   check_h5(H5Fclose(file.release()), context, "cannot finish writing the file");
 }
 
-KpWriter::KpWriter(const std::string& path, KpFileHeader header, bool force, int threads) {
+KpWriter::KpWriter(const std::string& path, KpFileHeader header, bool force, ThreadPool& pool) {
   check_header(path, header);
   impl_ = std::make_unique<Impl>(path, std::move(header), force);
-  impl_->create_file(threads);
+  impl_->create_file(pool);
 }
 
 KpWriter::~KpWriter() = default;

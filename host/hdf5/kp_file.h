@@ -21,6 +21,8 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/base/thread_pool.h"
+
 namespace kpe {
 
 inline constexpr int64_t kKpChunkFrames = 4096;
@@ -57,8 +59,9 @@ class KpWriter {
  public:
   // Checks the header and the output path (error if it exists and not
   // `force`), creates the temporary file and writes the header.
-  // `threads` encode and store the chunks (at least 1).
-  KpWriter(const std::string& path, KpFileHeader header, bool force, int threads = 2);
+  // The chunks are encoded and stored as jobs on `pool`, which must outlive
+  // the writer.
+  KpWriter(const std::string& path, KpFileHeader header, bool force, ThreadPool& pool);
   ~KpWriter();
   KpWriter(const KpWriter&) = delete;
   KpWriter& operator=(const KpWriter&) = delete;

@@ -127,7 +127,8 @@ inline KpResult run_cpu(const kpe::MotionView& view, kpe::Profile profile, doubl
   // Garbage first: every output value must be written by the extractor.
   r.kp.assign(n, int8_t{0x55});
   if (with_indicators) r.indicators.assign(n, std::nanf(""));
-  kpe::CpuExtractor cpu({profile, threshold, std::move(available)}, threads);
+  kpe::ThreadPool pool(threads);
+  kpe::CpuExtractor cpu({profile, threshold, std::move(available)}, pool);
   cpu.extract(view, {r.kp.data(), with_indicators ? r.indicators.data() : nullptr});
   return r;
 }

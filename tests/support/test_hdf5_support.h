@@ -20,6 +20,7 @@
 
 #include "engine/kp/catalog.h"
 #include "engine/base/error.h"
+#include "engine/base/thread_pool.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/kp_file.h"
 
@@ -31,6 +32,13 @@ inline void PrintTo(KpCompression c, std::ostream* os) { *os << kp_compression_i
 namespace kpe_test {
 
 namespace fs = std::filesystem;
+
+// The pool the readers and writers under test run on: two threads, as the
+// machine has two cores.
+inline kpe::ThreadPool& test_pool() {
+  static kpe::ThreadPool pool(2);
+  return pool;
+}
 
 // A fresh folder under the system temporary folder, removed with its files.
 class TempDir {

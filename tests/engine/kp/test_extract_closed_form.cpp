@@ -634,7 +634,8 @@ TEST(ClosedForm, ShortSequenceThrowsNamingIt) {
   }
   for (Profile profile : kProfiles) {
     std::vector<int8_t> kp(batch.frames() * kNumPhrases);
-    kpe::CpuExtractor cpu({profile, kpe::default_threshold(profile), {}}, 2);
+    kpe::ThreadPool pool(2);
+    kpe::CpuExtractor cpu({profile, kpe::default_threshold(profile), {}}, pool);
     try {
       cpu.extract(kpe::view_of(batch), {kp.data(), nullptr});
       ADD_FAILURE() << "no throw";
@@ -651,7 +652,8 @@ TEST(ClosedForm, ShortSequenceThrowsNamingIt) {
   kpe::MotionBatch one;
   one.append("one", kpe::synthetic_walk(1, 1));
   std::vector<int8_t> kp(kNumPhrases);
-  kpe::CpuExtractor cpu({Profile::paper, 1e-4, {}}, 1);
+  kpe::ThreadPool single(1);
+  kpe::CpuExtractor cpu({Profile::paper, 1e-4, {}}, single);
   EXPECT_THROW(cpu.extract(kpe::view_of(one), {kp.data(), nullptr}), kpe::Error);
   // Two frames are enough.
   kpe::MotionBatch two;

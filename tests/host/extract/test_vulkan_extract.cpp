@@ -34,7 +34,8 @@ class VulkanExtract : public vk::testing::VulkanTest {
   KpComparison expect_agreement(const MotionBatch& batch, ExtractSettings settings,
                                 int64_t max_frames_per_dispatch = 0,
                                 VulkanExtractor::ClassStore store = VulkanExtractor::ClassStore::best) {
-    CpuExtractor cpu(settings, 2);
+    ThreadPool pool(2);
+    CpuExtractor cpu(settings, pool);
     VulkanExtractor gpu(context(), settings, max_frames_per_dispatch, store);
     const Extraction ref = run(cpu, batch), got = run(gpu, batch);
     const KpComparison c = compare_kp(Catalog::get(settings.profile), settings.threshold, batch.frames(),
@@ -174,7 +175,8 @@ TEST_F(VulkanExtract, OneVeryLongSequence) {
 TEST_F(VulkanExtract, RepeatedExtractReusesTheExtractor) {
   const MotionBatch a = random_batch(10, 2, 30, 51), b = synthetic_corpus({5, 50, 80, 52});
   VulkanExtractor gpu(context(), settings_for(Profile::paper));
-  CpuExtractor cpu(settings_for(Profile::paper), 1);
+  ThreadPool single(1);
+  CpuExtractor cpu(settings_for(Profile::paper), single);
   for (const MotionBatch* batch : {&a, &b, &a}) {
     const Extraction ref = run(cpu, *batch), got = run(gpu, *batch);
     const KpComparison c = compare_kp(Catalog::get(Profile::paper), 1e-4, batch->frames(), ref.kp.data(),
@@ -185,7 +187,8 @@ TEST_F(VulkanExtract, RepeatedExtractReusesTheExtractor) {
 
 TEST_F(VulkanExtract, ClassesOnlyWithoutIndicators) {
   const MotionBatch batch = synthetic_corpus({16, 30, 120, 61});
-  CpuExtractor cpu(settings_for(Profile::paper), 1);
+  ThreadPool single(1);
+  CpuExtractor cpu(settings_for(Profile::paper), single);
   VulkanExtractor gpu(context(), settings_for(Profile::paper));
   const size_t cells = static_cast<size_t>(batch.frames()) * kNumPhrases;
   std::vector<int8_t> kp(cells);

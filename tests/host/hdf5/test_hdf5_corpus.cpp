@@ -16,7 +16,7 @@ using kpe::MotionBatch;
 
 MotionBatch read_all(const std::string& path) {
   const CorpusReader reader = CorpusReader::open(path);
-  return reader.read(0, reader.sequences());
+  return reader.read(0, reader.sequences(), test_pool());
 }
 
 // A one-sequence kp17 corpus where coordinate c of joint j moves linearly:
@@ -47,18 +47,18 @@ TEST(Hdf5Corpus, RoundTripKeepsValuesNamesTextsAndOffsets) {
   EXPECT_EQ(reader.texts(), data.texts);
   EXPECT_EQ(reader.kp_frames(0, 3), 14);
 
-  const MotionBatch all = reader.read(0, 3);
+  const MotionBatch all = reader.read(0, 3, test_pool());
   EXPECT_EQ(all.joints, data.joints);
   EXPECT_EQ(all.offsets, data.offsets);
   EXPECT_EQ(all.names, data.names);
   EXPECT_EQ(all.texts, data.texts);
 
-  const MotionBatch tail = reader.read(1, 2);
+  const MotionBatch tail = reader.read(1, 2, test_pool());
   EXPECT_EQ(tail.offsets, (std::vector<int64_t>{0, 5, 12}));
   EXPECT_EQ(tail.names, (std::vector<std::string>{"séquence ü", "jump"}));
   EXPECT_EQ(tail.texts, (std::vector<std::string>{"", "a person jumps high"}));
   EXPECT_EQ(tail.joints, std::vector<float>(data.joints.begin() + 2 * 51, data.joints.end()));
-  EXPECT_EQ(reader.read(1, 0).sequences(), 0);
+  EXPECT_EQ(reader.read(1, 0, test_pool()).sequences(), 0);
 }
 
 TEST(Hdf5Corpus, CompressedJointsReadTheSame) {
@@ -73,7 +73,7 @@ TEST(Hdf5Corpus, Resamples60FpsToEveryOtherFrame) {
   kpe::write_corpus(dir.file("c.h5"), linear_motion(9, 60.0), false);
   const CorpusReader reader = CorpusReader::open(dir.file("c.h5"));
   EXPECT_EQ(reader.kp_frames(0, 1), 5);  // times 0, 1/30, .., 4/30 = source frames 0, 2, .., 8
-  const MotionBatch b = reader.read(0, 1);
+  const MotionBatch b = reader.read(0, 1, test_pool());
   ASSERT_EQ(b.offsets, (std::vector<int64_t>{0, 5}));
   for (int k = 0; k < 5; ++k)
     for (int j = 0; j < kpe::kNumJoints; ++j)
@@ -105,6 +105,70 @@ TEST(Hdf5Corpus, YUpBecomesZUp) {
   EXPECT_EQ(b.joints[0], 1.0f);
   EXPECT_EQ(b.joints[1], -3.0f);
   EXPECT_EQ(b.joints[2], 2.0f);
+}
+
+// Conformance runs in parallel over sequences and, at 30 fps, over pieces of
+// long ones: the result is the serial conformance of each sequence.
+TEST(Hdf5Corpus, ParallelConformanceEqualsSerial) {
+  TempDir dir;
+  for (double fps : {30.0, 50.0}) {
+    CorpusData data = kp17_corpus({5, 9000, 40, 4097, 3, 12000, 300});
+    data.fps = fps;
+    data.up_axis = "y";
+    data.units = "cm";
+    const std::string path = dir.file("c" + std::to_string(static_cast<int>(fps)) + ".h5");
+    kpe::write_corpus(path, data, false);
+    const kpe::SourceFormat format{fps, kpe::UpAxis::y, 0.01};
+    std::vector<float> serial;
+    for (size_t n = 0; n + 1 < data.offsets.size(); ++n) {
+      const std::vector<float> one = kpe::conform_sequence(
+          kpe::skeleton_by_name("kp17"), data.joints.data() + data.offsets[n] * kpe::kNumJoints * 3,
+          data.offsets[n + 1] - data.offsets[n], kpe::kNumJoints, format);
+      serial.insert(serial.end(), one.begin(), one.end());
+    }
+    const CorpusReader reader = CorpusReader::open(path);
+    for (int threads : {1, 3}) {
+      kpe::ThreadPool pool(threads);
+      EXPECT_EQ(reader.read(0, reader.sequences(), pool).joints, serial) << fps << " fps, " << threads << " threads";
+      // A batch that starts inside the corpus.
+      EXPECT_EQ(reader.read(2, 4, pool).joints,
+                std::vector<float>(serial.begin() + reader.kp_frames(0, 2) * kpe::kNumJoints * 3,
+                                   serial.end() - reader.kp_frames(6, 1) * kpe::kNumJoints * 3));
+    }
+  }
+}
+
+TEST(Hdf5Corpus, FirstBadSequenceOfAParallelBatchIsNamed) {
+  // Sequences 20 and 33 of 40 are bad, after a long sequence 5 split into
+  // pieces: whichever a thread meets first, the error names 20.
+  TempDir dir;
+  std::vector<int64_t> lengths(40, 50);
+  lengths[5] = 10000;
+  CorpusData data = kp17_corpus(lengths);
+  auto poison = [&](int n, int64_t frame, int joint) {
+    data.joints[((data.offsets[n] + frame) * kpe::kNumJoints + joint) * 3 + 1] =
+        std::numeric_limits<float>::quiet_NaN();
+  };
+  poison(20, 7, 3);
+  poison(33, 0, 0);
+  const std::string path = dir.file("c.h5");
+  kpe::write_corpus(path, data, false);
+  const CorpusReader reader = CorpusReader::open(path);
+  for (int threads : {1, 2, 3})
+    for (int repeat = 0; repeat < 5; ++repeat) {
+      kpe::ThreadPool pool(threads);
+      expect_mentions(error_of([&] { reader.read(0, reader.sequences(), pool); }),
+                      {path + ": sequence 'sequence 20' frame 7 joint 3: non-finite coordinate"});
+    }
+  // Within one long sequence the first bad frame is named too.
+  data = kp17_corpus(lengths);
+  poison(5, 9000, 2);
+  poison(5, 4200, 9);
+  kpe::write_corpus(path, data, true);
+  const CorpusReader again = CorpusReader::open(path);
+  kpe::ThreadPool pool(3);
+  expect_mentions(error_of([&] { again.read(0, again.sequences(), pool); }),
+                  {path + ": sequence 'sequence 5' frame 4200 joint 9: non-finite coordinate"});
 }
 
 TEST(Hdf5Corpus, CentimetresBecomeMetres) {
@@ -341,7 +405,7 @@ TEST_F(Hdf5CorpusBadInput, NonexistentPath) {
 TEST_F(Hdf5CorpusBadInput, ReadOutsideTheCorpus) {
   RawCorpus().write(path);
   const CorpusReader reader = CorpusReader::open(path);
-  expect_mentions(error_of([&] { reader.read(1, 2); }), {path, "outside the corpus"});
+  expect_mentions(error_of([&] { reader.read(1, 2, test_pool()); }), {path, "outside the corpus"});
 }
 
 }  // namespace

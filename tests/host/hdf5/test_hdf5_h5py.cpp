@@ -69,7 +69,7 @@ void expect_h5py_corpus(const std::string& path, bool with_texts) {
   EXPECT_EQ(reader.format().metres_per_unit, 0.01);
   EXPECT_EQ(reader.names(), (std::vector<std::string>{"walk ü", "run"}));
   EXPECT_EQ(reader.texts().size(), with_texts ? 2u : 0u);
-  const kpe::MotionBatch b = reader.read(0, 2);
+  const kpe::MotionBatch b = reader.read(0, 2, test_pool());
   // 60 fps: every other frame; 3 frames -> 2, 5 frames -> 3.
   EXPECT_EQ(b.offsets, (std::vector<int64_t>{0, 2, 5}));
   // Sequence 'run' KP frame 1 = source frame 3 + 2 = 5; its pelvis (smpl
@@ -102,7 +102,7 @@ TEST_P(Hdf5H5pyKp, StockH5pyReadsTheKpFile) {
   const std::vector<int8_t> kp = kp_classes(frames, kpe::kNumPhrases, 3);
   const std::vector<float> ind = indicator_values(frames, kpe::kNumPhrases, 4);
   {
-    kpe::KpWriter writer(path, kp_header(GetParam(), with_indicators), false);
+    kpe::KpWriter writer(path, kp_header(GetParam(), with_indicators), false, test_pool());
     writer.append(kp.data(), with_indicators ? ind.data() : nullptr, frames, std::vector<int64_t>{0, 1200, frames},
                   std::vector<std::string>{"walk-ü", "run"});
     writer.commit();

@@ -33,7 +33,7 @@ TEST(Hdf5Info, DescribesACorpus) {
 TEST(Hdf5Info, DescribesAKpFile) {
   TempDir dir;
   const std::string path = dir.file("o.kp.h5");
-  kpe::KpWriter writer(path, kp_header(kpe::KpCompression::scaleoffset_gzip, false), false);
+  kpe::KpWriter writer(path, kp_header(kpe::KpCompression::scaleoffset_gzip, false), false, test_pool());
   const std::vector<int8_t> kp = kp_classes(100, kpe::kNumPhrases, 1);
   writer.append(kp.data(), nullptr, 100, std::vector<int64_t>{0, 40, 100}, std::vector<std::string>{"a", "b"});
   writer.commit();

@@ -93,7 +93,7 @@ TEST_P(Hdf5KpRoundTrip, ReadsBackWhatWasWritten) {
   if (param.sized) header.total_frames = total;
   Written w;
   {
-    KpWriter writer(path, header, false);
+    KpWriter writer(path, header, false, test_pool());
     w = write_batches(writer, param.with_indicators);
     EXPECT_FALSE(fs::exists(path));  // not before commit
     writer.commit();
@@ -128,7 +128,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Hdf5Kp, ScaleOffsetStoresAboutTwoBitsPerClass) {
   TempDir dir;
   const std::string path = dir.file("out.kp.h5");
-  KpWriter writer(path, kp_header(KpCompression::scaleoffset, false), false);
+  KpWriter writer(path, kp_header(KpCompression::scaleoffset, false), false, test_pool());
   const std::vector<int8_t> kp = kp_classes(4 * kpe::kKpChunkFrames, kWidth, 5);
   writer.append(kp.data(), nullptr, 4 * kpe::kKpChunkFrames, std::vector<int64_t>{0, 4 * kpe::kKpChunkFrames},
                 std::vector<std::string>{"s"});
@@ -139,7 +139,7 @@ TEST(Hdf5Kp, ScaleOffsetStoresAboutTwoBitsPerClass) {
 TEST(Hdf5Kp, EmptyFileIsValid) {
   TempDir dir;
   const std::string path = dir.file("out.kp.h5");
-  KpWriter(path, kp_header(KpCompression::scaleoffset, true), false).commit();
+  KpWriter(path, kp_header(KpCompression::scaleoffset, true), false, test_pool()).commit();
   const KpReader reader = KpReader::open(path);
   EXPECT_EQ(reader.frames(), 0);
   EXPECT_EQ(reader.sequences(), 0);
@@ -152,7 +152,7 @@ TEST(Hdf5Kp, ShortSizedFileUsesOneShortChunk) {
   const auto write = [&](const std::string& path, int64_t total_frames) {
     KpFileHeader header = kp_header(KpCompression::scaleoffset, false);
     header.total_frames = total_frames;
-    KpWriter writer(path, header, false);
+    KpWriter writer(path, header, false, test_pool());
     writer.append(kp.data(), nullptr, 10, std::vector<int64_t>{0, 4, 10}, std::vector<std::string>{"a", "b"});
     writer.commit();
   };
@@ -168,7 +168,7 @@ TEST(Hdf5Kp, ExistingOutputIsKeptWithoutForce) {
   TempDir dir;
   const std::string path = dir.file("out.kp.h5");
   write_text_file(path, "previous output");
-  const std::string message = error_of([&] { KpWriter(path, kp_header(KpCompression::scaleoffset, false), false); });
+  const std::string message = error_of([&] { KpWriter(path, kp_header(KpCompression::scaleoffset, false), false, test_pool()); });
   expect_mentions(message, {path, "output exists (use --force to overwrite)"});
   EXPECT_EQ(read_file_bytes(path), "previous output");
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.kp.h5"});
@@ -178,7 +178,7 @@ TEST(Hdf5Kp, ExistingOutputIsReplacedWithForce) {
   TempDir dir;
   const std::string path = dir.file("out.kp.h5");
   write_text_file(path, "previous output");
-  KpWriter writer(path, kp_header(KpCompression::scaleoffset, false), true);
+  KpWriter writer(path, kp_header(KpCompression::scaleoffset, false), true, test_pool());
   EXPECT_EQ(read_file_bytes(path), "previous output");  // untouched until commit
   const std::vector<int8_t> kp = kp_classes(3, kWidth, 1);
   writer.append(kp.data(), nullptr, 3, std::vector<int64_t>{0, 3}, std::vector<std::string>{"a"});
@@ -191,7 +191,7 @@ TEST(Hdf5Kp, WriterDestroyedWithoutCommitLeavesNothing) {
   TempDir dir;
   const std::string path = dir.file("out.kp.h5");
   try {
-    KpWriter writer(path, kp_header(KpCompression::scaleoffset_gzip, true), false);
+    KpWriter writer(path, kp_header(KpCompression::scaleoffset_gzip, true), false, test_pool());
     const std::vector<int8_t> kp = kp_classes(9000, kWidth, 1);
     const std::vector<float> ind = indicator_values(9000, kWidth, 1);
     writer.append(kp.data(), ind.data(), 9000, std::vector<int64_t>{0, 9000}, std::vector<std::string>{"a"});
@@ -208,7 +208,7 @@ TEST(Hdf5Kp, CommitWithFewerFramesThanAnnouncedFails) {
   KpFileHeader header = kp_header(KpCompression::scaleoffset, false);
   header.total_frames = 100;
   {
-    KpWriter writer(path, header, false);
+    KpWriter writer(path, header, false, test_pool());
     const std::vector<int8_t> kp = kp_classes(60, kWidth, 1);
     writer.append(kp.data(), nullptr, 60, std::vector<int64_t>{0, 60}, std::vector<std::string>{"a"});
     expect_mentions(error_of([&] { writer.commit(); }), {path, "wrote 60 frames but 100 were announced"});
@@ -219,7 +219,7 @@ TEST(Hdf5Kp, CommitWithFewerFramesThanAnnouncedFails) {
 TEST(Hdf5Kp, AppendChecksItsArguments) {
   TempDir dir;
   const std::string path = dir.file("out.kp.h5");
-  KpWriter writer(path, kp_header(KpCompression::scaleoffset, false), false);
+  KpWriter writer(path, kp_header(KpCompression::scaleoffset, false), false, test_pool());
   const std::vector<int8_t> kp = kp_classes(4, kWidth, 1);
   const std::vector<float> ind(4 * kWidth);
   const std::vector<std::string> one = {"a"};
@@ -235,7 +235,7 @@ TEST(Hdf5Kp, HeaderMustDescribeEveryColumn) {
   TempDir dir;
   KpFileHeader header = kp_header(KpCompression::scaleoffset, false);
   header.available.pop_back();
-  expect_mentions(error_of([&] { KpWriter(dir.file("o.h5"), header, false); }),
+  expect_mentions(error_of([&] { KpWriter(dir.file("o.h5"), header, false, test_pool()); }),
                   {dir.file("o.h5"), "391 availability flags for 392 phrases"});
   EXPECT_TRUE(dir.entries().empty());
 }
@@ -243,7 +243,7 @@ TEST(Hdf5Kp, HeaderMustDescribeEveryColumn) {
 TEST(Hdf5Kp, MissingOutputFolderIsReported) {
   TempDir dir;
   const std::string path = dir.file("no/such/folder/out.h5");
-  expect_mentions(error_of([&] { KpWriter(path, kp_header(KpCompression::scaleoffset, false), false); }),
+  expect_mentions(error_of([&] { KpWriter(path, kp_header(KpCompression::scaleoffset, false), false, test_pool()); }),
                   {path, "does not exist"});
 }
 
@@ -256,7 +256,7 @@ TEST(Hdf5Kp, ReaderRefusesACorpusFile) {
 TEST(Hdf5Kp, ReadOutsideTheRowsFails) {
   TempDir dir;
   const std::string path = dir.file("out.kp.h5");
-  KpWriter writer(path, kp_header(KpCompression::none, false), false);
+  KpWriter writer(path, kp_header(KpCompression::none, false), false, test_pool());
   const std::vector<int8_t> kp = kp_classes(5, kWidth, 1);
   writer.append(kp.data(), nullptr, 5, std::vector<int64_t>{0, 5}, std::vector<std::string>{"a"});
   writer.commit();

@@ -1,0 +1,143 @@
+// ThreadPool: every index exactly once, nested loops, errors reaching the
+// caller (the lowest failing range's), a pool of one thread, async jobs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <future>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/base/thread_pool.h"
+
+namespace {
+
+using kpe::ThreadPool;
+
+// Visits of each index of [0, count) by one parallel_for.
+std::vector<int> visits(ThreadPool& pool, int64_t count, int64_t grain) {
+  std::vector<std::atomic<int>> seen(static_cast<size_t>(count));
+  pool.parallel_for(count, grain, [&](int64_t begin, int64_t end) {
+    EXPECT_LT(begin, end);
+    EXPECT_LE(end - begin, std::max<int64_t>(grain, 1));
+    for (int64_t i = begin; i < end; ++i) ++seen[i];
+  });
+  std::vector<int> out(seen.size());
+  for (size_t i = 0; i < seen.size(); ++i) out[i] = seen[i];
+  return out;
+}
+
+TEST(ThreadPool, EveryIndexExactlyOnce) {
+  for (int threads : {1, 2, 3, 5}) {
+    ThreadPool pool(threads);
+    EXPECT_EQ(pool.threads(), threads);
+    for (int64_t count : {0, 1, 7, 1000003})
+      for (int64_t grain : {0, 1, 3, 7, 4097, 2000000}) {
+        if (count > 1000 && grain < 3) continue;  // a million one-index ranges prove nothing more
+        const std::vector<int> seen = visits(pool, count, grain);
+        EXPECT_EQ(seen, std::vector<int>(static_cast<size_t>(count), 1))
+            << threads << " threads, " << count << " items, grain " << grain;
+      }
+  }
+}
+
+TEST(ThreadPool, AllHardwareThreadsByDefault) {
+  ThreadPool pool(0);
+  EXPECT_EQ(pool.threads(), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+}
+
+TEST(ThreadPool, NestedParallelForCompletes) {
+  // More outer ranges than workers, each issuing an inner loop: every worker
+  // ends up waiting inside an inner loop, which must still finish.
+  ThreadPool pool(3);
+  std::vector<std::atomic<int>> seen(64 * 257);
+  pool.parallel_for(64, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t outer = begin; outer < end; ++outer)
+      pool.parallel_for(257, 5, [&](int64_t b, int64_t e) {
+        for (int64_t inner = b; inner < e; ++inner) ++seen[outer * 257 + inner];
+      });
+  });
+  for (size_t i = 0; i < seen.size(); ++i) ASSERT_EQ(seen[i], 1) << i;
+}
+
+TEST(ThreadPool, ExceptionReachesTheCallerAndThePoolStaysUsable) {
+  ThreadPool pool(3);
+  try {
+    pool.parallel_for(1000, 1, [](int64_t begin, int64_t) {
+      if (begin == 417) throw std::runtime_error("range 417");
+    });
+    ADD_FAILURE() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "range 417");
+  }
+  EXPECT_EQ(visits(pool, 1001, 10), std::vector<int>(1001, 1));
+}
+
+TEST(ThreadPool, TheLowestFailingRangeIsReported) {
+  // Ranges 300, 500 and 900 fail; whatever the timing, the caller sees 300.
+  for (int threads : {1, 2, 4})
+    for (int repeat = 0; repeat < 20; ++repeat) {
+      ThreadPool pool(threads);
+      try {
+        pool.parallel_for(1000, 1, [](int64_t begin, int64_t) {
+          if (begin == 300 || begin == 500 || begin == 900) throw std::runtime_error(std::to_string(begin));
+        });
+        ADD_FAILURE() << "no throw";
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "300") << threads << " threads";
+      }
+    }
+}
+
+TEST(ThreadPool, OneThreadRunsEverythingOnTheCaller) {
+  ThreadPool pool(1);
+  EXPECT_EQ(pool.threads(), 1);
+  const std::thread::id caller = std::this_thread::get_id();
+  int64_t next = 0;  // ranges in order, on the caller: no synchronisation needed
+  pool.parallel_for(100, 7, [&](int64_t begin, int64_t end) {
+    EXPECT_EQ(std::this_thread::get_id(), caller);
+    EXPECT_EQ(begin, next);
+    next = end;
+  });
+  EXPECT_EQ(next, 100);
+  std::thread::id ran_on;
+  pool.submit([&] { ran_on = std::this_thread::get_id(); }).get();
+  EXPECT_EQ(ran_on, caller);
+}
+
+TEST(ThreadPool, AsyncJobsComplete) {
+  for (int threads : {1, 2, 4}) {
+    ThreadPool pool(threads);
+    std::vector<std::atomic<int>> done(200);
+    std::vector<std::future<void>> jobs;
+    for (int j = 0; j < 200; ++j)
+      jobs.push_back(pool.submit([&done, &pool, j] {
+        // A job may itself run a parallel_for.
+        pool.parallel_for(3, 1, [&](int64_t, int64_t) { ++done[j]; });
+      }));
+    for (std::future<void>& job : jobs) job.get();
+    for (int j = 0; j < 200; ++j) EXPECT_EQ(done[j], 3) << threads << " threads, job " << j;
+  }
+}
+
+TEST(ThreadPool, AsyncJobErrorReachesItsFuture) {
+  ThreadPool pool(2);
+  std::future<void> failing = pool.submit([] { throw std::runtime_error("job failed"); });
+  EXPECT_THROW(failing.get(), std::runtime_error);
+  bool ran = false;
+  pool.submit([&] { ran = true; }).get();
+  EXPECT_TRUE(ran);
+}
+
+TEST(ThreadPool, DestructionRunsTheQueuedJobs) {
+  std::atomic<int> done{0};
+  {
+    ThreadPool pool(2);
+    for (int j = 0; j < 50; ++j) pool.submit([&] { ++done; });
+  }
+  EXPECT_EQ(done, 50);
+}
+
+}  // namespace
