@@ -38,7 +38,9 @@ class ThreadPool {
   void parallel_for(int64_t count, int64_t grain, const std::function<void(int64_t, int64_t)>& body);
 
   // Runs `job` on a worker (on the caller when the pool has none); the
-  // future holds its completion or exception.
+  // future holds its completion or exception. Waiting for it from inside a
+  // pool task can deadlock (the job may be queued behind the waiter), so
+  // jobs are waited for by threads outside the pool.
   std::future<void> submit(std::function<void()> job);
 
  private:

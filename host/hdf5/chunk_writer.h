@@ -51,7 +51,8 @@ class ParallelChunkWriter {
   // Queues chunk `index` holding `rows` rows: raw[t] is the full-chunk raw
   // data for targets[t], rows past `rows` holding the fill value. Blocks
   // while too many chunks are in flight; rethrows the error of a finished
-  // job. The caller must not hold the HDF5 lock. submit and finish are
+  // job. The caller must not hold the HDF5 lock and must not be a pool
+  // task (it may wait for a job queued behind it). submit and finish are
   // called from one thread at a time.
   void submit(int64_t index, int64_t rows, std::vector<std::vector<uint8_t>> raw);
   // Waits until every submitted chunk is stored; rethrows a job's error.

@@ -16,14 +16,6 @@ namespace {
 // Frames per /joints chunk when a corpus is written compressed.
 constexpr hsize_t kCorpusChunkFrames = 4096;
 
-// Source frames [begin, end) of sequence `sequence`, conformed as one task:
-// a whole sequence, or a piece of one that conforms frame by frame.
-struct ConformPiece {
-  int64_t sequence, begin, end;
-};
-// Frames per piece when a sequence is split.
-constexpr int64_t kConformPieceFrames = 4096;
-
 // Runs `f`, prefixing the message of an engine error with the file and item.
 template <class F>
 decltype(auto) naming_item(const std::string& context, const std::string& item, F&& f) {
@@ -230,11 +222,24 @@ void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t fir
               " joint " + std::to_string(joint) + ": non-finite coordinate");
 }
 
+namespace {
+
+// Source frames [begin, end) of sequence `sequence`, conformed as one task:
+// a whole sequence, or a piece of one that conforms frame by frame.
+struct ConformPiece {
+  int64_t sequence, begin, end;
+};
+// Frames per piece when a sequence is split.
+constexpr int64_t kConformPieceFrames = 4096;
+
+}  // namespace
+
 void CorpusReader::Impl::conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets,
                                  float* out, ThreadPool& pool) const {
   std::vector<ConformPiece> pieces;
   for (int64_t n = first; n < first + count; ++n) {
-    const int64_t step = conforms_frame_by_frame(format) ? kConformPieceFrames : offsets[n + 1] - offsets[n];
+    const int64_t frames = offsets[n + 1] - offsets[n];
+    const int64_t step = conforms_frame_by_frame(format) ? kConformPieceFrames : frames;
     for (int64_t f = offsets[n]; f < offsets[n + 1]; f += step)
       pieces.push_back({n, f, std::min(offsets[n + 1], f + step)});
   }
@@ -314,7 +319,8 @@ void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch, T
   // zero-filled before being overwritten.
   batch.joints.resize(static_cast<size_t>(kp_frames(first, count)) * kNumJoints * 3);
   batch.offsets.assign(1, 0);
-  for (int64_t n = first; n < first + count; ++n) batch.offsets.push_back(batch.offsets.back() + c.kp_lengths[n]);
+  for (int64_t n = first; n < first + count; ++n)
+    batch.offsets.push_back(batch.offsets.back() + c.kp_lengths[n]);
   c.conform(first, count, batch.offsets, batch.joints.data(), pool);
   batch.names.assign(c.names.begin() + first, c.names.begin() + first + count);
   batch.texts.clear();
