@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <future>
 #include <stdexcept>
 #include <string>
@@ -76,12 +77,14 @@ TEST(ThreadPool, ExceptionReachesTheCallerAndThePoolStaysUsable) {
 }
 
 TEST(ThreadPool, TheLowestFailingRangeIsReported) {
-  // Ranges 300, 500 and 900 fail; whatever the timing, the caller sees 300.
+  // Ranges 300, 500 and 900 fail, 300 last of all (it sleeps first): the
+  // caller still sees 300.
   for (int threads : {1, 2, 4})
-    for (int repeat = 0; repeat < 20; ++repeat) {
+    for (int repeat = 0; repeat < 5; ++repeat) {
       ThreadPool pool(threads);
       try {
         pool.parallel_for(1000, 1, [](int64_t begin, int64_t) {
+          if (begin == 300) std::this_thread::sleep_for(std::chrono::milliseconds(20));
           if (begin == 300 || begin == 500 || begin == 900) throw std::runtime_error(std::to_string(begin));
         });
         ADD_FAILURE() << "no throw";
