@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bench/bench_check.h"
+#include "engine/base/thread_pool.h"
 #include "engine/kp/extract_cpu.h"
 #include "engine/motion/synthetic_motion.h"
 
@@ -45,7 +46,8 @@ void check_sample_on_one_thread(const kpe::MotionBatch& corpus, const std::vecto
                                                           (end - begin) * kpe::kNumJoints * 3));
   }
   std::vector<int8_t> sample_kp(static_cast<size_t>(sample.frames()) * kpe::kNumPhrases);
-  kpe::CpuExtractor(settings, 1).extract(kpe::view_of(sample), {sample_kp.data(), nullptr});
+  kpe::ThreadPool one_thread(1);
+  kpe::CpuExtractor(settings, one_thread).extract(kpe::view_of(sample), {sample_kp.data(), nullptr});
   const kpe::Catalog& catalog = kpe::Catalog::get(settings.profile);
   for (size_t s = 0; s < picked.size(); ++s) {
     const int64_t n = picked[s];
@@ -94,7 +96,8 @@ int main(int argc, char** argv) {
   std::vector<int8_t> kp(static_cast<size_t>(frames) * kpe::kNumPhrases);
   for (kpe::Profile profile : {kpe::Profile::paper, kpe::Profile::official}) {
     const kpe::ExtractSettings settings{profile, kpe::default_threshold(profile), {}};
-    kpe::CpuExtractor cpu(settings, threads);
+    kpe::ThreadPool pool(threads);
+    kpe::CpuExtractor cpu(settings, pool);
     cpu.extract(kpe::view_of(corpus), {kp.data(), nullptr});
     check_sample_on_one_thread(corpus, kp, settings);
     check_stationary_pose(cpu, profile);

@@ -9,6 +9,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 add_executable(test_engine
   engine/base/test_format_bytes.cpp
   engine/io/test_npy.cpp
+  engine/base/test_thread_pool.cpp
   engine/kp/test_catalog.cpp
   engine/kp/test_extract_closed_form.cpp
   engine/kp/test_extract_oracle.cpp

@@ -67,6 +67,11 @@ struct CorpusReader::Impl {
   double max_fps = 0;
 
   double fps_of(size_t n) const { return fps.empty() ? format.fps : fps[n]; }
+  SourceFormat format_of(int64_t n) const {
+    SourceFormat f = format;
+    f.fps = fps_of(static_cast<size_t>(n));
+    return f;
+  }
   void read_sequence_fps();
 
   void check_range(int64_t first, int64_t count) const;
@@ -78,6 +83,10 @@ struct CorpusReader::Impl {
 
   void read_frames(int64_t first_frame, int64_t count) const;
   void check_finite(std::span<const float> values, int64_t first_frame) const;
+  // Checks and conforms the source of sequences first .. first+count-1
+  // into `out` at `out_offsets` (KP frames, relative to the batch).
+  void conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets, float* out,
+               ThreadPool& pool) const;
 };
 
 void CorpusReader::Impl::read_sequence_fps() {
@@ -129,6 +138,43 @@ void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t fir
   throw_non_finite(path, names[n], frame - offsets[n], joint);
 }
 
+namespace {
+
+// Source frames [begin, end) of sequence `sequence`, conformed as one task:
+// a whole sequence, or a piece of one that conforms frame by frame.
+struct ConformPiece {
+  int64_t sequence, begin, end;
+};
+// Frames per piece when a sequence is split.
+constexpr int64_t kConformPieceFrames = 4096;
+
+}  // namespace
+
+void CorpusReader::Impl::conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets,
+                                 float* out, ThreadPool& pool) const {
+  std::vector<ConformPiece> pieces;
+  for (int64_t n = first; n < first + count; ++n) {
+    const int64_t frames = offsets[n + 1] - offsets[n];
+    const int64_t step = conforms_frame_by_frame(format_of(n)) ? kConformPieceFrames : frames;
+    for (int64_t f = offsets[n]; f < offsets[n + 1]; f += step)
+      pieces.push_back({n, f, std::min(offsets[n + 1], f + step)});
+  }
+  // Pieces are in frame order, and the pool reports the lowest failing one:
+  // the error names the first bad sequence, as a serial pass would.
+  const int64_t first_frame = offsets[first];
+  pool.parallel_for(static_cast<int64_t>(pieces.size()), 1, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      const ConformPiece& p = pieces[i];
+      const float* joints = source.data() + (p.begin - first_frame) * num_joints * 3;
+      const int64_t frames = p.end - p.begin;
+      check_finite({joints, static_cast<size_t>(frames) * num_joints * 3}, p.begin);
+      // A piece of a sequence is its own frames at 30 fps too.
+      const int64_t kp_frame = out_offsets[p.sequence - first] + (p.begin - offsets[p.sequence]);
+      conform_into(*skeleton, joints, frames, num_joints, format_of(p.sequence), out + kp_frame * kNumJoints * 3);
+    }
+  });
+}
+
 CorpusReader::CorpusReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 CorpusReader::~CorpusReader() = default;
 CorpusReader::CorpusReader(CorpusReader&&) noexcept = default;
@@ -161,11 +207,7 @@ const SourceFormat& CorpusReader::format() const { return impl_->format; }
 const std::vector<double>& CorpusReader::sequence_fps() const { return impl_->fps; }
 double CorpusReader::max_fps() const { return impl_->max_fps; }
 
-SourceFormat CorpusReader::sequence_format(int64_t n) const {
-  SourceFormat format = impl_->format;
-  format.fps = impl_->fps_of(static_cast<size_t>(n));
-  return format;
-}
+SourceFormat CorpusReader::sequence_format(int64_t n) const { return impl_->format_of(n); }
 int CorpusReader::num_joints() const { return impl_->num_joints; }
 int64_t CorpusReader::sequences() const { return static_cast<int64_t>(impl_->names.size()); }
 int64_t CorpusReader::source_frames() const { return impl_->frames; }
@@ -182,30 +224,25 @@ int64_t CorpusReader::kp_frames(int64_t first, int64_t count) const {
 
 const std::vector<int64_t>& CorpusReader::kp_lengths() const { return impl_->kp_lengths; }
 
-MotionBatch CorpusReader::read(int64_t first, int64_t count) const {
+MotionBatch CorpusReader::read(int64_t first, int64_t count, ThreadPool& pool) const {
   MotionBatch batch;
-  read_into(first, count, batch);
+  read_into(first, count, batch, pool);
   return batch;
 }
 
-void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch) const {
+void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch, ThreadPool& pool) const {
   const Impl& c = *impl_;
   c.check_range(first, count);
   const int64_t first_frame = c.offsets[first];
   c.read_frames(first_frame, c.offsets[first + count] - first_frame);
-  c.check_finite(c.source, first_frame);
 
   // Resizing without clearing first: only growth beyond the last batch is
   // zero-filled before being overwritten.
   batch.joints.resize(static_cast<size_t>(kp_frames(first, count)) * kNumJoints * 3);
   batch.offsets.assign(1, 0);
-  for (int64_t n = first; n < first + count; ++n) {
-    const float* joints = c.source.data() + (c.offsets[n] - first_frame) * c.num_joints * 3;
-    const int64_t frames = c.offsets[n + 1] - c.offsets[n];
-    conform_into(*c.skeleton, joints, frames, c.num_joints, sequence_format(n),
-                 batch.joints.data() + batch.offsets.back() * kNumJoints * 3);
+  for (int64_t n = first; n < first + count; ++n)
     batch.offsets.push_back(batch.offsets.back() + c.kp_lengths[n]);
-  }
+  c.conform(first, count, batch.offsets, batch.joints.data(), pool);
   batch.names.assign(c.names.begin() + first, c.names.begin() + first + count);
   batch.texts.clear();
   if (!c.texts.empty()) batch.texts.assign(c.texts.begin() + first, c.texts.begin() + first + count);

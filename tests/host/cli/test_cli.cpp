@@ -208,9 +208,9 @@ TEST(Cli, PerSequenceRatesAreExtractedAtTheirOwnRate) {
   }
   const KpReader kp = KpReader::open(out);
   EXPECT_EQ(kp.offsets(), offsets);
-  const MotionBatch motion = reader.read(0, reader.sequences());
+  const MotionBatch motion = reader.read(0, reader.sequences(), kpe_test::test_pool());
   std::vector<int8_t> expected(static_cast<size_t>(motion.frames()) * kNumPhrases);
-  CpuExtractor({Profile::paper, default_threshold(Profile::paper), {}}, 2)
+  CpuExtractor({Profile::paper, default_threshold(Profile::paper), {}}, kpe_test::test_pool())
       .extract(view_of(motion), {expected.data(), nullptr});
   EXPECT_EQ(kp.read_kp(0, kp.frames()), expected);
 

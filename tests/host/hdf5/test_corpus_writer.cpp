@@ -120,11 +120,11 @@ TEST(CorpusWriter, HundredsOfSequencesAtTheirOwnRatesRoundTrip) {
   EXPECT_EQ(reader.source_offsets(), offsets);
   EXPECT_EQ(reader.kp_frames(0, 300), kp_total);
   EXPECT_EQ(stored_joints(path), all);
-  const MotionBatch batch = reader.read(0, 300);
+  const MotionBatch batch = reader.read(0, 300, kpe_test::test_pool());
   EXPECT_EQ(batch.frames(), kp_total);
   EXPECT_EQ(batch.offsets.back(), kp_total);
   // A later batch alone gives the same frames as the whole read.
-  const MotionBatch tail = reader.read(250, 50);
+  const MotionBatch tail = reader.read(250, 50, kpe_test::test_pool());
   const int64_t tail_start = batch.offsets[250];
   EXPECT_EQ(tail.joints, std::vector<float>(batch.joints.begin() + tail_start * kJ * 3, batch.joints.end()));
   EXPECT_EQ(tail.frames(), reader.kp_frames(250, 50));
@@ -152,7 +152,7 @@ TEST(CorpusWriter, EachSequenceIsResampledFromItsOwnRate) {
   const CorpusReader reader = CorpusReader::open(path);
   EXPECT_EQ(reader.kp_lengths(), (std::vector<int64_t>{5, 10, 4}));
   EXPECT_EQ(reader.kp_frames(1, 2), 14);
-  const MotionBatch b = reader.read(0, 3);
+  const MotionBatch b = reader.read(0, 3, kpe_test::test_pool());
   ASSERT_EQ(b.offsets, (std::vector<int64_t>{0, 5, 15, 19}));
   const double hand_times[3][10] = {{0, 2, 4, 6, 8},
                                     {0, 2 / 3.0, 4 / 3.0, 2, 8 / 3.0, 10 / 3.0, 4, 14 / 3.0, 16 / 3.0, 6},
@@ -164,7 +164,7 @@ TEST(CorpusWriter, EachSequenceIsResampledFromItsOwnRate) {
           ASSERT_NEAR(b.joints[((b.offsets[n] + k) * kJ + j) * 3 + c], hand_times[n][k] * (1.0 + j + 0.1 * c), 1e-4)
               << "sequence " << n << " frame " << k;
   MotionBatch one;
-  reader.read_into(1, 1, one);
+  reader.read_into(1, 1, one, kpe_test::test_pool());
   EXPECT_EQ(one.joints, std::vector<float>(b.joints.begin() + 5 * kJ * 3, b.joints.begin() + 15 * kJ * 3));
 }
 
@@ -372,7 +372,7 @@ TEST(CorpusErrors, BadInputIsAnInputErrorAndAnUnwritableOutputAnOutputError) {
   EXPECT_THROW(CorpusWriter(nowhere, kKp17, false), kpe::OutputError);
   const std::string under_a_file = dir.file("t.h5") + "/c.h5";
   EXPECT_THROW(CorpusWriter(under_a_file, kKp17, false), kpe::OutputError);
-  EXPECT_THROW(kpe::KpWriter(nowhere, kp_header(kpe::KpCompression::none, false), false), kpe::OutputError);
+  EXPECT_THROW(kpe::KpWriter(nowhere, kp_header(kpe::KpCompression::none, false), false, kpe_test::test_pool()), kpe::OutputError);
 }
 
 // ------------------------------------------------------ h5py
