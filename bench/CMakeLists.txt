@@ -7,3 +7,7 @@ target_link_libraries(bench_extract_vulkan PRIVATE kpe_host)
 
 add_executable(bench_kp_writer bench_kp_writer.cpp)
 target_link_libraries(bench_kp_writer PRIVATE kpe_host_hdf5 kpe_engine)
+
+add_executable(bench_import_bvh bench_import_bvh.cpp)
+target_link_libraries(bench_import_bvh PRIVATE kpe_import)
+target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")

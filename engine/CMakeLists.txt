@@ -2,6 +2,7 @@
 #   base/    what every layer uses (errors, sizes in messages): kpe_base
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
+#   import/  real motion formats into source-rate KP-joint arrays: kpe_import
 add_library(kpe_base STATIC
   base/format_bytes.cpp
 )
@@ -24,3 +25,13 @@ target_link_libraries(kpe_engine PUBLIC kpe_base Eigen3::Eigen Threads::Threads)
 # the extraction loops cannot vectorise.
 target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
+
+add_library(kpe_import STATIC
+  import/bvh_fk.cpp
+  import/bvh_parser.cpp
+  import/bvh_units.cpp
+  import/joint_map.cpp
+)
+target_link_libraries(kpe_import PUBLIC kpe_engine)
+# As for kpe_engine: the forward-kinematics loops vectorise only without errno.
+target_compile_options(kpe_import PRIVATE -fno-math-errno)

@@ -17,6 +17,13 @@ target_link_libraries(test_engine PRIVATE kpe_engine GTest::gtest_main)
 target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_engine)
 
+# Importers: BVH parsing and forward kinematics on hand-computed cases, joint
+# maps, units, and physical facts of the real recordings in ../shared.
+add_executable(test_import_bvh engine/import/test_bvh.cpp)
+target_link_libraries(test_import_bvh PRIVATE kpe_import GTest::gtest_main)
+target_compile_definitions(test_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+gtest_discover_tests(test_import_bvh TEST_PREFIX "import_bvh.")
+
 # Vulkan compute runtime: device choice, memory, transfers, pipelines, command
 # sequences, on test-only embedded shaders.
 kpe_add_spirv_library(kpe_vulkan_test_shaders

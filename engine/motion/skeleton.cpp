@@ -26,9 +26,19 @@ std::array<int, kNumJoints> identity_index() {
   return idx;
 }
 
+// kp15: the KP joints in KP order without the eyes (imported skeletons that
+// have no eyes, as most mocap skeletons).
+std::array<int, kNumJoints> kp15_index() {
+  std::array<int, kNumJoints> idx = identity_index();
+  idx[index(Joint::left_eye)] = -1;
+  idx[index(Joint::right_eye)] = -1;
+  return idx;
+}
+
 const std::vector<Skeleton>& skeletons() {
   static const std::vector<Skeleton> all = {
       {"kp17", {kNumJoints}, identity_index()},
+      {"kp15", {kNumJoints - 2}, kp15_index()},
       {"smplx", {25, 55, 127}, smplx_index()},
       {"smpl", {24}, kSmplIndex},
       {"humanml3d", {22}, kSmplIndex},

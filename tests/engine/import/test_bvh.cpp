@@ -1,0 +1,528 @@
+// BVH import: forward kinematics of hand-written files against positions
+// computed by hand, Frame Time rounding, every parse error with its message,
+// joint maps (built-in namings and map files), kp15 availability, units,
+// and, when ../shared exists, physical facts of the real recordings once
+// they are in KP form.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/base/error.h"
+#include "engine/import/bvh_fk.h"
+#include "engine/import/bvh_parser.h"
+#include "engine/import/bvh_units.h"
+#include "engine/import/joint_map.h"
+#include "engine/kp/catalog.h"
+#include "engine/motion/conform.h"
+#include "engine/motion/skeleton.h"
+#include "tests/support/engine_test_support.h"
+
+namespace {
+
+using kpe::Joint;
+
+// root (6 channels) -> mid (Z X Y) -> tip (`tip_channels`) -> End Site.
+std::string chain_bvh(const std::string& tip_channels, const std::vector<std::string>& frames) {
+  std::string text =
+      "HIERARCHY\n"
+      "ROOT root\n"
+      "{\n"
+      "  OFFSET 0 0 0\n"
+      "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "  JOINT mid\n"
+      "  {\n"
+      "    OFFSET 1 0 0\n"
+      "    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "    JOINT tip\n"
+      "    {\n"
+      "      OFFSET 0 2 0\n"
+      "      CHANNELS 3 " + tip_channels + "\n"
+      "      End Site\n"
+      "      {\n"
+      "        OFFSET 0 0 3\n"
+      "      }\n"
+      "    }\n"
+      "  }\n"
+      "}\n"
+      "MOTION\n"
+      "Frames: " + std::to_string(frames.size()) + "\n"
+      "Frame Time: 0.0333333\n";
+  for (const std::string& f : frames) text += f + "\n";
+  return text;
+}
+
+using Vec3 = std::array<double, 3>;
+
+void expect_position(const std::vector<float>& world, int frame, int joint, int joints, const Vec3& expected) {
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(world[(frame * joints + joint) * 3 + k], expected[k], 1e-5 * std::max(1.0, std::fabs(expected[k])))
+        << "frame " << frame << " joint " << joint << " axis " << k;
+}
+
+TEST(BvhParse, HierarchyAndChannels) {
+  const kpe::BvhMotion m = kpe::parse_bvh(chain_bvh("Xrotation Yrotation Zrotation", {std::string(12 * 2, ' ')
+                                                        .replace(0, 23, "0 0 0 0 0 0 0 0 0 0 0 0")}),
+                                          "chain.bvh");
+  ASSERT_EQ(m.joints.size(), 4u);
+  EXPECT_EQ(m.joint_names(), (std::vector<std::string>{"root", "mid", "tip", "tip_End"}));
+  EXPECT_EQ(m.joints[0].parent, -1);
+  EXPECT_EQ(m.joints[1].parent, 0);
+  EXPECT_EQ(m.joints[3].parent, 2);
+  EXPECT_TRUE(m.joints[3].end_site);
+  EXPECT_EQ(m.columns, 12);
+  EXPECT_EQ(m.joints[1].first_column, 6);
+  EXPECT_EQ(m.joints[2].first_column, 9);
+  EXPECT_EQ(m.frames, 1);
+  EXPECT_EQ(m.fps, 30.0);
+  EXPECT_EQ(m.joints[2].channels[0], kpe::BvhChannel::x_rotation);
+}
+
+TEST(BvhForwardKinematics, HandComputedChain) {
+  // Rz(90): x -> y, y -> -x. Rx(90): y -> z, z -> -y. Ry(90): z -> x, x -> -z.
+  const kpe::BvhMotion m = kpe::parse_bvh(
+      chain_bvh("Xrotation Yrotation Zrotation",
+                {
+                    "0 0 0 0 0 0   0 0 0   0 0 0",       // rest
+                    "10 20 30 90 0 0   0 0 0   0 0 0",   // translated root turned 90 about z
+                    "0 0 0 0 0 0   90 90 0   0 0 0",     // mid: Rz(90) * Rx(90)
+                    "0 0 0 0 0 0   0 0 0   90 90 0",     // tip: Rx(90) * Ry(90)
+                    "0 0 0 0 0 0   30 0 0   0 0 0",      // mid: Rz(30)
+                    "0 0 0 0 0 0   390 0 0   0 0 -270",  // whole turns: Rz(30); tip Rz(90)
+                }),
+      "chain.bvh");
+  const std::vector<float> w = kpe::bvh_world_positions(m);
+  const int J = 4;
+  expect_position(w, 0, 0, J, {0, 0, 0});
+  expect_position(w, 0, 1, J, {1, 0, 0});
+  expect_position(w, 0, 2, J, {1, 2, 0});
+  expect_position(w, 0, 3, J, {1, 2, 3});
+  // Root at (10, 20, 30), turned: mid = root + (0, 1, 0), tip = mid + (-2, 0, 0).
+  expect_position(w, 1, 0, J, {10, 20, 30});
+  expect_position(w, 1, 1, J, {10, 21, 30});
+  expect_position(w, 1, 2, J, {8, 21, 30});
+  expect_position(w, 1, 3, J, {8, 21, 33});
+  // Rz Rx (0, 2, 0) = Rz (0, 0, 2) = (0, 0, 2); Rz Rx (0, 0, 3) = Rz (0, -3, 0) = (3, 0, 0).
+  expect_position(w, 2, 2, J, {1, 0, 2});
+  expect_position(w, 2, 3, J, {4, 0, 2});
+  // Rx Ry (0, 0, 3) = Rx (3, 0, 0) = (3, 0, 0).
+  expect_position(w, 3, 2, J, {1, 2, 0});
+  expect_position(w, 3, 3, J, {4, 2, 0});
+  const double c30 = std::sqrt(3.0) / 2.0, s30 = 0.5;
+  expect_position(w, 4, 2, J, {1 - 2 * s30, 2 * c30, 0});
+  expect_position(w, 5, 2, J, {1 - 2 * s30, 2 * c30, 0});
+  // tip Rz(-270) = Rz(90) leaves its z-offset End Site at tip + (0, 0, 3).
+  expect_position(w, 5, 3, J, {1 - 2 * s30, 2 * c30, 3});
+}
+
+TEST(BvhForwardKinematics, RotationOrderMatters) {
+  // The same angles (Z 90, X 90, Y 0) on the tip in two channel orders:
+  // ZXY: Rz Rx (0, 0, 3) = Rz (0, -3, 0) = (3, 0, 0);
+  // XYZ: Rx Rz (0, 0, 3) = Rx (0, 0, 3) = (0, -3, 0).
+  const std::vector<float> zxy = kpe::bvh_world_positions(kpe::parse_bvh(
+      chain_bvh("Zrotation Xrotation Yrotation", {"0 0 0 0 0 0  0 0 0  90 90 0"}), "zxy.bvh"));
+  const std::vector<float> xyz = kpe::bvh_world_positions(kpe::parse_bvh(
+      chain_bvh("Xrotation Yrotation Zrotation", {"0 0 0 0 0 0  0 0 0  90 0 90"}), "xyz.bvh"));
+  expect_position(zxy, 0, 3, 4, {4, 2, 0});
+  expect_position(xyz, 0, 3, 4, {1, -1, 0});
+}
+
+TEST(BvhForwardKinematics, PositionChannelsAreTheLocalTranslation) {
+  // A child with 6 channels is placed by its position channels, not OFFSET.
+  const std::string text =
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Xrotation Yrotation Zrotation\n"
+      " JOINT b\n {\n  OFFSET 5 5 5\n  CHANNELS 6 Zrotation Yposition Xposition Xrotation Zposition Yrotation\n"
+      "  End Site\n  {\n   OFFSET 1 0 0\n  }\n }\n}\n"
+      "MOTION\nFrames: 1\nFrame Time: 0.0083333\n"
+      "1 2 3 0 0 90   0 4 0 0 0 0\n";
+  const kpe::BvhMotion m = kpe::parse_bvh(text, "six.bvh");
+  EXPECT_EQ(m.fps, 120.0);
+  const std::vector<float> w = kpe::bvh_world_positions(m);
+  // a at (1, 2, 3), turned Rz(90); b's translation (0, 4, 0) -> (-4, 0, 0).
+  expect_position(w, 0, 1, 3, {-3, 2, 3});
+  // End Site (1, 0, 0) through Rz(90) -> (0, 1, 0).
+  expect_position(w, 0, 2, 3, {-3, 3, 3});
+}
+
+TEST(BvhForwardKinematics, BlocksAndRangesAgree) {
+  // More frames than one block, with a range starting mid-file.
+  std::vector<std::string> frames;
+  for (int t = 0; t < 150; ++t)
+    frames.push_back(std::to_string(t) + " 0 0 " + std::to_string(t * 7 % 360) + " 0 0  0 0 0  0 0 0");
+  const kpe::BvhMotion m = kpe::parse_bvh(chain_bvh("Xrotation Yrotation Zrotation", frames), "long.bvh");
+  const std::vector<float> all = kpe::bvh_world_positions(m);
+  std::vector<float> part(80 * 4 * 3);
+  kpe::bvh_world_positions(m, 65, 80, part.data());
+  for (int t = 0; t < 150; ++t) {
+    const double a = (t * 7 % 360) * M_PI / 180.0;
+    // tip = root + Rz(a) (1, 2, 0)
+    expect_position(all, t, 2, 4, {t + std::cos(a) - 2 * std::sin(a), std::sin(a) + 2 * std::cos(a), 0});
+  }
+  for (size_t i = 0; i < part.size(); ++i) EXPECT_EQ(part[i], all[65 * 12 + i]) << i;
+}
+
+TEST(BvhParse, FrameTimeRounding) {
+  EXPECT_EQ(kpe::fps_from_frame_time(0.0333333), 30.0);
+  EXPECT_EQ(kpe::fps_from_frame_time(0.0083333), 120.0);
+  EXPECT_EQ(kpe::fps_from_frame_time(0.0166667), 60.0);
+  EXPECT_EQ(kpe::fps_from_frame_time(0.04), 25.0);
+  // 29.97 fps is 0.1% from 30: kept.
+  EXPECT_NEAR(kpe::fps_from_frame_time(1.0 / 29.97), 29.97, 1e-9);
+  EXPECT_NEAR(kpe::fps_from_frame_time(0.033), 1.0 / 0.033, 1e-9);
+}
+
+void expect_input_error(const std::string& text, const std::string& expected) {
+  try {
+    kpe::parse_bvh(text, "bad.bvh");
+    ADD_FAILURE() << "no error, expected: " << expected;
+  } catch (const kpe::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), expected);
+  }
+}
+
+const std::string kZeros = "0 0 0 0 0 0 0 0 0 0 0 0";
+
+TEST(BvhParse, Errors) {
+  // Line 22 is `Frames:`, 24 the first frame line.
+  std::string truncated = chain_bvh("Xrotation Yrotation Zrotation", {kZeros, kZeros});
+  truncated.replace(truncated.find("Frames: 2"), 9, "Frames: 3");
+  expect_input_error(truncated, "bad.bvh:26: truncated: 2 frame lines of the 3 that Frames: declares");
+
+  expect_input_error(chain_bvh("Xrotation Yrotation Zrotation", {kZeros, "0 0 0 0 0 0 0 0 0 0 0"}),
+                     "bad.bvh:25: frame 1 has 11 values, expected 12");
+  expect_input_error(chain_bvh("Xrotation Yrotation Zrotation", {kZeros + " 0"}),
+                     "bad.bvh:24: frame 0 has more than the 12 values the hierarchy's channels need");
+  expect_input_error(chain_bvh("Xrotation Yrotation Zrotation", {"0 0 0 0 nan 0 0 0 0 0 0 0"}),
+                     "bad.bvh:24: frame 0: non-finite value 'nan' in column 4");
+  expect_input_error(chain_bvh("Xrotation Yrotation Zrotation", {kZeros, "0 0 0 0 0 0 0 0 0 0 0 -inf"}),
+                     "bad.bvh:25: frame 1: non-finite value '-inf' in column 11");
+  expect_input_error(chain_bvh("Xrotation Yrotation Zrotation", {"0 0 0 0 0 0 0 x1 0 0 0 0"}),
+                     "bad.bvh:24: frame 0: 'x1' is not a number");
+  expect_input_error(chain_bvh("Xrotation Yrotation Zrotation", {kZeros, kZeros}) + kZeros + "\n",
+                     "bad.bvh:26: more frame lines than the 2 that Frames: declares");
+  // Channel counts: line 13 holds the tip's CHANNELS.
+  expect_input_error(chain_bvh("Xrotation Yrotation", {kZeros}),
+                     "bad.bvh:14: joint 'tip': CHANNELS 3 lists 2 channels, then 'End'");
+  std::string four = chain_bvh("Xrotation Yrotation Zrotation", {kZeros});
+  four.replace(four.find("CHANNELS 3 X"), 10, "CHANNELS 4");
+  expect_input_error(four, "bad.bvh:13: joint 'tip': CHANNELS 4 (expected 3 rotations or 6 positions and rotations)");
+  expect_input_error(chain_bvh("Xposition Yposition Zposition", {kZeros}),
+                     "bad.bvh:13: joint 'tip': CHANNELS 3 must hold X, Y and Z rotations");
+  expect_input_error(chain_bvh("Xrotation Xrotation Zrotation", {kZeros}),
+                     "bad.bvh:13: joint 'tip': channel 'Xrotation' repeated");
+  // Values in the hierarchy.
+  std::string nan_offset = chain_bvh("Xrotation Yrotation Zrotation", {kZeros});
+  nan_offset.replace(nan_offset.find("OFFSET 0 2 0"), 12, "OFFSET 0 inf 0");
+  expect_input_error(nan_offset, "bad.bvh:12: joint 'tip' OFFSET: non-finite value 'inf'");
+  // Keywords.
+  std::string unknown = chain_bvh("Xrotation Yrotation Zrotation", {kZeros});
+  unknown.replace(unknown.find("JOINT tip"), 9, "BONE tip");
+  expect_input_error(unknown, "bad.bvh:10: joint 'mid': unknown keyword 'BONE'");
+  expect_input_error("HIERARCHY\nMOTION\nFrames: 0\nFrame Time: 0.1\n", "bad.bvh:2: empty hierarchy (no ROOT joint)");
+  expect_input_error("", "bad.bvh:1: file start: expected 'HIERARCHY', found end of file");
+  std::string no_time = chain_bvh("Xrotation Yrotation Zrotation", {kZeros});
+  no_time.replace(no_time.find("Frame Time: 0.0333333"), 21, "Frame Time: 0");
+  expect_input_error(no_time, "bad.bvh:23: Frame Time: 0.000000 is not positive");
+}
+
+TEST(BvhParse, ReadsFiles) {
+  const auto path = std::filesystem::temp_directory_path() / "kpe_test_bvh_read.bvh";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << chain_bvh("Xrotation Yrotation Zrotation", {kZeros, kZeros});
+  }
+  EXPECT_EQ(kpe::read_bvh(path).frames, 2);
+  std::filesystem::remove(path);
+  EXPECT_THROW(kpe::read_bvh(path), kpe::InputError);
+}
+
+// --- joint maps -------------------------------------------------------------
+
+std::vector<std::string> names_of(std::initializer_list<const char*> list) {
+  return std::vector<std::string>(list.begin(), list.end());
+}
+
+TEST(JointMap, BuiltInNamings) {
+  const auto cmu = names_of({"Hips", "LHipJoint", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", "RHipJoint",
+                             "RightUpLeg", "RightLeg", "RightFoot", "RightToeBase", "Spine", "Neck", "Neck1", "Head",
+                             "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand", "RightShoulder", "RightArm",
+                             "RightForeArm", "RightHand"});
+  const kpe::JointMap map = kpe::joint_map_by_name(cmu, "cmu.bvh");
+  EXPECT_EQ(map.naming, "cmu");
+  EXPECT_EQ(map.source[kpe::index(Joint::neck)], "Neck1");
+  EXPECT_EQ(map.source[kpe::index(Joint::left_shoulder)], "LeftArm");
+  EXPECT_EQ(map.source[kpe::index(Joint::left_foot)], "LeftToeBase");
+  const kpe::KpSelection sel = kpe::select_kp_joints(map, cmu, "cmu.bvh");
+  EXPECT_EQ(sel.skeleton->name, "kp15");
+  EXPECT_EQ(sel.source_index, (std::vector<int>{0, 2, 7, 3, 8, 5, 10, 13, 16, 20, 14, 17, 21, 18, 22}));
+
+  const auto anatomical = names_of({"Hips", "LeftHip", "LeftKnee", "LeftAnkle", "LeftToe", "RightHip", "RightKnee",
+                                    "RightAnkle", "RightToe", "lowerneck", "Neck", "Head", "LeftCollar",
+                                    "LeftShoulder", "LeftElbow", "LeftWrist", "RightCollar", "RightShoulder",
+                                    "RightElbow", "RightWrist"});
+  const kpe::JointMap anat = kpe::joint_map_by_name(anatomical, "131.bvh");
+  EXPECT_EQ(anat.naming, "cmu-anatomical");
+  EXPECT_EQ(anat.source[kpe::index(Joint::left_shoulder)], "LeftShoulder");
+  EXPECT_EQ(anat.source[kpe::index(Joint::neck)], "Neck");
+
+  std::vector<std::string> mixamo;
+  for (const char* n : {"Hips", "LeftUpLeg", "RightUpLeg", "LeftLeg", "RightLeg", "LeftToeBase", "RightToeBase",
+                        "Neck", "LeftArm", "RightArm", "Head", "LeftForeArm", "RightForeArm", "LeftHand",
+                        "RightHand", "LeftEye", "RightEye"})
+    mixamo.push_back(std::string("mixamorig:") + n);
+  const kpe::JointMap mix = kpe::joint_map_by_name(mixamo, "mixamo.bvh");
+  EXPECT_EQ(mix.naming, "mixamo");
+  const kpe::KpSelection mix_sel = kpe::select_kp_joints(mix, mixamo, "mixamo.bvh");
+  EXPECT_EQ(mix_sel.skeleton->name, "kp17");
+  for (int j = 0; j < kpe::kNumJoints; ++j) EXPECT_EQ(mix_sel.source_index[j], j);
+
+  const auto smpl = names_of({"pelvis", "left_hip", "right_hip", "spine1", "left_knee", "right_knee", "spine2",
+                              "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot", "neck",
+                              "left_collar", "right_collar", "head", "left_shoulder", "right_shoulder",
+                              "left_elbow", "right_elbow", "left_wrist", "right_wrist"});
+  const kpe::KpSelection smpl_sel = kpe::select_kp_joints(kpe::joint_map_by_name(smpl, "smpl.bvh"), smpl, "smpl.bvh");
+  EXPECT_EQ(smpl_sel.skeleton->name, "kp15");
+  // The SMPL body indices of the KP joints (engine/motion/skeleton.cpp).
+  EXPECT_EQ(smpl_sel.source_index, (std::vector<int>{0, 1, 2, 4, 5, 10, 11, 12, 16, 17, 15, 18, 19, 20, 21}));
+}
+
+TEST(JointMap, UnknownNamingListsMissingJoints) {
+  auto names = names_of({"Hips", "LeftUpLeg", "RightUpLeg", "LeftLeg", "RightLeg", "LeftToeBase", "RightToeBase",
+                         "Neck1", "LeftArm", "RightArm", "Head", "LeftForeArm", "RightForeArm"});
+  try {
+    kpe::joint_map_by_name(names, "odd.bvh");
+    ADD_FAILURE() << "no error";
+  } catch (const kpe::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "odd.bvh: skeleton fits no built-in joint naming (closest: cmu, missing KP joints left_wrist, "
+              "right_wrist); give a joint map file");
+  }
+}
+
+TEST(JointMap, MapFile) {
+  const std::string text =
+      "# a custom rig\n"
+      "pelvis = Root\n"
+      "left_hip = L_Thigh   # hip joint\n"
+      "right_hip=R_Thigh\n"
+      "left_knee = L_Calf\n right_knee = R_Calf\n"
+      "left_foot = L_Toe\nright_foot = R_Toe\n"
+      "\n"
+      "neck = Neck2\nleft_shoulder = L_Arm\nright_shoulder = R_Arm\nhead = Head_End\n"
+      "left_elbow = L_Fore\nright_elbow = R_Fore\nleft_wrist = L_Hand\r\nright_wrist = R_Hand\n";
+  const kpe::JointMap map = kpe::parse_joint_map(text, "rig.map");
+  EXPECT_EQ(map.naming, "rig.map");
+  EXPECT_EQ(map.source[kpe::index(Joint::pelvis)], "Root");
+  EXPECT_EQ(map.source[kpe::index(Joint::left_hip)], "L_Thigh");
+  EXPECT_EQ(map.source[kpe::index(Joint::right_hip)], "R_Thigh");
+  EXPECT_EQ(map.source[kpe::index(Joint::left_wrist)], "L_Hand");
+  EXPECT_EQ(map.source[kpe::index(Joint::head)], "Head_End");
+  EXPECT_TRUE(map.source[kpe::index(Joint::left_eye)].empty());
+
+  auto expect_map_error = [](const std::string& t, const std::string& expected) {
+    try {
+      kpe::parse_joint_map(t, "rig.map");
+      ADD_FAILURE() << "no error, expected " << expected;
+    } catch (const kpe::InputError& e) {
+      EXPECT_EQ(std::string(e.what()), expected);
+    }
+  };
+  expect_map_error("# x\nleft_wrist L_Hand\n", "rig.map:2: expected 'kp_joint = source_joint', found 'left_wrist L_Hand'");
+  expect_map_error("\n\nleft_wirst = L_Hand\n",
+                   "rig.map:3: unknown KP joint 'left_wirst' (known: pelvis, left_hip, right_hip, left_knee, "
+                   "right_knee, left_foot, right_foot, neck, left_shoulder, right_shoulder, head, left_elbow, "
+                   "right_elbow, left_wrist, right_wrist, left_eye, right_eye)");
+  expect_map_error("left_wrist =  # none\n", "rig.map:1: left_wrist has no source joint");
+  expect_map_error("left_wrist = A\n# c\nleft_wrist = B\n", "rig.map:3: left_wrist given again (first on line 1)");
+  std::string without_wrists = text.substr(0, text.find("left_wrist"));
+  expect_map_error(without_wrists, "rig.map: joint map misses KP joints left_wrist, right_wrist");
+
+  // Selection against a skeleton that lacks a mapped joint, and one eye only.
+  std::vector<std::string> names = {"Root", "L_Thigh", "R_Thigh", "L_Calf", "R_Calf", "L_Toe", "R_Toe", "Neck2",
+                                    "L_Arm", "R_Arm", "Head_End", "L_Fore", "R_Fore", "L_Hand", "R_Hand"};
+  EXPECT_EQ(kpe::select_kp_joints(map, names, "rig.bvh").skeleton->name, "kp15");
+  names[13] = "L_Palm";
+  try {
+    kpe::select_kp_joints(map, names, "rig.bvh");
+    ADD_FAILURE() << "no error";
+  } catch (const kpe::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "rig.bvh: joint 'L_Hand' (KP left_wrist in joint map rig.map) is not in the skeleton");
+  }
+  EXPECT_THROW(kpe::select_kp_joints(kpe::parse_joint_map(text + "left_eye = L_Eye\n", "rig.map"), names, "rig.bvh"),
+               kpe::InputError);
+}
+
+TEST(JointMap, Kp15LacksExactlyTheEyePhrases) {
+  const kpe::Skeleton& kp15 = kpe::skeleton_by_name("kp15");
+  EXPECT_TRUE(kp15.accepts(15));
+  for (kpe::Profile profile : kpe_test::kProfiles) {
+    const kpe::Catalog& catalog = kpe::Catalog::get(profile);
+    const std::vector<uint8_t> available = kpe::phrase_availability(kp15, catalog);
+    int unavailable = 0;
+    for (int c = 0; c < catalog.size(); ++c) {
+      const bool reads_eye = catalog[c].id().find("eye") != std::string::npos;
+      EXPECT_EQ(available[c], reads_eye ? 0 : 1) << catalog[c].id();
+      unavailable += available[c] == 0;
+    }
+    EXPECT_GT(unavailable, 0);
+    // The same columns as smpl, which also lacks only the eyes.
+    EXPECT_EQ(available, kpe::phrase_availability(kpe::skeleton_by_name("smpl"), catalog));
+  }
+}
+
+TEST(JointMap, GatherKeepsKpOrder) {
+  const kpe::KpSelection sel{&kpe::skeleton_by_name("kp15"), {2, 0, 1}};
+  const std::vector<float> joints = {0, 1, 2, 10, 11, 12, 20, 21, 22,   // frame 0
+                                     30, 31, 32, 40, 41, 42, 50, 51, 52};  // frame 1
+  EXPECT_EQ(kpe::gather_kp_joints(sel, joints.data(), 2, 3),
+            (std::vector<float>{20, 21, 22, 0, 1, 2, 10, 11, 12, 50, 51, 52, 30, 31, 32, 40, 41, 42}));
+}
+
+// --- units ------------------------------------------------------------------
+
+TEST(BvhUnits, GuessesThePlausibleHeight) {
+  EXPECT_EQ(kpe::guess_units(1.7).unit, "m");
+  EXPECT_EQ(kpe::guess_units(170.0).unit, "cm");
+  EXPECT_EQ(kpe::guess_units(1700.0).unit, "mm");
+  EXPECT_EQ(kpe::guess_units(67.0).unit, "in");
+  EXPECT_EQ(kpe::guess_units(30.0).unit, "cmu");
+  EXPECT_EQ(kpe::guess_units(30.0).metres_per_unit, 0.056444);
+  EXPECT_EQ(kpe::guess_units(30.0).height_units, 30.0);
+  EXPECT_EQ(kpe::guess_units(110.0).unit, "cm");  // a child
+}
+
+TEST(BvhUnits, StandingHeightFollowsTheBones) {
+  // Head End Site 3 above the tip, tip 2 from mid, mid 1 from the root: the
+  // path from the head's End Site to the root is 6 (feet stand in for the root).
+  const kpe::BvhMotion m = kpe::parse_bvh(chain_bvh("Xrotation Yrotation Zrotation", {kZeros}), "chain.bvh");
+  kpe::KpSelection sel{&kpe::skeleton_by_name("kp15"), std::vector<int>(15, 0)};
+  sel.source_index[kpe::index(Joint::head)] = 2;
+  sel.source_index[kpe::index(Joint::left_foot)] = 0;
+  sel.source_index[kpe::index(Joint::right_foot)] = 1;
+  EXPECT_DOUBLE_EQ(kpe::bvh_standing_height(m, sel), 0.5 * (6.0 + 5.0));
+}
+
+// --- real recordings ----------------------------------------------------------
+
+std::filesystem::path bvh_dir() { return kpe_test::shared_dir() / "motion-samples" / "bvh"; }
+
+std::vector<std::filesystem::path> bvh_files(const std::string& folder, const std::string& prefix = "") {
+  std::vector<std::filesystem::path> files;
+  const auto dir = bvh_dir() / folder;
+  if (!std::filesystem::is_directory(dir)) return files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".bvh" && e.path().filename().string().rfind(prefix, 0) == 0) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// A recording in KP form: the KP joints gathered, conformed (metres, z up, 30 fps).
+struct KpRecording {
+  const kpe::Skeleton* skeleton;
+  kpe::UnitGuess units;
+  std::string naming;
+  std::vector<float> kp17;  // [T30, 17, 3]
+  int64_t frames() const { return static_cast<int64_t>(kp17.size() / (kpe::kNumJoints * 3)); }
+  const float* at(int64_t t, Joint j) const { return kp17.data() + (t * kpe::kNumJoints + kpe::index(j)) * 3; }
+};
+
+KpRecording import(const std::filesystem::path& path) {
+  const kpe::BvhMotion m = kpe::read_bvh(path);
+  const std::vector<std::string> names = m.joint_names();
+  const kpe::JointMap map = kpe::joint_map_by_name(names, path.string());
+  const kpe::KpSelection sel = kpe::select_kp_joints(map, names, path.string());
+  KpRecording r{sel.skeleton, kpe::guess_units(kpe::bvh_standing_height(m, sel)), map.naming, {}};
+  const std::vector<float> world = kpe::bvh_world_positions(m);
+  const std::vector<float> kp = kpe::gather_kp_joints(sel, world.data(), m.frames, static_cast<int>(m.joints.size()));
+  r.kp17 = kpe::conform_sequence(*sel.skeleton, kp.data(), m.frames, static_cast<int>(sel.source_index.size()),
+                                 {m.fps, kpe::UpAxis::y, r.units.metres_per_unit});
+  return r;
+}
+
+TEST(BvhRecordings, EveryFileImportsWithoutAMap) {
+  const auto bandai = bvh_files("bandai-namco");
+  const auto cmu = bvh_files("cmu");
+  if (bandai.empty() && cmu.empty()) GTEST_SKIP() << "no " << bvh_dir();
+  EXPECT_EQ(bandai.size(), 174u);
+  for (const auto& f : bandai) {
+    const KpRecording r = import(f);
+    EXPECT_EQ(r.naming, "bandai-namco") << f;
+    EXPECT_EQ(r.units.unit, "cm") << f << " height " << r.units.height_units;
+    EXPECT_EQ(r.skeleton->name, "kp15") << f;
+  }
+  ASSERT_EQ(cmu.size(), 3u);
+  for (const auto& f : cmu) {
+    const KpRecording r = import(f);
+    EXPECT_EQ(r.naming, f.stem() == "01_01" ? "cmu" : "cmu-anatomical") << f;
+    EXPECT_EQ(r.units.unit, "cmu") << f << " height " << r.units.height_units;
+    EXPECT_EQ(kpe::read_bvh(f).fps, 120.0);
+  }
+}
+
+struct ClipFacts {
+  double forward_share = 0, backward_share = 0;  // share of frames with gvp:fb = +1 / -1
+  int foot_sign_changes = 0;                     // of left minus right foot height
+  double pelvis_travel = 0;                      // largest distance from the first frame, metres
+};
+
+ClipFacts facts_of(const KpRecording& r) {
+  kpe::MotionBatch batch;
+  batch.append("clip", r.kp17);
+  const kpe::Profile profile = kpe::Profile::paper;
+  const auto kp = kpe_test::run_cpu(batch, profile, kpe::default_threshold(profile),
+                                    kpe::phrase_availability(*r.skeleton, kpe::Catalog::get(profile)));
+  const int fb = kpe_test::column(profile, "gvp:fb");
+  ClipFacts facts;
+  int last_sign = 0;
+  for (int64_t t = 0; t < r.frames(); ++t) {
+    facts.forward_share += kp.cls(t, fb) == 1;
+    facts.backward_share += kp.cls(t, fb) == -1;
+    // Heights differing by under 1 cm are a tie, not a change of lead foot.
+    const double d = r.at(t, Joint::left_foot)[2] - r.at(t, Joint::right_foot)[2];
+    const int sign = std::fabs(d) < 0.01 ? 0 : (d > 0 ? 1 : -1);
+    if (sign != 0 && last_sign != 0 && sign != last_sign) ++facts.foot_sign_changes;
+    if (sign != 0) last_sign = sign;
+    const float* p = r.at(t, Joint::pelvis);
+    const float* p0 = r.at(0, Joint::pelvis);
+    facts.pelvis_travel = std::max(facts.pelvis_travel, std::hypot(double(p[0] - p0[0]), double(p[1] - p0[1]), double(p[2] - p0[2])));
+  }
+  facts.forward_share /= r.frames();
+  facts.backward_share /= r.frames();
+  return facts;
+}
+
+TEST(BvhRecordings, WalksGoTheirWayOnAlternatingFeet) {
+  const auto forward = bvh_files("bandai-namco", "dataset-1_walk_");
+  const auto backward = bvh_files("bandai-namco", "dataset-1_walk-back_");
+  if (forward.empty()) GTEST_SKIP() << "no Bandai-Namco walks in " << bvh_dir();
+  // People walk at about two steps a second: the lead foot changes at least
+  // once per second of walking, and at least twice (the shortest clips last
+  // one second, one stride).
+  auto expect_alternating = [](const KpRecording& r, const ClipFacts& facts, const std::filesystem::path& f) {
+    EXPECT_GE(facts.foot_sign_changes, std::max<int64_t>(2, r.frames() / 30)) << f;
+  };
+  for (const auto& f : forward) {
+    const KpRecording r = import(f);
+    const ClipFacts facts = facts_of(r);
+    EXPECT_GT(facts.forward_share, 0.6) << f;
+    expect_alternating(r, facts, f);
+  }
+  for (const auto& f : backward) {
+    const KpRecording r = import(f);
+    const ClipFacts facts = facts_of(r);
+    EXPECT_GT(facts.backward_share, 0.6) << f;
+    expect_alternating(r, facts, f);
+  }
+}
+
+TEST(BvhRecordings, BowsStayInPlace) {
+  const auto bows = bvh_files("bandai-namco", "dataset-1_bow_");
+  if (bows.empty()) GTEST_SKIP() << "no Bandai-Namco bows in " << bvh_dir();
+  // A bow moves the pelvis back a little; a walk covers metres.
+  for (const auto& f : bows) EXPECT_LT(facts_of(import(f)).pelvis_travel, 0.5) << f;
+}
+
+}  // namespace
