@@ -57,6 +57,8 @@ std::string chain_bvh(const std::string& tip_channels, const std::vector<std::st
 
 using Vec3 = std::array<double, 3>;
 
+const std::string kZeros = "0 0 0 0 0 0 0 0 0 0 0 0";
+
 void expect_position(const std::vector<float>& world, int frame, int joint, int joints, const Vec3& expected) {
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(world[(frame * joints + joint) * 3 + k], expected[k], 1e-5 * std::max(1.0, std::fabs(expected[k])))
@@ -64,9 +66,7 @@ void expect_position(const std::vector<float>& world, int frame, int joint, int 
 }
 
 TEST(BvhParse, HierarchyAndChannels) {
-  const kpe::BvhMotion m = kpe::parse_bvh(chain_bvh("Xrotation Yrotation Zrotation", {std::string(12 * 2, ' ')
-                                                        .replace(0, 23, "0 0 0 0 0 0 0 0 0 0 0 0")}),
-                                          "chain.bvh");
+  const kpe::BvhMotion m = kpe::parse_bvh(chain_bvh("Xrotation Yrotation Zrotation", {kZeros}), "chain.bvh");
   ASSERT_EQ(m.joints.size(), 4u);
   EXPECT_EQ(m.joint_names(), (std::vector<std::string>{"root", "mid", "tip", "tip_End"}));
   EXPECT_EQ(m.joints[0].parent, -1);
@@ -79,6 +79,23 @@ TEST(BvhParse, HierarchyAndChannels) {
   EXPECT_EQ(m.frames, 1);
   EXPECT_EQ(m.fps, 30.0);
   EXPECT_EQ(m.joints[2].channels[0], kpe::BvhChannel::x_rotation);
+}
+
+TEST(BvhParse, CrLfAndSeveralRoots) {
+  std::string text = chain_bvh("Xrotation Yrotation Zrotation", {std::string("@")});
+  text.insert(text.find("MOTION"), "ROOT second\n{\n  OFFSET 7 0 0\n  CHANNELS 3 Yrotation Xrotation Zrotation\n}\n");
+  text.replace(text.find("@"), 1, "0 0 0 0 0 0 0 0 0 0 0 0 0 90 0");
+  std::string crlf;
+  for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const kpe::BvhMotion m = kpe::parse_bvh(crlf, "crlf.bvh");
+  ASSERT_EQ(m.joints.size(), 5u);
+  EXPECT_EQ(m.joints[4].name, "second");
+  EXPECT_EQ(m.joints[4].parent, -1);
+  EXPECT_EQ(m.columns, 15);
+  EXPECT_EQ(m.fps, 30.0);
+  const std::vector<float> w = kpe::bvh_world_positions(m);
+  expect_position(w, 0, 3, 5, {1, 2, 3});
+  expect_position(w, 0, 4, 5, {7, 0, 0});
 }
 
 TEST(BvhForwardKinematics, HandComputedChain) {
@@ -182,8 +199,6 @@ void expect_input_error(const std::string& text, const std::string& expected) {
     EXPECT_EQ(std::string(e.what()), expected);
   }
 }
-
-const std::string kZeros = "0 0 0 0 0 0 0 0 0 0 0 0";
 
 TEST(BvhParse, Errors) {
   // Line 22 is `Frames:`, 24 the first frame line.
@@ -442,6 +457,16 @@ KpRecording import(const std::filesystem::path& path) {
   return r;
 }
 
+// On the first frame (standing, or CMU's T-pose) the head is a person's
+// height above the feet in KP form (metres, z up): units and up axis right.
+void expect_upright(const KpRecording& r, const std::filesystem::path& f) {
+  const double feet = std::min(r.at(0, Joint::left_foot)[2], r.at(0, Joint::right_foot)[2]);
+  const double head = r.at(0, Joint::head)[2] - feet;
+  EXPECT_GT(head, 1.0) << f;
+  EXPECT_LT(head, 2.2) << f;
+  EXPECT_GT(r.at(0, Joint::pelvis)[2] - feet, 0.5) << f;
+}
+
 TEST(BvhRecordings, EveryFileImportsWithoutAMap) {
   const auto bandai = bvh_files("bandai-namco");
   const auto cmu = bvh_files("cmu");
@@ -452,6 +477,7 @@ TEST(BvhRecordings, EveryFileImportsWithoutAMap) {
     EXPECT_EQ(r.naming, "bandai-namco") << f;
     EXPECT_EQ(r.units.unit, "cm") << f << " height " << r.units.height_units;
     EXPECT_EQ(r.skeleton->name, "kp15") << f;
+    expect_upright(r, f);
   }
   ASSERT_EQ(cmu.size(), 3u);
   for (const auto& f : cmu) {
@@ -459,6 +485,7 @@ TEST(BvhRecordings, EveryFileImportsWithoutAMap) {
     EXPECT_EQ(r.naming, f.stem() == "01_01" ? "cmu" : "cmu-anatomical") << f;
     EXPECT_EQ(r.units.unit, "cmu") << f << " height " << r.units.height_units;
     EXPECT_EQ(kpe::read_bvh(f).fps, 120.0);
+    expect_upright(r, f);
   }
 }
 
@@ -518,11 +545,13 @@ TEST(BvhRecordings, WalksGoTheirWayOnAlternatingFeet) {
   }
 }
 
-TEST(BvhRecordings, BowsStayInPlace) {
-  const auto bows = bvh_files("bandai-namco", "dataset-1_bow_");
-  if (bows.empty()) GTEST_SKIP() << "no Bandai-Namco bows in " << bvh_dir();
-  // A bow moves the pelvis back a little; a walk covers metres.
-  for (const auto& f : bows) EXPECT_LT(facts_of(import(f)).pelvis_travel, 0.5) << f;
+TEST(BvhRecordings, BowsAndWavesStayInPlace) {
+  auto clips = bvh_files("bandai-namco", "dataset-1_bow_");
+  for (const auto& f : bvh_files("bandai-namco", "dataset-1_bye_")) clips.push_back(f);
+  if (clips.empty()) GTEST_SKIP() << "no Bandai-Namco bows in " << bvh_dir();
+  // Bowing or waving goodbye, a person shifts the pelvis by centimetres (a
+  // bow pushes it back a little); a walk covers metres.
+  for (const auto& f : clips) EXPECT_LT(facts_of(import(f)).pelvis_travel, 0.5) << f;
 }
 
 }  // namespace
