@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   }
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   if (!fk_matches_hand_computed()) {
-    std::fprintf(stderr, "forward kinematics differs from the hand-computed case\n");
+    std::fprintf(stderr, "bench_import_bvh: check failed: forward kinematics differs from the hand-computed case\n");
     return 1;
   }
   std::printf("forward kinematics matches the hand-computed case\n");

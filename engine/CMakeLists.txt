@@ -2,7 +2,7 @@
 #   base/    what every layer uses (errors, sizes in messages): kpe_base
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
-#   import/  real motion formats into source-rate KP-joint arrays: kpe_import
+#   import/  readers of real motion formats into source-form joints: kpe_import
 add_library(kpe_base STATIC
   base/format_bytes.cpp
 )

@@ -489,6 +489,74 @@ TEST(BvhRecordings, EveryFileImportsWithoutAMap) {
   }
 }
 
+// Forward kinematics written plainly in double precision (4x4-free: a 3x3
+// rotation and a position per joint, std::sin/std::cos), as the reference
+// for the block-vectorised float path on real files.
+std::vector<double> reference_positions(const kpe::BvhMotion& m, int64_t frame) {
+  using M3 = std::array<double, 9>;
+  const size_t J = m.joints.size();
+  std::vector<M3> rot(J);
+  std::vector<double> pos(J * 3);
+  const float* row = m.frame(frame);
+  for (size_t j = 0; j < J; ++j) {
+    const kpe::BvhJoint& joint = m.joints[j];
+    M3 parent_rot = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double parent_pos[3] = {0, 0, 0};
+    if (joint.parent >= 0) {
+      parent_rot = rot[joint.parent];
+      for (int k = 0; k < 3; ++k) parent_pos[k] = pos[joint.parent * 3 + k];
+    }
+    double t[3] = {joint.offset[0], joint.offset[1], joint.offset[2]};
+    M3 local = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      const int ch = static_cast<int>(joint.channels[c]);
+      const double v = row[joint.first_column + c];
+      if (ch < 3) {
+        t[ch] = v;
+        continue;
+      }
+      const double a = v * M_PI / 180.0, co = std::cos(a), si = std::sin(a);
+      M3 r = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+      if (ch == 3) r = {1, 0, 0, 0, co, -si, 0, si, co};
+      if (ch == 4) r = {co, 0, si, 0, 1, 0, -si, 0, co};
+      if (ch == 5) r = {co, -si, 0, si, co, 0, 0, 0, 1};
+      M3 product{};
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k)
+          for (int l = 0; l < 3; ++l) product[3 * i + k] += local[3 * i + l] * r[3 * l + k];
+      local = product;
+    }
+    M3 world{};
+    for (int i = 0; i < 3; ++i) {
+      pos[j * 3 + i] = parent_pos[i];
+      for (int k = 0; k < 3; ++k) {
+        pos[j * 3 + i] += parent_rot[3 * i + k] * t[k];
+        for (int l = 0; l < 3; ++l) world[3 * i + k] += parent_rot[3 * i + l] * local[3 * l + k];
+      }
+    }
+    rot[j] = world;
+  }
+  return pos;
+}
+
+TEST(BvhRecordings, ForwardKinematicsMatchesAPlainDoubleEvaluation) {
+  std::vector<std::filesystem::path> files = bvh_files("cmu");
+  for (const auto& f : bvh_files("bandai-namco", "dataset-1_dance")) files.push_back(f);
+  if (files.empty()) GTEST_SKIP() << "no " << bvh_dir();
+  for (const auto& f : files) {
+    const kpe::BvhMotion m = kpe::read_bvh(f);
+    const std::vector<float> w = kpe::bvh_world_positions(m);
+    const size_t J = m.joints.size();
+    double worst = 0;
+    for (int64_t t = 0; t < m.frames; t += 7) {
+      const std::vector<double> ref = reference_positions(m, t);
+      for (size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, std::fabs(w[t * J * 3 + i] - ref[i]));
+    }
+    // float32 rounding of positions a few metres from the origin: well under 0.1 mm.
+    EXPECT_LT(worst * (f.parent_path().filename() == "cmu" ? 0.056444 : 0.01), 1e-4) << f;
+  }
+}
+
 struct ClipFacts {
   double forward_share = 0, backward_share = 0;  // share of frames with gvp:fb = +1 / -1
   int foot_sign_changes = 0;                     // of left minus right foot height
