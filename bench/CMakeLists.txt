@@ -11,6 +11,10 @@ target_link_libraries(bench_extract_vulkan PRIVATE kpe_host)
 add_executable(bench_kp_writer bench_kp_writer.cpp)
 target_link_libraries(bench_kp_writer PRIVATE kpe_host_hdf5 kpe_engine)
 
+add_executable(bench_import_bvh bench_import_bvh.cpp)
+target_link_libraries(bench_import_bvh PRIVATE kpe_import)
+target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
   # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
@@ -21,4 +25,6 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.extract_cpu bench.extract_vulkan bench.kp_writer bench.extract_pipeline
     PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2)
   set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME bench.import_bvh COMMAND bench_import_bvh 1)
+  set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
 endif()

@@ -1,10 +1,10 @@
 # Device-independent core, one folder per layer:
 #   base/    what every layer uses (errors, sizes in messages, the thread pool): kpe_base
-#   io/      source file formats read from a ByteReader (.npy)
+#   io/      file formats read without their home tools: .npy through a
+#            ByteReader (kpe_engine); restricted pickles, zip (kpe_import)
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
 #   import/  readers of real motion formats into source-form joints: kpe_import
-#   io/      file formats read without their home tools (restricted pickles)
 add_library(kpe_base STATIC
   base/format_bytes.cpp
   base/thread_pool.cpp
@@ -34,8 +34,14 @@ target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
 # Readers of motion formats that other tools write (the engine half of
 # `kpe import`): source-form joints, fps, axes and units for conformance.
 add_library(kpe_import STATIC
+  import/bvh_fk.cpp
+  import/bvh_parser.cpp
+  import/bvh_units.cpp
   import/humanml3d_features.cpp
+  import/joint_map.cpp
   import/mdm_results.cpp
   io/pickle.cpp
 )
 target_link_libraries(kpe_import PUBLIC kpe_engine)
+# As for kpe_engine: the forward-kinematics loops vectorise only without errno.
+target_compile_options(kpe_import PRIVATE -fno-math-errno)
