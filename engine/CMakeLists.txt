@@ -2,6 +2,8 @@
 #   base/    what every layer uses (errors, sizes in messages): kpe_base
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
+#   io/      container formats under the importers (zip archives)
+#   import/  motion formats to source-rate joint arrays: kpe_import
 add_library(kpe_base STATIC
   base/format_bytes.cpp
 )
@@ -24,3 +26,16 @@ target_link_libraries(kpe_engine PUBLIC kpe_base Eigen3::Eigen Threads::Threads)
 # the extraction loops cannot vectorise.
 target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
+
+# libzip reads .npz containers. GLOBAL: the tests write zips with it too.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
+
+add_library(kpe_import STATIC
+  import/body_model.cpp
+  import/named_arrays.cpp
+  import/smpl_sequences.cpp
+  io/zip_archive.cpp
+)
+target_link_libraries(kpe_import PUBLIC kpe_engine PRIVATE PkgConfig::LIBZIP)
+target_compile_options(kpe_import PRIVATE -fno-math-errno)

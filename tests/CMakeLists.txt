@@ -52,3 +52,15 @@ target_link_libraries(test_cli PRIVATE kpe_host GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# Importer pieces for SMPL-family motion: the zip reader under .npz, body
+# models (rest joints, forward kinematics), parameter sequences (AMASS SMPL+H,
+# SMPL-X stage II, Motion-X) on synthetic models; NumPy-written .npz files
+# when /usr/bin/python3 has NumPy.
+add_executable(test_import_smpl
+  engine/import/test_body_model.cpp
+  engine/io/test_zip_archive.cpp
+)
+target_link_libraries(test_import_smpl PRIVATE kpe_import PkgConfig::LIBZIP GTest::gtest_main)
+target_compile_definitions(test_import_smpl PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")

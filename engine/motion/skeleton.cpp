@@ -10,6 +10,7 @@ namespace {
 // SMPL-family body joints: 0 pelvis, 1 l_hip, 2 r_hip, 4 l_knee, 5 r_knee,
 // 10 l_foot, 11 r_foot, 12 neck, 15 head, 16 l_shoulder, 17 r_shoulder,
 // 18 l_elbow, 19 r_elbow, 20 l_wrist, 21 r_wrist; SMPL-X adds 23/24 eyes.
+// SMPL+H keeps these 22 body joints and follows them with the hands.
 constexpr std::array<int, kNumJoints> kSmplIndex = {0, 1, 2, 4, 5, 10, 11, 12, 16, 17,
                                                     15, 18, 19, 20, 21, -1, -1};
 
@@ -31,6 +32,7 @@ const std::vector<Skeleton>& skeletons() {
       {"kp17", {kNumJoints}, identity_index()},
       {"smplx", {25, 55, 127}, smplx_index()},
       {"smpl", {24}, kSmplIndex},
+      {"smplh", {52}, kSmplIndex},
       {"humanml3d", {22}, kSmplIndex},
   };
   return all;

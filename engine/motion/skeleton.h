@@ -1,6 +1,6 @@
 // Array skeletons known by name, and where each of the 17 KP joints sits in
-// them. A KP joint a skeleton lacks (eyes in smpl and humanml3d) is absent:
-// phrases that read it are unavailable, never invented.
+// them. A KP joint a skeleton lacks (eyes in smpl, smplh and humanml3d) is
+// absent: phrases that read it are unavailable, never invented.
 #pragma once
 
 #include <array>
@@ -23,7 +23,7 @@ struct Skeleton {
   bool accepts(int num_joints) const;
 };
 
-// kp17, smplx (25, 55 or 127 joints), smpl (24), humanml3d (22).
+// kp17, smplx (25, 55 or 127 joints), smpl (24), smplh (52), humanml3d (22).
 // Throws kpe::Error for an unknown name.
 const Skeleton& skeleton_by_name(std::string_view name);
 std::vector<std::string> skeleton_names();

@@ -231,7 +231,7 @@ TEST(Conform, NameErrors) {
   EXPECT_THROW(kpe::metres_per_unit("ft"), kpe::Error);
   EXPECT_THROW(kpe::metres_per_unit("km"), kpe::Error);
   EXPECT_THROW(kpe::metres_per_unit(""), kpe::Error);
-  EXPECT_THROW(kpe::skeleton_by_name("smplh"), kpe::Error);
+  EXPECT_THROW(kpe::skeleton_by_name("star"), kpe::Error);
   EXPECT_THROW(kpe::skeleton_by_name(""), kpe::Error);
   try {
     kpe::skeleton_by_name("mixamo");

@@ -1,0 +1,86 @@
+#include "engine/io/zip_archive.h"
+
+#include <zip.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "engine/base/error.h"
+
+namespace kpe {
+namespace {
+
+std::string libzip_message(int code) {
+  zip_error_t error;
+  zip_error_init_with_code(&error, code);
+  std::string message = zip_error_strerror(&error);
+  zip_error_fini(&error);
+  return message;
+}
+
+struct FileCloser {
+  void operator()(zip_file_t* f) const { zip_fclose(f); }
+};
+
+}  // namespace
+
+ZipArchive::ZipArchive(const std::filesystem::path& path) : path_(path) {
+  int code = 0;
+  archive_ = zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &code);
+  if (!archive_) throw InputError(path_.string() + ": cannot open as zip: " + libzip_message(code));
+  const zip_int64_t count = zip_get_num_entries(archive_, 0);
+  for (zip_int64_t i = 0; i < count; ++i) {
+    const char* name = zip_get_name(archive_, static_cast<zip_uint64_t>(i), ZIP_FL_ENC_GUESS);
+    if (!name) {
+      const std::string message = zip_strerror(archive_);
+      zip_discard(archive_);
+      throw InputError(path_.string() + ": member " + std::to_string(i) + ": " + message);
+    }
+    names_.emplace_back(name);
+  }
+}
+
+ZipArchive::~ZipArchive() { zip_discard(archive_); }
+
+bool ZipArchive::has_member(std::string_view name) const {
+  return std::find(names_.begin(), names_.end(), name) != names_.end();
+}
+
+std::string ZipArchive::where(std::string_view member) const {
+  return path_.string() + ": member '" + std::string(member) + "'";
+}
+
+std::vector<uint8_t> ZipArchive::read(std::string_view name, uint64_t max_bytes) const {
+  const std::string member(name);
+  const zip_int64_t index = zip_name_locate(archive_, member.c_str(), ZIP_FL_ENC_GUESS);
+  if (index < 0) throw InputError(where(name) + ": no such member");
+  zip_stat_t stat;
+  if (zip_stat_index(archive_, static_cast<zip_uint64_t>(index), 0, &stat) != 0 ||
+      !(stat.valid & ZIP_STAT_SIZE))
+    throw InputError(where(name) + ": cannot read its size: " + zip_strerror(archive_));
+  if (stat.size > max_bytes)
+    throw InputError(where(name) + ": " + std::to_string(stat.size) + " bytes, over the limit of " +
+                     std::to_string(max_bytes));
+  std::unique_ptr<zip_file_t, FileCloser> file(zip_fopen_index(archive_, static_cast<zip_uint64_t>(index), 0));
+  if (!file) throw InputError(where(name) + ": cannot open: " + zip_strerror(archive_));
+  std::vector<uint8_t> bytes(stat.size);
+  // libzip checks the CRC when the read reaches the end of the member, so
+  // ask for one byte more than the size: the last call must report the end.
+  uint64_t done = 0;
+  while (true) {
+    uint8_t probe = 0;
+    uint8_t* at = done < bytes.size() ? bytes.data() + done : &probe;
+    const uint64_t want = done < bytes.size() ? bytes.size() - done : 1;
+    const zip_int64_t got = zip_fread(file.get(), at, want);
+    if (got < 0) throw InputError(where(name) + ": corrupt data: " + zip_file_strerror(file.get()));
+    if (got == 0) break;
+    if (done >= bytes.size()) throw InputError(where(name) + ": more data than its stated size");
+    done += static_cast<uint64_t>(got);
+  }
+  if (done != bytes.size())
+    throw InputError(where(name) + ": " + std::to_string(done) + " of " + std::to_string(bytes.size()) +
+                     " bytes");
+  return bytes;
+}
+
+}  // namespace kpe
