@@ -1,9 +1,11 @@
-// Forward-kinematics throughput of BodyModel::pose_frames on a 55-joint
+// Forward-kinematics throughput of BodyModel::pose_frames_into on a 55-joint
 // SMPL-X kinematic tree (the smplx package's parents), with random
 // axis-angle poses of up to pi per joint. Before timing, one pose is checked
 // against its closed form: a 90-degree root rotation about z plus a
 // translation takes every joint k to J0 + Rz (Jk - J0) + trans.
 // Usage: bench_body_model [frames (100000)] [repeats (5)]
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -47,6 +49,14 @@ kpe::NamedArrays smplx_tree() {
   return a;
 }
 
+// CPU seconds of this thread: the machine is shared, so frames per CPU
+// second tells the cost apart from the wait for a core.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 bool check_root_rotation(const kpe::BodyModel& model, const std::vector<double>& rest) {
   std::vector<double> pose(kJoints * 3, 0.0);
   pose[2] = std::numbers::pi / 2;
@@ -83,14 +93,18 @@ int main(int argc, char** argv) {
   std::vector<double> poses(static_cast<size_t>(frames) * kJoints * 3), trans(static_cast<size_t>(frames) * 3);
   for (double& p : poses) p = angle(rng);
   for (double& t : trans) t = angle(rng);
-  double best = 1e30;
+  // Into one buffer, as a bulk import fills its batch.
+  std::vector<float> joints(static_cast<size_t>(frames) * kJoints * 3);
+  double best = 1e30, best_cpu = 1e30;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<float> joints = model.pose_frames(rest, poses, trans, frames, kJoints * 3);
+    const double cpu0 = thread_cpu_seconds();
+    model.pose_frames_into(rest, poses, trans, frames, kJoints * 3, joints.data());
+    best_cpu = std::min(best_cpu, thread_cpu_seconds() - cpu0);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (joints.empty()) return 1;
   }
-  std::printf("fk smplx J=%d frames=%lld  best %.4f s  %.2f M frames/s (1 thread, float32 out)\n", kJoints,
-              static_cast<long long>(frames), best, frames / best / 1e6);
+  std::printf("fk smplx J=%d frames=%lld, 1 thread, float32 out: best %.4f s wall, %.2f M frames/s; "
+              "%.2f M frames per CPU second\n",
+              kJoints, static_cast<long long>(frames), best, frames / best / 1e6, frames / best_cpu / 1e6);
   return 0;
 }

@@ -38,4 +38,7 @@ add_library(kpe_import STATIC
   io/zip_archive.cpp
 )
 target_link_libraries(kpe_import PUBLIC kpe_engine PRIVATE PkgConfig::LIBZIP)
-target_compile_options(kpe_import PRIVATE -fno-math-errno)
+# No FP exception is ever read: without -fno-trapping-math GCC will not
+# if-convert the selects of the lane loops in body_model.cpp, and they stay
+# scalar.
+target_compile_options(kpe_import PRIVATE -fno-math-errno -fno-trapping-math)

@@ -1,5 +1,6 @@
 #include "engine/import/body_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/base/error.h"
@@ -17,6 +18,106 @@ BodyModelKind kind_from_joints(int joints, const std::string& source) {
     if (body_model_joints(k) == joints) return k;
   throw InputError(source + ": array 'J_regressor' has " + std::to_string(joints) +
                    " joints, not an SMPL (24), SMPL+H (52) or SMPL-X (55) model");
+}
+
+// Frames are posed kLanes at a time: every loop over lanes runs the same
+// arithmetic on independent frames, so the compiler vectorises it.
+constexpr int kLanes = 8;
+using Lanes = double[kLanes];
+
+// Above this, the two-part reduction by pi/2 loses digits: such lanes (and
+// non-finite ones) take std::sin and std::cos instead.
+constexpr double kReducedAngleLimit = 1e5;
+
+// sin and cos per lane of t >= 0: reduction to r in [-pi/4, pi/4] by the
+// nearest multiple q of pi/2 (pi/2 split in two, so q * kPio2Hi is exact),
+// then fdlibm's minimax polynomials; within 2 ulp. libm's sincos is a call
+// per angle, which keeps the lane loop from vectorising.
+void sincos_lanes(const Lanes& t, Lanes& s, Lanes& c) {
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kPio2Hi = 1.57079632673412561417e+00;  // first 33 bits of pi/2
+  constexpr double kPio2Lo = 6.07710050650619224932e-11;  // pi/2 - kPio2Hi
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  for (int i = 0; i < kLanes; ++i) {
+    const double ti = t[i] < kReducedAngleLimit ? t[i] : 0.0;
+    const int q = static_cast<int>(ti * kTwoOverPi + 0.5);
+    const double qd = q;
+    const double r = (ti - qd * kPio2Hi) - qd * kPio2Lo;
+    const double z = r * r;
+    const double sr = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    const double cr = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    const int n = q & 3;
+    const double sa = (n & 1) ? cr : sr, ca = (n & 1) ? sr : cr;
+    s[i] = (n & 2) ? -sa : sa;
+    c[i] = ((n + 1) & 2) ? -ca : ca;
+  }
+  for (int i = 0; i < kLanes; ++i)
+    if (!(t[i] < kReducedAngleLimit)) s[i] = std::sin(t[i]), c[i] = std::cos(t[i]);
+}
+
+// Rodrigues per lane: R = c I + s [u]x + (1 - c) u u^T with u = w / t; below
+// t = 1e-8 the first-order I + [w]x (c = 1, s = 1 on the unnormalised w).
+void rotations_lanes(const Lanes (&w)[3], Lanes (&R)[9]) {
+  Lanes t, s, c;
+  for (int i = 0; i < kLanes; ++i) t[i] = std::sqrt(w[0][i] * w[0][i] + w[1][i] * w[1][i] + w[2][i] * w[2][i]);
+  sincos_lanes(t, s, c);
+  for (int i = 0; i < kLanes; ++i) {
+    const bool small = t[i] < 1e-8;
+    const double inv = small ? 1.0 : 1.0 / t[i];
+    const double si = small ? 1.0 : s[i], ci = small ? 1.0 : c[i], v = 1.0 - ci;
+    const double x = w[0][i] * inv, y = w[1][i] * inv, z = w[2][i] * inv;
+    const double vx = v * x, vy = v * y, vz = v * z;
+    R[0][i] = ci + vx * x, R[1][i] = vx * y - si * z, R[2][i] = vx * z + si * y;
+    R[3][i] = vx * y + si * z, R[4][i] = ci + vy * y, R[5][i] = vy * z - si * x;
+    R[6][i] = vx * z - si * y, R[7][i] = vy * z + si * x, R[8][i] = ci + vz * z;
+  }
+}
+
+// Up to kLanes frames: pose rows at poses + f * pose_width, translations at
+// trans + f * 3, posed joints [J, 3] to out + f * J * 3. Unused lanes pose
+// the rest pose and are not written.
+template <typename Out>
+void pose_block(const std::vector<int>& parents, const std::vector<uint8_t>& has_children,
+                const double* rest, const double* poses, int pose_width, const double* trans, int count,
+                Out* out) {
+  const int J = static_cast<int>(parents.size());
+  // G: global rotation of each joint; P: its translation, the posed joint.
+  alignas(64) Lanes G[kMaxJoints][9];
+  alignas(64) Lanes P[kMaxJoints][3];
+  alignas(64) Lanes w[3];
+  alignas(64) Lanes R[9];
+  auto load_axis_angles = [&](int k) {
+    for (int a = 0; a < 3; ++a)
+      for (int f = 0; f < kLanes; ++f) w[a][f] = f < count ? poses[f * pose_width + k * 3 + a] : 0.0;
+  };
+  load_axis_angles(0);
+  rotations_lanes(w, G[0]);
+  for (int a = 0; a < 3; ++a)
+    for (int f = 0; f < kLanes; ++f) P[0][a][f] = rest[a];
+  for (int k = 1; k < J; ++k) {
+    const int p = parents[k];
+    const double d[3] = {rest[k * 3] - rest[p * 3], rest[k * 3 + 1] - rest[p * 3 + 1],
+                         rest[k * 3 + 2] - rest[p * 3 + 2]};
+    for (int a = 0; a < 3; ++a)
+      for (int f = 0; f < kLanes; ++f)
+        P[k][a][f] = P[p][a][f] + G[p][a * 3][f] * d[0] + G[p][a * 3 + 1][f] * d[1] + G[p][a * 3 + 2][f] * d[2];
+    if (!has_children[k]) continue;
+    load_axis_angles(k);
+    rotations_lanes(w, R);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        for (int f = 0; f < kLanes; ++f)
+          G[k][r * 3 + c][f] = G[p][r * 3][f] * R[c][f] + G[p][r * 3 + 1][f] * R[3 + c][f] +
+                               G[p][r * 3 + 2][f] * R[6 + c][f];
+  }
+  for (int f = 0; f < count; ++f)
+    for (int k = 0; k < J; ++k)
+      for (int a = 0; a < 3; ++a) out[(f * J + k) * 3 + a] = static_cast<Out>(P[k][a][f] + trans[f * 3 + a]);
 }
 
 }  // namespace
@@ -40,14 +141,13 @@ int body_model_joints(BodyModelKind kind) {
 }
 
 std::array<double, 9> rodrigues(const double* w) {
-  const double t = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-  if (t < 1e-8) return {1.0, -w[2], w[1], w[2], 1.0, -w[0], -w[1], w[0], 1.0};
-  const double x = w[0] / t, y = w[1] / t, z = w[2] / t;
-  const double s = std::sin(t), c = std::cos(t), v = 1.0 - c;
-  // I + s K + v K^2 with K^2 = u u^T - I, written out.
-  return {c + v * x * x,     v * x * y - s * z, v * x * z + s * y,
-          v * x * y + s * z, c + v * y * y,     v * y * z - s * x,
-          v * x * z - s * y, v * y * z + s * x, c + v * z * z};
+  Lanes axis_angle[3] = {};
+  for (int a = 0; a < 3; ++a) axis_angle[a][0] = w[a];
+  Lanes R[9];
+  rotations_lanes(axis_angle, R);
+  std::array<double, 9> out;
+  for (int e = 0; e < 9; ++e) out[e] = R[e][0];
+  return out;
 }
 
 BodyModel::BodyModel(const NamedArrays& arrays, std::string source) : source_(std::move(source)) {
@@ -113,31 +213,12 @@ std::vector<double> BodyModel::rest_joints(std::span<const double> betas) const 
 }
 
 void BodyModel::pose_frame(const double* rest, const double* pose, const double* trans, double* out) const {
-  // Global rotation of each joint; the translation of G_k is the posed joint.
-  std::array<std::array<double, 9>, kMaxJoints> global;
-  global[0] = rodrigues(pose);
-  for (int a = 0; a < 3; ++a) out[a] = rest[a];
-  for (int k = 1; k < num_joints_; ++k) {
-    const int p = parents_[k];
-    const double* Rp = global[p].data();
-    const double d[3] = {rest[k * 3] - rest[p * 3], rest[k * 3 + 1] - rest[p * 3 + 1],
-                         rest[k * 3 + 2] - rest[p * 3 + 2]};
-    for (int a = 0; a < 3; ++a)
-      out[k * 3 + a] = out[p * 3 + a] + Rp[a * 3] * d[0] + Rp[a * 3 + 1] * d[1] + Rp[a * 3 + 2] * d[2];
-    if (!has_children_[k]) continue;
-    const std::array<double, 9> R = rodrigues(pose + k * 3);
-    double* G = global[k].data();
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c)
-        G[r * 3 + c] = Rp[r * 3] * R[c] + Rp[r * 3 + 1] * R[3 + c] + Rp[r * 3 + 2] * R[6 + c];
-  }
-  for (int k = 0; k < num_joints_; ++k)
-    for (int a = 0; a < 3; ++a) out[k * 3 + a] += trans[a];
+  pose_block(parents_, has_children_, rest, pose, num_joints_ * 3, trans, 1, out);
 }
 
-std::vector<float> BodyModel::pose_frames(std::span<const double> rest, std::span<const double> poses,
-                                          std::span<const double> trans, int64_t frames,
-                                          int pose_width) const {
+void BodyModel::pose_frames_into(std::span<const double> rest, std::span<const double> poses,
+                                 std::span<const double> trans, int64_t frames, int pose_width,
+                                 float* out) const {
   if (pose_width != num_joints_ * 3)
     throw InputError(source_ + ": a pose of " + std::to_string(pose_width) + " values does not fit this " +
                      std::string(body_model_kind_id(kind_)) + " model's " + std::to_string(num_joints_) +
@@ -145,13 +226,17 @@ std::vector<float> BodyModel::pose_frames(std::span<const double> rest, std::spa
   if (rest.size() != static_cast<size_t>(num_joints_) * 3 ||
       poses.size() != static_cast<size_t>(frames) * pose_width || trans.size() != static_cast<size_t>(frames) * 3)
     throw Error(source_ + ": pose_frames called with mismatched array sizes");
-  std::vector<float> joints(static_cast<size_t>(frames) * num_joints_ * 3);
-  std::vector<double> frame(static_cast<size_t>(num_joints_) * 3);
-  for (int64_t f = 0; f < frames; ++f) {
-    pose_frame(rest.data(), poses.data() + f * pose_width, trans.data() + f * 3, frame.data());
-    float* out = joints.data() + f * num_joints_ * 3;
-    for (size_t i = 0; i < frame.size(); ++i) out[i] = static_cast<float>(frame[i]);
-  }
+  for (int64_t f = 0; f < frames; f += kLanes)
+    pose_block(parents_, has_children_, rest.data(), poses.data() + f * pose_width, pose_width,
+               trans.data() + f * 3, static_cast<int>(std::min<int64_t>(kLanes, frames - f)),
+               out + f * num_joints_ * 3);
+}
+
+std::vector<float> BodyModel::pose_frames(std::span<const double> rest, std::span<const double> poses,
+                                          std::span<const double> trans, int64_t frames,
+                                          int pose_width) const {
+  std::vector<float> joints(static_cast<size_t>(std::max<int64_t>(frames, 0)) * num_joints_ * 3);
+  pose_frames_into(rest, poses, trans, frames, pose_width, joints.data());
   return joints;
 }
 

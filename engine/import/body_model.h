@@ -50,8 +50,14 @@ class BodyModel {
   // posed joints [J, 3] to `out`.
   void pose_frame(const double* rest, const double* pose, const double* trans, double* out) const;
 
-  // Frames of poses [T, J * 3] and translations [T, 3] -> joints [T, J, 3].
-  // A pose width other than J * 3 throws an InputError naming the model.
+  // Frames of poses [T, J * 3] and translations [T, 3] -> joints [T, J, 3]
+  // written to `out` (room for T * J * 3), eight frames at a time in
+  // vector lanes. A pose width other than J * 3 throws an InputError naming
+  // the model.
+  void pose_frames_into(std::span<const double> rest, std::span<const double> poses,
+                        std::span<const double> trans, int64_t frames, int pose_width, float* out) const;
+
+  // The same, as a new array.
   std::vector<float> pose_frames(std::span<const double> rest, std::span<const double> poses,
                                  std::span<const double> trans, int64_t frames, int pose_width) const;
 

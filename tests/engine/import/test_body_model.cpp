@@ -33,6 +33,8 @@ const std::string kModelFile = "model.npz";
 // ..., J4 = (v4 + v5) / 2; joints 5.. sit on v5.
 const std::vector<V3> kVerts = {{0, 0, 0}, {0, 0, 2}, {0, 0, 2}, {2, 0, 2}, {0, 2, 2}, {2, 0, 4}};
 const std::vector<V3> kRest = {{0, 0, 1}, {0, 0, 2}, {1, 0, 2}, {1, 1, 2}, {1, 1, 3}, {2, 0, 4}};
+// After a 90-degree root rotation about z: J0 + Rz (Jk - J0).
+const std::vector<V3> kRootRotated = {{0, 0, 1}, {0, 0, 2}, {0, 1, 2}, {-1, 1, 2}, {-1, 1, 3}, {0, 2, 4}};
 
 NamedArrays synthetic_model(int joints, double root_parent = -1.0) {
   NamedArrays a;
@@ -110,15 +112,18 @@ void expect_matrix(const std::array<double, 9>& got, const std::array<double, 9>
 }
 
 TEST(Rodrigues, AxisRotations) {
-  for (double t : {0.3, kPi / 2, 2.0, kPi}) {
+  // Every quadrant of the reduction by pi/2, its boundaries, and angles past
+  // the reduction's range (std::sin and std::cos there).
+  for (double t : {0.3, kPi / 4, kPi / 2, 2.0, 3 * kPi / 4, kPi, 4.0, 5.5, 2 * kPi, 7.0, 100.0, 9e4, 2e5, 1e7}) {
+    SCOPED_TRACE(t);
     const double c = std::cos(t), s = std::sin(t);
     const double wx[3] = {t, 0, 0}, wy[3] = {0, t, 0}, wz[3] = {0, 0, t};
-    expect_matrix(kpe::rodrigues(wx), {1, 0, 0, 0, c, -s, 0, s, c}, 1e-15);
-    expect_matrix(kpe::rodrigues(wy), {c, 0, s, 0, 1, 0, -s, 0, c}, 1e-15);
-    expect_matrix(kpe::rodrigues(wz), {c, -s, 0, s, c, 0, 0, 0, 1}, 1e-15);
+    expect_matrix(kpe::rodrigues(wx), {1, 0, 0, 0, c, -s, 0, s, c}, 2e-15);
+    expect_matrix(kpe::rodrigues(wy), {c, 0, s, 0, 1, 0, -s, 0, c}, 2e-15);
+    expect_matrix(kpe::rodrigues(wz), {c, -s, 0, s, c, 0, 0, 0, 1}, 2e-15);
     // The negative angle is the transpose.
     const double nz[3] = {0, 0, -t};
-    expect_matrix(kpe::rodrigues(nz), {c, s, 0, -s, c, 0, 0, 0, 1}, 1e-15);
+    expect_matrix(kpe::rodrigues(nz), {c, s, 0, -s, c, 0, 0, 0, 1}, 2e-15);
   }
 }
 
@@ -184,8 +189,7 @@ TEST(BodyModel, RootRotation) {
   const BodyModel m(synthetic_model(24), kModelFile);
   auto pose = zero_pose(m);
   set_joint(pose, 0, {0, 0, kPi / 2});  // Rz(90): (x, y, z) -> (-y, x, z) about J0
-  expect_joints(posed(m, pose),
-                {{0, 0, 1}, {0, 0, 2}, {0, 1, 2}, {-1, 1, 2}, {-1, 1, 3}, {0, 2, 4}});
+  expect_joints(posed(m, pose), kRootRotated);
 }
 
 TEST(BodyModel, ChildRotationWithTranslation) {
@@ -229,6 +233,28 @@ TEST(BodyModel, PoseFramesAsFloat32) {
   EXPECT_NEAR(joints[(24 + 4) * 3 + 2], 3.0 + 3, 1e-6);
   const std::string e = error_of([&] { m.pose_frames(rest, poses, trans, 2, 69); });
   expect_mentions(e, {"model.npz", "69", "24 joints"});
+}
+
+TEST(BodyModel, FramesInLanesAndTheRemainder) {
+  // 11 frames: one full block of eight and a remainder of three. Frames 3
+  // and 9 hold the root rotation, frame 6 the child rotation; each frame has
+  // its own translation.
+  const BodyModel m(synthetic_model(24), kModelFile);
+  const int64_t T = 11;
+  std::vector<double> poses(T * 72, 0.0), trans(T * 3);
+  for (int64_t f = 0; f < T; ++f) trans[f * 3 + 0] = 0.5 * f, trans[f * 3 + 1] = -f, trans[f * 3 + 2] = 2.0 * f;
+  set_joint(poses, 0, {0, 0, kPi / 2}, 3 * 72);
+  set_joint(poses, 0, {0, 0, kPi / 2}, 9 * 72);
+  set_joint(poses, 2, {kPi / 2, 0, 0}, 6 * 72);
+  const auto joints = m.pose_frames(m.rest_joints({}), poses, trans, T, 72);
+  const std::vector<V3> child = {{0, 0, 1}, {0, 0, 2}, {1, 0, 2}, {1, 0, 3}, {1, -1, 3}, {2, -2, 2}};
+  for (int64_t f = 0; f < T; ++f) {
+    const std::vector<V3>& want = (f == 3 || f == 9) ? kRootRotated : f == 6 ? child : kRest;
+    for (size_t k = 0; k < want.size(); ++k)
+      for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(joints[(f * 24 + k) * 3 + a], want[k][a] + trans[f * 3 + a], 1e-5)
+            << "frame " << f << " joint " << k << " axis " << a;
+  }
 }
 
 TEST(BodyModel, ModelErrors) {
@@ -279,8 +305,8 @@ Array matrix(int64_t rows, int64_t cols, double fill = 0.0) {
 Array vector_of(std::vector<double> v) { return {{static_cast<int64_t>(v.size())}, std::move(v)}; }
 Array scalar(double v) { return {{}, {v}}; }
 
-// Frame 1 of every sequence below: root Rz(90) (joints as in RootRotation)
-// plus translation (1, 2, 3), betas (0.5, -1) on top in the shape check.
+// Frame 1 of every sequence below: root Rz(90) plus translation (1, 2, 3);
+// the SMPL-X ones add betas (0.5, -1).
 void expect_frame(const kpe::PosedSequence& s, int64_t f, const std::vector<V3>& want, V3 trans) {
   for (size_t k = 0; k < want.size(); ++k)
     for (int a = 0; a < 3; ++a)
@@ -288,7 +314,6 @@ void expect_frame(const kpe::PosedSequence& s, int64_t f, const std::vector<V3>&
           << "frame " << f << " joint " << k << " axis " << a;
 }
 
-const std::vector<V3> kRootRotated = {{0, 0, 1}, {0, 0, 2}, {0, 1, 2}, {-1, 1, 2}, {-1, 1, 3}, {0, 2, 4}};
 
 TEST(SmplSequences, AmassSmplh) {
   NamedArrays a;
