@@ -5,7 +5,10 @@
 // by hand from the rotations about the coordinate axes.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -15,6 +18,8 @@
 #include "engine/import/smpl_sequences.h"
 #include "engine/kp/catalog.h"
 #include "engine/motion/skeleton.h"
+#include "tests/support/engine_test_support.h"
+#include "tests/support/numpy_python.h"
 
 namespace {
 
@@ -255,6 +260,80 @@ TEST(BodyModel, FramesInLanesAndTheRemainder) {
         EXPECT_NEAR(joints[(f * 24 + k) * 3 + a], want[k][a] + trans[f * 3 + a], 1e-5)
             << "frame " << f << " joint " << k << " axis " << a;
   }
+}
+
+// The SMPL-X tree (the smplx package's parents) with random rest joints and
+// poses (angles up to 2.6 rad, one frame near zero), against forward
+// kinematics NumPy computes with 4x4 transforms chained as smplx's
+// batch_rigid_transform does. Arrays pass as float32 .npy files; NumPy
+// works in float64 from the same float32 values.
+constexpr const char* kNumpyKinematics = R"(
+import numpy as np, sys
+d = sys.argv[1]
+parents = [-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 15, 15, 15,
+           20, 25, 26, 20, 28, 29, 20, 31, 32, 20, 34, 35, 20, 37, 38,
+           21, 40, 41, 21, 43, 44, 21, 46, 47, 21, 49, 50, 21, 52, 53]
+J, T = 55, 13
+rng = np.random.default_rng(5)
+rest = rng.uniform(-0.3, 0.3, (J, 3)).astype(np.float32)
+poses = rng.uniform(-1.5, 1.5, (T, J, 3)).astype(np.float32)
+poses[4] *= np.float32(1e-9)
+trans = rng.uniform(-2, 2, (T, 3)).astype(np.float32)
+def rodrigues(w):
+    t = np.linalg.norm(w)
+    k = w / t if t >= 1e-8 else w
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    if t < 1e-8:
+        return np.eye(3) + K
+    return np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * K @ K
+R64, P64, T64 = rest.astype(np.float64), poses.astype(np.float64), trans.astype(np.float64)
+joints = np.zeros((T, J, 3))
+for f in range(T):
+    G = []
+    for k in range(J):
+        M = np.eye(4)
+        M[:3, :3] = rodrigues(P64[f, k])
+        M[:3, 3] = R64[k] - (R64[parents[k]] if k else 0)
+        G.append(M if k == 0 else G[parents[k]] @ M)
+        joints[f, k] = G[k][:3, 3] + T64[f]
+np.save(d + '/parents.npy', np.array(parents, dtype=np.float32))
+np.save(d + '/rest.npy', rest)
+np.save(d + '/poses.npy', poses.reshape(T, J * 3))
+np.save(d + '/trans.npy', trans)
+np.save(d + '/joints.npy', joints.astype(np.float32))
+)";
+
+TEST(BodyModel, MatchesNumpyKinematicsOnTheSmplxTree) {
+  if (!kpe_test::has_numpy_python()) GTEST_SKIP() << "no /usr/bin/python3 with NumPy";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("kpe_fk_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  kpe_test::run_numpy_script(dir, kNumpyKinematics, dir.string());
+  auto load = [&](const char* name) {
+    kpe_test::NpyArray a;
+    std::string why;
+    EXPECT_TRUE(kpe_test::read_npy_f32(dir / name, a, why)) << name << ": " << why;
+    return Array{a.shape, std::vector<double>(a.data.begin(), a.data.end())};
+  };
+  const Array parents = load("parents.npy"), rest = load("rest.npy"), poses = load("poses.npy"),
+              trans = load("trans.npy"), want = load("joints.npy");
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(want.shape, (std::vector<int64_t>{13, 55, 3}));
+  // The model: one vertex per joint at its rest position, regressed by the
+  // identity; no shape directions act.
+  const int J = 55;
+  NamedArrays a;
+  a["v_template"] = rest;
+  a["shapedirs"] = {{J, 3, 1}, std::vector<double>(J * 3, 0.0)};
+  a["J_regressor"] = {{J, J}, std::vector<double>(J * J, 0.0)};
+  for (int k = 0; k < J; ++k) a["J_regressor"].data[k * J + k] = 1.0;
+  a["kintree_table"] = {{2, J}, parents.data};
+  for (int k = 0; k < J; ++k) a["kintree_table"].data.push_back(k);
+  const BodyModel m(a, kModelFile);
+  EXPECT_EQ(m.kind(), BodyModelKind::smplx);
+  const auto got = m.pose_frames(m.rest_joints({}), poses.data, trans.data, 13, J * 3);
+  ASSERT_EQ(got.size(), want.data.size());
+  for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want.data[i], 2e-6) << "value " << i;
 }
 
 TEST(BodyModel, ModelErrors) {

@@ -5,7 +5,6 @@
 #include <unistd.h>
 #include <zip.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -14,6 +13,7 @@
 #include "engine/base/error.h"
 #include "engine/io/zip_archive.h"
 #include "tests/support/engine_test_support.h"
+#include "tests/support/numpy_python.h"
 
 namespace {
 
@@ -178,8 +178,7 @@ TEST_F(ZipArchiveTest, CorruptDeflatedData) {
 // against np.save of the same array, and the values through the test .npy
 // reader.
 TEST_F(ZipArchiveTest, NumpySavez) {
-  if (!fs::exists("/usr/bin/python3") || std::system("/usr/bin/python3 -c 'import numpy' 2>/dev/null") != 0)
-    GTEST_SKIP() << "no /usr/bin/python3 with NumPy";
+  if (!kpe_test::has_numpy_python()) GTEST_SKIP() << "no /usr/bin/python3 with NumPy";
   const std::string script =
       "import numpy as np, sys\n"
       "d = sys.argv[1]\n"
@@ -189,8 +188,7 @@ TEST_F(ZipArchiveTest, NumpySavez) {
       "np.savez_compressed(d + '/compressed.npz', poses=poses, trans=trans)\n"
       "np.save(d + '/poses.npy', poses)\n"
       "np.save(d + '/trans.npy', trans)\n";
-  write_bytes(dir_ / "write.py", Bytes(script.begin(), script.end()));
-  ASSERT_EQ(std::system(("/usr/bin/python3 " + (dir_ / "write.py").string() + " " + dir_.string()).c_str()), 0);
+  kpe_test::run_numpy_script(dir_, script, dir_.string());
   for (const char* file : {"plain.npz", "compressed.npz"}) {
     SCOPED_TRACE(file);
     const kpe::ZipArchive zip(dir_ / file);
