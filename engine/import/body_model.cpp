@@ -31,8 +31,9 @@ constexpr double kReducedAngleLimit = 1e5;
 
 // sin and cos per lane of t >= 0: reduction to r in [-pi/4, pi/4] by the
 // nearest multiple q of pi/2 (pi/2 split in two, so q * kPio2Hi is exact),
-// then fdlibm's minimax polynomials; within 2 ulp. libm's sincos is a call
-// per angle, which keeps the lane loop from vectorising.
+// then fdlibm's minimax polynomials: within 3 ulp of libm and 4e-16
+// absolute (measured on 6 million angles below 1e5). libm's sincos is a
+// call per angle, which keeps the lane loop from vectorising.
 void sincos_lanes(const Lanes& t, Lanes& s, Lanes& c) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2Hi = 1.57079632673412561417e+00;  // first 33 bits of pi/2

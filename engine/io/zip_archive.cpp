@@ -64,22 +64,21 @@ std::vector<uint8_t> ZipArchive::read(std::string_view name, uint64_t max_bytes)
   std::unique_ptr<zip_file_t, FileCloser> file(zip_fopen_index(archive_, static_cast<zip_uint64_t>(index), 0));
   if (!file) throw InputError(where(name) + ": cannot open: " + zip_strerror(archive_));
   std::vector<uint8_t> bytes(stat.size);
-  // libzip checks the CRC when the read reaches the end of the member, so
-  // ask for one byte more than the size: the last call must report the end.
-  uint64_t done = 0;
-  while (true) {
-    uint8_t probe = 0;
-    uint8_t* at = done < bytes.size() ? bytes.data() + done : &probe;
-    const uint64_t want = done < bytes.size() ? bytes.size() - done : 1;
-    const zip_int64_t got = zip_fread(file.get(), at, want);
-    if (got < 0) throw InputError(where(name) + ": corrupt data: " + zip_file_strerror(file.get()));
-    if (got == 0) break;
-    if (done >= bytes.size()) throw InputError(where(name) + ": more data than its stated size");
+  auto corrupt = [&] { return InputError(where(name) + ": corrupt data: " + zip_file_strerror(file.get())); };
+  for (uint64_t done = 0; done < bytes.size();) {
+    const zip_int64_t got = zip_fread(file.get(), bytes.data() + done, bytes.size() - done);
+    if (got < 0) throw corrupt();
+    if (got == 0)
+      throw InputError(where(name) + ": ends after " + std::to_string(done) + " of " +
+                       std::to_string(bytes.size()) + " bytes");
     done += static_cast<uint64_t>(got);
   }
-  if (done != bytes.size())
-    throw InputError(where(name) + ": " + std::to_string(done) + " of " + std::to_string(bytes.size()) +
-                     " bytes");
+  // libzip checks the CRC when a read reaches the end of the member, which
+  // the reads above need not have done: one more read must find the end.
+  uint8_t past_end = 0;
+  const zip_int64_t extra = zip_fread(file.get(), &past_end, 1);
+  if (extra < 0) throw corrupt();
+  if (extra > 0) throw InputError(where(name) + ": more data than its stated size");
   return bytes;
 }
 
