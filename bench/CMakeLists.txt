@@ -11,6 +11,9 @@ target_link_libraries(bench_extract_vulkan PRIVATE kpe_host)
 add_executable(bench_kp_writer bench_kp_writer.cpp)
 target_link_libraries(bench_kp_writer PRIVATE kpe_host_hdf5 kpe_engine)
 
+add_executable(bench_body_model bench_body_model.cpp)
+target_link_libraries(bench_body_model PRIVATE kpe_import)
+
 add_executable(bench_import_bvh bench_import_bvh.cpp)
 target_link_libraries(bench_import_bvh PRIVATE kpe_import)
 target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")

@@ -31,17 +31,28 @@ target_link_libraries(kpe_engine PUBLIC kpe_base Eigen3::Eigen Threads::Threads)
 target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
 
+# libzip reads .npz containers. GLOBAL: the tests write zips with it too.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
+
 # Readers of motion formats that other tools write (the engine half of
 # `kpe import`): source-form joints, fps, axes and units for conformance.
 add_library(kpe_import STATIC
+  import/body_model.cpp
   import/bvh_fk.cpp
   import/bvh_parser.cpp
   import/bvh_units.cpp
   import/humanml3d_features.cpp
   import/joint_map.cpp
   import/mdm_results.cpp
+  import/named_arrays.cpp
+  import/smpl_sequences.cpp
   io/pickle.cpp
+  io/zip_archive.cpp
 )
-target_link_libraries(kpe_import PUBLIC kpe_engine)
-# As for kpe_engine: the forward-kinematics loops vectorise only without errno.
-target_compile_options(kpe_import PRIVATE -fno-math-errno)
+target_link_libraries(kpe_import PUBLIC kpe_engine PRIVATE PkgConfig::LIBZIP)
+# Neither errno nor an FP exception is ever read: without -fno-math-errno the
+# forward-kinematics loops keep their errno paths, and without
+# -fno-trapping-math GCC will not if-convert the selects of the lane loops in
+# body_model.cpp; either way they stay scalar.
+target_compile_options(kpe_import PRIVATE -fno-math-errno -fno-trapping-math)
