@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/base/error.h"
+#include "tests/support/error_message.h"
 #include "engine/import/body_model.h"
 #include "engine/io/npy.h"
 #include "engine/import/smpl_sequences.h"
@@ -93,17 +94,6 @@ std::vector<double> zero_pose(const BodyModel& m) { return std::vector<double>(m
 
 void set_joint(std::vector<double>& pose, int joint, V3 w, int stride = 0) {
   for (int a = 0; a < 3; ++a) pose[stride + joint * 3 + a] = w[a];
-}
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const kpe::InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
 }
 
 void expect_mentions(const std::string& message, std::initializer_list<const char*> parts) {
@@ -237,7 +227,7 @@ TEST(BodyModel, PoseFramesAsFloat32) {
   EXPECT_NEAR(joints[(24 + 4) * 3 + 0], -1.0 + 1, 1e-6);  // frame 1 joint 4 (-1, 1, 3) + trans
   EXPECT_NEAR(joints[(24 + 4) * 3 + 1], 1.0 + 2, 1e-6);
   EXPECT_NEAR(joints[(24 + 4) * 3 + 2], 3.0 + 3, 1e-6);
-  const std::string e = error_of([&] { m.pose_frames(rest, poses, trans, 2, 69); });
+  const std::string e = kpe_test::message_of<kpe::InputError>([&] { m.pose_frames(rest, poses, trans, 2, 69); });
   expect_mentions(e, {"model.npz", "69", "24 joints"});
 }
 
@@ -340,38 +330,38 @@ TEST(BodyModel, ModelErrors) {
     auto a = synthetic_model(24);
     a["J_regressor"].shape = {24, kVertices - 1};
     a["J_regressor"].data.resize(24 * (kVertices - 1));
-    expect_mentions(error_of([&] { BodyModel(a, kModelFile); }), {"model.npz", "J_regressor", "5 columns", "6 vertices"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { BodyModel(a, kModelFile); }), {"model.npz", "J_regressor", "5 columns", "6 vertices"});
   }
-  expect_mentions(error_of([&] { BodyModel(synthetic_model(5), kModelFile); }), {"model.npz", "J_regressor", "5 joints"});
+  expect_mentions(kpe_test::message_of<kpe::InputError>([&] { BodyModel(synthetic_model(5), kModelFile); }), {"model.npz", "J_regressor", "5 joints"});
   {
     auto a = synthetic_model(24);
     a.erase("shapedirs");
-    expect_mentions(error_of([&] { BodyModel(a, kModelFile); }), {"model.npz", "shapedirs"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { BodyModel(a, kModelFile); }), {"model.npz", "shapedirs"});
   }
   {
     auto a = synthetic_model(24);
     a["shapedirs"].shape = {kVertices, kDirections, 3};
-    expect_mentions(error_of([&] { BodyModel(a, kModelFile); }), {"model.npz", "shapedirs", "[6, 2, 3]"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { BodyModel(a, kModelFile); }), {"model.npz", "shapedirs", "[6, 2, 3]"});
   }
   {
     auto a = synthetic_model(24);
     a["v_template"].data.pop_back();
-    expect_mentions(error_of([&] { BodyModel(a, kModelFile); }), {"model.npz", "v_template", "17 values"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { BodyModel(a, kModelFile); }), {"model.npz", "v_template", "17 values"});
   }
   {
     auto a = synthetic_model(24);
     a["kintree_table"].data[3] = 5;  // joint 3 under joint 5
-    expect_mentions(error_of([&] { BodyModel(a, kModelFile); }), {"model.npz", "kintree_table", "joint 3"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { BodyModel(a, kModelFile); }), {"model.npz", "kintree_table", "joint 3"});
   }
   {
     auto a = synthetic_model(24);
     a["kintree_table"].data[0] = 0;
-    expect_mentions(error_of([&] { BodyModel(a, kModelFile); }), {"model.npz", "kintree_table", "joint 0"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { BodyModel(a, kModelFile); }), {"model.npz", "kintree_table", "joint 0"});
   }
   {
     auto a = synthetic_model(24);
     a["kintree_table"] = synthetic_model(23)["kintree_table"];
-    expect_mentions(error_of([&] { BodyModel(a, kModelFile); }), {"model.npz", "kintree_table", "[2, 24]"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { BodyModel(a, kModelFile); }), {"model.npz", "kintree_table", "[2, 24]"});
   }
 }
 
@@ -517,47 +507,47 @@ TEST(SmplSequences, Errors) {
     a["betas"] = vector_of({0.0});
     a["mocap_framerate"] = scalar(120.0);
     const auto seq = kpe::read_smpl_sequence(a, "walk_poses.npz");
-    expect_mentions(error_of([&] { kpe::pose_smpl_sequence(smplx, seq); }),
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::pose_smpl_sequence(smplx, seq); }),
                     {"walk_poses.npz", "SMPLX_NEUTRAL.npz", "smplh", "smplx"});
     a["trans"] = matrix(3, 3);
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "walk_poses.npz"); }),
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "walk_poses.npz"); }),
                     {"walk_poses.npz", "trans", "[3, 3]", "[2, 3]"});
     a["poses"] = matrix(2, 165);
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "walk_poses.npz"); }),
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "walk_poses.npz"); }),
                     {"walk_poses.npz", "poses", "[2, 165]"});
     a["poses"] = matrix(2, 156);
     a["trans"] = matrix(2, 3);
     a.erase("mocap_framerate");
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "walk_poses.npz"); }),
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "walk_poses.npz"); }),
                     {"walk_poses.npz", "mocap_framerate"});
     a["mocap_framerate"] = scalar(0.0);
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "walk_poses.npz"); }),
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "walk_poses.npz"); }),
                     {"walk_poses.npz", "frame rate"});
   }
   {
     const auto seq = kpe::read_smpl_sequence(stageii(2), "walk_stageii.npz");
-    expect_mentions(error_of([&] { kpe::pose_smpl_sequence(smplh, seq); }),
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::pose_smpl_sequence(smplh, seq); }),
                     {"walk_stageii.npz", "SMPLH_MALE.npz", "smplx", "smplh"});
     NamedArrays a = stageii(2);
     a["pose_hand"] = matrix(2, 45);
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "walk_stageii.npz"); }),
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "walk_stageii.npz"); }),
                     {"walk_stageii.npz", "pose_hand", "[2, 90]"});
     a = stageii(2);
     a.erase("pose_jaw");
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "walk_stageii.npz"); }),
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "walk_stageii.npz"); }),
                     {"walk_stageii.npz", "pose_jaw"});
   }
   {
     NamedArrays a;
     a["smplx_322"] = matrix(0, 322);
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "clip.npz"); }), {"clip.npz", "smplx_322", "no frames"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "clip.npz"); }), {"clip.npz", "smplx_322", "no frames"});
     a["smplx_322"] = matrix(4, 321);
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "clip.npz"); }), {"clip.npz", "smplx_322", "322"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "clip.npz"); }), {"clip.npz", "smplx_322", "322"});
   }
   {
     NamedArrays a;
     a["joints"] = matrix(2, 66);
-    expect_mentions(error_of([&] { kpe::read_smpl_sequence(a, "other.npz"); }), {"other.npz", "smplx_322", "poses"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::read_smpl_sequence(a, "other.npz"); }), {"other.npz", "smplx_322", "poses"});
   }
 }
 

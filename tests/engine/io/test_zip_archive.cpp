@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/base/error.h"
+#include "tests/support/error_message.h"
 #include "engine/io/byte_reader.h"
 #include "engine/io/npy.h"
 #include "engine/io/zip_archive.h"
@@ -72,17 +73,6 @@ Bytes pattern(size_t n, int seed) {
   return b;
 }
 
-template <typename F>
-std::string input_error_of(F&& f) {
-  try {
-    f();
-  } catch (const kpe::InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
-}
-
 void expect_mentions(const std::string& message, std::initializer_list<std::string> parts) {
   for (const std::string& p : parts) EXPECT_NE(message.find(p), std::string::npos) << "'" << p << "' in: " << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
@@ -117,22 +107,22 @@ TEST_F(ZipArchiveTest, ListsAndReadsStoredAndDeflatedMembers) {
 }
 
 TEST_F(ZipArchiveTest, MissingFileAndMember) {
-  expect_mentions(input_error_of([&] { kpe::ZipArchive zip(dir_ / "absent.npz"); }), {"absent.npz"});
+  expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::ZipArchive zip(dir_ / "absent.npz"); }), {"absent.npz"});
   write_zip(dir_ / "a.npz", kMembers);
   const kpe::ZipArchive zip(dir_ / "a.npz");
-  expect_mentions(input_error_of([&] { zip.read("gender.npy", 1 << 20); }), {"a.npz", "gender.npy", "no such member"});
+  expect_mentions(kpe_test::message_of<kpe::InputError>([&] { zip.read("gender.npy", 1 << 20); }), {"a.npz", "gender.npy", "no such member"});
 }
 
 TEST_F(ZipArchiveTest, MemberOverTheLimit) {
   write_zip(dir_ / "a.npz", kMembers);
   const kpe::ZipArchive zip(dir_ / "a.npz");
-  expect_mentions(input_error_of([&] { zip.read("poses.npy", 99999); }), {"a.npz", "poses.npy", "100000", "99999"});
+  expect_mentions(kpe_test::message_of<kpe::InputError>([&] { zip.read("poses.npy", 99999); }), {"a.npz", "poses.npy", "100000", "99999"});
   EXPECT_EQ(zip.read("poses.npy", 100000).size(), 100000u);
 }
 
 TEST_F(ZipArchiveTest, NotAZip) {
   write_bytes(dir_ / "text.npz", Bytes{'h', 'e', 'l', 'l', 'o', '\n'});
-  expect_mentions(input_error_of([&] { kpe::ZipArchive zip(dir_ / "text.npz"); }), {"text.npz", "zip"});
+  expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::ZipArchive zip(dir_ / "text.npz"); }), {"text.npz", "zip"});
 }
 
 TEST_F(ZipArchiveTest, TruncatedZip) {
@@ -140,7 +130,7 @@ TEST_F(ZipArchiveTest, TruncatedZip) {
   const Bytes whole = file_bytes(dir_ / "a.npz");
   for (size_t keep : {whole.size() - 10, whole.size() / 2, size_t{30}}) {
     write_bytes(dir_ / "cut.npz", Bytes(whole.begin(), whole.begin() + keep));
-    expect_mentions(input_error_of([&] { kpe::ZipArchive zip(dir_ / "cut.npz"); }), {"cut.npz"});
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] { kpe::ZipArchive zip(dir_ / "cut.npz"); }), {"cut.npz"});
   }
 }
 
@@ -156,7 +146,7 @@ TEST_F(ZipArchiveTest, FlippedCentralDirectory) {
     bad[at] ^= 0xff;
     bad[at + 1] ^= 0xff;
     write_bytes(dir_ / "bad.npz", bad);
-    expect_mentions(input_error_of([&] {
+    expect_mentions(kpe_test::message_of<kpe::InputError>([&] {
                       kpe::ZipArchive zip(dir_ / "bad.npz");
                       for (const Member& m : kMembers) zip.read(m.name, 1 << 20);
                     }),
@@ -173,7 +163,7 @@ TEST_F(ZipArchiveTest, CorruptDeflatedData) {
   write_bytes(dir_ / "bad.npz", bad);
   const kpe::ZipArchive zip(dir_ / "bad.npz");  // the structure is intact
   EXPECT_EQ(zip.read("trans.npy", 1 << 20), kMembers[1].bytes);
-  expect_mentions(input_error_of([&] { zip.read("poses.npy", 1 << 20); }), {"bad.npz", "poses.npy", "corrupt"});
+  expect_mentions(kpe_test::message_of<kpe::InputError>([&] { zip.read("poses.npy", 1 << 20); }), {"bad.npz", "poses.npy", "corrupt"});
 }
 
 // NumPy's own .npz writers: the member list, each member byte for byte
