@@ -83,7 +83,7 @@ VulkanExtractor::VulkanExtractor(vk::Context& context, ExtractSettings settings,
   check_settings(settings_);
   const int64_t limit = device_frame_limit(context_.info());
   max_frames_ = std::min(limit, max_frames_per_dispatch > 0 ? max_frames_per_dispatch : kDefaultMaxFrames);
-  if (max_frames_ < 1) throw Error("vulkan: device limits leave no room for a dispatch");
+  if (max_frames_ < 1) throw DeviceError("vulkan: device limits leave no room for a dispatch");
   const std::vector<uint32_t> words = availability_words(settings_.available);
   available_ = context_.create_buffer(words.size() * sizeof(uint32_t));
   context_.upload(available_, words.data(), words.size() * sizeof(uint32_t));
