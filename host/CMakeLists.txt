@@ -55,6 +55,24 @@ add_library(kpe_pipeline STATIC
 )
 target_link_libraries(kpe_pipeline PUBLIC Threads::Threads)
 
+# Import runtime (`kpe import`): source walks, captions, one reader per
+# format over the engine's decoders, the streamed corpus build.
+add_library(kpe_import_run STATIC
+  import/bvh_source.cpp
+  import/captions.cpp
+  import/humanml3d_source.cpp
+  import/import_options.cpp
+  import/import_run.cpp
+  import/imported_motion.cpp
+  import/mdm_source.cpp
+  import/npy_source.cpp
+  import/npz_arrays.cpp
+  import/smpl_source.cpp
+  import/source_files.cpp
+  import/source_readers.cpp
+)
+target_link_libraries(kpe_import_run PUBLIC kpe_import kpe_host_hdf5 kpe_pipeline)
+
 # Extraction runtime: the Vulkan extractor, batch and dispatch planning, the
 # extract/verify pipelines.
 add_library(kpe_host STATIC
@@ -71,9 +89,10 @@ add_executable(kpe
   cli/main.cpp
   cli/common_options.cpp
   cli/extract_command.cpp
+  cli/import_command.cpp
   cli/info_command.cpp
   cli/sample_command.cpp
   cli/verify_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host CLI11::CLI11)
+target_link_libraries(kpe PRIVATE kpe_host kpe_import_run CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

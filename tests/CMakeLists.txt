@@ -71,7 +71,8 @@ gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5.")
 
 # The kpe command line, run as a user would.
 add_executable(test_cli host/cli/test_cli.cpp)
-target_link_libraries(test_cli PRIVATE kpe_host GTest::gtest_main)
+target_link_libraries(test_cli PRIVATE kpe_host PkgConfig::LIBZIP GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
@@ -99,3 +100,12 @@ add_executable(test_import_smpl
 target_link_libraries(test_import_smpl PRIVATE kpe_import PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_smpl PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
+
+# `kpe import`: every format end to end on files the tests write (BVH, .npy
+# in C and Fortran order, AMASS .npz with a synthetic body model, HumanML3D
+# joints and features, MDM pickles written by NumPy), names, captions, rates,
+# bad files; the real recordings of ../shared/motion-samples.
+add_executable(test_import_run host/import/test_import_run.cpp)
+target_link_libraries(test_import_run PRIVATE kpe_import_run PkgConfig::LIBZIP GTest::gtest_main)
+target_compile_definitions(test_import_run PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+gtest_discover_tests(test_import_run TEST_PREFIX "import_run.")

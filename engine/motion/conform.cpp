@@ -63,15 +63,18 @@ void gather_scaled(const Skeleton& skeleton, const float* joints, int64_t frames
         dst[0] = dst[1] = dst[2] = 0.0f;
         continue;
       }
-      const float x = src[3 * s] * scale, y = src[3 * s + 1] * scale, z = src[3 * s + 2] * scale;
-      dst[0] = x;
-      dst[1] = y_up ? -z : y;
-      dst[2] = y_up ? y : z;
+      point_to_metres_z_up(src + 3 * s, scale, y_up, dst);
     }
   }
 }
 
 }  // namespace
+
+void to_metres_z_up(std::span<float> points, const SourceFormat& format) {
+  const float scale = static_cast<float>(format.metres_per_unit);
+  const bool y_up = format.up == UpAxis::y;
+  for (size_t i = 0; i + 3 <= points.size(); i += 3) point_to_metres_z_up(&points[i], scale, y_up, &points[i]);
+}
 
 void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
                   const SourceFormat& format, float* out) {

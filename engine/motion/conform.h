@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -22,6 +23,20 @@ struct SourceFormat {
 UpAxis up_axis_from_id(std::string_view id);          // "z" or "y"; throws kpe::Error
 double metres_per_unit(std::string_view units);       // "m", "cm", "mm", "in"; throws
 
+// One point from source units and axes to metres and z up. Y-up input is
+// rotated by (x, y, z) -> (x, -z, y), which keeps handedness. `src` and
+// `dst` may be the same point.
+inline void point_to_metres_z_up(const float* src, float scale, bool y_up, float* dst) {
+  const float x = src[0] * scale, y = src[1] * scale, z = src[2] * scale;
+  dst[0] = x;
+  dst[1] = y_up ? -z : y;
+  dst[2] = y_up ? y : z;
+}
+
+// Every point of `points` ([n, 3]) to metres and z up in place, from the
+// axes and units of `format` (its fps is not read).
+void to_metres_z_up(std::span<float> points, const SourceFormat& format);
+
 // Frames at times k/30 for k = 0 .. floor((T-1) * 30 / fps + 1e-6).
 int64_t resampled_length(int64_t frames, double fps);
 
@@ -33,8 +48,8 @@ std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int wid
 inline bool conforms_frame_by_frame(const SourceFormat& format) { return format.fps == kKpFps; }
 
 // [T, num_joints, 3] source array -> [T30, 17, 3] KP joints written to `out`
-// (room for resampled_length(T, fps) frames). Y-up input is rotated by
-// (x, y, z) -> (x, -z, y), which keeps handedness. At 30 fps the KP joints
+// (room for resampled_length(T, fps) frames), each point converted by
+// point_to_metres_z_up. At 30 fps the KP joints
 // are gathered, scaled and rotated in one pass straight into `out` (the
 // bulk-extraction case).
 void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,

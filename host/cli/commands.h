@@ -9,6 +9,7 @@
 namespace kpe::cli {
 
 void add_extract_command(CLI::App& app);
+void add_import_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_sample_command(CLI::App& app);

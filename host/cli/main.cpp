@@ -1,4 +1,4 @@
-// The kpe command line: extract, verify, info, sample.
+// The kpe command line: import, extract, verify, info, sample.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   CLI::App app{"kpe: the Kinematic Phrase Engine (motion -> Kinematic Phrases)"};
   app.set_version_flag("--version", std::string("kpe ") + KPE_VERSION);
   app.require_subcommand(1);
+  kpe::cli::add_import_command(app);
   kpe::cli::add_extract_command(app);
   kpe::cli::add_verify_command(app);
   kpe::cli::add_info_command(app);

@@ -51,11 +51,27 @@ struct SequenceTables {
   std::span<const double> fps;
 };
 
+using StringDatasets = std::vector<std::pair<std::string, std::vector<std::string>>>;
+
+// Each dataset at its path below the root, creating the groups on the way.
+void write_added_datasets(hid_t file, const StringDatasets& datasets, const std::string& path) {
+  for (const auto& [name, values] : datasets) {
+    for (size_t slash = name.find('/'); slash != std::string::npos; slash = name.find('/', slash + 1)) {
+      const std::string group = name.substr(0, slash);
+      if (!has_link(file, group))
+        checked_h5(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
+                   "cannot create group '/" + group + "'");
+    }
+    write_string_dataset(file, name, values, path);
+  }
+}
+
 // Everything after /joints: the per-sequence datasets and the root
 // attributes; then closes the file.
 void finish_corpus_file(H5Handle& file, const std::string& path, const CorpusHeader& header,
-                        const SequenceTables& tables) {
+                        const SequenceTables& tables, const StringDatasets& added = {}) {
   const hid_t f = file.get();
+  write_added_datasets(f, added, path);
   write_vector_dataset(f, "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, tables.offsets.data(),
                        tables.offsets.size(), path);
   write_string_dataset(f, "names", tables.names, path);
@@ -88,6 +104,7 @@ struct CorpusWriter::Impl {
   std::vector<int64_t> offsets{0};
   std::vector<std::string> names, texts;
   std::vector<double> fps;
+  StringDatasets added;
   bool any_text = false, any_fps = false, committed = false;
 
   size_t frame_floats() const { return static_cast<size_t>(header.num_joints) * 3; }
@@ -183,6 +200,17 @@ void CorpusWriter::append(const std::string& name, std::span<const float> joints
   w.buffer_frames(joints);
 }
 
+void CorpusWriter::add_string_dataset(const std::string& name, std::vector<std::string> values) {
+  Impl& w = *impl_;
+  if (w.committed) throw Error(w.path + ": dataset added after commit");
+  const std::string top = name.substr(0, name.find('/'));
+  const bool taken = top == "joints" || top == "offsets" || top == "names" || top == "texts" || top == "fps";
+  const bool twice = std::any_of(w.added.begin(), w.added.end(), [&](const auto& a) { return a.first == name; });
+  if (name.empty() || name.front() == '/' || name.back() == '/' || taken || twice)
+    throw Error(w.path + ": cannot add dataset '/" + name + "' (empty, taken by the corpus or added twice)");
+  w.added.emplace_back(name, std::move(values));
+}
+
 void CorpusWriter::commit() {
   Impl& w = *impl_;
   if (w.committed) throw Error(w.path + ": commit called twice");
@@ -195,7 +223,8 @@ void CorpusWriter::commit() {
     w.joints.reset();
     finish_corpus_file(w.file, w.path, w.header,
                        {w.offsets, w.names, w.any_text ? w.texts : std::span<const std::string>(),
-                        w.any_fps ? w.fps : std::span<const double>()});
+                        w.any_fps ? w.fps : std::span<const double>()},
+                       w.added);
   }
   w.output.commit();
   w.committed = true;

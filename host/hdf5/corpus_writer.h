@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace kpe {
 
@@ -35,7 +36,7 @@ struct CorpusLayout {
 // Writes one corpus file atomically (see AtomicOutput): the file appears
 // whole on commit(), and a writer destroyed without commit() leaves nothing.
 // Memory: at most chunk_frames frames of joints, plus the names, texts,
-// rates and offsets (small, written on commit).
+// rates, offsets and added string datasets (small, written on commit).
 class CorpusWriter {
  public:
   // Checks the header as CorpusReader::open would (InputError) and that the
@@ -57,6 +58,13 @@ class CorpusWriter {
   void append(const std::string& name, std::span<const float> joints,
               std::optional<double> fps = std::nullopt,
               std::optional<std::string> text = std::nullopt);
+
+  // A string dataset [K] written beside the corpus on commit, for what an
+  // importer records about its sources (`kpe import` writes
+  // /import_errors/names and /import_errors/reasons). `name` is a path
+  // relative to the root whose groups are created as needed; it may not be
+  // one of the corpus's own datasets (kpe::Error).
+  void add_string_dataset(const std::string& name, std::vector<std::string> values);
 
   // Writes the buffered frames, /offsets, /names, /texts and /fps if any
   // sequence had them, and the root attributes, closes the file and renames

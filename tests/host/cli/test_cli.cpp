@@ -14,6 +14,8 @@
 #include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/kp_file.h"
+#include "tests/host/import/import_fixtures.h"
+#include "tests/support/engine_test_support.h"
 #include "tests/support/test_hdf5_support.h"
 #include "tests/support/vulkan_test_support.h"
 
@@ -234,6 +236,72 @@ TEST(Cli, InputAndOutputErrorsAreOneLine) {
   expect_clean_failure(dir, "extract " + corpus + " -o " + corpus + "/kp.h5 --device cpu",
                        {corpus + "/kp.h5", "not a folder"});
   expect_clean_failure(dir, "sample -o " + corpus + "/s.h5", {corpus + "/s.h5", "not a folder"});
+}
+
+TEST(Cli, ImportHelpNamesEveryOption) {
+  TempDir dir;
+  const CliRun help = kpe(dir, "import --help");
+  EXPECT_EQ(help.status, 0);
+  for (const char* option : {"--output", "--format", "--skeleton", "--map", "--body-model", "--texts", "--fps",
+                             "--up-axis", "--units", "--scale", "--mean", "--std", "--strict", "--threads",
+                             "--force", "--quiet"})
+    EXPECT_NE(help.out.find(option), std::string::npos) << option << " not in:\n" << help.out;
+}
+
+// Bad files are listed on stderr after the run (the guessed unit noted
+// once), the summary goes to stdout, and the corpus is one `kpe info` and
+// `kpe extract` read; --strict turns the first bad file into a clean failure.
+TEST(Cli, ImportSkipsBadFilesUnlessStrict) {
+  TempDir dir;
+  const std::filesystem::path src = dir.path() / "src";
+  kpe_test::write_file(src / "a.bvh", kpe_test::synthetic_bvh());
+  kpe_test::write_file(src / "b.bvh", kpe_test::synthetic_bvh());
+  kpe_test::write_file(src / "c_truncated.bvh", kpe_test::synthetic_bvh(3));
+  const std::string corpus = dir.file("c.h5");
+  expect_clean_failure(dir, "import " + src.string() + " -o " + corpus + " --strict", {"c_truncated.bvh"});
+  const CliRun run = kpe(dir, "import " + src.string() + " -o " + corpus + " --quiet");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("3 files, 2 sequences, 4 frames"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("files/s"), std::string::npos) << run.out;
+  EXPECT_EQ(lines(run.err), 2) << run.err;
+  EXPECT_NE(run.err.find("BVH units guessed as cm"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("skipped " + (src / "c_truncated.bvh").string()), std::string::npos) << run.err;
+  expect_clean_failure(dir, "import " + src.string() + " -o " + corpus, {corpus, "--force"});
+  EXPECT_EQ(kpe(dir, "info " + corpus).status, 0);
+  const CliRun extract = kpe(dir, "extract " + corpus + " -o " + dir.file("kp.h5") + " --device cpu --quiet");
+  ASSERT_EQ(extract.status, 0) << extract.err;
+  EXPECT_EQ(KpReader::open(dir.file("kp.h5")).names(), (std::vector<std::string>{"a", "b"}));
+}
+
+// The real recordings, imported and extracted as a user would: walks go
+// their way (the global forward-velocity phrase) on most frames.
+TEST(Cli, ImportedRecordingsExtractToWalksThatGoTheirWay) {
+  const std::filesystem::path bvh = kpe_test::shared_dir() / "motion-samples" / "bvh";
+  if (!std::filesystem::exists(bvh / "bandai-namco")) GTEST_SKIP() << "no " << bvh;
+  TempDir dir;
+  const std::string corpus = dir.file("c.h5"), out = dir.file("kp.h5");
+  const CliRun run = kpe(dir, "import " + (bvh / "bandai-namco").string() + " " + (bvh / "cmu").string() +
+                                  " -o " + corpus + " --quiet");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("177 files, 177 sequences"), std::string::npos) << run.out;
+  const CliRun extract = kpe(dir, "extract " + corpus + " -o " + out + " --device cpu --quiet");
+  ASSERT_EQ(extract.status, 0) << extract.err;
+  const KpReader kp = KpReader::open(out);
+  ASSERT_EQ(kp.sequences(), 177);
+  const int fb = kpe_test::column(Profile::paper, "gvp:fb");
+  int walks = 0;
+  for (int64_t n = 0; n < kp.sequences(); ++n) {
+    const std::string& name = kp.names()[n];
+    const int direction = name.starts_with("dataset-1_walk_") ? 1 : name.starts_with("dataset-1_walk-back_") ? -1 : 0;
+    if (direction == 0) continue;
+    ++walks;
+    const int64_t frames = kp.offsets()[n + 1] - kp.offsets()[n];
+    const std::vector<int8_t> rows = kp.read_kp(kp.offsets()[n], frames);
+    int64_t going = 0;
+    for (int64_t t = 0; t < frames; ++t) going += rows[t * kp.width() + fb] == direction;
+    EXPECT_GT(static_cast<double>(going) / frames, 0.6) << name;
+  }
+  EXPECT_GE(walks, 20);
 }
 
 }  // namespace

@@ -1,0 +1,89 @@
+#include "host/import/captions.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "engine/base/error.h"
+
+namespace kpe {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool valid_utf8(const std::string& s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+    if (extra < 0 || i + extra >= s.size()) return false;
+    for (int k = 1; k <= extra; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
+    i += extra + 1;
+  }
+  return true;
+}
+
+std::string trimmed(const std::string& s) {
+  const size_t first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
+}
+
+std::vector<std::string> lines_of(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read caption file");
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!valid_utf8(line))
+      throw InputError(path.string() + ": line " + std::to_string(lines.size() + 1) + ": not UTF-8");
+    lines.push_back(line);
+  }
+  if (in.bad()) throw InputError(path.string() + ": read error");
+  return lines;
+}
+
+}  // namespace
+
+std::vector<std::string> read_caption_file(const fs::path& path) {
+  std::vector<std::string> captions;
+  for (const std::string& line : lines_of(path)) {
+    std::string caption = trimmed(line.substr(0, line.find('#')));
+    if (!caption.empty()) captions.push_back(std::move(caption));
+  }
+  return captions;
+}
+
+CaptionSource::CaptionSource(const std::string& texts_option) {
+  if (texts_option.empty()) return;
+  std::error_code ec;
+  if (fs::is_directory(texts_option, ec)) {
+    folder_ = fs::path(texts_option);
+    return;
+  }
+  if (!fs::is_regular_file(texts_option, ec)) throw InputError(texts_option + ": no such caption file or folder");
+  std::map<std::string, std::vector<std::string>> table;
+  const std::vector<std::string> lines = lines_of(texts_option);
+  for (size_t n = 0; n < lines.size(); ++n) {
+    if (trimmed(lines[n]).empty()) continue;
+    const size_t tab = lines[n].find('\t');
+    if (tab == std::string::npos)
+      throw InputError(texts_option + ": line " + std::to_string(n + 1) + ": expected NAME<TAB>caption");
+    std::string caption = trimmed(lines[n].substr(tab + 1));
+    if (!caption.empty()) table[lines[n].substr(0, tab)].push_back(std::move(caption));
+  }
+  table_ = std::move(table);
+}
+
+std::vector<std::string> CaptionSource::captions(const std::string& name, const fs::path& motion_path) const {
+  if (table_) {
+    const auto it = table_->find(name);
+    return it == table_->end() ? std::vector<std::string>{} : it->second;
+  }
+  const fs::path file = folder_ ? *folder_ / (name + ".txt") : fs::path(motion_path).replace_extension(".txt");
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return {};
+  return read_caption_file(file);
+}
+
+}  // namespace kpe

@@ -1,0 +1,149 @@
+#include "host/import/import_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <string_view>
+#include <unordered_set>
+
+#include "engine/base/error.h"
+#include "engine/base/thread_pool.h"
+#include "host/hdf5/atomic_output.h"
+#include "host/hdf5/corpus_writer.h"
+#include "host/import/captions.h"
+#include "host/import/source_readers.h"
+#include "host/pipeline/progress.h"
+
+namespace kpe {
+namespace {
+
+// What reading one file gave: its motions, or why it could not be read.
+struct FileResult {
+  std::vector<ImportedMotion> motions;
+  std::optional<std::string> error;
+};
+
+// Files read at once, per thread: enough to keep every thread busy while
+// bounding the motions held before they are appended.
+constexpr int64_t kFilesPerThread = 4;
+
+class CorpusAppender {
+ public:
+  CorpusAppender(const ImportRequest& request, ImportSummary& summary) : request_(request), summary_(summary) {}
+
+  // Appends `motion`, or records why it cannot be part of the corpus.
+  void add(const SourceFile& file, ImportedMotion& motion) {
+    try {
+      if (!names_.insert(motion.name).second)
+        throw InputError(file.path.string() + ": motion name '" + motion.name + "' is already in the corpus");
+      if (!writer_) open(motion);
+      if (motion.skeleton != header_.skeleton || motion.num_joints != header_.num_joints)
+        throw InputError(file.path.string() + ": skeleton " + motion.skeleton + " with " +
+                         std::to_string(motion.num_joints) + " joints differs from the corpus's " +
+                         header_.skeleton + " with " + std::to_string(header_.num_joints) +
+                         " (import one skeleton per corpus)");
+      try {
+        writer_->append(motion.name, motion.joints, motion.fps,
+                        motion.captions.empty() ? std::optional<std::string>{} : motion.captions.front());
+      } catch (const InputError& e) {
+        // The writer names the output; the reason belongs to the source.
+        std::string_view reason = e.what();
+        if (reason.starts_with(request_.output + ": ")) reason.remove_prefix(request_.output.size() + 2);
+        throw InputError(file.path.string() + ": " + std::string(reason));
+      }
+      for (const std::string& note : motion.notes)
+        if (std::find(summary_.notes.begin(), summary_.notes.end(), note) == summary_.notes.end())
+          summary_.notes.push_back(note);
+      ++summary_.sequences;
+      summary_.frames += motion.frames();
+    } catch (const InputError& e) {
+      fail(motion.name, e.what());
+    }
+  }
+
+  void fail(const std::string& name, const std::string& reason) {
+    if (request_.strict) throw InputError(reason);
+    summary_.failures.push_back({name, reason});
+  }
+
+  void commit() {
+    if (!writer_)
+      throw InputError(request_.output + ": no motion could be imported (" +
+                       std::to_string(summary_.failures.size()) + " of " + std::to_string(summary_.files) +
+                       " files failed)");
+    if (!summary_.failures.empty()) {
+      std::vector<std::string> names, reasons;
+      for (const ImportFailure& f : summary_.failures) names.push_back(f.name), reasons.push_back(f.reason);
+      writer_->add_string_dataset(kImportErrorNames, std::move(names));
+      writer_->add_string_dataset(kImportErrorReasons, std::move(reasons));
+    }
+    if (!summary_.notes.empty()) writer_->add_string_dataset(kImportNotes, summary_.notes);
+    writer_->commit();
+    summary_.skeleton = header_.skeleton;
+  }
+
+ private:
+  void open(const ImportedMotion& first) {
+    header_.skeleton = first.skeleton;
+    header_.num_joints = first.num_joints;
+    header_.fps = first.fps;
+    writer_.emplace(request_.output, header_, request_.force);
+  }
+
+  const ImportRequest& request_;
+  ImportSummary& summary_;
+  CorpusHeader header_;  // metres and z up: readers convert
+  std::optional<CorpusWriter> writer_;
+  std::unordered_set<std::string> names_;
+};
+
+}  // namespace
+
+ImportSummary run_import(const ImportRequest& request) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // Refuses an existing output (without --force) or an unwritable folder
+  // before any file is read.
+  { AtomicOutput check(request.output, request.force); }
+  const CaptionSource captions(request.texts);
+  const SourceReader reader(request.options);
+  const std::vector<SourceFile> files =
+      list_source_files(request.sources, source_extensions(request.options.format));
+  if (files.empty()) throw InputError("import: no motion files in the given sources");
+
+  ThreadPool pool(request.threads);
+  ImportSummary summary;
+  summary.files = static_cast<int64_t>(files.size());
+  CorpusAppender corpus(request, summary);
+  Progress progress("import", summary.files, request.quiet);
+  const int64_t window = kFilesPerThread * pool.threads();
+  for (int64_t first = 0; first < summary.files; first += window) {
+    const int64_t count = std::min(window, summary.files - first);
+    std::vector<FileResult> results(count);
+    pool.parallel_for(count, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t i = begin; i < end; ++i) {
+        const SourceFile& file = files[first + i];
+        try {
+          results[i].motions = reader.read(file);
+          for (ImportedMotion& m : results[i].motions)
+            if (m.captions.empty()) m.captions = captions.captions(m.name, file.path);
+        } catch (const InputError& e) {
+          results[i].error = e.what();
+        }
+      }
+    });
+    for (int64_t i = 0; i < count; ++i) {
+      const SourceFile& file = files[first + i];
+      if (results[i].error)
+        corpus.fail(file.name, *results[i].error);
+      else
+        for (ImportedMotion& m : results[i].motions) corpus.add(file, m);
+    }
+    progress.advance(count);
+  }
+  corpus.commit();
+  progress.finish();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace kpe

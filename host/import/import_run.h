@@ -1,0 +1,49 @@
+// `kpe import`: motion files of many formats -> one motion corpus, streamed
+// through the corpus writer with bounded memory. Files are read on the
+// thread pool, a window at a time, and appended in the walk's order; a bad
+// file is listed (and stored in /import_errors) and the import goes on,
+// unless `strict`.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/import/import_options.h"
+
+namespace kpe {
+
+// What an import stores beside the corpus (string datasets, absent when
+// empty): the files that failed and why, row for row, and the decisions it
+// took (BVH units guessed, ...), each once.
+inline constexpr const char* kImportErrorNames = "import_errors/names";
+inline constexpr const char* kImportErrorReasons = "import_errors/reasons";
+inline constexpr const char* kImportNotes = "import_notes";
+
+struct ImportRequest {
+  std::vector<std::string> sources;
+  std::string output;
+  ImportOptions options;
+  std::string texts;  // --texts DIR|FILE; empty: a .txt beside each motion
+  bool strict = false;
+  bool force = false;
+  bool quiet = false;
+  int threads = 0;  // 0: all cores
+};
+
+struct ImportFailure {
+  std::string name;    // corpus name the file would have had
+  std::string reason;  // the one-line error
+};
+
+struct ImportSummary {
+  int64_t files = 0, sequences = 0, frames = 0;
+  std::string skeleton;
+  std::vector<ImportFailure> failures;
+  std::vector<std::string> notes;  // unit guesses and other decisions, each once
+  double seconds = 0;
+};
+
+ImportSummary run_import(const ImportRequest& request);
+
+}  // namespace kpe

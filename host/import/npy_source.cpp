@@ -1,0 +1,61 @@
+// Generic joint arrays: .npy [T, J, 3] or [1, T, J, 3] (T2M-GPT writes the
+// leading 1), and every such member of a .npz.
+#include "engine/base/error.h"
+#include "engine/import/humanml3d_features.h"
+#include "engine/import/mdm_results.h"
+#include "engine/io/npy.h"
+#include "host/import/npz_arrays.h"
+#include "host/import/source_readers.h"
+
+namespace kpe {
+namespace {
+
+// The skeleton generic arrays of J joints are taken as without --skeleton.
+std::string skeleton_of(int64_t joints, const std::string& where) {
+  switch (joints) {
+    case 15: return "kp15";
+    case 17: return "kp17";
+    case 22: return "humanml3d";
+    case 24: return "smpl";
+    case 52: return "smplh";
+    case 25: case 55: case 127: return "smplx";
+    default:
+      throw InputError(where + ": no skeleton has " + std::to_string(joints) + " joints (--skeleton names one)");
+  }
+}
+
+template <class T>
+ImportedMotion motion_of(std::string name, const std::vector<int64_t>& shape, std::vector<T> data,
+                         const ImportOptions& options, const std::string& skeleton, const std::string& where) {
+  const bool batched = shape.size() == 4 && shape[0] == 1;
+  if (!(shape.size() == 3 || batched) || shape.back() != 3)
+    throw InputError(where + ": joints of shape " + shape_text(shape) + " (expected [T, J, 3] or [1, T, J, 3])");
+  const int64_t joints = shape[shape.size() - 2];
+  const std::string chosen = !options.skeleton.empty() ? options.skeleton
+                             : !skeleton.empty()       ? skeleton
+                                                       : skeleton_of(joints, where);
+  const SourceFormat format = chosen == kMdmSkeleton ? kMdmFormat : SourceFormat{kKpFps, UpAxis::z, 1.0};
+  std::vector<float> values(data.begin(), data.end());
+  return imported_motion(std::move(name), chosen, static_cast<int>(joints), std::move(values),
+                         with_overrides(format, options), where);
+}
+
+}  // namespace
+
+std::vector<ImportedMotion> read_npy_source(const SourceFile& file, const ImportOptions& options,
+                                            const std::string& skeleton) {
+  const std::string where = file.path.string();
+  std::vector<ImportedMotion> out;
+  if (file.path.extension() == ".npz") {
+    for (auto& [member, array] : read_npz_arrays(file.path))
+      out.push_back(motion_of(file.name + "/" + member, array.shape, std::move(array.data), options, skeleton,
+                              where + ": member '" + member + "'"));
+    if (out.empty()) throw InputError(where + ": no numeric arrays");
+    return out;
+  }
+  NpyArray<float> a = read_npy_file<float>(where);
+  out.push_back(motion_of(file.name, a.shape, std::move(a.data), options, skeleton, where));
+  return out;
+}
+
+}  // namespace kpe
