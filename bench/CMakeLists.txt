@@ -18,6 +18,11 @@ add_executable(bench_import_bvh bench_import_bvh.cpp)
 target_link_libraries(bench_import_bvh PRIVATE kpe_import)
 target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 
+# `kpe import` end to end: BVH recordings and thousands of small .npy files.
+add_executable(bench_import bench_import.cpp)
+target_link_libraries(bench_import PRIVATE kpe_import_run PkgConfig::LIBZIP)
+target_compile_definitions(bench_import PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
   # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
@@ -30,4 +35,6 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME bench.import_bvh COMMAND bench_import_bvh 1)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
+  add_test(NAME bench.import COMMAND bench_import ${CMAKE_CURRENT_BINARY_DIR}/import_work 200 1)
+  set_tests_properties(bench.import PROPERTIES LABELS bench)
 endif()
