@@ -34,7 +34,7 @@ class CorpusAppender {
   // Appends `motion`, or records why it cannot be part of the corpus.
   void add(const SourceFile& file, ImportedMotion& motion) {
     try {
-      if (!names_.insert(motion.name).second)
+      if (names_.contains(motion.name))
         throw InputError(file.path.string() + ": motion name '" + motion.name + "' is already in the corpus");
       if (!writer_) open(motion);
       if (motion.skeleton != header_.skeleton || motion.num_joints != header_.num_joints)
@@ -51,9 +51,16 @@ class CorpusAppender {
         if (reason.starts_with(request_.output + ": ")) reason.remove_prefix(request_.output.size() + 2);
         throw InputError(file.path.string() + ": " + std::string(reason));
       }
-      for (const std::string& note : motion.notes)
+      // A note is kept once however many files it concerns (a body model
+      // with fewer shape directions than every AMASS file), so without the
+      // file's name.
+      const std::string own_prefix = file.path.string() + ": ";
+      for (std::string_view note : motion.notes) {
+        if (note.starts_with(own_prefix)) note.remove_prefix(own_prefix.size());
         if (std::find(summary_.notes.begin(), summary_.notes.end(), note) == summary_.notes.end())
-          summary_.notes.push_back(note);
+          summary_.notes.emplace_back(note);
+      }
+      names_.insert(motion.name);
       ++summary_.sequences;
       summary_.frames += motion.frames();
     } catch (const InputError& e) {
@@ -67,10 +74,11 @@ class CorpusAppender {
   }
 
   void commit() {
-    if (!writer_)
+    if (summary_.sequences == 0)
       throw InputError(request_.output + ": no motion could be imported (" +
                        std::to_string(summary_.failures.size()) + " of " + std::to_string(summary_.files) +
-                       " files failed)");
+                       " files failed" +
+                       (summary_.failures.empty() ? "" : ", the first: " + summary_.failures.front().reason) + ")");
     if (!summary_.failures.empty()) {
       std::vector<std::string> names, reasons;
       for (const ImportFailure& f : summary_.failures) names.push_back(f.name), reasons.push_back(f.reason);

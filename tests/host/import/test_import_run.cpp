@@ -231,11 +231,11 @@ TEST(ImportRun, NamesFollowTheSortedWalkThenFileSources) {
   EXPECT_EQ(w.texts, (std::vector<std::string>{"", "", "the b motion", "", "the x motion"}));
 }
 
-// A synthetic SMPL+H model: vertex j is joint j's rest position (J_regressor
-// the identity), a chain (parent j - 1) with joint j at (0.01 j, 0, 1 +
-// 0.02 j); one shape direction lifts every vertex by 0.1.
-void write_smplh_model(const fs::path& path) {
-  constexpr int J = 52;
+// A synthetic body model of J joints (52: SMPL+H, 55: SMPL-X): vertex j is
+// joint j's rest position (J_regressor the identity), a chain (parent j - 1)
+// with joint j at (0.01 j, 0, 1 + 0.02 j); one shape direction lifts every
+// vertex by 0.1.
+void write_body_model(const fs::path& path, int J) {
   std::vector<double> vt, sd, jr(J * J, 0.0), kt(2 * J);
   for (int j = 0; j < J; ++j) {
     vt.insert(vt.end(), {0.01 * j, 0.0, 1.0 + 0.02 * j});
@@ -252,7 +252,7 @@ void write_smplh_model(const fs::path& path) {
 
 TEST(ImportRun, AmassSequencesThroughASyntheticBodyModel) {
   TempDir dir;
-  write_smplh_model(dir.path() / "model.npz");
+  write_body_model(dir.path() / "model.npz", 52);
   // Frame 0 at rest, frames 1-4 with the root turned 90 degrees about z (5
   // frames at 120 fps: 2 at 30).
   constexpr int64_t T = 5;
@@ -286,6 +286,85 @@ TEST(ImportRun, AmassSequencesThroughASyntheticBodyModel) {
     // Rz(90) of the offset (0.01 j, 0, 0.02 j) from the root: (0, 0.01 j, 0.02 j).
     expect_point(w.at(0, 1, j), {0, 1 + 0.01 * j, 1.1 + 0.02 * j});
   }
+}
+
+TEST(ImportRun, MotionXSequencesAreYUpAndNoteTheirTruncatedBetas) {
+  TempDir dir;
+  write_body_model(dir.path() / "smplx.npz", 55);
+  write_body_model(dir.path() / "smplh.npz", 52);
+  // Two frames at 30 fps: at rest, then the root turned 90 degrees about y
+  // (Motion-X is y up) and moved by (0, 0, 1); ten betas, the first 1.
+  std::vector<double> m(2 * 322, 0.0);
+  m[322 + 1] = std::numbers::pi / 2;
+  m[322 + 311] = 1;
+  m[312] = m[322 + 312] = 1;
+  for (const char* name : {"a.npy", "b.npy"}) write_file(dir.path() / "motionx" / name, npy_bytes<double>({2, 322}, m));
+  ImportRequest r = request_for({dir.file("motionx")}, dir.file("c.h5"));
+  r.options.body_model = dir.file("smplx.npz");
+  const ImportSummary s = run_import(r);
+  ASSERT_TRUE(s.failures.empty()) << s.failures.front().reason;
+  const Written w = read_written(dir.file("c.h5"));
+  EXPECT_EQ(w.skeleton, "smplx");
+  ASSERT_EQ(w.num_joints, 55);
+  EXPECT_EQ(w.fps, (std::vector<double>{30.0, 30.0}));
+  for (int j = 0; j < 55; ++j) {
+    // The model's coordinates are the file's: y up, betas 1 adding 0.1 to the third.
+    expect_point(w.at(0, 0, j), z_up({0.01 * j, 0, 1.1 + 0.02 * j}));
+    // Ry(90) of the offset (0.01 j, 0, 0.02 j) from the root: (0.02 j, 0, -0.01 j).
+    expect_point(w.at(1, 1, j), z_up({0.02 * j, 0, 1.1 - 0.01 * j + 1}));
+  }
+  // The model has one shape direction: the same note for both files, once.
+  ASSERT_EQ(w.notes.size(), 1u);
+  kpe_test::expect_mentions(w.notes[0], {"10 betas"});
+  EXPECT_EQ(w.notes[0].find("a.npy"), std::string::npos) << w.notes[0];
+
+  // An SMPL+H model for SMPL-X parameters: a bad file naming both.
+  r.options.body_model = dir.file("smplh.npz");
+  r.force = true;
+  r.strict = true;
+  kpe_test::expect_mentions(kpe_test::error_of([&] { run_import(r); }), {"a.npy", "smplh.npz"});
+}
+
+TEST(ImportRun, BvhWithAnotherNamingNeedsAMap) {
+  TempDir dir;
+  std::string text = kpe_test::synthetic_bvh();
+  for (size_t at = text.find("JOINT "); at != std::string::npos; at = text.find("JOINT ", at + 1))
+    text.insert(at + 6, "x_");
+  text.insert(text.find("ROOT ") + 5, "x_");
+  write_file(dir.path() / "renamed.bvh", text);
+  ImportRequest r = request_for({dir.file("renamed.bvh")}, dir.file("c.h5"));
+  r.options.metres_per_unit = 0.01;
+  kpe_test::expect_mentions(kpe_test::error_of([&] { run_import(r); }),
+                            {"renamed.bvh", "left_wrist", "no motion could be imported"});
+  std::string map = "# the synthetic skeleton, prefixed\n";
+  const char* kp[] = {"pelvis", "left_hip", "right_hip", "left_knee", "right_knee", "left_foot", "right_foot", "neck",
+                      "left_shoulder", "right_shoulder", "head", "left_elbow", "right_elbow", "left_wrist", "right_wrist"};
+  const char* source[] = {"Hips", "LeftHip", "RightHip", "LeftKnee", "RightKnee", "LeftToe", "RightToe", "Neck",
+                          "LeftShoulder", "RightShoulder", "Head", "LeftElbow", "RightElbow", "LeftWrist", "RightWrist"};
+  for (int j = 0; j < 15; ++j) map += std::string(kp[j]) + " = x_" + source[j] + "\n";
+  write_file(dir.path() / "map.txt", map);
+  r.options.map_file = dir.file("map.txt");
+  run_import(r);
+  const Written w = read_written(dir.file("c.h5"));
+  for (int j = 0; j < 15; ++j) expect_point(w.at(0, 0, j), z_up(kpe_test::kBvhRestKp15[j], 0.01));
+}
+
+TEST(ImportRun, UpAxisAndUnitsOptionsConvertGenericArrays) {
+  TempDir dir;
+  const std::vector<float> a = ramp(3, 24);
+  write_file(dir.path() / "smpl.npy", npy_bytes<float>({3, 24, 3}, a));
+  ImportRequest r = request_for({dir.file("smpl.npy")}, dir.file("c.h5"));
+  r.options.up_axis = UpAxis::y;
+  r.options.metres_per_unit = 0.01;
+  run_import(r);
+  const Written w = read_written(dir.file("c.h5"));
+  EXPECT_EQ(w.skeleton, "smpl");  // from the joint count
+  EXPECT_EQ(w.fps, (std::vector<double>{30.0}));
+  for (int64_t t = 0; t < 3; ++t)
+    for (int j = 0; j < 24; ++j) {
+      const float* src = a.data() + (t * 24 + j) * 3;
+      expect_point(w.at(0, t, j), z_up({src[0], src[1], src[2]}, 0.01));
+    }
 }
 
 TEST(ImportRun, MdmResultsWrittenByNumpy) {
@@ -333,7 +412,7 @@ struct MixedSources {
 
 TEST(ImportRun, BadFilesAreListedAndStoredWhileTheRestImports) {
   MixedSources m;
-  write_smplh_model(m.dir.path() / "model.npz");
+  write_body_model(m.dir.path() / "model.npz", 52);
   ImportRequest r = request_for({m.dir.file("src")}, m.dir.file("c.h5"));
   r.options.body_model = m.dir.file("model.npz");
   const ImportSummary s = run_import(r);
