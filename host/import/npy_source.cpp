@@ -46,7 +46,7 @@ std::vector<ImportedMotion> read_npy_source(const SourceFile& file, const Import
                                             const std::string& skeleton) {
   const std::string where = file.path.string();
   std::vector<ImportedMotion> out;
-  if (file.path.extension() == ".npz") {
+  if (lower_extension(file.path) == ".npz") {
     for (auto& [member, array] : read_npz_arrays(file.path))
       out.push_back(motion_of(file.name + "/" + member, array.shape, std::move(array.data), options, skeleton,
                               where + ": member '" + member + "'"));

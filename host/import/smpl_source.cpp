@@ -13,7 +13,7 @@ std::vector<ImportedMotion> read_smpl_source(const SourceFile& file, const Impor
   const std::string where = file.path.string();
   if (!model) throw InputError(where + ": SMPL-family parameters need a body model (--body-model MODEL.npz)");
   NamedArrays arrays;
-  if (file.path.extension() == ".npz") {
+  if (lower_extension(file.path) == ".npz") {
     arrays = read_npz_arrays(file.path);
   } else {
     NpyArray<double> a = read_npy_file<double>(where);

@@ -11,12 +11,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string lower_extension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 std::string name_without_extension(const fs::path& relative) {
   fs::path name = relative;
   name.replace_extension();
@@ -34,7 +28,7 @@ void walk_folder(const fs::path& root, std::span<const std::string> extensions, 
     if (!it->is_regular_file(type_ec)) continue;
     const std::string ext = lower_extension(it->path());
     if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) continue;
-    found.push_back({it->path(), name_without_extension(fs::relative(it->path(), root)), true});
+    found.push_back({it->path(), name_without_extension(it->path().lexically_relative(root)), true});
   }
   if (ec) throw InputError(root.string() + ": cannot read folder: " + ec.message());
   // Directory iteration order is the file system's; names sort the same on every machine.
@@ -43,6 +37,12 @@ void walk_folder(const fs::path& root, std::span<const std::string> extensions, 
 }
 
 }  // namespace
+
+std::string lower_extension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
 
 std::vector<SourceFile> list_source_files(std::span<const std::string> sources,
                                           std::span<const std::string> extensions) {

@@ -18,6 +18,9 @@ struct SourceFile {
   bool from_folder = false;  // found by walking a SOURCE folder
 };
 
+// The extension in lower case, with the dot: ".bvh" for "Walk.BVH".
+std::string lower_extension(const std::filesystem::path& path);
+
 // Every regular file under the sources whose extension (lower case, with the
 // dot) is in `extensions`; a SOURCE given as a file is taken whatever its
 // extension. Folders are walked in byte order of their relative paths, so an

@@ -46,8 +46,8 @@ SourceReader::SourceReader(const ImportOptions& options) : options_(options) {
 
 ImportFormat SourceReader::detect(const SourceFile& file) const {
   if (options_.format != ImportFormat::automatic) return options_.format;
-  const std::string ext = file.path.extension().string();
-  if (ext == ".bvh" || ext == ".BVH") return ImportFormat::bvh;
+  const std::string ext = lower_extension(file.path);
+  if (ext == ".bvh") return ImportFormat::bvh;
   if (ext == ".npz") return ImportFormat::amass;
   if (ext != ".npy")
     throw InputError(file.path.string() + ": unknown motion format (expected .bvh, .npy or .npz; --format names one)");

@@ -220,10 +220,11 @@ TEST(ImportRun, GenericArraysWithLeadingOneAndSiblingCaptions) {
 
 TEST(ImportRun, NamesFollowTheSortedWalkThenFileSources) {
   TempDir dir;
-  for (const char* name : {"src/z.npy", "src/a/b.npy", "src/a/a.npy", "src/A.npy", "x.npy"})
+  for (const char* name : {"src/z.NPY", "src/a/b.npy", "src/a/a.npy", "src/A.npy", "x.npy"})
     write_file(dir.path() / name, npy_bytes<float>({3, 17, 3}, ramp(3, 17)));
   write_file(dir.path() / "captions.tsv", "a/b\tthe b motion\nx\tthe x motion\n");
-  ImportRequest r = request_for({dir.file("src"), dir.file("x.npy")}, dir.file("c.h5"));
+  // A trailing slash on a folder changes no name.
+  ImportRequest r = request_for({dir.file("src") + "/", dir.file("x.npy")}, dir.file("c.h5"));
   r.texts = dir.file("captions.tsv");
   run_import(r);
   const Written w = read_written(dir.file("c.h5"));
