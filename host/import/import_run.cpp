@@ -61,6 +61,10 @@ class CorpusAppender {
           summary_.notes.emplace_back(note);
       }
       names_.insert(motion.name);
+      std::string all;
+      for (const std::string& caption : motion.captions) all += (all.empty() ? "" : "\n") + caption;
+      texts_all_.push_back(std::move(all));
+      any_second_caption_ |= motion.captions.size() > 1;
       ++summary_.sequences;
       summary_.frames += motion.frames();
     } catch (const InputError& e) {
@@ -86,6 +90,7 @@ class CorpusAppender {
       writer_->add_string_dataset(kImportErrorReasons, std::move(reasons));
     }
     if (!summary_.notes.empty()) writer_->add_string_dataset(kImportNotes, summary_.notes);
+    if (any_second_caption_) writer_->add_string_dataset(kTextsAll, std::move(texts_all_));
     writer_->commit();
     summary_.skeleton = header_.skeleton;
   }
@@ -103,6 +108,8 @@ class CorpusAppender {
   CorpusHeader header_;  // metres and z up: readers convert
   std::optional<CorpusWriter> writer_;
   std::unordered_set<std::string> names_;
+  std::vector<std::string> texts_all_;  // per sequence: every caption, one a line
+  bool any_second_caption_ = false;
 };
 
 }  // namespace

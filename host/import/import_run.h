@@ -14,11 +14,14 @@
 namespace kpe {
 
 // What an import stores beside the corpus (string datasets, absent when
-// empty): the files that failed and why, row for row, and the decisions it
-// took (BVH units guessed, ...), each once.
+// empty): the files that failed and why, row for row; the decisions it took
+// (BVH units guessed, ...), each once; and, when some motion has more than
+// one caption, every caption of each sequence, one a line ([N], /texts
+// holds the first).
 inline constexpr const char* kImportErrorNames = "import_errors/names";
 inline constexpr const char* kImportErrorReasons = "import_errors/reasons";
 inline constexpr const char* kImportNotes = "import_notes";
+inline constexpr const char* kTextsAll = "texts_all";
 
 struct ImportRequest {
   std::vector<std::string> sources;

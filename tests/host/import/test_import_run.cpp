@@ -38,7 +38,7 @@ struct Written {
   std::string skeleton;
   int num_joints = 0;
   std::vector<float> joints;
-  std::vector<std::string> error_names, error_reasons, notes;
+  std::vector<std::string> error_names, error_reasons, notes, texts_all;
 
   const float* at(int64_t sequence, int64_t frame, int joint) const {
     return joints.data() + ((offsets[sequence] + frame) * num_joints + joint) * 3;
@@ -69,6 +69,7 @@ Written read_written(const std::string& path) {
   w.error_names = optional_strings(file.get(), kImportErrorNames, path);
   w.error_reasons = optional_strings(file.get(), kImportErrorReasons, path);
   w.notes = optional_strings(file.get(), kImportNotes, path);
+  w.texts_all = optional_strings(file.get(), kTextsAll, path);
   return w;
 }
 
@@ -151,6 +152,7 @@ TEST(ImportRun, HumanMl3dJointsInCAndFortranOrderWithTheirTexts) {
   const Written w = read_written(dir.file("c.h5"));
   ASSERT_EQ(w.names, (std::vector<std::string>{"000001", "000002"}));
   EXPECT_EQ(w.texts, (std::vector<std::string>{"a man kicks with his left leg", ""}));
+  EXPECT_EQ(w.texts_all, (std::vector<std::string>{"a man kicks with his left leg\nsomeone kicks", ""}));
   EXPECT_EQ(w.skeleton, "humanml3d");
   EXPECT_EQ(w.fps, (std::vector<double>{20.0, 20.0}));
   for (int64_t t = 0; t < 3; ++t)
@@ -230,6 +232,7 @@ TEST(ImportRun, NamesFollowTheSortedWalkThenFileSources) {
   const Written w = read_written(dir.file("c.h5"));
   EXPECT_EQ(w.names, (std::vector<std::string>{"A", "a/a", "a/b", "z", "x"}));
   EXPECT_EQ(w.texts, (std::vector<std::string>{"", "", "the b motion", "", "the x motion"}));
+  EXPECT_TRUE(w.texts_all.empty());  // one caption each: /texts says it all
 }
 
 // A synthetic body model of J joints (52: SMPL+H, 55: SMPL-X): vertex j is
