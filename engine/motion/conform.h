@@ -49,9 +49,8 @@ inline bool conforms_frame_by_frame(const SourceFormat& format) { return format.
 
 // [T, num_joints, 3] source array -> [T30, 17, 3] KP joints written to `out`
 // (room for resampled_length(T, fps) frames), each point converted by
-// point_to_metres_z_up. At 30 fps the KP joints
-// are gathered, scaled and rotated in one pass straight into `out` (the
-// bulk-extraction case).
+// point_to_metres_z_up. At 30 fps the KP joints are gathered, scaled and
+// rotated in one pass straight into `out` (the bulk-extraction case).
 void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
                   const SourceFormat& format, float* out);
 
