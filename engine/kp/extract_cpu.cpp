@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <memory>
 #include <cmath>
 
@@ -220,9 +221,14 @@ void CpuExtractor::extract(const MotionView& view, KpOutput out) {
   check_extractable(view);
   const PhrasePlan plan = make_phrase_plan(Catalog::get(settings_.profile), settings_.available);
   const std::vector<WorkItem> items = split_work(view);
-  pool_.parallel_for(static_cast<int64_t>(items.size()), 1, [&](int64_t first, int64_t last) {
+  // One lane per thread, each with one ItemExtractor taking items as they
+  // come: an extractor's block buffers are ~100 KB to zero, too much to set up
+  // again for every (often short) item.
+  std::atomic<size_t> next{0};
+  const int64_t lanes = std::min<int64_t>(pool_.threads(), static_cast<int64_t>(items.size()));
+  pool_.parallel_for(lanes, 1, [&](int64_t, int64_t) {
     auto extractor = std::make_unique<ItemExtractor>(plan, settings_);
-    for (int64_t i = first; i < last; ++i) extractor->run(items[i], view.joints, out);
+    for (size_t i = next++; i < items.size(); i = next++) extractor->run(items[i], view.joints, out);
   });
 }
 
