@@ -56,3 +56,24 @@ target_link_libraries(kpe_import PUBLIC kpe_engine PRIVATE PkgConfig::LIBZIP)
 # -fno-trapping-math GCC will not if-convert the selects of the lane loops in
 # body_model.cpp; either way they stay scalar.
 target_compile_options(kpe_import PRIVATE -fno-math-errno -fno-trapping-math)
+
+# The batched transformer decoder's ops in their CPU form (decode/ops/): each
+# inner loop built for AVX2+FMA and for baseline x86-64, chosen when the
+# process starts, so the binary runs on any x86-64 at full speed on the CPUs
+# that have AVX2.
+add_library(kpe_decode STATIC
+  decode/ops/add_sequence_rows.cpp
+  decode/ops/cpu_kernels.cpp
+  decode/ops/cpu_kernels_baseline.cpp
+  decode/ops/layer_norm.cpp
+  decode/ops/linear.cpp
+  decode/ops/packed_offsets.cpp
+  decode/ops/self_attention.cpp
+)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(kpe_decode PRIVATE decode/ops/cpu_kernels_avx2.cpp)
+  set_source_files_properties(decode/ops/cpu_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  target_compile_definitions(kpe_decode PRIVATE KPE_DECODE_AVX2)
+endif()
+target_link_libraries(kpe_decode PUBLIC kpe_engine kpe_base Eigen3::Eigen)
+target_compile_options(kpe_decode PRIVATE -O3 -fno-math-errno)

@@ -99,3 +99,8 @@ add_executable(test_import_smpl
 target_link_libraries(test_import_smpl PRIVATE kpe_import PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_smpl PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
+
+# The decoder's ops in their CPU form against naive float64 evaluations.
+add_executable(test_decode_ops_cpu engine/decode/test_decode_ops_cpu.cpp)
+target_link_libraries(test_decode_ops_cpu PRIVATE kpe_decode GTest::gtest_main)
+gtest_discover_tests(test_decode_ops_cpu TEST_PREFIX "decode_ops_cpu.")
