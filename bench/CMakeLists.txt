@@ -18,6 +18,9 @@ add_executable(bench_import_bvh bench_import_bvh.cpp)
 target_link_libraries(bench_import_bvh PRIVATE kpe_import)
 target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 
+add_executable(bench_decode_ops bench_decode_ops.cpp)
+target_link_libraries(bench_decode_ops PRIVATE kpe_decode_vulkan)
+
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
   # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
@@ -30,4 +33,7 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME bench.import_bvh COMMAND bench_import_bvh 1)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
+  # Exits 77 without a Vulkan device (after the CPU figures), 1 when CI is set.
+  add_test(NAME bench.decode_ops COMMAND bench_decode_ops --quick)
+  set_tests_properties(bench.decode_ops PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
 endif()

@@ -77,3 +77,14 @@ add_executable(kpe
 )
 target_link_libraries(kpe PRIVATE kpe_host CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The batched decoder's ops on Vulkan, one class per kernel of
+# shaders/decode/, each recording into a caller's command sequence.
+add_library(kpe_decode_vulkan STATIC
+  decode/ops/add_sequence_rows_op.cpp
+  decode/ops/layer_norm_op.cpp
+  decode/ops/linear_op.cpp
+  decode/ops/op_support.cpp
+  decode/ops/self_attention_op.cpp
+)
+target_link_libraries(kpe_decode_vulkan PUBLIC kpe_decode kpe_vulkan kpe_decode_shaders)

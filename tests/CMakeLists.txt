@@ -104,3 +104,8 @@ gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
 add_executable(test_decode_ops_cpu engine/decode/test_decode_ops_cpu.cpp)
 target_link_libraries(test_decode_ops_cpu PRIVATE kpe_decode GTest::gtest_main)
 gtest_discover_tests(test_decode_ops_cpu TEST_PREFIX "decode_ops_cpu.")
+
+# The decoder's ops on Vulkan against their CPU form, one harness for all.
+add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
+target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
+gtest_discover_tests(test_decode_ops TEST_PREFIX "decode_ops." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)

@@ -1,0 +1,57 @@
+#include "host/decode/ops/linear_op.h"
+
+#include "engine/base/error.h"
+#include <string>
+
+#include "host/decode/ops/op_support.h"
+#include "kpe_decode_linear_shaders.h"
+
+namespace kpe::decode {
+namespace {
+
+struct Params {
+  uint32_t rows, in_dim, out_dim, flags;
+};
+// The tile of y one invocation computes (TILE_M x TILE_N in linear.comp).
+constexpr int64_t kTileRows = 4, kTileCols = 4;
+
+}  // namespace
+
+LinearOp::LinearOp(vk::Context& context)
+    : context_(context),
+      vec4_("decode_linear_vec4", {{"decode_linear_vec4", shaders::decode::linear_vec4(), {}}}, context.info(),
+            sizeof(Params)),
+      scalar_("decode_linear_scalar", {{"decode_linear_scalar", shaders::decode::linear_scalar(), {}}},
+              context.info(), sizeof(Params)) {}
+
+const vk::Kernel& LinearOp::kernel_for(const vk::TensorView& x, const vk::TensorView& w) const {
+  const bool vec4 = x.shape.size() == 2 && x.shape[1] % 4 == 0 && x.offset % 16 == 0 && w.offset % 16 == 0;
+  return vec4 ? vec4_ : scalar_;
+}
+
+void LinearOp::record(vk::CommandSequence& seq, const vk::TensorView& x, const vk::TensorView& w,
+                      const vk::TensorView* bias, Activation act, const vk::TensorView* residual,
+                      const vk::TensorView& y) {
+  if (x.shape.size() != 2 || w.shape.size() != 2)
+    throw Error("decode linear: x " + x.describe() + " and w " + w.describe() + " must be matrices");
+  const int64_t rows = x.shape[0], in = x.shape[1], out = w.shape[0];
+  check_view("linear", "x", x, {rows, in});
+  check_view("linear", "w", w, {out, in});
+  if (bias) check_view("linear", "bias", *bias, {out});
+  if (residual) check_view("linear", "residual", *residual, {rows, out});
+  check_view("linear", "y", y, {rows, out});
+  const vk::Kernel& kernel = kernel_for(x, w);
+  check_loop_iterations("linear", "in " + std::to_string(in), &kernel == &vec4_ ? in / 4 : in);
+  if (rows == 0) return;
+  seq.bind_pipeline(context_.pipeline(kernel.pipeline_desc({{0, kOpLocalSize}})));
+  // An absent bias or residual binds a view the kernel does not read.
+  seq.bind_buffers({x.binding(), w.binding(), (bias ? *bias : w).binding(), (residual ? *residual : y).binding(),
+                    y.binding()});
+  const uint32_t flags = static_cast<uint32_t>(act) | (bias ? 4u : 0u) | (residual ? 8u : 0u);
+  seq.push_constants(Params{static_cast<uint32_t>(rows), static_cast<uint32_t>(in), static_cast<uint32_t>(out), flags});
+  const uint64_t tiles = static_cast<uint64_t>((rows + kTileRows - 1) / kTileRows) * ((out + kTileCols - 1) / kTileCols);
+  dispatch_items(seq, context_.info(), "linear", tiles);
+  seq.barrier(vk::Barrier::ComputeToCompute);
+}
+
+}  // namespace kpe::decode

@@ -1,0 +1,15 @@
+# The batched decoder's kernels (host/decode/ops/ runs them; their CPU forms
+# are engine/decode/ops/). linear comes as vec4 (k a multiple of 4) and
+# scalar (any k).
+set(decode_includes ${CMAKE_CURRENT_SOURCE_DIR}/flat_index.glsl ${CMAKE_CURRENT_SOURCE_DIR}/gelu.glsl
+                    ${CMAKE_CURRENT_SOURCE_DIR}/packed_offsets.glsl)
+kpe_add_spirv_library(kpe_decode_linear_shaders NAMESPACE decode
+                      SOURCES linear.comp
+                      VARIANTS "vec4 LINEAR_VEC4" "scalar"
+                      INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                      DEPENDS ${decode_includes})
+kpe_add_spirv_library(kpe_decode_shaders NAMESPACE decode
+                      SOURCES layer_norm.comp self_attention.comp add_sequence_rows.comp
+                      INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                      DEPENDS ${decode_includes})
+target_link_libraries(kpe_decode_shaders PUBLIC kpe_decode_linear_shaders)
