@@ -8,23 +8,23 @@
 // stored), so the inner loop has no bounds checks. The tile loops are
 // unrolled: lavapipe ends a loop silently after 65535 iterations of an
 // invocation, so only the loop over k counts (the host bounds k).
+// 8 x 4 measured best on lavapipe (2 cores, 1x8: 2.3, 2x8: 4.1, 4x4: 5.4,
+// 8x4: 5.7, 8x2: 3.7 GFLOP/s for 240 x 256 -> 768; 4x4 along columns
+// with per-invocation w rows, the first form: 1.9).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-#include "flat_index.glsl"
 #include "gelu.glsl"
 
 layout(local_size_x_id = 0, local_size_x = 64) in;
 
-#define TILE_M 4
+#define TILE_M 8
 #define TILE_N 4
 #ifdef LINEAR_VEC4
 #define KVEC vec4
 #define KWIDTH 4
-#define HSUM(v) ((v).x + (v).y + (v).z + (v).w)
 #else
 #define KVEC float
 #define KWIDTH 1
-#define HSUM(v) (v)
 #endif
 
 layout(std430, binding = 0) readonly buffer X { KVEC x[]; };
@@ -41,24 +41,26 @@ layout(push_constant) uniform Params {
   uint flags;
 } p;
 
+// Invocations run along rows (x), workgroups along column tiles (y): the w
+// rows a workgroup reads are the same for all its invocations (uniform
+// loads, which lavapipe issues once per SIMD batch), the x rows differ.
 void main() {
-  const uint tiles_n = (p.out_dim + TILE_N - 1) / TILE_N;
-  const uint tile = flat_index();
-  const uint tm = tile / tiles_n, m0 = tm * TILE_M, n0 = (tile - tm * tiles_n) * TILE_N;
+  const uint m0 = gl_GlobalInvocationID.x * TILE_M, n0 = gl_WorkGroupID.y * TILE_N;
   if (m0 >= p.rows) return;
   const uint kv = p.in_dim / KWIDTH;
   uint xrow[TILE_M], wrow[TILE_N];
   [[unroll]] for (uint i = 0; i < TILE_M; ++i) xrow[i] = min(m0 + i, p.rows - 1) * kv;
   [[unroll]] for (uint j = 0; j < TILE_N; ++j) wrow[j] = min(n0 + j, p.out_dim - 1) * kv;
-  KVEC acc[TILE_M][TILE_N];
+  float acc[TILE_M][TILE_N];
   [[unroll]] for (uint i = 0; i < TILE_M; ++i)
-    [[unroll]] for (uint j = 0; j < TILE_N; ++j) acc[i][j] = KVEC(0);
+    [[unroll]] for (uint j = 0; j < TILE_N; ++j) acc[i][j] = 0.0;
   for (uint k = 0; k < kv; ++k) {
-    KVEC a[TILE_M], b[TILE_N];
+    KVEC a[TILE_M];
     [[unroll]] for (uint i = 0; i < TILE_M; ++i) a[i] = x[xrow[i] + k];
-    [[unroll]] for (uint j = 0; j < TILE_N; ++j) b[j] = w[wrow[j] + k];
-    [[unroll]] for (uint i = 0; i < TILE_M; ++i)
-      [[unroll]] for (uint j = 0; j < TILE_N; ++j) acc[i][j] = fma(a[i], b[j], acc[i][j]);
+    [[unroll]] for (uint j = 0; j < TILE_N; ++j) {
+      const KVEC b = w[wrow[j] + k];
+      [[unroll]] for (uint i = 0; i < TILE_M; ++i) acc[i][j] += dot(a[i], b);
+    }
   }
   const uint act = p.flags & 3u;
   [[unroll]] for (uint i = 0; i < TILE_M; ++i) {
@@ -67,7 +69,7 @@ void main() {
     [[unroll]] for (uint j = 0; j < TILE_N; ++j) {
       const uint n = n0 + j;
       if (n >= p.out_dim) break;
-      float v = HSUM(acc[i][j]);
+      float v = acc[i][j];
       if ((p.flags & 4u) != 0) v += bias[n];
       if (act == 1u) v = max(v, 0.0);
       else if (act == 2u) v = gelu_erf(v);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "host/decode/ops/op_support.h"
+#include "host/vulkan/device_info.h"
 #include "kpe_decode_linear_shaders.h"
 
 namespace kpe::decode {
@@ -13,7 +14,7 @@ struct Params {
   uint32_t rows, in_dim, out_dim, flags;
 };
 // The tile of y one invocation computes (TILE_M x TILE_N in linear.comp).
-constexpr int64_t kTileRows = 4, kTileCols = 4;
+constexpr int64_t kTileRows = 8, kTileCols = 4;
 
 }  // namespace
 
@@ -49,8 +50,13 @@ void LinearOp::record(vk::CommandSequence& seq, const vk::TensorView& x, const v
                     y.binding()});
   const uint32_t flags = static_cast<uint32_t>(act) | (bias ? 4u : 0u) | (residual ? 8u : 0u);
   seq.push_constants(Params{static_cast<uint32_t>(rows), static_cast<uint32_t>(in), static_cast<uint32_t>(out), flags});
-  const uint64_t tiles = static_cast<uint64_t>((rows + kTileRows - 1) / kTileRows) * ((out + kTileCols - 1) / kTileCols);
-  dispatch_items(seq, context_.info(), "linear", tiles);
+  const int64_t row_groups = (rows + kTileRows * kOpLocalSize - 1) / (kTileRows * kOpLocalSize),
+                col_groups = (out + kTileCols - 1) / kTileCols;
+  const auto& limit = context_.info().max_workgroup_count;
+  if (row_groups > limit[0] || col_groups > limit[1])
+    throw Error("decode linear: " + std::to_string(rows) + " rows x " + std::to_string(out) +
+                " outputs exceed one dispatch; split the batch");
+  seq.dispatch(static_cast<uint32_t>(row_groups), static_cast<uint32_t>(col_groups));
   seq.barrier(vk::Barrier::ComputeToCompute);
 }
 

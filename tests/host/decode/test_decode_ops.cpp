@@ -128,6 +128,16 @@ TEST_F(DecodeOps, LinearRejectsMismatchedShapes) {
   EXPECT_THROW(op.record(seq, x.view, w.view, nullptr, Activation::none, nullptr, y.view), kpe::Error);
 }
 
+// A k the kernel's loop cannot run on lavapipe is refused, not truncated.
+TEST_F(DecodeOps, LinearRefusesAnInputWidthBeyondAKernelLoop) {
+  vk::Context& ctx = context();
+  kpe::decode::LinearOp op(ctx);
+  const DeviceTensor x = zeros(ctx, {1, 70001}), w = zeros(ctx, {1, 70001}), y = zeros(ctx, {1, 1});
+  vk::CommandSequence seq(ctx);
+  seq.begin();
+  EXPECT_THROW(op.record(seq, x.view, w.view, nullptr, Activation::none, nullptr, y.view), kpe::Error);
+}
+
 TEST_F(DecodeOps, LayerNormMatchesCpuOverOddShapes) {
   vk::Context& ctx = context();
   kpe::decode::LayerNormOp op(ctx);
