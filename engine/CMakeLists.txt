@@ -76,4 +76,5 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_definitions(kpe_decode PRIVATE KPE_DECODE_AVX2)
 endif()
 target_link_libraries(kpe_decode PUBLIC kpe_engine kpe_base Eigen3::Eigen)
-target_compile_options(kpe_decode PRIVATE -O3 -fno-math-errno)
+# Without -fno-trapping-math GCC keeps the selects of GELU and ReLU scalar.
+target_compile_options(kpe_decode PRIVATE -O3 -fno-math-errno -fno-trapping-math)

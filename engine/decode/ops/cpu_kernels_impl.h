@@ -30,15 +30,22 @@ void linear_rows(const float* x, int64_t rows, int64_t in, const float* w, const
   float* p = scratch(product_storage, rows * out);
   Eigen::Map<RowMatrix> product(p, rows, out);
   product.noalias() = ConstMap(x, rows, in) * ConstMap(w, out, in).transpose();
+  // One simple loop per step, so each vectorises; y is written last, from
+  // the product, as it may alias residual.
   for (int64_t r = 0; r < rows; ++r) {
-    const float* pr = p + r * out;
-    const float* rr = residual ? residual + r * out : nullptr;
+    float* pr = p + r * out;
+    if (bias)
+      for (int64_t c = 0; c < out; ++c) pr[c] += bias[c];
+    if (act == 1)
+      for (int64_t c = 0; c < out; ++c) pr[c] = pr[c] > 0 ? pr[c] : 0.0f;
+    else if (act == 2)
+      for (int64_t c = 0; c < out; ++c) pr[c] = gelu_erf(pr[c]);
     float* yr = y + r * out;
-    for (int64_t c = 0; c < out; ++c) {
-      float v = pr[c] + (bias ? bias[c] : 0.0f);
-      if (act == 1) v = v > 0 ? v : 0.0f;
-      else if (act == 2) v = gelu_erf(v);
-      yr[c] = rr ? v + rr[c] : v;
+    if (residual) {
+      const float* rr = residual + r * out;
+      for (int64_t c = 0; c < out; ++c) yr[c] = pr[c] + rr[c];
+    } else {
+      for (int64_t c = 0; c < out; ++c) yr[c] = pr[c];
     }
   }
 }
@@ -57,8 +64,9 @@ void attention_head(const float* qkv, int64_t length, int64_t width, int64_t hea
     float* row = s.data() + i * length;
     float m = row[0];
     for (int64_t j = 1; j < length; ++j) m = row[j] > m ? row[j] : m;
+    for (int64_t j = 0; j < length; ++j) row[j] = exp_nonpositive(row[j] - m);  // vectorises
     float sum = 0;
-    for (int64_t j = 0; j < length; ++j) sum += row[j] = __builtin_expf(row[j] - m);
+    for (int64_t j = 0; j < length; ++j) sum += row[j];
     const float inv = 1.0f / sum;
     for (int64_t j = 0; j < length; ++j) row[j] *= inv;
   }
