@@ -22,6 +22,8 @@ target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED
 add_executable(bench_import bench_import.cpp)
 target_link_libraries(bench_import PRIVATE kpe_import_run PkgConfig::LIBZIP)
 target_compile_definitions(bench_import PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+add_executable(bench_decode_ops bench_decode_ops.cpp)
+target_link_libraries(bench_decode_ops PRIVATE kpe_decode_vulkan)
 
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
@@ -37,4 +39,7 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
   add_test(NAME bench.import COMMAND bench_import ${CMAKE_CURRENT_BINARY_DIR}/import_work 200 1)
   set_tests_properties(bench.import PROPERTIES LABELS bench)
+  # Exits 77 without a Vulkan device (after the CPU figures), 1 when CI is set.
+  add_test(NAME bench.decode_ops COMMAND bench_decode_ops --quick)
+  set_tests_properties(bench.decode_ops PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
 endif()

@@ -109,3 +109,13 @@ add_executable(test_import_run host/import/test_import_run.cpp)
 target_link_libraries(test_import_run PRIVATE kpe_import_run PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_run PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_run TEST_PREFIX "import_run.")
+
+# The decoder's ops in their CPU form against naive float64 evaluations.
+add_executable(test_decode_ops_cpu engine/decode/test_decode_ops_cpu.cpp)
+target_link_libraries(test_decode_ops_cpu PRIVATE kpe_decode GTest::gtest_main)
+gtest_discover_tests(test_decode_ops_cpu TEST_PREFIX "decode_ops_cpu.")
+
+# The decoder's ops on Vulkan against their CPU form, one harness for all.
+add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
+target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
+gtest_discover_tests(test_decode_ops TEST_PREFIX "decode_ops." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
