@@ -129,7 +129,7 @@ ImportSummary run_import(const ImportRequest& request) {
   ImportSummary summary;
   summary.files = static_cast<int64_t>(files.size());
   CorpusAppender corpus(request, summary);
-  Progress progress("import", summary.files, request.quiet);
+  Progress progress("import", summary.files, request.quiet, "files");
   const int64_t window = kFilesPerThread * pool.threads();
   for (int64_t first = 0; first < summary.files; first += window) {
     const int64_t count = std::min(window, summary.files - first);

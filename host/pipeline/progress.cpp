@@ -6,11 +6,12 @@
 
 namespace kpe {
 
-Progress::Progress(std::string label, int64_t total, bool quiet)
-    : Progress(std::move(label), total, stderr, draws_on(stderr, quiet)) {}
+Progress::Progress(std::string label, int64_t total, bool quiet, std::string unit)
+    : Progress(std::move(label), total, stderr, draws_on(stderr, quiet), std::move(unit)) {}
 
-Progress::Progress(std::string label, int64_t total, std::FILE* out, bool draw)
+Progress::Progress(std::string label, int64_t total, std::FILE* out, bool draw, std::string unit)
     : label_(std::move(label)),
+      unit_(std::move(unit)),
       total_(total),
       out_(out),
       enabled_(draw),
@@ -43,10 +44,17 @@ void Progress::draw(bool final) {
   const double fraction = total_ > 0 ? static_cast<double>(done_) / total_ : 1.0;
   constexpr int kWidth = 30;
   const int filled = static_cast<int>(fraction * kWidth);
-  std::fprintf(out_, "\r%s [%.*s%*s] %5.1f%%  %lld/%lld frames  %.2f M frames/s%s", label_.c_str(),
-               filled, "##############################", kWidth - filled, "", 100.0 * fraction,
-               static_cast<long long>(done_), static_cast<long long>(total_),
-               seconds > 0 ? done_ / seconds / 1e6 : 0.0, final ? "\n" : "");
+  const double rate = seconds > 0 ? done_ / seconds : 0.0;
+  // Millions where the counts are frames, whole numbers where they are files.
+  char rate_text[48];
+  if (rate >= 1e5)
+    std::snprintf(rate_text, sizeof rate_text, "%.2f M %s/s", rate / 1e6, unit_.c_str());
+  else
+    std::snprintf(rate_text, sizeof rate_text, "%.0f %s/s", rate, unit_.c_str());
+  std::fprintf(out_, "\r%s [%.*s%*s] %5.1f%%  %lld/%lld %s  %s%s", label_.c_str(), filled,
+               "##############################", kWidth - filled, "", 100.0 * fraction,
+               static_cast<long long>(done_), static_cast<long long>(total_), unit_.c_str(), rate_text,
+               final ? "\n" : "");
   std::fflush(out_);
 }
 

@@ -11,10 +11,11 @@ namespace kpe {
 
 class Progress {
  public:
-  // On stderr, drawn when draws_on(stderr, quiet).
-  Progress(std::string label, int64_t total, bool quiet);
+  // On stderr, drawn when draws_on(stderr, quiet). `unit` names what is
+  // counted ("frames", "files").
+  Progress(std::string label, int64_t total, bool quiet, std::string unit = "frames");
   // On `out`, drawn exactly when `draw` (a test captures the bar in a file).
-  Progress(std::string label, int64_t total, std::FILE* out, bool draw);
+  Progress(std::string label, int64_t total, std::FILE* out, bool draw, std::string unit = "frames");
   ~Progress();
   void advance(int64_t amount);
   void finish();
@@ -24,7 +25,7 @@ class Progress {
 
  private:
   void draw(bool final);
-  std::string label_;
+  std::string label_, unit_;
   int64_t total_, done_ = 0;
   std::FILE* out_;
   bool enabled_, finished_ = false;

@@ -90,6 +90,23 @@ TEST(Progress, AnUnfinishedBarStillEndsItsLine) {
   EXPECT_EQ(text.back(), '\n');
 }
 
+// An import counts files: the bar names its unit, and a rate of files is a
+// whole number, not millions.
+TEST(Progress, NamesItsUnit) {
+  const Capture capture;
+  {
+    Progress progress("import", 40, capture.file(), true, "files");
+    wait_for_next_draw();
+    progress.advance(12);
+    progress.finish();
+  }
+  const std::string text = capture.text();
+  EXPECT_NE(text.find("12/40 files"), std::string::npos) << text;
+  EXPECT_NE(text.find(" files/s"), std::string::npos) << text;
+  EXPECT_EQ(text.find("M files/s"), std::string::npos) << text;
+  EXPECT_EQ(text.find("frames"), std::string::npos) << text;
+}
+
 // Draws are at least 100 ms apart, so a run of E seconds draws at most
 // E / 0.1 times; one lasting over 0.1 s draws at least once.
 TEST(Progress, DrawsAtMostTenTimesASecond) {
