@@ -1,0 +1,128 @@
+// Decoding throughput of the CPU decoder on the paper's decoder size
+// (d_model 256, 4 heads, ff 1024, 4 layers, 263 outputs, 120 frames per
+// sequence) for several batch sizes: sequences/s and GFLOP/s. It first checks
+// the decoder against a PyTorch fixture and exits 1 if it differs.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/bench_check.h"
+#include "engine/decode/cpu_decoder.h"
+#include "tests/engine/decode/decoder_fixtures.h"
+
+namespace {
+
+using namespace kpe;
+using namespace kpe::decode;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kName = "bench_decode";
+constexpr const char* kUsage =
+    "usage: bench_decode [--batches 1,16,256,1024] [--frames 120] [--threads 2] [--seconds 1]\n"
+    "  Decodes batches of latents with a random decoder of the paper's size (d_model 256, 4 heads,\n"
+    "  ff 1024, 4 layers, output 263) on the CPU path and prints sequences/s and GFLOP/s per batch\n"
+    "  size (each batch repeated for at least --seconds). Checks the decoder against the PyTorch\n"
+    "  fixture " KPE_DECODE_FIXTURES "/d256_h4_l1_ff1024_gelu_post_hml3d.h5 first (exit 1 if it differs).\n"
+    "  The PyTorch figure on the same machine: tools/bench_decoder_torch.py.\n";
+
+DecoderWeights random_decoder(const DecoderConfig& config) {
+  DecoderWeights w;
+  w.config = config;
+  std::mt19937 rng(7);
+  for (const auto& [name, shape] : required_tensors(config)) {
+    const double scale = shape.size() == 2 ? 1.0 / std::sqrt(double(shape[1])) : 0.1;
+    std::normal_distribution<float> normal(0.0f, static_cast<float>(scale));
+    Tensor t{shape, std::vector<float>(shape.size() == 2 ? shape[0] * shape[1] : shape[0])};
+    for (float& v : t.values) v = normal(rng);
+    if (name.find("norm") != std::string::npos && name.ends_with("weight")) std::fill(t.values.begin(), t.values.end(), 1.0f);
+    w.tensors[name] = std::move(t);
+  }
+  check_weights(w, "bench decoder");
+  return w;
+}
+
+// Multiply-adds x 2 of what the decoder computes per sequence of `frames`
+// (cross-attention: two d x d products per sequence and layer).
+double flops_per_sequence(const DecoderConfig& c, int64_t frames) {
+  const double t = double(frames), d = c.d_model, ff = c.dim_feedforward;
+  const double layer = 2 * t * d * 3 * d + 2 * 2 * t * t * d + 2 * t * d * d + 2 * 2 * t * d * ff + 2 * 2 * d * d;
+  return c.num_layers * layer + 2 * t * d * c.output_dim;
+}
+
+void check_against_pytorch(ThreadPool& pool) {
+  const std::string path = std::string(KPE_DECODE_FIXTURES) + "/d256_h4_l1_ff1024_gelu_post_hml3d.h5";
+  const test::DecoderFixture f = test::load_decoder_fixture(path);
+  CpuDecoder decoder(f.weights, pool);
+  std::vector<float> out(f.expected.size());
+  decoder.decode({f.latents.z, f.latents.lengths, f.latents.labels}, out.data());
+  const int64_t bad = test::first_mismatch(out, f.expected);
+  if (bad >= 0)
+    kpe_bench::fail_check(kName, path + ": value " + std::to_string(bad) + " is " + std::to_string(out[bad]) +
+                                     ", PyTorch " + std::to_string(f.expected[bad]));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int64_t> batches{1, 16, 256, 1024};
+  int64_t frames = 120;
+  int threads = 2;
+  double min_seconds = 1.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--batches" && has_value) {
+      batches.clear();
+      std::stringstream list(argv[++i]);
+      for (std::string item; std::getline(list, item, ',');) batches.push_back(std::stoll(item));
+    } else if (a == "--frames" && has_value) {
+      frames = std::stoll(argv[++i]);
+    } else if (a == "--threads" && has_value) {
+      threads = std::stoi(argv[++i]);
+    } else if (a == "--seconds" && has_value) {
+      min_seconds = std::stod(argv[++i]);
+    } else {
+      std::fputs(kUsage, stderr);
+      return 2;
+    }
+  }
+  ThreadPool pool(threads);
+  check_against_pytorch(pool);
+
+  const DecoderConfig config{.d_model = 256, .nhead = 4, .num_layers = 4, .dim_feedforward = 1024,
+                             .output_dim = 263, .activation = Activation::gelu};
+  const DecoderWeights weights = random_decoder(config);
+  CpuDecoder decoder(weights, pool);
+  std::printf("CPU decoder, d_model 256, 4 heads, ff 1024, 4 layers, output 263, %lld frames, %d threads\n",
+              static_cast<long long>(frames), pool.threads());
+  std::printf("%8s %12s %10s %10s\n", "batch", "sequences/s", "GFLOP/s", "ms/batch");
+  std::mt19937 rng(3);
+  std::normal_distribution<float> normal;
+  for (int64_t n : batches) {
+    std::vector<float> z(n * config.d_model);
+    for (float& v : z) v = normal(rng);
+    const std::vector<int64_t> lengths(n, frames);
+    std::vector<float> out(n * frames * config.output_dim);
+    decoder.decode({z, lengths, {}}, out.data());  // warm-up: buffers, caches
+    int64_t runs = 0;
+    const auto t0 = Clock::now();
+    double elapsed = 0;
+    do {
+      decoder.decode({z, lengths, {}}, out.data());
+      ++runs;
+      elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    } while (elapsed < min_seconds);
+    const double per_second = runs * n / elapsed;
+    std::printf("%8lld %12.1f %10.1f %10.2f\n", static_cast<long long>(n), per_second,
+                per_second * flops_per_sequence(config, frames) / 1e9, 1e3 * elapsed / runs);
+  }
+  return 0;
+}

@@ -1,0 +1,62 @@
+#include "host/decode/h5_arrays.h"
+
+#include "host/hdf5/h5.h"
+
+namespace kpe {
+namespace {
+
+herr_t collect_name(const char* name, void* out) {
+  static_cast<std::vector<std::string>*>(out)->push_back(name);
+  return 0;
+}
+
+}  // namespace
+
+decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::string& context) {
+  if (!has_link(loc, name)) throw InputError(context + ": missing dataset '" + name + "'");
+  const H5Handle dataset = checked_h5(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), context,
+                                      "cannot open dataset '" + name + "'", ErrorCategory::input);
+  const H5Handle type(H5Dget_type(dataset.get()));
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER)
+    throw InputError(context + ": dataset '" + name + "' must hold numbers, not " + type_description(type.get()));
+  decode::Tensor t;
+  size_t count = 1;
+  for (hsize_t s : dataset_shape(dataset.get())) {
+    t.shape.push_back(static_cast<int64_t>(s));
+    count *= s;
+  }
+  t.values.resize(count);
+  if (count > 0)
+    check_h5(H5Dread(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.values.data()), context,
+             "cannot read dataset '" + name + "'", ErrorCategory::input);
+  return t;
+}
+
+void write_float_array(hid_t loc, const std::string& name, const std::vector<int64_t>& shape, const float* data,
+                       const std::string& context) {
+  const std::vector<hsize_t> dims(shape.begin(), shape.end());
+  const H5Handle space = checked_h5(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), context,
+                                    "cannot create the dataspace of '" + name + "'");
+  const H5Handle dataset = checked_h5(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
+                                                 H5P_DEFAULT, H5P_DEFAULT),
+                                      context, "cannot create dataset '" + name + "'");
+  check_h5(H5Dwrite(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), context,
+           "cannot write dataset '" + name + "'");
+}
+
+std::vector<std::string> member_names(hid_t group) {
+  std::vector<std::string> names;
+  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+             [](hid_t, const char* name, const H5L_info_t*, void* out) { return collect_name(name, out); }, &names);
+  return names;
+}
+
+std::vector<std::string> attribute_names(hid_t object) {
+  std::vector<std::string> names;
+  H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+              [](hid_t, const char* name, const H5A_info_t*, void* out) { return collect_name(name, out); }, &names);
+  return names;
+}
+
+}  // namespace kpe

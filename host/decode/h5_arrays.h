@@ -1,0 +1,26 @@
+// HDF5 pieces the decoder files need beyond host/hdf5/h5.h: float32 arrays of
+// any rank, and the names of a group's members and an object's attributes
+// (so that unknown ones are refused). The caller holds the HDF5 lock.
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/decode/decoder_weights.h"
+
+namespace kpe {
+
+// A whole integer or floating-point dataset as float32 with its shape
+// (InputError naming "/PATH" when it is missing or not numeric).
+decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::string& context);
+// A contiguous float32 dataset of `shape` (OutputError on failure).
+void write_float_array(hid_t loc, const std::string& name, const std::vector<int64_t>& shape, const float* data,
+                       const std::string& context);
+
+std::vector<std::string> member_names(hid_t group);
+std::vector<std::string> attribute_names(hid_t object);
+
+}  // namespace kpe

@@ -1,0 +1,38 @@
+#include "host/decode/latents_file.h"
+
+#include "host/decode/h5_arrays.h"
+#include "host/hdf5/h5.h"
+
+namespace kpe {
+
+decode::Latents read_latents(const std::string& path, const decode::DecoderConfig& config) {
+  Hdf5Lock lock;
+  const H5Handle file = open_hdf5_file(path);
+  decode::Latents latents;
+  decode::Tensor z = read_float_array(file.get(), "z", path);
+  if (z.shape.size() != 2) throw InputError(path + ": /z must be two-dimensional [N, d_model]");
+  latents.width = static_cast<int>(z.shape[1]);
+  latents.z = std::move(z.values);
+  latents.lengths = read_int64_dataset(file.get(), "lengths", path);
+  if (has_link(file.get(), "names")) latents.names = read_string_dataset(file.get(), "names", path);
+  if (has_link(file.get(), "y")) latents.labels = read_int64_dataset(file.get(), "y", path);
+  decode::check_latents(latents, config, path);
+  if (latents.names.empty())
+    for (int64_t s = 0; s < latents.count(); ++s) latents.names.push_back(std::to_string(s));
+  return latents;
+}
+
+void write_latents(const std::string& path, const decode::Latents& latents) {
+  Hdf5Lock lock;
+  const H5Handle file = checked_h5(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), path,
+                                   "cannot create the file");
+  write_float_array(file.get(), "z", {latents.count(), latents.width}, latents.z.data(), path);
+  write_vector_dataset(file.get(), "lengths", H5T_STD_I64LE, H5T_NATIVE_INT64, latents.lengths.data(),
+                       latents.lengths.size(), path);
+  if (!latents.names.empty()) write_string_dataset(file.get(), "names", latents.names, path);
+  if (!latents.labels.empty())
+    write_vector_dataset(file.get(), "y", H5T_STD_I64LE, H5T_NATIVE_INT64, latents.labels.data(),
+                         latents.labels.size(), path);
+}
+
+}  // namespace kpe
