@@ -18,6 +18,10 @@ add_executable(bench_import_bvh bench_import_bvh.cpp)
 target_link_libraries(bench_import_bvh PRIVATE kpe_import)
 target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 
+add_executable(bench_decode bench_decode.cpp)
+target_link_libraries(bench_decode PRIVATE kpe_host_decode)
+target_compile_definitions(bench_decode PRIVATE KPE_DECODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/decode")
+
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
   # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
@@ -30,4 +34,6 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME bench.import_bvh COMMAND bench_import_bvh 1)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
+  add_test(NAME bench.decode COMMAND bench_decode --batches 1,16 --seconds 0.2)
+  set_tests_properties(bench.decode PROPERTIES LABELS bench)
 endif()

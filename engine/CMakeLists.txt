@@ -77,3 +77,15 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 target_link_libraries(kpe_decode PUBLIC kpe_engine kpe_base Eigen3::Eigen)
 target_compile_options(kpe_decode PRIVATE -O3 -fno-math-errno)
+
+# The transformer decoder on those ops: configs, weights and latents as the
+# engine checks them, the positional table, the CPU decoder.
+add_library(kpe_decoder STATIC
+  decode/cpu_decoder.cpp
+  decode/decoder.cpp
+  decode/decoder_config.cpp
+  decode/decoder_weights.cpp
+  decode/latents.cpp
+  decode/positional_encoding.cpp
+)
+target_link_libraries(kpe_decoder PUBLIC kpe_decode kpe_engine)

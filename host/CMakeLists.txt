@@ -66,14 +66,27 @@ add_library(kpe_host STATIC
 )
 target_link_libraries(kpe_host PUBLIC kpe_engine kpe_vulkan kpe_host_hdf5 kpe_pipeline kpe_kp_shaders)
 
+# Decoding runtime: weights, latents and output files, the decoder choice,
+# the decode pipeline.
+add_library(kpe_host_decode STATIC
+  decode/decode_output.cpp
+  decode/decode_run.cpp
+  decode/decoder_factory.cpp
+  decode/decoder_file.cpp
+  decode/h5_arrays.cpp
+  decode/latents_file.cpp
+)
+target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_import kpe_host_hdf5 kpe_pipeline)
+
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe
   cli/main.cpp
   cli/common_options.cpp
+  cli/decode_command.cpp
   cli/extract_command.cpp
   cli/info_command.cpp
   cli/sample_command.cpp
   cli/verify_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host CLI11::CLI11)
+target_link_libraries(kpe PRIVATE kpe_host kpe_host_decode CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

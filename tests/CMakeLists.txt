@@ -104,3 +104,24 @@ gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
 add_executable(test_decode_ops_cpu engine/decode/test_decode_ops_cpu.cpp)
 target_link_libraries(test_decode_ops_cpu PRIVATE kpe_decode GTest::gtest_main)
 gtest_discover_tests(test_decode_ops_cpu TEST_PREFIX "decode_ops_cpu.")
+
+# The CPU decoder against PyTorch's own modules (the fixtures of
+# tests/data/decode, tools/make_decoder_fixtures.py), batch independence,
+# the positional table, weight and latent checks.
+set(KPE_DECODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/decode")
+add_executable(test_decode engine/decode/test_cpu_decoder.cpp)
+target_link_libraries(test_decode PRIVATE kpe_host_decode GTest::gtest_main)
+target_compile_definitions(test_decode PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
+gtest_discover_tests(test_decode TEST_PREFIX "decode.")
+
+# Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
+# module it builds (skipped, 77, without torch and h5py).
+add_executable(test_decode_run host/decode/test_decode_run.cpp)
+target_link_libraries(test_decode_run PRIVATE kpe_host_decode GTest::gtest_main)
+target_compile_definitions(test_decode_run PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}"
+  KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_decode_run kpe)
+gtest_discover_tests(test_decode_run TEST_PREFIX "decode_run.")
+add_test(NAME decode_run.export_decoder_self_test
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/export_decoder.py --self-test)
+set_tests_properties(decode_run.export_decoder_self_test PROPERTIES SKIP_RETURN_CODE 77)

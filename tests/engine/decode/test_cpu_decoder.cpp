@@ -78,6 +78,11 @@ TEST(CpuDecoder, FixturesCoverTheIssueGrid) {
 
 // A sequence's frames do not depend on which sequences share its batch or
 // how long they are: decode every sequence alone and compare with the batch.
+// The products block their rows differently for other row counts, so float32
+// rounding may differ by a few ulps per op; a frame of another sequence
+// leaking into the attention would change the outputs by orders more.
+constexpr double kRoundingTolerance = 1e-5;
+
 TEST(CpuDecoder, SequenceOutputIndependentOfTheBatch) {
   for (const std::string& path : fixture_names()) {
     const DecoderFixture f = load_decoder_fixture(path);
@@ -103,8 +108,8 @@ TEST(CpuDecoder, SequenceOutputIndependentOfTheBatch) {
       decoder.decode({z3, three, labels}, mixed.data());
       const std::vector<float> in_fixture(together.begin() + row * out_dim, together.begin() + (row + n) * out_dim);
       const std::vector<float> in_mixed(mixed.begin() + 7 * out_dim, mixed.begin() + (7 + n) * out_dim);
-      EXPECT_EQ(first_mismatch(alone, in_fixture, 1e-6), -1) << path << " sequence " << s;
-      EXPECT_EQ(first_mismatch(alone, in_mixed, 1e-6), -1) << path << " sequence " << s;
+      EXPECT_EQ(first_mismatch(alone, in_fixture, kRoundingTolerance), -1) << path << " sequence " << s;
+      EXPECT_EQ(first_mismatch(alone, in_mixed, kRoundingTolerance), -1) << path << " sequence " << s;
       row += n;
     }
   }
