@@ -23,11 +23,12 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kName = "bench_decode";
 constexpr const char* kUsage =
-    "usage: bench_decode [--batches 1,16,256,1024] [--frames 120] [--threads 2] [--seconds 1]\n"
+    "usage: bench_decode [--batches 1,16,256,1024] [--frames 120] [--threads 2] [--seconds 1] [--chunk-frames N]\n"
     "  Decodes batches of latents with a random decoder of the paper's size (d_model 256, 4 heads,\n"
     "  ff 1024, 4 layers, output 263) on the CPU path and prints sequences/s and GFLOP/s per batch\n"
     "  size (each batch repeated for at least --seconds). Checks the decoder against the PyTorch\n"
     "  fixture " KPE_DECODE_FIXTURES "/d256_h4_l1_ff1024_gelu_post_hml3d.h5 first (exit 1 if it differs).\n"
+    "  --chunk-frames: frames the CPU decoder packs per chunk (default CpuDecoder::kDefaultChunkFrames).\n"
     "  The PyTorch figure on the same machine: tools/bench_decoder_torch.py.\n";
 
 DecoderWeights random_decoder(const DecoderConfig& config) {
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
   int64_t frames = 120;
   int threads = 2;
   double min_seconds = 1.0;
+  int64_t chunk_frames = CpuDecoder::kDefaultChunkFrames;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -87,6 +89,8 @@ int main(int argc, char** argv) {
       frames = std::stoll(argv[++i]);
     } else if (a == "--threads" && has_value) {
       threads = std::stoi(argv[++i]);
+    } else if (a == "--chunk-frames" && has_value) {
+      chunk_frames = std::stoll(argv[++i]);
     } else if (a == "--seconds" && has_value) {
       min_seconds = std::stod(argv[++i]);
     } else {
@@ -100,9 +104,10 @@ int main(int argc, char** argv) {
   const DecoderConfig config{.d_model = 256, .nhead = 4, .num_layers = 4, .dim_feedforward = 1024,
                              .output_dim = 263, .activation = Activation::gelu};
   const DecoderWeights weights = random_decoder(config);
-  CpuDecoder decoder(weights, pool);
-  std::printf("CPU decoder, d_model 256, 4 heads, ff 1024, 4 layers, output 263, %lld frames, %d threads\n",
-              static_cast<long long>(frames), pool.threads());
+  CpuDecoder decoder(weights, pool, chunk_frames);
+  std::printf("CPU decoder, d_model 256, 4 heads, ff 1024, 4 layers, output 263, %lld frames, %d threads, "
+              "chunks of %lld frames\n",
+              static_cast<long long>(frames), pool.threads(), static_cast<long long>(chunk_frames));
   std::printf("%8s %12s %10s %10s\n", "batch", "sequences/s", "GFLOP/s", "ms/batch");
   std::mt19937 rng(3);
   std::normal_distribution<float> normal;

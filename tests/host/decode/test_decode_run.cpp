@@ -200,6 +200,48 @@ TEST(KpeDecode, HumanMl3dDecoderWritesACorpusOfRecoveredJoints) {
   EXPECT_EQ(read_number_attribute(file.get(), "fps", out), 20.0);
 }
 
+// A float32 [n] .npy file, as numpy.save writes it.
+void write_npy(const std::string& path, const std::vector<float>& values) {
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(values.size()) + ",), }";
+  header.append(63 - (10 + header.size()) % 64, ' ');
+  header += '\n';
+  std::ofstream out(path, std::ios::binary);
+  out.write("\x93NUMPY\x01\x00", 8);
+  const uint16_t size = static_cast<uint16_t>(header.size());
+  out.write(reinterpret_cast<const char*>(&size), 2);
+  out << header;
+  out.write(reinterpret_cast<const char*>(values.data()), sizeof(float) * values.size());
+}
+
+TEST(KpeDecode, MeanAndStdUndoTheNormalisationBeforeRecovery) {
+  TempDir dir;
+  std::vector<float> mean(263), std_dev(263);
+  for (int c = 0; c < 263; ++c) {
+    mean[c] = 0.01f * (c % 7) - 0.02f;
+    std_dev[c] = 0.5f + 0.01f * (c % 5);
+  }
+  write_npy(dir.file("mean.npy"), mean);
+  write_npy(dir.file("std.npy"), std_dev);
+  const std::string out = dir.file("corpus.h5");
+  const auto [status, err] =
+      kpe_decode(dir, "--weights " + kHml3dFixture + " --latents " + kHml3dFixture + " -o " + out +
+                          " --to-corpus --mean " + dir.file("mean.npy") + " --std " + dir.file("std.npy") +
+                          " --device cpu --threads 2 --quiet");
+  ASSERT_EQ(status, 0) << err;
+  const test::DecoderFixture f = test::load_decoder_fixture(kHml3dFixture);
+  ThreadPool pool(2);
+  decode::CpuDecoder decoder(f.weights, pool);
+  std::vector<float> features(f.expected.size());
+  decoder.decode({f.latents.z, f.latents.lengths, f.latents.labels}, features.data());
+  // Denormalised by hand: d * std + mean per column.
+  for (size_t i = 0; i < features.size(); ++i) features[i] = features[i] * std_dev[i % 263] + mean[i % 263];
+  const decode::Tensor joints = read_array(out, "joints");
+  const int64_t n = f.latents.lengths[0];
+  const std::vector<float> recovered = recover_from_ric(features.data(), n, 263);
+  for (size_t i = 0; i < recovered.size(); ++i)
+    ASSERT_NEAR(joints.values[i], recovered[i], 1e-5 * (1 + std::abs(recovered[i]))) << i;
+}
+
 TEST(KpeDecode, BadInputAndExistingOutputLeaveNoFile) {
   TempDir dir;
   const std::string out = dir.file("out.h5");
@@ -219,6 +261,12 @@ TEST(KpeDecode, BadInputAndExistingOutputLeaveNoFile) {
                                               " --threshold 0.1");
   EXPECT_EQ(status, 1);
   expect_mentions(err, {"--threshold applies to KP decoders"});
+
+  std::tie(status, err) = kpe_decode(dir, "--weights " + kRawFixture + " --latents " + kRawFixture + " -o " + out +
+                                              " --device vulkan");
+  EXPECT_EQ(status, 1);
+  expect_mentions(err, {"no Vulkan decoder"});
+  EXPECT_FALSE(std::filesystem::exists(out));
 
   kpe_test::write_text_file(out, "keep");
   std::tie(status, err) = kpe_decode(dir, "--weights " + kRawFixture + " --latents " + kRawFixture + " -o " + out);
