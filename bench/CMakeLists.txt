@@ -22,6 +22,9 @@ add_executable(bench_decode bench_decode.cpp)
 target_link_libraries(bench_decode PRIVATE kpe_host_decode)
 target_compile_definitions(bench_decode PRIVATE KPE_DECODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/decode")
 
+add_executable(bench_decode_ops bench_decode_ops.cpp)
+target_link_libraries(bench_decode_ops PRIVATE kpe_decode_vulkan)
+
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
   # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
@@ -36,4 +39,7 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
   add_test(NAME bench.decode COMMAND bench_decode --batches 1,16 --seconds 0.2)
   set_tests_properties(bench.decode PROPERTIES LABELS bench)
+  # Exits 77 without a Vulkan device (after the CPU figures), 1 when CI is set.
+  add_test(NAME bench.decode_ops COMMAND bench_decode_ops --quick)
+  set_tests_properties(bench.decode_ops PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
 endif()
