@@ -37,8 +37,8 @@ void check_request(const DecodeRequest& r, const decode::DecoderConfig& config) 
   if (r.to_corpus && config.output != OutputKind::humanml3d)
     throw Error(r.weights + ": --to-corpus needs a humanml3d decoder; this decoder's output is " +
                 decode::output_kind_name(config.output));
-  if (!r.to_corpus && (!r.mean.empty() || !r.std.empty())) throw Error("--mean and --std apply to --to-corpus");
-  if (r.mean.empty() != r.std.empty()) throw Error("--mean and --std go together");
+  if (!r.to_corpus && (!r.mean_path.empty() || !r.std_path.empty())) throw Error("--mean and --std apply to --to-corpus");
+  if (r.mean_path.empty() != r.std_path.empty()) throw Error("--mean and --std go together");
 }
 
 std::vector<float> read_feature_vector(const std::string& path) {
@@ -52,13 +52,12 @@ std::vector<float> read_feature_vector(const std::string& path) {
 // Sequence after sequence of decoded features -> joints in a corpus.
 class CorpusSink {
  public:
+  // The normalisation files are read first: a bad one stops the run before
+  // the output exists.
   CorpusSink(const DecodeRequest& r, int64_t total_frames)
-      : writer_(r.output, header(), r.force, {.total_frames = total_frames}) {
-    if (!r.mean.empty()) {
-      mean_ = read_feature_vector(r.mean);
-      std_ = read_feature_vector(r.std);
-    }
-  }
+      : mean_(r.mean_path.empty() ? std::vector<float>() : read_feature_vector(r.mean_path)),
+        std_(r.std_path.empty() ? std::vector<float>() : read_feature_vector(r.std_path)),
+        writer_(r.output, header(), r.force, {.total_frames = total_frames}) {}
 
   void append(const std::string& name, float* features, int64_t frames) {
     std::span<float> rows(features, static_cast<size_t>(frames) * kHumanml3dFeatureWidth);
@@ -72,8 +71,8 @@ class CorpusSink {
     return {.skeleton = "humanml3d", .num_joints = kHumanml3dJoints, .fps = kHumanml3dFps, .up_axis = "y",
             .units = "m"};
   }
-  CorpusWriter writer_;
   std::vector<float> mean_, std_;
+  CorpusWriter writer_;
 };
 
 }  // namespace

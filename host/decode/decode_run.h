@@ -20,7 +20,7 @@ struct DecodeRequest {
   int64_t batch = 256;              // sequences per decoder call
   std::optional<double> threshold;  // KP decoders; default 1e-4, the engine's
   bool to_corpus = false;           // humanml3d decoders: write joints as a corpus
-  std::string mean, std;            // .npy [263]: undo HumanML3D's normalisation (to_corpus)
+  std::string mean_path, std_path;  // .npy [263]: undo HumanML3D's normalisation (to_corpus)
   int threads = 0;                  // 0: all cores
   bool force = false;
   bool quiet = false;
