@@ -78,3 +78,15 @@ endif()
 target_link_libraries(kpe_decode PUBLIC kpe_engine kpe_base Eigen3::Eigen)
 # Without -fno-trapping-math GCC keeps the selects of GELU and ReLU scalar.
 target_compile_options(kpe_decode PRIVATE -O3 -fno-math-errno -fno-trapping-math)
+
+# The transformer decoder on those ops: configs, weights and latents as the
+# engine checks them, the positional table, the CPU decoder.
+add_library(kpe_decoder STATIC
+  decode/cpu_decoder.cpp
+  decode/decoder.cpp
+  decode/decoder_config.cpp
+  decode/decoder_weights.cpp
+  decode/latents.cpp
+  decode/positional_encoding.cpp
+)
+target_link_libraries(kpe_decoder PUBLIC kpe_decode kpe_engine)
