@@ -4,6 +4,8 @@
 #            ByteReader (kpe_engine); restricted pickles, zip (kpe_import)
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
+#   kpg/     KPG prompts (generation, parsing), their evaluation rules, the
+#            activity measure and the score: kpe_kpg
 #   import/  readers of real motion formats into source-form joints: kpe_import
 add_library(kpe_base STATIC
   base/format_bytes.cpp
@@ -56,3 +58,16 @@ target_link_libraries(kpe_import PUBLIC kpe_engine PRIVATE PkgConfig::LIBZIP)
 # -fno-trapping-math GCC will not if-convert the selects of the lane loops in
 # body_model.cpp; either way they stay scalar.
 target_compile_options(kpe_import PRIVATE -fno-math-errno -fno-trapping-math)
+
+# The Kinematic Prompt Generation benchmark, device-independent: prompt texts
+# from the catalog, parsing, the evaluation rules on KP sequences, scoring.
+add_library(kpe_kpg STATIC
+  kpg/activity.cpp
+  kpg/kpg_score.cpp
+  kpg/phrase_runs.cpp
+  kpg/prompt.cpp
+  kpg/prompt_eval.cpp
+  kpg/prompt_generation.cpp
+  kpg/prompt_parser.cpp
+)
+target_link_libraries(kpe_kpg PUBLIC kpe_engine)

@@ -136,6 +136,22 @@ std::string Phrase::text(int sign) const {
   return {};
 }
 
+std::string Phrase::flip_text(int first_sign, FlipWording wording) const {
+  const std::string first = text(first_sign);
+  const std::string jb(b == Joint::none ? "" : joint_text(b));
+  switch (type) {
+    case PhraseType::pp:
+    case PhraseType::gvp: return first + " then " + axis_motion_word(axis, -first_sign);
+    case PhraseType::pdp:
+      if (first_sign > 0) return first + " then towards " + jb;
+      return first + " then away from" + (wording == FlipWording::fixed ? " " + jb : "");
+    case PhraseType::prpp:
+    case PhraseType::lop: return first + ", then " + axis_relation(axis, -first_sign) + " " + jb;
+    case PhraseType::lap: return first + (first_sign > 0 ? " then bends" : " then unbends");
+  }
+  return {};
+}
+
 std::vector<Joint> Phrase::joints() const {
   std::vector<Joint> all;
   switch (type) {

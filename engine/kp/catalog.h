@@ -44,6 +44,8 @@ std::string_view profile_id(Profile p);
 Profile profile_from_id(std::string_view id);  // throws kpe::Error
 double default_threshold(Profile p);
 
+enum class FlipWording { release, fixed };
+
 struct Phrase {
   PhraseType type;
   Joint a = Joint::none;  // pp: the joint; pdp/prpp/lop: first joint
@@ -56,6 +58,12 @@ struct Phrase {
   // Text for class +1 (sign > 0) or -1 (sign < 0), worded as in KPG prompts:
   // "left wrist moves upwards", "left wrist is below head", "left arm bends".
   std::string text(int sign) const;
+  // The sign change from `first_sign` to its opposite, worded as in KPG flip
+  // prompts: "left wrist moves upwards then downwards", "left wrist is above
+  // head, then below head", "left arm bends then unbends". The release words
+  // PDP flips that start with "towards" as "X moves towards Y then away from"
+  // (no second joint); FlipWording::fixed completes them.
+  std::string flip_text(int first_sign, FlipWording wording) const;
   // Every joint the indicator reads (without duplicates).
   std::vector<Joint> joints() const;
 };
