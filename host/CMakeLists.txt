@@ -66,14 +66,22 @@ add_library(kpe_host STATIC
 )
 target_link_libraries(kpe_host PUBLIC kpe_engine kpe_vulkan kpe_host_hdf5 kpe_pipeline kpe_kp_shaders)
 
+# KPG evaluation over a corpus (extraction on a device) and its reports.
+add_library(kpe_host_kpg STATIC
+  kpg/kpg_eval_run.cpp
+  kpg/kpg_report.cpp
+)
+target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg)
+
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe
   cli/main.cpp
   cli/common_options.cpp
   cli/extract_command.cpp
   cli/info_command.cpp
+  cli/kpg_command.cpp
   cli/sample_command.cpp
   cli/verify_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host CLI11::CLI11)
+target_link_libraries(kpe PRIVATE kpe_host kpe_host_kpg CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -76,12 +76,24 @@ add_executable(test_hdf5
 target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
 gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5.")
 
+# KPG evaluation over corpora of constructed motions with known answers.
+add_executable(test_kpg_run host/kpg/test_kpg_run.cpp)
+target_link_libraries(test_kpg_run PRIVATE kpe_host_kpg GTest::gtest_main)
+gtest_discover_tests(test_kpg_run TEST_PREFIX "kpg_run." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
 # The kpe command line, run as a user would.
 add_executable(test_cli host/cli/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE kpe_host GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# kpe kpg as a user runs it.
+add_executable(test_cli_kpg host/cli/test_cli_kpg.cpp)
+target_link_libraries(test_cli_kpg PRIVATE kpe_host_kpg GTest::gtest_main)
+target_compile_definitions(test_cli_kpg PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>" KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+add_dependencies(test_cli_kpg kpe)
+gtest_discover_tests(test_cli_kpg TEST_PREFIX "cli_kpg." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # Pipeline pieces: the bounded queues between stages and the progress bar.
 add_executable(test_pipeline host/pipeline/test_bounded_queue.cpp host/pipeline/test_progress.cpp)

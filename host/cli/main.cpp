@@ -1,4 +1,4 @@
-// The kpe command line: extract, verify, info, sample.
+// The kpe command line: extract, verify, info, sample, kpg.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   kpe::cli::add_verify_command(app);
   kpe::cli::add_info_command(app);
   kpe::cli::add_sample_command(app);
+  kpe::cli::add_kpg_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,43 @@
+// kpe kpg eval: a corpus of generated motions, one per prompt -> KPG samples
+// and score. KP is extracted on the chosen device in batches; each motion's
+// prompt is its /texts entry or, with a prompt file, the 0-based line number
+// its /names entry holds (after an optional "rep{r}/" prefix).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/kp/catalog.h"
+#include "engine/kpg/kpg_score.h"
+
+namespace kpe {
+
+struct KpgEvalRequest {
+  std::string motions;   // corpus .h5
+  std::string prompts;   // prompt file; empty: use /texts
+  std::string device = "auto";
+  Profile profile = Profile::paper;
+  std::optional<double> threshold;
+  int min_run = 5;
+  int64_t memory_budget = 256ll << 20;
+  int threads = 0;
+};
+
+struct KpgEvalResult {
+  std::vector<KpgSample> samples;  // corpus order
+  KpgScore score;
+  std::string device;
+  int min_run = 5;
+  double seconds = 0.0;
+  int64_t frames = 0;
+};
+
+// Errors: the corpus has no /texts and no prompt file is given; a /texts
+// entry or prompt line does not parse ("FILE: sequence 'NAME': not a KPG
+// prompt: '...'"); a /names entry is not a line number of the prompt file;
+// some but not all names are replications; --min-run below 1.
+KpgEvalResult run_kpg_eval(const KpgEvalRequest& request);
+
+}  // namespace kpe

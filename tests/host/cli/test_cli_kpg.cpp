@@ -1,0 +1,186 @@
+// kpe kpg as a user runs it: prompts equal to the release where the catalog
+// determines them, eval reports (JSON, CSV, Markdown) that hold what the run
+// computed, one-line errors that leave no output behind.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/kpg/prompt_generation.h"
+#include "engine/motion/synthetic_motion.h"
+#include "host/hdf5/corpus_file.h"
+#include "host/kpg/kpg_eval_run.h"
+#include "tests/support/engine_test_support.h"
+#include "tests/support/test_hdf5_support.h"
+
+namespace kpe {
+namespace {
+
+using kpe_test::TempDir;
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+CliRun kpe(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string command = "LP_NUM_THREADS=2 '" KPE_BINARY "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int raw = std::system(command.c_str());
+  CliRun run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return run;
+}
+
+// Synthetic walkers, each given one generated prompt as its text.
+CorpusData prompted_corpus(int64_t sequences) {
+  const MotionBatch batch = synthetic_corpus({sequences, 30, 120, 5});
+  CorpusData data;
+  data.skeleton = "kp17";
+  data.num_joints = kNumJoints;
+  data.joints = batch.joints;
+  data.offsets = batch.offsets;
+  const std::vector<Prompt> prompts = generate_prompts({.seed = 3});
+  for (int64_t n = 0; n < sequences; ++n) {
+    data.names.push_back("rep" + std::to_string(n % 2) + "/" + std::to_string(n));
+    data.texts.push_back(prompt_text(prompts[(n * 97) % prompts.size()], Catalog::get(Profile::paper)));
+  }
+  return data;
+}
+
+TEST(CliKpg, Help) {
+  TempDir dir;
+  for (const char* sub : {"kpg prompts", "kpg eval"}) {
+    const CliRun help = kpe(dir, std::string(sub) + " --help");
+    EXPECT_EQ(help.status, 0) << sub;
+    EXPECT_NE(help.out.find("Usage"), std::string::npos) << sub;
+  }
+  EXPECT_NE(kpe(dir, "kpg").status, 0);  // a subcommand is required
+}
+
+TEST(CliKpg, Prompts) {
+  TempDir dir;
+  const CliRun release = kpe(dir, "kpg prompts");
+  ASSERT_EQ(release.status, 0) << release.err;
+  const std::vector<std::string> lines = split_lines(release.out);
+  ASSERT_EQ(lines.size(), 7776u);
+  const auto reference = kpe_test::reference_dir() / "kpg.txt";
+  if (std::filesystem::exists(reference)) {
+    const std::vector<std::string> released = kpe_test::read_lines(reference);
+    for (size_t i = 0; i < 1528; ++i) ASSERT_EQ(lines[i], released[i]) << "line " << i + 1;
+  }
+  // --wording fixed changes exactly the 81 PDP flips that start with "towards".
+  const std::vector<std::string> fixed = split_lines(kpe(dir, "kpg prompts --wording fixed").out);
+  ASSERT_EQ(fixed.size(), lines.size());
+  int changed = 0;
+  for (size_t i = 0; i < lines.size(); ++i)
+    if (fixed[i] != lines[i]) {
+      ++changed;
+      EXPECT_EQ(fixed[i].rfind(lines[i] + " ", 0), 0u) << fixed[i];
+    }
+  EXPECT_EQ(changed, 81);
+  EXPECT_EQ(split_lines(kpe(dir, "kpg prompts --pairs 2").out).size(), 1528u + 32u);
+  EXPECT_EQ(kpe(dir, "kpg prompts --seed 5").out, kpe(dir, "kpg prompts --seed 5").out);
+  EXPECT_NE(kpe(dir, "kpg prompts --seed 5").out, release.out);
+
+  const std::string out = dir.file("kpg.txt");
+  ASSERT_EQ(kpe(dir, "kpg prompts -o " + out).status, 0);
+  EXPECT_EQ(slurp(out), release.out);
+  const CliRun again = kpe(dir, "kpg prompts -o " + out);
+  EXPECT_NE(again.status, 0);
+  EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+  EXPECT_EQ(kpe(dir, "kpg prompts --seed 1 -o " + out + " --force").status, 0);
+}
+
+TEST(CliKpg, EvalReports) {
+  TempDir dir;
+  const std::string corpus = dir.file("gen.h5");
+  write_corpus(corpus, prompted_corpus(40), false);
+  const std::string json = dir.file("r.json"), csv = dir.file("s.csv"), md = dir.file("row.md");
+  const CliRun run = kpe(dir, "kpg eval --motions " + corpus + " -o " + json + " --csv " + csv + " --markdown " + md +
+                                  " --device cpu");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("KPG accuracy"), std::string::npos) << run.out;
+
+  KpgEvalRequest request;
+  request.motions = corpus;
+  request.device = "cpu";
+  const KpgEvalResult expected = run_kpg_eval(request);
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  EXPECT_DOUBLE_EQ(report["accuracy"].get<double>(), expected.score.accuracy);
+  EXPECT_EQ(report["evaluated"].get<int64_t>(), 40);
+  EXPECT_EQ(report["not_evaluated"].get<int64_t>(), 0);
+  EXPECT_DOUBLE_EQ(report["activity"].get<double>(), expected.score.activity);
+  EXPECT_EQ(report["replications"]["count"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(report["replications"]["conf_interval"].get<double>(), expected.score.replications->conf_interval);
+  int64_t category_count = 0;
+  for (const auto& [_, v] : report["per_category"].items()) category_count += v["count"].get<int64_t>();
+  EXPECT_EQ(category_count, 40);
+  ASSERT_EQ(report["samples"].size(), 40u);
+  const std::vector<std::string> rows = split_lines(slurp(csv));
+  ASSERT_EQ(rows.size(), 41u);
+  EXPECT_EQ(rows[0], "name,prompt,category,hit,first_frame,last_frame");
+  int hits = 0;
+  for (size_t n = 0; n < 40; ++n) {
+    const auto& s = report["samples"][n];
+    const KpgSample& e = expected.samples[n];
+    EXPECT_EQ(s["name"], e.name);
+    EXPECT_EQ(s["prompt"], e.prompt);
+    EXPECT_EQ(s["category"], category_id(e.target.category));
+    EXPECT_EQ(s["hit"].get<bool>(), *e.hit);
+    hits += *e.hit;
+    if (e.frames) {
+      EXPECT_EQ(s["frames"], nlohmann::json::array({e.frames->first, e.frames->last}));
+      EXPECT_NE(rows[n + 1].find("," + std::to_string(e.frames->first) + "," + std::to_string(e.frames->last)),
+                std::string::npos);
+    } else {
+      EXPECT_TRUE(s["frames"].is_null());
+    }
+    EXPECT_EQ(rows[n + 1].rfind(e.name + ",", 0), 0u);
+  }
+  EXPECT_DOUBLE_EQ(expected.score.accuracy, hits / 40.0);
+  EXPECT_EQ(split_lines(slurp(md)).size(), 3u);
+}
+
+void expect_clean_failure(const TempDir& dir, const std::string& args, std::initializer_list<std::string> mentions) {
+  const auto before = dir.entries();
+  const CliRun run = kpe(dir, args);
+  EXPECT_NE(run.status, 0) << args;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  for (const std::string& m : mentions) EXPECT_NE(run.err.find(m), std::string::npos) << m << " not in " << run.err;
+  EXPECT_EQ(dir.entries().size(), before.size()) << "files left behind by: " << args;
+}
+
+TEST(CliKpg, EvalBadInput) {
+  TempDir dir;
+  const std::string out = dir.file("r.json");
+  const std::string sample = dir.file("sample.h5");
+  ASSERT_EQ(kpe(dir, "sample -o " + sample + " --sequences 3").status, 0);
+  expect_clean_failure(dir, "kpg eval --motions " + sample + " -o " + out + " --device cpu", {sample, "/texts"});
+  CorpusData bad = prompted_corpus(4);
+  bad.texts[2] = "somebody dances";
+  const std::string bad_path = dir.file("bad.h5");
+  write_corpus(bad_path, bad, false);
+  expect_clean_failure(dir, "kpg eval --motions " + bad_path + " -o " + out + " --device cpu",
+                       {bad_path, "'" + bad.names[2] + "'", "not a KPG prompt", "somebody dances"});
+  expect_clean_failure(dir, "kpg eval --motions " + dir.file("missing.h5") + " --device cpu", {"missing.h5"});
+  expect_clean_failure(dir, "kpg eval --motions " + bad_path + " --min-run 0", {"min-run"});
+}
+
+}  // namespace
+}  // namespace kpe

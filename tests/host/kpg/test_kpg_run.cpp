@@ -1,0 +1,229 @@
+// kpe kpg eval over corpora of constructed motions whose answers are known by
+// hand: a standing pose whose left wrist rises for 10 frames and falls for
+// 10, scored against prompts that hold or miss on it; replications; phrases
+// a skeleton lacks; the prompt-file form; bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "engine/base/error.h"
+#include "engine/motion/skeleton.h"
+#include "host/hdf5/corpus_file.h"
+#include "host/kpg/kpg_eval_run.h"
+#include "tests/support/test_hdf5_support.h"
+
+namespace kpe {
+namespace {
+
+using kpe_test::TempDir;
+constexpr int kFrames = 20;
+
+// Metres, z up; right hip at +x, so forward is +y.
+std::array<std::array<float, 3>, kNumJoints> standing_pose() {
+  std::array<std::array<float, 3>, kNumJoints> p{};
+  auto set = [&p](Joint j, float x, float y, float z) { p[index(j)] = {x, y, z}; };
+  set(Joint::pelvis, 0, 0, 1.0f);
+  set(Joint::left_hip, -0.1f, 0, 0.95f);
+  set(Joint::right_hip, 0.1f, 0, 0.95f);
+  set(Joint::left_knee, -0.1f, 0, 0.5f);
+  set(Joint::right_knee, 0.1f, 0, 0.5f);
+  set(Joint::left_foot, -0.1f, 0, 0.1f);
+  set(Joint::right_foot, 0.1f, 0, 0.1f);
+  set(Joint::neck, 0, 0, 1.5f);
+  set(Joint::left_shoulder, -0.2f, 0, 1.45f);
+  set(Joint::right_shoulder, 0.2f, 0, 1.45f);
+  set(Joint::head, 0, 0, 1.7f);
+  set(Joint::left_elbow, -0.25f, 0, 1.2f);
+  set(Joint::right_elbow, 0.25f, 0, 1.2f);
+  set(Joint::left_wrist, -0.25f, 0, 1.0f);
+  set(Joint::right_wrist, 0.25f, 0, 1.0f);
+  set(Joint::left_eye, -0.03f, 0.08f, 1.72f);
+  set(Joint::right_eye, 0.03f, 0.08f, 1.72f);
+  return p;
+}
+
+// The left wrist rises 1 cm a frame over frames 1..9 and falls 1 cm a frame
+// over 10..19 (`moving`), or stays still. Joints are written at the
+// skeleton's source indices.
+void append_motion(CorpusData& data, const Skeleton& skeleton, bool moving) {
+  auto pose = standing_pose();
+  for (int f = 0; f < kFrames; ++f) {
+    if (moving) pose[index(Joint::left_wrist)][2] = 1.0f + 0.01f * static_cast<float>(f < 10 ? f : 18 - f);
+    std::vector<float> frame(static_cast<size_t>(data.num_joints) * 3, 0.0f);
+    for (int j = 0; j < kNumJoints; ++j)
+      if (skeleton.kp_index[j] >= 0)
+        for (int k = 0; k < 3; ++k) frame[skeleton.kp_index[j] * 3 + k] = pose[j][k];
+    data.joints.insert(data.joints.end(), frame.begin(), frame.end());
+  }
+  data.offsets.push_back(data.offsets.back() + kFrames);
+}
+
+struct Expected {
+  const char* prompt;
+  std::optional<FrameRange> moving;  // where it holds on the moving motion
+  std::optional<FrameRange> still;   // on the still one
+};
+
+const std::vector<Expected>& expectations() {
+  static const std::vector<Expected> e = {
+      {"left wrist moves upwards", FrameRange{0, 9}, {}},
+      {"left wrist moves downwards", FrameRange{10, 19}, {}},
+      {"left wrist moves upwards then downwards", FrameRange{5, 14}, {}},
+      {"left wrist moves downwards then upwards", {}, {}},
+      {"left wrist moves upwards twice", {}, {}},
+      {"left wrist moves upwards then left wrist moves towards left knee", FrameRange{0, 19}, {}},
+      {"left wrist moves towards left knee then left wrist moves upwards", {}, {}},
+      {"left wrist moves upwards. Simultaneously, left wrist moves away from left knee", FrameRange{0, 9}, {}},
+      {"left wrist moves upwards. Simultaneously, left wrist moves towards left knee", {}, {}},
+      {"the person moves forwards", {}, {}},
+      {"left wrist is above left knee", FrameRange{0, 19}, FrameRange{0, 19}},
+      {"left elbow is at the left of left eye", FrameRange{0, 19}, FrameRange{0, 19}},
+  };
+  return e;
+}
+
+// rep0: the moving motion for every prompt; rep1: the still one.
+CorpusData constructed_corpus(const std::string& skeleton_name, int joints) {
+  const Skeleton& skeleton = skeleton_by_name(skeleton_name);
+  CorpusData data;
+  data.skeleton = skeleton_name;
+  data.num_joints = joints;
+  for (int rep = 0; rep < 2; ++rep)
+    for (size_t i = 0; i < expectations().size(); ++i) {
+      append_motion(data, skeleton, rep == 0);
+      data.names.push_back("rep" + std::to_string(rep) + "/" + std::to_string(i));
+      data.texts.push_back(expectations()[i].prompt);
+    }
+  return data;
+}
+
+KpgEvalResult eval(const TempDir& dir, const CorpusData& data, const std::string& device = "cpu",
+                   const std::string& prompts = "") {
+  write_corpus(dir.file("gen.h5"), data, true);
+  KpgEvalRequest r;
+  r.motions = dir.file("gen.h5");
+  r.prompts = prompts;
+  r.device = device;
+  r.threads = 2;
+  return run_kpg_eval(r);
+}
+
+void expect_known_answers(const KpgEvalResult& result, bool eyes) {
+  const size_t n = expectations().size();
+  ASSERT_EQ(result.samples.size(), 2 * n);
+  for (size_t k = 0; k < 2 * n; ++k) {
+    const Expected& e = expectations()[k % n];
+    const KpgSample& s = result.samples[k];
+    SCOPED_TRACE(s.name + ": " + e.prompt);
+    EXPECT_EQ(s.prompt, e.prompt);
+    if (!eyes && std::string(e.prompt).find("eye") != std::string::npos) {
+      EXPECT_FALSE(s.hit.has_value());
+      EXPECT_FALSE(s.frames.has_value());
+      continue;
+    }
+    const std::optional<FrameRange>& frames = k < n ? e.moving : e.still;
+    ASSERT_TRUE(s.hit.has_value());
+    EXPECT_EQ(*s.hit, frames.has_value());
+    EXPECT_EQ(s.frames, frames);
+  }
+}
+
+TEST(KpgRun, ConstructedMotionsKp17) {
+  TempDir dir;
+  const KpgEvalResult r = eval(dir, constructed_corpus("kp17", kNumJoints));
+  expect_known_answers(r, true);
+  const KpgScore& s = r.score;
+  EXPECT_EQ(s.evaluated, 24);
+  EXPECT_EQ(s.not_evaluated, 0);
+  EXPECT_DOUBLE_EQ(s.accuracy, 9.0 / 24.0);  // 7 on the moving motion, 2 on the still one
+  ASSERT_TRUE(s.replications);
+  EXPECT_EQ(s.replications->count, 2);
+  EXPECT_DOUBLE_EQ(s.replications->mean, (7.0 / 12 + 2.0 / 12) / 2);
+  EXPECT_NEAR(s.replications->conf_interval, 1.96 * (5.0 / 24) / std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(s.per_category.at("flip").count, 4);
+  EXPECT_DOUBLE_EQ(s.per_category.at("flip").accuracy, 0.25);
+  EXPECT_EQ(s.per_type.at("gvp").count, 2);
+  EXPECT_DOUBLE_EQ(s.per_type.at("gvp").accuracy, 0.0);
+  // The still motion has no dynamic run at all; the moving one has some.
+  for (size_t k = 0; k < r.samples.size(); ++k) {
+    if (k < 12) EXPECT_GT(r.samples[k].activity, 0.0);
+    else EXPECT_EQ(r.samples[k].activity, 0.0);
+  }
+  EXPECT_EQ(r.frames, 24 * kFrames);
+}
+
+TEST(KpgRun, PhrasesTheSkeletonLacksAreNotEvaluated) {
+  TempDir dir;
+  const KpgEvalResult r = eval(dir, constructed_corpus("smpl", 24));  // no eyes
+  expect_known_answers(r, false);
+  EXPECT_EQ(r.score.evaluated, 22);
+  EXPECT_EQ(r.score.not_evaluated, 2);
+  EXPECT_DOUBLE_EQ(r.score.accuracy, 7.0 / 22.0);  // 6 moving, 1 still
+}
+
+TEST(KpgRun, PromptFileWithLineNumbers) {
+  TempDir dir;
+  CorpusData data = constructed_corpus("kp17", kNumJoints);
+  {
+    std::ofstream out(dir.file("prompts.txt"));
+    out << "left wrist moves leftwards\n";  // line 0, not used
+    for (const Expected& e : expectations()) out << e.prompt << "\n";
+  }
+  // Names point at line i+1; the texts are ignored.
+  for (size_t k = 0; k < data.names.size(); ++k) {
+    const size_t slash = data.names[k].find('/');
+    data.names[k] = data.names[k].substr(0, slash + 1) + std::to_string(k % expectations().size() + 1);
+    data.texts[k] = "not a prompt";
+  }
+  expect_known_answers(eval(dir, data, "cpu", dir.file("prompts.txt")), true);
+}
+
+TEST(KpgRun, VulkanScoresAsCpu) {
+  TempDir dir;
+  const KpgEvalResult cpu = eval(dir, constructed_corpus("kp17", kNumJoints));
+  KpgEvalResult vulkan;
+  try {
+    vulkan = eval(dir, constructed_corpus("kp17", kNumJoints), "vulkan");
+  } catch (const DeviceError& e) {
+    if (std::getenv("CI")) throw;
+    GTEST_SKIP() << e.what();
+  }
+  expect_known_answers(vulkan, true);
+  EXPECT_DOUBLE_EQ(vulkan.score.accuracy, cpu.score.accuracy);
+}
+
+void expect_input_error(const TempDir& dir, const CorpusData& data, const std::string& message,
+                        const std::string& prompts = "") {
+  try {
+    eval(dir, data, "cpu", prompts);
+    ADD_FAILURE() << "no error, expected " << message;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+TEST(KpgRun, BadInput) {
+  TempDir dir;
+  const std::string gen = dir.file("gen.h5");
+  CorpusData data = constructed_corpus("kp17", kNumJoints);
+  CorpusData no_texts = data;
+  no_texts.texts.clear();
+  expect_input_error(dir, no_texts, gen + ": no /texts to take prompts from (give --prompts with line numbers in /names)");
+  CorpusData bad_text = data;
+  bad_text.texts[3] = "a person waves";
+  expect_input_error(dir, bad_text, gen + ": sequence 'rep0/3': not a KPG prompt: 'a person waves'");
+  CorpusData mixed = data;
+  mixed.names[5] = "sample5";
+  expect_input_error(dir, mixed, gen + ": sequence 'sample5': not named rep{r}/... like the sequences before it");
+  {
+    std::ofstream out(dir.file("short.txt"));
+    out << "left wrist moves upwards\n";
+  }
+  expect_input_error(dir, data,
+                     gen + ": sequence 'rep0/1': not a line number of " + dir.file("short.txt") + " (0..0)",
+                     dir.file("short.txt"));
+}
+
+}  // namespace
+}  // namespace kpe
