@@ -18,6 +18,9 @@ add_executable(bench_import_bvh bench_import_bvh.cpp)
 target_link_libraries(bench_import_bvh PRIVATE kpe_import)
 target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 
+add_executable(bench_kpg_eval bench_kpg_eval.cpp)
+target_link_libraries(bench_kpg_eval PRIVATE kpe_host_kpg)
+
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
   # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
@@ -30,4 +33,6 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME bench.import_bvh COMMAND bench_import_bvh 1)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
+  add_test(NAME bench.kpg_eval COMMAND bench_kpg_eval --motions 400 --repeats 1 --dir ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench.kpg_eval PROPERTIES LABELS bench)
 endif()
