@@ -6,6 +6,7 @@
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
 #   kpg/     KPG prompts (generation, parsing), their evaluation rules, the
 #            activity measure and the score: kpe_kpg
+#   describe/ KP sequences as text and as an SVG timeline: kpe_describe
 #   import/  readers of real motion formats into source-form joints: kpe_import
 add_library(kpe_base STATIC
   base/format_bytes.cpp
@@ -71,3 +72,10 @@ add_library(kpe_kpg STATIC
   kpg/prompt_parser.cpp
 )
 target_link_libraries(kpe_kpg PUBLIC kpe_engine)
+
+# Motion descriptions: phrase runs as sentences, the KP timeline as SVG.
+add_library(kpe_describe STATIC
+  describe/kp_timeline_svg.cpp
+  describe/motion_description.cpp
+)
+target_link_libraries(kpe_describe PUBLIC kpe_kpg)

@@ -66,17 +66,20 @@ add_library(kpe_host STATIC
 )
 target_link_libraries(kpe_host PUBLIC kpe_engine kpe_vulkan kpe_host_hdf5 kpe_pipeline kpe_kp_shaders)
 
-# KPG evaluation over a corpus (extraction on a device) and its reports.
+# KPG evaluation and motion descriptions over files (extraction on a device)
+# and their reports.
 add_library(kpe_host_kpg STATIC
+  kpg/describe_run.cpp
   kpg/kpg_eval_run.cpp
   kpg/kpg_report.cpp
 )
-target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg)
+target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg kpe_describe)
 
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe
   cli/main.cpp
   cli/common_options.cpp
+  cli/describe_command.cpp
   cli/extract_command.cpp
   cli/info_command.cpp
   cli/kpg_command.cpp

@@ -13,6 +13,7 @@ void add_verify_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_sample_command(CLI::App& app);
 void add_kpg_command(CLI::App& app);
+void add_describe_command(CLI::App& app);
 
 // The status the run ends with (verify sets 1 when the paths disagree).
 int exit_status();

@@ -1,4 +1,4 @@
-// The kpe command line: extract, verify, info, sample, kpg.
+// The kpe command line: extract, verify, info, sample, kpg, describe.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   kpe::cli::add_info_command(app);
   kpe::cli::add_sample_command(app);
   kpe::cli::add_kpg_command(app);
+  kpe::cli::add_describe_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -65,7 +65,7 @@ CorpusData prompted_corpus(int64_t sequences) {
 
 TEST(CliKpg, Help) {
   TempDir dir;
-  for (const char* sub : {"kpg prompts", "kpg eval"}) {
+  for (const char* sub : {"kpg prompts", "kpg eval", "describe"}) {
     const CliRun help = kpe(dir, std::string(sub) + " --help");
     EXPECT_EQ(help.status, 0) << sub;
     EXPECT_NE(help.out.find("Usage"), std::string::npos) << sub;
@@ -180,6 +180,38 @@ TEST(CliKpg, EvalBadInput) {
                        {bad_path, "'" + bad.names[2] + "'", "not a KPG prompt", "somebody dances"});
   expect_clean_failure(dir, "kpg eval --motions " + dir.file("missing.h5") + " --device cpu", {"missing.h5"});
   expect_clean_failure(dir, "kpg eval --motions " + bad_path + " --min-run 0", {"min-run"});
+}
+
+// A corpus described directly equals its KP file (extracted with indicators)
+// described; the SVG is written for one sequence only.
+TEST(CliKpg, Describe) {
+  TempDir dir;
+  const std::string corpus = dir.file("walk.h5"), kp = dir.file("kp.h5"), svg = dir.file("walk.svg");
+  ASSERT_EQ(kpe(dir, "sample -o " + corpus + " --sequences 2 --seed 3").status, 0);
+  ASSERT_EQ(kpe(dir, "extract " + corpus + " -o " + kp + " --device cpu --indicators --quiet").status, 0);
+  const CliRun from_corpus = kpe(dir, "describe " + corpus + " --name walk_1 --json --device cpu --svg " + svg);
+  ASSERT_EQ(from_corpus.status, 0) << from_corpus.err;
+  const CliRun from_kp = kpe(dir, "describe " + kp + " --name walk_1 --json");
+  ASSERT_EQ(from_kp.status, 0) << from_kp.err;
+  EXPECT_EQ(from_corpus.out, from_kp.out);
+  const nlohmann::json j = nlohmann::json::parse(from_kp.out);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["name"], "walk_1");
+  EXPECT_GT(j[0]["runs"].size(), 0u);
+  for (const auto& run : j[0]["runs"]) {
+    const int64_t first = run["frames"][0], last = run["frames"][1];
+    EXPECT_GE(last - first + 1, 5);
+    EXPECT_DOUBLE_EQ(run["seconds"][0].get<double>(), first / 30.0);
+  }
+  EXPECT_NE(slurp(svg).find("</svg>"), std::string::npos);
+  const CliRun text = kpe(dir, "describe " + kp + " --max-phrases 3");
+  ASSERT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("walk_0 ("), std::string::npos);
+  EXPECT_NE(text.out.find("walk_1 ("), std::string::npos);
+  EXPECT_NE(text.out.find(" s (frames 0-"), std::string::npos);
+
+  expect_clean_failure(dir, "describe " + kp + " --name nobody", {kp, "'nobody'"});
+  expect_clean_failure(dir, "describe " + kp + " --svg " + dir.file("two.svg"), {kp, "--name"});
 }
 
 }  // namespace

@@ -1,0 +1,109 @@
+#include "engine/describe/kp_timeline_svg.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace kpe {
+namespace {
+
+constexpr double kLabelWidth = 330, kRowHeight = 11, kGroupGap = 16, kTop = 52, kMargin = 12;
+constexpr const char* kPositive = "#1f6fb4";  // +1
+constexpr const char* kNegative = "#e8762b";  // -1
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+bool shown(const KpSequence& seq, int column, std::span<const uint8_t> available, int min_run) {
+  if (!available.empty() && !available[column]) return false;
+  if (min_run <= 0) return true;
+  return !phrase_runs(seq, column, 1, min_run).empty() || !phrase_runs(seq, column, -1, min_run).empty();
+}
+
+}  // namespace
+
+std::string kp_timeline_svg(const KpSequence& seq, const Catalog& catalog, std::span<const uint8_t> available,
+                            const TimelineOptions& options) {
+  const double cell = std::clamp(1200.0 / std::max<int64_t>(seq.frames, 1), 1.0, 8.0);
+  const double plot_width = cell * static_cast<double>(seq.frames);
+  std::vector<std::vector<int>> groups(kNumPhraseTypes);
+  for (int c = 0; c < catalog.size(); ++c)
+    if (shown(seq, c, available, options.min_run)) groups[static_cast<int>(catalog[c].type)].push_back(c);
+
+  std::string body;
+  double y = kTop;
+  for (int t = 0; t < kNumPhraseTypes; ++t) {
+    if (groups[t].empty()) continue;
+    const std::string type(type_id(static_cast<PhraseType>(t)));
+    body += "<g class=\"type\" data-type=\"" + type + "\">\n";
+    body += "<text x=\"" + num(kMargin) + "\" y=\"" + num(y + 11) + "\" font-weight=\"bold\" font-size=\"11\">" +
+            type + " (" + std::to_string(groups[t].size()) + ")</text>\n";
+    y += kGroupGap;
+    for (int c : groups[t]) {
+      const Phrase& p = catalog[c];
+      body += "<g class=\"phrase\" data-phrase=\"" + p.id() + "\">";
+      body += "<text x=\"" + num(kLabelWidth - 6) + "\" y=\"" + num(y + kRowHeight - 2.5) +
+              "\" text-anchor=\"end\" font-size=\"9\">" + xml_escape(p.text(1)) + "</text>";
+      body += "<rect x=\"" + num(kLabelWidth) + "\" y=\"" + num(y) + "\" width=\"" + num(plot_width) + "\" height=\"" +
+              num(kRowHeight - 1) + "\" fill=\"#f4f4f4\"/>";
+      for (int64_t f = 0; f < seq.frames;) {
+        const int8_t v = seq.at(f, c);
+        int64_t end = f + 1;
+        while (end < seq.frames && seq.at(end, c) == v) ++end;
+        if (v != 0)
+          body += "<rect class=\"" + std::string(v > 0 ? "pos" : "neg") + "\" x=\"" +
+                  num(kLabelWidth + cell * static_cast<double>(f)) + "\" y=\"" + num(y) + "\" width=\"" +
+                  num(cell * static_cast<double>(end - f)) + "\" height=\"" + num(kRowHeight - 1) + "\" fill=\"" +
+                  (v > 0 ? kPositive : kNegative) + "\"/>";
+        f = end;
+      }
+      body += "</g>\n";
+      y += kRowHeight;
+    }
+    body += "</g>\n";
+  }
+
+  // Time axis under the rows: a tick each second (each 5 s past 20 s).
+  const double seconds = static_cast<double>(seq.frames) / options.fps;
+  const int step = seconds > 20 ? 5 : 1;
+  std::string axis = "<g class=\"axis\" font-size=\"10\">\n<line x1=\"" + num(kLabelWidth) + "\" y1=\"" + num(y + 4) +
+                     "\" x2=\"" + num(kLabelWidth + plot_width) + "\" y2=\"" + num(y + 4) + "\" stroke=\"#333\"/>\n";
+  for (int s = 0; s <= static_cast<int>(seconds); s += step) {
+    const double x = kLabelWidth + cell * s * options.fps;
+    axis += "<line x1=\"" + num(x) + "\" y1=\"" + num(kTop) + "\" x2=\"" + num(x) + "\" y2=\"" + num(y + 8) +
+            "\" stroke=\"#999\" stroke-width=\"0.5\"/><text x=\"" + num(x) + "\" y=\"" + num(y + 19) +
+            "\" text-anchor=\"middle\">" + std::to_string(s) + " s</text>\n";
+  }
+  axis += "</g>\n";
+
+  const double width = kLabelWidth + plot_width + 2 * kMargin, height = y + 30;
+  std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
+                    num(width) + "\" height=\"" + num(height) + "\" viewBox=\"0 0 " + num(width) + " " + num(height) +
+                    "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg += "<text x=\"" + num(kMargin) + "\" y=\"20\" font-size=\"14\" font-weight=\"bold\">" + xml_escape(options.title) +
+         "</text>\n";
+  svg += "<text x=\"" + num(kMargin) + "\" y=\"38\" font-size=\"10\">" + std::to_string(seq.frames) + " frames, " +
+         num(seconds) + " s. <tspan fill=\"" + kPositive + "\">&#9632; +1</tspan>  <tspan fill=\"" + kNegative +
+         "\">&#9632; -1</tspan>  blank: 0. Rows labelled with their +1 text.</text>\n";
+  return svg + body + axis + "</svg>\n";
+}
+
+}  // namespace kpe

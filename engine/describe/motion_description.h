@@ -1,0 +1,58 @@
+// A KP sequence in words: every phrase run of at least `min_run` frames
+// (phrase_runs.h), a run directly followed by a run of the opposite sign
+// merged into one sign change ("left wrist moves upwards then downwards"),
+// grouped into time spans and ordered within a span by salience.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/kpg/phrase_runs.h"
+
+namespace kpe {
+
+struct PhraseRun {
+  int column = 0;
+  int sign = 1;
+  FrameRange frames;
+  double magnitude = 0.0;  // mean |indicator| over the run; 0 without indicators
+};
+
+// One clause of a sentence: a run, or two runs forming a sign change.
+struct DescribedPhrase {
+  std::string text;
+  FrameRange frames;
+  double magnitude = 0.0;
+  // A dynamic phrase (PP, PDP, LAP, GVP) or a sign change; otherwise a
+  // relation (PRPP, LOP) that merely holds.
+  bool motion = false;
+};
+
+// "0.0-1.2 s: A; B; C": phrases that start within one second of the span's
+// first start, most salient first: motion before relations that merely hold
+// (which would otherwise bury it: most relations hold all along), then
+// longer, then larger magnitude; ties keep start order.
+struct DescriptionSpan {
+  FrameRange frames;  // from the first start to the last end of its phrases
+  std::vector<DescribedPhrase> phrases;
+};
+
+struct MotionDescription {
+  int64_t frames = 0;
+  double fps = 30.0;
+  std::vector<PhraseRun> runs;  // every run, by start frame then column
+  std::vector<DescriptionSpan> spans;
+};
+
+// `available`: kNumPhrases entries or empty (all); `indicators`: [frames,
+// kNumPhrases] or null.
+MotionDescription describe_motion(const KpSequence& seq, const Catalog& catalog, std::span<const uint8_t> available,
+                                  const float* indicators, int min_run, double fps = 30.0);
+
+// One line per span: "0.00-1.20 s (frames 0-35): the person moves forwards;
+// ...", at most `max_phrases` phrases each (0: all), then "(and K more)".
+std::string description_text(const MotionDescription& description, int max_phrases = 0);
+
+}  // namespace kpe

@@ -1,0 +1,68 @@
+// kpe describe: a KP file or a motion corpus in words (phrase runs as
+// sentences), as JSON with every run, or as an SVG timeline.
+#include <cstdio>
+#include <memory>
+
+#include "engine/describe/kp_timeline_svg.h"
+#include "engine/base/error.h"
+#include "host/cli/commands.h"
+#include "host/cli/common_options.h"
+#include "host/kpg/describe_run.h"
+#include "host/kpg/kpg_report.h"
+
+namespace kpe::cli {
+namespace {
+
+struct DescribeOptions {
+  DescribeRequest request;
+  CommonOptions common;
+  bool json = false;
+  int max_phrases = 8;
+  std::string svg;
+  bool force = false;
+};
+
+}  // namespace
+
+void add_describe_command(CLI::App& app) {
+  auto o = std::make_shared<DescribeOptions>();
+  o->common.device = "auto";
+  CLI::App* sub = app.add_subcommand("describe", "Describe motions in words: their phrase runs, in time order");
+  sub->add_option("input", o->request.input, "KP file or motion corpus .h5 (a corpus is extracted first)")->required();
+  sub->add_option("--name", o->request.name, "the sequence to describe (default: every sequence)");
+  sub->add_flag("--json", o->json, "JSON with every run and sentence instead of text");
+  sub->add_option("--max-phrases", o->max_phrases, "text form: phrases per time span, most salient first (default 8; 0: all)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--min-run", o->request.min_run, "frames a phrase's sign must last to count (default 5)");
+  sub->add_option("--svg", o->svg, "write the KP timeline of the sequence as SVG (needs --name unless the file has one sequence)");
+  sub->add_option("--device", o->common.device, "corpus input: cpu, vulkan, vulkan:N or auto (default)");
+  add_common_options(sub, o->common);
+  sub->add_flag("-f,--force", o->force, "overwrite an existing SVG");
+  sub->callback([o] {
+    DescribeRequest& r = o->request;
+    r.device = o->common.device;
+    r.profile = profile_from_id(o->common.profile);
+    r.threshold = o->common.threshold;
+    const DescribeResult result = run_describe(r);
+    if (!o->svg.empty()) {
+      if (result.motions.size() != 1)
+        throw Error(r.input + ": --svg draws one sequence and the file has " + std::to_string(result.motions.size()) +
+                    " (choose one with --name)");
+      const DescribedMotion& m = result.motions.front();
+      write_text_output(o->svg,
+                        kp_timeline_svg(m.sequence(), Catalog::get(result.profile), result.available,
+                                        {m.name, m.description.fps, r.min_run}),
+                        o->force);
+    }
+    std::string text;
+    if (o->json) {
+      text = describe_json(result);
+    } else {
+      for (const DescribedMotion& m : result.motions)
+        text += m.name + " (" + std::to_string(m.description.frames) + " frames)\n" + description_text(m.description, o->max_phrases);
+    }
+    std::fwrite(text.data(), 1, text.size(), stdout);
+  });
+}
+
+}  // namespace kpe::cli
