@@ -6,7 +6,6 @@
 #include "engine/describe/kp_timeline_svg.h"
 #include "engine/base/error.h"
 #include "host/cli/commands.h"
-#include "host/cli/common_options.h"
 #include "host/kpg/describe_run.h"
 #include "host/kpg/kpg_report.h"
 
@@ -15,7 +14,8 @@ namespace {
 
 struct DescribeOptions {
   DescribeRequest request;
-  CommonOptions common;
+  std::string device = "auto";
+  std::string profile = "paper";
   bool json = false;
   int max_phrases = 8;
   std::string svg;
@@ -26,7 +26,6 @@ struct DescribeOptions {
 
 void add_describe_command(CLI::App& app) {
   auto o = std::make_shared<DescribeOptions>();
-  o->common.device = "auto";
   CLI::App* sub = app.add_subcommand("describe", "Describe motions in words: their phrase runs, in time order");
   sub->add_option("input", o->request.input, "KP file or motion corpus .h5 (a corpus is extracted first)")->required();
   sub->add_option("--name", o->request.name, "the sequence to describe (default: every sequence)");
@@ -35,14 +34,17 @@ void add_describe_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--min-run", o->request.min_run, "frames a phrase's sign must last to count (default 5)");
   sub->add_option("--svg", o->svg, "write the KP timeline of the sequence as SVG (needs --name unless the file has one sequence)");
-  sub->add_option("--device", o->common.device, "corpus input: cpu, vulkan, vulkan:N or auto (default)");
-  add_common_options(sub, o->common);
+  // Corpus input only: how its KP is extracted (a KP file holds its own).
+  sub->add_option("--device", o->device, "corpus input: cpu, vulkan, vulkan:N or auto (default)");
+  sub->add_option("--profile", o->profile, "corpus input: paper (default) or official phrase definitions")
+      ->check(CLI::IsMember({"paper", "official"}));
+  sub->add_option("--threshold", o->request.threshold, "corpus input: class threshold (default: the profile's)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("-f,--force", o->force, "overwrite an existing SVG");
   sub->callback([o] {
     DescribeRequest& r = o->request;
-    r.device = o->common.device;
-    r.profile = profile_from_id(o->common.profile);
-    r.threshold = o->common.threshold;
+    r.device = o->device;
+    r.profile = profile_from_id(o->profile);
     const DescribeResult result = run_describe(r);
     if (!o->svg.empty()) {
       if (result.motions.size() != 1)

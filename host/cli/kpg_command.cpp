@@ -71,6 +71,7 @@ void add_eval_command(CLI::App* kpg) {
     r.profile = profile_from_id(o->common.profile);
     r.threshold = o->common.threshold;
     r.memory_budget = o->common.memory_mb << 20;
+    r.quiet = o->common.quiet;
     // Outputs are checked before the run so that a refused one costs nothing.
     for (const std::string* path : {&o->json, &o->csv, &o->markdown})
       if (!path->empty()) AtomicOutput(*path, o->force);

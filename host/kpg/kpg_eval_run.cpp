@@ -10,6 +10,7 @@
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/pipeline/batch_plan.h"
+#include "host/pipeline/progress.h"
 
 namespace kpe {
 namespace {
@@ -88,6 +89,7 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
   result.samples.resize(reader.sequences());
   MotionBatch batch;
   std::vector<int8_t> kp;
+  Progress progress("kpg eval", reader.sequences(), request.quiet);
   for (const SequenceRange& range : plan_batches(reader.kp_lengths(), request.memory_budget / kBytesPerFrame)) {
     reader.read_into(range.first, range.count, batch, pool);
     kp.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);
@@ -109,7 +111,9 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
       for (int64_t i = begin; i < end; ++i) score_motion(i);
     });
     result.frames += batch.frames();
+    progress.advance(range.count);
   }
+  progress.finish();
   if (!result.samples.empty()) check_replications(reader, result.samples);
   result.score = score_samples(result.samples, catalog);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

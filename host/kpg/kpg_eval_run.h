@@ -23,6 +23,7 @@ struct KpgEvalRequest {
   int min_run = 5;
   int64_t memory_budget = 256ll << 20;
   int threads = 0;
+  bool quiet = false;  // no progress bar on a terminal
 };
 
 struct KpgEvalResult {
