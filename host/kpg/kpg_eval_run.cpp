@@ -1,6 +1,7 @@
 #include "host/kpg/kpg_eval_run.h"
 
 #include <chrono>
+#include <map>
 #include <memory>
 
 #include "engine/base/error.h"
@@ -29,6 +30,18 @@ int64_t line_number(const std::string& name) {
   return std::stoll(digits);
 }
 
+// A score over part of the benchmark, or with prompts counted twice, would
+// not be the benchmark's: every replication holds each line exactly once.
+void check_one_motion_per_line(const CorpusReader& reader, const std::string& prompts,
+                               const std::map<int, std::vector<int>>& motions_per_line) {
+  for (const auto& [rep, counts] : motions_per_line)
+    for (size_t line = 0; line < counts.size(); ++line)
+      if (counts[line] != 1)
+        throw InputError(reader.path() + ": " + (rep >= 0 ? "replication " + std::to_string(rep) + " has " : "has ") +
+                         std::to_string(counts[line]) + " motions for line " + std::to_string(line) + " of " +
+                         prompts + " (one per line expected)");
+}
+
 MotionPrompts prompts_of(const CorpusReader& reader, const KpgEvalRequest& request, const PromptParser& parser) {
   MotionPrompts out;
   const std::vector<std::string>& names = reader.names();
@@ -38,13 +51,18 @@ MotionPrompts prompts_of(const CorpusReader& reader, const KpgEvalRequest& reque
     out.texts = reader.texts();
   } else {
     const std::vector<std::string> lines = read_prompt_lines(request.prompts);
+    std::map<int, std::vector<int>> motions_per_line;  // by replication
     for (const std::string& name : names) {
       const int64_t line = line_number(name);
       if (line < 0 || line >= static_cast<int64_t>(lines.size()))
         throw InputError(reader.path() + ": sequence '" + name + "': not a line number of " + request.prompts +
                          " (0.." + std::to_string(static_cast<int64_t>(lines.size()) - 1) + ")");
       out.texts.push_back(lines[line]);
+      std::vector<int>& count = motions_per_line[replication_of(name)];
+      count.resize(lines.size());
+      ++count[line];
     }
+    check_one_motion_per_line(reader, request.prompts, motions_per_line);
   }
   for (size_t n = 0; n < out.texts.size(); ++n) {
     try {

@@ -37,8 +37,8 @@ struct KpgEvalResult {
 
 // Errors: the corpus has no /texts and no prompt file is given; a /texts
 // entry or prompt line does not parse ("FILE: sequence 'NAME': not a KPG
-// prompt: '...'"); a /names entry is not a line number of the prompt file;
-// some but not all names are replications; --min-run below 1.
+// prompt: '...'"); a /names entry is not a line number of the prompt file,
+// or a replication does not hold every line of it exactly once; some but not all names are replications; --min-run below 1.
 KpgEvalResult run_kpg_eval(const KpgEvalRequest& request);
 
 }  // namespace kpe

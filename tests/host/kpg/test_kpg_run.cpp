@@ -165,18 +165,40 @@ TEST(KpgRun, PhrasesTheSkeletonLacksAreNotEvaluated) {
 TEST(KpgRun, PromptFileWithLineNumbers) {
   TempDir dir;
   CorpusData data = constructed_corpus("kp17", kNumJoints);
+  const size_t n = expectations().size();
   {
-    std::ofstream out(dir.file("prompts.txt"));
-    out << "left wrist moves leftwards\n";  // line 0, not used
-    for (const Expected& e : expectations()) out << e.prompt << "\n";
+    std::ofstream out(dir.file("prompts.txt"));  // in reverse order
+    for (size_t i = n; i-- > 0;) out << expectations()[i].prompt << "\n";
   }
-  // Names point at line i+1; the texts are ignored.
+  // Names point at the lines; the texts are ignored.
   for (size_t k = 0; k < data.names.size(); ++k) {
     const size_t slash = data.names[k].find('/');
-    data.names[k] = data.names[k].substr(0, slash + 1) + std::to_string(k % expectations().size() + 1);
+    data.names[k] = data.names[k].substr(0, slash + 1) + std::to_string(n - 1 - k % n);
     data.texts[k] = "not a prompt";
   }
   expect_known_answers(eval(dir, data, "cpu", dir.file("prompts.txt")), true);
+
+  // Every replication must hold every line once.
+  {
+    std::ofstream out(dir.file("more.txt"));
+    for (size_t i = n; i-- > 0;) out << expectations()[i].prompt << "\n";
+    out << "left wrist moves leftwards\n";
+  }
+  try {
+    eval(dir, data, "cpu", dir.file("more.txt"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.file("gen.h5") + ": replication 0 has 0 motions for line 12 of " +
+                                         dir.file("more.txt") + " (one per line expected)");
+  }
+  data.names[1] = "rep0/" + std::to_string(n - 1);  // line 11 twice, line 10 never
+  try {
+    eval(dir, data, "cpu", dir.file("prompts.txt"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.file("gen.h5") + ": replication 0 has 0 motions for line 10 of " +
+                                         dir.file("prompts.txt") + " (one per line expected)");
+  }
 }
 
 TEST(KpgRun, VulkanScoresAsCpu) {
