@@ -96,18 +96,29 @@ add_library(kpe_host_decode STATIC
 )
 target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_import kpe_host_hdf5 kpe_pipeline)
 
+# KPG evaluation and motion descriptions over files (extraction on a device)
+# and their reports.
+add_library(kpe_host_kpg STATIC
+  kpg/describe_run.cpp
+  kpg/kpg_eval_run.cpp
+  kpg/kpg_report.cpp
+)
+target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg kpe_describe)
+
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe
   cli/main.cpp
   cli/common_options.cpp
   cli/decode_command.cpp
+  cli/describe_command.cpp
   cli/extract_command.cpp
   cli/import_command.cpp
   cli/info_command.cpp
+  cli/kpg_command.cpp
   cli/sample_command.cpp
   cli/verify_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode CLI11::CLI11)
+target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_kpg CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The batched decoder's ops on Vulkan, one class per kernel of
