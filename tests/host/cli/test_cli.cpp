@@ -16,34 +16,18 @@
 #include "host/hdf5/kp_file.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/engine_test_support.h"
+#include "tests/support/cli_support.h"
 #include "tests/support/test_hdf5_support.h"
 #include "tests/support/vulkan_test_support.h"
 
 namespace kpe {
 namespace {
 
+using kpe_test::CliRun;
 using kpe_test::TempDir;
+using kpe_test::slurp;
 
-struct CliRun {
-  int status;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// Runs `kpe ARGS` with stdout and stderr captured to files in `dir`.
-CliRun kpe(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string command = "LP_NUM_THREADS=2 '" KPE_BINARY "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int raw = std::system(command.c_str());
-  CliRun run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-  std::remove(out.c_str());
-  std::remove(err.c_str());
-  return run;
-}
+CliRun kpe(const TempDir& dir, const std::string& args) { return kpe_test::run_kpe(dir, args); }
 
 int lines(const std::string& text) {
   int n = 0;

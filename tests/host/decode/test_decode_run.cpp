@@ -11,6 +11,7 @@
 #include "engine/import/humanml3d_features.h"
 #include "host/decode/decode_run.h"
 #include "tests/engine/decode/decoder_fixtures.h"
+#include "tests/support/cli_support.h"
 #include "tests/support/test_hdf5_support.h"
 
 namespace kpe {
@@ -28,12 +29,8 @@ const std::string kRawFixture = kFixtures + "/d32_h1_l1_relu_post.h5";
 
 // Runs `kpe decode ARGS`; the exit status and stderr.
 std::pair<int, std::string> kpe_decode(const TempDir& dir, const std::string& args) {
-  const std::string err = dir.file("stderr.txt");
-  const std::string command = "'" KPE_BINARY "' decode " + args + " >/dev/null 2>'" + err + "'";
-  const int raw = std::system(command.c_str());
-  std::string text = kpe_test::read_file_bytes(err);
-  std::remove(err.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text};
+  const kpe_test::CliRun run = kpe_test::run_kpe(dir, "decode " + args);
+  return {run.status, run.err};
 }
 
 decode::Tensor read_array(const std::string& path, const std::string& name) {
