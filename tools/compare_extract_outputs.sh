@@ -7,7 +7,7 @@
 #   tools/compare_extract_outputs.sh OLD_KPE NEW_KPE [WORKDIR]
 set -euo pipefail
 if [ $# -lt 2 ] || [ "$1" = -h ] || [ "$1" = --help ]; then
-  sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
   exit 0
 fi
 old=$1 new=$2 dir=${3:-$(mktemp -d)}
