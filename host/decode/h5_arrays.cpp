@@ -3,14 +3,6 @@
 #include "host/hdf5/h5.h"
 
 namespace kpe {
-namespace {
-
-herr_t collect_name(const char* name, void* out) {
-  static_cast<std::vector<std::string>*>(out)->push_back(name);
-  return 0;
-}
-
-}  // namespace
 
 decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::string& context) {
   if (!has_link(loc, name)) throw InputError(context + ": missing dataset '" + name + "'");
@@ -43,20 +35,6 @@ void write_float_array(hid_t loc, const std::string& name, const std::vector<int
                                       context, "cannot create dataset '" + name + "'");
   check_h5(H5Dwrite(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), context,
            "cannot write dataset '" + name + "'");
-}
-
-std::vector<std::string> member_names(hid_t group) {
-  std::vector<std::string> names;
-  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-             [](hid_t, const char* name, const H5L_info_t*, void* out) { return collect_name(name, out); }, &names);
-  return names;
-}
-
-std::vector<std::string> attribute_names(hid_t object) {
-  std::vector<std::string> names;
-  H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-              [](hid_t, const char* name, const H5A_info_t*, void* out) { return collect_name(name, out); }, &names);
-  return names;
 }
 
 }  // namespace kpe

@@ -1,6 +1,5 @@
 // HDF5 pieces the decoder files need beyond host/hdf5/h5.h: float32 arrays of
-// any rank, and the names of a group's members and an object's attributes
-// (so that unknown ones are refused). The caller holds the HDF5 lock.
+// any rank. The caller holds the HDF5 lock.
 #pragma once
 
 #include <hdf5.h>
@@ -19,8 +18,5 @@ decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::s
 // A contiguous float32 dataset of `shape` (OutputError on failure).
 void write_float_array(hid_t loc, const std::string& name, const std::vector<int64_t>& shape, const float* data,
                        const std::string& context);
-
-std::vector<std::string> member_names(hid_t group);
-std::vector<std::string> attribute_names(hid_t object);
 
 }  // namespace kpe

@@ -16,16 +16,6 @@ namespace {
 
 using nlohmann::json;
 
-herr_t collect_link(hid_t, const char* name, const H5L_info_t*, void* out) {
-  static_cast<std::vector<std::string>*>(out)->push_back(name);
-  return 0;
-}
-
-herr_t collect_attribute(hid_t, const char* name, const H5A_info_t*, void* out) {
-  static_cast<std::vector<std::string>*>(out)->push_back(name);
-  return 0;
-}
-
 json numeric_attribute(hid_t attribute, hid_t type, hssize_t count) {
   const bool integer = H5Tget_class(type) == H5T_INTEGER;
   std::vector<int64_t> ints(integer ? count : 0);
@@ -51,8 +41,7 @@ json attribute_value(hid_t obj, const std::string& name, const std::string& cont
 }
 
 json attributes_of(hid_t obj, const std::string& context) {
-  std::vector<std::string> names;
-  H5Aiterate2(obj, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute, &names);
+  const std::vector<std::string> names = attribute_names(obj);
   json out = json::object();
   for (const std::string& name : names) out[name] = attribute_value(obj, name, context);
   return out;
@@ -93,8 +82,7 @@ json dataset_entry(hid_t dataset, const std::string& name) {
 }
 
 json datasets_of(hid_t file) {
-  std::vector<std::string> names;
-  H5Literate(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_link, &names);
+  const std::vector<std::string> names = member_names(file);
   json out = json::array();
   for (const std::string& name : names) {
     const H5Handle object(H5Oopen(file, name.c_str(), H5P_DEFAULT));

@@ -367,4 +367,27 @@ std::vector<double> read_float64_dataset(hid_t loc, const std::string& name,
   return read_numbers<double>(loc, name, context, H5T_NATIVE_DOUBLE, true);
 }
 
+namespace {
+
+herr_t collect_name(const char* name, void* out) {
+  static_cast<std::vector<std::string>*>(out)->push_back(name);
+  return 0;
+}
+
+}  // namespace
+
+std::vector<std::string> member_names(hid_t group) {
+  std::vector<std::string> names;
+  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+             [](hid_t, const char* name, const H5L_info_t*, void* out) { return collect_name(name, out); }, &names);
+  return names;
+}
+
+std::vector<std::string> attribute_names(hid_t object) {
+  std::vector<std::string> names;
+  H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+              [](hid_t, const char* name, const H5A_info_t*, void* out) { return collect_name(name, out); }, &names);
+  return names;
+}
+
 }  // namespace kpe

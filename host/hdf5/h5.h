@@ -87,6 +87,9 @@ H5Handle create_hdf5_file(const std::string& path, const std::string& context);
 // --- Inspection (caller holds the lock) ---
 
 bool has_link(hid_t loc, const std::string& name);
+// The names of a group's members and of an object's attributes, in name order.
+std::vector<std::string> member_names(hid_t group);
+std::vector<std::string> attribute_names(hid_t object);
 bool has_attribute(hid_t obj, const std::string& name);
 std::vector<hsize_t> dataset_shape(hid_t dataset);
 // Filter names of a chunked dataset's pipeline, in order: "scaleoffset",
