@@ -10,21 +10,36 @@ Sources (--source):
           sequence_pos_encoder.pe is dropped.
   tmr     TMR's motion_decoder.pt (Mathux/TMR, the state_dict of
           ACTORStyleDecoder): final_layer.* becomes finallayer.*.
+  mld     an MLD Lightning checkpoint (ChenFengYe/motion-latent-diffusion,
+          {"state_dict": ...}): keys under "vae." are MldVae; its decoder
+          half is kept (decoder.input_blocks.*, decoder.middle_block.*,
+          decoder.output_blocks.*, decoder.linear_blocks.*, decoder.norm.*,
+          query_pos_decoder.pe, final_layer.*) and written with architecture
+          mld; the encoder half (encoder.*, query_pos_encoder.*,
+          skel_embedding.*, global_motion_token, dist_layer.*) and the other
+          modules (denoiser, text encoder) are dropped. Only arch
+          encoder_decoder (MLD's released configs) is supported; PE_TYPE mld
+          (a learned table) and actor (a sinusoidal buffer) both store their
+          query table as query_pos_decoder.pe.
   module  a plain nn.Module saved whole with torch.save(module), or a
           state_dict, already in the canonical names (seqTransDecoder.layers.*,
-          finallayer.*, optional actionBiases).
+          finallayer.*, optional actionBiases; or MLD's decoder names).
 
-The tensors give d_model, num_layers, dim_feedforward and output_dim; the
-hyperparameters they cannot give are options: --nhead, --activation,
---norm-first, --layer-norm-eps, --output-kind (kp | humanml3d | raw).
+The tensors give the architecture, d_model, num_layers, dim_feedforward and
+output_dim; the hyperparameters they cannot give are options: --nhead,
+--activation, --norm-first, --layer-norm-eps, --output-kind
+(kp | humanml3d | raw). MLD's released VAEs: --nhead 4 --activation gelu
+(post-norm), --output-kind humanml3d on HumanML3D.
 
-Example:
+Examples:
   /usr/bin/python3 tools/export_decoder.py --source tmr motion_decoder.pt \\
       -o tmr_decoder.h5 --nhead 4 --activation gelu --output-kind humanml3d
+  /usr/bin/python3 tools/export_decoder.py --source mld vae_humanml3d.ckpt \\
+      -o mld_decoder.h5 --nhead 4 --activation gelu --output-kind humanml3d
 
---self-test builds an ACTOR-structured module, saves it in every source form,
-exports each and checks that the files hold the module's tensors (exit 0), or
-exits 77 when h5py or torch is missing.
+--self-test builds an ACTOR-structured and an MLD-structured module, saves
+them in every source form, exports each and checks that the files hold the
+modules' decoder tensors (exit 0), or exits 77 when h5py or torch is missing.
 """
 
 import argparse
@@ -35,6 +50,8 @@ import tempfile
 
 COMPUTED_BUFFERS = re.compile(r"(^|\.)(sequence_pos_encoder|sequence_pos_encoding)\.pe$")
 LAYER_KEY = re.compile(r"^seqTransDecoder\.layers\.(\d+)\.")
+MLD_DECODER_KEY = re.compile(r"^(decoder\.|query_pos_decoder\.pe$|final_layer\.)")
+MLD_INPUT_BLOCK_KEY = re.compile(r"^decoder\.input_blocks\.(\d+)\.")
 
 
 def canonical_tensors(state, source):
@@ -45,26 +62,46 @@ def canonical_tensors(state, source):
             if not key.startswith("decoder."):
                 continue
             key = key[len("decoder."):]
+        if source == "mld":
+            if not key.startswith("vae."):
+                continue
+            key = key[len("vae."):]
+            if not MLD_DECODER_KEY.match(key):
+                continue
         if COMPUTED_BUFFERS.search(key):
             continue
         if source == "tmr" and key.startswith("final_layer."):
             key = "finallayer." + key[len("final_layer."):]
         out[key] = value.detach().to("cpu").float().numpy()
-    if "finallayer.weight" not in out:
+    if is_mld(out):
+        if "decoder.middle_block.multihead_attn.in_proj_weight" not in out:
+            raise SystemExit(f"export_decoder: the {source} source is MLD's arch all_encoder (no cross-attention); "
+                             "only arch encoder_decoder is supported")
+    elif "finallayer.weight" not in out:
         raise SystemExit(f"export_decoder: no finallayer (or final_layer) weight in the {source} source")
     return out
 
 
+def is_mld(tensors):
+    return "decoder.middle_block.linear1.weight" in tensors
+
+
 def hyperparameters(tensors, nhead, activation, norm_first, layer_norm_eps, output):
-    layers = {int(m.group(1)) for m in map(LAYER_KEY.match, tensors) if m}
-    d_model = tensors["finallayer.weight"].shape[1]
+    if is_mld(tensors):
+        blocks = {int(m.group(1)) for m in map(MLD_INPUT_BLOCK_KEY.match, tensors) if m}
+        architecture, num_layers, final = "mld", 2 * len(blocks) + 1, "final_layer.weight"
+        ff = tensors["decoder.middle_block.linear1.weight"].shape[0]
+    else:
+        layers = {int(m.group(1)) for m in map(LAYER_KEY.match, tensors) if m}
+        architecture, num_layers, final = "actor", len(layers), "finallayer.weight"
+        ff = tensors["seqTransDecoder.layers.0.linear1.weight"].shape[0]
     return {
-        "architecture": "actor",
-        "d_model": d_model,
+        "architecture": architecture,
+        "d_model": tensors[final].shape[1],
         "nhead": nhead,
-        "num_layers": len(layers),
-        "dim_feedforward": tensors["seqTransDecoder.layers.0.linear1.weight"].shape[0],
-        "output_dim": tensors["finallayer.weight"].shape[0],
+        "num_layers": num_layers,
+        "dim_feedforward": ff,
+        "output_dim": tensors[final].shape[0],
         "activation": activation,
         "norm_first": int(norm_first),
         "layer_norm_eps": float(layer_norm_eps),
@@ -121,10 +158,63 @@ class ActorStyleDecoder:
         return module.eval()
 
 
+class MldStyleVae:
+    """Builds a module with MldVae's state_dict names (encoder_decoder, learned
+    query positions) from torch modules, for the self-test: MLD's
+    TransformerDecoderLayer has the parameter names of torch's."""
+
+    @staticmethod
+    def build(d_model, nhead, num_layers, dim_feedforward, output_dim, max_len=500):
+        import torch
+        import torch.nn as nn
+        blocks = (num_layers - 1) // 2
+
+        def layers(n):
+            return nn.ModuleList(nn.TransformerDecoderLayer(d_model, nhead, dim_feedforward, dropout=0.0)
+                                 for _ in range(n))
+        module = nn.Module()
+        module.decoder = nn.Module()
+        module.decoder.input_blocks = layers(blocks)
+        module.decoder.middle_block = layers(1)[0]
+        module.decoder.output_blocks = layers(blocks)
+        module.decoder.linear_blocks = nn.ModuleList(nn.Linear(2 * d_model, d_model) for _ in range(blocks))
+        module.decoder.norm = nn.LayerNorm(d_model)
+        module.query_pos_decoder = nn.Module()
+        module.query_pos_decoder.pe = nn.Parameter(torch.rand(max_len, 1, d_model))
+        module.final_layer = nn.Linear(d_model, output_dim)
+        # Parts of the VAE the decoder does not use (the exporter drops them).
+        module.encoder = layers(1)
+        module.skel_embedding = nn.Linear(output_dim, d_model)
+        module.global_motion_token = nn.Parameter(torch.randn(2, d_model))
+        return module.eval()
+
+
+def check_export(label, path, reference, expected_attrs):
+    """1 (with a message) unless the file at `path` holds exactly the tensors
+    `reference` and the attributes `expected_attrs`."""
+    import h5py
+    import numpy as np
+    with h5py.File(path, "r") as f:
+        group = f["decoder"]
+        names = set(group.keys())
+        if names != set(reference):
+            print(f"self-test {label}: names {sorted(names ^ set(reference))} differ", file=sys.stderr)
+            return 1
+        for name, value in reference.items():
+            if not np.array_equal(group[name][()], value):
+                print(f"self-test {label}: {name} differs", file=sys.stderr)
+                return 1
+        attrs = dict(group.attrs)
+        for key, value in expected_attrs.items():
+            if attrs[key] != value:
+                print(f"self-test {label}: attribute {key} is {attrs[key]}, not {value}", file=sys.stderr)
+                return 1
+    return 0
+
+
 def self_test():
     try:
         import h5py  # noqa: F401
-        import numpy as np
         import torch
     except ImportError:
         return 77
@@ -144,23 +234,27 @@ def self_test():
             dst = os.path.join(tmp, source + ".h5")
             torch.save(obj, src)
             export(src, source, dst, 2, "gelu", False, 1e-5, "raw")
-            with h5py.File(dst, "r") as f:
-                group = f["decoder"]
-                names = set(group.keys())
-                if names != set(reference):
-                    print(f"self-test {source}: names {sorted(names ^ set(reference))} differ", file=sys.stderr)
-                    return 1
-                for name, value in reference.items():
-                    if not np.array_equal(group[name][()], value):
-                        print(f"self-test {source}: {name} differs", file=sys.stderr)
-                        return 1
-                attrs = dict(group.attrs)
-                expected = {"d_model": 16, "nhead": 2, "num_layers": 2, "dim_feedforward": 32, "output_dim": 5}
-                for key, value in expected.items():
-                    if attrs[key] != value:
-                        print(f"self-test {source}: attribute {key} is {attrs[key]}, not {value}", file=sys.stderr)
-                        return 1
-    print("export_decoder self-test: actor, tmr and module sources exported exactly")
+            expected = {"architecture": "actor", "d_model": 16, "nhead": 2, "num_layers": 2, "dim_feedforward": 32,
+                        "output_dim": 5}
+            if check_export(source, dst, reference, expected):
+                return 1
+        vae = MldStyleVae.build(16, 2, 5, 24, 7)
+        decoder_part = {k: v.detach().numpy() for k, v in vae.state_dict().items() if MLD_DECODER_KEY.match(k)}
+        lightning = {"state_dict": dict({"vae." + k: v for k, v in vae.state_dict().items()},
+                                        **{"denoiser.proj.weight": torch.zeros(3, 3)}), "epoch": 1}
+        decoder_only = torch.nn.Module()
+        decoder_only.decoder, decoder_only.query_pos_decoder = vae.decoder, vae.query_pos_decoder
+        decoder_only.final_layer = vae.final_layer
+        expected = {"architecture": "mld", "d_model": 16, "nhead": 2, "num_layers": 5, "dim_feedforward": 24,
+                    "output_dim": 7}
+        for source, obj in {"mld": lightning, "module": decoder_only}.items():
+            src = os.path.join(tmp, "mld_" + source + ".ckpt")
+            dst = os.path.join(tmp, "mld_" + source + ".h5")
+            torch.save(obj, src)
+            export(src, source, dst, 2, "gelu", False, 1e-5, "raw")
+            if check_export("mld " + source, dst, decoder_part, expected):
+                return 1
+    print("export_decoder self-test: actor, tmr, mld and module sources exported exactly")
     return 0
 
 
@@ -168,7 +262,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("checkpoint", nargs="?", help="the .pt / .ckpt / .tar file")
     parser.add_argument("-o", "--output", help="weights .h5 to write")
-    parser.add_argument("--source", choices=["actor", "tmr", "module"], default="module")
+    parser.add_argument("--source", choices=["actor", "tmr", "mld", "module"], default="module")
     parser.add_argument("--nhead", type=int, default=4, help="attention heads (default 4, as ACTOR and TMR)")
     parser.add_argument("--activation", choices=["gelu", "relu"], default="gelu")
     parser.add_argument("--norm-first", action="store_true", help="pre-norm layers (norm_first=True)")

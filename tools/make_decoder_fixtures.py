@@ -20,6 +20,7 @@ float32 rounding of its own.
 
 import math
 import os
+import re
 import sys
 
 import h5py
@@ -52,17 +53,22 @@ def positional_encoding(d_model):
     return pe.unsqueeze(0).transpose(0, 1)
 
 
-def randomize(module, seed):
+LAYER_NORM_WEIGHT = re.compile(r"(^|\.)norm\d?\.weight$")
+
+
+def randomize(module, seed, steps_per_scale=16):
+    """Random weights from `seed`, rounded to 1/steps_per_scale of a power of
+    two near their scale (fewer steps: fewer bits, smaller gzip datasets)."""
     generator = torch.Generator().manual_seed(seed)
     with torch.no_grad():
         for name, p in module.named_parameters():
             fan_in = p.shape[-1] if p.dim() > 1 else 1
             scale = 1.0 / math.sqrt(fan_in) if p.dim() > 1 else 0.2
-            if name.endswith("norm1.weight") or name.endswith("norm2.weight") or name.endswith("norm3.weight"):
+            if LAYER_NORM_WEIGHT.search(name):
                 values = 1.0 + 0.2 * torch.randn(p.shape, generator=generator)
             else:
                 values = scale * torch.randn(p.shape, generator=generator)
-            step = 2.0 ** math.floor(math.log2(scale)) / 16
+            step = 2.0 ** math.floor(math.log2(scale)) / steps_per_scale
             p.copy_(torch.round(values / step) * step)
 
 
