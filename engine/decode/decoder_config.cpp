@@ -32,6 +32,10 @@ void check_config(const DecoderConfig& c, const std::string& context) {
   if (c.output == OutputKind::humanml3d && c.output_dim != kHumanml3dFeatureWidth)
     throw InputError(context + ": decoder output humanml3d needs output_dim " +
                      std::to_string(kHumanml3dFeatureWidth) + ", not " + std::to_string(c.output_dim));
+  // SkipTransformerDecoder pairs input and output blocks around one middle block.
+  if (c.architecture == Architecture::mld && c.num_layers % 2 == 0)
+    throw InputError(context + ": decoder attribute num_layers is " + std::to_string(c.num_layers) +
+                     ", but an mld decoder needs an odd number");
 }
 
 Activation activation_from_name(const std::string& name, const std::string& context) {
@@ -54,6 +58,16 @@ const char* output_kind_name(OutputKind kind) {
     case OutputKind::raw: return "raw";
   }
   return "raw";
+}
+
+Architecture architecture_from_name(const std::string& name, const std::string& context) {
+  if (name == "actor") return Architecture::actor;
+  if (name == "mld") return Architecture::mld;
+  throw InputError(context + ": decoder architecture '" + name + "' is not actor or mld");
+}
+
+const char* architecture_name(Architecture architecture) {
+  return architecture == Architecture::mld ? "mld" : "actor";
 }
 
 const char* activation_name(Activation activation) {

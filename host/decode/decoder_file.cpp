@@ -28,10 +28,9 @@ DecoderConfig read_config(hid_t group, const std::string& context) {
   for (const std::string& name : attribute_names(group))
     if (std::find(kAttributes.begin(), kAttributes.end(), name) == kAttributes.end())
       throw InputError(context + ": unknown decoder attribute '" + name + "'");
-  const std::string architecture = read_optional_string_attribute(group, "architecture", context).value_or("actor");
-  if (architecture != "actor")
-    throw InputError(context + ": decoder architecture '" + architecture + "' is not supported (only actor)");
   DecoderConfig c;
+  c.architecture = decode::architecture_from_name(
+      read_optional_string_attribute(group, "architecture", context).value_or("actor"), context);
   c.d_model = integer_attribute(group, "d_model", context);
   c.nhead = integer_attribute(group, "nhead", context);
   c.num_layers = integer_attribute(group, "num_layers", context);
@@ -76,7 +75,7 @@ void write_decoder_weights(const std::string& path, const decode::DecoderWeights
   for (const auto& [name, tensor] : weights.tensors)
     write_float_array(group.get(), name, tensor.shape, tensor.values.data(), path);
   const DecoderConfig& c = weights.config;
-  write_string_attribute(group.get(), "architecture", "actor", path);
+  write_string_attribute(group.get(), "architecture", decode::architecture_name(c.architecture), path);
   for (const auto& [name, value] : {std::pair<const char*, int>{"d_model", c.d_model}, {"nhead", c.nhead},
                                     {"num_layers", c.num_layers}, {"dim_feedforward", c.dim_feedforward},
                                     {"output_dim", c.output_dim}, {"norm_first", c.norm_first ? 1 : 0}})

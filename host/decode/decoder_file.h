@@ -3,9 +3,8 @@
 //     <canonical name>       float32 dataset per tensor (any number type is read)
 //     attributes: d_model, nhead, num_layers, dim_feedforward, output_dim
 //     (integers), activation ("gelu" | "relu"), norm_first (0 | 1),
-//     layer_norm_eps, optional architecture ("actor", the default; "mld" is
-//     refused: not implemented) and output ("kp" | "humanml3d" | "raw", the
-//     default).
+//     layer_norm_eps, optional architecture ("actor", the default, or "mld")
+//     and output ("kp" | "humanml3d" | "raw", the default).
 // Every problem is an InputError naming the file and the item.
 #pragma once
 

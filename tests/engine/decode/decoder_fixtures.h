@@ -1,6 +1,7 @@
-// The PyTorch reference fixtures of tests/data/decode (written by
-// tools/make_decoder_fixtures.py): each file is a weights file, a latents
-// file and PyTorch's output (/expected) at once.
+// The PyTorch reference fixtures of tests/data/decode (actor, written by
+// tools/make_decoder_fixtures.py) and tests/data/decode/mld (MLD's own
+// MldVae, tools/make_mld_fixtures.py): each file is a weights file, a
+// latents file and PyTorch's output (/expected) at once.
 #pragma once
 
 #include <algorithm>
@@ -25,12 +26,16 @@ struct DecoderFixture {
   std::vector<float> expected;  // [sum of lengths, output_dim]
 };
 
-inline std::vector<std::string> decoder_fixture_paths() {
+inline std::vector<std::string> decoder_fixture_paths(const std::string& folder = KPE_DECODE_FIXTURES) {
   std::vector<std::string> paths;
-  for (const auto& entry : std::filesystem::directory_iterator(KPE_DECODE_FIXTURES))
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
     if (entry.path().extension() == ".h5") paths.push_back(entry.path().string());
   std::sort(paths.begin(), paths.end());
   return paths;
+}
+
+inline std::vector<std::string> mld_fixture_paths() {
+  return decoder_fixture_paths(std::string(KPE_DECODE_FIXTURES) + "/mld");
 }
 
 inline DecoderFixture load_decoder_fixture(const std::string& path) {

@@ -1,6 +1,6 @@
-// The CPU decoder against PyTorch (the committed fixtures), its independence
-// of the rest of a batch, the positional table, classification and the
-// weight and latent checks.
+// The CPU decoder against PyTorch (the committed fixtures of both
+// architectures), its independence of the rest of a batch, the positional
+// table, classification and the weight and latent checks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -44,12 +44,15 @@ TEST_P(PyTorchFixture, CpuDecoderMatchesPyTorch) {
 
 std::vector<std::string> fixture_names() { return test::decoder_fixture_paths(); }
 
-INSTANTIATE_TEST_SUITE_P(Fixtures, PyTorchFixture, ::testing::ValuesIn(fixture_names()),
-                         [](const auto& info) {
-                           std::string name = std::filesystem::path(info.param).stem().string();
-                           std::replace(name.begin(), name.end(), '-', '_');
-                           return name;
-                         });
+std::string fixture_test_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name = std::filesystem::path(info.param).stem().string();
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, PyTorchFixture, ::testing::ValuesIn(fixture_names()), fixture_test_name);
+INSTANTIATE_TEST_SUITE_P(MldFixtures, PyTorchFixture, ::testing::ValuesIn(test::mld_fixture_paths()),
+                         fixture_test_name);
 
 TEST(CpuDecoder, FixturesCoverTheIssueGrid) {
   bool pre = false, post = false, gelu = false, relu = false, classes = false, long_and_short = false;
@@ -76,6 +79,35 @@ TEST(CpuDecoder, FixturesCoverTheIssueGrid) {
   EXPECT_EQ(ff_max, 2048);
 }
 
+// MLD's fixtures: its SkipTransformerDecoder from 3 to its released 9 layers,
+// d_model 32 to its released 256, both norm orders and activations, and
+// lengths from 1 to HumanML3D's longest (196) in one batch.
+TEST(CpuDecoder, MldFixturesCoverTheirGrid) {
+  bool pre = false, post = false, gelu = false, relu = false, long_and_short = false;
+  int d_min = 1 << 30, d_max = 0, layers_min = 1 << 30, layers_max = 0;
+  const std::vector<std::string> paths = test::mld_fixture_paths();
+  ASSERT_FALSE(paths.empty());
+  for (const std::string& path : paths) {
+    const DecoderFixture f = load_decoder_fixture(path);
+    const DecoderConfig& c = f.weights.config;
+    EXPECT_EQ(c.architecture, Architecture::mld) << path;
+    EXPECT_EQ(c.max_length, 500) << path;  // PositionEmbeddingLearned1D's table
+    (c.norm_first ? pre : post) = true;
+    (c.activation == Activation::gelu ? gelu : relu) = true;
+    d_min = std::min(d_min, c.d_model);
+    d_max = std::max(d_max, c.d_model);
+    layers_min = std::min(layers_min, c.num_layers);
+    layers_max = std::max(layers_max, c.num_layers);
+    const auto [lo, hi] = std::minmax_element(f.latents.lengths.begin(), f.latents.lengths.end());
+    long_and_short = long_and_short || (*lo == 1 && *hi == 196);
+  }
+  EXPECT_TRUE(pre && post && gelu && relu && long_and_short);
+  EXPECT_EQ(d_min, 32);
+  EXPECT_EQ(d_max, 256);
+  EXPECT_EQ(layers_min, 3);
+  EXPECT_EQ(layers_max, 9);
+}
+
 // A sequence's frames do not depend on which sequences share its batch or
 // how long they are: decode every sequence alone and compare with the batch.
 // The products block their rows differently for other row counts, so float32
@@ -83,8 +115,8 @@ TEST(CpuDecoder, FixturesCoverTheIssueGrid) {
 // leaking into the attention would change the outputs by orders more.
 constexpr double kRoundingTolerance = 1e-5;
 
-TEST(CpuDecoder, SequenceOutputIndependentOfTheBatch) {
-  for (const std::string& path : fixture_names()) {
+void expect_sequences_independent_of_the_batch(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) {
     const DecoderFixture f = load_decoder_fixture(path);
     const int64_t out_dim = f.weights.config.output_dim, d = f.weights.config.d_model;
     const std::vector<float> together = decode_all(f, 2, 1 << 20);
@@ -115,6 +147,12 @@ TEST(CpuDecoder, SequenceOutputIndependentOfTheBatch) {
   }
 }
 
+TEST(CpuDecoder, SequenceOutputIndependentOfTheBatch) { expect_sequences_independent_of_the_batch(fixture_names()); }
+
+TEST(CpuDecoder, MldSequenceOutputIndependentOfTheBatch) {
+  expect_sequences_independent_of_the_batch(test::mld_fixture_paths());
+}
+
 TEST(PositionalEncoding, ClosedForm) {
   const int d = 6;
   const std::vector<float> pe = sinusoidal_encoding(301, d);
@@ -139,15 +177,25 @@ TEST(ClassifyOutputs, ThresholdRuleOfExtraction) {
 }
 
 // A small valid model built here, for the checks.
-DecoderWeights tiny_weights(int classes) {
+DecoderWeights weights_of(const DecoderConfig& config) {
   DecoderWeights w;
-  w.config = {.d_model = 4, .nhead = 2, .num_layers = 2, .dim_feedforward = 6, .output_dim = 3};
+  w.config = config;
   for (const auto& [name, shape] : required_tensors(w.config))
     w.tensors[name] = {shape, std::vector<float>(std::accumulate(shape.begin(), shape.end(), int64_t{1},
                                                                  std::multiplies<>()),
                                                  0.25f)};
+  return w;
+}
+
+DecoderWeights tiny_weights(int classes) {
+  DecoderWeights w = weights_of({.d_model = 4, .nhead = 2, .num_layers = 2, .dim_feedforward = 6, .output_dim = 3});
   if (classes) w.tensors["actionBiases"] = {{classes, 4}, std::vector<float>(classes * 4, 0.5f)};
   return w;
+}
+
+DecoderWeights tiny_mld_weights() {
+  return weights_of({.d_model = 4, .nhead = 2, .num_layers = 3, .dim_feedforward = 6, .output_dim = 3,
+                     .max_length = 10, .architecture = Architecture::mld});
 }
 
 void expect_input_error(const std::function<void()>& f, const std::string& fragment) {
@@ -188,6 +236,52 @@ TEST(CheckWeights, RefusesMissingMisshapenUnknownAndNonFinite) {
   DecoderWeights heads = tiny_weights(0);
   heads.config.nhead = 3;
   expect_input_error([&] { check_weights(heads, "m.h5"); }, "nhead 3 does not divide d_model 4");
+}
+
+TEST(CheckWeights, MldNamesShapesAndTableLength) {
+  DecoderWeights ok = tiny_mld_weights();
+  ok.config.max_length = 5000;  // the table's rows, not the config, set it
+  check_weights(ok, "mld.h5");
+  EXPECT_EQ(ok.config.max_length, 10);
+  EXPECT_EQ(ok.tensors.count("decoder.input_blocks.0.multihead_attn.in_proj_weight"), 1u);
+  EXPECT_EQ(ok.tensors.count("decoder.middle_block.norm3.bias"), 1u);
+  EXPECT_EQ(ok.tensors.at("decoder.linear_blocks.0.weight").shape, (std::vector<int64_t>{4, 8}));
+  EXPECT_EQ(ok.tensors.at("query_pos_decoder.pe").shape, (std::vector<int64_t>{10, 1, 4}));
+  EXPECT_EQ(ok.tensors.at("final_layer.weight").shape, (std::vector<int64_t>{3, 4}));
+  EXPECT_EQ(ok.tensors.count("decoder.input_blocks.1.linear1.weight"), 0u);
+  EXPECT_EQ(ok.tensors.count("finallayer.weight"), 0u);
+
+  DecoderWeights missing = tiny_mld_weights();
+  missing.tensors.erase("decoder.linear_blocks.0.bias");
+  expect_input_error([&] { check_weights(missing, "mld.h5"); },
+                     "mld.h5: decoder tensor decoder.linear_blocks.0.bias is missing");
+  DecoderWeights no_cross = tiny_mld_weights();  // MLD's arch all_encoder has no cross-attention
+  no_cross.tensors.erase("decoder.output_blocks.0.multihead_attn.in_proj_weight");
+  expect_input_error([&] { check_weights(no_cross, "mld.h5"); },
+                     "decoder.output_blocks.0.multihead_attn.in_proj_weight is missing");
+
+  DecoderWeights projection = tiny_mld_weights();
+  projection.tensors["decoder.linear_blocks.0.weight"].shape = {8, 4};
+  expect_input_error([&] { check_weights(projection, "mld.h5"); },
+                     "decoder.linear_blocks.0.weight has shape [8, 4], expected [4, 8]");
+  DecoderWeights table = tiny_mld_weights();
+  table.tensors["query_pos_decoder.pe"].shape = {10, 4};
+  expect_input_error([&] { check_weights(table, "mld.h5"); },
+                     "query_pos_decoder.pe has shape [10, 4], expected [10, 1, 4]");
+
+  DecoderWeights biases = tiny_mld_weights();
+  biases.tensors["actionBiases"] = {{2, 4}, std::vector<float>(8, 0.5f)};
+  expect_input_error([&] { check_weights(biases, "mld.h5"); }, "actionBiases is not part of this decoder");
+  DecoderWeights actor_name = tiny_mld_weights();
+  actor_name.tensors["finallayer.weight"] = {{3, 4}, std::vector<float>(12)};
+  expect_input_error([&] { check_weights(actor_name, "mld.h5"); }, "finallayer.weight is not part of this decoder");
+
+  DecoderWeights even = tiny_mld_weights();
+  even.config.num_layers = 4;
+  expect_input_error([&] { check_weights(even, "mld.h5"); }, "num_layers is 4, but an mld decoder needs an odd number");
+
+  const Latents longest{4, std::vector<float>(4, 0.1f), {11}, {}, {}};
+  expect_input_error([&] { check_latents(longest, ok.config, "z.h5"); }, "/lengths[0] is 11, outside 1..10");
 }
 
 TEST(CheckLatents, RefusesWrongWidthLengthsAndLabels) {

@@ -25,6 +25,7 @@ const std::string kKpFixture = kFixtures + "/d32_h4_l8_gelu_pre.h5";
 const std::string kClassFixture = kFixtures + "/d128_h4_l2_relu_pre_classes.h5";
 const std::string kHml3dFixture = kFixtures + "/d256_h4_l1_ff1024_gelu_post_hml3d.h5";
 const std::string kRawFixture = kFixtures + "/d32_h1_l1_relu_post.h5";
+const std::string kMldFixture = kFixtures + "/mld/mld_d64_h4_l5_ff128_gelu_pre.h5";
 
 // Runs `kpe decode ARGS`; the exit status and stderr.
 std::pair<int, std::string> kpe_decode(const TempDir& dir, const std::string& args) {
@@ -73,6 +74,31 @@ TEST(DecoderFile, ReadsAFixtureAndWritesItBack) {
   for (const auto& [name, t] : w.tensors) EXPECT_EQ(again.tensors.at(name).values, t.values) << name;
 }
 
+TEST(DecoderFile, ReadsAnMldFixtureAndWritesItBack) {
+  TempDir dir;
+  const decode::DecoderWeights w = read_decoder_weights(kMldFixture);
+  EXPECT_EQ(w.config.architecture, decode::Architecture::mld);
+  EXPECT_EQ(w.config.num_layers, 5);
+  EXPECT_EQ(w.config.max_length, 500);
+  EXPECT_TRUE(w.config.norm_first);
+  write_decoder_weights(dir.file("w.h5"), w);
+  const decode::DecoderWeights again = read_decoder_weights(dir.file("w.h5"));
+  EXPECT_EQ(again.config.architecture, decode::Architecture::mld);
+  EXPECT_EQ(again.tensors.size(), w.tensors.size());
+  for (const auto& [name, t] : w.tensors) EXPECT_EQ(again.tensors.at(name).values, t.values) << name;
+
+  auto missing = w;
+  missing.tensors.erase("decoder.middle_block.multihead_attn.out_proj.bias");
+  write_decoder_weights(dir.file("missing.h5"), missing);
+  expect_mentions(error_of([&] { read_decoder_weights(dir.file("missing.h5")); }),
+                  {dir.file("missing.h5"), "decoder.middle_block.multihead_attn.out_proj.bias", "missing"});
+  auto shape = w;
+  shape.tensors["decoder.norm.weight"].shape = {32, 2};
+  write_decoder_weights(dir.file("shape.h5"), shape);
+  expect_mentions(error_of([&] { read_decoder_weights(dir.file("shape.h5")); }),
+                  {dir.file("shape.h5"), "decoder.norm.weight", "[32, 2]", "[64]"});
+}
+
 TEST(DecoderFile, RefusesMissingAndMisshapenTensorsAndUnknownAttributes) {
   TempDir dir;
   decode::DecoderWeights w = read_decoder_weights(kRawFixture);
@@ -101,8 +127,13 @@ TEST(DecoderFile, RefusesMissingAndMisshapenTensorsAndUnknownAttributes) {
   set_attribute(copy2, "activation", "silu");
   expect_mentions(error_of([&] { read_decoder_weights(copy2); }), {copy2, "activation 'silu'"});
   const std::string copy3 = copy_of(dir, kRawFixture);
-  set_attribute(copy3, "architecture", "mld");
-  expect_mentions(error_of([&] { read_decoder_weights(copy3); }), {copy3, "architecture 'mld'"});
+  set_attribute(copy3, "architecture", "vqvae");
+  expect_mentions(error_of([&] { read_decoder_weights(copy3); }), {copy3, "architecture 'vqvae'"});
+  // An actor file read as mld lacks MLD's tensors.
+  const std::string copy4 = copy_of(dir, kRawFixture);
+  set_attribute(copy4, "architecture", "mld");
+  expect_mentions(error_of([&] { read_decoder_weights(copy4); }),
+                  {copy4, "decoder.middle_block.self_attn.in_proj_weight", "missing"});
 
   expect_mentions(error_of([&] { read_decoder_weights(dir.file("absent.h5")); }), {"absent.h5"});
 }
@@ -129,7 +160,7 @@ TEST(LatentsFile, RefusesWrongWidthAndLengths) {
 TEST(KpeDecode, FloatOutputIsPyTorchs) {
   TempDir dir;
   const std::string out = dir.file("out.h5");
-  for (const std::string& fixture : {kRawFixture, kClassFixture}) {
+  for (const std::string& fixture : {kRawFixture, kClassFixture, kMldFixture}) {
     const auto [status, err] = kpe_decode(dir, "--weights " + fixture + " --latents " + fixture + " -o " + out +
                                                    " --device cpu --batch 2 --threads 2 --force --quiet");
     ASSERT_EQ(status, 0) << err;
