@@ -40,7 +40,7 @@ CONFIGS = [
     ("mld_d32_h4_l9_ff64_gelu_post", 32, 4, 9, 64, 5, "gelu", False, "kp", [120, 1, 33, 7]),
     ("mld_d64_h4_l5_ff128_gelu_pre", 64, 4, 5, 128, 12, "gelu", True, "raw", [196, 2, 64, 13]),
     ("mld_d128_h8_l3_ff256_relu_pre", 128, 8, 3, 256, 20, "relu", True, "raw", [77, 196, 1]),
-    ("mld_d256_h4_l3_ff64_gelu_post_hml3d", 256, 4, 3, 64, 263, "gelu", False, "humanml3d", [196, 9, 1]),
+    ("mld_d256_h4_l3_ff64_gelu_post_hml3d", 256, 4, 3, 64, 263, "gelu", False, "humanml3d", [196, 9, 2]),
 ]
 
 

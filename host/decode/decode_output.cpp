@@ -65,7 +65,7 @@ void DecodeOutputFile::finish(std::span<const int64_t> offsets, std::span<const 
   write_vector_dataset(f, "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
   write_string_dataset(f, "names", names, path);
   write_string_attribute(f, "device", info.device, path);
-  write_string_attribute(f, "architecture", "actor", path);
+  write_string_attribute(f, "architecture", info.architecture, path);
   write_string_attribute(f, "output", info.output_kind, path);
   write_string_attribute(f, "weights", info.weights, path);
   write_string_attribute(f, "latents", info.latents, path);

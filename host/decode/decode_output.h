@@ -4,7 +4,7 @@
 //   /kp       int8    [sum of lengths, output_dim]  KP decoders: classes {-1, 0, 1}
 //   /offsets  int64   [N + 1]                        sequence n is rows offsets[n] .. offsets[n+1]-1
 //   /names    strings [N]
-//   root attributes: device, architecture ("actor"), output, weights,
+//   root attributes: device, architecture ("actor" | "mld"), output, weights,
 //   latents, engine_version, and threshold for KP decoders.
 #pragma once
 
@@ -17,7 +17,7 @@
 namespace kpe {
 
 struct DecodeOutputInfo {
-  std::string device, output_kind, weights, latents;
+  std::string device, architecture, output_kind, weights, latents;
   double threshold = 0;  // written when has_kp
   bool has_kp = false;
 };

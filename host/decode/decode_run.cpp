@@ -145,8 +145,8 @@ DecodeSummary run_decode(const DecodeRequest& request) {
     corpus->commit();
   } else {
     file->finish(offsets, latents.names,
-                 {decoder->device_name(), decode::output_kind_name(config.output), request.weights, request.latents,
-                  threshold, kp});
+                 {decoder->device_name(), decode::architecture_name(config.architecture),
+                  decode::output_kind_name(config.output), request.weights, request.latents, threshold, kp});
     file.reset();
     output->commit();
   }

@@ -26,6 +26,7 @@ const std::string kClassFixture = kFixtures + "/d128_h4_l2_relu_pre_classes.h5";
 const std::string kHml3dFixture = kFixtures + "/d256_h4_l1_ff1024_gelu_post_hml3d.h5";
 const std::string kRawFixture = kFixtures + "/d32_h1_l1_relu_post.h5";
 const std::string kMldFixture = kFixtures + "/mld/mld_d64_h4_l5_ff128_gelu_pre.h5";
+const std::string kMldHml3dFixture = kFixtures + "/mld/mld_d256_h4_l3_ff64_gelu_post_hml3d.h5";
 
 // Runs `kpe decode ARGS`; the exit status and stderr.
 std::pair<int, std::string> kpe_decode(const TempDir& dir, const std::string& args) {
@@ -174,6 +175,7 @@ TEST(KpeDecode, FloatOutputIsPyTorchs) {
     EXPECT_EQ(read_string_dataset(file.get(), "names", out), f.latents.names);
     EXPECT_FALSE(has_link(file.get(), "kp"));
     EXPECT_EQ(read_string_attribute(file.get(), "device", out), "cpu");
+    EXPECT_EQ(read_string_attribute(file.get(), "architecture", out), fixture == kMldFixture ? "mld" : "actor");
   }
 }
 
@@ -200,35 +202,38 @@ TEST(KpeDecode, KpDecoderClassifiesWithTheThreshold) {
 
 TEST(KpeDecode, HumanMl3dDecoderWritesACorpusOfRecoveredJoints) {
   TempDir dir;
-  const std::string out = dir.file("corpus.h5");
-  const auto [status, err] = kpe_decode(dir, "--weights " + kHml3dFixture + " --latents " + kHml3dFixture + " -o " +
-                                                 out + " --to-corpus --device cpu --threads 2 --quiet");
-  ASSERT_EQ(status, 0) << err;
-  // The features decoded here as kpe decodes them (same threads and
-  // batch), through HumanML3D's recovery: the corpus holds those joints.
-  // That the features are PyTorch's is CpuDecoderMatchesPyTorch's to show;
-  // recovery integrates velocities, which would magnify 1e-4 differences.
-  const test::DecoderFixture f = test::load_decoder_fixture(kHml3dFixture);
-  ThreadPool pool(2);
-  decode::CpuDecoder decoder(f.weights, pool);
-  std::vector<float> features(f.expected.size());
-  decoder.decode({f.latents.z, f.latents.lengths, f.latents.labels}, features.data());
-  ASSERT_EQ(test::first_mismatch(features, f.expected), -1);
-  const decode::Tensor joints = read_array(out, "joints");
-  ASSERT_EQ(joints.shape, (std::vector<int64_t>{static_cast<int64_t>(f.expected.size() / 263), 22, 3}));
-  int64_t row = 0;
-  for (int64_t s = 0; s < f.latents.count(); ++s) {
-    const int64_t n = f.latents.lengths[s];
-    const std::vector<float> recovered = recover_from_ric(features.data() + row * 263, n, 263);
-    for (size_t i = 0; i < recovered.size(); ++i)
-      ASSERT_NEAR(joints.values[row * 66 + i], recovered[i], 1e-5 * (1 + std::abs(recovered[i]))) << s << " " << i;
-    row += n;
+  for (const std::string& fixture : {kHml3dFixture, kMldHml3dFixture}) {
+    const std::string out = dir.file(std::filesystem::path(fixture).stem().string() + "_corpus.h5");
+    const auto [status, err] = kpe_decode(dir, "--weights " + fixture + " --latents " + fixture + " -o " + out +
+                                                   " --to-corpus --device cpu --threads 2 --quiet");
+    ASSERT_EQ(status, 0) << err;
+    // The features decoded here as kpe decodes them (same threads and
+    // batch), through HumanML3D's recovery: the corpus holds those joints.
+    // That the features are PyTorch's is CpuDecoderMatchesPyTorch's to show;
+    // recovery integrates velocities, which would magnify 1e-4 differences.
+    const test::DecoderFixture f = test::load_decoder_fixture(fixture);
+    ThreadPool pool(2);
+    decode::CpuDecoder decoder(f.weights, pool);
+    std::vector<float> features(f.expected.size());
+    decoder.decode({f.latents.z, f.latents.lengths, f.latents.labels}, features.data());
+    ASSERT_EQ(test::first_mismatch(features, f.expected), -1) << fixture;
+    const decode::Tensor joints = read_array(out, "joints");
+    ASSERT_EQ(joints.shape, (std::vector<int64_t>{static_cast<int64_t>(f.expected.size() / 263), 22, 3}));
+    int64_t row = 0;
+    for (int64_t s = 0; s < f.latents.count(); ++s) {
+      const int64_t n = f.latents.lengths[s];
+      const std::vector<float> recovered = recover_from_ric(features.data() + row * 263, n, 263);
+      for (size_t i = 0; i < recovered.size(); ++i)
+        ASSERT_NEAR(joints.values[row * 66 + i], recovered[i], 1e-5 * (1 + std::abs(recovered[i])))
+            << fixture << " " << s << " " << i;
+      row += n;
+    }
+    Hdf5Lock lock;
+    const H5Handle file = open_hdf5_file(out);
+    EXPECT_EQ(read_string_attribute(file.get(), "skeleton", out), "humanml3d");
+    EXPECT_EQ(read_string_attribute(file.get(), "up_axis", out), "y");
+    EXPECT_EQ(read_number_attribute(file.get(), "fps", out), 20.0);
   }
-  Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(out);
-  EXPECT_EQ(read_string_attribute(file.get(), "skeleton", out), "humanml3d");
-  EXPECT_EQ(read_string_attribute(file.get(), "up_axis", out), "y");
-  EXPECT_EQ(read_number_attribute(file.get(), "fps", out), 20.0);
 }
 
 // A float32 [n] .npy file, as numpy.save writes it.
