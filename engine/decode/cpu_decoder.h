@@ -17,7 +17,8 @@ class CpuDecoder final : public Decoder {
   // Frames per chunk: whole sequences are grouped up to this many frames
   // (one longer sequence makes a chunk of its own), which bounds the working
   // memory (about chunk_frames * (5 d_model + dim_feedforward) floats) and
-  // keeps it in cache; mld keeps (num_layers - 1) / 2 more d_model-wide skips.
+  // keeps it in cache; mld adds (num_layers + 1) / 2 frames x d_model arrays
+  // (the kept skips and the skip projection's output).
   // `weights` (checked) and `pool` must outlive the decoder.
   static constexpr int64_t kDefaultChunkFrames = 1024;
   CpuDecoder(const DecoderWeights& weights, ThreadPool& pool, int64_t chunk_frames = kDefaultChunkFrames);
