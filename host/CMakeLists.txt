@@ -38,6 +38,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/corpus_checks.cpp
   hdf5/corpus_file.cpp
   hdf5/corpus_writer.cpp
+  hdf5/growing_dataset.cpp
   hdf5/file_info.cpp
   hdf5/h5.cpp
   hdf5/kp_file.cpp
@@ -62,6 +63,7 @@ add_library(kpe_import_run STATIC
   import/captions.cpp
   import/humanml3d_source.cpp
   import/import_options.cpp
+  import/import_fingerprint.cpp
   import/import_run.cpp
   import/imported_motion.cpp
   import/mdm_source.cpp

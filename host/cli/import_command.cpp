@@ -11,6 +11,9 @@ namespace kpe::cli {
 namespace {
 
 void print_import_report(const ImportRequest& r, const ImportSummary& s) {
+  if (s.partial_left) std::fprintf(stderr, "kpe import: note: %s\n", s.partial_left->c_str());
+  if (s.resumed_files > 0)
+    std::fprintf(stderr, "kpe import: resumed after %lld files done\n", static_cast<long long>(s.resumed_files));
   for (const std::string& note : s.notes) std::fprintf(stderr, "kpe import: note: %s\n", note.c_str());
   for (const ImportFailure& f : s.failures) std::fprintf(stderr, "kpe import: skipped %s\n", f.reason.c_str());
   const double seconds = std::max(s.seconds, 1e-9);
@@ -62,7 +65,10 @@ void add_import_command(CLI::App& app) {
   sub->add_option("--std", o.std, "Std.npy [263]: undo HumanML3D feature normalisation (with --mean)")->check(CLI::ExistingFile);
   sub->add_flag("--strict", request->strict, "the first bad file fails the import (exit 1, no output)");
   sub->add_option("--threads", request->threads, "threads reading files (default 0: all cores)")->check(CLI::NonNegativeNumber);
-  sub->add_flag("-f,--force", request->force, "overwrite an existing output");
+  sub->add_flag("--resume", request->resume,
+                "continue an interrupted import of the same sources and options from OUTPUT.partial (or start one): "
+                "a corpus checkpointed every few seconds, renamed to OUTPUT when complete");
+  sub->add_flag("-f,--force", request->force, "overwrite an existing output; without --resume also remove OUTPUT.partial");
   sub->add_flag("-q,--quiet", request->quiet, "no progress bar");
   sub->callback([request, format, up_axis, units, scale, fps] {
     ImportOptions& options = request->options;

@@ -45,12 +45,27 @@ void check_folder(const std::string& path) {
 
 }  // namespace
 
-AtomicOutput::AtomicOutput(std::string final_path, bool force)
-    : final_path_(std::move(final_path)), force_(force) {
+std::string partial_path(const std::string& final_path) { return final_path + ".partial"; }
+
+// A read-only descriptor is enough for fsync.
+void sync_to_disk(const std::string& path, const std::string& context) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  const int error = errno;
+  if (fd >= 0) ::close(fd);
+  if (!synced) throw OutputError(context + ": cannot sync '" + path + "' to disk (" + std::strerror(error) + ")");
+}
+
+AtomicOutput::AtomicOutput(std::string final_path, bool force, bool resumable)
+    : final_path_(std::move(final_path)), force_(force), resumable_(resumable) {
   std::error_code ec;
   if (fs::is_directory(final_path_, ec)) throw OutputError(final_path_ + ": is a folder");
   if (fs::exists(final_path_, ec) && !force_) throw_exists(final_path_);
   check_folder(final_path_);
+  if (resumable_) {
+    temp_path_ = partial_path(final_path_);
+    return;
+  }
   const fs::path final(final_path_);
   std::string temp_name = ".";
   temp_name += final.filename().string();
@@ -59,7 +74,7 @@ AtomicOutput::AtomicOutput(std::string final_path, bool force)
 }
 
 AtomicOutput::~AtomicOutput() {
-  if (committed_) return;
+  if (committed_ || resumable_) return;
   std::error_code ec;
   fs::remove(temp_path_, ec);
 }
@@ -67,6 +82,7 @@ AtomicOutput::~AtomicOutput() {
 void AtomicOutput::commit() {
   // Without force, RENAME_NOREPLACE keeps an output another process created
   // since the constructor's check; filesystems without it get the check.
+  if (resumable_) sync_to_disk(temp_path_, final_path_);
   int status;
   if (force_) {
     status = ::rename(temp_path_.c_str(), final_path_.c_str());
@@ -82,6 +98,7 @@ void AtomicOutput::commit() {
   if (status != 0)
     throw OutputError(final_path_ + ": cannot move the finished output into place (" +
                       std::strerror(errno) + ")");
+  if (resumable_) sync_to_disk(folder_of(final_path_).string(), final_path_);
   committed_ = true;
 }
 

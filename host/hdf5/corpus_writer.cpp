@@ -1,6 +1,8 @@
 #include "host/hdf5/corpus_writer.h"
 
 #include <algorithm>
+#include <filesystem>
+#include <map>
 
 #include "engine/base/error.h"
 #include "engine/motion/conform.h"
@@ -8,11 +10,20 @@
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/hdf5/growing_dataset.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/sequence_offsets.h"
 
 namespace kpe {
 namespace {
+
+constexpr const char* kResumeGroup = "resume";
+constexpr const char* kResumeFingerprint = "resume/fingerprint";
+constexpr const char* kResumeDone = "resume/done";
+
+bool is_corpus_dataset(const std::string& top) {
+  return top == "joints" || top == "offsets" || top == "names" || top == "texts" || top == "fps";
+}
 
 void check_header(const std::string& path, const CorpusHeader& header) {
   const Skeleton& skeleton = naming_item(
@@ -21,6 +32,12 @@ void check_header(const std::string& path, const CorpusHeader& header) {
   check_fps(path, header.fps);
   naming_item(path, "up_axis", [&] { return up_axis_from_id(header.up_axis); });
   naming_item(path, "units", [&] { return metres_per_unit(header.units); });
+}
+
+void check_layout(const std::string& path, const CorpusLayout& layout) {
+  if (layout.chunk_frames < 1)
+    throw Error(path + ": chunks of " + std::to_string(layout.chunk_frames) +
+                " frames (at least 1 needed)");
 }
 
 H5Handle create_joints(hid_t file, const CorpusLayout& layout, int num_joints,
@@ -53,17 +70,48 @@ struct SequenceTables {
 
 using StringDatasets = std::vector<std::pair<std::string, std::vector<std::string>>>;
 
-// Each dataset at its path below the root, creating the groups on the way.
+// The groups on the way to a dataset at `name` below the root.
+void create_groups_of(hid_t file, const std::string& name, const std::string& path) {
+  for (size_t slash = name.find('/'); slash != std::string::npos; slash = name.find('/', slash + 1)) {
+    const std::string group = name.substr(0, slash);
+    if (!has_link(file, group))
+      checked_h5(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
+                 "cannot create group '/" + group + "'");
+  }
+}
+
 void write_added_datasets(hid_t file, const StringDatasets& datasets, const std::string& path) {
   for (const auto& [name, values] : datasets) {
-    for (size_t slash = name.find('/'); slash != std::string::npos; slash = name.find('/', slash + 1)) {
-      const std::string group = name.substr(0, slash);
-      if (!has_link(file, group))
-        checked_h5(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
-                   "cannot create group '/" + group + "'");
-    }
+    create_groups_of(file, name, path);
     write_string_dataset(file, name, values, path);
   }
+}
+
+void write_root_attributes(hid_t f, const CorpusHeader& header, const std::string& path) {
+  write_string_attribute(f, "skeleton", header.skeleton, path);
+  write_double_attribute(f, "fps", header.fps, path);
+  write_string_attribute(f, "up_axis", header.up_axis, path);
+  write_string_attribute(f, "units", header.units, path);
+}
+
+// The datasets below the root that are neither the corpus's nor the resume
+// record: those an importer added.
+std::vector<std::string> added_dataset_names(hid_t file) {
+  std::vector<std::string> links;
+  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC,
+           [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+             static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+             return 0;
+           },
+           &links);
+  std::vector<std::string> added;
+  for (const std::string& link : links) {
+    const std::string top = link.substr(0, link.find('/'));
+    if (is_corpus_dataset(top) || top == kResumeGroup) continue;
+    const H5Handle object(H5Oopen(file, link.c_str(), H5P_DEFAULT));
+    if (object && H5Iget_type(object.get()) == H5I_DATASET) added.push_back(link);
+  }
+  return added;
 }
 
 // Everything after /joints: the per-sequence datasets and the root
@@ -79,18 +127,18 @@ void finish_corpus_file(H5Handle& file, const std::string& path, const CorpusHea
   if (!tables.fps.empty())
     write_vector_dataset(f, "fps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, tables.fps.data(),
                          tables.fps.size(), path);
-  write_string_attribute(f, "skeleton", header.skeleton, path);
-  write_double_attribute(f, "fps", header.fps, path);
-  write_string_attribute(f, "up_axis", header.up_axis, path);
-  write_string_attribute(f, "units", header.units, path);
+  write_root_attributes(f, header, path);
   check_h5(H5Fclose(file.release()), path, "cannot finish writing the file");
 }
 
 }  // namespace
 
 struct CorpusWriter::Impl {
-  Impl(const std::string& path, const CorpusHeader& header, bool force, const CorpusLayout& layout)
-      : path(path), header(header), layout(layout), output(path, force) {}
+  Impl(const std::string& path, const CorpusHeader& header, bool force, const CorpusLayout& layout,
+       bool resumable)
+      : path(path), header(header), layout(layout), output(path, force, resumable), resumable(resumable) {
+    buffer.reserve(static_cast<size_t>(layout.chunk_frames) * frame_floats());
+  }
 
   std::string path;
   CorpusHeader header;
@@ -106,12 +154,17 @@ struct CorpusWriter::Impl {
   std::vector<double> fps;
   StringDatasets added;
   bool any_text = false, any_fps = false, committed = false;
+  bool resumable;
+  std::map<std::string, hsize_t> on_disk;  // resumable: the values each dataset holds in the file
 
   size_t frame_floats() const { return static_cast<size_t>(header.num_joints) * 3; }
   int64_t buffered() const { return static_cast<int64_t>(buffer.size() / frame_floats()); }
   void check_sequence(const std::string& name, std::span<const float> joints, double rate) const;
   void buffer_frames(std::span<const float> joints);
   void flush();
+  void grow(const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t count);
+  void grow(const std::string& name, std::span<const std::string> values);
+  void write_tables();
 };
 
 void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const float> values,
@@ -134,6 +187,10 @@ void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const
 }
 
 void CorpusWriter::Impl::buffer_frames(std::span<const float> values) {
+  if (resumable) {
+    buffer.insert(buffer.end(), values.begin(), values.end());
+    return;
+  }
   const size_t capacity = static_cast<size_t>(layout.chunk_frames) * frame_floats();
   for (size_t done = 0; done < values.size();) {
     const size_t take = std::min(values.size() - done, capacity - buffer.size());
@@ -167,17 +224,117 @@ void CorpusWriter::Impl::flush() {
   buffer.clear();
 }
 
+void CorpusWriter::Impl::grow(const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
+                              hsize_t count) {
+  hsize_t& stored = on_disk[name];
+  grow_vector_dataset(file.get(), name, file_type, mem_type, data, stored, count, path);
+  stored = count;
+}
+
+void CorpusWriter::Impl::grow(const std::string& name, std::span<const std::string> values) {
+  hsize_t& stored = on_disk[name];
+  if (values.size() < stored)
+    throw Error(path + ": dataset '/" + name + "' of a resumable corpus shrank from " + std::to_string(stored) +
+                " to " + std::to_string(values.size()) + " values");
+  create_groups_of(file.get(), name, path);
+  grow_string_dataset(file.get(), name, values, stored, path);
+  stored = values.size();
+}
+
+// A resumable file's tables as they stand, each written from where the
+// file's copy ends.
+void CorpusWriter::Impl::write_tables() {
+  grow("offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size());
+  grow("names", names);
+  if (any_text) grow("texts", texts);
+  if (any_fps) grow("fps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, fps.data(), fps.size());
+  for (const auto& [name, values] : added) grow(name, values);
+}
+
+CorpusWriter::CorpusWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
 CorpusWriter::CorpusWriter(const std::string& path, const CorpusHeader& header, bool force,
                            const CorpusLayout& layout) {
   check_header(path, header);
-  if (layout.chunk_frames < 1)
-    throw Error(path + ": chunks of " + std::to_string(layout.chunk_frames) +
-                " frames (at least 1 needed)");
-  impl_ = std::make_unique<Impl>(path, header, force, layout);
-  impl_->buffer.reserve(static_cast<size_t>(layout.chunk_frames) * impl_->frame_floats());
+  check_layout(path, layout);
+  impl_ = std::make_unique<Impl>(path, header, force, layout, false);
   Hdf5Lock lock;
   impl_->file = create_hdf5_file(impl_->output.temp_path(), path);
   impl_->joints = create_joints(impl_->file.get(), layout, header.num_joints, path);
+}
+
+CorpusWriter CorpusWriter::create_resumable(const std::string& path, const CorpusHeader& header, bool force,
+                                            std::vector<std::string> fingerprint, const CorpusLayout& layout) {
+  check_header(path, header);
+  check_layout(path, layout);
+  if (layout.total_frames >= 0) throw Error(path + ": a resumable corpus grows, it has no size up front");
+  auto impl = std::make_unique<Impl>(path, header, force, layout, true);
+  const std::string& partial = impl->output.temp_path();
+  std::error_code ec;
+  if (std::filesystem::exists(partial, ec)) {
+    if (!force) throw OutputError(partial + ": partial file exists (use --resume to continue it, --force to replace it)");
+    std::filesystem::remove(partial, ec);
+  }
+  Hdf5Lock lock;
+  impl->file = create_hdf5_file(partial, path);
+  impl->joints = create_joints(impl->file.get(), layout, header.num_joints, path);
+  write_root_attributes(impl->file.get(), header, path);
+  create_groups_of(impl->file.get(), kResumeFingerprint, path);
+  write_string_dataset(impl->file.get(), kResumeFingerprint, fingerprint, path);
+  CorpusWriter writer(std::move(impl));
+  writer.checkpoint(0);
+  return writer;
+}
+
+CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force) {
+  const std::string partial = partial_path(path);
+  Hdf5Lock lock;
+  open_hdf5_file(partial);  // its errors say why the file cannot be opened at all
+  H5Handle file = checked_h5(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), partial,
+                             "cannot open the partial file for writing", ErrorCategory::input);
+  const hid_t f = file.get();
+  CorpusHeader header;
+  header.skeleton = read_string_attribute(f, "skeleton", partial);
+  header.fps = read_number_attribute(f, "fps", partial);
+  header.up_axis = read_string_attribute(f, "up_axis", partial);
+  header.units = read_string_attribute(f, "units", partial);
+  H5Handle joints = checked_h5(H5Dopen2(f, "joints", H5P_DEFAULT), partial, "cannot open dataset '/joints'",
+                               ErrorCategory::input);
+  const std::vector<hsize_t> shape = dataset_shape(joints.get());
+  if (shape.size() != 3) throw InputError(partial + ": dataset '/joints' is not [frames, joints, 3]");
+  header.num_joints = static_cast<int>(shape[1]);
+  check_header(partial, header);
+  CorpusLayout layout;
+  const H5Handle dcpl(H5Dget_create_plist(joints.get()));
+  hsize_t chunk[3];
+  if (H5Pget_chunk(dcpl.get(), 3, chunk) != 3) throw InputError(partial + ": dataset '/joints' is not chunked");
+  layout.chunk_frames = static_cast<int64_t>(chunk[0]);
+
+  auto impl = std::make_unique<Impl>(path, header, force, layout, true);
+  Impl& w = *impl;
+  w.offsets = read_int64_dataset(f, "offsets", partial);
+  w.names = read_string_dataset(f, "names", partial);
+  const size_t n = w.names.size();
+  if (w.offsets.size() != n + 1) throw InputError(partial + ": /offsets does not have one entry more than /names");
+  w.any_text = has_link(f, "texts");
+  w.texts = w.any_text ? read_string_dataset(f, "texts", partial) : std::vector<std::string>(n);
+  w.any_fps = has_link(f, "fps");
+  w.fps = w.any_fps ? read_float64_dataset(f, "fps", partial) : std::vector<double>(n, header.fps);
+  w.on_disk = {{"offsets", n + 1}, {"names", n}};
+  if (w.any_text) w.on_disk["texts"] = n;
+  if (w.any_fps) w.on_disk["fps"] = n;
+  for (const std::string& name : added_dataset_names(f)) {
+    w.added.emplace_back(name, read_string_dataset(f, name, partial));
+    w.on_disk[name] = w.added.back().second.size();
+  }
+  // Checkpoints are the only writes, so /joints ends where the sequences do;
+  // cut to them all the same, so that no stray frame joins the corpus.
+  w.written = w.offsets.back();
+  const hsize_t dims[3] = {static_cast<hsize_t>(w.written), shape[1], 3};
+  check_h5(H5Dset_extent(joints.get(), dims), partial, "cannot resize dataset '/joints'");
+  w.file = std::move(file);
+  w.joints = std::move(joints);
+  return CorpusWriter(std::move(impl));
 }
 
 CorpusWriter::~CorpusWriter() = default;
@@ -202,13 +359,39 @@ void CorpusWriter::append(const std::string& name, std::span<const float> joints
 
 void CorpusWriter::add_string_dataset(const std::string& name, std::vector<std::string> values) {
   Impl& w = *impl_;
+  if (std::any_of(w.added.begin(), w.added.end(), [&](const auto& a) { return a.first == name; }))
+    throw Error(w.path + ": cannot add dataset '/" + name + "' (added twice)");
+  set_string_dataset(name, std::move(values));
+}
+
+void CorpusWriter::set_string_dataset(const std::string& name, std::vector<std::string> values) {
+  Impl& w = *impl_;
   if (w.committed) throw Error(w.path + ": dataset added after commit");
   const std::string top = name.substr(0, name.find('/'));
-  const bool taken = top == "joints" || top == "offsets" || top == "names" || top == "texts" || top == "fps";
-  const bool twice = std::any_of(w.added.begin(), w.added.end(), [&](const auto& a) { return a.first == name; });
-  if (name.empty() || name.front() == '/' || name.back() == '/' || taken || twice)
-    throw Error(w.path + ": cannot add dataset '/" + name + "' (empty, taken by the corpus or added twice)");
-  w.added.emplace_back(name, std::move(values));
+  if (name.empty() || name.front() == '/' || name.back() == '/' || is_corpus_dataset(top) || top == kResumeGroup)
+    throw Error(w.path + ": cannot add dataset '/" + name + "' (empty or taken by the corpus)");
+  const auto it = std::find_if(w.added.begin(), w.added.end(), [&](const auto& a) { return a.first == name; });
+  if (it == w.added.end())
+    w.added.emplace_back(name, std::move(values));
+  else
+    it->second = std::move(values);
+}
+
+std::vector<std::string> CorpusWriter::string_dataset(const std::string& name) const {
+  const auto it = std::find_if(impl_->added.begin(), impl_->added.end(), [&](const auto& a) { return a.first == name; });
+  return it == impl_->added.end() ? std::vector<std::string>{} : it->second;
+}
+
+void CorpusWriter::checkpoint(int64_t done) {
+  Impl& w = *impl_;
+  if (!w.resumable) throw Error(w.path + ": checkpoint of a writer that is not resumable");
+  if (w.committed) throw Error(w.path + ": checkpoint after commit");
+  Hdf5Lock lock;
+  w.flush();
+  w.write_tables();
+  grow_vector_dataset(w.file.get(), kResumeDone, H5T_STD_I64LE, H5T_NATIVE_INT64, &done, 0, 1, w.path);
+  check_h5(H5Fflush(w.file.get(), H5F_SCOPE_LOCAL), w.path, "cannot flush the partial file");
+  sync_to_disk(w.output.temp_path(), w.path);
 }
 
 void CorpusWriter::commit() {
@@ -221,19 +404,44 @@ void CorpusWriter::commit() {
   {
     Hdf5Lock lock;
     w.joints.reset();
-    finish_corpus_file(w.file, w.path, w.header,
-                       {w.offsets, w.names, w.any_text ? w.texts : std::span<const std::string>(),
-                        w.any_fps ? w.fps : std::span<const double>()},
-                       w.added);
+    if (w.resumable) {
+      w.write_tables();
+      check_h5(H5Ldelete(w.file.get(), kResumeGroup, H5P_DEFAULT), w.path, "cannot remove the resume record");
+      check_h5(H5Fclose(w.file.release()), w.path, "cannot finish writing the file");
+    } else {
+      finish_corpus_file(w.file, w.path, w.header,
+                         {w.offsets, w.names, w.any_text ? w.texts : std::span<const std::string>(),
+                          w.any_fps ? w.fps : std::span<const double>()},
+                         w.added);
+    }
   }
   w.output.commit();
   w.committed = true;
 }
 
+const CorpusHeader& CorpusWriter::header() const { return impl_->header; }
+std::span<const std::string> CorpusWriter::names() const { return impl_->names; }
+std::span<const std::string> CorpusWriter::texts() const { return impl_->texts; }
 int64_t CorpusWriter::sequences() const { return static_cast<int64_t>(impl_->names.size()); }
 int64_t CorpusWriter::frames() const { return impl_->offsets.back(); }
 int64_t CorpusWriter::buffered_frames() const { return impl_->buffered(); }
 int64_t CorpusWriter::chunk_frames() const { return impl_->layout.chunk_frames; }
+
+std::optional<ResumeRecord> read_resume_record(const std::string& path) {
+  const std::string partial = partial_path(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(partial, ec)) return std::nullopt;
+  Hdf5Lock lock;
+  const H5Handle file = open_hdf5_file(partial);
+  if (!has_link(file.get(), kResumeFingerprint) || !has_link(file.get(), kResumeDone))
+    throw InputError(partial + ": not a partial corpus (no resume record)");
+  ResumeRecord record;
+  record.fingerprint = read_string_dataset(file.get(), kResumeFingerprint, partial);
+  const std::vector<int64_t> done = read_int64_dataset(file.get(), kResumeDone, partial);
+  if (done.size() != 1) throw InputError(partial + ": /resume/done is not one count");
+  record.done = done[0];
+  return record;
+}
 
 // --- The whole-corpus writer of corpus_file.h ---
 

@@ -33,10 +33,31 @@ struct CorpusLayout {
   int64_t total_frames = -1;
 };
 
+// What a resumable corpus file (PATH.partial) records besides the corpus:
+// the lines that define its content (sources, options) and how many source
+// items of the caller's walk are in it.
+struct ResumeRecord {
+  std::vector<std::string> fingerprint;
+  int64_t done = 0;
+};
+
+// The record of PATH's partial file (see AtomicOutput's partial_path), read
+// without changing the file; nullopt when there is none. InputError when it
+// is not a readable resumable corpus.
+std::optional<ResumeRecord> read_resume_record(const std::string& path);
+
 // Writes one corpus file atomically (see AtomicOutput): the file appears
 // whole on commit(), and a writer destroyed without commit() leaves nothing.
 // Memory: at most chunk_frames frames of joints, plus the names, texts,
 // rates, offsets and added string datasets (small, written on commit).
+//
+// A resumable writer (create_resumable, reopen_resumable) writes PATH.partial
+// instead, which each checkpoint() leaves a valid corpus (with the added
+// datasets so far and a resume record in the group /resume) synced to disk,
+// and which stays when the writer is destroyed without commit(). It touches
+// the file only in checkpoint() and commit(), since an HDF5 file interrupted
+// between its writes may be unreadable: its frames wait in memory until the
+// next checkpoint. commit() removes /resume and renames the file into place.
 class CorpusWriter {
  public:
   // Checks the header as CorpusReader::open would (InputError) and that the
@@ -45,6 +66,13 @@ class CorpusWriter {
   CorpusWriter(const std::string& path, const CorpusHeader& header, bool force,
                const CorpusLayout& layout = {});
   ~CorpusWriter();
+  // A resumable writer starting PATH.partial (replacing one only if
+  // `force`), with `fingerprint` as its record's lines and 0 items done.
+  static CorpusWriter create_resumable(const std::string& path, const CorpusHeader& header, bool force,
+                                       std::vector<std::string> fingerprint, const CorpusLayout& layout = {});
+  // A resumable writer continuing PATH.partial as its last checkpoint left
+  // it: the header, sequences, frames and added datasets it holds.
+  static CorpusWriter reopen_resumable(const std::string& path, bool force);
   CorpusWriter(CorpusWriter&&) noexcept;
   CorpusWriter& operator=(CorpusWriter&&) noexcept;
 
@@ -65,19 +93,36 @@ class CorpusWriter {
   // relative to the root whose groups are created as needed; it may not be
   // one of the corpus's own datasets (kpe::Error).
   void add_string_dataset(const std::string& name, std::vector<std::string> values);
+  // Adds the dataset, or gives an added one new values. The dataset of a
+  // resumable writer may only grow (its earlier values kept): checkpoints
+  // write the values added since the last one.
+  void set_string_dataset(const std::string& name, std::vector<std::string> values);
+  // The values of an added dataset (those a reopened file holds included);
+  // empty when there is none.
+  std::vector<std::string> string_dataset(const std::string& name) const;
+
+  // Resumable writers: writes the buffered frames, the per-sequence and added
+  // datasets and `done` (the caller's items in the file), then syncs the file
+  // to disk.
+  void checkpoint(int64_t done);
 
   // Writes the buffered frames, /offsets, /names, /texts and /fps if any
   // sequence had them, and the root attributes, closes the file and renames
   // it into place.
   void commit();
 
+  const CorpusHeader& header() const;
+  std::span<const std::string> names() const;
+  std::span<const std::string> texts() const;  // "" for a sequence without one
   int64_t sequences() const;
   int64_t frames() const;           // appended so far
-  int64_t buffered_frames() const;  // appended but not yet written; <= chunk_frames()
+  // Appended but not yet written; <= chunk_frames() unless resumable.
+  int64_t buffered_frames() const;
   int64_t chunk_frames() const;
 
  private:
   struct Impl;
+  explicit CorpusWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

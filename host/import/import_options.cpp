@@ -15,6 +15,19 @@ ImportFormat import_format_from_id(const std::string& id) {
   throw Error("unknown import format '" + id + "' (expected auto, bvh, humanml3d, humanml3d-vecs, amass, mdm or npy)");
 }
 
+const char* import_format_id(ImportFormat format) {
+  switch (format) {
+    case ImportFormat::automatic: return "auto";
+    case ImportFormat::bvh: return "bvh";
+    case ImportFormat::humanml3d: return "humanml3d";
+    case ImportFormat::humanml3d_vecs: return "humanml3d-vecs";
+    case ImportFormat::amass: return "amass";
+    case ImportFormat::mdm: return "mdm";
+    case ImportFormat::npy: return "npy";
+  }
+  return "auto";
+}
+
 SourceFormat with_overrides(SourceFormat from_file, const ImportOptions& options) {
   if (options.fps) from_file.fps = *options.fps;
   if (options.up_axis) from_file.up = *options.up_axis;

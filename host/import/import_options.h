@@ -13,6 +13,7 @@ enum class ImportFormat { automatic, bvh, humanml3d, humanml3d_vecs, amass, mdm,
 
 // "auto", "bvh", "humanml3d", "humanml3d-vecs", "amass", "mdm", "npy"; throws kpe::Error.
 ImportFormat import_format_from_id(const std::string& id);
+const char* import_format_id(ImportFormat format);  // the inverse
 
 struct ImportOptions {
   ImportFormat format = ImportFormat::automatic;

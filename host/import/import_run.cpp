@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <optional>
 #include <string_view>
 #include <unordered_set>
@@ -11,6 +12,7 @@
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_writer.h"
 #include "host/import/captions.h"
+#include "host/import/import_fingerprint.h"
 #include "host/import/source_readers.h"
 #include "host/pipeline/progress.h"
 
@@ -27,9 +29,33 @@ struct FileResult {
 // bounding the motions held before they are appended.
 constexpr int64_t kFilesPerThread = 4;
 
+// A resumable import checkpoints at least this often, so that an
+// interruption loses little; the checkpoint writes only what is new.
+constexpr double kCheckpointSeconds = 5.0;
+
 class CorpusAppender {
  public:
-  CorpusAppender(const ImportRequest& request, ImportSummary& summary) : request_(request), summary_(summary) {}
+  // `fingerprint`: that of a resumable import, empty otherwise.
+  CorpusAppender(const ImportRequest& request, ImportSummary& summary, std::vector<std::string> fingerprint)
+      : request_(request), summary_(summary), fingerprint_(std::move(fingerprint)) {}
+
+  // Continues the partial file as its last checkpoint left it: the corpus
+  // and what the import recorded beside it.
+  void resume() {
+    writer_.emplace(CorpusWriter::reopen_resumable(request_.output, request_.force));
+    header_ = writer_->header();
+    names_.insert(writer_->names().begin(), writer_->names().end());
+    summary_.sequences = writer_->sequences();
+    summary_.frames = writer_->frames();
+    const std::vector<std::string> names = writer_->string_dataset(kImportErrorNames);
+    const std::vector<std::string> reasons = writer_->string_dataset(kImportErrorReasons);
+    for (size_t i = 0; i < names.size() && i < reasons.size(); ++i) summary_.failures.push_back({names[i], reasons[i]});
+    summary_.notes = writer_->string_dataset(kImportNotes);
+    texts_all_ = writer_->string_dataset(kTextsAll);
+    any_second_caption_ = !texts_all_.empty();
+    // Without /texts_all every sequence had at most one caption: its text.
+    if (!any_second_caption_) texts_all_.assign(writer_->texts().begin(), writer_->texts().end());
+  }
 
   // Appends `motion`, or records why it cannot be part of the corpus.
   void add(const SourceFile& file, ImportedMotion& motion) {
@@ -77,34 +103,54 @@ class CorpusAppender {
     summary_.failures.push_back({name, reason});
   }
 
+  // Resumable imports: the corpus so far, with `done` files of the walk.
+  // Before the first motion there is no file yet: those files are read again.
+  void checkpoint(int64_t done) {
+    if (!writer_) return;
+    store_records();
+    writer_->checkpoint(done);
+  }
+
+  int64_t buffered_frames() const { return writer_ ? writer_->buffered_frames() : 0; }
+  int64_t chunk_frames() const { return writer_ ? writer_->chunk_frames() : 1; }
+
   void commit() {
     if (summary_.sequences == 0)
       throw InputError(request_.output + ": no motion could be imported (" +
                        std::to_string(summary_.failures.size()) + " of " + std::to_string(summary_.files) +
                        " files failed" +
                        (summary_.failures.empty() ? "" : ", the first: " + summary_.failures.front().reason) + ")");
-    if (!summary_.failures.empty()) {
-      std::vector<std::string> names, reasons;
-      for (const ImportFailure& f : summary_.failures) names.push_back(f.name), reasons.push_back(f.reason);
-      writer_->add_string_dataset(kImportErrorNames, std::move(names));
-      writer_->add_string_dataset(kImportErrorReasons, std::move(reasons));
-    }
-    if (!summary_.notes.empty()) writer_->add_string_dataset(kImportNotes, summary_.notes);
-    if (any_second_caption_) writer_->add_string_dataset(kTextsAll, std::move(texts_all_));
+    store_records();
     writer_->commit();
     summary_.skeleton = header_.skeleton;
   }
 
  private:
+  // The import's own datasets as they stand (each only grows).
+  void store_records() {
+    if (!summary_.failures.empty()) {
+      std::vector<std::string> names, reasons;
+      for (const ImportFailure& f : summary_.failures) names.push_back(f.name), reasons.push_back(f.reason);
+      writer_->set_string_dataset(kImportErrorNames, std::move(names));
+      writer_->set_string_dataset(kImportErrorReasons, std::move(reasons));
+    }
+    if (!summary_.notes.empty()) writer_->set_string_dataset(kImportNotes, summary_.notes);
+    if (any_second_caption_) writer_->set_string_dataset(kTextsAll, texts_all_);
+  }
+
   void open(const ImportedMotion& first) {
     header_.skeleton = first.skeleton;
     header_.num_joints = first.num_joints;
     header_.fps = first.fps;
-    writer_.emplace(request_.output, header_, request_.force);
+    if (request_.resume)
+      writer_.emplace(CorpusWriter::create_resumable(request_.output, header_, request_.force, fingerprint_));
+    else
+      writer_.emplace(request_.output, header_, request_.force);
   }
 
   const ImportRequest& request_;
   ImportSummary& summary_;
+  std::vector<std::string> fingerprint_;
   CorpusHeader header_;  // metres and z up: readers convert
   std::optional<CorpusWriter> writer_;
   std::unordered_set<std::string> names_;
@@ -125,13 +171,34 @@ ImportSummary run_import(const ImportRequest& request) {
       list_source_files(request.sources, source_extensions(request.options.format));
   if (files.empty()) throw InputError("import: no motion files in the given sources");
 
-  ThreadPool pool(request.threads);
   ImportSummary summary;
   summary.files = static_cast<int64_t>(files.size());
-  CorpusAppender corpus(request, summary);
+  const std::string partial = partial_path(request.output);
+  std::vector<std::string> fingerprint;
+  std::optional<ResumeRecord> record;
+  if (request.resume) {
+    fingerprint = import_fingerprint(request, files);
+    record = read_resume_record(request.output);
+    if (record) check_same_import(partial, record->fingerprint, fingerprint);
+  } else if (std::error_code ec; std::filesystem::exists(partial, ec)) {
+    if (request.force)
+      std::filesystem::remove(partial, ec);
+    else
+      summary.partial_left = partial + ": partial file of an interrupted import left as it is (--resume continues it, --force removes it)";
+  }
+
+  ThreadPool pool(request.threads);
+  CorpusAppender corpus(request, summary, std::move(fingerprint));
+  if (record) {
+    corpus.resume();
+    summary.resumed_files = std::min(record->done, summary.files);
+  }
   Progress progress("import", summary.files, request.quiet);
+  progress.advance(summary.resumed_files);
   const int64_t window = kFilesPerThread * pool.threads();
-  for (int64_t first = 0; first < summary.files; first += window) {
+  int64_t last_checkpoint = summary.resumed_files;
+  auto checkpoint_time = std::chrono::steady_clock::now();
+  for (int64_t first = summary.resumed_files; first < summary.files; first += window) {
     const int64_t count = std::min(window, summary.files - first);
     std::vector<FileResult> results(count);
     pool.parallel_for(count, 1, [&](int64_t begin, int64_t end) {
@@ -154,6 +221,16 @@ ImportSummary run_import(const ImportRequest& request) {
         for (ImportedMotion& m : results[i].motions) corpus.add(file, m);
     }
     progress.advance(count);
+    const int64_t done = first + count;
+    const auto now = std::chrono::steady_clock::now();
+    if (request.resume && (done - last_checkpoint >= request.checkpoint_files ||
+                           corpus.buffered_frames() >= corpus.chunk_frames() ||
+                           std::chrono::duration<double>(now - checkpoint_time).count() >= kCheckpointSeconds)) {
+      corpus.checkpoint(done);
+      last_checkpoint = done;
+      checkpoint_time = now;
+    }
+    if (request.after_files) request.after_files(done);
   }
   corpus.commit();
   progress.finish();

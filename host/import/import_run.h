@@ -3,9 +3,18 @@
 // thread pool, a window at a time, and appended in the walk's order; a bad
 // file is listed (and stored in /import_errors) and the import goes on,
 // unless `strict`.
+//
+// A resumable import (`resume`) writes OUTPUT.partial, a valid corpus at
+// every checkpoint (every `checkpoint_files` files, or every few seconds)
+// with a record of the files done and of what defines the import (see
+// import_fingerprint.h); run again with the same sources and options, it
+// continues from the last checkpoint and gives the corpus one uninterrupted
+// run would have written.
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +38,12 @@ struct ImportRequest {
   ImportOptions options;
   std::string texts;  // --texts DIR|FILE; empty: a .txt beside each motion
   bool strict = false;
-  bool force = false;
+  bool force = false;    // replace OUTPUT; without `resume` also remove OUTPUT.partial
+  bool resume = false;   // continue OUTPUT.partial, or start one
+  int64_t checkpoint_files = 256;  // files between checkpoints (at most; also every few seconds)
+  // Called after each window of files read, with the files of the walk done
+  // so far; tests end the process there to interrupt an import.
+  std::function<void(int64_t files_done)> after_files;
   bool quiet = false;
   int threads = 0;  // 0: all cores
 };
@@ -45,6 +59,9 @@ struct ImportSummary {
   std::vector<ImportFailure> failures;
   std::vector<std::string> notes;  // unit guesses and other decisions, each once
   double seconds = 0;
+  int64_t resumed_files = 0;  // files a resumed import found already done
+  // Without `resume`: a partial file of an interrupted import that was left as it is.
+  std::optional<std::string> partial_left;
 };
 
 ImportSummary run_import(const ImportRequest& request);

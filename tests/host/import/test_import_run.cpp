@@ -1,9 +1,13 @@
 // `kpe import` end to end on files the tests write: every format into a
 // corpus whose joints are checked against positions worked out by hand (in
 // metres, z up), names and order of the walk, captions, per-sequence rates,
-// bad files listed and stored while the rest imports, --strict; and the real
-// recordings of ../shared/motion-samples.
+// bad files listed and stored while the rest imports, --strict; resumable
+// imports killed part way and continued; and the real recordings of
+// ../shared/motion-samples.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -13,7 +17,9 @@
 
 #include "engine/base/error.h"
 #include "engine/io/npy.h"
+#include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/h5.h"
 #include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
@@ -472,6 +478,147 @@ TEST(ImportRun, NothingImportedAndExistingOutputsLeaveNoFile) {
   forced.force = true;
   run_import(forced);
   EXPECT_EQ(read_written(dir.file("c.h5")).names, std::vector<std::string>{"bad"});
+}
+
+// --- Resumable imports ---
+
+// 40 kp17 arrays of 3 to 9 frames; every seventh has a NaN (a bad file), m005
+// has one caption and m021 two, so /texts and /texts_all first appear in the
+// middle of the walk.
+struct ResumeSources {
+  static constexpr int kFiles = 40;
+  TempDir dir;
+  ResumeSources() {
+    for (int i = 0; i < kFiles; ++i) write_source(i, 3 + i % 7);
+    write_file(dir.path() / "src" / "m005.txt", "a person waves\n");
+    write_file(dir.path() / "src" / "m021.txt", "a person runs\nsomeone jogs\n");
+  }
+  void write_source(int i, int64_t frames) {
+    std::vector<float> v = ramp(frames, 17, static_cast<float>(i));
+    if (i % 7 == 6) v[5] = std::nanf("");
+    char name[16];
+    std::snprintf(name, sizeof name, "m%03d.npy", i);
+    write_file(dir.path() / "src" / name, npy_bytes<float>({frames, 17, 3}, v));
+  }
+  ImportRequest request(const std::string& output) const {
+    ImportRequest r = request_for({dir.file("src")}, dir.file(output));
+    r.resume = true;
+    r.checkpoint_files = 16;  // windows of 8 files (2 threads): a checkpoint every other window
+    return r;
+  }
+};
+
+void expect_same_corpus(const Written& got, const Written& want) {
+  EXPECT_EQ(got.names, want.names);
+  EXPECT_EQ(got.texts, want.texts);
+  EXPECT_EQ(got.fps, want.fps);
+  EXPECT_EQ(got.offsets, want.offsets);
+  EXPECT_EQ(got.skeleton, want.skeleton);
+  EXPECT_EQ(got.joints, want.joints);
+  EXPECT_EQ(got.error_names, want.error_names);
+  EXPECT_EQ(got.error_reasons, want.error_reasons);
+  EXPECT_EQ(got.notes, want.notes);
+  EXPECT_EQ(got.texts_all, want.texts_all);
+}
+
+// Runs `request` in a child process that SIGKILLs itself once `kill_at`
+// files of the walk are read: no destructor, flush or cleanup runs.
+void import_killed_after(ImportRequest request, int64_t kill_at) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    request.after_files = [kill_at](int64_t done) {
+      if (done >= kill_at) raise(SIGKILL);
+    };
+    try {
+      run_import(request);
+    } catch (...) {
+    }
+    _exit(3);  // finished without being killed
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "child status " << status;
+}
+
+TEST(ImportResume, KilledImportsResumeToTheUninterruptedCorpus) {
+  ResumeSources src;
+  ImportRequest plain = request_for({src.dir.file("src")}, src.dir.file("whole.h5"));
+  run_import(plain);
+  const Written whole = read_written(src.dir.file("whole.h5"));
+  ASSERT_EQ(whole.texts_all.size(), whole.names.size());  // m021's two captions
+  ASSERT_EQ(whole.error_names.size(), 5u);
+
+  // Killed after the first window (before any checkpoint past the file's
+  // creation), after a window following a checkpoint (its files lost), and
+  // after the last window, before the commit.
+  const std::vector<std::pair<int64_t, int64_t>> kill_at_and_done = {{8, 0}, {24, 16}, {40, 32}};
+  for (const auto& [kill_at, done] : kill_at_and_done) {
+    SCOPED_TRACE("killed after " + std::to_string(kill_at) + " files");
+    const std::string out = "resumed" + std::to_string(kill_at) + ".h5";
+    import_killed_after(src.request(out), kill_at);
+    const std::string partial = partial_path(src.dir.file(out));
+    ASSERT_TRUE(fs::exists(partial));
+    EXPECT_FALSE(fs::exists(src.dir.file(out)));
+    const std::optional<ResumeRecord> record = read_resume_record(src.dir.file(out));
+    ASSERT_TRUE(record);
+    EXPECT_EQ(record->done, done);
+    if (done > 0) {
+      // A readable corpus holding the good files among the first `done`.
+      const CorpusReader reader = CorpusReader::open(partial);
+      std::vector<std::string> want;
+      for (const std::string& name : whole.names)
+        if (std::stoi(name.substr(1)) < done) want.push_back(name);
+      EXPECT_EQ(reader.names(), want);
+    }
+    const ImportSummary s = run_import(src.request(out));
+    EXPECT_EQ(s.resumed_files, done);
+    EXPECT_EQ(s.sequences, static_cast<int64_t>(whole.names.size()));
+    EXPECT_EQ(s.failures.size(), whole.error_names.size());
+    EXPECT_FALSE(fs::exists(partial));
+    expect_same_corpus(read_written(src.dir.file(out)), whole);
+  }
+}
+
+TEST(ImportResume, AnotherImportIsRefusedAndItsPartialFileKept) {
+  ResumeSources src;
+  import_killed_after(src.request("c.h5"), 24);
+  const std::string partial = partial_path(src.dir.file("c.h5"));
+  const std::string before = kpe_test::read_file_bytes(partial);
+  src.write_source(3, 4);  // one more frame: another file
+  kpe_test::expect_mentions(kpe_test::error_of([&] { run_import(src.request("c.h5")); }),
+                            {"c.h5.partial", "another import", "source 'm003'"});
+  src.write_source(3, 3 + 3 % 7);
+  ImportRequest other_rate = src.request("c.h5");
+  other_rate.options.fps = 25.0;
+  kpe_test::expect_mentions(kpe_test::error_of([&] { run_import(other_rate); }),
+                            {"c.h5.partial", "another import", "fps from the files", "fps 25"});
+  EXPECT_EQ(kpe_test::read_file_bytes(partial), before);
+  EXPECT_FALSE(fs::exists(src.dir.file("c.h5")));
+}
+
+TEST(ImportResume, NothingToResumeStartsAndCommitsAPartialFile) {
+  ResumeSources src;
+  run_import(request_for({src.dir.file("src")}, src.dir.file("whole.h5")));
+  const ImportSummary s = run_import(src.request("c.h5"));
+  EXPECT_EQ(s.resumed_files, 0);
+  EXPECT_FALSE(fs::exists(partial_path(src.dir.file("c.h5"))));
+  expect_same_corpus(read_written(src.dir.file("c.h5")), read_written(src.dir.file("whole.h5")));
+}
+
+TEST(ImportResume, WithoutResumeAPartialFileIsLeftOrForcedAway) {
+  ResumeSources src;
+  import_killed_after(src.request("c.h5"), 24);
+  const std::string partial = partial_path(src.dir.file("c.h5"));
+  const std::string before = kpe_test::read_file_bytes(partial);
+  const ImportSummary s = run_import(request_for({src.dir.file("src")}, src.dir.file("c.h5")));
+  ASSERT_TRUE(s.partial_left);
+  kpe_test::expect_mentions(*s.partial_left, {"c.h5.partial", "--resume", "--force"});
+  EXPECT_EQ(kpe_test::read_file_bytes(partial), before);
+  ImportRequest forced = request_for({src.dir.file("src")}, src.dir.file("c.h5"));
+  forced.force = true;
+  EXPECT_FALSE(run_import(forced).partial_left);
+  EXPECT_FALSE(fs::exists(partial));
 }
 
 TEST(ImportRecordings, AllBvhSamplesInOneCorpusAtTheirOwnRates) {
