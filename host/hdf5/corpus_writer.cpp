@@ -17,9 +17,13 @@
 namespace kpe {
 namespace {
 
+// The resume record: the fingerprint, written once; the datasets the
+// writer grows, in the order they first appeared; and the counts of the last
+// checkpoint: the caller's items done, then the values of each dataset.
 constexpr const char* kResumeGroup = "resume";
 constexpr const char* kResumeFingerprint = "resume/fingerprint";
-constexpr const char* kResumeDone = "resume/done";
+constexpr const char* kResumeDatasets = "resume/datasets";
+constexpr const char* kResumeCounts = "resume/counts";
 
 bool is_corpus_dataset(const std::string& top) {
   return top == "joints" || top == "offsets" || top == "names" || top == "texts" || top == "fps";
@@ -155,7 +159,12 @@ struct CorpusWriter::Impl {
   StringDatasets added;
   bool any_text = false, any_fps = false, committed = false;
   bool resumable;
-  std::map<std::string, hsize_t> on_disk;  // resumable: the values each dataset holds in the file
+  // Resumable: the values each grown dataset holds in the file, and the
+  // datasets in the order the record lists them (of which `listed` are in
+  // the record's list in the file).
+  std::map<std::string, hsize_t> on_disk;
+  std::vector<std::string> grown;
+  hsize_t listed = 0;
 
   size_t frame_floats() const { return static_cast<size_t>(header.num_joints) * 3; }
   int64_t buffered() const { return static_cast<int64_t>(buffer.size() / frame_floats()); }
@@ -165,6 +174,9 @@ struct CorpusWriter::Impl {
   void grow(const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t count);
   void grow(const std::string& name, std::span<const std::string> values);
   void write_tables();
+  void write_record(int64_t done);
+  void sync();
+  void cut_to_record(const std::string& partial);
 };
 
 void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const float> values,
@@ -226,12 +238,14 @@ void CorpusWriter::Impl::flush() {
 
 void CorpusWriter::Impl::grow(const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
                               hsize_t count) {
+  if (!on_disk.contains(name)) grown.push_back(name);
   hsize_t& stored = on_disk[name];
   grow_vector_dataset(file.get(), name, file_type, mem_type, data, stored, count, path);
   stored = count;
 }
 
 void CorpusWriter::Impl::grow(const std::string& name, std::span<const std::string> values) {
+  if (!on_disk.contains(name)) grown.push_back(name);
   hsize_t& stored = on_disk[name];
   if (values.size() < stored)
     throw Error(path + ": dataset '/" + name + "' of a resumable corpus shrank from " + std::to_string(stored) +
@@ -249,6 +263,20 @@ void CorpusWriter::Impl::write_tables() {
   if (any_text) grow("texts", texts);
   if (any_fps) grow("fps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, fps.data(), fps.size());
   for (const auto& [name, values] : added) grow(name, values);
+}
+
+void CorpusWriter::Impl::write_record(int64_t done) {
+  grow_string_dataset(file.get(), kResumeDatasets, grown, listed, path);
+  listed = grown.size();
+  std::vector<int64_t> counts{done};
+  for (const std::string& name : grown) counts.push_back(static_cast<int64_t>(on_disk.at(name)));
+  grow_vector_dataset(file.get(), kResumeCounts, H5T_STD_I64LE, H5T_NATIVE_INT64, counts.data(), 0,
+                      counts.size(), path);
+}
+
+void CorpusWriter::Impl::sync() {
+  check_h5(H5Fflush(file.get(), H5F_SCOPE_LOCAL), path, "cannot flush the partial file");
+  sync_to_disk(output.temp_path(), path);
 }
 
 CorpusWriter::CorpusWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -271,10 +299,7 @@ CorpusWriter CorpusWriter::create_resumable(const std::string& path, const Corpu
   auto impl = std::make_unique<Impl>(path, header, force, layout, true);
   const std::string& partial = impl->output.temp_path();
   std::error_code ec;
-  if (std::filesystem::exists(partial, ec)) {
-    if (!force) throw OutputError(partial + ": partial file exists (use --resume to continue it, --force to replace it)");
-    std::filesystem::remove(partial, ec);
-  }
+  std::filesystem::remove(partial, ec);
   Hdf5Lock lock;
   impl->file = create_hdf5_file(partial, path);
   impl->joints = create_joints(impl->file.get(), layout, header.num_joints, path);
@@ -284,6 +309,53 @@ CorpusWriter CorpusWriter::create_resumable(const std::string& path, const Corpu
   CorpusWriter writer(std::move(impl));
   writer.checkpoint(0);
   return writer;
+}
+
+namespace {
+
+// The record's list of grown datasets and their counts, as far as both go
+// (a checkpoint interrupted while writing the record may have lengthened
+// the list only).
+std::vector<std::pair<std::string, hsize_t>> recorded_counts(hid_t f, const std::string& partial,
+                                                             int64_t* done) {
+  const std::vector<std::string> names = read_string_dataset(f, kResumeDatasets, partial);
+  const std::vector<int64_t> counts = read_int64_dataset(f, kResumeCounts, partial);
+  if (counts.empty()) throw InputError(partial + ": the resume record has no count of the items done");
+  *done = counts[0];
+  std::vector<std::pair<std::string, hsize_t>> out;
+  for (size_t i = 0; i < names.size() && i + 1 < counts.size(); ++i)
+    out.emplace_back(names[i], static_cast<hsize_t>(counts[i + 1]));
+  return out;
+}
+
+}  // namespace
+
+// A checkpoint writes the datasets, syncs them, then writes the record: an
+// interruption before the record is complete leaves datasets longer than it
+// says (never shorter, as they only grow) or not listed at all. Each is cut
+// back to the record, so the file is what the last whole checkpoint wrote.
+void CorpusWriter::Impl::cut_to_record(const std::string& partial) {
+  const hid_t f = file.get();
+  int64_t done = 0;
+  const auto counts = recorded_counts(f, partial, &done);
+  std::vector<std::string> present = added_dataset_names(f);
+  for (const char* table : {"offsets", "names", "texts", "fps"})
+    if (has_link(f, table)) present.emplace_back(table);
+  for (const std::string& name : present) {
+    const auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == name; });
+    if (it == counts.end()) {
+      check_h5(H5Ldelete(f, name.c_str(), H5P_DEFAULT), partial, "cannot remove the unrecorded dataset '/" + name + "'");
+      continue;
+    }
+    const H5Handle dataset = checked_h5(H5Dopen2(f, name.c_str(), H5P_DEFAULT), partial,
+                                        "cannot open dataset '/" + name + "'", ErrorCategory::input);
+    check_h5(H5Dset_extent(dataset.get(), &it->second), partial, "cannot resize dataset '/" + name + "'");
+  }
+  for (const auto& [name, count] : counts) {
+    grown.push_back(name);
+    on_disk[name] = count;
+  }
+  listed = grown.size();
 }
 
 CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force) {
@@ -312,6 +384,8 @@ CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force)
 
   auto impl = std::make_unique<Impl>(path, header, force, layout, true);
   Impl& w = *impl;
+  w.file = std::move(file);
+  w.cut_to_record(partial);
   w.offsets = read_int64_dataset(f, "offsets", partial);
   w.names = read_string_dataset(f, "names", partial);
   const size_t n = w.names.size();
@@ -320,19 +394,11 @@ CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force)
   w.texts = w.any_text ? read_string_dataset(f, "texts", partial) : std::vector<std::string>(n);
   w.any_fps = has_link(f, "fps");
   w.fps = w.any_fps ? read_float64_dataset(f, "fps", partial) : std::vector<double>(n, header.fps);
-  w.on_disk = {{"offsets", n + 1}, {"names", n}};
-  if (w.any_text) w.on_disk["texts"] = n;
-  if (w.any_fps) w.on_disk["fps"] = n;
-  for (const std::string& name : added_dataset_names(f)) {
-    w.added.emplace_back(name, read_string_dataset(f, name, partial));
-    w.on_disk[name] = w.added.back().second.size();
-  }
-  // Checkpoints are the only writes, so /joints ends where the sequences do;
-  // cut to them all the same, so that no stray frame joins the corpus.
+  for (const std::string& name : added_dataset_names(f)) w.added.emplace_back(name, read_string_dataset(f, name, partial));
+  // After an interrupted checkpoint /joints may run past the recorded sequences.
   w.written = w.offsets.back();
   const hsize_t dims[3] = {static_cast<hsize_t>(w.written), shape[1], 3};
   check_h5(H5Dset_extent(joints.get(), dims), partial, "cannot resize dataset '/joints'");
-  w.file = std::move(file);
   w.joints = std::move(joints);
   return CorpusWriter(std::move(impl));
 }
@@ -389,9 +455,9 @@ void CorpusWriter::checkpoint(int64_t done) {
   Hdf5Lock lock;
   w.flush();
   w.write_tables();
-  grow_vector_dataset(w.file.get(), kResumeDone, H5T_STD_I64LE, H5T_NATIVE_INT64, &done, 0, 1, w.path);
-  check_h5(H5Fflush(w.file.get(), H5F_SCOPE_LOCAL), w.path, "cannot flush the partial file");
-  sync_to_disk(w.output.temp_path(), w.path);
+  w.sync();
+  w.write_record(done);
+  w.sync();
 }
 
 void CorpusWriter::commit() {
@@ -433,13 +499,11 @@ std::optional<ResumeRecord> read_resume_record(const std::string& path) {
   if (!std::filesystem::exists(partial, ec)) return std::nullopt;
   Hdf5Lock lock;
   const H5Handle file = open_hdf5_file(partial);
-  if (!has_link(file.get(), kResumeFingerprint) || !has_link(file.get(), kResumeDone))
-    throw InputError(partial + ": not a partial corpus (no resume record)");
   ResumeRecord record;
+  // Interrupted before its first checkpoint was whole: nothing to keep.
+  if (!has_link(file.get(), kResumeCounts) || !has_link(file.get(), kResumeFingerprint)) return record;
   record.fingerprint = read_string_dataset(file.get(), kResumeFingerprint, partial);
-  const std::vector<int64_t> done = read_int64_dataset(file.get(), kResumeDone, partial);
-  if (done.size() != 1) throw InputError(partial + ": /resume/done is not one count");
-  record.done = done[0];
+  recorded_counts(file.get(), partial, &record.done);
   return record;
 }
 

@@ -42,8 +42,9 @@ struct ResumeRecord {
 };
 
 // The record of PATH's partial file (see AtomicOutput's partial_path), read
-// without changing the file; nullopt when there is none. InputError when it
-// is not a readable resumable corpus.
+// without changing the file; nullopt when there is none, an empty
+// fingerprint and 0 done when it was interrupted before its first whole
+// checkpoint. InputError when it is not a readable HDF5 file.
 std::optional<ResumeRecord> read_resume_record(const std::string& path);
 
 // Writes one corpus file atomically (see AtomicOutput): the file appears
@@ -57,7 +58,10 @@ std::optional<ResumeRecord> read_resume_record(const std::string& path);
 // and which stays when the writer is destroyed without commit(). It touches
 // the file only in checkpoint() and commit(), since an HDF5 file interrupted
 // between its writes may be unreadable: its frames wait in memory until the
-// next checkpoint. commit() removes /resume and renames the file into place.
+// next checkpoint. A checkpoint writes and syncs the data before the record
+// that counts it, and a reopened file is cut back to its record, so an
+// interruption during a checkpoint falls back to the one before. commit()
+// removes /resume and renames the file into place.
 class CorpusWriter {
  public:
   // Checks the header as CorpusReader::open would (InputError) and that the
@@ -66,12 +70,13 @@ class CorpusWriter {
   CorpusWriter(const std::string& path, const CorpusHeader& header, bool force,
                const CorpusLayout& layout = {});
   ~CorpusWriter();
-  // A resumable writer starting PATH.partial (replacing one only if
-  // `force`), with `fingerprint` as its record's lines and 0 items done.
+  // A resumable writer starting PATH.partial, replacing one there (the
+  // caller has found nothing in it to keep), with `fingerprint` as its
+  // record's lines and 0 items done.
   static CorpusWriter create_resumable(const std::string& path, const CorpusHeader& header, bool force,
                                        std::vector<std::string> fingerprint, const CorpusLayout& layout = {});
-  // A resumable writer continuing PATH.partial as its last checkpoint left
-  // it: the header, sequences, frames and added datasets it holds.
+  // A resumable writer continuing PATH.partial as its last whole checkpoint
+  // left it: the header, sequences, frames and added datasets it holds.
   static CorpusWriter reopen_resumable(const std::string& path, bool force);
   CorpusWriter(CorpusWriter&&) noexcept;
   CorpusWriter& operator=(CorpusWriter&&) noexcept;

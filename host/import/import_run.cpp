@@ -179,6 +179,8 @@ ImportSummary run_import(const ImportRequest& request) {
   if (request.resume) {
     fingerprint = import_fingerprint(request, files);
     record = read_resume_record(request.output);
+    // One interrupted before its first checkpoint holds nothing: started again.
+    if (record && record->fingerprint.empty()) record.reset();
     if (record) check_same_import(partial, record->fingerprint, fingerprint);
   } else if (std::error_code ec; std::filesystem::exists(partial, ec)) {
     if (request.force)

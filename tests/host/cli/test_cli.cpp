@@ -2,6 +2,9 @@
 // name the file and the problem, no output left behind on failure, --force,
 // and extract on cpu and vulkan giving the same classes.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -12,10 +15,13 @@
 #include "engine/kp/extract_cpu.h"
 #include "engine/kp/kp_compare.h"
 #include "engine/motion/synthetic_motion.h"
+#include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/kp_file.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/engine_test_support.h"
+#include "tests/support/numpy_python.h"
 #include "tests/support/test_hdf5_support.h"
 #include "tests/support/vulkan_test_support.h"
 
@@ -243,8 +249,8 @@ TEST(Cli, ImportHelpNamesEveryOption) {
   const CliRun help = kpe(dir, "import --help");
   EXPECT_EQ(help.status, 0);
   for (const char* option : {"--output", "--format", "--skeleton", "--map", "--body-model", "--texts", "--fps",
-                             "--up-axis", "--units", "--scale", "--mean", "--std", "--strict", "--threads",
-                             "--force", "--quiet"})
+                             "--up-axis", "--units", "--scale", "--mean", "--std", "--strict", "--resume",
+                             "--threads", "--force", "--quiet"})
     EXPECT_NE(help.out.find(option), std::string::npos) << option << " not in:\n" << help.out;
 }
 
@@ -302,6 +308,108 @@ TEST(Cli, ImportedRecordingsExtractToWalksThatGoTheirWay) {
     EXPECT_GT(static_cast<double>(going) / frames, 0.6) << name;
   }
   EXPECT_GE(walks, 20);
+}
+
+
+// Every dataset and root attribute of two HDF5 files equal, through h5py.
+constexpr const char* kSameHdf5Script = R"(import sys, h5py, numpy as np
+def contents(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda n, o: out.__setitem__(n, o[()]) if isinstance(o, h5py.Dataset) else None)
+        attrs = dict(f.attrs)
+    return out, attrs
+(a, aa), (b, ba) = contents(sys.argv[1]), contents(sys.argv[2])
+assert sorted(a) == sorted(b), (sorted(a), sorted(b))
+for k in a:
+    assert a[k].dtype == b[k].dtype and np.array_equal(a[k], b[k]), k
+assert aa == ba, (aa, ba)
+)";
+
+// A real interruption: `kpe import --resume` killed with SIGKILL once its
+// partial file records a checkpoint, then resumed by a second run whose
+// corpus equals that of one uninterrupted import.
+TEST(Cli, ImportResumesAfterAKill) {
+  if (!kpe_test::has_numpy_python()) GTEST_SKIP() << "no " << kpe_test::kNumpyPython << " with NumPy";
+  TempDir dir;
+  // Enough files that the import runs well past its first checkpoint (256
+  // files) before it ends.
+  constexpr int kFiles = 3000;
+  for (int i = 0; i < kFiles; ++i) {
+    std::vector<float> v;
+    for (int k = 0; k < 3 * 17 * 3; ++k) v.push_back(0.001f * k + static_cast<float>(i));
+    char name[24];
+    std::snprintf(name, sizeof name, "m%04d.npy", i);
+    kpe_test::write_file(dir.path() / "src" / name, kpe_test::npy_bytes<float>({3, 17, 3}, v));
+  }
+  const std::string src = dir.file("src"), corpus = dir.file("c.h5");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execl(KPE_BINARY, KPE_BINARY, "import", src.c_str(), "-o", corpus.c_str(), "--resume", "--threads", "1",
+          "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // HDF5 1.10 refuses to open a file another process has open for writing
+  // unless its file locking is off.
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
+  int64_t seen_done = 0;
+  int status = 0;
+  while (waitpid(child, &status, WNOHANG) == 0) {
+    try {
+      const std::optional<ResumeRecord> record = read_resume_record(corpus);
+      if (record && record->done > 0) {
+        seen_done = record->done;
+        kill(child, SIGKILL);
+        ASSERT_EQ(waitpid(child, &status, 0), child);
+        break;
+      }
+    } catch (const Error&) {
+      // Read while a checkpoint was being written: try again.
+    }
+    usleep(1000);
+  }
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+      << "the import ended (status " << status << ") before a checkpoint was seen";
+  const std::optional<ResumeRecord> record = read_resume_record(corpus);
+  ASSERT_TRUE(record);
+  EXPECT_GE(record->done, seen_done);
+  EXPECT_LT(record->done, kFiles);
+  EXPECT_EQ(CorpusReader::open(partial_path(corpus)).sequences(), record->done);
+
+  const CliRun resumed = kpe(dir, "import " + src + " -o " + corpus + " --resume --quiet");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resumed after " + std::to_string(record->done) + " files done"), std::string::npos)
+      << resumed.err;
+  EXPECT_NE(resumed.out.find(std::to_string(kFiles) + " files, " + std::to_string(kFiles) + " sequences"),
+            std::string::npos) << resumed.out;
+  EXPECT_FALSE(std::filesystem::exists(partial_path(corpus)));
+  const CliRun whole = kpe(dir, "import " + src + " -o " + dir.file("whole.h5") + " --quiet");
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  kpe_test::run_numpy_script(dir.path(), kSameHdf5Script, corpus + " " + dir.file("whole.h5"));
+}
+
+// A partial file of another import: one line naming it and what differs,
+// exit 1, the file untouched; without --resume it is mentioned and kept.
+TEST(Cli, ImportResumeRefusesAnotherImportsPartialFile) {
+  TempDir dir;
+  kpe_test::write_file(dir.path() / "src" / "a.bvh", kpe_test::synthetic_bvh());
+  const std::string src = dir.file("src"), corpus = dir.file("c.h5");
+  CorpusWriter::create_resumable(corpus, {"kp15", 15}, false, {"format npy"});
+  const std::string before = slurp(partial_path(corpus));
+  expect_clean_failure(dir, "import " + src + " -o " + corpus + " --resume",
+                       {partial_path(corpus), "another import", "format npy", "format auto"});
+  EXPECT_EQ(kpe(dir, "import " + src + " -o " + corpus + " --resume").status, 1);
+  EXPECT_EQ(slurp(partial_path(corpus)), before);
+  const CliRun plain = kpe(dir, "import " + src + " -o " + corpus + " --quiet");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_NE(plain.err.find(partial_path(corpus) + ": partial file of an interrupted import left as it is"),
+            std::string::npos) << plain.err;
+  EXPECT_EQ(slurp(partial_path(corpus)), before);
+  ASSERT_EQ(kpe(dir, "import " + src + " -o " + corpus + " --quiet --force").status, 0);
+  EXPECT_FALSE(std::filesystem::exists(partial_path(corpus)));
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/corpus_writer.h"
+#include "host/hdf5/growing_dataset.h"
 #include "host/hdf5/h5.h"
 #include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
@@ -578,6 +579,39 @@ TEST(ImportResume, KilledImportsResumeToTheUninterruptedCorpus) {
     EXPECT_FALSE(fs::exists(partial));
     expect_same_corpus(read_written(src.dir.file(out)), whole);
   }
+}
+
+// What a checkpoint interrupted before its record leaves: tables longer
+// than the record counts, a dataset it does not list, frames past the
+// recorded sequences. The resumed import cuts them back and redoes the files.
+TEST(ImportResume, AnInterruptedCheckpointFallsBackToTheRecord) {
+  ResumeSources src;
+  run_import(request_for({src.dir.file("src")}, src.dir.file("whole.h5")));
+  import_killed_after(src.request("c.h5"), 24);
+  const std::string partial = partial_path(src.dir.file("c.h5"));
+  {
+    Hdf5Lock lock;
+    const H5Handle file(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    ASSERT_TRUE(file);
+    const std::vector<std::string> names = read_string_dataset(file.get(), "names", partial);
+    std::vector<std::string> longer = names;
+    longer.push_back("stray");
+    grow_string_dataset(file.get(), "names", longer, names.size(), partial);
+    // m005's caption is before the record, m021's two after it: /texts is
+    // recorded, /texts_all is not.
+    std::vector<std::string> texts = read_string_dataset(file.get(), "texts", partial);
+    texts.push_back("stray caption");
+    grow_string_dataset(file.get(), "texts", texts, texts.size() - 1, partial);
+    grow_string_dataset(file.get(), kTextsAll, texts, 0, partial);
+    const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+    const std::vector<hsize_t> shape = dataset_shape(joints.get());
+    const hsize_t more[3] = {shape[0] + 5, shape[1], 3};
+    ASSERT_GE(H5Dset_extent(joints.get(), more), 0);
+  }
+  EXPECT_EQ(read_resume_record(src.dir.file("c.h5"))->done, 16);
+  const ImportSummary s = run_import(src.request("c.h5"));
+  EXPECT_EQ(s.resumed_files, 16);
+  expect_same_corpus(read_written(src.dir.file("c.h5")), read_written(src.dir.file("whole.h5")));
 }
 
 TEST(ImportResume, AnotherImportIsRefusedAndItsPartialFileKept) {
