@@ -347,15 +347,14 @@ void CorpusWriter::Impl::cut_to_record(const std::string& partial) {
       check_h5(H5Ldelete(f, name.c_str(), H5P_DEFAULT), partial, "cannot remove the unrecorded dataset '/" + name + "'");
       continue;
     }
-    const H5Handle dataset = checked_h5(H5Dopen2(f, name.c_str(), H5P_DEFAULT), partial,
-                                        "cannot open dataset '/" + name + "'", ErrorCategory::input);
-    check_h5(H5Dset_extent(dataset.get(), &it->second), partial, "cannot resize dataset '/" + name + "'");
+    cut_grown_dataset(f, name, it->second, partial);
   }
   for (const auto& [name, count] : counts) {
     grown.push_back(name);
     on_disk[name] = count;
   }
   listed = grown.size();
+  cut_grown_dataset(f, kResumeDatasets, listed, partial);
 }
 
 CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force) {

@@ -1,5 +1,6 @@
 #include "host/hdf5/growing_dataset.h"
 
+#include <optional>
 #include <vector>
 
 #include "host/hdf5/h5.h"
@@ -9,6 +10,13 @@ namespace {
 
 // Values per chunk: small tables stay small, long ones need few chunks.
 constexpr hsize_t kChunkValues = 1024;
+
+H5Handle vlen_utf8_type() {
+  H5Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  return type;
+}
 
 H5Handle open_or_create(hid_t loc, const std::string& name, hid_t file_type, const std::string& context) {
   if (has_link(loc, name))
@@ -42,10 +50,36 @@ void grow_string_dataset(hid_t loc, const std::string& name, std::span<const std
   std::vector<const char*> pointers;
   pointers.reserve(values.size());
   for (const std::string& v : values) pointers.push_back(v.c_str());
-  const H5Handle type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), H5T_VARIABLE);
-  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  const H5Handle type = vlen_utf8_type();
   grow_vector_dataset(loc, name, type.get(), type.get(), pointers.data(), from, pointers.size(), context);
+}
+
+void cut_grown_dataset(hid_t loc, const std::string& name, hsize_t count, const std::string& context) {
+  std::optional<std::vector<std::string>> strings;
+  {
+    const H5Handle dataset = checked_h5(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), context,
+                                        "cannot open dataset '/" + name + "'", ErrorCategory::input);
+    const H5Handle file_type(H5Dget_type(dataset.get()));
+    if (H5Tget_class(file_type.get()) != H5T_STRING) {
+      check_h5(H5Dset_extent(dataset.get(), &count), context, "cannot resize dataset '/" + name + "'");
+      return;
+    }
+    strings.emplace();
+    if (count > 0) {
+      const H5Handle file_space(H5Dget_space(dataset.get()));
+      const hsize_t start = 0;
+      H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
+      const H5Handle mem_space(H5Screate_simple(1, &count, nullptr));
+      const H5Handle type = vlen_utf8_type();
+      std::vector<char*> chars(count);
+      check_h5(H5Dread(dataset.get(), type.get(), mem_space.get(), file_space.get(), H5P_DEFAULT, chars.data()),
+               context, "cannot read dataset '/" + name + "'", ErrorCategory::input);
+      for (const char* c : chars) strings->emplace_back(c ? c : "");
+      H5Dvlen_reclaim(type.get(), mem_space.get(), H5P_DEFAULT, chars.data());
+    }
+  }
+  check_h5(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), context, "cannot replace dataset '/" + name + "'");
+  grow_string_dataset(loc, name, *strings, 0, context);
 }
 
 }  // namespace kpe

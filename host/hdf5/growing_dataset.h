@@ -7,6 +7,7 @@
 
 #include <span>
 #include <string>
+#include <vector>
 
 namespace kpe {
 
@@ -19,5 +20,12 @@ void grow_vector_dataset(hid_t loc, const std::string& name, hid_t file_type, hi
 // The same for variable-length UTF-8 strings (as write_string_dataset writes).
 void grow_string_dataset(hid_t loc, const std::string& name, std::span<const std::string> values,
                          hsize_t from, const std::string& context);
+
+// Cuts a grown dataset back to its first `count` values (an interrupted
+// checkpoint may have written more). A string
+// dataset is written anew: cut in place, it would keep references to heap
+// objects past the cut, which HDF5 frees when those places are written
+// again, whatever now lives there.
+void cut_grown_dataset(hid_t loc, const std::string& name, hsize_t count, const std::string& context);
 
 }  // namespace kpe

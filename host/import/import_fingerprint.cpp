@@ -51,6 +51,7 @@ std::vector<std::string> import_fingerprint(const ImportRequest& request, std::s
       "metres per unit " + optional_line(o.metres_per_unit),
       "mean " + file_line(o.mean),
       "std " + file_line(o.std),
+      std::string("bad files ") + (request.strict ? "fail the import" : "skipped"),
   };
   for (const SourceFile& file : files) lines.push_back("source '" + file.name + "': " + file_line(file.path));
   return lines;

@@ -32,6 +32,10 @@ constexpr int64_t kFilesPerThread = 4;
 // A resumable import checkpoints at least this often, so that an
 // interruption loses little; the checkpoint writes only what is new.
 constexpr double kCheckpointSeconds = 5.0;
+// Frames wait in memory until a checkpoint: at most this many chunks of
+// them (32 MiB of 22 joints), so that long motions do not make every window
+// pay a checkpoint's two fsyncs.
+constexpr int64_t kCheckpointChunks = 32;
 
 class CorpusAppender {
  public:
@@ -99,7 +103,7 @@ class CorpusAppender {
   }
 
   void fail(const std::string& name, const std::string& reason) {
-    if (request_.strict) throw InputError(reason);
+    if (request_.strict) give_up(reason);
     summary_.failures.push_back({name, reason});
   }
 
@@ -116,16 +120,26 @@ class CorpusAppender {
 
   void commit() {
     if (summary_.sequences == 0)
-      throw InputError(request_.output + ": no motion could be imported (" +
-                       std::to_string(summary_.failures.size()) + " of " + std::to_string(summary_.files) +
-                       " files failed" +
-                       (summary_.failures.empty() ? "" : ", the first: " + summary_.failures.front().reason) + ")");
+      give_up(request_.output + ": no motion could be imported (" + std::to_string(summary_.failures.size()) +
+              " of " + std::to_string(summary_.files) + " files failed" +
+              (summary_.failures.empty() ? "" : ", the first: " + summary_.failures.front().reason) + ")");
     store_records();
     writer_->commit();
     summary_.skeleton = header_.skeleton;
   }
 
  private:
+  // The import fails for its sources, which running it again would not
+  // change: a partial file is not worth keeping either.
+  [[noreturn]] void give_up(const std::string& reason) {
+    if (request_.resume) {
+      writer_.reset();
+      std::error_code ec;
+      std::filesystem::remove(partial_path(request_.output), ec);
+    }
+    throw InputError(reason);
+  }
+
   // The import's own datasets as they stand (each only grows).
   void store_records() {
     if (!summary_.failures.empty()) {
@@ -226,7 +240,7 @@ ImportSummary run_import(const ImportRequest& request) {
     const int64_t done = first + count;
     const auto now = std::chrono::steady_clock::now();
     if (request.resume && (done - last_checkpoint >= request.checkpoint_files ||
-                           corpus.buffered_frames() >= corpus.chunk_frames() ||
+                           corpus.buffered_frames() >= kCheckpointChunks * corpus.chunk_frames() ||
                            std::chrono::duration<double>(now - checkpoint_time).count() >= kCheckpointSeconds)) {
       corpus.checkpoint(done);
       last_checkpoint = done;

@@ -454,6 +454,15 @@ TEST(ImportRun, StrictFailsOnTheFirstBadFileWithNoOutput) {
   EXPECT_EQ(m.dir.entries(), std::vector<std::string>{"src"});
 }
 
+TEST(ImportRun, StrictResumableImportsLeaveNoPartialFile) {
+  MixedSources m;
+  ImportRequest r = request_for({m.dir.file("src")}, m.dir.file("c.h5"));
+  r.strict = true;
+  r.resume = true;
+  kpe_test::expect_mentions(kpe_test::error_of([&] { run_import(r); }), {"b_truncated"});
+  EXPECT_EQ(m.dir.entries(), std::vector<std::string>{"src"});
+}
+
 TEST(ImportRun, DuplicateNamesAreBadFiles) {
   TempDir dir;
   for (const char* name : {"one/x.npy", "two/x.npy"})
