@@ -199,10 +199,6 @@ void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const
 }
 
 void CorpusWriter::Impl::buffer_frames(std::span<const float> values) {
-  if (resumable) {
-    buffer.insert(buffer.end(), values.begin(), values.end());
-    return;
-  }
   const size_t capacity = static_cast<size_t>(layout.chunk_frames) * frame_floats();
   for (size_t done = 0; done < values.size();) {
     const size_t take = std::min(values.size() - done, capacity - buffer.size());
@@ -394,7 +390,7 @@ CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force)
   w.any_fps = has_link(f, "fps");
   w.fps = w.any_fps ? read_float64_dataset(f, "fps", partial) : std::vector<double>(n, header.fps);
   for (const std::string& name : added_dataset_names(f)) w.added.emplace_back(name, read_string_dataset(f, name, partial));
-  // After an interrupted checkpoint /joints may run past the recorded sequences.
+  // Frames written since the last checkpoint are not part of it.
   w.written = w.offsets.back();
   const hsize_t dims[3] = {static_cast<hsize_t>(w.written), shape[1], 3};
   check_h5(H5Dset_extent(joints.get(), dims), partial, "cannot resize dataset '/joints'");

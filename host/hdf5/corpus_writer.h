@@ -55,13 +55,12 @@ std::optional<ResumeRecord> read_resume_record(const std::string& path);
 // A resumable writer (create_resumable, reopen_resumable) writes PATH.partial
 // instead, which each checkpoint() leaves a valid corpus (with the added
 // datasets so far and a resume record in the group /resume) synced to disk,
-// and which stays when the writer is destroyed without commit(). It touches
-// the file only in checkpoint() and commit(), since an HDF5 file interrupted
-// between its writes may be unreadable: its frames wait in memory until the
-// next checkpoint. A checkpoint writes and syncs the data before the record
-// that counts it, and a reopened file is cut back to its record, so an
-// interruption during a checkpoint falls back to the one before. commit()
-// removes /resume and renames the file into place.
+// and which stays when the writer is destroyed without commit(). A
+// checkpoint writes and syncs the data before the record that counts it, and
+// a reopened file is cut back to its record: whatever was written after the
+// last whole checkpoint (frames of full chunks, a checkpoint interrupted
+// part way) is dropped. commit() removes /resume and renames the file into
+// place.
 class CorpusWriter {
  public:
   // Checks the header as CorpusReader::open would (InputError) and that the
@@ -121,8 +120,7 @@ class CorpusWriter {
   std::span<const std::string> texts() const;  // "" for a sequence without one
   int64_t sequences() const;
   int64_t frames() const;           // appended so far
-  // Appended but not yet written; <= chunk_frames() unless resumable.
-  int64_t buffered_frames() const;
+  int64_t buffered_frames() const;  // appended but not yet written; <= chunk_frames()
   int64_t chunk_frames() const;
 
  private:

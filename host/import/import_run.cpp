@@ -30,12 +30,9 @@ struct FileResult {
 constexpr int64_t kFilesPerThread = 4;
 
 // A resumable import checkpoints at least this often, so that an
-// interruption loses little; the checkpoint writes only what is new.
-constexpr double kCheckpointSeconds = 5.0;
-// Frames wait in memory until a checkpoint: at most this many chunks of
-// them (32 MiB of 22 joints), so that long motions do not make every window
-// pay a checkpoint's two fsyncs.
-constexpr int64_t kCheckpointChunks = 32;
+// interruption loses little work; the checkpoint writes only what is new,
+// and its two fsyncs are few against the seconds between them.
+constexpr double kCheckpointSeconds = 2.0;
 
 class CorpusAppender {
  public:
@@ -114,9 +111,6 @@ class CorpusAppender {
     store_records();
     writer_->checkpoint(done);
   }
-
-  int64_t buffered_frames() const { return writer_ ? writer_->buffered_frames() : 0; }
-  int64_t chunk_frames() const { return writer_ ? writer_->chunk_frames() : 1; }
 
   void commit() {
     if (summary_.sequences == 0)
@@ -240,7 +234,6 @@ ImportSummary run_import(const ImportRequest& request) {
     const int64_t done = first + count;
     const auto now = std::chrono::steady_clock::now();
     if (request.resume && (done - last_checkpoint >= request.checkpoint_files ||
-                           corpus.buffered_frames() >= kCheckpointChunks * corpus.chunk_frames() ||
                            std::chrono::duration<double>(now - checkpoint_time).count() >= kCheckpointSeconds)) {
       corpus.checkpoint(done);
       last_checkpoint = done;

@@ -5,7 +5,7 @@
 // unless `strict`.
 //
 // A resumable import (`resume`) writes OUTPUT.partial, a valid corpus at
-// every checkpoint (every `checkpoint_files` files, or every few seconds)
+// every checkpoint (every `checkpoint_files` files, or every 2 seconds)
 // with a record of the files done and of what defines the import (see
 // import_fingerprint.h); run again with the same sources and options, it
 // continues from the last checkpoint and gives the corpus one uninterrupted
@@ -40,7 +40,7 @@ struct ImportRequest {
   bool strict = false;
   bool force = false;    // replace OUTPUT; without `resume` also remove OUTPUT.partial
   bool resume = false;   // continue OUTPUT.partial, or start one
-  int64_t checkpoint_files = 256;  // files between checkpoints (at most; also every few seconds)
+  int64_t checkpoint_files = 10000;  // files between checkpoints at most (also every 2 s)
   // Called after each window of files read, with the files of the walk done
   // so far; tests end the process there to interrupt an import.
   std::function<void(int64_t files_done)> after_files;

@@ -329,12 +329,12 @@ assert aa == ba, (aa, ba)
 )";
 
 // A real interruption: `kpe import --resume` killed with SIGKILL once its
-// partial file records a checkpoint (of those every 256 files), then resumed by a second run whose
-// corpus equals that of one uninterrupted import.
+// partial file records a checkpoint (every 2 s), then resumed by a second
+// run whose corpus equals that of one uninterrupted import.
 TEST(Cli, ImportResumesAfterAKill) {
   if (!kpe_test::has_numpy_python()) GTEST_SKIP() << "no " << kpe_test::kNumpyPython << " with NumPy";
   TempDir dir;
-  constexpr int kFiles = 3000;
+  constexpr int kFiles = 2000;
   for (int i = 0; i < kFiles; ++i) {
     std::vector<float> v;
     for (int k = 0; k < 3 * 17 * 3; ++k) v.push_back(0.001f * k + static_cast<float>(i));
@@ -357,8 +357,10 @@ TEST(Cli, ImportResumesAfterAKill) {
   setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
   // The child runs in short slices and is stopped while its partial file is
   // read, so however busy the machine, it cannot finish between two looks.
+  // Once the file exists, it waits stopped until a checkpoint is due.
   int64_t seen_done = 0;
   int status = 0;
+  bool waited = false;
   for (;;) {
     usleep(200);
     kill(child, SIGSTOP);
@@ -374,6 +376,10 @@ TEST(Cli, ImportResumesAfterAKill) {
       kill(child, SIGKILL);
       ASSERT_EQ(waitpid(child, &status, 0), child);
       break;
+    }
+    if (!waited && std::filesystem::exists(partial_path(corpus))) {
+      usleep(2'100'000);
+      waited = true;
     }
     kill(child, SIGCONT);
   }
