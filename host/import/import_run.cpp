@@ -186,7 +186,11 @@ ImportSummary run_import(const ImportRequest& request) {
   std::optional<ResumeRecord> record;
   if (request.resume) {
     fingerprint = import_fingerprint(request, files);
-    record = read_resume_record(request.output);
+    try {
+      record = read_resume_record(request.output);
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()) + " (--force without --resume removes it)");
+    }
     // One interrupted before its first checkpoint holds nothing: started again.
     if (record && record->fingerprint.empty()) record.reset();
     if (record) check_same_import(partial, record->fingerprint, fingerprint);
