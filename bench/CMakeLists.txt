@@ -46,6 +46,9 @@ if(KPE_BUILD_TESTS)
 
   add_test(NAME bench.decode COMMAND bench_decode --batches 1,16 --seconds 0.2)
   set_tests_properties(bench.decode PROPERTIES LABELS bench)
+  # Exits 77 without a Vulkan device, 1 when CI is set.
+  add_test(NAME bench.decode_vulkan COMMAND bench_decode --device vulkan --batches 1,16 --seconds 0.2)
+  set_tests_properties(bench.decode_vulkan PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
   # Exits 77 without a Vulkan device (after the CPU figures), 1 when CI is set.
   add_test(NAME bench.decode_ops COMMAND bench_decode_ops --quick)
   set_tests_properties(bench.decode_ops PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)

@@ -85,7 +85,7 @@ add_library(kpe_host STATIC
 target_link_libraries(kpe_host PUBLIC kpe_engine kpe_vulkan kpe_host_hdf5 kpe_pipeline kpe_kp_shaders)
 
 # Decoding runtime: weights, latents and output files, the decoder choice,
-# the decode pipeline.
+# the Vulkan decoder on the ops of kpe_decode_vulkan, the decode pipeline.
 add_library(kpe_host_decode STATIC
   decode/decode_output.cpp
   decode/decode_run.cpp
@@ -93,8 +93,9 @@ add_library(kpe_host_decode STATIC
   decode/decoder_file.cpp
   decode/h5_arrays.cpp
   decode/latents_file.cpp
+  decode/vulkan_decoder.cpp
 )
-target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_import kpe_host_hdf5 kpe_pipeline)
+target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_decode_vulkan kpe_import kpe_host_hdf5 kpe_pipeline)
 
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe

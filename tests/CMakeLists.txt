@@ -140,3 +140,12 @@ set_tests_properties(decode_run.export_decoder_self_test PROPERTIES SKIP_RETURN_
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
 target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
 gtest_discover_tests(test_decode_ops TEST_PREFIX "decode_ops." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# The Vulkan decoder against PyTorch's fixtures and the CPU decoder, batch
+# independence, split and resubmitted batches, `kpe decode --device vulkan`.
+add_executable(test_vulkan_decoder host/decode/test_vulkan_decoder.cpp)
+target_link_libraries(test_vulkan_decoder PRIVATE kpe_host_decode GTest::gtest_main)
+target_compile_definitions(test_vulkan_decoder PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}"
+  KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_vulkan_decoder kpe)
+gtest_discover_tests(test_vulkan_decoder TEST_PREFIX "vulkan_decoder." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)

@@ -1,7 +1,6 @@
-// Picks the decoding path for a --device value. Only the CPU decoder exists
-// so far: "cpu", and "auto" (which will prefer a real GPU once a Vulkan
-// decoder implements decode::Decoder); "vulkan" and "vulkan:N" are refused
-// with a usage error saying so.
+// Picks the decoding path for a --device value: "cpu", "vulkan", "vulkan:N"
+// or "auto" (the Vulkan decoder on a real GPU when one exists, otherwise the
+// CPU decoder: a CPU driver such as lavapipe shares the CPU path's cores).
 #pragma once
 
 #include <memory>

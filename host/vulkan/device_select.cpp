@@ -3,6 +3,7 @@
 #include <charconv>
 #include <sstream>
 
+#include "engine/base/error.h"
 #include "host/vulkan/instance.h"
 #include "host/vulkan/result.h"
 
@@ -131,5 +132,15 @@ std::string format_device_list(const std::vector<DeviceInfo>& devices) {
 }
 
 std::vector<DeviceInfo> list_devices() { return enumerate_devices(Instance::create()); }
+
+bool has_gpu() {
+  try {
+    for (const DeviceInfo& d : list_devices())
+      if (d.usable() && d.type != DeviceType::Cpu && d.type != DeviceType::Other) return true;
+  } catch (const Error&) {
+    // No loader or no driver: no GPU.
+  }
+  return false;
+}
 
 }  // namespace kpe::vk

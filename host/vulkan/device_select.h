@@ -32,4 +32,10 @@ std::string format_device_list(const std::vector<DeviceInfo>& devices);
 // is no driver.
 std::vector<DeviceInfo> list_devices();
 
+// A real GPU (discrete, integrated or virtual) that can run kpe exists. A CPU
+// driver (lavapipe) does not count: it runs on the same cores as the CPU
+// paths, which bench/ measured faster there, so "auto" takes a CPU path
+// without a GPU. No loader or no driver: false.
+bool has_gpu();
+
 }  // namespace kpe::vk

@@ -263,9 +263,9 @@ TEST(KpeDecode, BadInputAndExistingOutputLeaveNoFile) {
   expect_mentions(err, {"--threshold applies to KP decoders"});
 
   std::tie(status, err) = kpe_decode(dir, "--weights " + kRawFixture + " --latents " + kRawFixture + " -o " + out +
-                                              " --device vulkan");
+                                              " --device gpu");
   EXPECT_EQ(status, 1);
-  expect_mentions(err, {"no Vulkan decoder"});
+  expect_mentions(err, {"unknown device 'gpu'"});
   EXPECT_FALSE(std::filesystem::exists(out));
 
   kpe_test::write_text_file(out, "keep");
