@@ -35,11 +35,12 @@ int64_t elements(const std::vector<int64_t>& shape) {
 }
 
 // Replaces `buffer` when it is too small; says whether it did (a recording
-// that binds it is then stale).
+// that binds it is then stale). A replacement is always larger, whereas a
+// handle value may be reused by the driver.
 bool grow(vk::Context& context, vk::Buffer& buffer, VkDeviceSize bytes) {
-  const VkBuffer before = buffer.handle();
+  const VkDeviceSize before = buffer.size();
   vk::grow_to_fit(context, buffer, bytes);
-  return buffer.handle() != before;
+  return buffer.size() != before;
 }
 
 }  // namespace
@@ -64,7 +65,9 @@ VulkanDecoder::VulkanDecoder(vk::Context& context, const DecoderWeights& weights
       self_attention_(context),
       add_rows_(context) {
   const DecoderConfig& c = weights.config;
-  // The widest per-frame binding bounds the frames of one submission.
+  // The widest per-frame binding bounds the frames of one submission, within
+  // maxStorageBufferRange and 32-bit element indices; the ops' dispatches of
+  // at most width invocations per frame fit with it.
   const uint64_t width = std::max({3 * c.d_model, c.dim_feedforward, c.output_dim});
   const vk::BindingFootprint footprint{width * sizeof(float), sizeof(float), 0};
   const int64_t limit = vk::max_items_per_dispatch(context.info(), {&footprint, 1}, kOpLocalSize);

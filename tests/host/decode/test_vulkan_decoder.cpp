@@ -11,7 +11,9 @@
 #include <tuple>
 
 #include "engine/decode/cpu_decoder.h"
+#include "host/decode/decoder_factory.h"
 #include "host/decode/vulkan_decoder.h"
+#include "host/vulkan/device_select.h"
 #include "tests/engine/decode/decoder_fixtures.h"
 #include "tests/support/test_hdf5_support.h"
 #include "tests/support/vulkan_test_support.h"
@@ -123,7 +125,9 @@ TEST_F(VulkanDecoderTest, BatchSplitAcrossSubmissionsGivesTheSameResult) {
       VulkanDecoder split(context(), f.weights, max_frames);
       EXPECT_EQ(split.max_frames_per_submission(), max_frames);
       EXPECT_EQ(decode_with(split, whole_batch(thrice)), expected) << path << " max frames " << max_frames;
-      if (max_frames == 1) EXPECT_EQ(split.last_times().submissions, thrice.count()) << path;
+      if (max_frames == 1) {
+        EXPECT_EQ(split.last_times().submissions, thrice.count()) << path;
+      }
     }
   }
 }
@@ -158,6 +162,34 @@ TEST_F(VulkanDecoderTest, RepeatedShapesResubmitTheRecordingWithNewContents) {
     VulkanDecoder fresh(context(), f.weights);
     EXPECT_EQ(decode_with(fresh, *batch), *out);
     EXPECT_EQ(first_mismatch(*out, decode_with(cpu, *batch), kCpuTolerance), -1);
+  }
+}
+
+// However many frames are asked for, a submission's widest activation (the
+// qkv, feed-forward or output rows of its frames) fits one storage binding.
+TEST_F(VulkanDecoderTest, SubmissionsFitTheDeviceBindingRange) {
+  const DecoderFixture f = load_decoder_fixture(std::string(KPE_DECODE_FIXTURES) + "/d64_h8_l2_ff2048_gelu_pre.h5");
+  ASSERT_EQ(f.weights.config.dim_feedforward, 2048);  // wider than 3 d_model and the output
+  ASSERT_LE(f.weights.config.output_dim, 2048);
+  const VulkanDecoder decoder(context(), f.weights, int64_t{1} << 40);
+  const uint64_t row_bytes = 2048 * sizeof(float);
+  EXPECT_GE(decoder.max_frames_per_submission(), 1);
+  EXPECT_LE(decoder.max_frames_per_submission() * row_bytes, context().info().max_storage_buffer_range);
+}
+
+// --device vulkan and vulkan:N open the Vulkan decoder; auto only on a real
+// GPU (lavapipe shares the CPU decoder's cores).
+TEST_F(VulkanDecoderTest, FactoryOpensTheVulkanDecoder) {
+  const DecoderFixture f = load_decoder_fixture(std::string(KPE_DECODE_FIXTURES) + "/d32_h1_l1_relu_post.h5");
+  ThreadPool pool(1);
+  const std::string index = std::to_string(context().info().index);
+  EXPECT_EQ(make_decoder("vulkan", f.weights, pool)->device_name().rfind("vulkan:", 0), 0u);
+  EXPECT_EQ(make_decoder("vulkan:" + index, f.weights, pool)->device_name().rfind("vulkan:" + index + " ", 0), 0u);
+  const std::string automatic = make_decoder("auto", f.weights, pool)->device_name();
+  if (vk::has_gpu()) {
+    EXPECT_EQ(automatic.rfind("vulkan:", 0), 0u);
+  } else {
+    EXPECT_EQ(automatic, "cpu");
   }
 }
 
