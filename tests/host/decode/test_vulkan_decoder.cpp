@@ -165,6 +165,20 @@ TEST_F(VulkanDecoderTest, RepeatedShapesResubmitTheRecordingWithNewContents) {
   }
 }
 
+// Without mapped device buffers (as on a discrete GPU) the weights, inputs
+// and outputs go through staged transfers, with the same result.
+TEST_F(VulkanDecoderTest, StagedTransfersGiveTheMappedResult) {
+  vk::ContextOptions options;
+  options.map_device_buffers = false;
+  const std::unique_ptr<vk::Context> staged = vk::Context::create(options);
+  ASSERT_FALSE(staged->maps_device_buffers());
+  const DecoderFixture f = load_decoder_fixture(std::string(KPE_DECODE_FIXTURES) + "/d128_h4_l2_relu_pre_classes.h5");
+  VulkanDecoder mapped(context(), f.weights), unmapped(*staged, f.weights, 100);
+  const std::vector<float> expected = decode_with(mapped, whole_batch(f.latents));
+  EXPECT_EQ(decode_with(unmapped, whole_batch(f.latents)), expected);
+  EXPECT_GT(unmapped.last_times().submissions, 1);
+}
+
 // However many frames are asked for, a submission's widest activation (the
 // qkv, feed-forward or output rows of its frames) fits one storage binding.
 TEST_F(VulkanDecoderTest, SubmissionsFitTheDeviceBindingRange) {
