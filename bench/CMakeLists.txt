@@ -29,6 +29,9 @@ target_compile_definitions(bench_decode PRIVATE KPE_DECODE_FIXTURES="${PROJECT_S
 add_executable(bench_decode_ops bench_decode_ops.cpp)
 target_link_libraries(bench_decode_ops PRIVATE kpe_decode_vulkan)
 
+add_executable(bench_kpg_eval bench_kpg_eval.cpp)
+target_link_libraries(bench_kpg_eval PRIVATE kpe_host_kpg)
+
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
   # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
@@ -52,4 +55,7 @@ if(KPE_BUILD_TESTS)
   # Exits 77 without a Vulkan device (after the CPU figures), 1 when CI is set.
   add_test(NAME bench.decode_ops COMMAND bench_decode_ops --quick)
   set_tests_properties(bench.decode_ops PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
+
+  add_test(NAME bench.kpg_eval COMMAND bench_kpg_eval --motions 400 --repeats 1 --dir ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench.kpg_eval PROPERTIES LABELS bench)
 endif()

@@ -4,6 +4,9 @@
 #            ByteReader (kpe_engine); restricted pickles, zip (kpe_import)
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
+#   kpg/     KPG prompts (generation, parsing), their evaluation rules, the
+#            activity measure and the score: kpe_kpg
+#   describe/ KP sequences as text and as an SVG timeline: kpe_describe
 #   import/  readers of real motion formats into source-form joints: kpe_import
 add_library(kpe_base STATIC
   base/format_bytes.cpp
@@ -90,3 +93,23 @@ add_library(kpe_decoder STATIC
   decode/positional_encoding.cpp
 )
 target_link_libraries(kpe_decoder PUBLIC kpe_decode kpe_engine)
+
+# The Kinematic Prompt Generation benchmark, device-independent: prompt texts
+# from the catalog, parsing, the evaluation rules on KP sequences, scoring.
+add_library(kpe_kpg STATIC
+  kpg/activity.cpp
+  kpg/kpg_score.cpp
+  kpg/phrase_runs.cpp
+  kpg/prompt.cpp
+  kpg/prompt_eval.cpp
+  kpg/prompt_generation.cpp
+  kpg/prompt_parser.cpp
+)
+target_link_libraries(kpe_kpg PUBLIC kpe_engine)
+
+# Motion descriptions: phrase runs as sentences, the KP timeline as SVG.
+add_library(kpe_describe STATIC
+  describe/kp_timeline_svg.cpp
+  describe/motion_description.cpp
+)
+target_link_libraries(kpe_describe PUBLIC kpe_kpg)

@@ -1,4 +1,4 @@
-// The kpe command line: import, extract, verify, info, sample, decode.
+// The kpe command line: import, extract, verify, info, sample, kpg, describe, decode.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   kpe::cli::add_verify_command(app);
   kpe::cli::add_info_command(app);
   kpe::cli::add_sample_command(app);
+  kpe::cli::add_kpg_command(app);
+  kpe::cli::add_describe_command(app);
   kpe::cli::add_decode_command(app);
   try {
     app.parse(argc, argv);

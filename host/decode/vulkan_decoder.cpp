@@ -65,6 +65,9 @@ VulkanDecoder::VulkanDecoder(vk::Context& context, const DecoderWeights& weights
       self_attention_(context),
       add_rows_(context) {
   const DecoderConfig& c = weights.config;
+  if (c.architecture != Architecture::actor)
+    throw Error(std::string("vulkan decoder: the ") + architecture_name(c.architecture) +
+                " architecture runs on the CPU decoder only (use --device cpu)");
   // The widest per-frame binding bounds the frames of one submission, within
   // maxStorageBufferRange and 32-bit element indices; the ops' dispatches of
   // at most width invocations per frame fit with it.

@@ -38,7 +38,8 @@ struct VulkanDecodeTimes {
 class VulkanDecoder final : public Decoder {
  public:
   // `max_frames_per_submission` <= 0: as many as the device limits allow.
-  // `weights` (checked) and `context` must outlive the decoder.
+  // `weights` (checked) and `context` must outlive the decoder. Throws
+  // kpe::Error for an architecture other than actor (mld runs on the CPU).
   VulkanDecoder(vk::Context& context, const DecoderWeights& weights, int64_t max_frames_per_submission = 0);
   // Opens the device named by `device_spec` ("vulkan", "vulkan:N") and owns it.
   static std::unique_ptr<VulkanDecoder> open(const std::string& device_spec, const DecoderWeights& weights);

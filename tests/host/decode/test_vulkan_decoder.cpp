@@ -1,7 +1,7 @@
-// The Vulkan decoder against PyTorch (the committed fixtures) and the CPU
-// decoder, its independence of the rest of a batch, batches split across
-// submissions and resubmitted recordings, and `kpe decode --device vulkan`
-// end to end against `--device cpu`.
+// The Vulkan decoder against PyTorch (the committed actor fixtures) and the
+// CPU decoder, its independence of the rest of a batch, batches split across
+// submissions and resubmitted recordings, the factory (mld stays on the CPU),
+// and `kpe decode --device vulkan` end to end against `--device cpu`.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <tuple>
 
+#include "engine/base/error.h"
 #include "engine/decode/cpu_decoder.h"
 #include "host/decode/decoder_factory.h"
 #include "host/decode/vulkan_decoder.h"
@@ -204,6 +205,22 @@ TEST_F(VulkanDecoderTest, FactoryOpensTheVulkanDecoder) {
     EXPECT_EQ(automatic.rfind("vulkan:", 0), 0u);
   } else {
     EXPECT_EQ(automatic, "cpu");
+  }
+}
+
+// The mld architecture runs on the CPU decoder only: --device vulkan is
+// refused with a message saying so, and auto takes the CPU decoder.
+TEST_F(VulkanDecoderTest, MldIsRefusedAndAutoTakesTheCpuDecoder) {
+  const DecoderFixture f = load_decoder_fixture(test::mld_fixture_paths().front());
+  ASSERT_EQ(f.weights.config.architecture, Architecture::mld);
+  ThreadPool pool(1);
+  EXPECT_EQ(make_decoder("auto", f.weights, pool)->device_name(), "cpu");
+  try {
+    make_decoder("vulkan", f.weights, pool);
+    ADD_FAILURE() << "an mld decoder opened on Vulkan";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("mld architecture runs on the CPU decoder only"), std::string::npos)
+        << e.what();
   }
 }
 
