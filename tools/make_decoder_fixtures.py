@@ -43,6 +43,20 @@ CONFIGS = [
 ]
 
 
+
+def save_fixture(path, tensors, attrs, z, lengths, expected, y=None):
+    """One fixture file: the weights group, the latents and PyTorch's output."""
+    name = os.path.splitext(os.path.basename(path))[0]
+    with h5py.File(path, "w") as f:
+        write_decoder_group(f, tensors, attrs, compress=True)
+        f["z"] = z.numpy()
+        f["lengths"] = np.array(lengths, dtype=np.int64)
+        f["names"] = np.array([f"{name}_{i}" for i in range(len(lengths))], dtype=h5py.string_dtype())
+        if y is not None:
+            f["y"] = y.numpy().astype(np.int64)
+        f.create_dataset("expected", data=expected, compression="gzip", shuffle=True)
+    print(f"{path}: {os.path.getsize(path) / 1e3:.0f} KB")
+
 def positional_encoding(d_model):
     # ACTOR's PositionalEncoding, computed as it computes it (float32).
     pe = torch.zeros(MAX_LEN, d_model)
@@ -98,16 +112,7 @@ def write_fixture(folder, seed, config):
         expected = forward(module.double(), z.double(), y, lengths).float().numpy()
     tensors = {k: v.float().numpy() for k, v in module.state_dict().items()}
     attrs = hyperparameters(tensors, nhead, act, norm_first, eps, kind)
-    path = os.path.join(folder, name + ".h5")
-    with h5py.File(path, "w") as f:
-        write_decoder_group(f, tensors, attrs, compress=True)
-        f["z"] = z.numpy()
-        f["lengths"] = np.array(lengths, dtype=np.int64)
-        f["names"] = np.array([f"{name}_{i}" for i in range(len(lengths))], dtype=h5py.string_dtype())
-        if y is not None:
-            f["y"] = y.numpy().astype(np.int64)
-        f.create_dataset("expected", data=expected, compression="gzip", shuffle=True)
-    print(f"{path}: {os.path.getsize(path) / 1e6:.2f} MB")
+    save_fixture(os.path.join(folder, name + ".h5"), tensors, attrs, z, lengths, expected, y)
 
 
 def main():

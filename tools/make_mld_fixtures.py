@@ -21,13 +21,12 @@ import os
 import sys
 import types
 
-import h5py
 import numpy as np
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from export_decoder import canonical_tensors, hyperparameters, write_decoder_group  # noqa: E402
-from make_decoder_fixtures import randomize  # noqa: E402
+from export_decoder import canonical_tensors, hyperparameters  # noqa: E402
+from make_decoder_fixtures import randomize, save_fixture  # noqa: E402
 
 # Weights rounded to 1/2 of a power of two near their scale: MLD's decoders
 # are large (two attentions and a skip projection per block), and the
@@ -69,14 +68,7 @@ def write_fixture(MldVae, folder, seed, config):
     checkpoint = {"vae." + k: v.float() for k, v in vae.state_dict().items()}
     tensors = canonical_tensors(checkpoint, "mld")
     attrs = hyperparameters(tensors, nhead, act, pre_norm, 1e-5, kind)
-    path = os.path.join(folder, name + ".h5")
-    with h5py.File(path, "w") as f:
-        write_decoder_group(f, tensors, attrs, compress=True)
-        f["z"] = z.numpy()
-        f["lengths"] = np.array(lengths, dtype=np.int64)
-        f["names"] = np.array([f"{name}_{i}" for i in range(len(lengths))], dtype=h5py.string_dtype())
-        f.create_dataset("expected", data=expected, compression="gzip", shuffle=True)
-    print(f"{path}: {os.path.getsize(path) / 1e3:.0f} KB")
+    save_fixture(os.path.join(folder, name + ".h5"), tensors, attrs, z, lengths, expected)
 
 
 def main():
