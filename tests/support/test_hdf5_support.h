@@ -23,6 +23,7 @@
 #include "engine/base/thread_pool.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/kp_file.h"
+#include "tests/support/temp_dir.h"
 
 namespace kpe {
 // Names compression parameters in test listings.
@@ -39,34 +40,6 @@ inline kpe::ThreadPool& test_pool() {
   static kpe::ThreadPool pool(2);
   return pool;
 }
-
-// A fresh folder under the system temporary folder, removed with its files.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "kpe-hdf5-test-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-  // Names of everything in the folder, temporary files included.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
 
 // The message of the kpe::Error `f` throws; a test failure if it throws none.
 inline std::string error_of(const std::function<void()>& f) {

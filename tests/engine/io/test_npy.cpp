@@ -19,6 +19,7 @@
 #include "engine/base/error.h"
 #include "engine/io/byte_reader.h"
 #include "engine/io/npy.h"
+#include "tests/support/temp_dir.h"
 
 namespace {
 
@@ -195,26 +196,8 @@ TEST(Npy, BadFilesAreRefusedWithTheProblem) {
                   "too large");
 }
 
-// A fresh folder, removed with its files.
-class TempFolder {
- public:
-  TempFolder() {
-    std::string pattern = (fs::temp_directory_path() / "kpe-npy-test-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempFolder() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
 TEST(Npy, FilesAreReadAndNamedInErrors) {
-  TempFolder dir;
+  kpe_test::TempDir dir;
   const std::string path = dir.file("a.npy");
   std::ofstream(path, std::ios::binary) << npy_file(1, dict("<f4", false, "(2,)"), encoded_all<float>({1, 2}));
   EXPECT_EQ(kpe::read_npy_file<float>(path).data, (std::vector<float>{1, 2}));
@@ -254,7 +237,7 @@ np.save(d + '/object.npy', np.array([{'a': 1}], dtype=object), allow_pickle=True
 TEST(Npy, FilesWrittenByNumPy) {
   static const std::optional<std::string> python = python_with_numpy();
   if (!python) GTEST_SKIP() << "no Python with NumPy";
-  TempFolder dir;
+  kpe_test::TempDir dir;
   const std::string script = dir.file("save.py");
   std::ofstream(script) << kSaveScript;
   ASSERT_EQ(std::system((*python + " " + script + " " + dir.file("")).c_str()), 0);

@@ -15,6 +15,7 @@
 #include "engine/base/error.h"
 #include "engine/import/mdm_results.h"
 #include "engine/io/pickle.h"
+#include "tests/support/temp_dir.h"
 
 namespace {
 
@@ -200,24 +201,6 @@ TEST(Pickle, RefusesOtherOpcodesCallsAndCycles) {
   expect_mentions(error_of([&] { kpe::read_pickle(text_dtype.s, "u.pkl"); }), {"u.pkl", "'U8'"});
 }
 
-// A fresh folder under the system temporary folder, removed with its files.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "kpe-pickle-test-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
 // A .npy 1.0 file of dtype object holding `pickle`.
 void write_object_npy(const std::string& path, const std::string& pickle) {
   std::string header = "{'descr': '|O', 'fortran_order': False, 'shape': (), }";
@@ -229,7 +212,7 @@ void write_object_npy(const std::string& path, const std::string& pickle) {
 }
 
 TEST(Pickle, ReadsAnObjectNpyAndNamesItInErrors) {
-  TempDir dir;
+  kpe_test::TempDir dir;
   write_object_npy(dir.file("hand.npy"), hand_pickle());
   EXPECT_EQ(kpe::read_npy_pickle(dir.file("hand.npy")).find("a")->integer, 1);
   PickleBytes evil;
@@ -376,7 +359,7 @@ else:
 TEST(MdmResults, ReadsWhatNumPyWrites) {
   if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "no /usr/bin/python3 with NumPy";
-  TempDir dir;
+  kpe_test::TempDir dir;
   const std::string script = dir.file("write.py");
   std::ofstream(script) << kWriteResultsScript;
   for (int protocol : {2, 3, 4}) {
