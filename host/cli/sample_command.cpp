@@ -9,21 +9,6 @@
 #include "host/hdf5/corpus_file.h"
 
 namespace kpe::cli {
-namespace {
-
-CorpusData corpus_data_of(const MotionBatch& batch) {
-  CorpusData data;
-  data.skeleton = "kp17";
-  data.fps = kKpFps;
-  data.num_joints = kNumJoints;
-  data.joints = batch.joints;
-  data.offsets = batch.offsets;
-  data.names = batch.names;
-  data.texts = batch.texts;
-  return data;
-}
-
-}  // namespace
 
 void add_sample_command(CLI::App& app) {
   auto output = std::make_shared<std::string>();

@@ -248,4 +248,16 @@ void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch, T
   if (!c.texts.empty()) batch.texts.assign(c.texts.begin() + first, c.texts.begin() + first + count);
 }
 
+CorpusData corpus_data_of(const MotionBatch& batch) {
+  CorpusData data;
+  data.skeleton = "kp17";
+  data.fps = kKpFps;
+  data.num_joints = kNumJoints;
+  data.joints = batch.joints;
+  data.offsets = batch.offsets;
+  data.names = batch.names;
+  data.texts = batch.texts;
+  return data;
+}
+
 }  // namespace kpe

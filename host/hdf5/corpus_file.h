@@ -104,4 +104,7 @@ struct CorpusData {
 // matters more than size for corpora, and HDF5 inflates on one thread.
 void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0);
 
+// A batch already in KP form (kp17, 30 fps, metres, z up) as corpus data.
+CorpusData corpus_data_of(const MotionBatch& batch);
+
 }  // namespace kpe

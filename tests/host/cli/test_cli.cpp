@@ -41,16 +41,7 @@ int lines(const std::string& text) {
   return n;
 }
 
-CorpusData sample_corpus(int64_t sequences) {
-  const MotionBatch batch = synthetic_corpus({sequences, 20, 90, 17});
-  CorpusData data;
-  data.skeleton = "kp17";
-  data.num_joints = kNumJoints;
-  data.joints = batch.joints;
-  data.offsets = batch.offsets;
-  data.names = batch.names;
-  return data;
-}
+CorpusData sample_corpus(int64_t sequences) { return corpus_data_of(synthetic_corpus({sequences, 20, 90, 17})); }
 
 // A failed run: non-zero status, one line on stderr naming `mentions`, and
 // the folder holding exactly the files it held before.

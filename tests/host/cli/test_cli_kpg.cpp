@@ -34,12 +34,9 @@ std::vector<std::string> split_lines(const std::string& text) {
 
 // Synthetic walkers, each given one generated prompt as its text.
 CorpusData prompted_corpus(int64_t sequences) {
-  const MotionBatch batch = synthetic_corpus({sequences, 30, 120, 5});
-  CorpusData data;
-  data.skeleton = "kp17";
-  data.num_joints = kNumJoints;
-  data.joints = batch.joints;
-  data.offsets = batch.offsets;
+  CorpusData data = corpus_data_of(synthetic_corpus({sequences, 30, 120, 5}));
+  data.names.clear();
+  data.texts.clear();
   const std::vector<Prompt> prompts = generate_prompts({.seed = 3});
   for (int64_t n = 0; n < sequences; ++n) {
     data.names.push_back("rep" + std::to_string(n % 2) + "/" + std::to_string(n));
