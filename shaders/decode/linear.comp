@@ -8,17 +8,20 @@
 // stored), so the inner loop has no bounds checks. The tile loops are
 // unrolled: lavapipe ends a loop silently after 65535 iterations of an
 // invocation, so only the loop over k counts (the host bounds k).
-// 8 x 4 measured best on lavapipe (2 cores, 1x8: 2.3, 2x8: 4.1, 4x4: 5.4,
-// 8x4: 5.7, 8x2: 3.7 GFLOP/s for 240 x 256 -> 768; 4x4 along columns
-// with per-invocation w rows, the first form: 1.9).
+// 16 x 16 measured best on lavapipe (2 cores, LLVM 15): its loads of x
+// rows are per-lane gathers, the costly part, so the tile amortizes each
+// over as many columns as it can. 1920 x 256 -> 768: 8x4 11.6, 8x8 16.7,
+// 4x16 8.9, 8x16 20.4, 8x32 22.3, 16x16 24.3 GFLOP/s (earlier, 240 x 256
+// -> 768 under load: 1x8 2.3, 2x8 4.1, 4x4 5.4, 8x4 5.7, 8x2 3.7; 4x4
+// along columns with per-invocation w rows, the first form: 1.9).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #include "gelu.glsl"
 
 layout(local_size_x_id = 0, local_size_x = 64) in;
 
-#define TILE_M 8
-#define TILE_N 4
+#define TILE_M 16
+#define TILE_N 16
 #ifdef LINEAR_VEC4
 #define KVEC vec4
 #define KWIDTH 4

@@ -14,7 +14,7 @@ struct Params {
   uint32_t rows, in_dim, out_dim, flags;
 };
 // The tile of y one invocation computes (TILE_M x TILE_N in linear.comp).
-constexpr int64_t kTileRows = 8, kTileCols = 4;
+constexpr int64_t kTileRows = 16, kTileCols = 16;
 
 }  // namespace
 
