@@ -10,10 +10,12 @@
 // invocation, so only the loop over k counts (the host bounds k).
 // 16 x 16 measured best on lavapipe (2 cores, LLVM 15): its loads of x
 // rows are per-lane gathers, the costly part, so the tile amortizes each
-// over as many columns as it can. 1920 x 256 -> 768: 8x4 11.6, 8x8 16.7,
-// 4x16 8.9, 8x16 20.4, 8x32 22.3, 16x16 24.3 GFLOP/s (earlier, 240 x 256
-// -> 768 under load: 1x8 2.3, 2x8 4.1, 4x4 5.4, 8x4 5.7, 8x2 3.7; 4x4
-// along columns with per-invocation w rows, the first form: 1.9).
+// over as many columns as it can. 1920 x 256 -> 256: 8x4 11.9, 8x8 16.7,
+// 4x16 14.7, 8x16 20.4, 8x32 21.5, 12x16 22.4, 16x16 23.3 GFLOP/s; 16x32
+// reached 27.0 (7% more end to end) but its pipelines compile ~16 s longer
+// without a shader cache. Earlier, 240 x 256 -> 768 under load: 1x8 2.3,
+// 2x8 4.1, 4x4 5.4, 8x4 5.7, 8x2 3.7; 4x4 along columns with
+// per-invocation w rows, the first form: 1.9.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #include "gelu.glsl"
