@@ -1,9 +1,7 @@
 #include "host/vulkan/dispatch_limits.h"
 
 #include <algorithm>
-#include <string>
 
-#include "engine/base/error.h"
 #include "host/vulkan/device_info.h"
 
 namespace kpe::vk {
@@ -22,16 +20,6 @@ int64_t max_items_per_dispatch(const DeviceInfo& device, std::span<const Binding
     items = std::min(items, kIndexRange / elements_per_item - halo);
   }
   return std::max<int64_t>(items, 0);
-}
-
-std::vector<ItemRange> split_items(int64_t items, int64_t max_per_dispatch) {
-  std::vector<ItemRange> ranges;
-  if (items > 0 && max_per_dispatch < 1)
-    throw Error("split_items: " + std::to_string(items) + " items but at most " +
-                std::to_string(max_per_dispatch) + " per dispatch");
-  for (int64_t first = 0; first < items; first += max_per_dispatch)
-    ranges.push_back({first, std::min(max_per_dispatch, items - first)});
-  return ranges;
 }
 
 }  // namespace kpe::vk

@@ -51,20 +51,5 @@ TEST(DispatchLimits, NothingFitsIsZero) {
   EXPECT_EQ(max_items_per_dispatch(limits(100, 1000), bindings, 64), 0);
 }
 
-TEST(DispatchLimits, SplitItems) {
-  const std::vector<ItemRange> ten = split_items(10, 4);
-  ASSERT_EQ(ten.size(), 3u);
-  EXPECT_EQ(ten[0].first, 0);
-  EXPECT_EQ(ten[0].count, 4);
-  EXPECT_EQ(ten[1].first, 4);
-  EXPECT_EQ(ten[1].count, 4);
-  EXPECT_EQ(ten[2].first, 8);
-  EXPECT_EQ(ten[2].count, 2);
-  EXPECT_EQ(split_items(8, 4).size(), 2u);
-  EXPECT_EQ(split_items(3, 81).size(), 1u);
-  EXPECT_TRUE(split_items(0, 0).empty());
-  EXPECT_THROW(split_items(5, 0), Error);
-}
-
 }  // namespace
 }  // namespace kpe::vk
