@@ -8,8 +8,15 @@ kpe_add_spirv_library(kpe_decode_linear_shaders NAMESPACE decode
                       VARIANTS "vec4 LINEAR_VEC4" "scalar"
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
-kpe_add_spirv_library(kpe_decode_shaders NAMESPACE decode
-                      SOURCES layer_norm.comp self_attention.comp add_sequence_rows.comp
+# self_attention comes as broadcast (subgroups of 8 or more hand key and
+# value elements to each other) and plain.
+kpe_add_spirv_library(kpe_decode_attention_shaders NAMESPACE decode
+                      SOURCES self_attention.comp
+                      VARIANTS "broadcast ATTENTION_SUBGROUP_BROADCAST" "plain"
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
-target_link_libraries(kpe_decode_shaders PUBLIC kpe_decode_linear_shaders)
+kpe_add_spirv_library(kpe_decode_shaders NAMESPACE decode
+                      SOURCES layer_norm.comp add_sequence_rows.comp
+                      INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                      DEPENDS ${decode_includes})
+target_link_libraries(kpe_decode_shaders PUBLIC kpe_decode_linear_shaders kpe_decode_attention_shaders)

@@ -1,24 +1,43 @@
 #version 450
 // Self-attention within each packed sequence, as engine/decode/decode_ops.h
-// `self_attention`: one invocation per (query frame, head, chunk of CHUNK
-// output dimensions), an online softmax over the sequence's keys (running
-// maximum, rescaled sum and accumulator), so nothing is held per key.
-// Adjacent invocations take adjacent query frames of one head, which read
-// the same keys at the same time.
+// `self_attention`: one workgroup per (sequence, head, chunk of CHUNK output
+// dimensions), which walks the sequence's queries QUERIES workgroup-widths
+// at a time, QUERIES queries per invocation, with an online softmax over
+// the keys (running maximum, rescaled sum and accumulator), so nothing is
+// held per key.
+//
+// Why a workgroup owns one sequence and head: the key and value rows are
+// then the same in every invocation (they depend only on the workgroup and
+// the loop counter), each invocation reads its query rows once and keeps
+// them in registers, and each key and value element serves all its queries.
+// The `broadcast` variant (ATTENTION_SUBGROUP_BROADCAST) is for devices that
+// gather per invocation even at a uniform address (lavapipe does): the first
+// BROADCAST_WIDTH invocations of a subgroup load consecutive elements of the
+// row, one each, and subgroupBroadcast hands every element to the whole
+// subgroup, a register move there. On lavapipe (2 cores, under load, as a
+// fraction of the linear kernel's GFLOP/s in the same run): one invocation
+// per query finding its own sequence 0.12-0.14, a workgroup per sequence
+// with broadcasts 0.18-0.19, and two queries per invocation 0.31-0.54.
 //
 // HEAD_DIM is a specialization constant and the loops over it are unrolled:
 // lavapipe ends a loop silently after 65535 iterations of an invocation, so
-// the only loop left per key is the one over the keys (the host refuses
+// the only long loop left is the one over the keys (the host refuses
 // sequences longer than that).
-#extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-#include "flat_index.glsl"
+#ifdef ATTENTION_SUBGROUP_BROADCAST
+#extension GL_KHR_shader_subgroup_ballot : require
+// Every subgroup has at least this many invocations (the variant requires it).
+#define BROADCAST_WIDTH 8
+#endif
 
 layout(local_size_x_id = 0, local_size_x = 64) in;
 layout(constant_id = 1) const uint HEAD_DIM = 64;
 
 #define CHUNK 64
 const uint CHUNKS = (HEAD_DIM + CHUNK - 1) / CHUNK;
+const uint CHUNK_DIM = HEAD_DIM < CHUNK ? HEAD_DIM : CHUNK;
+// Queries per invocation; two workgroup-widths cover a 120-frame sequence.
+#define QUERIES 2
 
 layout(std430, binding = 0) readonly buffer Qkv { float qkv[]; };
 layout(std430, binding = 1) readonly buffer Offsets { uint offsets[]; };
@@ -32,36 +51,86 @@ layout(push_constant) uniform Params {
   float scale;  // 1 / sqrt(HEAD_DIM)
 } p;
 
-#include "packed_offsets.glsl"
-
-float logit(uint qrow, uint krow) {
-  float s = 0;
-  [[unroll]] for (uint d = 0; d < HEAD_DIM; ++d) s = fma(qkv[qrow + d], qkv[krow + d], s);
-  return s * p.scale;
-}
+// Runs BODY for d = 0 .. COUNT-1 with ELEMENT = qkv[ROW + min(d, LAST)],
+// where ROW is the same in every invocation of the subgroup. Elements past
+// LAST (the last chunk of a head whose width is not a multiple of CHUNK)
+// read a valid address and the callers ignore them.
+#ifdef ATTENTION_SUBGROUP_BROADCAST
+// subgroupBroadcast takes a constant lane, so its eight are written out.
+#define BROADCAST_STEP(LANE, COUNT, d, ELEMENT, BODY)       \
+  if (block + LANE < COUNT) {                               \
+    const uint d = block + LANE;                            \
+    const float ELEMENT = subgroupBroadcast(mine, LANE);    \
+    BODY;                                                   \
+  }
+#define FOR_ROW_ELEMENTS(ROW, COUNT, LAST, d, ELEMENT, BODY)                                        \
+  [[unroll]] for (uint block = 0; block < COUNT; block += BROADCAST_WIDTH) {                        \
+    const float mine = qkv[(ROW) + min(block + gl_SubgroupInvocationID % BROADCAST_WIDTH, (LAST))]; \
+    BROADCAST_STEP(0, COUNT, d, ELEMENT, BODY) BROADCAST_STEP(1, COUNT, d, ELEMENT, BODY)           \
+    BROADCAST_STEP(2, COUNT, d, ELEMENT, BODY) BROADCAST_STEP(3, COUNT, d, ELEMENT, BODY)           \
+    BROADCAST_STEP(4, COUNT, d, ELEMENT, BODY) BROADCAST_STEP(5, COUNT, d, ELEMENT, BODY)           \
+    BROADCAST_STEP(6, COUNT, d, ELEMENT, BODY) BROADCAST_STEP(7, COUNT, d, ELEMENT, BODY)           \
+  }
+#else
+#define FOR_ROW_ELEMENTS(ROW, COUNT, LAST, d, ELEMENT, BODY) \
+  [[unroll]] for (uint d = 0; d < COUNT; ++d) {        \
+    const float ELEMENT = qkv[(ROW) + min(d, (LAST))]; \
+    BODY;                                              \
+  }
+#endif
 
 void main() {
-  const uint item = flat_index();
-  if (item >= p.rows * p.heads * CHUNKS) return;
-  const uint m = item % p.rows, hc = item / p.rows, h = hc / CHUNKS, d0 = (hc % CHUNKS) * CHUNK;
-  const uint s = sequence_of(m, p.sequences), first = offsets[s], end = offsets[s + 1];
-  const uint stride = 3 * p.width, qrow = m * stride + h * HEAD_DIM;
+  // Workgroups spread over x and y as host/decode/ops/op_support.cpp
+  // dispatches them; all of this is uniform over the workgroup.
+  const uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
+  if (group >= p.sequences * p.heads * CHUNKS) return;
+  const uint s = group / (p.heads * CHUNKS), hc = group % (p.heads * CHUNKS);
+  const uint h = hc / CHUNKS, d0 = (hc % CHUNKS) * CHUNK;
+  const uint first = offsets[s], end = offsets[s + 1];
+  const uint stride = 3 * p.width, qcol = h * HEAD_DIM;
   const uint kcol = p.width + h * HEAD_DIM, vcol = 2 * p.width + h * HEAD_DIM + d0;
+  const uint vlast = min(CHUNK_DIM, HEAD_DIM - d0) - 1;  // of this chunk's values
 
-  // The first key starts the running maximum: no infinity is ever needed.
-  float top = logit(qrow, first * stride + kcol), sum = 1;
-  float acc[CHUNK];
-  [[unroll]] for (uint d = 0; d < CHUNK; ++d) acc[d] = d0 + d < HEAD_DIM ? qkv[first * stride + vcol + d] : 0.0;
-  for (uint j = first + 1; j < end; ++j) {
-    const float l = logit(qrow, j * stride + kcol);
-    const float next = max(top, l), rescale = exp(top - next), weight = exp(l - next);
-    sum = fma(sum, rescale, weight);
-    [[unroll]] for (uint d = 0; d < CHUNK; ++d)
-      if (d0 + d < HEAD_DIM) acc[d] = fma(acc[d], rescale, weight * qkv[j * stride + vcol + d]);
-    top = next;
+  for (uint q0 = first; q0 < end; q0 += QUERIES * gl_WorkGroupSize.x) {
+    // Invocation i takes queries q0 + i + r * (workgroup size). Those past
+    // the sequence's end repeat its last query and are not written, so that
+    // every invocation runs the same loop.
+    uint m[QUERIES];
+    // The queries are scaled before the products, as PyTorch and the CPU form do.
+    float q[QUERIES][HEAD_DIM];
+    [[unroll]] for (uint r = 0; r < QUERIES; ++r) {
+      m[r] = min(q0 + gl_LocalInvocationID.x + r * gl_WorkGroupSize.x, end - 1);
+      [[unroll]] for (uint d = 0; d < HEAD_DIM; ++d) q[r][d] = qkv[m[r] * stride + qcol + d] * p.scale;
+    }
+
+    // The first key starts the running maxima: no infinity is ever needed.
+    float top[QUERIES], sum[QUERIES], l[QUERIES], acc[QUERIES][CHUNK_DIM];
+    [[unroll]] for (uint r = 0; r < QUERIES; ++r) top[r] = 0, sum[r] = 1;
+    FOR_ROW_ELEMENTS(first * stride + kcol, HEAD_DIM, HEAD_DIM - 1, d, k,
+                     [[unroll]] for (uint r = 0; r < QUERIES; ++r) top[r] = fma(q[r][d], k, top[r]))
+    FOR_ROW_ELEMENTS(first * stride + vcol, CHUNK_DIM, vlast, d, v,
+                     [[unroll]] for (uint r = 0; r < QUERIES; ++r) acc[r][d] = d0 + d < HEAD_DIM ? v : 0.0)
+    for (uint j = first + 1; j < end; ++j) {
+      [[unroll]] for (uint r = 0; r < QUERIES; ++r) l[r] = 0;
+      FOR_ROW_ELEMENTS(j * stride + kcol, HEAD_DIM, HEAD_DIM - 1, d, k,
+                       [[unroll]] for (uint r = 0; r < QUERIES; ++r) l[r] = fma(q[r][d], k, l[r]))
+      float rescale[QUERIES], weight[QUERIES];
+      [[unroll]] for (uint r = 0; r < QUERIES; ++r) {
+        const float next = max(top[r], l[r]);
+        rescale[r] = exp(top[r] - next), weight[r] = exp(l[r] - next);
+        sum[r] = fma(sum[r], rescale[r], weight[r]);
+        top[r] = next;
+      }
+      FOR_ROW_ELEMENTS(j * stride + vcol, CHUNK_DIM, vlast, d, v,
+                       [[unroll]] for (uint r = 0; r < QUERIES; ++r)
+                           acc[r][d] = fma(acc[r][d], rescale[r], weight[r] * v))
+    }
+    [[unroll]] for (uint r = 0; r < QUERIES; ++r)
+      if (q0 + gl_LocalInvocationID.x + r * gl_WorkGroupSize.x < end) {
+        const float inv = 1.0 / sum[r];
+        const uint out_at = m[r] * p.width + h * HEAD_DIM + d0;
+        [[unroll]] for (uint d = 0; d < CHUNK_DIM; ++d)
+          if (d0 + d < HEAD_DIM) outp[out_at + d] = acc[r][d] * inv;
+      }
   }
-  const float inv = 1.0 / sum;
-  const uint out_at = m * p.width + h * HEAD_DIM + d0;
-  [[unroll]] for (uint d = 0; d < CHUNK; ++d)
-    if (d0 + d < HEAD_DIM) outp[out_at + d] = acc[d] * inv;
 }

@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/base/error.h"
 #include "engine/decode/ops/packed_offsets.h"
 #include "host/decode/ops/op_support.h"
-#include "kpe_decode_shaders.h"
+#include "kpe_decode_attention_shaders.h"
 
 namespace kpe::decode {
 namespace {
@@ -17,15 +19,23 @@ struct Params {
 };
 // Output dimensions one invocation accumulates (CHUNK in self_attention.comp).
 constexpr int64_t kChunk = 64;
-// The sequence_of() binary search's iterations, beside the loop over keys.
-constexpr int64_t kSearchIterations = 32;
+// Elements one subgroup broadcast step shares (BROADCAST_WIDTH there).
+constexpr uint32_t kBroadcastWidth = 8;
+
+vk::Kernel attention_kernel(SelfAttentionOp::ElementLoads loads, const vk::DeviceInfo& device) {
+  std::vector<vk::KernelVariant> variants;
+  if (loads == SelfAttentionOp::ElementLoads::best)
+    variants.push_back({"decode_self_attention_broadcast", shaders::decode::self_attention_broadcast(),
+                        {.subgroup_operations = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT,
+                         .min_subgroup_size = kBroadcastWidth}});
+  variants.push_back({"decode_self_attention_plain", shaders::decode::self_attention_plain(), {}});
+  return vk::Kernel("decode_self_attention", std::move(variants), device, sizeof(Params));
+}
 
 }  // namespace
 
-SelfAttentionOp::SelfAttentionOp(vk::Context& context)
-    : context_(context),
-      kernel_("decode_self_attention", {{"decode_self_attention", shaders::decode::self_attention(), {}}},
-              context.info(), sizeof(Params)) {}
+SelfAttentionOp::SelfAttentionOp(vk::Context& context, ElementLoads loads)
+    : context_(context), kernel_(attention_kernel(loads, context.info())) {}
 
 void SelfAttentionOp::record(vk::CommandSequence& seq, const vk::TensorView& qkv, const vk::TensorView& offsets,
                              std::span<const int64_t> host_offsets, int heads, const vk::TensorView& out) {
@@ -48,7 +58,7 @@ void SelfAttentionOp::record(vk::CommandSequence& seq, const vk::TensorView& qkv
     check_loop_iterations("self_attention",
                           "sequence " + std::to_string(s) + " of " +
                               std::to_string(host_offsets[s + 1] - host_offsets[s]) + " frames",
-                          host_offsets[s + 1] - host_offsets[s] + kSearchIterations);
+                          host_offsets[s + 1] - host_offsets[s]);
   if (rows == 0) return;
   const int64_t head_dim = width / heads, chunks = (head_dim + kChunk - 1) / kChunk;
   // One pipeline per head width: HEAD_DIM's loops are unrolled.
@@ -56,7 +66,9 @@ void SelfAttentionOp::record(vk::CommandSequence& seq, const vk::TensorView& qkv
   seq.bind_buffers({qkv.binding(), offsets.binding(), out.binding()});
   seq.push_constants(Params{static_cast<uint32_t>(rows), static_cast<uint32_t>(width), static_cast<uint32_t>(heads),
                             static_cast<uint32_t>(sequences), 1.0f / std::sqrt(static_cast<float>(head_dim))});
-  dispatch_items(seq, context_.info(), "self_attention", static_cast<uint64_t>(rows * heads * chunks));
+  // One workgroup per (sequence, head, chunk), each walking the sequence's queries.
+  dispatch_items(seq, context_.info(), "self_attention",
+                 static_cast<uint64_t>(sequences * heads * chunks) * kOpLocalSize);
   seq.barrier(vk::Barrier::ComputeToCompute);
 }
 

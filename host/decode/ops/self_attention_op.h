@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 
 #include "host/vulkan/context.h"
 #include "host/vulkan/kernel.h"
@@ -14,7 +15,16 @@ namespace kpe::decode {
 
 class SelfAttentionOp {
  public:
-  explicit SelfAttentionOp(vk::Context& context);
+  // How key and value elements reach a subgroup's invocations: `best` takes
+  // subgroup broadcasts where the device has them (subgroups of 8 or more),
+  // `per_invocation` loads them in every invocation (any device; tests
+  // force it to check that variant on a device that has both).
+  enum class ElementLoads { best, per_invocation };
+
+  explicit SelfAttentionOp(vk::Context& context, ElementLoads loads = ElementLoads::best);
+
+  // The chosen variant's name, e.g. "decode_self_attention_broadcast".
+  const std::string& variant() const { return kernel_.variant().name; }
 
   // qkv float32 [rows, 3 * width], offsets uint32 [sequences + 1] on the
   // device holding `host_offsets` (the packed offsets, checked here: 0,

@@ -161,9 +161,12 @@ TEST_F(DecodeOps, LayerNormMatchesCpuOverOddShapes) {
 }
 
 // Self-attention of `lengths` on Vulkan against the CPU form.
+using ElementLoads = kpe::decode::SelfAttentionOp::ElementLoads;
+
 void expect_attention_matches(vk::Context& ctx, kpe::ThreadPool& pool, const std::vector<int64_t>& lengths,
-                              int64_t width, int heads, float magnitude, const std::string& what) {
-  kpe::decode::SelfAttentionOp op(ctx);
+                              int64_t width, int heads, float magnitude, const std::string& what,
+                              ElementLoads loads = ElementLoads::best) {
+  kpe::decode::SelfAttentionOp op(ctx, loads);
   const auto offsets = kpe_test::packed_offsets(lengths);
   const int64_t rows = offsets.back();
   const auto qkv = uniform(rows * 3 * width, -magnitude, magnitude, static_cast<uint32_t>(width * 10 + heads + rows));
@@ -183,6 +186,27 @@ TEST_F(DecodeOps, SelfAttentionMatchesCpuOverMixedLengthsAndHeads) {
       if (width % heads == 0)
         expect_attention_matches(context(), pool_, kpe_test::mixed_lengths(), width, heads, 1.5f,
                                  "attention width " + std::to_string(width) + " heads " + std::to_string(heads));
+}
+
+// The variant that loads elements in every invocation, which devices with
+// small subgroups run, over odd widths and mixed and empty sequences.
+TEST_F(DecodeOps, SelfAttentionWithPerInvocationLoadsMatchesCpu) {
+  const vk::DeviceInfo& info = context().info();
+  const bool broadcasts = info.subgroup_size >= 8 && (info.subgroup_operations & VK_SUBGROUP_FEATURE_BALLOT_BIT);
+  EXPECT_EQ(kpe::decode::SelfAttentionOp(context()).variant(),
+            broadcasts ? "decode_self_attention_broadcast" : "decode_self_attention_plain");
+  EXPECT_EQ(kpe::decode::SelfAttentionOp(context(), ElementLoads::per_invocation).variant(),
+            "decode_self_attention_plain");
+  // Width 96 in one head: two chunks, the second half full.
+  for (int64_t width : {48, 96})
+    for (int heads : {1, 4})
+      if (width % heads == 0)
+        expect_attention_matches(context(), pool_, kpe_test::mixed_lengths(), width, heads, 1.5f,
+                                 "per-invocation attention width " + std::to_string(width) + " heads " +
+                                     std::to_string(heads),
+                                 ElementLoads::per_invocation);
+  expect_attention_matches(context(), pool_, {3, 0, 5, 0, 1}, 32, 2, 1.5f, "per-invocation empty sequences",
+                           ElementLoads::per_invocation);
 }
 
 TEST_F(DecodeOps, SelfAttentionEdgeCases) {
