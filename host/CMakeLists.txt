@@ -42,8 +42,10 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/file_info.cpp
   hdf5/h5.cpp
   hdf5/kp_file.cpp
+  hdf5/live_temp_files.cpp
   hdf5/scaleoffset_int8.cpp
   hdf5/sequence_offsets.cpp
+  hdf5/temp_output_name.cpp
 )
 target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine hdf5::hdf5 ZLIB::ZLIB
   nlohmann_json::nlohmann_json Threads::Threads)
@@ -112,6 +114,8 @@ target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg kpe_describe)
 add_executable(kpe
   cli/main.cpp
   cli/common_options.cpp
+  cli/fatal_signals.cpp
+  cli/resource_errors.cpp
   cli/decode_command.cpp
   cli/describe_command.cpp
   cli/extract_command.cpp

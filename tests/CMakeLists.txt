@@ -67,6 +67,7 @@ gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
 # filter, atomic outputs, `kpe info` descriptions, h5py interoperability
 # (skipped without a Python that has h5py).
 add_executable(test_hdf5
+  host/hdf5/test_atomic_output.cpp
   host/hdf5/test_corpus_writer.cpp
   host/hdf5/test_hdf5_corpus.cpp
   host/hdf5/test_hdf5_h5py.cpp
@@ -83,7 +84,7 @@ target_link_libraries(test_kpg_run PRIVATE kpe_host_kpg GTest::gtest_main)
 gtest_discover_tests(test_kpg_run TEST_PREFIX "kpg_run." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # The kpe command line, run as a user would.
-add_executable(test_cli host/cli/test_cli.cpp)
+add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp)
 target_link_libraries(test_cli PRIVATE kpe_host PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")

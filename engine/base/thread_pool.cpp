@@ -5,6 +5,10 @@
 #include <exception>
 #include <limits>
 #include <memory>
+#include <string>
+#include <system_error>
+
+#include "engine/base/error.h"
 
 namespace kpe {
 namespace {
@@ -55,17 +59,32 @@ class RangeLoop {
 }  // namespace
 
 ThreadPool::ThreadPool(int threads) {
-  const int total = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (int t = 1; t < total; ++t) workers_.emplace_back([this] { work(); });
+  if (threads > kMaxThreads)
+    throw Error(std::to_string(threads) + " threads asked for; kpe runs at most " +
+                std::to_string(kMaxThreads));
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int total = threads > 0 ? threads : std::min(hardware, kMaxThreads);
+  try {
+    workers_.reserve(total - 1);
+    for (int t = 1; t < total; ++t) workers_.emplace_back([this] { work(); });
+  } catch (const std::system_error& e) {
+    const int started = static_cast<int>(workers_.size());
+    stop();
+    throw std::system_error(e.code(), "cannot start thread " + std::to_string(started + 2) + " of " +
+                                          std::to_string(total) + " (ask for fewer threads)");
+  }
 }
 
-ThreadPool::~ThreadPool() {
+ThreadPool::~ThreadPool() { stop(); }
+
+void ThreadPool::stop() {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
   }
   ready_.notify_all();
   for (std::thread& t : workers_) t.join();
+  workers_.clear();
 }
 
 void ThreadPool::post(std::function<void()> task) {

@@ -17,9 +17,17 @@ namespace kpe {
 
 class ThreadPool {
  public:
+  // More threads than this only cost memory (a stack each) and start-up
+  // time: the pool's work is CPU-bound, and no machine kpe runs on has
+  // this many cores.
+  static constexpr int kMaxThreads = 1024;
+
   // `threads` <= 0 means every hardware thread. A parallel_for runs on up to
   // `threads` threads, the calling thread included, so the pool starts
-  // threads - 1 workers (none for 1: everything runs on the caller).
+  // threads - 1 workers (none for 1: everything runs on the caller). Throws
+  // kpe::Error for more than kMaxThreads, and std::system_error saying
+  // which thread when the system refuses one (the workers already started
+  // are stopped first).
   explicit ThreadPool(int threads);
   // Runs the jobs still queued, then stops the workers.
   ~ThreadPool();
@@ -44,6 +52,7 @@ class ThreadPool {
   std::future<void> submit(std::function<void()> job);
 
  private:
+  void stop();
   void post(std::function<void()> task);
   void work();
 

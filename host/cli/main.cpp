@@ -5,8 +5,13 @@
 
 #include "engine/base/error.h"
 #include "host/cli/commands.h"
+#include "host/cli/fatal_signals.h"
+#include "host/cli/resource_errors.h"
+#include "host/hdf5/h5.h"
 
 int main(int argc, char** argv) {
+  kpe::skip_hdf5_cleanup_at_exit();
+  kpe::cli::remove_temp_files_on_fatal_signals();
   CLI::App app{"kpe: the Kinematic Phrase Engine (motion -> Kinematic Phrases)"};
   app.set_version_flag("--version", std::string("kpe ") + KPE_VERSION);
   app.require_subcommand(1);
@@ -23,7 +28,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "kpe: %s\n", e.what());
+    const std::optional<std::string> resource = kpe::cli::resource_error_line(app, e);
+    std::fprintf(stderr, "kpe: %s\n", resource ? resource->c_str() : e.what());
     return 1;
   }
   return kpe::cli::exit_status();

@@ -119,7 +119,7 @@ ExtractSummary run_extract(const ExtractRequest& request) {
   StageErrors errors;
   Progress progress("extract", total_frames, request.quiet);
 
-  std::thread read_stage([&] {
+  const auto read_batches = [&] {
     errors.guard([&] {
       for (const SequenceRange& b : batches) {
         std::optional<ExtractedBatch> batch = free_batches.pop();
@@ -131,8 +131,8 @@ ExtractSummary run_extract(const ExtractRequest& request) {
       }
       to_compute.close();
     }, free_batches, to_compute, to_write);
-  });
-  std::thread write_stage([&] {
+  };
+  const auto write_batches = [&] {
     errors.guard([&] {
       while (std::optional<ExtractedBatch> batch = to_write.pop()) {
         const auto t = Clock::now();
@@ -143,7 +143,14 @@ ExtractSummary run_extract(const ExtractRequest& request) {
         free_batches.push(std::move(*batch));
       }
     }, free_batches, to_compute, to_write);
-  });
+  };
+  // A stage thread the system refuses is an error like any other: the
+  // queues close, the stage already started stops, and it is joined.
+  std::thread read_stage, write_stage;
+  errors.guard([&] {
+    read_stage = std::thread(read_batches);
+    write_stage = std::thread(write_batches);
+  }, free_batches, to_compute, to_write);
   errors.guard([&] {
     while (std::optional<ExtractedBatch> batch = to_compute.pop()) {
       const auto t = Clock::now();
@@ -157,8 +164,8 @@ ExtractSummary run_extract(const ExtractRequest& request) {
     }
     to_write.close();
   }, free_batches, to_compute, to_write);
-  read_stage.join();
-  write_stage.join();
+  if (read_stage.joinable()) read_stage.join();
+  if (write_stage.joinable()) write_stage.join();
   errors.rethrow();
 
   const auto t = Clock::now();

@@ -7,21 +7,14 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <random>
+#include <atomic>
 
 #include "engine/base/error.h"
+#include "host/hdf5/temp_output_name.h"
 
 namespace kpe {
 namespace fs = std::filesystem;
 namespace {
-
-std::string random_hex(int digits) {
-  std::random_device device;
-  std::uniform_int_distribution<int> digit(0, 15);
-  std::string out;
-  for (int i = 0; i < digits; ++i) out += "0123456789abcdef"[digit(device)];
-  return out;
-}
 
 fs::path folder_of(const fs::path& path) {
   return path.has_parent_path() ? path.parent_path() : fs::path(".");
@@ -37,6 +30,17 @@ void check_folder(const std::string& path) {
   if (access(folder.c_str(), W_OK | X_OK) != 0)
     throw OutputError(path + ": cannot write in folder '" + folder.string() + "' (" +
                       std::strerror(errno) + ")");
+}
+
+// Best effort: a leftover that cannot be removed is left to a later run.
+void remove_dead_leftovers(const fs::path& final) {
+  const std::string name = final.filename().string();
+  std::error_code ec;
+  for (fs::directory_iterator it(folder_of(final), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::optional<OutputOwner> owner = temp_output_owner(it->path().filename().string(), name);
+    std::error_code ignored;
+    if (owner && !is_running(*owner)) fs::remove(it->path(), ignored);
+  }
 }
 
 [[noreturn]] void throw_exists(const std::string& path) {
@@ -60,17 +64,17 @@ AtomicOutput::AtomicOutput(std::string final_path, bool force, bool resumable)
     : final_path_(std::move(final_path)), force_(force), resumable_(resumable) {
   std::error_code ec;
   if (fs::is_directory(final_path_, ec)) throw OutputError(final_path_ + ": is a folder");
+  remove_dead_leftovers(final_path_);
   if (fs::exists(final_path_, ec) && !force_) throw_exists(final_path_);
   check_folder(final_path_);
   if (resumable_) {
     temp_path_ = partial_path(final_path_);
     return;
   }
+  static std::atomic<uint64_t> serial{0};
   const fs::path final(final_path_);
-  std::string temp_name = ".";
-  temp_name += final.filename().string();
-  temp_name += ".tmp-" + std::to_string(getpid()) + "-" + random_hex(8);
-  temp_path_ = (folder_of(final) / temp_name).string();
+  temp_path_ = (folder_of(final) / temp_output_name(final.filename().string(), this_process(), serial++)).string();
+  live_.emplace(temp_path_);
 }
 
 AtomicOutput::~AtomicOutput() {
@@ -82,7 +86,7 @@ AtomicOutput::~AtomicOutput() {
 void AtomicOutput::commit() {
   // Without force, RENAME_NOREPLACE keeps an output another process created
   // since the constructor's check; filesystems without it get the check.
-  if (resumable_) sync_to_disk(temp_path_, final_path_);
+  sync_to_disk(temp_path_, final_path_);
   int status;
   if (force_) {
     status = ::rename(temp_path_.c_str(), final_path_.c_str());
@@ -98,8 +102,9 @@ void AtomicOutput::commit() {
   if (status != 0)
     throw OutputError(final_path_ + ": cannot move the finished output into place (" +
                       std::strerror(errno) + ")");
-  if (resumable_) sync_to_disk(folder_of(final_path_).string(), final_path_);
   committed_ = true;
+  live_.reset();
+  sync_to_disk(folder_of(final_path_).string(), final_path_);
 }
 
 }  // namespace kpe

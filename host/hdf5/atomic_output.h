@@ -1,11 +1,18 @@
 // Output files appear whole or not at all: they are written under a
-// temporary name in the destination folder and renamed into place when
-// complete. A reader never sees a half-written file, and a failed run leaves
-// nothing behind. A resumable output is written at the visible PATH.partial
-// instead, which outlives a failed run so that a later run can continue it.
+// temporary name in the destination folder (see temp_output_name.h) and
+// renamed into place when complete, synced to disk before and after. A
+// reader never sees a half-written file, even after a power cut, and a failed
+// run leaves nothing behind: an error or a signal removes the temporary file
+// (see live_temp_files.h), and the file of a run killed outright is removed
+// by the next run for the same output. A resumable output is written at the
+// visible PATH.partial instead, which outlives a failed run so that a later
+// run can continue it.
 #pragma once
 
+#include <optional>
 #include <string>
+
+#include "host/hdf5/live_temp_files.h"
 
 namespace kpe {
 
@@ -19,8 +26,9 @@ class AtomicOutput {
  public:
   // Checks, before anything is written, that the destination folder exists
   // and is writable and that `final_path` does not exist unless `force`
-  // (error "PATH: output exists (use --force to overwrite)"). Picks the
-  // temporary path ".NAME.tmp-PID-RANDOM" beside it, or partial_path() when
+  // (error "PATH: output exists (use --force to overwrite)"). Removes the
+  // temporary files of dead runs for the same output, then picks the
+  // temporary path beside it (temp_output_name), or partial_path() when
   // `resumable`; creates nothing.
   AtomicOutput(std::string final_path, bool force, bool resumable = false);
   // Removes the temporary file unless commit() succeeded or it is resumable.
@@ -33,9 +41,10 @@ class AtomicOutput {
   bool committed() const { return committed_; }
 
   // Renames the (closed, complete) temporary file to the final path. Without
-  // force an output that appeared meanwhile is not replaced. A resumable
-  // output is synced to disk first, and its folder after the rename, so that
-  // neither the work nor its name is lost to a power cut.
+  // force an output that appeared meanwhile is not replaced. The file is
+  // synced to disk first, and its folder after the rename, so that a power
+  // cut leaves neither an empty or torn file under the final name nor a
+  // finished file without its name.
   void commit();
 
  private:
@@ -44,6 +53,7 @@ class AtomicOutput {
   bool force_;
   bool resumable_;
   bool committed_ = false;
+  std::optional<LiveTempFile> live_;  // none for a resumable output: it is meant to outlive the run
 };
 
 }  // namespace kpe

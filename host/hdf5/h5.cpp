@@ -13,11 +13,30 @@ namespace kpe {
 namespace {
 
 thread_local int lock_depth = 0;
-bool error_printing_off = false;  // guarded by hdf5_mutex()
+// Per thread: in this thread-safe libhdf5 build each thread has its own
+// error stack and its own printing setting, so every thread that calls HDF5
+// (pool workers, pipeline stages) turns printing off at its first lock.
+thread_local bool error_printing_off = false;
 
 herr_t keep_innermost(unsigned n, const H5E_error2_t* err, void* out) {
   if (n == 0 && err->desc) *static_cast<std::string*>(out) = err->desc;
   return 0;
+}
+
+// libhdf5 describes a failed system call over several lines, listing every
+// argument ("file write failed: time = ...\n, filename = ..., errno = 28,
+// error message = 'No space left on device', buf = ..."): what failed and
+// the system's words are kept, on one line.
+std::string one_line(std::string detail) {
+  const std::string marker = "error message = '";
+  if (const size_t m = detail.find(marker); m != std::string::npos) {
+    const size_t begin = m + marker.size();
+    const size_t end = detail.find('\'', begin);
+    detail = detail.substr(0, detail.find(':')) + ": " + detail.substr(begin, end - begin);
+  }
+  for (char& c : detail)
+    if (c == '\n' || c == '\r') c = ' ';
+  return detail;
 }
 
 H5Handle vlen_utf8_type() {
@@ -120,6 +139,8 @@ std::vector<T> read_numbers(hid_t loc, const std::string& name, const std::strin
 
 }  // namespace
 
+void skip_hdf5_cleanup_at_exit() { H5dont_atexit(); }
+
 std::mutex& hdf5_mutex() {
   static std::mutex mutex;
   return mutex;
@@ -174,7 +195,7 @@ std::string hdf5_error_detail() {
   std::string detail;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, keep_innermost, &detail);
   H5Eclear2(H5E_DEFAULT);
-  return detail.empty() ? "unknown HDF5 error" : detail;
+  return detail.empty() ? "unknown HDF5 error" : one_line(detail);
 }
 
 void throw_error(ErrorCategory category, const std::string& message) {

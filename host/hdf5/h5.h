@@ -2,7 +2,8 @@
 // hid_t, the one lock every HDF5 call takes, and readers/writers for the
 // string and number attributes and string datasets that h5py and we write.
 //
-// The Debian libhdf5 is the serial, non-thread-safe build, so every HDF5
+// The Debian libhdf5 is the serial build; its thread-safe option only
+// serialises single calls (and keeps error stacks per thread), so every HDF5
 // call in this layer runs while the calling thread holds hdf5_mutex()
 // (through Hdf5Lock). Functions below that take a hid_t expect the caller to
 // hold it; the classes in the other headers take it themselves.
@@ -21,13 +22,21 @@
 
 namespace kpe {
 
+// Keeps libhdf5 from closing, at process exit, the files still open. A file
+// whose close failed (a full disk) is left half-closed by libhdf5 1.10, and
+// closing it again at exit crashes; every file kpe finishes is closed by its
+// writer, and an unfinished output is removed anyway. A program calls it
+// before any other HDF5 call.
+void skip_hdf5_cleanup_at_exit();
+
 // The process-wide lock for all HDF5 calls.
 std::mutex& hdf5_mutex();
 
 // Holds hdf5_mutex() for its lifetime. Nested locks on one thread are
 // allowed (only the outermost locks), so a locked function may close
-// handles or call other locked functions. The first lock also turns off
-// HDF5's own error printing: failures become kpe::Error messages instead.
+// handles or call other locked functions. A thread's first lock also turns
+// off HDF5's own error printing for that thread: failures become kpe::Error
+// messages instead.
 class Hdf5Lock {
  public:
   Hdf5Lock();
@@ -60,7 +69,8 @@ class H5Handle {
 };
 
 // The most specific message on HDF5's error stack ("truncated file: eof =
-// ..."), then clears the stack; "unknown HDF5 error" when it is empty.
+// ...", "file write failed: No space left on device") on one line, then
+// clears the stack; "unknown HDF5 error" when it is empty.
 std::string hdf5_error_detail();
 
 // Throws the Error subclass of `category` (InputError, OutputError, ...), so

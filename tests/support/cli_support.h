@@ -24,10 +24,12 @@ inline std::string slurp(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Runs `kpe ARGS` with stdout and stderr captured to files in `dir`.
-inline CliRun run_kpe(const TempDir& dir, const std::string& args) {
+// Runs `kpe ARGS` with stdout and stderr captured to files in `dir`, after
+// the shell command `limits` (such as "ulimit -v 1048576") when given.
+inline CliRun run_kpe(const TempDir& dir, const std::string& args, const std::string& limits = "") {
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string command = "LP_NUM_THREADS=2 '" KPE_BINARY "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const std::string command = (limits.empty() ? "" : limits + "; ") + "LP_NUM_THREADS=2 '" KPE_BINARY "' " + args +
+                              " >'" + out + "' 2>'" + err + "'";
   const int raw = std::system(command.c_str());
   CliRun run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
   std::remove(out.c_str());

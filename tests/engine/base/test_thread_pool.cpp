@@ -1,16 +1,23 @@
 // ThreadPool: every index exactly once, nested loops, errors reaching the
-// caller (the lowest failing range's), a pool of one thread, async jobs.
+// caller (the lowest failing range's), a pool of one thread, async jobs,
+// thread counts beyond the cap or beyond what the system gives.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <fstream>
 #include <future>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
+#include "engine/base/error.h"
 #include "engine/base/thread_pool.h"
 
 namespace {
@@ -47,6 +54,46 @@ TEST(ThreadPool, EveryIndexExactlyOnce) {
 TEST(ThreadPool, AllHardwareThreadsByDefault) {
   ThreadPool pool(0);
   EXPECT_EQ(pool.threads(), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+}
+
+TEST(ThreadPool, MoreThanTheCapIsRefused) {
+  try {
+    ThreadPool pool(ThreadPool::kMaxThreads + 1);
+    ADD_FAILURE() << "no error";
+  } catch (const kpe::Error& e) {
+    EXPECT_EQ(std::string(e.what()), std::to_string(ThreadPool::kMaxThreads + 1) + " threads asked for; kpe runs at most " +
+                                         std::to_string(ThreadPool::kMaxThreads));
+  }
+}
+
+// In a child process whose address space leaves room for a few thread
+// stacks only: the pool stops the workers it started and says which thread
+// the system refused.
+TEST(ThreadPool, ThreadsTheSystemRefusesAreAnError) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const rlimit stack{8 << 20, 8 << 20};
+    setrlimit(RLIMIT_STACK, &stack);
+    std::ifstream statm("/proc/self/statm");
+    long pages = 0;
+    statm >> pages;
+    const rlim_t room = static_cast<rlim_t>(pages) * sysconf(_SC_PAGESIZE) + (64 << 20);
+    const rlimit address_space{room, room};
+    setrlimit(RLIMIT_AS, &address_space);
+    try {
+      ThreadPool pool(1000);
+    } catch (const std::system_error& e) {
+      const std::string message = e.what();
+      _exit(message.find("cannot start thread ") == 0 && message.find(" of 1000 (ask for fewer threads): ") !=
+                                                             std::string::npos ? 0 : 2);
+    }
+    _exit(3);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "2: another message, 3: no error";
 }
 
 TEST(ThreadPool, NestedParallelForCompletes) {
