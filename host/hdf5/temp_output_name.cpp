@@ -67,30 +67,29 @@ std::optional<uint64_t> start_ticks_of(int64_t pid) {
   return std::nullopt;
 }
 
-std::string boot_id() {
-  std::ifstream in("/proc/sys/kernel/random/boot_id");
-  std::string id;
-  in >> id;
-  return id.size() >= 8 ? id.substr(0, 8) : "0";
+const std::string& boot_id() {
+  static const std::string id = [] {
+    std::ifstream in("/proc/sys/kernel/random/boot_id");
+    std::string text;
+    in >> text;
+    return text.size() >= 8 ? text.substr(0, 8) : std::string("0");
+  }();
+  return id;
 }
 
 }  // namespace
 
-const OutputOwner& this_process() {
-  static const OutputOwner self{getpid(), start_ticks_of(getpid()).value_or(0), boot_id()};
-  return self;
-}
+OutputOwner this_process() { return {getpid(), start_ticks_of(getpid()).value_or(0), boot_id()}; }
 
 std::optional<OutputOwner> running_process(int64_t pid) {
   if (pid <= 0) return std::nullopt;
   const std::optional<uint64_t> start = start_ticks_of(pid);
   if (!start) return std::nullopt;
-  return OutputOwner{pid, *start, this_process().boot};
+  return OutputOwner{pid, *start, boot_id()};
 }
 
 bool is_running(const OutputOwner& owner) {
-  if (owner.boot != this_process().boot) return false;
-  if (owner == this_process()) return true;
+  if (owner.boot != boot_id()) return false;
   if (const std::optional<OutputOwner> now = running_process(owner.pid)) return *now == owner;
   // No /proc entry: gone, unless /proc is not there at all.
   return this_process().start_ticks == 0 && owner.pid > 0 && (::kill(owner.pid, 0) == 0 || errno == EPERM);

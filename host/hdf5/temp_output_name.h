@@ -27,8 +27,8 @@ struct OutputOwner {
   bool operator==(const OutputOwner&) const = default;
 };
 
-// The running process.
-const OutputOwner& this_process();
+// The running process (read afresh: a forked child is its own owner).
+OutputOwner this_process();
 
 // Process `pid` as it runs now; nullopt when there is none.
 std::optional<OutputOwner> running_process(int64_t pid);

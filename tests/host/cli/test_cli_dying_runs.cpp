@@ -144,6 +144,16 @@ TEST(CliDyingRuns, ALeftoverOfARunningOwnerIsKept) {
   EXPECT_EQ(kpe_test::slurp(alive), "another run's work");
 }
 
+// The temporary name of a long output name is cut to fit.
+TEST(CliDyingRuns, ALegal244CharacterOutputNameIsWritten) {
+  TempDir dir;
+  const std::string name = std::string(241, 's') + ".h5";
+  const CliRun run = kpe_test::run_kpe(dir, "sample --sequences 3 -o " + dir.file(name));
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{name});
+  EXPECT_EQ(CorpusReader::open(dir.file(name)).sequences(), 3);
+}
+
 TEST(CliDyingRuns, AbsurdThreadCountsAreOneLine) {
   TempDir dir;
   const std::string corpus = write_sample_corpus(dir, 4), output = dir.file("kp.h5");

@@ -40,6 +40,7 @@ bool exists(const std::string& path) { return std::filesystem::exists(path); }
 TEST(TempOutputName, SaysWhatAndWhoseAndIsReadBack) {
   const OutputOwner self = kpe::this_process();
   EXPECT_EQ(self.pid, getpid());
+  EXPECT_EQ(kpe::running_process(getpid()), self);
   EXPECT_GT(self.start_ticks, 0u);
   EXPECT_EQ(self.boot.size(), 8u);
   const std::string name = temp_output_name("kp.h5", self, 3);
