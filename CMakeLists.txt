@@ -26,6 +26,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 include_directories(${PROJECT_SOURCE_DIR})
+# The engine's static libraries link into the Python module (a shared
+# object) as well as into the executables.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # Where tests and benchmarks look for the optional reference data.
 set(KPE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "shared reference data (optional)")
 

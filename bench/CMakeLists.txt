@@ -59,3 +59,11 @@ if(KPE_BUILD_TESTS)
   add_test(NAME bench.kpg_eval COMMAND bench_kpg_eval --motions 400 --repeats 1 --dir ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench.kpg_eval PROPERTIES LABELS bench)
 endif()
+
+# kpe.extract from Python (the module must be built); the released PyTorch
+# extraction only with --released DIR, by hand.
+if(KPE_BUILD_TESTS AND TARGET kpe_python)
+  add_test(NAME bench.python_extract
+    COMMAND ${KPE_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_python_extract.py --quick)
+  set_tests_properties(bench.python_extract PROPERTIES LABELS bench ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
+endif()

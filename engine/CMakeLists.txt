@@ -23,6 +23,7 @@ add_library(kpe_engine STATIC
   kp/kp_compare.cpp
   kp/phrase_plan.cpp
   motion/conform.cpp
+  motion/conform_batch.cpp
   motion/joints.cpp
   motion/motion.cpp
   motion/skeleton.cpp

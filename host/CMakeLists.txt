@@ -134,3 +134,6 @@ add_library(kpe_decode_vulkan STATIC
   decode/ops/self_attention_op.cpp
 )
 target_link_libraries(kpe_decode_vulkan PUBLIC kpe_decode kpe_vulkan kpe_decode_shaders)
+
+# The Python module kpe over these libraries.
+add_subdirectory(python)

@@ -169,3 +169,21 @@ target_compile_definitions(test_vulkan_decoder PRIVATE KPE_DECODE_FIXTURES="${KP
   KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_vulkan_decoder kpe)
 gtest_discover_tests(test_vulkan_decoder TEST_PREFIX "vulkan_decoder." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# The Python module against the kpe command on the same data (pytest under
+# the interpreter the module was built for; h5py reads the CLI's outputs).
+if(TARGET kpe_python)
+  execute_process(COMMAND ${KPE_PYTHON_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE KPE_NO_PYTEST
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(KPE_NO_PYTEST)
+    message(STATUS "Python module tests not registered: ${KPE_PYTHON_EXECUTABLE} lacks pytest or numpy (python3-pytest python3-numpy)")
+  else()
+    foreach(area catalog_corpus decoder describe errors extract kpg)
+      add_test(NAME python.${area}
+        COMMAND ${KPE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
+      set_tests_properties(python.${area} PROPERTIES ENVIRONMENT
+        "PYTHONPATH=${KPE_PYTHON_DIR};KPE_CLI=$<TARGET_FILE:kpe>;KPE_SHARED_DIR=${KPE_SHARED_DIR};KPE_DECODE_FIXTURES=${KPE_DECODE_FIXTURES};LP_NUM_THREADS=2")
+    endforeach()
+  endif()
+endif()

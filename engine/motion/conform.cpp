@@ -14,12 +14,26 @@ UpAxis up_axis_from_id(std::string_view id) {
   throw InputError("unknown up_axis '" + std::string(id) + "' (expected z or y)");
 }
 
+namespace {
+
+struct UnitName {
+  const char* id;
+  double metres;
+};
+constexpr UnitName kUnits[] = {{"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}};
+
+}  // namespace
+
 double metres_per_unit(std::string_view units) {
-  if (units == "m") return 1.0;
-  if (units == "cm") return 0.01;
-  if (units == "mm") return 0.001;
-  if (units == "in") return 0.0254;
+  for (const UnitName& u : kUnits)
+    if (units == u.id) return u.metres;
   throw InputError("unknown units '" + std::string(units) + "' (expected m, cm, mm or in)");
+}
+
+std::string_view units_id(double metres) {
+  for (const UnitName& u : kUnits)
+    if (metres == u.metres) return u.id;
+  throw Error("no units of " + std::to_string(metres) + " m");
 }
 
 int64_t resampled_length(int64_t frames, double fps) {

@@ -22,6 +22,7 @@ struct SourceFormat {
 
 UpAxis up_axis_from_id(std::string_view id);          // "z" or "y"; throws kpe::Error
 double metres_per_unit(std::string_view units);       // "m", "cm", "mm", "in"; throws
+std::string_view units_id(double metres_per_unit);    // and back
 
 // One point from source units and axes to metres and z up. Y-up input is
 // rotated by (x, y, z) -> (x, -z, y), which keeps handedness. `src` and

@@ -80,10 +80,13 @@ size_t first_non_finite(std::span<const float> values) {
   return values.size();
 }
 
-void throw_non_finite(const std::string& context, const std::string& name, int64_t frame,
-                      int64_t joint) {
-  throw InputError(context + ": sequence '" + name + "' frame " + std::to_string(frame) +
-                   " joint " + std::to_string(joint) + ": non-finite coordinate");
+void check_finite_frames(const std::string& context, const std::string& name, int64_t first_frame,
+                         int num_joints, std::span<const float> values) {
+  const size_t bad = first_non_finite(values);
+  if (bad == values.size()) return;
+  throw InputError(context + ": sequence '" + name + "' frame " +
+                   std::to_string(first_frame + static_cast<int64_t>(bad / (num_joints * 3))) + " joint " +
+                   std::to_string(static_cast<int64_t>(bad / 3) % num_joints) + ": non-finite coordinate");
 }
 
 }  // namespace kpe

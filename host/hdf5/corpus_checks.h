@@ -40,7 +40,10 @@ int64_t checked_kp_length(const std::string& context, const std::string& name, i
 
 // Index of the first NaN or infinity, or values.size().
 size_t first_non_finite(std::span<const float> values);
-[[noreturn]] void throw_non_finite(const std::string& context, const std::string& name,
-                                   int64_t frame, int64_t joint);
+// InputError "CONTEXT: sequence 'NAME' frame K joint J: non-finite
+// coordinate" for the first bad value of `values`, frames of `num_joints`
+// joints starting at frame `first_frame` of the sequence.
+void check_finite_frames(const std::string& context, const std::string& name, int64_t first_frame,
+                         int num_joints, std::span<const float> values);
 
 }  // namespace kpe

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "engine/base/error.h"
+#include "engine/motion/conform_batch.h"
 #include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/sequence_offsets.h"
@@ -82,7 +83,6 @@ struct CorpusReader::Impl {
   mutable std::vector<float> source;
 
   void read_frames(int64_t first_frame, int64_t count) const;
-  void check_finite(std::span<const float> values, int64_t first_frame) const;
   // Checks and conforms the source of sequences first .. first+count-1
   // into `out` at `out_offsets` (KP frames, relative to the batch).
   void conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets, float* out,
@@ -129,50 +129,17 @@ void CorpusReader::Impl::read_frames(int64_t first_frame, int64_t count) const {
            ErrorCategory::input);
 }
 
-void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t first_frame) const {
-  const size_t bad = first_non_finite(values);
-  if (bad == values.size()) return;
-  const int64_t frame = first_frame + static_cast<int64_t>(bad / (num_joints * 3));
-  const int64_t joint = static_cast<int64_t>(bad / 3) % num_joints;
-  const size_t n = std::upper_bound(offsets.begin(), offsets.end(), frame) - offsets.begin() - 1;
-  throw_non_finite(path, names[n], frame - offsets[n], joint);
-}
-
-namespace {
-
-// Source frames [begin, end) of sequence `sequence`, conformed as one task:
-// a whole sequence, or a piece of one that conforms frame by frame.
-struct ConformPiece {
-  int64_t sequence, begin, end;
-};
-// Frames per piece when a sequence is split.
-constexpr int64_t kConformPieceFrames = 4096;
-
-}  // namespace
-
 void CorpusReader::Impl::conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets,
                                  float* out, ThreadPool& pool) const {
-  std::vector<ConformPiece> pieces;
-  for (int64_t n = first; n < first + count; ++n) {
-    const int64_t frames = offsets[n + 1] - offsets[n];
-    const int64_t step = conforms_frame_by_frame(format_of(n)) ? kConformPieceFrames : frames;
-    for (int64_t f = offsets[n]; f < offsets[n + 1]; f += step)
-      pieces.push_back({n, f, std::min(offsets[n + 1], f + step)});
-  }
-  // Pieces are in frame order, and the pool reports the lowest failing one:
-  // the error names the first bad sequence, as a serial pass would.
-  const int64_t first_frame = offsets[first];
-  pool.parallel_for(static_cast<int64_t>(pieces.size()), 1, [&](int64_t begin, int64_t end) {
-    for (int64_t i = begin; i < end; ++i) {
-      const ConformPiece& p = pieces[i];
-      const float* joints = source.data() + (p.begin - first_frame) * num_joints * 3;
-      const int64_t frames = p.end - p.begin;
-      check_finite({joints, static_cast<size_t>(frames) * num_joints * 3}, p.begin);
-      // A piece of a sequence is its own frames at 30 fps too.
-      const int64_t kp_frame = out_offsets[p.sequence - first] + (p.begin - offsets[p.sequence]);
-      conform_into(*skeleton, joints, frames, num_joints, format_of(p.sequence), out + kp_frame * kNumJoints * 3);
-    }
-  });
+  const SourceBatch batch{.joints = source.data(),
+                          .num_joints = num_joints,
+                          .offsets = std::span(offsets).subspan(first, count + 1),
+                          .format = format,
+                          .fps = fps.empty() ? std::span<const double>() : std::span(fps).subspan(first, count)};
+  conform_batch(*skeleton, batch, out_offsets, out, pool,
+                [&](int64_t n, int64_t frame, std::span<const float> values) {
+                  check_finite_frames(path, names[first + n], frame, num_joints, values);
+                });
 }
 
 CorpusReader::CorpusReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -246,6 +213,24 @@ void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch, T
   batch.names.assign(c.names.begin() + first, c.names.begin() + first + count);
   batch.texts.clear();
   if (!c.texts.empty()) batch.texts.assign(c.texts.begin() + first, c.texts.begin() + first + count);
+}
+
+CorpusData read_corpus(const std::string& path) {
+  const CorpusReader reader = CorpusReader::open(path);
+  const auto& c = *reader.impl_;
+  c.read_frames(0, c.frames);
+  CorpusData data;
+  data.skeleton = c.skeleton->name;
+  data.fps = c.format.fps;
+  data.up_axis = c.format.up == UpAxis::y ? "y" : "z";
+  data.units = units_id(c.format.metres_per_unit);
+  data.num_joints = c.num_joints;
+  data.joints = std::move(c.source);
+  data.offsets = c.offsets;
+  data.names = c.names;
+  data.texts = c.texts;
+  data.sequence_fps = c.fps;
+  return data;
 }
 
 CorpusData corpus_data_of(const MotionBatch& batch) {

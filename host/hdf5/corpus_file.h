@@ -26,6 +26,8 @@
 
 namespace kpe {
 
+struct CorpusData;
+
 // Reads a corpus file, checked whole on open, in batches of sequences.
 class CorpusReader {
  public:
@@ -78,6 +80,7 @@ class CorpusReader {
  private:
   struct Impl;
   explicit CorpusReader(std::unique_ptr<Impl> impl);
+  friend CorpusData read_corpus(const std::string& path);
   std::unique_ptr<Impl> impl_;
 };
 
@@ -103,6 +106,10 @@ struct CorpusData {
 // gzip_level > 0 (chunks of 4,096 frames, zlib at that level): reading speed
 // matters more than size for corpora, and HDF5 inflates on one thread.
 void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0);
+
+// A whole corpus file as it is stored (source joints, not conformed), for
+// callers that hand the data on (kpe.read_corpus in Python).
+CorpusData read_corpus(const std::string& path);
 
 // A batch already in KP form (kp17, 30 fps, metres, z up) as corpus data.
 CorpusData corpus_data_of(const MotionBatch& batch);

@@ -189,10 +189,7 @@ void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const
   const int64_t range[2] = {0, frames};
   check_sequence_offsets(path, range, std::span(&name, 1), frames, "/joints", 2);
   checked_kp_length(path, name, frames, rate);
-  const size_t bad = first_non_finite(values);
-  if (bad != values.size())
-    throw_non_finite(path, name, static_cast<int64_t>(bad / frame_floats()),
-                     static_cast<int64_t>(bad / 3) % header.num_joints);
+  check_finite_frames(path, name, 0, header.num_joints, values);
   if (layout.total_frames >= 0 && offsets.back() + frames > layout.total_frames)
     throw Error(path + ": sequence '" + name + "' goes past the " +
                 std::to_string(layout.total_frames) + " frames the writer was opened for");

@@ -74,20 +74,36 @@ MotionPrompts prompts_of(const CorpusReader& reader, const KpgEvalRequest& reque
   return out;
 }
 
-void check_replications(const CorpusReader& reader, const std::vector<KpgSample>& samples) {
-  const bool first = samples.front().replication >= 0;
-  for (const KpgSample& s : samples)
-    if ((s.replication >= 0) != first)
-      throw InputError(reader.path() + ": sequence '" + s.name + "': " +
-                       (first ? "not named rep{r}/... like the sequences before it"
-                              : "named rep{r}/... but the sequences before it are not"));
-}
-
 bool evaluable(const Prompt& p, const std::vector<uint8_t>& available) {
   return available[p.first.column] && (!p.is_pair() || available[p.second.column]);
 }
 
 }  // namespace
+
+void check_replications(const std::string& context, const std::vector<KpgSample>& samples) {
+  if (samples.empty()) return;
+  const bool first = samples.front().replication >= 0;
+  for (const KpgSample& s : samples)
+    if ((s.replication >= 0) != first)
+      throw InputError(context + ": sequence '" + s.name + "': " +
+                       (first ? "not named rep{r}/... like the sequences before it"
+                              : "named rep{r}/... but the sequences before it are not"));
+}
+
+KpgSample score_motion(const std::string& name, const std::string& prompt, const Prompt& target,
+                       const KpSequence& seq, const Catalog& catalog, const std::vector<uint8_t>& available,
+                       int min_run) {
+  KpgSample s;
+  s.name = name;
+  s.prompt = prompt;
+  s.target = target;
+  s.replication = replication_of(name);
+  s.activity = motion_activity(seq, catalog, available, min_run);
+  if (!evaluable(target, available)) return s;
+  s.frames = evaluate_prompt(target, seq, min_run);
+  s.hit = s.frames.has_value();
+  return s;
+}
 
 KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -112,27 +128,20 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
     reader.read_into(range.first, range.count, batch, pool);
     kp.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);
     extractor->extract(view_of(batch), {kp.data(), nullptr});
-    auto score_motion = [&](int64_t i) {
+    auto score = [&](int64_t i) {
       const int64_t n = range.first + i;
       const KpSequence seq{kp.data() + batch.offsets[i] * kNumPhrases, batch.offsets[i + 1] - batch.offsets[i]};
-      KpgSample& s = result.samples[n];
-      s.name = reader.names()[n];
-      s.prompt = prompts.texts[n];
-      s.target = prompts.targets[n];
-      s.replication = replication_of(s.name);
-      s.activity = motion_activity(seq, catalog, settings.available, request.min_run);
-      if (!evaluable(s.target, settings.available)) return;
-      s.frames = evaluate_prompt(s.target, seq, request.min_run);
-      s.hit = s.frames.has_value();
+      result.samples[n] = score_motion(reader.names()[n], prompts.texts[n], prompts.targets[n], seq, catalog,
+                                       settings.available, request.min_run);
     };
     pool.parallel_for(range.count, 64, [&](int64_t begin, int64_t end) {
-      for (int64_t i = begin; i < end; ++i) score_motion(i);
+      for (int64_t i = begin; i < end; ++i) score(i);
     });
     result.frames += batch.frames();
     progress.advance(range.count);
   }
   progress.finish();
-  if (!result.samples.empty()) check_replications(reader, result.samples);
+  check_replications(reader.path(), result.samples);
   result.score = score_samples(result.samples, catalog);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

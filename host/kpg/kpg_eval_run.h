@@ -41,4 +41,14 @@ struct KpgEvalResult {
 // or a replication does not hold every line of it exactly once; some but not all names are replications; --min-run below 1.
 KpgEvalResult run_kpg_eval(const KpgEvalRequest& request);
 
+// The sample of one extracted motion: its activity and, when every phrase
+// of `target` is available, whether and where the prompt holds.
+KpgSample score_motion(const std::string& name, const std::string& prompt, const Prompt& target,
+                       const KpSequence& seq, const Catalog& catalog, const std::vector<uint8_t>& available,
+                       int min_run);
+
+// InputError "CONTEXT: sequence 'NAME': ..." unless all samples or none
+// carry a replication (rep{r}/ names).
+void check_replications(const std::string& context, const std::vector<KpgSample>& samples);
+
 }  // namespace kpe

@@ -1,0 +1,63 @@
+// kpe.extract: NumPy motion -> int8 KP (and float32 indicators), written by
+// the engine straight into arrays NumPy owns.
+#include "host/python/bindings.h"
+#include "host/python/motion_input.h"
+
+namespace kpe::python {
+namespace {
+
+constexpr const char* kContext = "kpe.extract";
+
+py::object extract(const py::handle& joints, const std::string& skeleton, double fps, const std::string& up_axis,
+                   const std::string& units, const py::handle& offsets, const std::string& profile,
+                   std::optional<double> threshold, const std::string& device, bool with_indicators,
+                   std::optional<int> threads) {
+  const MotionInput input = motion_input(joints, offsets, py::none(), {skeleton, fps, up_axis, units}, kContext);
+  const ExtractSettings settings = extract_settings(*input.skeleton, profile, threshold);
+  std::optional<ThreadPool> own_pool;
+  ThreadPool& pool = pool_for(threads, own_pool);
+  py::array_t<int8_t> kp({input.kp_frames(), int64_t{kNumPhrases}});
+  py::array_t<float> indicators;
+  if (with_indicators) indicators = py::array_t<float>({input.kp_frames(), int64_t{kNumPhrases}});
+  int8_t* kp_out = kp.mutable_data();
+  float* indicators_out = with_indicators ? indicators.mutable_data() : nullptr;
+  {
+    py::gil_scoped_release release;
+    extract_input(input, settings, device, pool, kp_out, indicators_out, kContext);
+  }
+  if (with_indicators) return py::make_tuple(kp, indicators);
+  return std::move(kp);
+}
+
+}  // namespace
+
+void bind_extract(py::module_& m) {
+  using namespace py::literals;
+  m.def("extract", &extract, "joints"_a, py::kw_only(), "skeleton"_a = "kp17", "fps"_a = 30.0, "up_axis"_a = "z",
+        "units"_a = "m", "offsets"_a = py::none(), "profile"_a = "paper", "threshold"_a = py::none(),
+        "device"_a = "cpu", "indicators"_a = false, "threads"_a = py::none(),
+        R"doc(Extract Kinematic Phrases from motion.
+
+joints: one sequence [T, J, 3]; a ragged batch [F, J, 3] with `offsets`
+  ([N + 1] frame offsets, sequence n is frames offsets[n] .. offsets[n+1]-1);
+  or a list of [T, J, 3] arrays. C-contiguous float32 is read in place;
+  any other dtype or layout is converted first (a copy), a list is
+  concatenated (a copy).
+skeleton: the joint layout of J: kp17, kp15, smplx, smpl, smplh, humanml3d.
+fps, up_axis ("z" or "y"), units ("m", "cm", "mm", "in"): the source form;
+  the motion is conformed to KP form (metres, z up, 30 fps) as
+  `kpe extract` conforms a corpus. kp17 at 30 fps in metres with z up is
+  extracted where it lies, without a copy.
+profile: "paper" (default) or "official"; threshold: the profile's when None.
+device: "cpu" (default), "vulkan", "vulkan:N" or "auto".
+indicators: also return the float32 indicators.
+threads: CPU threads for this call; None or 0: the module's pool of every
+  core (threads=1 suits data-loader workers that run in parallel).
+
+Returns kp, int8 [F30, 392] ({-1, 0, 1}; sequences concatenated at 30 fps,
+in catalog column order), or (kp, indicators) with indicators=True. The
+GIL is released while the engine works. Errors: kpe.InputError (bad
+arrays), kpe.UsageError (bad arguments), kpe.DeviceError.)doc");
+}
+
+}  // namespace kpe::python

@@ -1,0 +1,51 @@
+"""Kinematic Phrases engine in-process: extraction, descriptions, KPG
+evaluation and decoding over NumPy arrays (no files in between).
+
+Errors raised by the engine are kpe.Error subclasses carrying its one-line
+message: kpe.InputError and kpe.UsageError are also ValueErrors,
+kpe.OutputError an OSError, kpe.DeviceError a RuntimeError.
+"""
+import json as _json
+
+from kpe._kpe import (  # noqa: F401  (the public API)
+    Decoder,
+    DeviceError,
+    Error,
+    InputError,
+    OutputError,
+    UsageError,
+    __version__,
+    available,
+    catalog,
+    devices,
+    extract,
+    read_corpus,
+    write_corpus,
+)
+from kpe._kpe import _describe
+from kpe import kpg  # noqa: F401
+
+__all__ = [
+    "Decoder", "DeviceError", "Error", "InputError", "OutputError", "UsageError", "available", "catalog",
+    "describe", "devices", "extract", "kpg", "read_corpus", "write_corpus",
+]
+
+
+def describe(kp, fps=30.0, min_run=5, *, indicators=None, skeleton="kp17", profile="paper"):
+    """One KP sequence (int8 [frames, 392]) in words, as `kpe describe` gives it.
+
+    fps: the frame rate of kp (30 for kpe.extract's output); min_run: frames a
+    sign must last to count as a run (>= 1); indicators: float32 [frames, 392]
+    for the magnitudes that order phrases by salience; skeleton: phrases it
+    cannot express are left out; profile: the catalog kp was extracted with.
+
+    Returns {"frames", "fps", "runs": [{"phrase", "column", "sign", "text",
+    "frames": [first, last], "seconds": [start, end], "magnitude"}],
+    "sentences": [{"frames", "seconds", "phrases"}], "text"}: the dicts of
+    `kpe describe --json` and the text it prints.
+    """
+    report, text = _describe(kp, fps, min_run, indicators, skeleton, profile)
+    motion = _json.loads(report)[0]
+    del motion["name"]
+    motion["text"] = text
+    return motion

@@ -1,0 +1,73 @@
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from kpe import kpg as kpg
+
+__version__: str
+
+class Error(Exception): ...
+class UsageError(Error, ValueError): ...
+class InputError(Error, ValueError): ...
+class OutputError(Error, OSError): ...
+class DeviceError(Error, RuntimeError): ...
+
+Joints = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
+
+def extract(
+    joints: Joints,
+    *,
+    skeleton: str = "kp17",
+    fps: float = 30.0,
+    up_axis: str = "z",
+    units: str = "m",
+    offsets: Optional[npt.ArrayLike] = None,
+    profile: str = "paper",
+    threshold: Optional[float] = None,
+    device: str = "cpu",
+    indicators: bool = False,
+    threads: Optional[int] = None,
+) -> Union[npt.NDArray[np.int8], tuple[npt.NDArray[np.int8], npt.NDArray[np.float32]]]: ...
+def catalog(*, profile: str = "paper") -> list[dict[str, Any]]: ...
+def available(skeleton: str, *, profile: str = "paper") -> npt.NDArray[np.bool_]: ...
+def describe(
+    kp: npt.ArrayLike,
+    fps: float = 30.0,
+    min_run: int = 5,
+    *,
+    indicators: Optional[npt.ArrayLike] = None,
+    skeleton: str = "kp17",
+    profile: str = "paper",
+) -> dict[str, Any]: ...
+def devices() -> list[dict[str, str]]: ...
+def read_corpus(path: str) -> dict[str, Any]: ...
+def write_corpus(
+    path: str,
+    joints: npt.ArrayLike,
+    offsets: Optional[npt.ArrayLike] = None,
+    names: Optional[Sequence[str]] = None,
+    *,
+    skeleton: str = "kp17",
+    fps: float = 30.0,
+    up_axis: str = "z",
+    units: str = "m",
+    texts: Optional[Sequence[str]] = None,
+    sequence_fps: Optional[npt.ArrayLike] = None,
+    force: bool = False,
+) -> None: ...
+
+class Decoder:
+    def __init__(self, weights_path: str, *, device: str = "auto", threads: Optional[int] = None) -> None: ...
+    @property
+    def device(self) -> str: ...
+    @property
+    def output(self) -> str: ...
+    def decode(
+        self,
+        z: npt.ArrayLike,
+        lengths: npt.ArrayLike,
+        y: Optional[npt.ArrayLike] = None,
+        *,
+        threshold: Optional[float] = None,
+    ) -> dict[str, npt.NDArray[Any]]: ...

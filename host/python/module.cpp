@@ -1,0 +1,28 @@
+// kpe._kpe: the engine in-process for Python (the package kpe re-exports it).
+#include "host/python/bindings.h"
+
+namespace kpe::python {
+
+ThreadPool& shared_pool() {
+  // Leaked on purpose: joining threads while the interpreter shuts down can
+  // hang, and the process is ending anyway.
+  static ThreadPool* pool = new ThreadPool(0);
+  return *pool;
+}
+
+}  // namespace kpe::python
+
+PYBIND11_MODULE(_kpe, m) {
+  using namespace kpe::python;
+  m.doc() = "Kinematic Phrases engine (compiled part of the package kpe)";
+  m.attr("__version__") = KPE_VERSION;
+  bind_errors(m);
+  bind_extract(m);
+  bind_catalog(m);
+  bind_describe(m);
+  py::module_ kpg = m.def_submodule("kpg", "KPG prompts and evaluation");
+  bind_kpg(kpg);
+  bind_decoder(m);
+  bind_corpus(m);
+  bind_devices(m);
+}

@@ -1,0 +1,115 @@
+"""kpe.extract against `kpe extract` byte for byte, ragged batches, the
+zero-copy promises."""
+import tracemalloc
+
+import numpy as np
+import pytest
+
+import kpe
+from conftest import DEVICES, ragged
+
+
+def cli_kp(cli, h5py, tmp_path, device, indicators=False):
+    args = ["extract", tmp_path / "corpus.h5", "-o", tmp_path / "kp.h5", "--device", device, "--quiet", "--force"]
+    cli(*args, *(["--indicators"] if indicators else []))
+    with h5py.File(tmp_path / "kp.h5", "r") as f:
+        return f["kp"][...], (f["indicators"][...] if indicators else None)
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_conformed_batch_equals_cli(cli, h5py, tmp_path, device):
+    # SMPL joints in centimetres, y up, 20 fps: skeleton mapping, units, axes
+    # and resampling all take part.
+    joints, offsets = ragged(np.random.default_rng(1), [40, 2 + 1, 97, 300, 61], 24, scale=100.0)
+    kpe.write_corpus(tmp_path / "corpus.h5", joints, offsets, skeleton="smpl", fps=20.0, up_axis="y", units="cm")
+    expected, expected_indicators = cli_kp(cli, h5py, tmp_path, device, indicators=True)
+    kp, indicators = kpe.extract(joints, offsets=offsets, skeleton="smpl", fps=20.0, up_axis="y", units="cm",
+                                 device=device, indicators=True)
+    assert kp.dtype == np.int8 and kp.shape == expected.shape
+    assert kp.tobytes() == expected.tobytes()
+    assert indicators.tobytes() == expected_indicators.tobytes()
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_sampled_kp_form_corpus_equals_cli(cli, h5py, tmp_path, device):
+    cli("sample", "-o", tmp_path / "corpus.h5", "--sequences", 24, "--seed", 3)
+    corpus = kpe.read_corpus(str(tmp_path / "corpus.h5"))
+    assert corpus["skeleton"] == "kp17" and corpus["fps"] == 30.0
+    expected, _ = cli_kp(cli, h5py, tmp_path, device)
+    kp = kpe.extract(corpus["joints"], offsets=corpus["offsets"], device=device)
+    assert kp.tobytes() == expected.tobytes()
+
+
+def test_official_profile_and_threshold_equal_cli(cli, h5py, tmp_path):
+    joints, offsets = ragged(np.random.default_rng(2), [50, 80], 17)
+    kpe.write_corpus(tmp_path / "corpus.h5", joints, offsets)
+    cli("extract", tmp_path / "corpus.h5", "-o", tmp_path / "kp.h5", "--device", "cpu", "--quiet",
+        "--profile", "official", "--threshold", "0.01")
+    with h5py.File(tmp_path / "kp.h5", "r") as f:
+        expected = f["kp"][...]
+    kp = kpe.extract(joints, offsets=offsets, profile="official", threshold=0.01)
+    assert kp.tobytes() == expected.tobytes()
+
+
+def test_ragged_batch_equals_its_sequences_one_by_one():
+    lengths = [2, 31, 120, 7]
+    joints, offsets = ragged(np.random.default_rng(4), lengths, 22)
+    kw = dict(skeleton="humanml3d", fps=20.0, up_axis="y")
+    batch = kpe.extract(joints, offsets=offsets, **kw)
+    pieces = [kpe.extract(joints[offsets[n]:offsets[n + 1]], **kw) for n in range(len(lengths))]
+    assert batch.tobytes() == np.concatenate(pieces).tobytes()
+    as_list = kpe.extract([joints[offsets[n]:offsets[n + 1]] for n in range(len(lengths))], **kw)
+    assert as_list.tobytes() == batch.tobytes()
+    # Resampled to 30 fps: each sequence's own length.
+    assert batch.shape[0] == sum(int(np.floor((t - 1) * 1.5 + 1e-6)) + 1 for t in lengths)
+
+
+def test_other_dtypes_and_layouts_are_converted():
+    joints, offsets = ragged(np.random.default_rng(5), [60, 45], 17)
+    kp = kpe.extract(joints, offsets=offsets)
+    assert kpe.extract(joints.astype(np.float64), offsets=offsets).tobytes() == kp.tobytes()
+    fortran = np.asfortranarray(joints)
+    assert not fortran.flags.c_contiguous
+    assert kpe.extract(fortran, offsets=offsets.astype(np.int32)).tobytes() == kp.tobytes()
+    strided = np.repeat(joints, 2, axis=0)[::2]
+    assert kpe.extract(strided, offsets=list(offsets)).tobytes() == kp.tobytes()
+
+
+def test_outputs_are_numpy_owned():
+    joints, _ = ragged(np.random.default_rng(6), [40], 17)
+    kp, indicators = kpe.extract(joints, indicators=True)
+    for a in (kp, indicators):
+        assert a.flags.owndata and a.base is None and a.flags.c_contiguous and a.flags.writeable
+    assert indicators.dtype == np.float32 and indicators.shape == (40, 392)
+    assert not np.shares_memory(kp, joints)
+
+
+def traced_peak(f):
+    tracemalloc.start()
+    try:
+        f()
+        return tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+
+
+def test_float32_input_is_read_in_place():
+    # NumPy reports its allocations to tracemalloc: beyond the kp array the
+    # call returns, a C-contiguous float32 batch costs no NumPy copy while a
+    # float64 one is converted (a float32 copy of its size).
+    joints, offsets = ragged(np.random.default_rng(7), [3000] * 4, 17)
+    doubles = joints.astype(np.float64)
+    kp_bytes = int(offsets[-1]) * 392
+    in_place = traced_peak(lambda: kpe.extract(joints, offsets=offsets)) - kp_bytes
+    converted = traced_peak(lambda: kpe.extract(doubles, offsets=offsets)) - kp_bytes
+    assert in_place < joints.nbytes / 10
+    assert converted >= joints.nbytes
+
+
+def test_joint_availability_follows_the_skeleton():
+    joints, _ = ragged(np.random.default_rng(8), [50], 24)
+    kp = kpe.extract(joints, skeleton="smpl")
+    mask = kpe.available("smpl")
+    assert mask.dtype == np.bool_ and mask.shape == (392,) and not mask.all()
+    assert not kp[:, ~mask].any()
+    assert kpe.available("kp17").all()
