@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <optional>
 #include <string>
 
 #include "engine/base/thread_pool.h"
@@ -28,6 +29,10 @@ void bind_devices(py::module_& m);
 // and shared by all calls: a call from a loader's thread starts none of its
 // own. parallel_for may be called from several threads at once.
 ThreadPool& shared_pool();
+
+// The pool a call with `threads` uses: the shared one for None (or 0), else
+// one of its own, held in `own`.
+ThreadPool& pool_for(std::optional<int> threads, std::optional<ThreadPool>& own);
 
 // InputError "CONTEXT: NAME must be an array of DTYPE or convertible to one".
 [[noreturn]] void throw_not_an_array(const std::string& context, const std::string& name, const py::dtype& dtype);

@@ -25,7 +25,7 @@ PyObject* new_class(py::module_& m, const char* name, const char* doc, py::tuple
 }  // namespace
 
 void throw_not_an_array(const std::string& context, const std::string& name, const py::dtype& dtype) {
-  throw InputError(context + ": " + name + " must be an array of " + std::string(py::str(dtype)) +
+  throw InputError(context + ": " + name + " must be an array of " + dtype.attr("name").cast<std::string>() +
                    " or convertible to one");
 }
 

@@ -26,7 +26,7 @@ py::object extract(const py::handle& joints, const std::string& skeleton, double
     extract_input(input, settings, device, pool, kp_out, indicators_out, kContext);
   }
   if (with_indicators) return py::make_tuple(kp, indicators);
-  return std::move(kp);
+  return kp;
 }
 
 }  // namespace

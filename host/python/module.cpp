@@ -1,4 +1,5 @@
 // kpe._kpe: the engine in-process for Python (the package kpe re-exports it).
+#include "engine/base/error.h"
 #include "host/python/bindings.h"
 
 namespace kpe::python {
@@ -8,6 +9,13 @@ ThreadPool& shared_pool() {
   // hang, and the process is ending anyway.
   static ThreadPool* pool = new ThreadPool(0);
   return *pool;
+}
+
+ThreadPool& pool_for(std::optional<int> threads, std::optional<ThreadPool>& own) {
+  if (!threads || *threads == 0) return shared_pool();
+  if (*threads < 0) throw Error("threads " + std::to_string(*threads) + " is not a number of threads (None or 0: all cores)");
+  own.emplace(*threads);
+  return *own;
 }
 
 }  // namespace kpe::python

@@ -120,7 +120,7 @@ std::string extract_input(const MotionInput& input, const ExtractSettings& setti
     check_finite_frames(context, input.names[n], frame, input.num_joints, values);
   };
   const SourceBatch source{.joints = input.joints.data(), .num_joints = input.num_joints,
-                           .offsets = input.offsets, .format = input.format};
+                           .offsets = input.offsets, .format = input.format, .fps = {}};
   // KP-form input is extracted where it lies; only its values are checked.
   std::vector<float> conformed;
   const float* kp_joints = input.joints.data();
@@ -165,13 +165,6 @@ std::string extract_input(const MotionInput& input, const ExtractSettings& setti
   std::lock_guard busy(entry->busy);
   entry->extractor->extract(view, {kp, indicators});
   return entry->extractor->device_name();
-}
-
-ThreadPool& pool_for(std::optional<int> threads, std::optional<ThreadPool>& own) {
-  if (!threads || *threads == 0) return shared_pool();
-  if (*threads < 0) throw Error("threads " + std::to_string(*threads) + " is not a number of threads (None or 0: all cores)");
-  own.emplace(*threads);
-  return *own;
 }
 
 }  // namespace kpe::python

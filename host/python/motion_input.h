@@ -55,8 +55,4 @@ ExtractSettings extract_settings(const Skeleton& skeleton, const std::string& pr
 std::string extract_input(const MotionInput& input, const ExtractSettings& settings, const std::string& device,
                    ThreadPool& pool, int8_t* kp, float* indicators, const std::string& context);
 
-// The pool a call with `threads` uses: the shared one for None (or 0), else
-// one of its own, held in `own`.
-ThreadPool& pool_for(std::optional<int> threads, std::optional<ThreadPool>& own);
-
 }  // namespace kpe::python

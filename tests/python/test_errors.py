@@ -32,7 +32,7 @@ def test_non_finite_coordinate_names_sequence_frame_and_joint():
      "kpe.extract: joints must have shape [frames, joints, 3], not [10, 17, 2]"),
     (lambda j: kpe.extract(j, skeleton="smpl"), kpe.InputError, None),
     (lambda j: kpe.extract(j[:1]), kpe.InputError,
-     "kpe.extract: sequence '0': 1 frame(s) at 30 fps; Kinematic Phrases need at least 2"),
+     "kpe.extract: sequence '0' has 1 frame (at least 2 needed)"),
     (lambda j: kpe.extract(j, offsets=[0, 4, 9]), kpe.InputError, None),
     (lambda j: kpe.extract(j, skeleton="nobody"), kpe.InputError, None),
     (lambda j: kpe.extract(j, units="furlong"), kpe.InputError,
