@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """kpe.extract from Python: the overhead of one call on one 120-frame
 sequence, the throughput on a batch of 4,096 such sequences, two loader
-threads against one after the other (the GIL is released), and, with
+threads against one after the other and a Python loop running beside an
+extraction (the GIL is released), and, with
 --released DIR (a checkout of Foruck/Kinematic-Phrases, whose kp.py is the
 released PyTorch extraction), the same arrays through its JOI2KP.
 
@@ -143,6 +144,23 @@ def main():
     parallel = best_of(args.repeats, in_threads)
     print(f"two halves, threads=1 each: one after the other {sequential * 1e3:.1f} ms, two Python threads "
           f"{parallel * 1e3:.1f} ms ({sequential / parallel:.2f}x on {os.cpu_count()} cores)")
+
+    # The main thread's Python loop while another thread extracts: with the
+    # GIL held for the call it could not run at all; released, it keeps its
+    # pace (less what the extraction takes of the cores).
+    def loop_rate(busy):
+        count, t = 0, time.perf_counter()
+        while busy():
+            count += 1
+        return count / (time.perf_counter() - t)
+    idle_until = time.perf_counter() + 0.2
+    idle = loop_rate(lambda: time.perf_counter() < idle_until)
+    worker = threading.Thread(target=lambda: kpe.extract(joints, offsets=offsets, threads=1, **kw))
+    worker.start()
+    during = loop_rate(worker.is_alive)
+    worker.join()
+    print(f"main-thread Python loop during an extraction in another thread: {during / idle:.0%} of its idle rate "
+          f"(load average {os.getloadavg()[0]:.1f})")
 
     if not released:
         print(f"released PyTorch extraction skipped: {why}")

@@ -107,9 +107,24 @@ MotionInput motion_input(const py::handle& joints, const py::handle& offsets, co
   return in;
 }
 
+namespace {
+
+// phrase_availability walks every phrase's joints (~0.1 ms), most of the
+// cost of a call on one short sequence: each skeleton's mask is found once.
+const std::vector<uint8_t>& availability(const Skeleton& skeleton, Profile profile) {
+  static std::mutex mutex;
+  static std::map<std::pair<const Skeleton*, Profile>, std::vector<uint8_t>> masks;
+  std::lock_guard lock(mutex);
+  auto [it, added] = masks.try_emplace({&skeleton, profile});
+  if (added) it->second = phrase_availability(skeleton, Catalog::get(profile));
+  return it->second;
+}
+
+}  // namespace
+
 ExtractSettings extract_settings(const Skeleton& skeleton, const std::string& profile, std::optional<double> threshold) {
   const Profile p = profile_from_id(profile);
-  ExtractSettings settings{p, threshold.value_or(default_threshold(p)), phrase_availability(skeleton, Catalog::get(p))};
+  ExtractSettings settings{p, threshold.value_or(default_threshold(p)), availability(skeleton, p)};
   check_settings(settings);
   return settings;
 }
