@@ -37,9 +37,9 @@ py::dict read_corpus_file(const std::filesystem::path& path) {
   return d;
 }
 
-void write_corpus_file(const std::filesystem::path& path, const py::handle& joints_object, const py::handle& offsets_object,
-           const py::handle& names, const std::string& skeleton, double fps, const std::string& up_axis,
-           const std::string& units, const py::handle& texts, const py::handle& sequence_fps, bool force) {
+void write_corpus_file(const std::filesystem::path& path, const py::object& joints_object, const py::object& offsets_object,
+           const py::object& names, const std::string& skeleton, double fps, const std::string& up_axis,
+           const std::string& units, const py::object& texts, const py::object& sequence_fps, bool force) {
   const auto joints = as_array<float>(joints_object, kWrite, "joints");
   if (joints.ndim() != 3 || joints.shape(2) != 3) throw InputError(std::string(kWrite) + ": joints must have shape [frames, joints, 3]");
   CorpusData data;

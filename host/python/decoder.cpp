@@ -32,7 +32,7 @@ class PyDecoder {
   std::string device() const { return decoder_->device_name(); }
   std::string output() const { return decode::output_kind_name(weights_.config.output); }
 
-  py::dict decode(const py::handle& z_object, const py::handle& lengths_object, const py::handle& y_object,
+  py::dict decode(const py::object& z_object, const py::object& lengths_object, const py::object& y_object,
                   std::optional<double> threshold) {
     const decode::DecoderConfig& config = weights_.config;
     const bool kp = config.output == decode::OutputKind::kp;

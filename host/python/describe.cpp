@@ -12,7 +12,7 @@ constexpr const char* kContext = "kpe.describe";
 
 // The JSON of `kpe describe --json` for this one sequence, and its text;
 // the package parses the JSON into dicts.
-py::tuple describe(const py::handle& kp_object, double fps, int min_run, const py::handle& indicators_object,
+py::tuple describe(const py::object& kp_object, double fps, int min_run, const py::object& indicators_object,
                    const std::string& skeleton, const std::string& profile) {
   if (min_run < 1) throw Error(std::string(kContext) + ": min_run " + std::to_string(min_run) + " must be at least 1");
   if (!(fps > 0)) throw Error(std::string(kContext) + ": fps " + std::to_string(fps) + " is not a positive number");

@@ -8,8 +8,8 @@ namespace {
 
 constexpr const char* kContext = "kpe.extract";
 
-py::object extract(const py::handle& joints, const std::string& skeleton, double fps, const std::string& up_axis,
-                   const std::string& units, const py::handle& offsets, const std::string& profile,
+py::object extract(const py::object& joints, const std::string& skeleton, double fps, const std::string& up_axis,
+                   const std::string& units, const py::object& offsets, const std::string& profile,
                    std::optional<double> threshold, const std::string& device, bool with_indicators,
                    std::optional<int> threads) {
   const MotionInput input = motion_input(joints, offsets, py::none(), {skeleton, fps, up_axis, units}, kContext);

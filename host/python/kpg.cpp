@@ -48,8 +48,8 @@ py::dict parse(const std::string& line, const std::string& profile) {
 
 // The JSON report of `kpe kpg eval` for motions and their prompts (the
 // package parses it into a dict).
-std::string evaluate(const py::handle& motions, const std::vector<std::string>& prompt_texts, const py::handle& offsets,
-                     const py::handle& names, const std::string& skeleton, double fps, const std::string& up_axis,
+std::string evaluate(const py::object& motions, const std::vector<std::string>& prompt_texts, const py::object& offsets,
+                     const py::object& names, const std::string& skeleton, double fps, const std::string& up_axis,
                      const std::string& units, const std::string& profile, std::optional<double> threshold,
                      const std::string& device, int min_run, std::optional<int> threads) {
   const auto t0 = std::chrono::steady_clock::now();

@@ -113,3 +113,23 @@ def test_joint_availability_follows_the_skeleton():
     assert mask.dtype == np.bool_ and mask.shape == (392,) and not mask.all()
     assert not kp[:, ~mask].any()
     assert kpe.available("kp17").all()
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_concurrent_calls_from_threads_give_the_sequential_results(device):
+    # Loader threads call in parallel (the GIL is released); a kept Vulkan
+    # extractor serves one call at a time.
+    import threading
+    batches = [ragged(np.random.default_rng(10 + k), [90, 45, 130], 24) for k in range(4)]
+    kw = dict(skeleton="smpl", fps=60.0, device=device, threads=1)
+    expected = [kpe.extract(j, offsets=o, **kw).tobytes() for j, o in batches]
+    results = [None] * len(batches)
+
+    def work(k):
+        results[k] = kpe.extract(batches[k][0], offsets=batches[k][1], **kw).tobytes()
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(len(batches))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert results == expected
