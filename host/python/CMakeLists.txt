@@ -51,5 +51,5 @@ add_dependencies(kpe_python kpe_python_package)
 
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
                 OUTPUT_VARIABLE KPE_PYTHON_PLATLIB OUTPUT_STRIP_TRAILING_WHITESPACE)
-install(DIRECTORY ${KPE_PYTHON_DIR}/kpe DESTINATION ${KPE_PYTHON_PLATLIB})
+install(DIRECTORY ${KPE_PYTHON_DIR}/kpe DESTINATION ${KPE_PYTHON_PLATLIB} PATTERN __pycache__ EXCLUDE)
 set(KPE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter kpe._kpe is built for")
