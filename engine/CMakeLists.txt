@@ -1,5 +1,6 @@
 # Device-independent core, one folder per layer:
-#   base/    what every layer uses (errors, sizes in messages, the thread pool): kpe_base
+#   base/    what every layer uses (errors, sizes in messages, UTF-8 checks, the thread
+#            pool): kpe_base
 #   io/      file formats read without their home tools: .npy through a
 #            ByteReader (kpe_engine); restricted pickles, zip (kpe_import)
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
@@ -11,12 +12,14 @@
 add_library(kpe_base STATIC
   base/format_bytes.cpp
   base/thread_pool.cpp
+  base/utf8.cpp
 )
 target_link_libraries(kpe_base PUBLIC Threads::Threads)
 
 add_library(kpe_engine STATIC
   io/byte_reader.cpp
   io/npy.cpp
+  io/regular_file.cpp
   kp/catalog.cpp
   kp/extract.cpp
   kp/extract_cpu.cpp

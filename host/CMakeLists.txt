@@ -42,6 +42,8 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/file_info.cpp
   hdf5/h5.cpp
   hdf5/kp_file.cpp
+  hdf5/metadata_probe.cpp
+  hdf5/same_file.cpp
   hdf5/scaleoffset_int8.cpp
   hdf5/sequence_offsets.cpp
 )

@@ -10,6 +10,7 @@ add_executable(test_engine
   engine/base/test_format_bytes.cpp
   engine/io/test_npy.cpp
   engine/base/test_thread_pool.cpp
+  engine/base/test_utf8.cpp
   engine/kp/test_catalog.cpp
   engine/kp/test_extract_closed_form.cpp
   engine/kp/test_extract_oracle.cpp
@@ -65,7 +66,8 @@ gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
 
 # HDF5 I/O: corpus and KP files, streamed corpora, the scale-offset encoder against HDF5's own
 # filter, atomic outputs, `kpe info` descriptions, h5py interoperability
-# (skipped without a Python that has h5py).
+# (skipped without a Python that has h5py), untrusted inputs (FIFOs, the
+# metadata probe; the timeout catches a FIFO that blocks).
 add_executable(test_hdf5
   host/hdf5/test_corpus_writer.cpp
   host/hdf5/test_hdf5_corpus.cpp
@@ -73,9 +75,10 @@ add_executable(test_hdf5
   host/hdf5/test_hdf5_info.cpp
   host/hdf5/test_hdf5_kp.cpp
   host/hdf5/test_hdf5_scaleoffset.cpp
+  host/hdf5/test_untrusted_hdf5.cpp
 )
 target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
-gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5.")
+gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5." PROPERTIES TIMEOUT 120)
 
 # KPG evaluation over corpora of constructed motions with known answers.
 add_executable(test_kpg_run host/kpg/test_kpg_run.cpp)
@@ -89,6 +92,15 @@ target_compile_definitions(test_cli PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# kpe on inputs that used to trap it: FIFOs, outputs that are inputs, empty
+# output paths, option ranges. The timeout catches a FIFO that blocks.
+add_executable(test_cli_inputs host/cli/test_cli_inputs.cpp)
+target_link_libraries(test_cli_inputs PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
+target_compile_definitions(test_cli_inputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_cli_inputs kpe)
+gtest_discover_tests(test_cli_inputs TEST_PREFIX "cli_inputs."
+  PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 120)
 
 # kpe kpg as a user runs it.
 add_executable(test_cli_kpg host/cli/test_cli_kpg.cpp)

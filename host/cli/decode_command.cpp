@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "host/cli/commands.h"
+#include "host/cli/common_options.h"
 #include "host/decode/decode_run.h"
 
 namespace kpe::cli {
@@ -15,16 +16,16 @@ void add_decode_command(CLI::App& app) {
   sub->add_option("--weights", request->weights, "decoder weights .h5 (/decoder, tools/export_decoder.py)")->required();
   sub->add_option("--latents", request->latents, "latents .h5 (/z, /lengths, optional /names, /y)")->required();
   sub->add_option("-o,--output", request->output, "output .h5 (/out, /offsets, /names, /kp), or a corpus with --to-corpus")
-      ->required();
+      ->required()->check(output_path());
   sub->add_option("--device", request->device, "cpu, vulkan, vulkan:N or auto (default)");
-  sub->add_option("--batch", request->batch, "sequences per decoder call (default 256)")->check(CLI::PositiveNumber);
+  sub->add_option("--batch", request->batch, "sequences per decoder call (default 256)")->check(positive());
   CLI::Option* threshold_option =
       sub->add_option("--threshold", *threshold, "KP decoders: |value| below it is class 0 (default 1e-4)");
   sub->add_flag("--to-corpus", request->to_corpus,
                 "humanml3d decoders: write a motion corpus of the recovered joints (20 fps, y up)");
   sub->add_option("--mean", request->mean_path, "with --to-corpus: HumanML3D Mean.npy to undo the normalisation");
   sub->add_option("--std", request->std_path, "with --to-corpus: HumanML3D Std.npy");
-  sub->add_option("--threads", request->threads, "CPU threads (default 0: all cores)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", request->threads, "CPU threads (default 0: all cores)")->check(non_negative());
   sub->add_flag("-f,--force", request->force, "overwrite an existing output");
   sub->add_flag("-q,--quiet", request->quiet, "no progress bar");
   sub->callback([request, threshold, threshold_option] {

@@ -1,11 +1,14 @@
 // kpe describe: a KP file or a motion corpus in words (phrase runs as
 // sentences), as JSON with every run, or as an SVG timeline.
+#include <array>
 #include <cstdio>
 #include <memory>
 
 #include "engine/describe/kp_timeline_svg.h"
 #include "engine/base/error.h"
 #include "host/cli/commands.h"
+#include "host/cli/common_options.h"
+#include "host/hdf5/same_file.h"
 #include "host/kpg/describe_run.h"
 #include "host/kpg/kpg_report.h"
 
@@ -31,20 +34,22 @@ void add_describe_command(CLI::App& app) {
   sub->add_option("--name", o->request.name, "the sequence to describe (default: every sequence)");
   sub->add_flag("--json", o->json, "JSON with every run and sentence instead of text");
   sub->add_option("--max-phrases", o->max_phrases, "text form: phrases per time span, most salient first (default 8; 0: all)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_option("--min-run", o->request.min_run, "frames a phrase's sign must last to count (default 5)");
-  sub->add_option("--svg", o->svg, "write the KP timeline of the sequence as SVG (needs --name unless the file has one sequence)");
+  sub->add_option("--svg", o->svg, "write the KP timeline of the sequence as SVG (needs --name unless the file has one sequence)")
+      ->check(output_path());
   // Corpus input only: how its KP is extracted (a KP file holds its own).
   sub->add_option("--device", o->device, "corpus input: cpu, vulkan, vulkan:N or auto (default)");
   sub->add_option("--profile", o->profile, "corpus input: paper (default) or official phrase definitions")
       ->check(CLI::IsMember({"paper", "official"}));
   sub->add_option("--threshold", o->request.threshold, "corpus input: class threshold (default: the profile's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_flag("-f,--force", o->force, "overwrite an existing SVG");
   sub->callback([o] {
     DescribeRequest& r = o->request;
     r.device = o->device;
     r.profile = profile_from_id(o->profile);
+    if (!o->svg.empty()) check_output_is_not_input(o->svg, std::array{r.input});
     const DescribeResult result = run_describe(r);
     if (!o->svg.empty()) {
       if (result.motions.size() != 1)

@@ -27,14 +27,14 @@ void add_extract_command(CLI::App& app) {
   common->device = "auto";
   CLI::App* sub = app.add_subcommand("extract", "Extract Kinematic Phrases from a motion corpus (HDF5)");
   sub->add_option("corpus", request->corpus, "motion corpus .h5 (/joints, /offsets, /names)")->required();
-  sub->add_option("-o,--output", request->output, "KP output .h5")->required();
+  sub->add_option("-o,--output", request->output, "KP output .h5")->check(output_path())->required();
   sub->add_option("--device", common->device, "cpu, vulkan, vulkan:N or auto (default)");
   add_common_options(sub, *common);
   sub->add_flag("--indicators", request->indicators, "also store the float32 indicators (/indicators)");
   sub->add_flag("-f,--force", request->force, "overwrite an existing output");
   sub->add_option("--compression", *compression, "/kp storage: scaleoffset (default), scaleoffset+gzip, gzip, none")
       ->check(CLI::IsMember({"scaleoffset", "scaleoffset+gzip", "gzip", "none"}));
-  sub->add_option("--threads", request->threads, "threads for conformance, CPU extraction and chunk encoding (default 0: all cores)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", request->threads, "threads for conformance, CPU extraction and chunk encoding (default 0: all cores)")->check(non_negative());
   sub->callback([request, common, compression] {
     request->device = common->device;
     request->profile = profile_from_id(common->profile);

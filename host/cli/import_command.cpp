@@ -5,6 +5,7 @@
 
 #include "engine/motion/conform.h"
 #include "host/cli/commands.h"
+#include "host/cli/common_options.h"
 #include "host/import/import_run.h"
 
 namespace kpe::cli {
@@ -37,8 +38,8 @@ void add_import_command(CLI::App& app) {
   ImportOptions& o = request->options;
   CLI::App* sub = app.add_subcommand("import", "Import motion files (BVH, HumanML3D, AMASS/SMPL-X, MDM, .npy) into a motion corpus (HDF5)");
   sub->add_option("sources", request->sources, "motion files and folders (walked recursively, in sorted order)")
-      ->required()->check(CLI::ExistingPath);
-  sub->add_option("-o,--output", request->output, "motion corpus .h5 to write")->required();
+      ->required()->check(input_file_or_folder());
+  sub->add_option("-o,--output", request->output, "motion corpus .h5 to write")->check(output_path())->required();
   sub->add_option("--format", *format,
                   "auto (default: from extension, folder and header), bvh, humanml3d (new_joints [T,22,3]), "
                   "humanml3d-vecs (new_joint_vecs [T,263]), amass (SMPL-family .npz, Motion-X [T,322] .npy), "
@@ -46,25 +47,25 @@ void add_import_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "bvh", "humanml3d", "humanml3d-vecs", "amass", "mdm", "npy"}));
   sub->add_option("--skeleton", o.skeleton, "skeleton of generic arrays: kp17, kp15, smpl, smplh, smplx, humanml3d (default: from the joint count)");
   sub->add_option("--map", o.map_file, "BVH joint map file (lines 'kp_joint = SourceJoint') for skeletons without a built-in naming")
-      ->check(CLI::ExistingFile);
+      ->check(input_file());
   sub->add_option("--body-model", o.body_model, "SMPL, SMPL+H or SMPL-X model .npz for AMASS/SMPL-X/Motion-X parameters")
-      ->check(CLI::ExistingFile);
+      ->check(input_file());
   sub->add_option("--texts", request->texts,
                   "captions: a folder of NAME.txt (HumanML3D texts/, first caption kept) or a file of NAME<TAB>caption "
                   "lines (default: a .txt beside each motion file)")
-      ->check(CLI::ExistingPath);
+      ->check(input_file_or_folder());
   sub->add_option("--fps", *fps, "source frame rate, overriding the file's (BVH Frame Time; 20 for HumanML3D, 30 for arrays)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--up-axis", *up_axis, "source up axis y or z, overriding the format's (y for BVH and HumanML3D)")
       ->check(CLI::IsMember({"y", "z"}));
   auto* units_option = sub->add_option("--units", *units, "source length unit m, cm, mm or in (default: BVH guessed from the skeleton's height, others m)")
       ->check(CLI::IsMember({"m", "cm", "mm", "in"}));
   sub->add_option("--scale", *scale, "metres per source unit (CMU BVH: 0.056444)")
-      ->check(CLI::PositiveNumber)->excludes(units_option);
-  sub->add_option("--mean", o.mean, "Mean.npy [263]: undo HumanML3D feature normalisation (with --std)")->check(CLI::ExistingFile);
-  sub->add_option("--std", o.std, "Std.npy [263]: undo HumanML3D feature normalisation (with --mean)")->check(CLI::ExistingFile);
+      ->check(positive())->excludes(units_option);
+  sub->add_option("--mean", o.mean, "Mean.npy [263]: undo HumanML3D feature normalisation (with --std)")->check(input_file());
+  sub->add_option("--std", o.std, "Std.npy [263]: undo HumanML3D feature normalisation (with --mean)")->check(input_file());
   sub->add_flag("--strict", request->strict, "the first bad file fails the import (exit 1, no output)");
-  sub->add_option("--threads", request->threads, "threads reading files (default 0: all cores)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", request->threads, "threads reading files (default 0: all cores)")->check(non_negative());
   sub->add_flag("--resume", request->resume,
                 "continue an interrupted import of the same sources and options from OUTPUT.partial (or start one): "
                 "a corpus checkpointed every 2 s, renamed to OUTPUT when complete");

@@ -1,6 +1,7 @@
 // kpe kpg: the Kinematic Prompt Generation benchmark. `prompts` writes the
 // prompts generated from the catalog; `eval` scores generated motions
 // against their prompts.
+#include <array>
 #include <cstdio>
 #include <memory>
 
@@ -8,6 +9,7 @@
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
 #include "host/hdf5/atomic_output.h"
+#include "host/hdf5/same_file.h"
 #include "host/kpg/kpg_report.h"
 
 namespace kpe::cli {
@@ -24,10 +26,10 @@ struct PromptsOptions {
 void add_prompts_command(CLI::App* kpg) {
   auto o = std::make_shared<PromptsOptions>();
   CLI::App* sub = kpg->add_subcommand("prompts", "Write the KPG prompts generated from the phrase catalog, one per line");
-  sub->add_option("-o,--output", o->output, "prompt file (default: stdout)");
+  sub->add_option("-o,--output", o->output, "prompt file (default: stdout)")->check(output_path());
   sub->add_option("--seed", o->seed, "seed of the sampled sequence and simultaneous pairs (default 0)");
   sub->add_option("--pairs", o->pairs, "phrase pairs per pair block, 8 prompts each (default: 391 sequence, 390 simultaneous, as released)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_option("--wording", o->wording, "release (default: exactly as kpg.txt) or fixed (completes \"towards Y then away from Y\")")
       ->check(CLI::IsMember({"release", "fixed"}));
   sub->add_flag("-f,--force", o->force, "overwrite an existing output");
@@ -57,13 +59,13 @@ void add_eval_command(CLI::App* kpg) {
   sub->add_option("--prompts", o->request.prompts,
                   "prompt file (e.g. kpg.txt); /names then hold 0-based line numbers, optionally after rep{r}/ "
                   "(default: the prompts are the corpus's /texts)");
-  sub->add_option("-o,--output", o->json, "JSON report: score and every sample");
-  sub->add_option("--csv", o->csv, "CSV of the samples");
-  sub->add_option("--markdown", o->markdown, "Markdown table row of the headline numbers");
+  sub->add_option("-o,--output", o->json, "JSON report: score and every sample")->check(output_path());
+  sub->add_option("--csv", o->csv, "CSV of the samples")->check(output_path());
+  sub->add_option("--markdown", o->markdown, "Markdown table row of the headline numbers")->check(output_path());
   sub->add_option("--min-run", o->request.min_run, "frames a phrase's sign must last to count (default 5, the paper's)");
   sub->add_option("--device", o->common.device, "cpu, vulkan, vulkan:N or auto (default)");
   add_common_options(sub, o->common);
-  sub->add_option("--threads", o->request.threads, "threads (default 0: all cores)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", o->request.threads, "threads (default 0: all cores)")->check(non_negative());
   sub->add_flag("-f,--force", o->force, "overwrite existing outputs");
   sub->callback([o] {
     KpgEvalRequest& r = o->request;
@@ -74,7 +76,10 @@ void add_eval_command(CLI::App* kpg) {
     r.quiet = o->common.quiet;
     // Outputs are checked before the run so that a refused one costs nothing.
     for (const std::string* path : {&o->json, &o->csv, &o->markdown})
-      if (!path->empty()) AtomicOutput(*path, o->force);
+      if (!path->empty()) {
+        check_output_is_not_input(*path, std::array{r.motions, r.prompts});
+        AtomicOutput(*path, o->force);
+      }
     const KpgEvalResult result = run_kpg_eval(r);
     if (!o->json.empty()) write_text_output(o->json, kpg_report_json(result), o->force);
     if (!o->csv.empty()) write_text_output(o->csv, kpg_samples_csv(result), o->force);

@@ -6,6 +6,7 @@
 #include "engine/motion/skeleton.h"
 #include "engine/motion/synthetic_motion.h"
 #include "host/cli/commands.h"
+#include "host/cli/common_options.h"
 #include "host/hdf5/corpus_file.h"
 
 namespace kpe::cli {
@@ -16,10 +17,10 @@ void add_sample_command(CLI::App& app) {
   auto force = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand(
       "sample", "Write the built-in sample corpus: procedural walkers in kp17 joints, 30 fps, metres, z up");
-  sub->add_option("-o,--output", *output, "corpus .h5 to write")->required();
-  sub->add_option("--sequences", spec->sequences, "number of sequences (default 256)")->check(CLI::PositiveNumber);
-  sub->add_option("--min-frames", spec->min_frames, "shortest sequence (default 30)")->check(CLI::Range(2, 1 << 24));
-  sub->add_option("--max-frames", spec->max_frames, "longest sequence (default 300)")->check(CLI::Range(2, 1 << 24));
+  sub->add_option("-o,--output", *output, "corpus .h5 to write")->check(output_path())->required();
+  sub->add_option("--sequences", spec->sequences, "number of sequences (default 256)")->check(positive());
+  sub->add_option("--min-frames", spec->min_frames, "shortest sequence (default 30)")->check(between(2, 1 << 24));
+  sub->add_option("--max-frames", spec->max_frames, "longest sequence (default 300)")->check(between(2, 1 << 24));
   sub->add_option("--seed", spec->seed, "random seed (default 1)");
   sub->add_flag("-f,--force", *force, "overwrite an existing output");
   sub->callback([output, spec, force] {

@@ -1,6 +1,7 @@
 #include "host/decode/decode_run.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "host/decode/latents_file.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_writer.h"
+#include "host/hdf5/same_file.h"
 #include "host/pipeline/progress.h"
 
 namespace kpe {
@@ -79,6 +81,8 @@ class CorpusSink {
 
 DecodeSummary run_decode(const DecodeRequest& request) {
   const auto t0 = Clock::now();
+  check_output_is_not_input(request.output, std::array{request.weights, request.latents, request.mean_path,
+                                                       request.std_path});
   const decode::DecoderWeights weights = read_decoder_weights(request.weights);
   const decode::DecoderConfig& config = weights.config;
   check_request(request, config);

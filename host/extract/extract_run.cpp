@@ -1,5 +1,6 @@
 #include "host/extract/extract_run.h"
 
+#include <array>
 #include <chrono>
 #include <exception>
 #include <mutex>
@@ -12,6 +13,7 @@
 #include "host/pipeline/bounded_queue.h"
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/hdf5/same_file.h"
 #include "host/pipeline/progress.h"
 
 namespace kpe {
@@ -81,6 +83,7 @@ class StageErrors {
 
 ExtractSummary run_extract(const ExtractRequest& request) {
   const auto t0 = Clock::now();
+  check_output_is_not_input(request.output, std::array{request.corpus});
   CorpusReader reader = CorpusReader::open(request.corpus);
   const Catalog& catalog = Catalog::get(request.profile);
   ExtractSettings settings{request.profile, request.threshold.value_or(default_threshold(request.profile)),

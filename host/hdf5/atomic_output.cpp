@@ -58,6 +58,7 @@ void sync_to_disk(const std::string& path, const std::string& context) {
 
 AtomicOutput::AtomicOutput(std::string final_path, bool force, bool resumable)
     : final_path_(std::move(final_path)), force_(force), resumable_(resumable) {
+  if (final_path_.empty()) throw OutputError("the output path is empty");
   std::error_code ec;
   if (fs::is_directory(final_path_, ec)) throw OutputError(final_path_ + ": is a folder");
   if (fs::exists(final_path_, ec) && !force_) throw_exists(final_path_);

@@ -21,7 +21,7 @@ class AtomicOutput {
   // and is writable and that `final_path` does not exist unless `force`
   // (error "PATH: output exists (use --force to overwrite)"). Picks the
   // temporary path ".NAME.tmp-PID-RANDOM" beside it, or partial_path() when
-  // `resumable`; creates nothing.
+  // `resumable`; creates nothing. An empty path is refused at once.
   AtomicOutput(std::string final_path, bool force, bool resumable = false);
   // Removes the temporary file unless commit() succeeded or it is resumable.
   ~AtomicOutput();

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <sstream>
 
 #include "engine/motion/conform.h"
@@ -61,29 +60,33 @@ int64_t checked_kp_length(const std::string& context, const std::string& name, i
   return length;
 }
 
-// Tests the exponent bits in blocks, which vectorises, and looks closer only
-// at a bad block.
-size_t first_non_finite(std::span<const float> values) {
+// Tests blocks with a branch-free compare, which vectorises, and looks
+// closer only at a bad block. NaN fails the compare too.
+size_t first_bad_coordinate(std::span<const float> values, double metres_per_unit) {
   constexpr size_t kBlock = 4096;
+  const auto limit = static_cast<float>(kMaxCoordinateMetres / metres_per_unit);
   for (size_t start = 0; start < values.size(); start += kBlock) {
     const size_t end = std::min(values.size(), start + kBlock);
-    uint32_t bad = 0;
-    for (size_t i = start; i < end; ++i) {
-      uint32_t bits;
-      std::memcpy(&bits, &values[i], sizeof bits);
-      bad |= (bits & 0x7f800000u) == 0x7f800000u;
-    }
+    bool bad = false;
+    for (size_t i = start; i < end; ++i) bad |= !(std::fabs(values[i]) <= limit);
     if (bad)
       for (size_t i = start; i < end; ++i)
-        if (!std::isfinite(values[i])) return i;
+        if (!(std::fabs(values[i]) <= limit)) return i;
   }
   return values.size();
 }
 
-void throw_non_finite(const std::string& context, const std::string& name, int64_t frame,
-                      int64_t joint) {
+std::string bad_coordinate_problem(float value, double metres_per_unit) {
+  if (!std::isfinite(value)) return "non-finite coordinate";
+  return "coordinate " + number_text(value) + " (" + number_text(value * metres_per_unit) +
+         " m) is beyond the " + number_text(kMaxCoordinateMetres / 1000) + " km kpe accepts";
+}
+
+void throw_bad_coordinate(const std::string& context, const std::string& name, int64_t frame,
+                          int64_t joint, float value, double metres_per_unit) {
   throw InputError(context + ": sequence '" + name + "' frame " + std::to_string(frame) +
-                   " joint " + std::to_string(joint) + ": non-finite coordinate");
+                   " joint " + std::to_string(joint) + ": " +
+                   bad_coordinate_problem(value, metres_per_unit));
 }
 
 }  // namespace kpe

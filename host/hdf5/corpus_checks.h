@@ -38,9 +38,25 @@ void check_entry_count(const std::string& context, const std::string& dataset, s
 int64_t checked_kp_length(const std::string& context, const std::string& name, int64_t frames,
                           double fps);
 
-// Index of the first NaN or infinity, or values.size().
-size_t first_non_finite(std::span<const float> values);
-[[noreturn]] void throw_non_finite(const std::string& context, const std::string& name,
-                                   int64_t frame, int64_t joint);
+// The largest coordinate magnitude kpe accepts, in metres (after unit
+// conversion): 10 km. Motion capture and generated motion stay within metres
+// to a few hundred metres of travel; the bound keeps every product the
+// extractors form in float32 (squared distances, cross and dot products of
+// coordinate differences, up to fourth powers: (2e4)^4 = 1.6e17) far from
+// float32's 3.4e38, so the CPU and the Vulkan devices cannot overflow into
+// different infinities, and float32 still resolves 1 mm at the bound.
+constexpr double kMaxCoordinateMetres = 1e4;
+
+// Index of the first coordinate that is NaN, infinite, or beyond
+// kMaxCoordinateMetres in magnitude once multiplied by `metres_per_unit`;
+// values.size() when all are fine.
+size_t first_bad_coordinate(std::span<const float> values, double metres_per_unit);
+// What is wrong with such a coordinate: "non-finite coordinate", or
+// "coordinate 3e+38 (3e+38 m) is beyond the 10 km kpe accepts".
+std::string bad_coordinate_problem(float value, double metres_per_unit);
+// "CONTEXT: sequence 'NAME' frame F joint J: PROBLEM".
+[[noreturn]] void throw_bad_coordinate(const std::string& context, const std::string& name,
+                                       int64_t frame, int64_t joint, float value,
+                                       double metres_per_unit);
 
 }  // namespace kpe

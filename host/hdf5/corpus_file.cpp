@@ -82,7 +82,7 @@ struct CorpusReader::Impl {
   mutable std::vector<float> source;
 
   void read_frames(int64_t first_frame, int64_t count) const;
-  void check_finite(std::span<const float> values, int64_t first_frame) const;
+  void check_coordinates(std::span<const float> values, int64_t first_frame) const;
   // Checks and conforms the source of sequences first .. first+count-1
   // into `out` at `out_offsets` (KP frames, relative to the batch).
   void conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets, float* out,
@@ -129,13 +129,13 @@ void CorpusReader::Impl::read_frames(int64_t first_frame, int64_t count) const {
            ErrorCategory::input);
 }
 
-void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t first_frame) const {
-  const size_t bad = first_non_finite(values);
+void CorpusReader::Impl::check_coordinates(std::span<const float> values, int64_t first_frame) const {
+  const size_t bad = first_bad_coordinate(values, format.metres_per_unit);
   if (bad == values.size()) return;
   const int64_t frame = first_frame + static_cast<int64_t>(bad / (num_joints * 3));
   const int64_t joint = static_cast<int64_t>(bad / 3) % num_joints;
   const size_t n = std::upper_bound(offsets.begin(), offsets.end(), frame) - offsets.begin() - 1;
-  throw_non_finite(path, names[n], frame - offsets[n], joint);
+  throw_bad_coordinate(path, names[n], frame - offsets[n], joint, values[bad], format.metres_per_unit);
 }
 
 namespace {
@@ -167,7 +167,7 @@ void CorpusReader::Impl::conform(int64_t first, int64_t count, const std::vector
       const ConformPiece& p = pieces[i];
       const float* joints = source.data() + (p.begin - first_frame) * num_joints * 3;
       const int64_t frames = p.end - p.begin;
-      check_finite({joints, static_cast<size_t>(frames) * num_joints * 3}, p.begin);
+      check_coordinates({joints, static_cast<size_t>(frames) * num_joints * 3}, p.begin);
       // A piece of a sequence is its own frames at 30 fps too.
       const int64_t kp_frame = out_offsets[p.sequence - first] + (p.begin - offsets[p.sequence]);
       conform_into(*skeleton, joints, frames, num_joints, format_of(p.sequence), out + kp_frame * kNumJoints * 3);

@@ -69,7 +69,8 @@ class CorpusReader {
   // 30 fps), offsets relative to the batch. One read of their frame range,
   // then the sequences (pieces of frames at 30 fps) are checked and
   // conformed in parallel on `pool`; error "FILE: sequence 'NAME' frame K
-  // joint J: non-finite coordinate", for the first bad sequence in order.
+  // joint J: non-finite coordinate" (or one beyond kMaxCoordinateMetres),
+  // for the first bad sequence in order.
   MotionBatch read(int64_t first, int64_t count, ThreadPool& pool) const;
   // The same into `batch`, reusing its storage (bulk runs recycle batches
   // instead of allocating and page-faulting fresh memory for each).

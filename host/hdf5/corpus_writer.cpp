@@ -5,6 +5,7 @@
 #include <map>
 
 #include "engine/base/error.h"
+#include "engine/base/utf8.h"
 #include "engine/motion/conform.h"
 #include "engine/motion/skeleton.h"
 #include "host/hdf5/atomic_output.h"
@@ -181,6 +182,8 @@ struct CorpusWriter::Impl {
 
 void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const float> values,
                                         double rate) const {
+  if (!is_valid_utf8(name))
+    throw InputError(path + ": sequence '" + name + "': the name is not valid UTF-8");
   if (values.size() % frame_floats() != 0)
     throw InputError(path + ": sequence '" + name + "': " + std::to_string(values.size()) +
                      " coordinates are not a whole number of frames of " +
@@ -189,10 +192,11 @@ void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const
   const int64_t range[2] = {0, frames};
   check_sequence_offsets(path, range, std::span(&name, 1), frames, "/joints", 2);
   checked_kp_length(path, name, frames, rate);
-  const size_t bad = first_non_finite(values);
+  const double unit = metres_per_unit(header.units);
+  const size_t bad = first_bad_coordinate(values, unit);
   if (bad != values.size())
-    throw_non_finite(path, name, static_cast<int64_t>(bad / frame_floats()),
-                     static_cast<int64_t>(bad / 3) % header.num_joints);
+    throw_bad_coordinate(path, name, static_cast<int64_t>(bad / frame_floats()),
+                         static_cast<int64_t>(bad / 3) % header.num_joints, values[bad], unit);
   if (layout.total_frames >= 0 && offsets.back() + frames > layout.total_frames)
     throw Error(path + ": sequence '" + name + "' goes past the " +
                 std::to_string(layout.total_frames) + " frames the writer was opened for");

@@ -4,10 +4,12 @@
 
 #include <cerrno>
 #include <cstring>
-#include <filesystem>
 #include <functional>
 
 #include "engine/base/error.h"
+#include "engine/base/utf8.h"
+#include "engine/io/regular_file.h"
+#include "host/hdf5/metadata_probe.h"
 
 namespace kpe {
 namespace {
@@ -53,7 +55,9 @@ std::string trim_fixed(const char* chars, size_t size, H5T_str_t pad) {
 
 using RawRead = std::function<herr_t(hid_t mem_type, void* buffer)>;
 
-// Reads `count` strings stored as `file_type` through `read`.
+// Reads `count` strings stored as `file_type` through `read`; refuses any
+// that is not valid UTF-8 (kpe copies names and captions to its outputs,
+// where h5py decodes them as UTF-8).
 std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRead& read,
                                       const std::string& context, const std::string& item) {
   if (H5Tget_class(file_type) != H5T_STRING)
@@ -76,6 +80,10 @@ std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRe
     for (size_t i = 0; i < count; ++i)
       out.push_back(trim_fixed(chars.data() + i * size, size, H5Tget_strpad(file_type)));
   }
+  for (size_t i = 0; i < out.size(); ++i)
+    if (!is_valid_utf8(out[i]))
+      throw InputError(context + ": " + item + (count > 1 ? " entry " + std::to_string(i) : "") +
+                       " is not valid UTF-8");
   return out;
 }
 
@@ -199,14 +207,13 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
 }
 
 H5Handle open_hdf5_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a file");
+  check_regular_file(path);
   if (access(path.c_str(), R_OK) != 0)
     throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 < 0) throw InputError(path + ": cannot read (" + hdf5_error_detail() + ")");
   if (is_hdf5 == 0) throw InputError(path + ": not an HDF5 file");
+  probe_hdf5_metadata(path);
   return checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
                     "cannot open the HDF5 file, it is truncated or damaged", ErrorCategory::input);
 }

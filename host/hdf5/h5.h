@@ -77,9 +77,14 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
 
 // --- Files (caller holds the lock) ---
 
-// Opens an existing HDF5 file read-only. Errors (InputError) say whether the
-// path is missing, a folder, unreadable, not HDF5, or HDF5 that cannot be
-// opened (truncated or damaged).
+// Opens an untrusted HDF5 input read-only: every HDF5 file kpe reads comes
+// through here. Refuses what is not a regular file (a FIFO would block the
+// library forever), then lets probe_hdf5_metadata() read the metadata in a
+// child process first, so that a file that crashes or hangs libhdf5, or
+// that stores data outside itself, is refused before it is parsed
+// in-process. Errors (InputError) say whether the path is missing, a folder
+// or another non-regular file, unreadable, not HDF5, damaged, or HDF5 that
+// cannot be opened (truncated or damaged).
 H5Handle open_hdf5_file(const std::string& path);
 // Creates a new file at `path`, failing if it exists.
 H5Handle create_hdf5_file(const std::string& path, const std::string& context);
@@ -102,6 +107,7 @@ std::string type_description(hid_t type);
 // Readers throw InputError, writers OutputError.
 
 // Reads a scalar or one-element string attribute, variable or fixed length.
+// String readers refuse text that is not valid UTF-8.
 std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context);
 // Reads a scalar or one-element integer or floating-point attribute.
 double read_number_attribute(hid_t obj, const std::string& name, const std::string& context);

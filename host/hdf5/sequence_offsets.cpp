@@ -17,11 +17,16 @@ void check_sequence_offsets(const std::string& context, std::span<const int64_t>
     throw InputError(context + ": dataset '/offsets' must start at 0, not " +
                      std::to_string(offsets.front()));
   for (size_t n = 0; n < sequences; ++n) {
-    const int64_t length = offsets[n + 1] - offsets[n];
     const std::string sequence = context + ": sequence '" + names[n] + "'";
-    if (length < 0)
+    // Compared before subtracting: offsets near the int64 limits would
+    // overflow into plausible lengths.
+    if (offsets[n + 1] < offsets[n])
       throw InputError(sequence + ": dataset '/offsets' decreases (" + std::to_string(offsets[n]) +
                        " then " + std::to_string(offsets[n + 1]) + ")");
+    if (offsets[n + 1] > frames)
+      throw InputError(sequence + ": dataset '/offsets' entry " + std::to_string(offsets[n + 1]) +
+                       " is beyond the " + std::to_string(frames) + " frames of '" + rows_item + "'");
+    const int64_t length = offsets[n + 1] - offsets[n];
     if (length < min_frames)
       throw InputError(sequence + " has " + std::to_string(length) + " frame" +
                        (length == 1 ? "" : "s") + " (at least " + std::to_string(min_frames) +

@@ -11,6 +11,7 @@
 #include "engine/base/thread_pool.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_writer.h"
+#include "host/hdf5/same_file.h"
 #include "host/import/captions.h"
 #include "host/import/import_fingerprint.h"
 #include "host/import/source_readers.h"
@@ -170,13 +171,17 @@ class CorpusAppender {
 
 ImportSummary run_import(const ImportRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
-  // Refuses an existing output (without --force) or an unwritable folder
-  // before any file is read.
+  // Refuses an output that is one of the inputs, an existing output
+  // (without --force) or an unwritable folder before any file is read.
+  const std::vector<SourceFile> files =
+      list_source_files(request.sources, source_extensions(request.options.format));
+  std::vector<std::string> inputs{request.texts, request.options.map_file, request.options.body_model,
+                                  request.options.mean, request.options.std};
+  for (const SourceFile& f : files) inputs.push_back(f.path.string());
+  check_output_is_not_input(request.output, inputs);
   { AtomicOutput check(request.output, request.force); }
   const CaptionSource captions(request.texts);
   const SourceReader reader(request.options);
-  const std::vector<SourceFile> files =
-      list_source_files(request.sources, source_extensions(request.options.format));
   if (files.empty()) throw InputError("import: no motion files in the given sources");
 
   ImportSummary summary;

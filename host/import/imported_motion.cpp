@@ -12,10 +12,11 @@ ImportedMotion imported_motion(std::string name, const std::string& skeleton, in
   if (!skeleton_by_name(skeleton).accepts(num_joints))
     throw InputError(source + ": skeleton '" + skeleton + "' does not take " + std::to_string(num_joints) +
                      " joints per frame");
-  const size_t bad = first_non_finite(joints);
+  const size_t bad = first_bad_coordinate(joints, format.metres_per_unit);
   if (bad != joints.size())
     throw InputError(source + ": frame " + std::to_string(bad / (3 * num_joints)) + " joint " +
-                     std::to_string(bad / 3 % num_joints) + ": non-finite coordinate");
+                     std::to_string(bad / 3 % num_joints) + ": " +
+                     bad_coordinate_problem(joints[bad], format.metres_per_unit));
   to_metres_z_up(joints, format);
   ImportedMotion m;
   m.name = std::move(name);

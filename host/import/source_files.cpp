@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "engine/base/error.h"
+#include "engine/io/regular_file.h"
 
 namespace kpe {
 namespace {
@@ -52,10 +53,12 @@ std::vector<SourceFile> list_source_files(std::span<const std::string> sources,
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
     if (ec || !fs::exists(status)) throw InputError(source + ": no such file or folder");
-    if (fs::is_directory(status))
+    if (fs::is_directory(status)) {
       walk_folder(path, extensions, files);
-    else
+    } else {
+      check_regular_file(source);
       files.push_back({path, path.stem().string(), false});
+    }
   }
   return files;
 }

@@ -25,8 +25,8 @@ std::string lower_extension(const std::filesystem::path& path);
 // dot) is in `extensions`; a SOURCE given as a file is taken whatever its
 // extension. Folders are walked in byte order of their relative paths, so an
 // import of the same tree always lists the same files in the same order.
-// Throws kpe::InputError naming a SOURCE that does not exist or cannot be
-// read.
+// Throws kpe::InputError naming a SOURCE that does not exist, cannot be
+// read, or is neither a folder nor a regular file (a FIFO would block).
 std::vector<SourceFile> list_source_files(std::span<const std::string> sources,
                                           std::span<const std::string> extensions);
 

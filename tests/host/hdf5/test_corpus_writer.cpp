@@ -273,6 +273,10 @@ TEST(CorpusWriter, BadSequencesAreRefusedAndTheRestIsWritten) {
   std::vector<float> inf = sequence_values(3, 0);
   inf.back() = std::numeric_limits<float>::infinity();
   refused("inf", inf, std::nullopt, {"frame 2 joint 16: non-finite coordinate"});
+  std::vector<float> huge = sequence_values(3, 0);
+  huge[(1 * kJ + 2) * 3] = 3e38f;
+  refused("huge", huge, std::nullopt, {"frame 1 joint 2: coordinate 3e+38 (3e+38 m) is beyond the 10 km"});
+  refused("r\xffn", sequence_values(3, 0), std::nullopt, {"the name is not valid UTF-8"});
   refused("ragged", std::vector<float>(2 * kJ * 3 + 4, 0.0f), std::nullopt, {"not a whole number of frames of 17 x 3"});
   refused("zero", sequence_values(4, 0), 0.0, {"'/fps'", "positive number"});
   refused("notanumber", sequence_values(4, 0), std::nan(""), {"'/fps'", "positive number"});

@@ -224,12 +224,15 @@ TEST(Hdf5Corpus, WriteChecksTheDataFirst) {
 struct RawCorpus {
   std::vector<hsize_t> joints_shape{6, 17, 3};
   hid_t joints_type = H5T_IEEE_F32LE;
+  hid_t joints_storage = H5P_DEFAULT;  // a dataset creation property list: virtual, external
   std::vector<float> joints;  // empty: distinct finite values
   std::optional<std::vector<int64_t>> offsets = std::vector<int64_t>{0, 2, 6};
+  hid_t offsets_type = H5T_STD_I32LE;
   std::optional<std::vector<std::string>> names = std::vector<std::string>{"walk", "run"};
   std::optional<std::string> skeleton = "kp17";
   std::optional<double> fps = 30.0;
   std::optional<std::string> fps_text;  // an fps attribute of the wrong type
+  std::optional<std::string> units;
 
   void write(const std::string& path) const {
     kpe::Hdf5Lock lock;
@@ -241,15 +244,16 @@ struct RawCorpus {
       for (hsize_t i = 0; i < count; ++i) values.push_back(0.01f * static_cast<float>(i));
     const kpe::H5Handle space(H5Screate_simple(static_cast<int>(joints_shape.size()), joints_shape.data(), nullptr));
     const kpe::H5Handle dataset(H5Dcreate2(file.get(), "joints", joints_type, space.get(), H5P_DEFAULT,
-                                           H5P_DEFAULT, H5P_DEFAULT));
+                                           joints_storage, H5P_DEFAULT));
     H5Dwrite(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
     if (offsets)
-      kpe::write_vector_dataset(file.get(), "offsets", H5T_STD_I32LE, H5T_NATIVE_INT64, offsets->data(),
+      kpe::write_vector_dataset(file.get(), "offsets", offsets_type, H5T_NATIVE_INT64, offsets->data(),
                                 offsets->size(), path);
     if (names) kpe::write_string_dataset(file.get(), "names", *names, path);
     if (skeleton) kpe::write_string_attribute(file.get(), "skeleton", *skeleton, path);
     if (fps) kpe::write_double_attribute(file.get(), "fps", *fps, path);
     if (fps_text) kpe::write_string_attribute(file.get(), "fps", *fps_text, path);
+    if (units) kpe::write_string_attribute(file.get(), "units", *units, path);
   }
 };
 
@@ -288,6 +292,26 @@ TEST_F(Hdf5CorpusBadInput, InfiniteCoordinate) {
   expect_mentions(read_error(raw, path), {path, "sequence 'walk' frame 0 joint 16: non-finite coordinate"});
 }
 
+// 3e38 is finite, but squared distances of such coordinates overflow
+// float32, and the CPU and Vulkan extractors then disagree.
+TEST_F(Hdf5CorpusBadInput, CoordinateBeyondTenKilometres) {
+  RawCorpus raw;
+  raw.joints.assign(6 * 17 * 3, 0.5f);
+  raw.joints[((2 + 3) * 17 + 7) * 3 + 0] = 3e38f;
+  expect_mentions(read_error(raw, path),
+                  {path, "sequence 'run' frame 3 joint 7: coordinate 3e+38", "beyond the 10 km"});
+}
+
+// The bound is in metres: 20,000 m in centimetres is refused, 9,000 m is not.
+TEST_F(Hdf5CorpusBadInput, CoordinateBoundIsInMetresAfterUnits) {
+  RawCorpus raw;
+  raw.units = "cm";
+  raw.joints.assign(6 * 17 * 3, 9e5f);
+  EXPECT_EQ(read_all((raw.write(path), path)).offsets, (std::vector<int64_t>{0, 2, 6}));
+  raw.joints[(0 * 17 + 1) * 3 + 2] = -2e6f;
+  expect_mentions(read_error(raw, path), {path, "sequence 'walk' frame 0 joint 1", "(-20000 m)", "10 km"});
+}
+
 TEST_F(Hdf5CorpusBadInput, JointsOfRankTwo) {
   RawCorpus raw;
   raw.joints_shape = {6, 51};
@@ -317,6 +341,55 @@ TEST_F(Hdf5CorpusBadInput, OffsetsThatDecrease) {
   raw.offsets = std::vector<int64_t>{0, 4, 3, 6};
   raw.names = std::vector<std::string>{"a", "b", "c"};
   expect_mentions(open_error(raw, path), {path, "sequence 'b'", "'/offsets' decreases"});
+}
+
+// A virtual dataset whose source file is missing reads as zeros in HDF5:
+// refused, whatever the source.
+TEST_F(Hdf5CorpusBadInput, VirtualJoints) {
+  RawCorpus raw;
+  const hsize_t dims[3] = {6, 17, 3};
+  const kpe::H5Handle space(H5Screate_simple(3, dims, nullptr));
+  const kpe::H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_virtual(dcpl.get(), space.get(), dir.file("missing.h5").c_str(), "/joints", space.get());
+  raw.joints_storage = dcpl.get();
+  expect_mentions(open_error(raw, path), {path, "dataset '/joints' is a virtual dataset", "zeros"});
+}
+
+// External raw storage cut short reads as zeros past its end: refused.
+TEST_F(Hdf5CorpusBadInput, ExternalJoints) {
+  RawCorpus raw;
+  const std::string external = dir.file("joints.raw");
+  const kpe::H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_external(dcpl.get(), external.c_str(), 0, 6 * 17 * 3 * sizeof(float));
+  raw.joints_storage = dcpl.get();
+  raw.write(path);
+  fs::resize_file(external, 100);
+  expect_mentions(error_of([&] { CorpusReader::open(path); }),
+                  {path, "dataset '/joints' is stored in external raw files"});
+}
+
+// Differences of these overflow int64 into a positive length: the check
+// compares before subtracting.
+TEST_F(Hdf5CorpusBadInput, OffsetsThatOverflowInt64) {
+  RawCorpus raw;
+  raw.offsets_type = H5T_STD_I64LE;
+  raw.offsets = std::vector<int64_t>{0, std::numeric_limits<int64_t>::max(), -2, 6};
+  raw.names = std::vector<std::string>{"a", "b", "c"};
+  expect_mentions(open_error(raw, path), {path, "sequence 'a'", "entry 9223372036854775807", "6 frames"});
+}
+
+TEST_F(Hdf5CorpusBadInput, OffsetsThatDecreaseBelowZero) {
+  RawCorpus raw;
+  raw.offsets = std::vector<int64_t>{0, 2, -2, 6};
+  raw.names = std::vector<std::string>{"a", "b", "c"};
+  expect_mentions(open_error(raw, path), {path, "sequence 'b'", "'/offsets' decreases (2 then -2)"});
+}
+
+// h5py's .asstr() would fail on such a name in kpe's output.
+TEST_F(Hdf5CorpusBadInput, NameThatIsNotUtf8) {
+  RawCorpus raw;
+  raw.names = std::vector<std::string>{"walk", "r\xffn"};
+  expect_mentions(open_error(raw, path), {path, "dataset '/names' entry 1 is not valid UTF-8"});
 }
 
 TEST_F(Hdf5CorpusBadInput, OffsetsNotEndingAtTheFrameCount) {

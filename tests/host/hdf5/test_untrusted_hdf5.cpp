@@ -1,0 +1,116 @@
+// Untrusted HDF5 inputs: what is not a regular file is refused before the
+// library sees it, and the metadata probe (a child process under memory and
+// time limits) turns a child that overruns into "damaged HDF5 file".
+#include <sys/stat.h>
+
+#include <cstring>
+
+#include "host/hdf5/file_info.h"
+#include "host/hdf5/h5.h"
+#include "host/hdf5/metadata_probe.h"
+#include "tests/support/test_hdf5_support.h"
+
+namespace {
+
+using namespace kpe_test;
+
+class UntrustedHdf5 : public ::testing::Test {
+ protected:
+  TempDir dir;
+  std::string path = dir.file("in.h5");
+};
+
+// A FIFO would block H5Fis_hdf5 forever (the test's ctest timeout catches
+// a regression).
+TEST_F(UntrustedHdf5, FifoIsRefusedWithoutBlocking) {
+  const std::string fifo = dir.file("fifo.h5");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expect_mentions(error_of([&] { kpe::CorpusReader::open(fifo); }), {fifo, "not a regular file (a FIFO)"});
+  expect_mentions(error_of([&] { kpe::KpReader::open(fifo); }), {fifo, "not a regular file (a FIFO)"});
+}
+
+TEST_F(UntrustedHdf5, CharacterDeviceAndFolderAreRefused) {
+  expect_mentions(error_of([&] { kpe::CorpusReader::open("/dev/zero"); }),
+                  {"/dev/zero", "not a regular file (a character device)"});
+  const std::string folder = dir.path().string();
+  expect_mentions(error_of([&] { kpe::CorpusReader::open(folder); }), {folder, "is a folder"});
+  expect_mentions(error_of([&] { kpe::CorpusReader::open(dir.file("none.h5")); }), {"none.h5: no such file"});
+}
+
+// A symbolic link to a regular file is that file.
+TEST_F(UntrustedHdf5, SymlinkToACorpusOpens) {
+  kpe::write_corpus(path, kp17_corpus({3, 4}), false);
+  fs::create_symlink(path, dir.file("link.h5"));
+  EXPECT_EQ(kpe::CorpusReader::open(dir.file("link.h5")).sequences(), 2);
+}
+
+TEST_F(UntrustedHdf5, ProbeOfASoundFilePasses) {
+  kpe::write_corpus(path, kp17_corpus({3, 4}), false);
+  kpe::Hdf5Lock lock;
+  kpe::probe_hdf5_metadata(path);
+}
+
+// A real crash: a /names string whose global-heap object index is out of
+// range makes libhdf5 1.10 read far outside its heap collection and
+// segfault (h5py's f['names'][:] dies the same way). Found by
+// tools/fuzz_inputs.py as a one-byte flip; here the index is found by
+// structure: each variable-length string is stored as (length u32, heap
+// collection address u64, object index u32), the collection starting with
+// "GCOL".
+TEST_F(UntrustedHdf5, HeapIndexThatCrashesLibhdf5MeansDamaged) {
+  kpe::CorpusData data = kp17_corpus({3, 4});
+  data.names = {"walk", "jump"};
+  kpe::write_corpus(path, data, false);
+  std::string bytes = read_file_bytes(path);
+  const uint64_t collection = bytes.find("GCOL");
+  ASSERT_NE(collection, std::string::npos);
+  const uint32_t length = 4;
+  char reference[12];
+  std::memcpy(reference, &length, 4);
+  std::memcpy(reference + 4, &collection, 8);
+  const size_t entry = bytes.find(std::string(reference, 12));
+  ASSERT_NE(entry, std::string::npos);
+  const uint32_t index = 0x7fffffff;
+  std::memcpy(bytes.data() + entry + 12, &index, 4);
+  write_text_file(path, bytes);
+  const std::string crashed = path + ": damaged HDF5 file (the HDF5 library crashed reading its metadata";
+  expect_mentions(error_of([&] { kpe::CorpusReader::open(path); }), {crashed});
+  expect_mentions(error_of([&] { kpe::describe_h5(path); }), {crashed});
+}
+
+// The parent kills a child that runs past its time and calls the file
+// damaged (a microsecond: no child opens a file that fast).
+TEST_F(UntrustedHdf5, ProbeThatRunsOverTimeMeansDamaged) {
+  kpe::write_corpus(path, kp17_corpus({3, 4}), false);
+  kpe::Hdf5Lock lock;
+  expect_mentions(error_of([&] { kpe::probe_hdf5_metadata(path, {.seconds = 1e-6}); }),
+                  {path + ": damaged HDF5 file (reading its metadata took over 1e-06 s)"});
+}
+
+// A string dataset of 1M fixed 64-byte entries, never written (so stored as
+// nothing but its fill value): reading it whole needs 64 MiB, which the
+// probe allows by default and refuses under a 16 MiB limit, as it refuses
+// the runaway allocations of damaged heaps.
+TEST_F(UntrustedHdf5, ProbeThatRunsOutOfMemoryMeansDamaged) {
+  {
+    kpe::Hdf5Lock lock;
+    const kpe::H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    const kpe::H5Handle type(H5Tcopy(H5T_C_S1));
+    H5Tset_size(type.get(), 64);
+    const hsize_t count = 1 << 20, chunk = 1 << 16;
+    const kpe::H5Handle space(H5Screate_simple(1, &count, nullptr));
+    const kpe::H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), 1, &chunk);
+    H5Pset_deflate(dcpl.get(), 1);
+    const kpe::H5Handle names(
+        H5Dcreate2(file.get(), "names", type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+    ASSERT_TRUE(names.valid());
+  }
+  EXPECT_LT(fs::file_size(path), 64u << 10);
+  kpe::Hdf5Lock lock;
+  kpe::probe_hdf5_metadata(path);
+  expect_mentions(error_of([&] { kpe::probe_hdf5_metadata(path, {.extra_bytes = 16 << 20}); }),
+                  {path + ": damaged HDF5 file (reading its metadata needed over 16 MiB)"});
+}
+
+}  // namespace
