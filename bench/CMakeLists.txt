@@ -11,6 +11,10 @@ target_link_libraries(bench_extract_vulkan PRIVATE kpe_host)
 add_executable(bench_kp_writer bench_kp_writer.cpp)
 target_link_libraries(bench_kp_writer PRIVATE kpe_host_hdf5 kpe_engine)
 
+# What the metadata probe of untrusted HDF5 inputs costs per file.
+add_executable(bench_metadata_probe bench_metadata_probe.cpp)
+target_link_libraries(bench_metadata_probe PRIVATE kpe_host_hdf5 kpe_engine)
+
 add_executable(bench_body_model bench_body_model.cpp)
 target_link_libraries(bench_body_model PRIVATE kpe_import)
 
@@ -42,6 +46,8 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.extract_cpu bench.extract_vulkan bench.kp_writer bench.extract_pipeline
     PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2)
   set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME bench.metadata_probe COMMAND bench_metadata_probe ${CMAKE_CURRENT_BINARY_DIR} 16,1000 3)
+  set_tests_properties(bench.metadata_probe PROPERTIES LABELS bench)
   add_test(NAME bench.import_bvh COMMAND bench_import_bvh 1)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
   add_test(NAME bench.import COMMAND bench_import ${CMAKE_CURRENT_BINARY_DIR}/import_work 200 1)

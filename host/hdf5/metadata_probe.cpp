@@ -173,12 +173,13 @@ size_t address_space_now() {
   return pages * static_cast<size_t>(sysconf(_SC_PAGESIZE));
 }
 
-// Waits for `child` up to `seconds`, polling with a growing sleep (the
-// probe of a sound file takes about a millisecond); kills it on overrun.
+// Waits for `child` up to `seconds`, polling with a sleep that grows to 1 ms
+// (the probe of a small file takes a few milliseconds, and the wait should
+// not add more); kills it on overrun.
 // Returns the wait status, or nullopt when it overran.
 std::optional<int> wait_for(pid_t child, double seconds) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  long sleep_ns = 20'000;
+  long sleep_ns = 50'000;
   while (true) {
     int status = 0;
     const pid_t done = ::waitpid(child, &status, WNOHANG);
@@ -192,7 +193,7 @@ std::optional<int> wait_for(pid_t child, double seconds) {
     }
     const timespec pause{0, sleep_ns};
     nanosleep(&pause, nullptr);
-    sleep_ns = std::min(sleep_ns * 2, 5'000'000L);
+    sleep_ns = std::min(sleep_ns * 2, 1'000'000L);
   }
 }
 

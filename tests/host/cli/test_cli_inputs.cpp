@@ -82,8 +82,8 @@ TEST_F(CliInputs, ImportOutputThatIsASourceIsRefused) {
 
 // Refused when the options are parsed, before any input is read.
 TEST_F(CliInputs, EmptyOutputPathIsRefusedUpFront) {
-  for (const std::string& args : {"extract " + corpus + " -o '' -q", "sample -o ''",
-                                  "import " + corpus + " -o ''", "kpg prompts -o ''"}) {
+  for (const std::string& args : {"extract " + corpus + " -o '' -q", std::string("sample -o ''"),
+                                  "import " + corpus + " -o ''", std::string("kpg prompts -o ''")}) {
     const CliRun run = kpe(dir, args);
     EXPECT_NE(run.status, 0) << args;
     EXPECT_TRUE(has(run.err, "the output path is empty")) << args << ": " << run.err;
