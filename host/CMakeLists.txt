@@ -35,6 +35,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/atomic_output.cpp
   hdf5/chunk_filters.cpp
   hdf5/chunk_writer.cpp
+  hdf5/contained_call.cpp
   hdf5/corpus_checks.cpp
   hdf5/corpus_file.cpp
   hdf5/corpus_writer.cpp

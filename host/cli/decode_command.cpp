@@ -23,8 +23,9 @@ void add_decode_command(CLI::App& app) {
       sub->add_option("--threshold", *threshold, "KP decoders: |value| below it is class 0 (default 1e-4)");
   sub->add_flag("--to-corpus", request->to_corpus,
                 "humanml3d decoders: write a motion corpus of the recovered joints (20 fps, y up)");
-  sub->add_option("--mean", request->mean_path, "with --to-corpus: HumanML3D Mean.npy to undo the normalisation");
-  sub->add_option("--std", request->std_path, "with --to-corpus: HumanML3D Std.npy");
+  sub->add_option("--mean", request->mean_path, "with --to-corpus: HumanML3D Mean.npy to undo the normalisation")
+      ->check(input_file());
+  sub->add_option("--std", request->std_path, "with --to-corpus: HumanML3D Std.npy")->check(input_file());
   sub->add_option("--threads", request->threads, "CPU threads (default 0: all cores)")->check(non_negative());
   sub->add_flag("-f,--force", request->force, "overwrite an existing output");
   sub->add_flag("-q,--quiet", request->quiet, "no progress bar");

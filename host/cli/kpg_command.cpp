@@ -58,7 +58,8 @@ void add_eval_command(CLI::App* kpg) {
   sub->add_option("--motions", o->request.motions, "motion corpus .h5, one generated motion per prompt")->required();
   sub->add_option("--prompts", o->request.prompts,
                   "prompt file (e.g. kpg.txt); /names then hold 0-based line numbers, optionally after rep{r}/ "
-                  "(default: the prompts are the corpus's /texts)");
+                  "(default: the prompts are the corpus's /texts)")
+      ->check(input_file());
   sub->add_option("-o,--output", o->json, "JSON report: score and every sample")->check(output_path());
   sub->add_option("--csv", o->csv, "CSV of the samples")->check(output_path());
   sub->add_option("--markdown", o->markdown, "Markdown table row of the headline numbers")->check(output_path());

@@ -5,10 +5,12 @@
 #include <cerrno>
 #include <cstring>
 #include <functional>
+#include <new>
 
 #include "engine/base/error.h"
 #include "engine/base/utf8.h"
 #include "engine/io/regular_file.h"
+#include "host/hdf5/contained_call.h"
 #include "host/hdf5/metadata_probe.h"
 
 namespace kpe {
@@ -55,7 +57,30 @@ std::string trim_fixed(const char* chars, size_t size, H5T_str_t pad) {
 
 using RawRead = std::function<herr_t(hid_t mem_type, void* buffer)>;
 
-// Reads `count` strings stored as `file_type` through `read`; refuses any
+// In a contained child: reads `count` variable-length strings, whose
+// references into the global heap are what crashes libhdf5 on damaged
+// files, and sends each to the parent as its length (uint64) then its bytes.
+void send_variable_strings(int out_fd, hid_t mem_type, size_t count, const RawRead& read,
+                           const std::string& item) {
+  std::vector<char*> pointers;
+  try {
+    pointers.resize(count, nullptr);
+  } catch (const std::bad_alloc&) {
+    end_contained(out_fd, ContainedExit::out_of_memory);
+  }
+  if (read(mem_type, pointers.data()) < 0) {
+    end_if_out_of_memory(out_fd);
+    end_contained(out_fd, ContainedExit::refused, "cannot read " + item + " (" + hdf5_error_detail() + ")");
+  }
+  for (const char* p : pointers) {
+    const uint64_t length = p ? std::strlen(p) : 0;
+    send_to_parent(out_fd, &length, sizeof length);
+    send_to_parent(out_fd, p, length);
+  }
+}
+
+// Reads `count` strings stored as `file_type` through `read` (variable-length
+// ones in a contained child, see send_variable_strings); refuses any
 // that is not valid UTF-8 (kpe copies names and captions to its outputs,
 // where h5py decodes them as UTF-8).
 std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRead& read,
@@ -67,12 +92,16 @@ std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRe
   const H5Handle mem_type = string_memory_type(file_type);
   out.reserve(count);
   if (H5Tis_variable_str(file_type) > 0) {
-    std::vector<char*> pointers(count, nullptr);
-    check_h5(read(mem_type.get(), pointers.data()), context, "cannot read " + item, ErrorCategory::input);
-    for (char* p : pointers) {
-      out.emplace_back(p ? p : "");
-      H5free_memory(p);
+    const std::string sent = run_contained(context, item, {}, [&](int out_fd) {
+      send_variable_strings(out_fd, mem_type.get(), count, read, item);
+    });
+    for (size_t at = 0; at + sizeof(uint64_t) <= sent.size();) {
+      uint64_t length;
+      std::memcpy(&length, sent.data() + at, sizeof length);
+      out.push_back(sent.substr(at + sizeof length, length));
+      at += sizeof length + length;
     }
+    if (out.size() != count) throw InputError(context + ": cannot read " + item + " (incomplete)");
   } else {
     const size_t size = H5Tget_size(file_type);
     std::vector<char> chars(size * count);

@@ -78,6 +78,20 @@ TEST_F(UntrustedHdf5, HeapIndexThatCrashesLibhdf5MeansDamaged) {
   expect_mentions(error_of([&] { kpe::describe_h5(path); }), {crashed});
 }
 
+// kpe would follow the link into a file the probe never saw.
+TEST_F(UntrustedHdf5, ExternalLinkIsRefused) {
+  kpe::write_corpus(path, kp17_corpus({3, 4}), false);
+  kpe::write_corpus(dir.file("other.h5"), kp17_corpus({5}), false);
+  {
+    kpe::Hdf5Lock lock;
+    const kpe::H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    ASSERT_GE(H5Lcreate_external(dir.file("other.h5").c_str(), "/joints", file.get(), "extra", H5P_DEFAULT,
+                                 H5P_DEFAULT), 0);
+  }
+  expect_mentions(error_of([&] { kpe::CorpusReader::open(path); }),
+                  {path + ": link '/extra' points into another file"});
+}
+
 // The parent kills a child that runs past its time and calls the file
 // damaged (a microsecond: no child opens a file that fast).
 TEST_F(UntrustedHdf5, ProbeThatRunsOverTimeMeansDamaged) {
