@@ -196,7 +196,9 @@ def main():
             else:
                 if os.listdir(out_dir):
                     faults.append("leftover")
-                if len([line for line in err.splitlines() if line.strip()]) > 1:
+                # '\n' only: splitlines() also splits at the control bytes a
+                # flip puts into a quoted token.
+                if len([line for line in err.split("\n") if line.strip()]) > 1:
                     faults.append("multiline")
                 if "damaged HDF5 file" in err:
                     faults.append("contained")

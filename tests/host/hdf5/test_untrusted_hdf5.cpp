@@ -1,10 +1,12 @@
 // Untrusted HDF5 inputs: what is not a regular file is refused before the
 // library sees it, and the metadata probe (a child process under memory and
 // time limits) turns a child that overruns into "damaged HDF5 file".
+#include <signal.h>
 #include <sys/stat.h>
 
 #include <cstring>
 
+#include "host/hdf5/contained_call.h"
 #include "host/hdf5/file_info.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/metadata_probe.h"
@@ -52,7 +54,8 @@ TEST_F(UntrustedHdf5, ProbeOfASoundFilePasses) {
 
 // A real crash: a /names string whose global-heap object index is out of
 // range makes libhdf5 1.10 read far outside its heap collection and
-// segfault (h5py's f['names'][:] dies the same way). Found by
+// segfault (h5py's f['names'][:] dies the same way); kpe, which follows
+// such references only in contained children, refuses the file. Found by
 // tools/fuzz_inputs.py as a one-byte flip; here the index is found by
 // structure: each variable-length string is stored as (length u32, heap
 // collection address u64, object index u32), the collection starting with
@@ -73,7 +76,9 @@ TEST_F(UntrustedHdf5, HeapIndexThatCrashesLibhdf5MeansDamaged) {
   const uint32_t index = 0x7fffffff;
   std::memcpy(bytes.data() + entry + 12, &index, 4);
   write_text_file(path, bytes);
-  const std::string crashed = path + ": damaged HDF5 file (the HDF5 library crashed reading its metadata";
+  // In the probe's child or in the one that reads /names: which child
+  // reads garbage and which one faults depends on memory layout.
+  const std::string crashed = path + ": damaged HDF5 file (the HDF5 library crashed reading";
   expect_mentions(error_of([&] { kpe::CorpusReader::open(path); }), {crashed});
   expect_mentions(error_of([&] { kpe::describe_h5(path); }), {crashed});
 }
@@ -125,6 +130,35 @@ TEST_F(UntrustedHdf5, ProbeThatRunsOutOfMemoryMeansDamaged) {
   kpe::probe_hdf5_metadata(path);
   expect_mentions(error_of([&] { kpe::probe_hdf5_metadata(path, {.extra_bytes = 16 << 20}); }),
                   {path + ": damaged HDF5 file (reading its metadata needed over 16 MiB)"});
+}
+
+// The containment itself, with bodies that behave as damaged files make
+// libhdf5 behave.
+TEST(ContainedCall, ReturnsWhatTheChildSendsEvenMegabytes) {
+  kpe::Hdf5Lock lock;
+  EXPECT_EQ(kpe::run_contained("f.h5", "x", {}, [](int fd) { kpe::send_to_parent(fd, "abc", 3); }), "abc");
+  const std::string big(3 << 20, 'n');  // far beyond a pipe's buffer
+  EXPECT_EQ(kpe::run_contained("f.h5", "x", {}, [&](int fd) { kpe::send_to_parent(fd, big.data(), big.size()); }),
+            big);
+}
+
+TEST(ContainedCall, ChildThatCrashesLoopsOrRefusesIsReported) {
+  kpe::Hdf5Lock lock;
+  expect_mentions(error_of([] { kpe::run_contained("f.h5", "dataset '/x'", {}, [](int) { raise(SIGSEGV); }); }),
+                  {"f.h5: damaged HDF5 file (the HDF5 library crashed reading dataset '/x': Segmentation fault)"});
+  expect_mentions(error_of([] {
+                    kpe::run_contained("f.h5", "dataset '/x'", {.seconds = 0.2}, [](int) {
+                      for (volatile int i = 0;; i = i + 1) {
+                      }
+                    });
+                  }),
+                  {"f.h5: damaged HDF5 file (reading dataset '/x' took over 0.2 s)"});
+  expect_mentions(error_of([] {
+                    kpe::run_contained("f.h5", "x", {}, [](int fd) {
+                      kpe::end_contained(fd, kpe::ContainedExit::refused, "dataset '/x' is odd");
+                    });
+                  }),
+                  {"f.h5: dataset '/x' is odd"});
 }
 
 }  // namespace
