@@ -9,9 +9,11 @@ address-space limit, and reports:
   hang       kpe ran past --timeout and was killed
   leftover   kpe failed, yet files remain in its (fresh, empty) output folder
   multiline  kpe failed with more than one line on stderr
-  contained  kpe refused the file as a "damaged HDF5 file" because its
-             metadata probe child crashed, hung or ran out of memory (not a
-             fault: what would have crashed or hung kpe itself; kept too)
+  contained  kpe refused the file as a "damaged HDF5 file" because a
+             contained child (the metadata probe, or one reading strings)
+             crashed, hung or ran out of memory, or because its shape claims
+             more than it stores (not a fault: what would have crashed or
+             hung kpe itself; kept too)
   exit 0     kpe accepted the mutant (not a fault: a flip in raw data is
              still a valid file)
 
@@ -211,7 +213,7 @@ def main():
                         os.path.basename(seed_path), how, " ".join(cmd), code, err,
                         os.listdir(out_dir)))
     print("%s: %d mutants, %d kpe runs: %d crashes, %d hangs, %d leftovers, %d multi-line errors; "
-          "%d contained by the probe, %d accepted (exit 0); findings in %s" % (
+          "%d contained (damaged HDF5 files), %d accepted (exit 0); findings in %s" % (
               a.kind, counts["runs"], counts["kpe_runs"], counts["crash"], counts["hang"],
               counts["leftover"], counts["multiline"], counts["contained"], counts["accepted"], findings))
     sys.exit(1 if counts["crash"] or counts["hang"] or counts["leftover"] or counts["multiline"] else 0)
