@@ -72,11 +72,18 @@ void send_variable_strings(int out_fd, hid_t mem_type, size_t count, const RawRe
     end_if_out_of_memory(out_fd);
     end_contained(out_fd, ContainedExit::refused, "cannot read " + item + " (" + hdf5_error_detail() + ")");
   }
-  for (const char* p : pointers) {
-    const uint64_t length = p ? std::strlen(p) : 0;
-    send_to_parent(out_fd, &length, sizeof length);
-    send_to_parent(out_fd, p, length);
+  // One write for all: a write per string would cost a system call each.
+  std::string message;
+  try {
+    for (const char* p : pointers) {
+      const uint64_t length = p ? std::strlen(p) : 0;
+      message.append(reinterpret_cast<const char*>(&length), sizeof length);
+      message.append(p ? p : "", length);
+    }
+  } catch (const std::bad_alloc&) {
+    end_contained(out_fd, ContainedExit::out_of_memory);
   }
+  send_to_parent(out_fd, message.data(), message.size());
 }
 
 // Reads `count` strings stored as `file_type` through `read` (variable-length
