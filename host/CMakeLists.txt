@@ -35,6 +35,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/atomic_output.cpp
   hdf5/chunk_filters.cpp
   hdf5/chunk_writer.cpp
+  hdf5/contained_call.cpp
   hdf5/corpus_checks.cpp
   hdf5/corpus_file.cpp
   hdf5/corpus_writer.cpp
@@ -43,6 +44,8 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/h5.cpp
   hdf5/kp_file.cpp
   hdf5/live_temp_files.cpp
+  hdf5/metadata_probe.cpp
+  hdf5/same_file.cpp
   hdf5/scaleoffset_int8.cpp
   hdf5/sequence_offsets.cpp
   hdf5/temp_output_name.cpp

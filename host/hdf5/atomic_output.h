@@ -29,7 +29,7 @@ class AtomicOutput {
   // (error "PATH: output exists (use --force to overwrite)"). Removes the
   // temporary files of dead runs for the same output, then picks the
   // temporary path beside it (temp_output_name), or partial_path() when
-  // `resumable`; creates nothing.
+  // `resumable`; creates nothing. An empty path is refused at once.
   AtomicOutput(std::string final_path, bool force, bool resumable = false);
   // Removes the temporary file unless commit() succeeded or it is resumable.
   ~AtomicOutput();

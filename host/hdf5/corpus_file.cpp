@@ -138,7 +138,7 @@ void CorpusReader::Impl::conform(int64_t first, int64_t count, const std::vector
                           .fps = fps.empty() ? std::span<const double>() : std::span(fps).subspan(first, count)};
   conform_batch(*skeleton, batch, out_offsets, out, pool,
                 [&](int64_t n, int64_t frame, std::span<const float> values) {
-                  check_finite_frames(path, names[first + n], frame, num_joints, values);
+                  check_coordinate_frames(path, names[first + n], frame, num_joints, format.metres_per_unit, values);
                 });
 }
 

@@ -4,10 +4,14 @@
 
 #include <cerrno>
 #include <cstring>
-#include <filesystem>
 #include <functional>
+#include <new>
 
 #include "engine/base/error.h"
+#include "engine/base/utf8.h"
+#include "engine/io/regular_file.h"
+#include "host/hdf5/contained_call.h"
+#include "host/hdf5/metadata_probe.h"
 
 namespace kpe {
 namespace {
@@ -72,7 +76,39 @@ std::string trim_fixed(const char* chars, size_t size, H5T_str_t pad) {
 
 using RawRead = std::function<herr_t(hid_t mem_type, void* buffer)>;
 
-// Reads `count` strings stored as `file_type` through `read`.
+// In a contained child: reads `count` variable-length strings, whose
+// references into the global heap are what crashes libhdf5 on damaged
+// files, and sends each to the parent as its length (uint64) then its bytes.
+void send_variable_strings(int out_fd, hid_t mem_type, size_t count, const RawRead& read,
+                           const std::string& item) {
+  std::vector<char*> pointers;
+  try {
+    pointers.resize(count, nullptr);
+  } catch (const std::bad_alloc&) {
+    end_contained(out_fd, ContainedExit::out_of_memory);
+  }
+  if (read(mem_type, pointers.data()) < 0) {
+    end_if_out_of_memory(out_fd);
+    end_contained(out_fd, ContainedExit::refused, "cannot read " + item + " (" + hdf5_error_detail() + ")");
+  }
+  // One write for all: a write per string would cost a system call each.
+  std::string message;
+  try {
+    for (const char* p : pointers) {
+      const uint64_t length = p ? std::strlen(p) : 0;
+      message.append(reinterpret_cast<const char*>(&length), sizeof length);
+      message.append(p ? p : "", length);
+    }
+  } catch (const std::bad_alloc&) {
+    end_contained(out_fd, ContainedExit::out_of_memory);
+  }
+  send_to_parent(out_fd, message.data(), message.size());
+}
+
+// Reads `count` strings stored as `file_type` through `read` (variable-length
+// ones in a contained child, see send_variable_strings); refuses any
+// that is not valid UTF-8 (kpe copies names and captions to its outputs,
+// where h5py decodes them as UTF-8).
 std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRead& read,
                                       const std::string& context, const std::string& item) {
   if (H5Tget_class(file_type) != H5T_STRING)
@@ -82,12 +118,16 @@ std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRe
   const H5Handle mem_type = string_memory_type(file_type);
   out.reserve(count);
   if (H5Tis_variable_str(file_type) > 0) {
-    std::vector<char*> pointers(count, nullptr);
-    check_h5(read(mem_type.get(), pointers.data()), context, "cannot read " + item, ErrorCategory::input);
-    for (char* p : pointers) {
-      out.emplace_back(p ? p : "");
-      H5free_memory(p);
+    const std::string sent = run_contained(context, item, {}, [&](int out_fd) {
+      send_variable_strings(out_fd, mem_type.get(), count, read, item);
+    });
+    for (size_t at = 0; at + sizeof(uint64_t) <= sent.size();) {
+      uint64_t length;
+      std::memcpy(&length, sent.data() + at, sizeof length);
+      out.push_back(sent.substr(at + sizeof length, length));
+      at += sizeof length + length;
     }
+    if (out.size() != count) throw InputError(context + ": cannot read " + item + " (incomplete)");
   } else {
     const size_t size = H5Tget_size(file_type);
     std::vector<char> chars(size * count);
@@ -95,6 +135,10 @@ std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRe
     for (size_t i = 0; i < count; ++i)
       out.push_back(trim_fixed(chars.data() + i * size, size, H5Tget_strpad(file_type)));
   }
+  for (size_t i = 0; i < out.size(); ++i)
+    if (!is_valid_utf8(out[i]))
+      throw InputError(context + ": " + item + (count > 1 ? " entry " + std::to_string(i) : "") +
+                       " is not valid UTF-8");
   return out;
 }
 
@@ -220,14 +264,13 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
 }
 
 H5Handle open_hdf5_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a file");
+  check_regular_file(path);
   if (access(path.c_str(), R_OK) != 0)
     throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 < 0) throw InputError(path + ": cannot read (" + hdf5_error_detail() + ")");
   if (is_hdf5 == 0) throw InputError(path + ": not an HDF5 file");
+  probe_hdf5_metadata(path);
   return checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
                     "cannot open the HDF5 file, it is truncated or damaged", ErrorCategory::input);
 }

@@ -132,7 +132,7 @@ ExtractSettings extract_settings(const Skeleton& skeleton, const std::string& pr
 std::string extract_input(const MotionInput& input, const ExtractSettings& settings, const std::string& device,
                    ThreadPool& pool, int8_t* kp, float* indicators, const std::string& context) {
   const auto check = [&](int64_t n, int64_t frame, std::span<const float> values) {
-    check_finite_frames(context, input.names[n], frame, input.num_joints, values);
+    check_coordinate_frames(context, input.names[n], frame, input.num_joints, input.format.metres_per_unit, values);
   };
   const SourceBatch source{.joints = input.joints.data(), .num_joints = input.num_joints,
                            .offsets = input.offsets, .format = input.format, .fps = {}};

@@ -1,0 +1,149 @@
+#include "host/hdf5/metadata_probe.h"
+
+#include <cstdint>
+#include <cstring>
+#include <new>
+#include <stdexcept>
+#include <vector>
+
+#include "engine/base/format_bytes.h"
+#include "host/hdf5/contained_call.h"
+#include "host/hdf5/h5.h"
+
+namespace kpe {
+namespace {
+
+// The probe's state in the child: where refusals go.
+struct Walk {
+  int out_fd;
+};
+
+[[noreturn]] void refuse(const Walk& walk, const std::string& message) {
+  end_contained(walk.out_fd, ContainedExit::refused, message);
+}
+
+// After a failed call: a failed allocation is the memory limit at work,
+// anything else is left to the in-process open.
+void after_failure(Walk& walk) {
+  end_if_out_of_memory(walk.out_fd);
+  H5Eclear2(H5E_DEFAULT);
+}
+
+// Reads `points` values of `type` through `read` into memory of the
+// matching native type, then frees what variable-length reads allocated.
+template <class Read>
+void read_whole(Walk& walk, hid_t type, hid_t space, hssize_t points, Read&& read) {
+  if (points <= 0) return;
+  const H5Handle mem_type(H5Tget_native_type(type, H5T_DIR_DEFAULT));
+  if (!mem_type) return after_failure(walk);
+  const size_t size = H5Tget_size(mem_type.get());
+  // A damaged dataspace can claim 2^62 values: their size must not wrap.
+  if (size == 0 || static_cast<size_t>(points) > SIZE_MAX / size)
+    end_contained(walk.out_fd, ContainedExit::out_of_memory);
+  std::vector<unsigned char> buffer;
+  try {
+    buffer.resize(static_cast<size_t>(points) * size);
+  } catch (const std::bad_alloc&) {
+    end_contained(walk.out_fd, ContainedExit::out_of_memory);
+  } catch (const std::length_error&) {
+    end_contained(walk.out_fd, ContainedExit::out_of_memory);
+  }
+  if (read(mem_type.get(), buffer.data()) < 0) return after_failure(walk);
+  if (H5Tdetect_class(mem_type.get(), H5T_VLEN) > 0 || H5Tis_variable_str(mem_type.get()) > 0)
+    H5Dvlen_reclaim(mem_type.get(), space, H5P_DEFAULT, buffer.data());
+}
+
+herr_t read_attribute(hid_t object, const char* name, const H5A_info_t*, void* data) {
+  Walk& walk = *static_cast<Walk*>(data);
+  const H5Handle attribute(H5Aopen(object, name, H5P_DEFAULT));
+  if (!attribute) {
+    after_failure(walk);
+    return 0;
+  }
+  const H5Handle type(H5Aget_type(attribute.get()));
+  const H5Handle space(H5Aget_space(attribute.get()));
+  if (!type || !space) {
+    after_failure(walk);
+    return 0;
+  }
+  read_whole(walk, type.get(), space.get(), H5Sget_simple_extent_npoints(space.get()),
+             [&](hid_t mem, void* buffer) { return H5Aread(attribute.get(), mem, buffer); });
+  return 0;
+}
+
+void check_dataset(Walk& walk, hid_t dataset, const std::string& item) {
+  const H5Handle dcpl(H5Dget_create_plist(dataset));
+  if (!dcpl) return after_failure(walk);
+  const H5D_layout_t layout = H5Pget_layout(dcpl.get());
+  if (layout == H5D_VIRTUAL)
+    refuse(walk, item + " is a virtual dataset; kpe reads only data stored in the file itself (a missing "
+                        "source file would read as zeros): copy it into a regular dataset, e.g. with h5py ds[...]");
+  if (H5Pget_external_count(dcpl.get()) > 0)
+    refuse(walk, item + " is stored in external raw files; kpe reads only data stored in the file itself (a "
+                        "short external file would read as zeros): copy it into a regular dataset, e.g. with "
+                        "h5py ds[...]");
+  // A damaged dataspace can claim billions of values that the file does not
+  // hold: reading them whole would take minutes and gigabytes.
+  const H5Handle type(H5Dget_type(dataset));
+  const H5Handle space(H5Dget_space(dataset));
+  if (!type || !space) return after_failure(walk);
+  const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+  if (layout == H5D_CONTIGUOUS && points > 0) {
+    const double needed = static_cast<double>(points) * static_cast<double>(H5Tget_size(type.get()));
+    const double stored = static_cast<double>(H5Dget_storage_size(dataset));
+    if (stored < needed)
+      refuse(walk, "damaged HDF5 file (" + item + " needs " + format_bytes(static_cast<uint64_t>(needed)) +
+                       " for its shape but the file stores " + format_bytes(static_cast<uint64_t>(stored)) + ")");
+  }
+  if (layout == H5D_CHUNKED) {
+    hsize_t chunks = 0;
+    if (H5Dget_num_chunks(dataset, H5S_ALL, &chunks) < 0) after_failure(walk);
+  }
+  // Strings (/names, /texts) are what kpe reads whole; numbers are read
+  // in-process through the chunk index walked above.
+  if (H5Tget_class(type.get()) == H5T_STRING || H5Tdetect_class(type.get(), H5T_VLEN) > 0)
+    read_whole(walk, type.get(), space.get(), points,
+               [&](hid_t mem, void* buffer) {
+                 return H5Dread(dataset, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+               });
+}
+
+// Links into other files (external links) would make kpe open a file this
+// probe never saw.
+herr_t check_link(hid_t, const char* name, const H5L_info_t* info, void* data) {
+  Walk& walk = *static_cast<Walk*>(data);
+  if (info->type != H5L_TYPE_HARD && info->type != H5L_TYPE_SOFT)
+    refuse(walk, std::string("link '/") + name + "' points into another file; kpe reads only data stored in "
+                                                  "the file itself");
+  return 0;
+}
+
+herr_t visit_object(hid_t file, const char* name, const H5O_info_t* info, void* data) {
+  Walk& walk = *static_cast<Walk*>(data);
+  const H5Handle object(H5Oopen(file, name, H5P_DEFAULT));
+  if (!object) {
+    after_failure(walk);
+    return 0;
+  }
+  const std::string item = std::string(info->type == H5O_TYPE_GROUP ? "group" : "dataset") + " '/" +
+                           (std::strcmp(name, ".") == 0 ? "" : name) + "'";
+  if (H5Aiterate2(object.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, read_attribute, &walk) < 0)
+    after_failure(walk);
+  if (info->type == H5O_TYPE_DATASET) check_dataset(walk, object.get(), item);
+  return 0;
+}
+
+}  // namespace
+
+void probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits) {
+  run_contained(path, "its metadata", limits, [&](int out_fd) {
+    Walk walk{out_fd};
+    const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    if (!file) return after_failure(walk);
+    if (H5Lvisit(file.get(), H5_INDEX_NAME, H5_ITER_INC, check_link, &walk) < 0) after_failure(walk);
+    if (H5Ovisit2(file.get(), H5_INDEX_NAME, H5_ITER_INC, visit_object, &walk, H5O_INFO_BASIC) < 0)
+      after_failure(walk);
+  });
+}
+
+}  // namespace kpe
