@@ -45,7 +45,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/scaleoffset_int8.cpp
   hdf5/sequence_offsets.cpp
 )
-target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine hdf5::hdf5 ZLIB::ZLIB
+target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine kpe_pipeline hdf5::hdf5 ZLIB::ZLIB
   nlohmann_json::nlohmann_json Threads::Threads)
 
 # Pipeline pieces every bulk run uses: bounded queues between stages, batch

@@ -63,6 +63,16 @@ target_link_libraries(test_vulkan_extract PRIVATE kpe_host GTest::gtest_main)
 gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
+# Sequences split across batches: byte-identical outputs (CPU, Vulkan, both
+# profiles), verify on split batches, the peak memory of `kpe extract` and
+# `kpe verify` over a 3-million-frame sequence, chunked gzip /joints read
+# about once.
+add_executable(test_extract_split host/extract/test_extract_split.cpp)
+target_link_libraries(test_extract_split PRIVATE kpe_host GTest::gtest_main)
+target_compile_definitions(test_extract_split PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_extract_split kpe)
+gtest_discover_tests(test_extract_split TEST_PREFIX "extract_split." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
 # HDF5 I/O: corpus and KP files, streamed corpora, the scale-offset encoder against HDF5's own
 # filter, atomic outputs, `kpe info` descriptions, h5py interoperability
 # (skipped without a Python that has h5py).
@@ -97,8 +107,10 @@ target_compile_definitions(test_cli_kpg PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>" 
 add_dependencies(test_cli_kpg kpe)
 gtest_discover_tests(test_cli_kpg TEST_PREFIX "cli_kpg." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
-# Pipeline pieces: the bounded queues between stages and the progress bar.
-add_executable(test_pipeline host/pipeline/test_bounded_queue.cpp host/pipeline/test_progress.cpp)
+# Pipeline pieces: batch planning (split sequences), the bounded queues
+# between stages and the progress bar.
+add_executable(test_pipeline host/pipeline/test_batch_plan.cpp host/pipeline/test_bounded_queue.cpp
+  host/pipeline/test_progress.cpp)
 target_link_libraries(test_pipeline PRIVATE kpe_pipeline GTest::gtest_main)
 gtest_discover_tests(test_pipeline TEST_PREFIX "pipeline.")
 

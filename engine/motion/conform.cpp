@@ -29,21 +29,38 @@ int64_t resampled_length(int64_t frames, double fps) {
   return static_cast<int64_t>(std::floor((frames - 1) * (30.0 / fps) + 1e-6)) + 1;
 }
 
-std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int width, double fps) {
-  const int64_t out_frames = resampled_length(frames, fps);
-  std::vector<float> out(static_cast<size_t>(out_frames) * width);
-  for (int64_t k = 0; k < out_frames; ++k) {
-    // Source position of time k/30, in source frames.
+int64_t source_frame_before(int64_t frames, double fps, int64_t k) {
+  // Source position of time k/30, in source frames.
+  const double t = static_cast<double>(k) * fps / 30.0;
+  return std::min<int64_t>(static_cast<int64_t>(std::floor(t)), frames - 1);
+}
+
+SourceSpan resample_source_span(int64_t frames, double fps, int64_t k0, int64_t k1) {
+  if (k1 <= k0) return {0, 0};
+  if (fps == kKpFps) return {k0, k1};
+  return {source_frame_before(frames, fps, k0),
+          std::min(source_frame_before(frames, fps, k1 - 1) + 1, frames - 1) + 1};
+}
+
+void resample_rows_into(const float* rows, int64_t first_row, int64_t frames, int width, double fps,
+                        int64_t k0, int64_t k1, float* out) {
+  for (int64_t k = k0; k < k1; ++k) {
     const double t = static_cast<double>(k) * fps / 30.0;
-    int64_t i0 = std::min<int64_t>(static_cast<int64_t>(std::floor(t)), frames - 1);
+    const int64_t i0 = source_frame_before(frames, fps, k);
     const double w = std::min(1.0, std::max(0.0, t - static_cast<double>(i0)));
     const int64_t i1 = std::min<int64_t>(i0 + 1, frames - 1);
-    const float* a = rows + i0 * width;
-    const float* b = rows + i1 * width;
-    float* dst = out.data() + k * width;
+    const float* a = rows + (i0 - first_row) * width;
+    const float* b = rows + (i1 - first_row) * width;
+    float* dst = out + (k - k0) * width;
     for (int c = 0; c < width; ++c)
       dst[c] = static_cast<float>((1.0 - w) * a[c] + w * b[c]);
   }
+}
+
+std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int width, double fps) {
+  const int64_t out_frames = resampled_length(frames, fps);
+  std::vector<float> out(static_cast<size_t>(out_frames) * width);
+  resample_rows_into(rows, 0, frames, width, fps, 0, out_frames, out.data());
   return out;
 }
 
@@ -76,20 +93,25 @@ void to_metres_z_up(std::span<float> points, const SourceFormat& format) {
   for (size_t i = 0; i + 3 <= points.size(); i += 3) point_to_metres_z_up(&points[i], scale, y_up, &points[i]);
 }
 
-void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
-                  const SourceFormat& format, float* out) {
+void conform_frames_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                         const SourceFormat& format, int64_t k0, int64_t k1, float* out) {
   if (!skeleton.accepts(num_joints))
     throw InputError("skeleton '" + skeleton.name + "' does not take " + std::to_string(num_joints) +
                      " joints per frame");
   constexpr int kWidth = kNumJoints * 3;
   if (conforms_frame_by_frame(format)) {
-    gather_scaled(skeleton, joints, frames, num_joints, format, out);
+    gather_scaled(skeleton, joints, k1 - k0, num_joints, format, out);
     return;
   }
-  std::vector<float> kp(static_cast<size_t>(frames) * kWidth);
-  gather_scaled(skeleton, joints, frames, num_joints, format, kp.data());
-  const std::vector<float> resampled = resample_to_kp_fps(kp.data(), frames, kWidth, format.fps);
-  std::copy(resampled.begin(), resampled.end(), out);
+  const SourceSpan span = resample_source_span(frames, format.fps, k0, k1);
+  std::vector<float> kp(static_cast<size_t>(span.end - span.first) * kWidth);
+  gather_scaled(skeleton, joints, span.end - span.first, num_joints, format, kp.data());
+  resample_rows_into(kp.data(), span.first, frames, kWidth, format.fps, k0, k1, out);
+}
+
+void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                  const SourceFormat& format, float* out) {
+  conform_frames_into(skeleton, joints, frames, num_joints, format, 0, resampled_length(frames, format.fps), out);
 }
 
 std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,

@@ -43,9 +43,24 @@ int64_t resampled_length(int64_t frames, double fps);
 // Linear interpolation of [frames, width] rows at times k/30.
 std::vector<float> resample_to_kp_fps(const float* rows, int64_t frames, int width, double fps);
 
-// At 30 fps conformance maps every frame on its own (no resampling), so a
-// sequence may be conformed in pieces of frames.
+// At 30 fps conformance maps every frame on its own (no resampling).
 inline bool conforms_frame_by_frame(const SourceFormat& format) { return format.fps == kKpFps; }
+
+// Source frames [first, end) of a `frames`-frame sequence at `fps` that KP
+// frames [k0, k1) are interpolated from: what a piece of a long sequence
+// must read to be conformed on its own.
+struct SourceSpan {
+  int64_t first = 0, end = 0;
+};
+SourceSpan resample_source_span(int64_t frames, double fps, int64_t k0, int64_t k1);
+// The source frame at or before time k/30 (the first a KP frame k reads).
+int64_t source_frame_before(int64_t frames, double fps, int64_t k);
+
+// Output frames [k0, k1) of resample_to_kp_fps, bit for bit, into `out`
+// ([k1 - k0, width]), from `rows` holding the source rows from `first_row`
+// on (at least those of resample_source_span).
+void resample_rows_into(const float* rows, int64_t first_row, int64_t frames, int width, double fps,
+                        int64_t k0, int64_t k1, float* out);
 
 // [T, num_joints, 3] source array -> [T30, 17, 3] KP joints written to `out`
 // (room for resampled_length(T, fps) frames), each point converted by
@@ -53,6 +68,12 @@ inline bool conforms_frame_by_frame(const SourceFormat& format) { return format.
 // rotated in one pass straight into `out` (the bulk-extraction case).
 void conform_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
                   const SourceFormat& format, float* out);
+
+// KP frames [k0, k1) of conform_into, bit for bit: `joints` holds the source
+// frames from resample_source_span(frames, format.fps, k0, k1).first on, and
+// `out` gets k1 - k0 frames. Pieces of a sequence conform independently.
+void conform_frames_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
+                         const SourceFormat& format, int64_t k0, int64_t k1, float* out);
 
 // The same, as a new array.
 std::vector<float> conform_sequence(const Skeleton& skeleton, const float* joints, int64_t frames,

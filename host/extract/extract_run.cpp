@@ -24,7 +24,8 @@ double seconds_since(Clock::time_point t0) {
 }
 
 struct ExtractedBatch {
-  MotionBatch motion;
+  SequenceRange range;
+  MotionBatch motion;  // with the halo frames of its splits
   std::vector<int8_t> kp;
   std::vector<float> indicators;
 };
@@ -34,15 +35,19 @@ struct ExtractedBatch {
 // hands each one back to the reader, whose next read reuses its storage.
 constexpr int64_t kBatchesInFlight = 5;
 
+// KP frames per batch. The reader's chunk cache comes out of the budget
+// first; sequences longer than a batch are split (plan_split_batches), so
+// this bounds the memory of any corpus.
 int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) {
   const double source_per_kp = reader.max_fps() / kKpFps;
   const double bytes_per_frame = source_per_kp * reader.num_joints() * 3 * sizeof(float) +
                                  kNumJoints * 3 * sizeof(float) + kNumPhrases +
                                  (request.indicators ? kNumPhrases * sizeof(float) : 0);
-  return std::max<int64_t>(1, static_cast<int64_t>(request.memory_budget / kBatchesInFlight / bytes_per_frame));
+  const int64_t batches_memory = request.memory_budget - reader.chunk_cache_bytes();
+  return std::max<int64_t>(1, static_cast<int64_t>(batches_memory / kBatchesInFlight / bytes_per_frame));
 }
 
-// Storage for a batch of up to `frames` frames, reserved once so that batches
+// Storage for a batch of up to `frames` frames (halos included), reserved once so that batches
 // recycled through the pipeline never reallocate (a fresh allocation costs
 // page faults on every first touch).
 ExtractedBatch empty_batch(int64_t frames, bool indicators) {
@@ -90,7 +95,7 @@ ExtractSummary run_extract(const ExtractRequest& request) {
   std::unique_ptr<Extractor> extractor = make_extractor(request.device, settings, pool);
 
   const int64_t budget = frame_budget(request, reader);
-  const std::vector<SequenceRange> batches = plan_batches(reader.kp_lengths(), budget);
+  const std::vector<SequenceRange> batches = plan_split_batches(reader.kp_lengths(), budget);
   int64_t total_frames = 0;
   for (const SequenceRange& b : batches) total_frames += b.frames;
 
@@ -115,7 +120,7 @@ ExtractSummary run_extract(const ExtractRequest& request) {
   summary.batches = static_cast<int64_t>(batches.size());
 
   BoundedQueue<ExtractedBatch> free_batches(kBatchesInFlight), to_compute(1), to_write(1);
-  for (int64_t b = 0; b < kBatchesInFlight; ++b) free_batches.push(empty_batch(budget, request.indicators));
+  for (int64_t b = 0; b < kBatchesInFlight; ++b) free_batches.push(empty_batch(budget + 2, request.indicators));
   StageErrors errors;
   Progress progress("extract", total_frames, request.quiet);
 
@@ -125,7 +130,8 @@ ExtractSummary run_extract(const ExtractRequest& request) {
         std::optional<ExtractedBatch> batch = free_batches.pop();
         if (!batch) return;
         const auto t = Clock::now();
-        reader.read_into(b.first, b.count, batch->motion, pool);
+        batch->range = b;
+        reader.read_into(b, batch->motion, pool);
         summary.read_seconds += seconds_since(t);
         if (!to_compute.push(std::move(*batch))) return;
       }
@@ -136,10 +142,14 @@ ExtractSummary run_extract(const ExtractRequest& request) {
     errors.guard([&] {
       while (std::optional<ExtractedBatch> batch = to_write.pop()) {
         const auto t = Clock::now();
-        writer.append(batch->kp.data(), request.indicators ? batch->indicators.data() : nullptr,
-                      batch->motion.frames(), batch->motion.offsets, batch->motion.names);
+        // The halo rows are written by the batches they belong to.
+        const SequenceRange& range = batch->range;
+        const size_t skip = static_cast<size_t>(range.halo_before()) * kNumPhrases;
+        writer.append(batch->kp.data() + skip, request.indicators ? batch->indicators.data() + skip : nullptr,
+                      range.frames, offsets_without_halos(range, batch->motion.offsets), batch->motion.names,
+                      range.split_after);
         summary.write_seconds += seconds_since(t);
-        progress.advance(batch->motion.frames());
+        progress.advance(range.frames);
         free_batches.push(std::move(*batch));
       }
     }, free_batches, to_compute, to_write);

@@ -17,11 +17,12 @@ struct Extraction {
   std::vector<float> indicators;
 };
 
-Extraction extract_with(Extractor& extractor, const MotionBatch& batch) {
+// Into `e`, reusing its storage from the last batch.
+void extract_with(Extractor& extractor, const MotionBatch& batch, Extraction& e) {
   const size_t cells = static_cast<size_t>(batch.frames()) * kNumPhrases;
-  Extraction e{std::vector<int8_t>(cells), std::vector<float>(cells)};
+  e.kp.resize(cells);
+  e.indicators.resize(cells);
   extractor.extract(view_of(batch), {e.kp.data(), e.indicators.data()});
-  return e;
 }
 
 }  // namespace
@@ -36,23 +37,33 @@ VerifyReport run_verify(const VerifyRequest& request) {
   CpuExtractor cpu(settings, pool);
   std::unique_ptr<Extractor> device = make_extractor(request.device, settings, pool);
 
-  // Two extractions with indicators per frame: 2 x (392 + 4 x 392) bytes.
-  const int64_t budget = std::max<int64_t>(1, request.memory_budget / (2 * 5 * kNumPhrases + 1024));
+  // Per KP frame: its source frames, its KP-form joints and two extractions
+  // with indicators (2 x (392 + 4 x 392) bytes); the reader's chunk cache
+  // comes out of the budget first.
+  const double bytes_per_frame = reader.max_fps() / kKpFps * reader.num_joints() * 3 * sizeof(float) +
+                                 kNumJoints * 3 * sizeof(float) + 2 * 5 * kNumPhrases;
+  const int64_t budget = std::max<int64_t>(
+      1, static_cast<int64_t>((request.memory_budget - reader.chunk_cache_bytes()) / bytes_per_frame));
 
   VerifyReport report;
   report.device = device->device_name();
   report.threshold = settings.threshold;
   report.sequences = reader.sequences();
   Progress progress("verify", reader.kp_frames(0, reader.sequences()), request.quiet);
-  for (const SequenceRange& range : plan_batches(reader.kp_lengths(), budget)) {
-    const MotionBatch batch = reader.read(range.first, range.count, pool);
-    const Extraction reference = extract_with(cpu, batch);
-    const Extraction other = extract_with(*device, batch);
-    report.comparison.add(compare_kp(catalog, settings.threshold, batch.frames(), reference.kp.data(),
-                                     reference.indicators.data(), other.kp.data(),
-                                     other.indicators.data()));
-    report.frames += batch.frames();
-    progress.advance(batch.frames());
+  // Sequences longer than a batch are split, as in extract; each batch
+  // compares its own rows, not the halo rows of its neighbours.
+  MotionBatch batch;
+  Extraction reference, other;
+  for (const SequenceRange& range : plan_split_batches(reader.kp_lengths(), budget)) {
+    reader.read_into(range, batch, pool);
+    extract_with(cpu, batch, reference);
+    extract_with(*device, batch, other);
+    const size_t skip = static_cast<size_t>(range.halo_before()) * kNumPhrases;
+    report.comparison.add(compare_kp(catalog, settings.threshold, range.frames, reference.kp.data() + skip,
+                                     reference.indicators.data() + skip, other.kp.data() + skip,
+                                     other.indicators.data() + skip));
+    report.frames += range.frames;
+    progress.advance(range.frames);
   }
   progress.finish();
   return report;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iomanip>
 #include <sstream>
 
 #include "engine/motion/conform.h"
@@ -54,6 +55,15 @@ void check_entry_count(const std::string& context, const std::string& dataset, s
 
 int64_t checked_kp_length(const std::string& context, const std::string& name, int64_t frames,
                           double fps) {
+  if (fps < kMinSourceFps) {
+    // resampled_length's count, in a double: it may be beyond int64.
+    std::ostringstream resampled;
+    resampled << std::fixed << std::setprecision(0) << std::floor((frames - 1) * (kKpFps / fps) + 1e-6) + 1;
+    throw InputError(context + ": sequence '" + name + "': fps " + number_text(fps) +
+                     " is below the lowest rate accepted, " + number_text(kMinSourceFps) +
+                     " fps: resampling its " + std::to_string(frames) + " frames to 30 fps would make " +
+                     resampled.str());
+  }
   const int64_t length = resampled_length(frames, fps);
   if (length < 2)
     throw InputError(context + ": sequence '" + name + "': " + std::to_string(length) +

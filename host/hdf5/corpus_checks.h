@@ -33,8 +33,14 @@ void check_joint_count(const std::string& context, const Skeleton& skeleton, int
 void check_entry_count(const std::string& context, const std::string& dataset, size_t entries,
                        size_t names);
 
+// The lowest rate a sequence may have: resampling to 30 fps makes at most
+// 30 frames of each source frame, so a tiny file cannot declare an absurdly
+// long sequence (2 frames at 1e-5 fps would make 3 million).
+inline constexpr double kMinSourceFps = 1.0;
+
 // Frames of a sequence of `frames` source frames at `fps` once resampled to
-// 30 fps; refuses fewer than 2 (Kinematic Phrases need 2).
+// 30 fps; refuses fewer than 2 (Kinematic Phrases need 2) and rates below
+// kMinSourceFps.
 int64_t checked_kp_length(const std::string& context, const std::string& name, int64_t frames,
                           double fps);
 

@@ -51,6 +51,23 @@ SourceFormat read_format(hid_t file, const std::string& context) {
   return format;
 }
 
+// Two rows of chunks of a chunked /joints (see chunk_cache_bytes()), in
+// the file's type (the cache holds chunks inflated, before conversion).
+int64_t joints_chunk_cache_bytes(hid_t joints) {
+  const H5Handle dcpl(H5Dget_create_plist(joints));
+  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED) return 0;
+  hsize_t chunk[3] = {0, 0, 0};
+  if (H5Pget_chunk(dcpl.get(), 3, chunk) != 3) return 0;
+  const std::vector<hsize_t> shape = dataset_shape(joints);
+  const H5Handle type(H5Dget_type(joints));
+  int64_t row_bytes = static_cast<int64_t>(chunk[0] * chunk[1] * chunk[2] * H5Tget_size(type.get()));
+  for (int d = 1; d < 3; ++d) row_bytes *= static_cast<int64_t>((shape[d] + chunk[d] - 1) / chunk[d]);
+  return 2 * row_bytes;
+}
+
+// Hash slots of the chunk cache: a prime well above the chunks it holds.
+constexpr size_t kChunkCacheSlots = 10007;
+
 }  // namespace
 
 struct CorpusReader::Impl {
@@ -65,6 +82,7 @@ struct CorpusReader::Impl {
   std::vector<std::string> names, texts;
   std::vector<double> fps;  // [N] from /fps, or empty
   double max_fps = 0;
+  int64_t chunk_cache_bytes = 0;
 
   double fps_of(size_t n) const { return fps.empty() ? format.fps : fps[n]; }
   SourceFormat format_of(int64_t n) const {
@@ -73,6 +91,7 @@ struct CorpusReader::Impl {
     return f;
   }
   void read_sequence_fps();
+  void set_chunk_cache();
 
   void check_range(int64_t first, int64_t count) const;
   // Resampling can shorten a sequence below the 2 frames KP needs: refused
@@ -83,9 +102,20 @@ struct CorpusReader::Impl {
 
   void read_frames(int64_t first_frame, int64_t count) const;
   void check_finite(std::span<const float> values, int64_t first_frame) const;
-  // Checks and conforms the source of sequences first .. first+count-1
-  // into `out` at `out_offsets` (KP frames, relative to the batch).
-  void conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets, float* out,
+  // KP frames [k0, k1) of sequence n (halos included): one entry of a batch.
+  struct Entry {
+    int64_t sequence, k0, k1;
+  };
+  // The entries of `range`, in order.
+  std::vector<Entry> entries_of(const SequenceRange& range) const;
+  // Source frames (of the sequence) an entry reads: those its KP frames
+  // interpolate between and on to where the next entry starts, so that
+  // every source frame is checked, also those resampling skips.
+  SourceSpan source_of(const Entry& e) const;
+  // Checks and conforms the source of `entries` into `out` at `out_offsets`
+  // (KP frames, relative to the batch); `source` starts at the first
+  // entry's first source frame.
+  void conform(const std::vector<Entry>& entries, const std::vector<int64_t>& out_offsets, float* out,
                ThreadPool& pool) const;
 };
 
@@ -96,6 +126,17 @@ void CorpusReader::Impl::read_sequence_fps() {
   check_entry_count(path, "/fps", fps.size(), names.size());
   for (size_t n = 0; n < fps.size(); ++n) check_sequence_fps(path, names[n], fps[n]);
   max_fps = fps.empty() ? format.fps : *std::max_element(fps.begin(), fps.end());
+}
+
+void CorpusReader::Impl::set_chunk_cache() {
+  chunk_cache_bytes = joints_chunk_cache_bytes(joints.get());
+  if (chunk_cache_bytes == 0) return;
+  const H5Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
+  H5Pset_chunk_cache(dapl.get(), kChunkCacheSlots, static_cast<size_t>(chunk_cache_bytes), 1.0);
+  // Closed first: a second open of a dataset still open shares its cache.
+  joints.reset();
+  joints = checked_h5(H5Dopen2(file.get(), "joints", dapl.get()), path, "cannot open dataset '/joints'",
+                      ErrorCategory::input);
 }
 
 void CorpusReader::Impl::set_kp_lengths() {
@@ -140,37 +181,57 @@ void CorpusReader::Impl::check_finite(std::span<const float> values, int64_t fir
 
 namespace {
 
-// Source frames [begin, end) of sequence `sequence`, conformed as one task:
-// a whole sequence, or a piece of one that conforms frame by frame.
-struct ConformPiece {
-  int64_t sequence, begin, end;
+// KP frames [k0, k1) of an entry's sequence, conformed as one task.
+struct ConformTask {
+  size_t entry;
+  int64_t k0, k1;
 };
-// Frames per piece when a sequence is split.
-constexpr int64_t kConformPieceFrames = 4096;
+// KP frames per task: entries are split for parallelism.
+constexpr int64_t kConformTaskFrames = 4096;
 
 }  // namespace
 
-void CorpusReader::Impl::conform(int64_t first, int64_t count, const std::vector<int64_t>& out_offsets,
-                                 float* out, ThreadPool& pool) const {
-  std::vector<ConformPiece> pieces;
-  for (int64_t n = first; n < first + count; ++n) {
-    const int64_t frames = offsets[n + 1] - offsets[n];
-    const int64_t step = conforms_frame_by_frame(format_of(n)) ? kConformPieceFrames : frames;
-    for (int64_t f = offsets[n]; f < offsets[n + 1]; f += step)
-      pieces.push_back({n, f, std::min(offsets[n + 1], f + step)});
+std::vector<CorpusReader::Impl::Entry> CorpusReader::Impl::entries_of(const SequenceRange& range) const {
+  std::vector<Entry> entries;
+  for (int64_t n = range.first; n < range.first + range.count; ++n)
+    entries.push_back({n, 0, kp_lengths[n]});
+  if (!entries.empty()) {
+    entries.front().k0 = range.begin - range.halo_before();
+    entries.back().k1 = range.end + range.halo_after();
   }
-  // Pieces are in frame order, and the pool reports the lowest failing one:
+  return entries;
+}
+
+SourceSpan CorpusReader::Impl::source_of(const Entry& e) const {
+  const int64_t frames = offsets[e.sequence + 1] - offsets[e.sequence];
+  const double rate = fps_of(static_cast<size_t>(e.sequence));
+  const SourceSpan span = resample_source_span(frames, rate, e.k0, e.k1);
+  if (e.k1 == kp_lengths[e.sequence]) return {span.first, frames};
+  return {span.first, std::max(span.end, source_frame_before(frames, rate, e.k1))};
+}
+
+void CorpusReader::Impl::conform(const std::vector<Entry>& entries, const std::vector<int64_t>& out_offsets,
+                                 float* out, ThreadPool& pool) const {
+  std::vector<ConformTask> tasks;
+  for (size_t i = 0; i < entries.size(); ++i)
+    for (int64_t k = entries[i].k0; k < entries[i].k1; k += kConformTaskFrames)
+      tasks.push_back({i, k, std::min(entries[i].k1, k + kConformTaskFrames)});
+  // Tasks are in frame order, and the pool reports the lowest failing one:
   // the error names the first bad sequence, as a serial pass would.
-  const int64_t first_frame = offsets[first];
-  pool.parallel_for(static_cast<int64_t>(pieces.size()), 1, [&](int64_t begin, int64_t end) {
+  const int64_t first_frame = offsets[entries.front().sequence] + source_of(entries.front()).first;
+  pool.parallel_for(static_cast<int64_t>(tasks.size()), 1, [&](int64_t begin, int64_t end) {
     for (int64_t i = begin; i < end; ++i) {
-      const ConformPiece& p = pieces[i];
-      const float* joints = source.data() + (p.begin - first_frame) * num_joints * 3;
-      const int64_t frames = p.end - p.begin;
-      check_finite({joints, static_cast<size_t>(frames) * num_joints * 3}, p.begin);
-      // A piece of a sequence is its own frames at 30 fps too.
-      const int64_t kp_frame = out_offsets[p.sequence - first] + (p.begin - offsets[p.sequence]);
-      conform_into(*skeleton, joints, frames, num_joints, format_of(p.sequence), out + kp_frame * kNumJoints * 3);
+      const ConformTask& t = tasks[i];
+      const Entry& e = entries[t.entry];
+      const SourceSpan checked = source_of({e.sequence, t.k0, t.k1});
+      const int64_t sequence_frame = offsets[e.sequence];
+      const float* joints = source.data() + (sequence_frame + checked.first - first_frame) * num_joints * 3;
+      check_finite({joints, static_cast<size_t>(checked.end - checked.first) * num_joints * 3},
+                   sequence_frame + checked.first);
+      const int64_t frames = offsets[e.sequence + 1] - sequence_frame;
+      const int64_t kp_frame = out_offsets[t.entry] + (t.k0 - e.k0);
+      conform_frames_into(*skeleton, joints, frames, num_joints, format_of(e.sequence), t.k0, t.k1,
+                          out + kp_frame * kNumJoints * 3);
     }
   });
 }
@@ -196,6 +257,7 @@ CorpusReader CorpusReader::open(const std::string& path) {
   if (!c->texts.empty()) check_entry_count(path, "/texts", c->texts.size(), c->names.size());
   c->offsets = read_int64_dataset(file, "offsets", path);
   check_sequence_offsets(path, c->offsets, c->names, c->frames, "/joints", 2);
+  c->set_chunk_cache();
   c->read_sequence_fps();
   c->set_kp_lengths();
   return CorpusReader(std::move(c));
@@ -206,6 +268,7 @@ const Skeleton& CorpusReader::skeleton() const { return *impl_->skeleton; }
 const SourceFormat& CorpusReader::format() const { return impl_->format; }
 const std::vector<double>& CorpusReader::sequence_fps() const { return impl_->fps; }
 double CorpusReader::max_fps() const { return impl_->max_fps; }
+int64_t CorpusReader::chunk_cache_bytes() const { return impl_->chunk_cache_bytes; }
 
 SourceFormat CorpusReader::sequence_format(int64_t n) const { return impl_->format_of(n); }
 int CorpusReader::num_joints() const { return impl_->num_joints; }
@@ -231,21 +294,33 @@ MotionBatch CorpusReader::read(int64_t first, int64_t count, ThreadPool& pool) c
 }
 
 void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch, ThreadPool& pool) const {
-  const Impl& c = *impl_;
-  c.check_range(first, count);
-  const int64_t first_frame = c.offsets[first];
-  c.read_frames(first_frame, c.offsets[first + count] - first_frame);
+  impl_->check_range(first, count);
+  SequenceRange range{first, count, kp_frames(first, count)};
+  if (count > 0) range.end = impl_->kp_lengths[first + count - 1];
+  read_into(range, batch, pool);
+}
 
+void CorpusReader::read_into(const SequenceRange& range, MotionBatch& batch, ThreadPool& pool) const {
+  const Impl& c = *impl_;
+  c.check_range(range.first, range.count);
+  const std::vector<Impl::Entry> entries = c.entries_of(range);
+  batch.offsets.assign(1, 0);
+  for (const Impl::Entry& e : entries) batch.offsets.push_back(batch.offsets.back() + e.k1 - e.k0);
   // Resizing without clearing first: only growth beyond the last batch is
   // zero-filled before being overwritten.
-  batch.joints.resize(static_cast<size_t>(kp_frames(first, count)) * kNumJoints * 3);
-  batch.offsets.assign(1, 0);
-  for (int64_t n = first; n < first + count; ++n)
-    batch.offsets.push_back(batch.offsets.back() + c.kp_lengths[n]);
-  c.conform(first, count, batch.offsets, batch.joints.data(), pool);
-  batch.names.assign(c.names.begin() + first, c.names.begin() + first + count);
+  batch.joints.resize(static_cast<size_t>(batch.frames()) * kNumJoints * 3);
+  batch.names.assign(c.names.begin() + range.first, c.names.begin() + range.first + range.count);
   batch.texts.clear();
-  if (!c.texts.empty()) batch.texts.assign(c.texts.begin() + first, c.texts.begin() + first + count);
+  if (!c.texts.empty())
+    batch.texts.assign(c.texts.begin() + range.first, c.texts.begin() + range.first + range.count);
+  if (entries.empty()) {
+    c.read_frames(0, 0);
+    return;
+  }
+  const int64_t first_frame = c.offsets[entries.front().sequence] + c.source_of(entries.front()).first;
+  const int64_t end_frame = c.offsets[entries.back().sequence] + c.source_of(entries.back()).end;
+  c.read_frames(first_frame, end_frame - first_frame);
+  c.conform(entries, batch.offsets, batch.joints.data(), pool);
 }
 
 CorpusData corpus_data_of(const MotionBatch& batch) {

@@ -23,6 +23,7 @@
 #include "engine/motion/conform.h"
 #include "engine/motion/motion.h"
 #include "engine/motion/skeleton.h"
+#include "host/pipeline/batch_plan.h"
 
 namespace kpe {
 
@@ -74,6 +75,20 @@ class CorpusReader {
   // The same into `batch`, reusing its storage (bulk runs recycle batches
   // instead of allocating and page-faulting fresh memory for each).
   void read_into(int64_t first, int64_t count, MotionBatch& batch, ThreadPool& pool) const;
+  // The batch `range` of plan_split_batches, with its halo frames: a split
+  // first (last) sequence is read from KP frame range.begin - 1 (to
+  // range.end, inclusive), the neighbour its frame next to the split needs.
+  // Only the source frames those KP frames interpolate between are read,
+  // so a batch costs the same memory whatever the length of its sequences.
+  void read_into(const SequenceRange& range, MotionBatch& batch, ThreadPool& pool) const;
+
+  // Bytes of the chunk cache of a chunked /joints: two rows of chunks (every
+  // chunk across the joints and coordinates of a range of frames), so the
+  // chunk a batch ends inside is still inflated when the next batch starts
+  // there; 0 for a contiguous /joints. A batch reading part of a chunk
+  // makes HDF5 inflate the whole chunk anyway: this memory is spent even
+  // when the chunks are larger than a batch.
+  int64_t chunk_cache_bytes() const;
 
  private:
   struct Impl;
@@ -100,9 +115,11 @@ struct CorpusData {
 // CorpusReader::open would before any of it is written; coordinates are not
 // (CorpusWriter::append checks those), so tests can build the bad corpora the
 // reader must refuse. /joints is stored contiguous and uncompressed unless
-// gzip_level > 0 (chunks of 4,096 frames, zlib at that level): reading speed
-// matters more than size for corpora, and HDF5 inflates on one thread.
-void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0);
+// gzip_level > 0 (chunks of `chunk_frames` frames, zlib at that level):
+// reading speed matters more than size for corpora, and HDF5 inflates on
+// one thread.
+void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0,
+                  int64_t chunk_frames = 4096);
 
 // A batch already in KP form (kp17, 30 fps, metres, z up) as corpus data.
 CorpusData corpus_data_of(const MotionBatch& batch);

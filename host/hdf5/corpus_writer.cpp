@@ -508,10 +508,11 @@ std::optional<ResumeRecord> read_resume_record(const std::string& path) {
 // CorpusReader::open does but not each coordinate, so that tests can build
 // the bad corpora the reader must refuse, and it writes /joints in one call
 // without copying it through a chunk buffer.
-void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level) {
-  constexpr int64_t kCorpusChunkFrames = 4096;
+void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level,
+                  int64_t chunk_frames) {
   const CorpusHeader header{data.skeleton, data.num_joints, data.fps, data.up_axis, data.units};
   check_header(path, header);
+  check_layout(path, {chunk_frames, gzip_level, -1});
   const size_t frame_floats = static_cast<size_t>(data.num_joints) * 3;
   if (data.joints.size() % frame_floats != 0)
     throw InputError(path + ": joint array is not a whole number of frames of " +
@@ -531,7 +532,7 @@ void write_corpus(const std::string& path, const CorpusData& data, bool force, i
     H5Handle file = create_hdf5_file(output.temp_path(), path);
     {
       const H5Handle joints = create_joints(
-          file.get(), {kCorpusChunkFrames, gzip_level, frames}, data.num_joints, path);
+          file.get(), {chunk_frames, gzip_level, frames}, data.num_joints, path);
       if (frames > 0)
         check_h5(H5Dwrite(joints.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                           data.joints.data()),

@@ -232,6 +232,7 @@ struct KpWriter::Impl {
   int64_t pending_rows = 0;
   int64_t next_chunk = 0;
   int64_t frames = 0;
+  bool open_sequence = false;  // the last sequence goes on in the next append
   bool committed = false;
   // Declared last: its jobs finish before the datasets close.
   std::unique_ptr<ParallelChunkWriter> chunks;
@@ -324,15 +325,24 @@ KpWriter::~KpWriter() = default;
 
 
 void KpWriter::append(const int8_t* kp, const float* indicators, int64_t frames,
-                      std::span<const int64_t> batch_offsets, std::span<const std::string> names) {
+                      std::span<const int64_t> batch_offsets, std::span<const std::string> names,
+                      bool last_continues) {
   Impl& w = *impl_;
   if (w.committed) throw Error(w.context + ": append after commit");
   check_batch(w.context, w.header.with_indicators, indicators, frames, batch_offsets, names);
   if (w.header.total_frames >= 0 && w.frames + frames > w.header.total_frames)
     throw Error(w.context + ": append: more frames than the " +
                 std::to_string(w.header.total_frames) + " announced");
-  for (size_t n = 1; n < batch_offsets.size(); ++n) w.offsets.push_back(w.frames + batch_offsets[n]);
-  w.names.insert(w.names.end(), names.begin(), names.end());
+  size_t n = 1;
+  if (w.open_sequence) {  // the first rows continue the sequence left open
+    if (names.empty() || names.front() != w.names.back())
+      throw Error(w.context + ": append: sequence '" + w.names.back() + "' was left open but this batch " +
+                  (names.empty() ? "is empty" : "starts with sequence '" + names.front() + "'"));
+    w.offsets.back() = w.frames + batch_offsets[n++];
+  }
+  for (; n < batch_offsets.size(); ++n) w.offsets.push_back(w.frames + batch_offsets[n]);
+  w.names.insert(w.names.end(), names.begin() + (w.open_sequence ? 1 : 0), names.end());
+  w.open_sequence = last_continues && !names.empty();
   w.take_rows(kp, indicators, frames);
   w.frames += frames;
 }
@@ -340,6 +350,7 @@ void KpWriter::append(const int8_t* kp, const float* indicators, int64_t frames,
 void KpWriter::commit() {
   Impl& w = *impl_;
   if (w.committed) throw Error(w.context + ": commit called twice");
+  if (w.open_sequence) throw Error(w.context + ": commit: sequence '" + w.names.back() + "' was left open");
   if (w.pending_rows > 0) w.submit_pending();
   w.chunks->finish();
   w.chunks.reset();

@@ -68,10 +68,15 @@ class KpWriter {
 
   // Appends `frames` rows: kp [frames, P] and, exactly when the header asks
   // for them, indicators [frames, P]. `batch_offsets` [n + 1] (0 ..
-  // frames) and `names` [n] describe the whole sequences in these rows.
-  // Batches may be of any size; the data is copied before returning.
+  // frames) and `names` [n] describe the sequences in these rows. A
+  // sequence may come in pieces over consecutive appends (extraction splits
+  // sequences longer than a batch): `last_continues` says that the last
+  // sequence goes on in the next append, whose first sequence must then
+  // have the same name. Batches may be of any size; the data is copied
+  // before returning.
   void append(const int8_t* kp, const float* indicators, int64_t frames,
-              std::span<const int64_t> batch_offsets, std::span<const std::string> names);
+              std::span<const int64_t> batch_offsets, std::span<const std::string> names,
+              bool last_continues = false);
   // Writes the remaining rows, /offsets and /names, closes the file and
   // moves it to `path`.
   void commit();

@@ -1,6 +1,15 @@
 #include "host/pipeline/batch_plan.h"
 
+#include <algorithm>
+
 namespace kpe {
+
+std::vector<int64_t> offsets_without_halos(const SequenceRange& range, std::span<const int64_t> read_offsets) {
+  std::vector<int64_t> own(read_offsets.begin(), read_offsets.end());
+  for (size_t n = 1; n < own.size(); ++n) own[n] -= range.halo_before();
+  own.back() -= range.halo_after();
+  return own;
+}
 
 std::vector<SequenceRange> plan_batches(std::span<const int64_t> kp_frames, int64_t frame_budget) {
   std::vector<SequenceRange> batches;
@@ -13,8 +22,41 @@ std::vector<SequenceRange> plan_batches(std::span<const int64_t> kp_frames, int6
     if (current.count == 0) current.first = n;
     ++current.count;
     current.frames += kp_frames[n];
+    current.end = kp_frames[n];
   }
   if (current.count > 0) batches.push_back(current);
+  return batches;
+}
+
+std::vector<SequenceRange> plan_split_batches(std::span<const int64_t> kp_frames, int64_t frame_budget) {
+  frame_budget = std::max<int64_t>(1, frame_budget);
+  std::vector<SequenceRange> batches;
+  SequenceRange current;
+  auto flush = [&] {
+    if (current.count > 0) batches.push_back(current);
+    current = SequenceRange{};
+  };
+  for (int64_t n = 0; n < static_cast<int64_t>(kp_frames.size()); ++n) {
+    const int64_t length = kp_frames[n];
+    // A sequence that fits an empty batch but not this one starts the next.
+    if (current.frames + length > frame_budget && length <= frame_budget) flush();
+    for (int64_t pos = 0; pos < length;) {
+      if (current.frames == frame_budget) flush();
+      const int64_t take = std::min(length - pos, frame_budget - current.frames);
+      // Only a batch just flushed is empty at a piece after a sequence's first.
+      if (current.count == 0) {
+        current.first = n;
+        current.split_before = pos > 0;
+        current.begin = pos;
+      }
+      if (pos == 0 || current.count == 0) ++current.count;
+      current.frames += take;
+      pos += take;
+      current.end = pos;
+      current.split_after = pos < length;
+    }
+  }
+  flush();
   return batches;
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -370,6 +371,37 @@ TEST(Conform, RealHumanml3dClip) {
         }
       for (int j = 15; j < 17; ++j)
         for (int a = 0; a < 3; ++a) EXPECT_EQ(out[(k * kpe::kNumJoints + j) * 3 + a], 0.0f);
+    }
+  }
+}
+
+// A piece of a sequence, conformed from only the source frames
+// resample_source_span names, is bit for bit the same frames of the whole
+// sequence: long sequences are conformed batch by batch.
+TEST(Conform, PiecesAreTheFramesOfTheWhole) {
+  const kpe::Skeleton& smpl = kpe::skeleton_by_name("smpl");
+  const int joints = 24;
+  const int64_t frames = 211;
+  std::vector<float> src(frames * joints * 3);
+  for (size_t i = 0; i < src.size(); ++i) src[i] = static_cast<float>(std::sin(0.37 * static_cast<double>(i)));
+  for (double fps : {1.0, 7.5, 20.0, 29.97, 30.0, 60.0, 119.88, 120.0}) {
+    SCOPED_TRACE("fps " + std::to_string(fps));
+    const SourceFormat format{fps, UpAxis::y, 0.01};
+    const std::vector<float> whole = kpe::conform_sequence(smpl, src.data(), frames, joints, format);
+    const int64_t length = resampled_length(frames, fps);
+    for (int64_t piece : {1, 2, 7, 64}) {
+      for (int64_t k0 = 0; k0 < length; k0 += piece) {
+        const int64_t k1 = std::min(length, k0 + piece);
+        const kpe::SourceSpan span = kpe::resample_source_span(frames, fps, k0, k1);
+        ASSERT_LE(0, span.first);
+        ASSERT_LE(span.end, frames);
+        // Only the span is given, in a buffer of its own.
+        std::vector<float> source(src.begin() + span.first * joints * 3, src.begin() + span.end * joints * 3);
+        std::vector<float> out((k1 - k0) * kpe::kNumJoints * 3, std::nanf(""));
+        kpe::conform_frames_into(smpl, source.data(), frames, joints, format, k0, k1, out.data());
+        ASSERT_EQ(0, std::memcmp(out.data(), whole.data() + k0 * kpe::kNumJoints * 3, out.size() * sizeof(float)))
+            << "frames " << k0 << ".." << k1 - 1;
+      }
     }
   }
 }

@@ -2,6 +2,7 @@
 // conforming to KP form (resampling, axes, units, skeleton joints), and
 // every kind of bad input, each error naming the file and the item.
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "host/hdf5/h5.h"
@@ -29,6 +30,49 @@ CorpusData linear_motion(int64_t frames, double fps) {
       for (int c = 0; c < 3; ++c)
         data.joints[(t * kpe::kNumJoints + j) * 3 + c] = static_cast<float>(t) * (1.0f + j + 0.1f * c);
   return data;
+}
+
+// Batches of plan_split_batches, read on their own, hold exactly the KP
+// frames of the whole read (resampled at each sequence's own rate), with
+// the neighbouring frame as halo where a sequence is split.
+TEST(Hdf5Corpus, SplitBatchesReadTheFramesOfTheWholeRead) {
+  TempDir dir;
+  CorpusData data = kp17_corpus({40, 7, 90, 2, 61});
+  data.sequence_fps = {30.0, 20.0, 60.0, 29.97, 12.5};
+  const std::string path = dir.file("c.h5");
+  kpe::write_corpus(path, data, false, 1);
+  const CorpusReader reader = CorpusReader::open(path);
+  const MotionBatch whole = reader.read(0, reader.sequences(), test_pool());
+  constexpr int kWidth = kpe::kNumJoints * 3;
+  for (int64_t budget : {1, 2, 5, 33, 1000}) {
+    SCOPED_TRACE("budget " + std::to_string(budget));
+    MotionBatch batch;
+    for (const kpe::SequenceRange& range : kpe::plan_split_batches(reader.kp_lengths(), budget)) {
+      reader.read_into(range, batch, test_pool());
+      ASSERT_EQ(batch.frames(), range.frames + range.halo_before() + range.halo_after());
+      ASSERT_EQ(batch.names.front(), data.names[range.first]);
+      const int64_t first = whole.offsets[range.first] + range.begin - range.halo_before();
+      ASSERT_EQ(0, std::memcmp(batch.joints.data(), whole.joints.data() + first * kWidth,
+                               batch.joints.size() * sizeof(float)))
+          << "sequences " << range.first << "+" << range.count << " from frame " << range.begin;
+    }
+  }
+}
+
+TEST(Hdf5Corpus, NonFiniteCoordinateIsFoundInASplitBatch) {
+  TempDir dir;
+  CorpusData data = kp17_corpus({50});
+  data.fps = 90.0;  // KP frames interpolate source frames 3k and 3k + 1: 3k + 2 are checked all the same
+  data.joints[(38 * kpe::kNumJoints + 3) * 3] = std::numeric_limits<float>::quiet_NaN();
+  const std::string path = dir.file("c.h5");
+  kpe::write_corpus(path, data, false);
+  const CorpusReader reader = CorpusReader::open(path);
+  MotionBatch batch;
+  const std::string message = error_of([&] {
+    for (const kpe::SequenceRange& range : kpe::plan_split_batches(reader.kp_lengths(), 4))
+      reader.read_into(range, batch, test_pool());
+  });
+  expect_mentions(message, {path, "sequence 'sequence 0' frame 38 joint 3: non-finite coordinate"});
 }
 
 TEST(Hdf5Corpus, RoundTripKeepsValuesNamesTextsAndOffsets) {
@@ -365,6 +409,17 @@ TEST_F(Hdf5CorpusBadInput, FpsNotPositive) {
   RawCorpus raw;
   raw.fps = 0.0;
   expect_mentions(open_error(raw, path), {path, "attribute 'fps' must be a positive number"});
+}
+
+TEST_F(Hdf5CorpusBadInput, FpsSoLowThatResamplingWouldExplode) {
+  RawCorpus raw;
+  raw.fps = 1e-5;
+  expect_mentions(open_error(raw, path),
+                  {path, "sequence 'walk': fps 1e-05 is below the lowest rate accepted, 1 fps",
+                   "resampling its 2 frames to 30 fps would make 3000001"});
+  raw.fps = 1.0;  // the lowest rate accepted: 30 frames of each source frame
+  raw.write(path);
+  EXPECT_EQ(CorpusReader::open(path).kp_lengths(), (std::vector<int64_t>{31, 91}));
 }
 
 TEST_F(Hdf5CorpusBadInput, FpsAsText) {

@@ -231,6 +231,48 @@ TEST(Hdf5Kp, AppendChecksItsArguments) {
                   {path, "1 names for 3 batch offsets"});
 }
 
+TEST(Hdf5Kp, SequencesMayComeInPieces) {
+  TempDir dir;
+  const std::string path = dir.file("out.kp.h5");
+  const std::vector<int8_t> kp = kp_classes(12, kWidth, 5);
+  const std::vector<float> ind = indicator_values(12, kWidth, 6);
+  {
+    KpWriter writer(path, kp_header(KpCompression::scaleoffset, true), false, test_pool());
+    // "a" whole, "b" over three appends (one of them only a piece of it), then "c".
+    const auto rows = [&](int64_t first) { return std::pair{kp.data() + first * kWidth, ind.data() + first * kWidth}; };
+    writer.append(rows(0).first, rows(0).second, 5, std::vector<int64_t>{0, 3, 5},
+                  std::vector<std::string>{"a", "b"}, true);
+    writer.append(rows(5).first, rows(5).second, 2, std::vector<int64_t>{0, 2}, std::vector<std::string>{"b"}, true);
+    writer.append(rows(7).first, rows(7).second, 5, std::vector<int64_t>{0, 1, 5},
+                  std::vector<std::string>{"b", "c"});
+    writer.commit();
+  }
+  const KpReader reader = KpReader::open(path);
+  EXPECT_EQ(reader.offsets(), (std::vector<int64_t>{0, 3, 8, 12}));
+  EXPECT_EQ(reader.names(), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(reader.read_kp(0, 12), kp);
+  EXPECT_EQ(reader.read_indicators(0, 12), ind);
+}
+
+TEST(Hdf5Kp, AnOpenSequenceMustGoOnAndEnd) {
+  TempDir dir;
+  const std::vector<int8_t> kp = kp_classes(4, kWidth, 1);
+  {
+    const std::string path = dir.file("other.kp.h5");
+    KpWriter writer(path, kp_header(KpCompression::scaleoffset, false), false, test_pool());
+    writer.append(kp.data(), nullptr, 2, std::vector<int64_t>{0, 2}, std::vector<std::string>{"a"}, true);
+    expect_mentions(error_of([&] {
+                      writer.append(kp.data(), nullptr, 2, std::vector<int64_t>{0, 2}, std::vector<std::string>{"b"});
+                    }),
+                    {path, "sequence 'a' was left open", "starts with sequence 'b'"});
+  }
+  const std::string path = dir.file("open.kp.h5");
+  KpWriter writer(path, kp_header(KpCompression::scaleoffset, false), false, test_pool());
+  writer.append(kp.data(), nullptr, 2, std::vector<int64_t>{0, 2}, std::vector<std::string>{"a"}, true);
+  expect_mentions(error_of([&] { writer.commit(); }), {path, "sequence 'a' was left open"});
+  EXPECT_FALSE(fs::exists(path));
+}
+
 TEST(Hdf5Kp, HeaderMustDescribeEveryColumn) {
   TempDir dir;
   KpFileHeader header = kp_header(KpCompression::scaleoffset, false);

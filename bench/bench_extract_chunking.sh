@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# `kpe extract --memory 16` over the same ~1 M-frame corpus with /joints in
+# different layouts: contiguous, and gzip chunks of 4,096 and 200,000 frames
+# (written by h5py, as users' scripts do). A chunked layout should cost at
+# most about 2x the contiguous time: the reader caches the chunks a batch
+# ends inside, so each chunk is inflated about once however small the
+# batches. Prints seconds per layout and the ratio to contiguous. Needs
+# Debian's /usr/bin/python3 with h5py (exits 77, skipped, without it).
+set -euo pipefail
+name=bench_extract_chunking
+usage() { echo "usage: bench/bench_extract_chunking.sh [BUILD_DIR (default build)] [SEQUENCES (default 6000, ~1 M frames)] [MEMORY_MB (default 16)]"; }
+case "${1:-}" in -h|--help) usage; exit 0 ;; esac
+build=${1:-build}
+sequences=${2:-6000}
+memory=${3:-16}
+kpe="$build/kpe"
+python=/usr/bin/python3
+[ -x "$kpe" ] || { echo "$name: $kpe not built" >&2; exit 1; }
+"$python" -c "import h5py" 2>/dev/null || { echo "$name: no $python with h5py: skipped"; exit 77; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$kpe" sample -o "$work/contiguous.h5" --sequences "$sequences" --seed 7
+
+# Copies a corpus with /joints rewritten as gzip chunks of CHUNK frames.
+rechunk() {
+  "$python" - "$work/contiguous.h5" "$1" "$2" <<'PY'
+import sys, h5py
+src, dst, chunk = sys.argv[1], sys.argv[2], int(sys.argv[3])
+with h5py.File(src, "r") as a, h5py.File(dst, "w") as b:
+    for key, value in a.attrs.items():
+        b.attrs[key] = value
+    for name in a:
+        if name == "joints":
+            joints = a[name][()]
+            b.create_dataset(name, data=joints, chunks=(min(chunk, len(joints)),) + joints.shape[1:],
+                             compression="gzip", compression_opts=4)
+        else:
+            a.copy(name, b)
+PY
+}
+rechunk "$work/gzip4096.h5" 4096
+rechunk "$work/gzip200000.h5" 200000
+frames=$("$python" -c "import h5py,sys; print(h5py.File(sys.argv[1])['joints'].shape[0])" "$work/contiguous.h5")
+echo "$frames frames, $sequences sequences, --memory $memory, --device cpu"
+
+base=""
+for layout in contiguous gzip4096 gzip200000; do
+  start=$(date +%s.%N)
+  "$kpe" extract "$work/$layout.h5" -o "$work/kp.h5" --device cpu --memory "$memory" --force --quiet >/dev/null
+  seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+  [ -z "$base" ] && base=$seconds
+  awk -v l="$layout" -v s="$seconds" -v b="$base" 'BEGIN { printf "  %-12s %7.2f s  %5.2fx contiguous\n", l, s, s / b }'
+done
