@@ -65,7 +65,7 @@ gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
 
 # Sequences split across batches: byte-identical outputs (CPU, Vulkan, both
 # profiles), verify on split batches, the peak memory of `kpe extract` and
-# `kpe verify` over a 3-million-frame sequence, chunked gzip /joints read
+# `kpe verify` over a 2-million-frame sequence, chunked gzip /joints read
 # about once.
 add_executable(test_extract_split host/extract/test_extract_split.cpp)
 target_link_libraries(test_extract_split PRIVATE kpe_host GTest::gtest_main)

@@ -36,15 +36,15 @@ struct ExtractedBatch {
 constexpr int64_t kBatchesInFlight = 5;
 
 // KP frames per batch. The reader's chunk cache comes out of the budget
-// first; sequences longer than a batch are split (plan_split_batches), so
+// first (batch_memory); sequences longer than a batch are split (plan_split_batches), so
 // this bounds the memory of any corpus.
 int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) {
   const double source_per_kp = reader.max_fps() / kKpFps;
   const double bytes_per_frame = source_per_kp * reader.num_joints() * 3 * sizeof(float) +
                                  kNumJoints * 3 * sizeof(float) + kNumPhrases +
                                  (request.indicators ? kNumPhrases * sizeof(float) : 0);
-  const int64_t batches_memory = request.memory_budget - reader.chunk_cache_bytes();
-  return std::max<int64_t>(1, static_cast<int64_t>(batches_memory / kBatchesInFlight / bytes_per_frame));
+  const int64_t memory = batch_memory(request.memory_budget, reader.chunk_cache_bytes());
+  return std::max<int64_t>(1, static_cast<int64_t>(memory / kBatchesInFlight / bytes_per_frame));
 }
 
 // Storage for a batch of up to `frames` frames (halos included), reserved once so that batches

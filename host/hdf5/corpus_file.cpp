@@ -51,7 +51,7 @@ SourceFormat read_format(hid_t file, const std::string& context) {
   return format;
 }
 
-// Two rows of chunks of a chunked /joints (see chunk_cache_bytes()), in
+// One row of chunks of a chunked /joints (see chunk_cache_bytes()), in
 // the file's type (the cache holds chunks inflated, before conversion).
 int64_t joints_chunk_cache_bytes(hid_t joints) {
   const H5Handle dcpl(H5Dget_create_plist(joints));
@@ -62,7 +62,7 @@ int64_t joints_chunk_cache_bytes(hid_t joints) {
   const H5Handle type(H5Dget_type(joints));
   int64_t row_bytes = static_cast<int64_t>(chunk[0] * chunk[1] * chunk[2] * H5Tget_size(type.get()));
   for (int d = 1; d < 3; ++d) row_bytes *= static_cast<int64_t>((shape[d] + chunk[d] - 1) / chunk[d]);
-  return 2 * row_bytes;
+  return row_bytes;
 }
 
 // Hash slots of the chunk cache: a prime well above the chunks it holds.

@@ -68,8 +68,8 @@ class CorpusReader {
 
   // Sequences first .. first+count-1 in KP form (17 KP joints, metres, z up,
   // 30 fps), offsets relative to the batch. One read of their frame range,
-  // then the sequences (pieces of frames at 30 fps) are checked and
-  // conformed in parallel on `pool`; error "FILE: sequence 'NAME' frame K
+  // then the sequences (in pieces of up to 4,096 KP frames, at any rate)
+  // are checked and conformed in parallel on `pool`; error "FILE: sequence 'NAME' frame K
   // joint J: non-finite coordinate", for the first bad sequence in order.
   MotionBatch read(int64_t first, int64_t count, ThreadPool& pool) const;
   // The same into `batch`, reusing its storage (bulk runs recycle batches
@@ -82,12 +82,13 @@ class CorpusReader {
   // so a batch costs the same memory whatever the length of its sequences.
   void read_into(const SequenceRange& range, MotionBatch& batch, ThreadPool& pool) const;
 
-  // Bytes of the chunk cache of a chunked /joints: two rows of chunks (every
-  // chunk across the joints and coordinates of a range of frames), so the
-  // chunk a batch ends inside is still inflated when the next batch starts
-  // there; 0 for a contiguous /joints. A batch reading part of a chunk
-  // makes HDF5 inflate the whole chunk anyway: this memory is spent even
-  // when the chunks are larger than a batch.
+  // Bytes of the chunk cache of a chunked /joints: one row of chunks (every
+  // chunk across the joints and coordinates of a range of frames). HDF5
+  // reads a batch's chunks in order, so the row a batch ends inside is the
+  // one left in the cache, still inflated when the next batch starts there:
+  // every chunk is inflated once. 0 for a contiguous /joints. HDF5 inflates
+  // a whole chunk to read any part of it, so this memory is spent even when
+  // chunks are larger than a batch (see batch_memory).
   int64_t chunk_cache_bytes() const;
 
  private:

@@ -4,6 +4,10 @@
 
 namespace kpe {
 
+int64_t batch_memory(int64_t memory_budget, int64_t chunk_cache_bytes) {
+  return std::max(memory_budget / 2, memory_budget - chunk_cache_bytes);
+}
+
 std::vector<int64_t> offsets_without_halos(const SequenceRange& range, std::span<const int64_t> read_offsets) {
   std::vector<int64_t> own(read_offsets.begin(), read_offsets.end());
   for (size_t n = 1; n < own.size(); ++n) own[n] -= range.halo_before();

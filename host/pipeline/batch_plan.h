@@ -32,6 +32,13 @@ struct SequenceRange {
 // halo_after() rows belong to neighbouring batches.
 std::vector<int64_t> offsets_without_halos(const SequenceRange& range, std::span<const int64_t> read_offsets);
 
+// The memory a run has for its batches once the reader's chunk cache is
+// taken out of `memory_budget`: the cache takes at most half of it. Chunks
+// larger than that exceed the budget by the rest (HDF5 inflates a whole
+// chunk to read any part of it, so that memory is spent in any case) rather
+// than shrinking batches to a few frames.
+int64_t batch_memory(int64_t memory_budget, int64_t chunk_cache_bytes);
+
 // kp_frames[n] is the KP-form length of sequence n.
 std::vector<SequenceRange> plan_batches(std::span<const int64_t> kp_frames, int64_t frame_budget);
 // Batches of at most frame_budget frames (plus their halos), in order;

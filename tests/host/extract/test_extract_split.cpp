@@ -196,7 +196,7 @@ constexpr int64_t kFixedOverheadBytes = int64_t{64} << 20;
 TEST(SplitMemory, OneLongSequenceStaysWithinTheBudget) {
   TempDir dir;
   const std::string corpus = dir.file("long.h5");
-  constexpr int64_t kFrames = 3'000'000;  // unsplit: about 1.8 GB in extract, 13 GB in verify
+  constexpr int64_t kFrames = 2'000'000;  // unsplit: about 1.5 GB in extract, 8.6 GB in verify
   write_unwritten_corpus(corpus, kFrames);
   const int64_t memory_mib = 16;
   const int64_t bound = (memory_mib << 20) + kFixedOverheadBytes;

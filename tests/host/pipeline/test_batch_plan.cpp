@@ -86,5 +86,12 @@ TEST(BatchPlan, OwnRowsDropTheHalos) {
   EXPECT_EQ(offsets_without_halos(range, read), (std::vector<int64_t>{0, 4, 8, 10}));
 }
 
+TEST(BatchPlan, TheChunkCacheTakesAtMostHalfTheMemory) {
+  EXPECT_EQ(batch_memory(100, 0), 100);
+  EXPECT_EQ(batch_memory(100, 30), 70);
+  EXPECT_EQ(batch_memory(100, 50), 50);
+  EXPECT_EQ(batch_memory(100, 400), 50);  // chunks beyond the budget: batches keep half
+}
+
 }  // namespace
 }  // namespace kpe
