@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # `kpe extract --memory 16` over the same ~1 M-frame corpus with /joints in
 # different layouts: contiguous, and gzip chunks of 4,096 and 200,000 frames
-# (written by h5py, as users' scripts do). A chunked layout should cost at
-# most about 2x the contiguous time: the reader caches the chunks a batch
-# ends inside, so each chunk is inflated about once however small the
-# batches. Prints seconds per layout and the ratio to contiguous. Needs
-# Debian's /usr/bin/python3 with h5py (exits 77, skipped, without it).
+# (written by h5py, as users' scripts do). The reader caches the row of
+# chunks a batch ends inside, so each chunk is inflated once however small
+# the batches; what a chunked layout still costs over contiguous is HDF5's
+# inflate itself, serial and slower for large chunks: the last column is
+# h5py reading the whole /joints in one call, the floor for that layout.
+# Prints seconds per layout and the ratio to contiguous. Needs Debian's
+# /usr/bin/python3 with h5py (exits 77, skipped, without it).
 set -euo pipefail
 name=bench_extract_chunking
 usage() { echo "usage: bench/bench_extract_chunking.sh [BUILD_DIR (default build)] [SEQUENCES (default 6000, ~1 M frames)] [MEMORY_MB (default 16)]"; }
@@ -49,5 +51,7 @@ for layout in contiguous gzip4096 gzip200000; do
   "$kpe" extract "$work/$layout.h5" -o "$work/kp.h5" --device cpu --memory "$memory" --force --quiet >/dev/null
   seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
   [ -z "$base" ] && base=$seconds
-  awk -v l="$layout" -v s="$seconds" -v b="$base" 'BEGIN { printf "  %-12s %7.2f s  %5.2fx contiguous\n", l, s, s / b }'
+  floor=$("$python" -c "import h5py, sys, time; f = h5py.File(sys.argv[1]); t = time.time(); f['joints'][()]; print(time.time() - t)" "$work/$layout.h5")
+  awk -v l="$layout" -v s="$seconds" -v b="$base" -v f="$floor" \
+    'BEGIN { printf "  %-12s %7.2f s  %5.2fx contiguous   (h5py whole read %.2f s)\n", l, s, s / b, f }'
 done
