@@ -50,7 +50,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/sequence_offsets.cpp
   hdf5/temp_output_name.cpp
 )
-target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine hdf5::hdf5 ZLIB::ZLIB
+target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine kpe_pipeline hdf5::hdf5 ZLIB::ZLIB
   nlohmann_json::nlohmann_json Threads::Threads)
 
 # Pipeline pieces every bulk run uses: bounded queues between stages, batch

@@ -23,6 +23,7 @@
 #include "engine/motion/conform.h"
 #include "engine/motion/motion.h"
 #include "engine/motion/skeleton.h"
+#include "host/pipeline/batch_plan.h"
 
 namespace kpe {
 
@@ -69,14 +70,29 @@ class CorpusReader {
 
   // Sequences first .. first+count-1 in KP form (17 KP joints, metres, z up,
   // 30 fps), offsets relative to the batch. One read of their frame range,
-  // then the sequences (pieces of frames at 30 fps) are checked and
-  // conformed in parallel on `pool`; error "FILE: sequence 'NAME' frame K
-  // joint J: non-finite coordinate" (or one beyond kMaxCoordinateMetres),
-  // for the first bad sequence in order.
+  // then the sequences (in pieces of up to 4,096 KP frames, at any rate)
+  // are checked and conformed in parallel on `pool`; error "FILE: sequence
+  // 'NAME' frame K joint J: non-finite coordinate" (or one beyond
+  // kMaxCoordinateMetres), for the first bad sequence in order.
   MotionBatch read(int64_t first, int64_t count, ThreadPool& pool) const;
   // The same into `batch`, reusing its storage (bulk runs recycle batches
   // instead of allocating and page-faulting fresh memory for each).
   void read_into(int64_t first, int64_t count, MotionBatch& batch, ThreadPool& pool) const;
+  // The batch `range` of plan_split_batches, with its halo frames: a split
+  // first (last) sequence is read from KP frame range.begin - 1 (to
+  // range.end, inclusive), the neighbour its frame next to the split needs.
+  // Only the source frames those KP frames interpolate between are read,
+  // so a batch costs the same memory whatever the length of its sequences.
+  void read_into(const SequenceRange& range, MotionBatch& batch, ThreadPool& pool) const;
+
+  // Bytes of the chunk cache of a chunked /joints: one row of chunks (every
+  // chunk across the joints and coordinates of a range of frames). HDF5
+  // reads a batch's chunks in order, so the row a batch ends inside is the
+  // one left in the cache, still inflated when the next batch starts there:
+  // every chunk is inflated once. 0 for a contiguous /joints. HDF5 inflates
+  // a whole chunk to read any part of it, so this memory is spent even when
+  // chunks are larger than a batch (see batch_memory).
+  int64_t chunk_cache_bytes() const;
 
  private:
   struct Impl;
@@ -104,9 +120,11 @@ struct CorpusData {
 // CorpusReader::open would before any of it is written; coordinates are not
 // (CorpusWriter::append checks those), so tests can build the bad corpora the
 // reader must refuse. /joints is stored contiguous and uncompressed unless
-// gzip_level > 0 (chunks of 4,096 frames, zlib at that level): reading speed
-// matters more than size for corpora, and HDF5 inflates on one thread.
-void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0);
+// gzip_level > 0 (chunks of `chunk_frames` frames, zlib at that level):
+// reading speed matters more than size for corpora, and HDF5 inflates on
+// one thread.
+void write_corpus(const std::string& path, const CorpusData& data, bool force, int gzip_level = 0,
+                  int64_t chunk_frames = 4096);
 
 // A whole corpus file as it is stored (source joints, not conformed), for
 // callers that hand the data on (kpe.read_corpus in Python).
