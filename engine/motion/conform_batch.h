@@ -1,7 +1,8 @@
-// A ragged batch of source sequences in memory -> KP form, the sequences (or
-// pieces of frames of them, at 30 fps) conformed in parallel. One code path
-// for corpus files (CorpusReader::read) and in-memory arrays (kpe.extract in
-// Python).
+// A ragged batch of whole source sequences in memory -> KP form, the
+// sequences (or pieces of frames of them, at 30 fps) conformed in parallel:
+// the in-memory arrays of the Python module (kpe.extract, kpe.kpg.evaluate).
+// CorpusReader conforms its batches itself, because they may hold pieces of
+// sequences split across batches with halo frames.
 #pragma once
 
 #include <cstdint>
