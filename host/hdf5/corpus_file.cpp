@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "engine/base/error.h"
-#include "engine/motion/conform.h"
+#include "engine/motion/conform_batch.h"
 #include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/sequence_offsets.h"
@@ -102,24 +102,12 @@ struct CorpusReader::Impl {
   mutable std::vector<float> source;
 
   void read_frames(int64_t first_frame, int64_t count) const;
-  // Non-finite or out-of-bound coordinates (first_bad_coordinate) in `values`,
-  // source frames from `first_frame` on: throw_bad_coordinate for the first.
-  void check_coordinates(std::span<const float> values, int64_t first_frame) const;
-  // KP frames [k0, k1) of sequence n (halos included): one entry of a batch.
-  struct Entry {
-    int64_t sequence, k0, k1;
-  };
-  // The entries of `range`, in order.
-  std::vector<Entry> entries_of(const SequenceRange& range) const;
-  // Source frames (of the sequence) an entry reads: those its KP frames
-  // interpolate between and on to where the next entry starts, so that
-  // every source frame is checked, also those resampling skips.
-  SourceSpan source_of(const Entry& e) const;
-  // Checks and conforms the source of `entries` into `out` at `out_offsets`
-  // (KP frames, relative to the batch); `source` starts at the first
-  // entry's first source frame.
-  void conform(const std::vector<Entry>& entries, const std::vector<int64_t>& out_offsets, float* out,
-               ThreadPool& pool) const;
+  // The source of sequences as conform_entries reads them, joints from
+  // `first_frame` on in `source`.
+  SourceBatch source_batch(int64_t first_frame) const;
+  // The entries of `range`, in order: its sequences, the first and last
+  // maybe pieces with their halo frames.
+  std::vector<SourceEntry> entries_of(const SequenceRange& range) const;
 };
 
 void CorpusReader::Impl::read_sequence_fps() {
@@ -173,70 +161,19 @@ void CorpusReader::Impl::read_frames(int64_t first_frame, int64_t count) const {
            ErrorCategory::input);
 }
 
-void CorpusReader::Impl::check_coordinates(std::span<const float> values, int64_t first_frame) const {
-  const size_t bad = first_bad_coordinate(values, format.metres_per_unit);
-  if (bad == values.size()) return;
-  const int64_t frame = first_frame + static_cast<int64_t>(bad / (num_joints * 3));
-  const int64_t joint = static_cast<int64_t>(bad / 3) % num_joints;
-  const size_t n = std::upper_bound(offsets.begin(), offsets.end(), frame) - offsets.begin() - 1;
-  throw_bad_coordinate(path, names[n], frame - offsets[n], joint, values[bad], format.metres_per_unit);
+SourceBatch CorpusReader::Impl::source_batch(int64_t first_frame) const {
+  return {.joints = source.data(), .first_frame = first_frame, .num_joints = num_joints, .offsets = offsets,
+          .format = format, .fps = fps};
 }
 
-namespace {
-
-// KP frames [k0, k1) of an entry's sequence, conformed as one task.
-struct ConformTask {
-  size_t entry;
-  int64_t k0, k1;
-};
-// KP frames per task: entries are split for parallelism.
-constexpr int64_t kConformTaskFrames = 4096;
-
-}  // namespace
-
-std::vector<CorpusReader::Impl::Entry> CorpusReader::Impl::entries_of(const SequenceRange& range) const {
-  std::vector<Entry> entries;
-  for (int64_t n = range.first; n < range.first + range.count; ++n)
-    entries.push_back({n, 0, kp_lengths[n]});
+std::vector<SourceEntry> CorpusReader::Impl::entries_of(const SequenceRange& range) const {
+  std::vector<SourceEntry> entries;
+  for (int64_t n = range.first; n < range.first + range.count; ++n) entries.push_back({n, 0, kp_lengths[n]});
   if (!entries.empty()) {
     entries.front().k0 = range.begin - range.halo_before();
     entries.back().k1 = range.end + range.halo_after();
   }
   return entries;
-}
-
-SourceSpan CorpusReader::Impl::source_of(const Entry& e) const {
-  const int64_t frames = offsets[e.sequence + 1] - offsets[e.sequence];
-  const double rate = fps_of(static_cast<size_t>(e.sequence));
-  const SourceSpan span = resample_source_span(frames, rate, e.k0, e.k1);
-  if (e.k1 == kp_lengths[e.sequence]) return {span.first, frames};
-  return {span.first, std::max(span.end, source_frame_before(frames, rate, e.k1))};
-}
-
-void CorpusReader::Impl::conform(const std::vector<Entry>& entries, const std::vector<int64_t>& out_offsets,
-                                 float* out, ThreadPool& pool) const {
-  std::vector<ConformTask> tasks;
-  for (size_t i = 0; i < entries.size(); ++i)
-    for (int64_t k = entries[i].k0; k < entries[i].k1; k += kConformTaskFrames)
-      tasks.push_back({i, k, std::min(entries[i].k1, k + kConformTaskFrames)});
-  // Tasks are in frame order, and the pool reports the lowest failing one:
-  // the error names the first bad sequence, as a serial pass would.
-  const int64_t first_frame = offsets[entries.front().sequence] + source_of(entries.front()).first;
-  pool.parallel_for(static_cast<int64_t>(tasks.size()), 1, [&](int64_t begin, int64_t end) {
-    for (int64_t i = begin; i < end; ++i) {
-      const ConformTask& t = tasks[i];
-      const Entry& e = entries[t.entry];
-      const SourceSpan checked = source_of({e.sequence, t.k0, t.k1});
-      const int64_t sequence_frame = offsets[e.sequence];
-      const float* joints = source.data() + (sequence_frame + checked.first - first_frame) * num_joints * 3;
-      check_coordinates({joints, static_cast<size_t>(checked.end - checked.first) * num_joints * 3},
-                   sequence_frame + checked.first);
-      const int64_t frames = offsets[e.sequence + 1] - sequence_frame;
-      const int64_t kp_frame = out_offsets[t.entry] + (t.k0 - e.k0);
-      conform_frames_into(*skeleton, joints, frames, num_joints, format_of(e.sequence), t.k0, t.k1,
-                          out + kp_frame * kNumJoints * 3);
-    }
-  });
 }
 
 CorpusReader::CorpusReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -306,9 +243,9 @@ void CorpusReader::read_into(int64_t first, int64_t count, MotionBatch& batch, T
 void CorpusReader::read_into(const SequenceRange& range, MotionBatch& batch, ThreadPool& pool) const {
   const Impl& c = *impl_;
   c.check_range(range.first, range.count);
-  const std::vector<Impl::Entry> entries = c.entries_of(range);
+  const std::vector<SourceEntry> entries = c.entries_of(range);
   batch.offsets.assign(1, 0);
-  for (const Impl::Entry& e : entries) batch.offsets.push_back(batch.offsets.back() + e.k1 - e.k0);
+  for (const SourceEntry& e : entries) batch.offsets.push_back(batch.offsets.back() + e.k1 - e.k0);
   // Resizing without clearing first: only growth beyond the last batch is
   // zero-filled before being overwritten.
   batch.joints.resize(static_cast<size_t>(batch.frames()) * kNumJoints * 3);
@@ -320,10 +257,15 @@ void CorpusReader::read_into(const SequenceRange& range, MotionBatch& batch, Thr
     c.read_frames(0, 0);
     return;
   }
-  const int64_t first_frame = c.offsets[entries.front().sequence] + c.source_of(entries.front()).first;
-  const int64_t end_frame = c.offsets[entries.back().sequence] + c.source_of(entries.back()).end;
+  const SourceBatch whole = c.source_batch(0);
+  const int64_t first_frame = c.offsets[entries.front().sequence] + entry_source_frames(whole, entries.front()).first;
+  const int64_t end_frame = c.offsets[entries.back().sequence] + entry_source_frames(whole, entries.back()).end;
   c.read_frames(first_frame, end_frame - first_frame);
-  c.conform(entries, batch.offsets, batch.joints.data(), pool);
+  conform_entries(*c.skeleton, c.source_batch(first_frame), entries, batch.offsets, batch.joints.data(), pool,
+                  [&](int64_t n, int64_t frame, std::span<const float> values) {
+                    check_coordinate_frames(c.path, c.names[n], frame, c.num_joints, c.format.metres_per_unit,
+                                            values);
+                  });
 }
 
 CorpusData read_corpus(const std::string& path) {
