@@ -6,6 +6,7 @@
 // CPU form. Without a Vulkan device it prints the CPU figures and exits 77
 // (skipped), or 1 when the CI environment variable is set.
 // Usage: bench_decode_ops [--quick] [--device vulkan:N] [--threads N]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -121,6 +122,13 @@ struct Device {
     seq.wait();
     return seq.elapsed_seconds(start, end);
   }
+  // The least of three runs: another process on the cores slows some.
+  template <typename Record>
+  double best_of(Record&& record) {
+    double best = run(record);
+    for (int i = 0; i < 2; ++i) best = std::min(best, run(record));
+    return best;
+  }
 };
 
 void bench_linear(kpe::ThreadPool& pool, Device* device, int64_t sequences, double min_seconds) {
@@ -139,15 +147,18 @@ void bench_linear(kpe::ThreadPool& pool, Device* device, int64_t sequences, doub
                 static_cast<long long>(s.in), static_cast<long long>(s.out), s.act == Activation::gelu ? "gelu" : "",
                 flop / seconds_per_call(min_seconds, cpu) * 1e-9);
     if (device) {
-      kpe::decode::LinearOp op(device->context);
       vk::Buffer dx = device->upload(x), dw = device->upload(w), db = device->upload(bias),
                  dy = device->context.create_buffer(y.size() * sizeof(float));
       const vk::TensorView vx{&dx, 0, {rows, s.in}}, vw{&dw, 0, {s.out, s.in}}, vb{&db, 0, {s.out}},
           vy{&dy, 0, {rows, s.out}};
-      auto record = [&](vk::CommandSequence& seq) { op.record(seq, vx, vw, &vb, s.act, nullptr, vy); };
-      device->run(record);  // builds the pipeline
-      check_device(device->download(dy, y.size()), y, "linear " + std::to_string(s.in) + "->" + std::to_string(s.out));
-      std::printf("  %s %6.2f GFLOP/s", op.kernel_for(vx, vw).name().c_str(), flop / device->run(record) * 1e-9);
+      // The kernel the decoder runs, then the storage-buffer kernel it replaces.
+      for (auto loads : {kpe::decode::LinearOp::Loads::best, kpe::decode::LinearOp::Loads::storage_buffers}) {
+        kpe::decode::LinearOp op(device->context, loads);
+        auto record = [&](vk::CommandSequence& seq) { op.record(seq, vx, vw, &vb, s.act, nullptr, vy); };
+        device->run(record);  // builds the pipeline
+        check_device(device->download(dy, y.size()), y, "linear " + std::to_string(s.in) + "->" + std::to_string(s.out));
+        std::printf("  %s %6.2f GFLOP/s", op.kernel_for(vx, vw).name().c_str(), flop / device->best_of(record) * 1e-9);
+      }
     }
     std::printf("\n");
   }
@@ -178,7 +189,7 @@ void bench_attention(kpe::ThreadPool& pool, Device* device, int64_t sequences, d
     auto record = [&](vk::CommandSequence& seq) { op.record(seq, vq, vo, offsets, heads, vout); };
     device->run(record);
     check_device(device->download(dout, out.size()), out, "attention");
-    std::printf("  vulkan %6.2f GFLOP/s", flop / device->run(record) * 1e-9);
+    std::printf("  vulkan %6.2f GFLOP/s", flop / device->best_of(record) * 1e-9);
   }
   std::printf("\n");
 }

@@ -42,7 +42,7 @@ gtest_discover_tests(test_import_bvh TEST_PREFIX "import_bvh.")
 # and the extraction kernels.
 kpe_add_spirv_library(kpe_vulkan_test_shaders NAMESPACE vulkan_test
   SOURCES host/vulkan/shaders/runtime_saxpy.comp host/vulkan/shaders/runtime_mirror.comp
-          host/vulkan/shaders/reflect_layout.comp
+          host/vulkan/shaders/reflect_layout.comp host/vulkan/shaders/runtime_texels.comp
   INCLUDE_DIRS host/vulkan/shaders)
 add_executable(test_vulkan_runtime
   host/vulkan/test_buffer_growth.cpp

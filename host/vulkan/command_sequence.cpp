@@ -68,16 +68,22 @@ std::string dispatch_text(uint32_t x, uint32_t y, uint32_t z) {
   return std::to_string(x) + " x " + std::to_string(y) + " x " + std::to_string(z);
 }
 
+std::string binding_name(uint32_t index, const Pipeline& pipeline) {
+  return "binding " + std::to_string(index) + " of '" + pipeline.name() + "'";
+}
+
 VkDescriptorBufferInfo resolve_binding(const BufferBinding& binding, uint32_t index,
                                        const Pipeline& pipeline, const DeviceInfo& info) {
-  std::string where = "binding " + std::to_string(index) + " of '" + pipeline.name() + "'";
+  std::string where = binding_name(index, pipeline);
   VkDeviceSize size = binding.buffer->size();
   if (binding.offset >= size) {
     fail(where + ": offset " + std::to_string(binding.offset) + " is past the " +
          format_bytes(size) + " buffer");
   }
   VkDeviceSize range = binding.range == VK_WHOLE_SIZE ? size - binding.offset : binding.range;
-  if (range > info.max_storage_buffer_range) {
+  // A texel binding's limits are create_texel_view()'s.
+  const bool storage = pipeline.bindings()[index].type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  if (storage && range > info.max_storage_buffer_range) {
     fail(where + ": " + format_bytes(range) + " exceeds the device's " +
          format_bytes(info.max_storage_buffer_range) +
          " limit for one storage binding (maxStorageBufferRange); bind it in parts");
@@ -86,12 +92,43 @@ VkDescriptorBufferInfo resolve_binding(const BufferBinding& binding, uint32_t in
     fail(where + ": " + format_bytes(range) + " from offset " + std::to_string(binding.offset) +
          " does not fit the " + format_bytes(size) + " buffer");
   }
-  if (binding.offset % info.min_storage_buffer_offset_alignment != 0) {
+  if (storage && binding.offset % info.min_storage_buffer_offset_alignment != 0) {
     fail(where + ": offset " + std::to_string(binding.offset) + " is not a multiple of " +
          std::to_string(info.min_storage_buffer_offset_alignment) +
          " (minStorageBufferOffsetAlignment)");
   }
   return {binding.buffer->handle(), binding.offset, range};
+}
+
+uint32_t texel_bytes(VkFormat format) { return format == VK_FORMAT_R32G32B32A32_SFLOAT ? 16 : 4; }
+
+// The view a storage texel binding reads `range` through, checked against
+// the device's texel-buffer limits.
+UniqueBufferView create_texel_view(const VkDescriptorBufferInfo& range, VkFormat format, uint32_t index,
+                                   const Pipeline& pipeline, const DeviceInfo& info, VkDevice device) {
+  std::string where = binding_name(index, pipeline);
+  const uint32_t texel = texel_bytes(format);
+  if (range.range % texel != 0) {
+    fail(where + ": " + format_bytes(range.range) + " is not a whole number of " + std::to_string(texel) +
+         "-byte texels");
+  }
+  if (range.range / texel > info.max_texel_buffer_elements) {
+    fail(where + ": " + std::to_string(range.range / texel) + " texels exceed the device's " +
+         std::to_string(info.max_texel_buffer_elements) + " (maxTexelBufferElements); bind it in parts");
+  }
+  if (range.offset % info.min_texel_buffer_offset_alignment != 0) {
+    fail(where + ": offset " + std::to_string(range.offset) + " is not a multiple of " +
+         std::to_string(info.min_texel_buffer_offset_alignment) + " (minTexelBufferOffsetAlignment)");
+  }
+  VkBufferViewCreateInfo view_info{};
+  view_info.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
+  view_info.buffer = range.buffer;
+  view_info.format = format;
+  view_info.offset = range.offset;
+  view_info.range = range.range;
+  VkBufferView view = VK_NULL_HANDLE;
+  check(vkCreateBufferView(device, &view_info, nullptr, &view), "vkCreateBufferView", where);
+  return UniqueBufferView(device, view);
 }
 
 }  // namespace
@@ -127,6 +164,7 @@ struct CommandSequence::State {
   uint32_t timestamps_written = 0;
   std::vector<uint64_t> timestamps;  // of the last finished submission
   DescriptorArena descriptors;
+  std::vector<UniqueBufferView> views;  // of this recording's texel bindings
   Phase phase = Phase::Empty;
   const Pipeline* pipeline = nullptr;
   bool buffers_bound = false;
@@ -151,6 +189,7 @@ void CommandSequence::begin() {
   State& s = *state_;
   check(vkResetCommandBuffer(s.commands, 0), "vkResetCommandBuffer");
   s.descriptors.reset();
+  s.views.clear();
   VkCommandBufferBeginInfo info{};
   info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
   check(vkBeginCommandBuffer(s.commands, &info), "vkBeginCommandBuffer");
@@ -177,8 +216,8 @@ void CommandSequence::bind_buffers(std::span<const BufferBinding> bindings) {
   State& s = recording("bind_buffers");
   if (s.pipeline == nullptr) fail("command sequence: bind_buffers before bind_pipeline");
   const Pipeline& pipeline = *s.pipeline;
-  if (bindings.size() != pipeline.bindings()) {
-    fail("pipeline '" + pipeline.name() + "' takes " + std::to_string(pipeline.bindings()) +
+  if (bindings.size() != pipeline.bindings().size()) {
+    fail("pipeline '" + pipeline.name() + "' takes " + std::to_string(pipeline.bindings().size()) +
          " buffers, " + std::to_string(bindings.size()) + " given");
   }
   std::vector<VkDescriptorBufferInfo> infos;
@@ -188,14 +227,23 @@ void CommandSequence::bind_buffers(std::span<const BufferBinding> bindings) {
   VkDescriptorSet set = VK_NULL_HANDLE;
   if (!pipeline.uses_push_descriptors()) set = s.descriptors.allocate(pipeline.set_layout());
   std::vector<VkWriteDescriptorSet> writes;
+  std::vector<VkBufferView> views(infos.size(), VK_NULL_HANDLE);
   for (uint32_t i = 0; i < infos.size(); ++i) {
+    const BindingDesc& desc = pipeline.bindings()[i];
     VkWriteDescriptorSet write{};
     write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     write.dstSet = set;
     write.dstBinding = i;
     write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.pBufferInfo = &infos[i];
+    write.descriptorType = desc.type;
+    if (desc.type == VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER) {
+      s.views.push_back(create_texel_view(infos[i], desc.texel_format, i, pipeline, s.context->info(),
+                                          s.context->device()));
+      views[i] = s.views.back().get();
+      write.pTexelBufferView = &views[i];
+    } else {
+      write.pBufferInfo = &infos[i];
+    }
     writes.push_back(write);
   }
   uint32_t count = static_cast<uint32_t>(writes.size());
@@ -226,7 +274,7 @@ void CommandSequence::require_ready_to_dispatch() const {
   const State& s = *state_;
   if (s.pipeline == nullptr) fail("command sequence: dispatch before bind_pipeline");
   std::string name = "'" + s.pipeline->name() + "'";
-  if (s.pipeline->bindings() > 0 && !s.buffers_bound) {
+  if (!s.pipeline->bindings().empty() && !s.buffers_bound) {
     fail("dispatch of " + name + " before bind_buffers");
   }
   if (s.pipeline->push_constant_bytes() > 0 && !s.constants_pushed) {

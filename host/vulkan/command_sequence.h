@@ -65,8 +65,10 @@ class CommandSequence {
   void begin();
 
   void bind_pipeline(const Pipeline& pipeline);
-  // Exactly pipeline.bindings() buffers, for bindings 0..N-1. Throws when a
-  // range exceeds maxStorageBufferRange or the buffer.
+  // Exactly pipeline.bindings().size() buffers, for bindings 0..N-1; a storage
+  // texel binding gets a view of its range in the binding's texel format,
+  // kept until the next begin(). Throws when a range exceeds the buffer or
+  // the device's limits for its kind of binding.
   void bind_buffers(std::span<const BufferBinding> bindings);
   void bind_buffers(std::initializer_list<BufferBinding> bindings);
   // Exactly pipeline.push_constant_bytes() bytes.

@@ -37,6 +37,8 @@ bool has_device_extension(VkPhysicalDevice device, const char* name) {
 void copy_limits(const VkPhysicalDeviceLimits& limits, DeviceInfo& info) {
   info.max_storage_buffer_range = limits.maxStorageBufferRange;
   info.min_storage_buffer_offset_alignment = limits.minStorageBufferOffsetAlignment;
+  info.max_texel_buffer_elements = limits.maxTexelBufferElements;
+  info.min_texel_buffer_offset_alignment = limits.minTexelBufferOffsetAlignment;
   for (int i = 0; i < 3; ++i) {
     info.max_workgroup_count[i] = limits.maxComputeWorkGroupCount[i];
     info.max_workgroup_size[i] = limits.maxComputeWorkGroupSize[i];

@@ -50,7 +50,7 @@ Kernel::Kernel(std::string name, std::vector<KernelVariant> variants, const Devi
 }
 
 PipelineDesc Kernel::pipeline_desc(std::vector<SpecConstant> spec_constants) const {
-  return {variant_.name, variant_.spirv, interface_.storage_buffers, interface_.push_constant_bytes,
+  return {variant_.name, variant_.spirv, interface_.bindings, interface_.push_constant_bytes,
           std::move(spec_constants)};
 }
 

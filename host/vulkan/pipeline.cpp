@@ -34,8 +34,8 @@ Pipeline::Pipeline(const PipelineBuilder& builder, const PipelineDesc& desc)
       bindings_(desc.bindings),
       push_constant_bytes_(desc.push_constant_bytes),
       // Push descriptors have a per-set limit (at least 32); past it, sets.
-      push_descriptors_(builder.push_descriptors && desc.bindings > 0 &&
-                        desc.bindings <= builder.info->max_push_descriptors) {
+      push_descriptors_(builder.push_descriptors && !desc.bindings.empty() &&
+                        desc.bindings.size() <= builder.info->max_push_descriptors) {
   validate(desc, *builder.info);
   create_layouts(builder.device);
   create_pipeline(builder, desc);
@@ -43,14 +43,14 @@ Pipeline::Pipeline(const PipelineBuilder& builder, const PipelineDesc& desc)
 
 void Pipeline::create_layouts(VkDevice device) {
   std::string what = "pipeline '" + name_ + "'";
-  std::vector<VkDescriptorSetLayoutBinding> bindings(bindings_);
-  for (uint32_t i = 0; i < bindings_; ++i) {
-    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  std::vector<VkDescriptorSetLayoutBinding> bindings(bindings_.size());
+  for (uint32_t i = 0; i < bindings.size(); ++i) {
+    bindings[i] = {i, bindings_[i].type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
   }
   VkDescriptorSetLayoutCreateInfo set_info{};
   set_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
   if (push_descriptors_) set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
-  set_info.bindingCount = bindings_;
+  set_info.bindingCount = static_cast<uint32_t>(bindings.size());
   set_info.pBindings = bindings.data();
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   check(vkCreateDescriptorSetLayout(device, &set_info, nullptr, &set_layout),

@@ -1,5 +1,6 @@
-// A compute pipeline built from embedded SPIR-V: N storage buffers at set 0
-// (bindings 0..N-1), one push-constant range, specialization constants.
+// A compute pipeline built from embedded SPIR-V: N storage buffers or
+// storage texel buffers at set 0 (bindings 0..N-1), one push-constant range,
+// specialization constants.
 // Kernel::pipeline_desc() (host/vulkan/kernel.h) fills the description from
 // the SPIR-V itself; a hand-written PipelineDesc is for tests of this layer.
 // Build pipelines through Context::pipeline(), which caches them: drivers
@@ -15,6 +16,7 @@
 
 #include "host/vulkan/handle.h"
 #include "host/vulkan/spec_constant.h"
+#include "host/vulkan/spirv_reflect.h"
 
 namespace kpe::vk {
 
@@ -23,7 +25,7 @@ struct DeviceInfo;
 struct PipelineDesc {
   std::string name;  // the shader's name, e.g. "kp_extract"; part of the cache key
   std::span<const uint32_t> spirv;
-  uint32_t bindings = 0;  // storage buffers, set 0, bindings 0..bindings-1
+  std::vector<BindingDesc> bindings;  // set 0, bindings 0..N-1
   uint32_t push_constant_bytes = 0;
   std::vector<SpecConstant> spec_constants;
 };
@@ -45,7 +47,7 @@ class Pipeline {
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
   const std::string& name() const { return name_; }
-  uint32_t bindings() const { return bindings_; }
+  const std::vector<BindingDesc>& bindings() const { return bindings_; }
   uint32_t push_constant_bytes() const { return push_constant_bytes_; }
   // Buffers are bound with vkCmdPushDescriptorSetKHR, not descriptor sets.
   bool uses_push_descriptors() const { return push_descriptors_; }
@@ -55,7 +57,7 @@ class Pipeline {
   void create_pipeline(const PipelineBuilder& builder, const PipelineDesc& desc);
 
   std::string name_;
-  uint32_t bindings_;
+  std::vector<BindingDesc> bindings_;
   uint32_t push_constant_bytes_;
   bool push_descriptors_;
   UniqueDescriptorSetLayout set_layout_;

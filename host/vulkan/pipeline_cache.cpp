@@ -9,8 +9,10 @@ namespace kpe::vk {
 namespace {
 
 std::string cache_key(const PipelineDesc& desc) {
-  return desc.name + '|' + std::to_string(desc.bindings) + '|' +
-         std::to_string(desc.push_constant_bytes) + '|' + spec_constants_key(desc.spec_constants);
+  std::string bindings;
+  for (const BindingDesc& b : desc.bindings) bindings += std::to_string(b.type) + ':' + std::to_string(b.texel_format) + ',';
+  return desc.name + '|' + bindings + '|' + std::to_string(desc.push_constant_bytes) + '|' +
+         spec_constants_key(desc.spec_constants);
 }
 
 size_t code_hash(std::span<const uint32_t> code) {

@@ -1,7 +1,7 @@
 #include "host/vulkan/spirv_reflect.h"
 
 #include <algorithm>
-#include <set>
+#include <map>
 #include <string>
 #include <unordered_map>
 
@@ -24,6 +24,8 @@ enum Op : uint32_t {
   OpTypeMatrix = 24,
   OpTypeArray = 28,
   OpTypeRuntimeArray = 29,
+  OpTypeImage = 25,
+  OpTypeSampledImage = 27,
   OpTypeStruct = 30,
   OpTypePointer = 32,
   OpConstant = 43,
@@ -178,8 +180,11 @@ void record(const Instruction& in, Module& m) {
     case OpTypeRuntimeArray:
     case OpTypeStruct:
     case OpTypePointer:
-      // Operands size_of() and pointee() read later.
-      in.require(in.op == OpTypeVector || in.op == OpTypeArray || in.op == OpTypePointer ? 3
+    case OpTypeImage:
+    case OpTypeSampledImage:
+      // Operands size_of(), pointee() and texel_binding() read later.
+      in.require(in.op == OpTypeImage                                                    ? 8
+                 : in.op == OpTypeVector || in.op == OpTypeArray || in.op == OpTypePointer ? 3
                  : in.op == OpTypeInt || in.op == OpTypeFloat                            ? 2
                                                                                          : 1);
       m.types[in[0]] = Type{in.op, {in.operands.begin() + 1, in.operands.end()}};
@@ -230,27 +235,55 @@ Module parse(std::span<const uint32_t> spirv, std::string_view name) {
   return m;
 }
 
-uint32_t storage_buffer_count(const Module& m) {
-  std::set<uint32_t> bindings;
+// SPIR-V Dim and Image Format enumerants of the texel buffers the runtime binds.
+constexpr uint32_t kDimBuffer = 5;
+constexpr uint32_t kImageSampledStorage = 2;  // OpTypeImage "Sampled" 2: read and written without a sampler
+constexpr uint32_t kImageFormatRgba32f = 1, kImageFormatR32f = 3;
+
+// A UniformConstant variable's binding: storage texel buffers only.
+BindingDesc texel_binding(const Module& m, const Variable& v, const std::string& where) {
+  const Type& image = m.type(m.pointee(v));
+  if (image.op == OpTypeSampledImage) m.error(where + " is a sampler; the runtime binds storage texel buffers only");
+  if (image.op != OpTypeImage) m.error(where + " is an array of images; the runtime binds single buffers");
+  // Operands after the result id: sampled type, Dim, Depth, Arrayed, MS, Sampled, Image Format.
+  if (image.operands[1] != kDimBuffer || image.operands[5] != kImageSampledStorage)
+    m.error(where + " is an image; the runtime binds storage texel buffers (imageBuffer) only");
+  switch (image.operands[6]) {
+    case kImageFormatRgba32f: return {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_FORMAT_R32G32B32A32_SFLOAT};
+    case kImageFormatR32f: return {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_FORMAT_R32_SFLOAT};
+  }
+  m.error(where + " is a texel buffer of SPIR-V image format " + std::to_string(image.operands[6]) +
+          "; the runtime binds r32f and rgba32f");
+}
+
+std::vector<BindingDesc> bindings_of(const Module& m) {
+  std::map<uint32_t, BindingDesc> bindings;
   for (const Variable& v : m.variables) {
     const Decorations& d = m.decorations_of(v.id);
-    if (v.storage_class == UniformConstant && d.binding) m.error("uses images or samplers; the runtime binds storage buffers only");
-    if (v.storage_class != Uniform && v.storage_class != StorageBuffer) continue;
+    const bool texel = v.storage_class == UniformConstant && d.binding;
+    if (!texel && v.storage_class != Uniform && v.storage_class != StorageBuffer) continue;
     const std::string where = "binding " + (d.binding ? std::to_string(*d.binding) : std::string("?"));
-    const uint32_t block = m.pointee(v);
-    if (m.type(block).op != OpTypeStruct) m.error(where + " is an array of buffers; the runtime binds single buffers");
-    if (v.storage_class == Uniform && !m.decorations_of(block).buffer_block)
-      m.error(where + " is a uniform buffer; the runtime binds storage buffers only");
-    if (!d.binding) m.error("a storage buffer has no Binding decoration");
+    BindingDesc binding;
+    if (texel) {
+      binding = texel_binding(m, v, where);
+    } else {
+      const uint32_t block = m.pointee(v);
+      if (m.type(block).op != OpTypeStruct) m.error(where + " is an array of buffers; the runtime binds single buffers");
+      if (v.storage_class == Uniform && !m.decorations_of(block).buffer_block)
+        m.error(where + " is a uniform buffer; the runtime binds storage buffers only");
+      if (!d.binding) m.error("a storage buffer has no Binding decoration");
+    }
     if (d.set.value_or(0) != 0)
       m.error(where + " is in descriptor set " + std::to_string(*d.set) + "; the runtime binds set 0 only");
-    if (!bindings.insert(*d.binding).second) m.error(where + " is declared twice");
+    if (!bindings.emplace(*d.binding, binding).second) m.error(where + " is declared twice");
   }
   const uint32_t count = static_cast<uint32_t>(bindings.size());
-  if (count > 0 && *bindings.rbegin() != count - 1)
-    m.error("storage buffer bindings leave a gap: " + std::to_string(count) + " buffers up to binding " +
-            std::to_string(*bindings.rbegin()) + "; the runtime binds 0..N-1");
-  return count;
+  if (count > 0 && bindings.rbegin()->first != count - 1)
+    m.error("bindings leave a gap: " + std::to_string(count) + " bindings up to binding " +
+            std::to_string(bindings.rbegin()->first) + "; the runtime binds 0..N-1");
+  std::vector<BindingDesc> out;
+  for (const auto& [index, binding] : bindings) out.push_back(binding);
+  return out;
 }
 
 uint32_t push_constant_bytes(const Module& m) {
@@ -288,7 +321,7 @@ bool ShaderInterface::has_capability(uint32_t capability) const {
 ShaderInterface reflect_spirv(std::span<const uint32_t> spirv, std::string_view name) {
   const Module m = parse(spirv, name);
   ShaderInterface out;
-  out.storage_buffers = storage_buffer_count(m);
+  out.bindings = bindings_of(m);
   out.push_constant_bytes = push_constant_bytes(m);
   read_local_size(m, out);
   out.capabilities = m.capabilities;

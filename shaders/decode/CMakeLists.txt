@@ -1,11 +1,11 @@
 # The batched decoder's kernels (host/decode/ops/ runs them; their CPU forms
-# are engine/decode/ops/). linear comes as vec4 (k a multiple of 4) and
-# scalar (any k).
+# are engine/decode/ops/). linear comes as texel (x and w read as vec4
+# texels), vec4 (k a multiple of 4, storage buffers) and scalar (any k).
 set(decode_includes ${CMAKE_CURRENT_SOURCE_DIR}/flat_index.glsl ${CMAKE_CURRENT_SOURCE_DIR}/gelu.glsl
                     ${CMAKE_CURRENT_SOURCE_DIR}/packed_offsets.glsl)
 kpe_add_spirv_library(kpe_decode_linear_shaders NAMESPACE decode
                       SOURCES linear.comp
-                      VARIANTS "vec4 LINEAR_VEC4" "scalar"
+                      VARIANTS "texel LINEAR_VEC4 LINEAR_TEXEL" "vec4 LINEAR_VEC4" "scalar"
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
 # self_attention comes as broadcast (subgroups of 8 or more hand key and

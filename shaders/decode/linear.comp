@@ -4,6 +4,12 @@
 // best): each invocation computes a TILE_M x TILE_N tile of y, reading its x
 // rows and w rows along k. LINEAR_VEC4 reads k four at a time and needs k a
 // multiple of 4 (and 16-byte aligned views); the scalar form takes any k.
+// LINEAR_TEXEL (with LINEAR_VEC4) reads x and w as rgba32f storage texel
+// buffers: lavapipe loads a storage buffer at an address that is not
+// "always uniform" (any address in the k loop) one lane at a time, with a
+// branch and a bounds check per element, but gathers texels without
+// branches; x and w as texels doubled the kernel there (see the figures).
+
 // Tiles at the bottom or right edge load clamped rows (in bounds, never
 // stored), so the inner loop has no bounds checks. The tile loops are
 // unrolled: lavapipe ends a loop silently after 65535 iterations of an
@@ -32,8 +38,17 @@ layout(local_size_x_id = 0, local_size_x = 64) in;
 #define KWIDTH 1
 #endif
 
+#ifdef LINEAR_TEXEL
+layout(rgba32f, binding = 0) uniform readonly imageBuffer x_texels;
+layout(rgba32f, binding = 1) uniform readonly imageBuffer w_texels;
+#define LOAD_X(i) imageLoad(x_texels, int(i))
+#define LOAD_W(i) imageLoad(w_texels, int(i))
+#else
 layout(std430, binding = 0) readonly buffer X { KVEC x[]; };
 layout(std430, binding = 1) readonly buffer W { KVEC w[]; };
+#define LOAD_X(i) x[i]
+#define LOAD_W(i) w[i]
+#endif
 layout(std430, binding = 2) readonly buffer Bias { float bias[]; };
 layout(std430, binding = 3) readonly buffer Residual { float residual[]; };
 layout(std430, binding = 4) writeonly buffer Y { float y[]; };
@@ -61,9 +76,9 @@ void main() {
     [[unroll]] for (uint j = 0; j < TILE_N; ++j) acc[i][j] = 0.0;
   for (uint k = 0; k < kv; ++k) {
     KVEC a[TILE_M];
-    [[unroll]] for (uint i = 0; i < TILE_M; ++i) a[i] = x[xrow[i] + k];
+    [[unroll]] for (uint i = 0; i < TILE_M; ++i) a[i] = LOAD_X(xrow[i] + k);
     [[unroll]] for (uint j = 0; j < TILE_N; ++j) {
-      const KVEC b = w[wrow[j] + k];
+      const KVEC b = LOAD_W(wrow[j] + k);
       [[unroll]] for (uint i = 0; i < TILE_M; ++i) acc[i][j] += dot(a[i], b);
     }
   }

@@ -18,16 +18,25 @@ constexpr int64_t kTileRows = 16, kTileCols = 16;
 
 }  // namespace
 
-LinearOp::LinearOp(vk::Context& context)
+LinearOp::LinearOp(vk::Context& context, Loads loads)
     : context_(context),
+      loads_(loads),
+      texel_("decode_linear_texel", {{"decode_linear_texel", shaders::decode::linear_texel(), {}}}, context.info(),
+             sizeof(Params)),
       vec4_("decode_linear_vec4", {{"decode_linear_vec4", shaders::decode::linear_vec4(), {}}}, context.info(),
             sizeof(Params)),
       scalar_("decode_linear_scalar", {{"decode_linear_scalar", shaders::decode::linear_scalar(), {}}},
               context.info(), sizeof(Params)) {}
 
+bool LinearOp::texel_view_fits(const vk::TensorView& view) const {
+  const vk::DeviceInfo& info = context_.info();
+  return view.offset % info.min_texel_buffer_offset_alignment == 0 && view.bytes() / 16 <= info.max_texel_buffer_elements;
+}
+
 const vk::Kernel& LinearOp::kernel_for(const vk::TensorView& x, const vk::TensorView& w) const {
   const bool vec4 = x.shape.size() == 2 && x.shape[1] % 4 == 0 && x.offset % 16 == 0 && w.offset % 16 == 0;
-  return vec4 ? vec4_ : scalar_;
+  if (!vec4) return scalar_;
+  return loads_ == Loads::best && texel_view_fits(x) && texel_view_fits(w) ? texel_ : vec4_;
 }
 
 void LinearOp::record(vk::CommandSequence& seq, const vk::TensorView& x, const vk::TensorView& w,
@@ -42,7 +51,7 @@ void LinearOp::record(vk::CommandSequence& seq, const vk::TensorView& x, const v
   if (residual) check_view("linear", "residual", *residual, {rows, out});
   check_view("linear", "y", y, {rows, out});
   const vk::Kernel& kernel = kernel_for(x, w);
-  check_loop_iterations("linear", "in " + std::to_string(in), &kernel == &vec4_ ? in / 4 : in);
+  check_loop_iterations("linear", "in " + std::to_string(in), &kernel == &scalar_ ? in : in / 4);
   if (rows == 0) return;
   seq.bind_pipeline(context_.pipeline(kernel.pipeline_desc({{0, kOpLocalSize}})));
   // An absent bias or residual binds a view the kernel does not read.

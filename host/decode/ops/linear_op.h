@@ -12,7 +12,12 @@ namespace kpe::decode {
 
 class LinearOp {
  public:
-  explicit LinearOp(vk::Context& context);
+  // How the kernel reads x and w: `best` as texels where the views allow it
+  // (the fast form on lavapipe), `storage_buffers` always as storage
+  // buffers (tests force it to check that variant on a device that has both).
+  enum class Loads { best, storage_buffers };
+
+  explicit LinearOp(vk::Context& context, Loads loads = Loads::best);
 
   // x [rows, in], w [out, in], bias [out] or null, residual [rows, out] or
   // null (it may be y's own view: an in-place residual add), y [rows, out],
@@ -22,13 +27,18 @@ class LinearOp {
               const vk::TensorView* bias, Activation act, const vk::TensorView* residual,
               const vk::TensorView& y);
 
-  // The kernel record() runs for these views: vec4 along k where k is a
-  // multiple of 4 and x and w start 16-byte aligned, else scalar.
+  // The kernel record() runs for these views. Where k is a multiple of 4
+  // and x and w start 16-byte aligned: texel, when the loads allow it and x
+  // and w fit the device's texel-buffer limits (offset alignment, texel
+  // count), else vec4. Else scalar.
   const vk::Kernel& kernel_for(const vk::TensorView& x, const vk::TensorView& w) const;
 
  private:
+  bool texel_view_fits(const vk::TensorView& view) const;
+
   vk::Context& context_;
-  vk::Kernel vec4_, scalar_;
+  Loads loads_;
+  vk::Kernel texel_, vec4_, scalar_;
 };
 
 }  // namespace kpe::decode

@@ -77,33 +77,39 @@ class DecodeOps : public vk::testing::VulkanTest {
 
 TEST_F(DecodeOps, LinearMatchesCpuOverOddShapes) {
   vk::Context& ctx = context();
-  kpe::decode::LinearOp op(ctx);
-  // Rows not a multiple of the 4-row tile; widths not a multiple of 4 (the
-  // scalar kernel) beside multiples (the vec4 kernel); 263 outputs.
-  for (int64_t rows : {1, 7, 121, 1000})
-    for (int64_t in : {32, 48, 256, 30, 7})
-      for (int64_t out : {32, 48, 256, 263})
-        for (Activation act : {Activation::none, Activation::relu, Activation::gelu}) {
-          const uint32_t seed = static_cast<uint32_t>(rows * 7919 + in * 31 + out * 3 + static_cast<int>(act));
-          const bool with_bias = seed % 3 != 0, with_residual = seed % 2 == 0;
-          const auto x = uniform(rows * in, -2, 2, seed), w = kpe_test::weights(out, in, seed + 1);
-          const auto bias = uniform(out, -0.5f, 0.5f, seed + 2), residual = uniform(rows * out, -1, 1, seed + 3);
-          std::vector<float> expected(rows * out);
-          kpe::decode::linear(x.data(), rows, in, w.data(), with_bias ? bias.data() : nullptr, out, act,
-                              with_residual ? residual.data() : nullptr, expected.data(), pool_);
-          const DeviceTensor dx = to_device(ctx, x, {rows, in}), dw = to_device(ctx, w, {out, in}),
-                             db = to_device(ctx, bias, {out}), dr = to_device(ctx, residual, {rows, out}),
-                             dy = zeros(ctx, {rows, out});
-          EXPECT_EQ(op.kernel_for(dx.view, dw.view).name(),
-                    in % 4 == 0 ? "decode_linear_vec4" : "decode_linear_scalar");
-          run(ctx, [&](vk::CommandSequence& seq) {
-            op.record(seq, dx.view, dw.view, with_bias ? &db.view : nullptr, act, with_residual ? &dr.view : nullptr,
-                      dy.view);
-          });
-          expect_close<float, float>(from_device(ctx, dy), expected, kTol,
-                                     "linear " + std::to_string(rows) + "x" + std::to_string(in) + "->" +
-                                         std::to_string(out) + " act " + std::to_string(static_cast<int>(act)));
-        }
+  using Loads = kpe::decode::LinearOp::Loads;
+  // Rows not a multiple of the 16-row tile; widths not a multiple of 4 (the
+  // scalar kernel) beside multiples (the texel kernel, or vec4 when storage
+  // buffers are forced); 263 outputs.
+  for (Loads loads : {Loads::best, Loads::storage_buffers}) {
+    kpe::decode::LinearOp op(ctx, loads);
+    const std::string wide = loads == Loads::best ? "decode_linear_texel" : "decode_linear_vec4";
+    for (int64_t rows : {1, 7, 121, 1000})
+      for (int64_t in : {32, 48, 256, 30, 7})
+        for (int64_t out : {32, 48, 256, 263})
+          for (Activation act : {Activation::none, Activation::relu, Activation::gelu}) {
+            const uint32_t seed = static_cast<uint32_t>(rows * 7919 + in * 31 + out * 3 + static_cast<int>(act));
+            const bool with_bias = seed % 3 != 0, with_residual = seed % 2 == 0;
+            const auto x = uniform(rows * in, -2, 2, seed), w = kpe_test::weights(out, in, seed + 1);
+            const auto bias = uniform(out, -0.5f, 0.5f, seed + 2), residual = uniform(rows * out, -1, 1, seed + 3);
+            std::vector<float> expected(rows * out);
+            kpe::decode::linear(x.data(), rows, in, w.data(), with_bias ? bias.data() : nullptr, out, act,
+                                with_residual ? residual.data() : nullptr, expected.data(), pool_);
+            const DeviceTensor dx = to_device(ctx, x, {rows, in}), dw = to_device(ctx, w, {out, in}),
+                               db = to_device(ctx, bias, {out}), dr = to_device(ctx, residual, {rows, out}),
+                               dy = zeros(ctx, {rows, out});
+            EXPECT_EQ(op.kernel_for(dx.view, dw.view).name(),
+                      in % 4 == 0 ? wide : "decode_linear_scalar");
+            run(ctx, [&](vk::CommandSequence& seq) {
+              op.record(seq, dx.view, dw.view, with_bias ? &db.view : nullptr, act, with_residual ? &dr.view : nullptr,
+                        dy.view);
+            });
+            expect_close<float, float>(from_device(ctx, dy), expected, kTol,
+                                       "linear " + std::to_string(rows) + "x" + std::to_string(in) + "->" +
+                                           std::to_string(out) + " act " + std::to_string(static_cast<int>(act)) +
+                                           " " + wide);
+          }
+  }
 }
 
 TEST_F(DecodeOps, LinearAddsTheResidualInPlace) {

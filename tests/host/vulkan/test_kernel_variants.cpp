@@ -62,7 +62,7 @@ TEST(KernelVariants, KernelFillsThePipelineFromItsSpirv) {
   EXPECT_EQ(saxpy.variant().name, "plain");
   const PipelineDesc desc = saxpy.pipeline_desc({{0, 64u}});
   EXPECT_EQ(desc.name, "plain");
-  EXPECT_EQ(desc.bindings, 2u);
+  EXPECT_EQ(desc.bindings.size(), 2u);
   EXPECT_EQ(desc.push_constant_bytes, 8u);
   ASSERT_EQ(desc.spec_constants.size(), 1u);
   EXPECT_EQ(desc.spirv.data(), shaders::vulkan_test::runtime_saxpy().data());

@@ -51,14 +51,28 @@ void expect_error(const std::function<void()>& action, const std::string& needle
   }
 }
 
+const std::vector<BindingDesc> kTwoStorageBuffers(2);
+
 PipelineDesc saxpy_desc(uint32_t local_size = kLocalSize) {
-  return {"runtime_saxpy", shaders::vulkan_test::runtime_saxpy(), 2, sizeof(SaxpyParams), {{0, local_size}}};
+  return {"runtime_saxpy", shaders::vulkan_test::runtime_saxpy(), kTwoStorageBuffers, sizeof(SaxpyParams),
+          {{0, local_size}}};
+}
+
+// rgba32f and r32f texel buffers in, a storage buffer out (runtime_texels.comp).
+PipelineDesc texels_desc() {
+  return {"runtime_texels",
+          shaders::vulkan_test::runtime_texels(),
+          {{VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_FORMAT_R32G32B32A32_SFLOAT},
+           {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_FORMAT_R32_SFLOAT},
+           {}},
+          sizeof(uint32_t),
+          {{0, kLocalSize}}};
 }
 
 PipelineDesc mirror_desc(float scale) {
   return {"runtime_mirror",
           shaders::vulkan_test::runtime_mirror(),
-          2,
+          kTwoStorageBuffers,
           sizeof(MirrorParams),
           {{0, kLocalSize}, {1, scale}}};
 }
@@ -496,6 +510,34 @@ TEST_P(Configured, ManyDispatchesInOneRecording) {
   EXPECT_EQ(read_floats(*ctx_, y, n), std::vector<float>(n, 2.0f * dispatches));
 }
 
+// Texel bindings at an offset into their buffers: each recording makes its
+// own views, and a re-recording (new views over other offsets) reads anew.
+TEST_P(Configured, TexelBuffersReadThroughViews) {
+  const uint32_t n = 333;
+  const uint32_t align = static_cast<uint32_t>(std::max<uint64_t>(ctx_->info().min_texel_buffer_offset_alignment, 16));
+  std::vector<float> quads = random_floats(4 * n + 4 * align, 11), singles = random_floats(n + align, 12);
+  Buffer quad_buffer = buffer_with(*ctx_, quads), single_buffer = buffer_with(*ctx_, singles);
+  Buffer result = ctx_->create_buffer(n * sizeof(float));
+  CommandSequence sequence(*ctx_);
+  for (uint32_t shift : {0u, align}) {  // bytes into both buffers
+    sequence.begin();
+    sequence.bind_pipeline(ctx_->pipeline(texels_desc()));
+    sequence.bind_buffers({BufferBinding(quad_buffer, shift, 16 * n), BufferBinding(single_buffer, shift, 4 * n), result});
+    sequence.push_constants(n);
+    sequence.dispatch(groups_for(n));
+    sequence.submit();
+    sequence.wait();
+    std::vector<float> expected(n);
+    const float* q = quads.data() + shift / 4;
+    const float* s = singles.data() + shift / 4;
+    for (uint32_t i = 0; i < n; ++i) {
+      expected[i] = q[4 * i] + 2 * q[4 * i + 1] + 3 * q[4 * i + 2] + 4 * q[4 * i + 3] + s[n - 1 - i];
+    }
+    SCOPED_TRACE("offset " + std::to_string(shift));
+    expect_near_relative(expected, read_floats(*ctx_, result, n), 1e-5);
+  }
+}
+
 // ---------------------------------------------------------------------------
 // Pipelines, limits and sequences.
 
@@ -525,7 +567,7 @@ TEST_F(VulkanRuntime, PipelineErrorsAreClear) {
   std::vector<uint32_t> garbage = {1, 2, 3, 4, 5, 6};
   expect_error(
       [&] {
-        ctx.pipeline({"garbage", garbage, 1, 0, {}});
+        ctx.pipeline({"garbage", garbage, std::vector<BindingDesc>(1), 0, {}});
       },
       "shader 'garbage': not SPIR-V");
   PipelineDesc odd_push = saxpy_desc(32);
@@ -593,6 +635,17 @@ TEST_F(VulkanRuntime, BindingsAreChecked) {
   }
   sequence.bind_buffers({a, b});
   expect_error([&] { sequence.dispatch(1); }, "before push_constants");
+  sequence.bind_pipeline(ctx.pipeline(texels_desc()));
+  expect_error([&] { sequence.bind_buffers({BufferBinding(a, 0, 40), b, b}); },
+               "binding 0 of 'runtime_texels': 40 bytes is not a whole number of 16-byte texels");
+  const VkDeviceSize texel_alignment = ctx.info().min_texel_buffer_offset_alignment;
+  if (texel_alignment > 4) {
+    expect_error([&] { sequence.bind_buffers({a, BufferBinding(b, 4, 16), b}); },
+                 "binding 1 of 'runtime_texels': offset 4 is not a multiple of " + std::to_string(texel_alignment) +
+                     " (minTexelBufferOffsetAlignment)");
+  }
+  EXPECT_NO_THROW(sequence.bind_buffers({a, b, b}));
+  sequence.bind_pipeline(ctx.pipeline(saxpy_desc()));
   expect_error([&] { sequence.push_constants(uint32_t{1}); },
                "takes 8 bytes of push constants, 4 given");
 }
