@@ -8,11 +8,11 @@ kpe_add_spirv_library(kpe_decode_linear_shaders NAMESPACE decode
                       VARIANTS "texel LINEAR_VEC4 LINEAR_TEXEL" "vec4 LINEAR_VEC4" "scalar"
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
-# self_attention comes as broadcast (subgroups of 8 or more hand key and
-# value elements to each other) and plain.
+# self_attention comes as quads (qkv read as rgba32f texels; widths
+# multiples of 4) and plain (a storage buffer).
 kpe_add_spirv_library(kpe_decode_attention_shaders NAMESPACE decode
                       SOURCES self_attention.comp
-                      VARIANTS "broadcast ATTENTION_SUBGROUP_BROADCAST" "plain"
+                      VARIANTS "quads ATTENTION_QUADS" "plain"
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
 kpe_add_spirv_library(kpe_decode_shaders NAMESPACE decode

@@ -10,26 +10,24 @@
 // then the same in every invocation (they depend only on the workgroup and
 // the loop counter), each invocation reads its query rows once and keeps
 // them in registers, and each key and value element serves all its queries.
-// The `broadcast` variant (ATTENTION_SUBGROUP_BROADCAST) is for devices that
-// gather per invocation even at a uniform address (lavapipe does): the first
-// BROADCAST_WIDTH invocations of a subgroup load consecutive elements of the
-// row, one each, and subgroupBroadcast hands every element to the whole
-// subgroup, a register move there. On lavapipe (2 cores, under load, as a
-// fraction of the linear kernel's GFLOP/s in the same run): one invocation
-// per query finding its own sequence 0.12-0.14, a workgroup per sequence
-// with broadcasts 0.18-0.19, and two queries per invocation 0.31-0.54.
+//
+// The `quads` variant (ATTENTION_QUADS; head width and model width
+// multiples of 4) reads qkv as an rgba32f storage texel buffer, four
+// elements a load: lavapipe loads a storage buffer at an address that is
+// not "always uniform" (any address in the loop over keys) one lane at a
+// time, with a branch and a bounds check per element, but gathers texels
+// without branches. The `plain` variant reads qkv as a storage buffer. On
+// lavapipe (2 cores, 256 sequences of 120 frames, d 256, 4 heads, under
+// load): one invocation per query finding its own sequence 0.12-0.14 of the
+// linear kernel's GFLOP/s, a workgroup per sequence with elements handed
+// round a subgroup by subgroupBroadcast 0.18-0.19, with two queries per
+// invocation 3.1-5.0 GFLOP/s, and quads 13.0-16.3 GFLOP/s in the same runs.
 //
 // HEAD_DIM is a specialization constant and the loops over it are unrolled:
 // lavapipe ends a loop silently after 65535 iterations of an invocation, so
 // the only long loop left is the one over the keys (the host refuses
 // sequences longer than that).
 #extension GL_EXT_control_flow_attributes : require
-#ifdef ATTENTION_SUBGROUP_BROADCAST
-#extension GL_KHR_shader_subgroup_ballot : require
-// Every subgroup has at least this many invocations (the variant requires it).
-#define BROADCAST_WIDTH 8
-#endif
-
 layout(local_size_x_id = 0, local_size_x = 64) in;
 layout(constant_id = 1) const uint HEAD_DIM = 64;
 
@@ -39,7 +37,11 @@ const uint CHUNK_DIM = HEAD_DIM < CHUNK ? HEAD_DIM : CHUNK;
 // Queries per invocation; two workgroup-widths cover a 120-frame sequence.
 #define QUERIES 2
 
+#ifdef ATTENTION_QUADS
+layout(rgba32f, binding = 0) uniform readonly imageBuffer qkv_quads;
+#else
 layout(std430, binding = 0) readonly buffer Qkv { float qkv[]; };
+#endif
 layout(std430, binding = 1) readonly buffer Offsets { uint offsets[]; };
 layout(std430, binding = 2) writeonly buffer Out { float outp[]; };
 
@@ -51,31 +53,25 @@ layout(push_constant) uniform Params {
   float scale;  // 1 / sqrt(HEAD_DIM)
 } p;
 
-// Runs BODY for d = 0 .. COUNT-1 with ELEMENT = qkv[ROW + min(d, LAST)],
-// where ROW is the same in every invocation of the subgroup. Elements past
-// LAST (the last chunk of a head whose width is not a multiple of CHUNK)
-// read a valid address and the callers ignore them.
-#ifdef ATTENTION_SUBGROUP_BROADCAST
-// subgroupBroadcast takes a constant lane, so its eight are written out.
-#define BROADCAST_STEP(LANE, COUNT, d, ELEMENT, BODY)       \
-  if (block + LANE < COUNT) {                               \
-    const uint d = block + LANE;                            \
-    const float ELEMENT = subgroupBroadcast(mine, LANE);    \
-    BODY;                                                   \
-  }
-#define FOR_ROW_ELEMENTS(ROW, COUNT, LAST, d, ELEMENT, BODY)                                        \
-  [[unroll]] for (uint block = 0; block < COUNT; block += BROADCAST_WIDTH) {                        \
-    const float mine = qkv[(ROW) + min(block + gl_SubgroupInvocationID % BROADCAST_WIDTH, (LAST))]; \
-    BROADCAST_STEP(0, COUNT, d, ELEMENT, BODY) BROADCAST_STEP(1, COUNT, d, ELEMENT, BODY)           \
-    BROADCAST_STEP(2, COUNT, d, ELEMENT, BODY) BROADCAST_STEP(3, COUNT, d, ELEMENT, BODY)           \
-    BROADCAST_STEP(4, COUNT, d, ELEMENT, BODY) BROADCAST_STEP(5, COUNT, d, ELEMENT, BODY)           \
-    BROADCAST_STEP(6, COUNT, d, ELEMENT, BODY) BROADCAST_STEP(7, COUNT, d, ELEMENT, BODY)           \
+// Runs BODY for d = 0 .. COUNT-1 with ELEMENT = qkv[ROW + min(d, LAST)].
+// Elements past LAST (the last chunk of a head whose width is not a
+// multiple of CHUNK) read a valid address and the callers ignore them.
+#ifdef ATTENTION_QUADS
+// ROW, COUNT and LAST + 1 are multiples of 4 here (the host's condition).
+#define FOR_ROW_ELEMENTS(ROW, COUNT, LAST, d, ELEMENT, BODY)                       \
+  [[unroll]] for (uint d4 = 0; d4 < COUNT; d4 += 4) {                              \
+    const vec4 quad = imageLoad(qkv_quads, int(((ROW) + min(d4, (LAST) - 3)) / 4)); \
+    [[unroll]] for (uint part = 0; part < 4; ++part) {                             \
+      const uint d = d4 + part;                                                    \
+      const float ELEMENT = quad[part];                                            \
+      BODY;                                                                        \
+    }                                                                              \
   }
 #else
 #define FOR_ROW_ELEMENTS(ROW, COUNT, LAST, d, ELEMENT, BODY) \
-  [[unroll]] for (uint d = 0; d < COUNT; ++d) {        \
-    const float ELEMENT = qkv[(ROW) + min(d, (LAST))]; \
-    BODY;                                              \
+  [[unroll]] for (uint d = 0; d < COUNT; ++d) {              \
+    const float ELEMENT = qkv[(ROW) + min(d, (LAST))];       \
+    BODY;                                                    \
   }
 #endif
 
@@ -100,7 +96,7 @@ void main() {
     float q[QUERIES][HEAD_DIM];
     [[unroll]] for (uint r = 0; r < QUERIES; ++r) {
       m[r] = min(q0 + gl_LocalInvocationID.x + r * gl_WorkGroupSize.x, end - 1);
-      [[unroll]] for (uint d = 0; d < HEAD_DIM; ++d) q[r][d] = qkv[m[r] * stride + qcol + d] * p.scale;
+      FOR_ROW_ELEMENTS(m[r] * stride + qcol, HEAD_DIM, HEAD_DIM - 1, d, e, q[r][d] = e * p.scale)
     }
 
     // The first key starts the running maxima: no infinity is ever needed.

@@ -28,15 +28,11 @@ LinearOp::LinearOp(vk::Context& context, Loads loads)
       scalar_("decode_linear_scalar", {{"decode_linear_scalar", shaders::decode::linear_scalar(), {}}},
               context.info(), sizeof(Params)) {}
 
-bool LinearOp::texel_view_fits(const vk::TensorView& view) const {
-  const vk::DeviceInfo& info = context_.info();
-  return view.offset % info.min_texel_buffer_offset_alignment == 0 && view.bytes() / 16 <= info.max_texel_buffer_elements;
-}
-
 const vk::Kernel& LinearOp::kernel_for(const vk::TensorView& x, const vk::TensorView& w) const {
   const bool vec4 = x.shape.size() == 2 && x.shape[1] % 4 == 0 && x.offset % 16 == 0 && w.offset % 16 == 0;
   if (!vec4) return scalar_;
-  return loads_ == Loads::best && texel_view_fits(x) && texel_view_fits(w) ? texel_ : vec4_;
+  const vk::DeviceInfo& device = context_.info();
+  return loads_ == Loads::best && fits_quad_texels(x, device) && fits_quad_texels(w, device) ? texel_ : vec4_;
 }
 
 void LinearOp::record(vk::CommandSequence& seq, const vk::TensorView& x, const vk::TensorView& w,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "engine/decode/decode_ops.h"
+#include "host/decode/ops/op_support.h"
 #include "host/vulkan/context.h"
 #include "host/vulkan/kernel.h"
 #include "host/vulkan/tensor_view.h"
@@ -12,11 +13,6 @@ namespace kpe::decode {
 
 class LinearOp {
  public:
-  // How the kernel reads x and w: `best` as texels where the views allow it
-  // (the fast form on lavapipe), `storage_buffers` always as storage
-  // buffers (tests force it to check that variant on a device that has both).
-  enum class Loads { best, storage_buffers };
-
   explicit LinearOp(vk::Context& context, Loads loads = Loads::best);
 
   // x [rows, in], w [out, in], bias [out] or null, residual [rows, out] or
@@ -28,14 +24,12 @@ class LinearOp {
               const vk::TensorView& y);
 
   // The kernel record() runs for these views. Where k is a multiple of 4
-  // and x and w start 16-byte aligned: texel, when the loads allow it and x
-  // and w fit the device's texel-buffer limits (offset alignment, texel
-  // count), else vec4. Else scalar.
+  // and x and w start 16-byte aligned: texel, when `loads` allow it and x
+  // and w fit the device's texel-buffer limits (fits_quad_texels), else
+  // vec4. Else scalar.
   const vk::Kernel& kernel_for(const vk::TensorView& x, const vk::TensorView& w) const;
 
  private:
-  bool texel_view_fits(const vk::TensorView& view) const;
-
   vk::Context& context_;
   Loads loads_;
   vk::Kernel texel_, vec4_, scalar_;

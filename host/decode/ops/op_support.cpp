@@ -7,6 +7,11 @@
 
 namespace kpe::decode {
 
+bool fits_quad_texels(const vk::TensorView& view, const vk::DeviceInfo& device) {
+  return view.offset % device.min_texel_buffer_offset_alignment == 0 && view.bytes() % 16 == 0 &&
+         view.bytes() / 16 <= device.max_texel_buffer_elements;
+}
+
 void check_view(const char* op, const char* role, const vk::TensorView& view, std::initializer_list<int64_t> shape,
                 vk::ElementType type) {
   const vk::TensorView expected{nullptr, 0, std::vector<int64_t>(shape), type};

@@ -16,6 +16,18 @@ struct DeviceInfo;
 
 namespace kpe::decode {
 
+// How an op's kernel reads its large inputs: `best` as storage texel
+// buffers where the views allow it (the fast form on lavapipe, which loads
+// a storage buffer one lane at a time at any address its compiler cannot
+// prove uniform), `storage_buffers` always as storage buffers (tests force
+// it to check that kernel on a device that runs both).
+enum class Loads { best, storage_buffers };
+
+// Whether `view` can be bound as an rgba32f storage texel buffer on `device`:
+// its offset aligned to minTexelBufferOffsetAlignment, its size whole
+// texels within maxTexelBufferElements.
+bool fits_quad_texels(const vk::TensorView& view, const vk::DeviceInfo& device);
+
 // Workgroup size of every decoder kernel (spec constant 0).
 inline constexpr uint32_t kOpLocalSize = 64;
 

@@ -19,23 +19,25 @@ struct Params {
 };
 // Output dimensions one invocation accumulates (CHUNK in self_attention.comp).
 constexpr int64_t kChunk = 64;
-// Elements one subgroup broadcast step shares (BROADCAST_WIDTH there).
-constexpr uint32_t kBroadcastWidth = 8;
-
-vk::Kernel attention_kernel(SelfAttentionOp::ElementLoads loads, const vk::DeviceInfo& device) {
-  std::vector<vk::KernelVariant> variants;
-  if (loads == SelfAttentionOp::ElementLoads::best)
-    variants.push_back({"decode_self_attention_broadcast", shaders::decode::self_attention_broadcast(),
-                        {.subgroup_operations = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT,
-                         .min_subgroup_size = kBroadcastWidth}});
-  variants.push_back({"decode_self_attention_plain", shaders::decode::self_attention_plain(), {}});
-  return vk::Kernel("decode_self_attention", std::move(variants), device, sizeof(Params));
-}
 
 }  // namespace
 
-SelfAttentionOp::SelfAttentionOp(vk::Context& context, ElementLoads loads)
-    : context_(context), kernel_(attention_kernel(loads, context.info())) {}
+SelfAttentionOp::SelfAttentionOp(vk::Context& context, Loads loads)
+    : context_(context),
+      loads_(loads),
+      quads_("decode_self_attention_quads",
+             {{"decode_self_attention_quads", shaders::decode::self_attention_quads(), {}}}, context.info(),
+             sizeof(Params)),
+      plain_("decode_self_attention_plain",
+             {{"decode_self_attention_plain", shaders::decode::self_attention_plain(), {}}}, context.info(),
+             sizeof(Params)) {}
+
+const vk::Kernel& SelfAttentionOp::kernel_for(const vk::TensorView& qkv, int heads) const {
+  const int64_t width = qkv.shape.size() == 2 ? qkv.shape[1] / 3 : 0;
+  const bool quads = loads_ == Loads::best && heads > 0 && width % 4 == 0 && (width / heads) % 4 == 0 &&
+                     fits_quad_texels(qkv, context_.info());
+  return quads ? quads_ : plain_;
+}
 
 void SelfAttentionOp::record(vk::CommandSequence& seq, const vk::TensorView& qkv, const vk::TensorView& offsets,
                              std::span<const int64_t> host_offsets, int heads, const vk::TensorView& out) {
@@ -62,7 +64,7 @@ void SelfAttentionOp::record(vk::CommandSequence& seq, const vk::TensorView& qkv
   if (rows == 0) return;
   const int64_t head_dim = width / heads, chunks = (head_dim + kChunk - 1) / kChunk;
   // One pipeline per head width: HEAD_DIM's loops are unrolled.
-  seq.bind_pipeline(context_.pipeline(kernel_.pipeline_desc({{0, kOpLocalSize}, {1, static_cast<uint32_t>(head_dim)}})));
+  seq.bind_pipeline(context_.pipeline(kernel_for(qkv, heads).pipeline_desc({{0, kOpLocalSize}, {1, static_cast<uint32_t>(head_dim)}})));
   seq.bind_buffers({qkv.binding(), offsets.binding(), out.binding()});
   seq.push_constants(Params{static_cast<uint32_t>(rows), static_cast<uint32_t>(width), static_cast<uint32_t>(heads),
                             static_cast<uint32_t>(sequences), 1.0f / std::sqrt(static_cast<float>(head_dim))});

@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "host/decode/ops/op_support.h"
 #include "host/vulkan/context.h"
 #include "host/vulkan/kernel.h"
 #include "host/vulkan/tensor_view.h"
@@ -15,16 +16,13 @@ namespace kpe::decode {
 
 class SelfAttentionOp {
  public:
-  // How key and value elements reach a subgroup's invocations: `best` takes
-  // subgroup broadcasts where the device has them (subgroups of 8 or more),
-  // `per_invocation` loads them in every invocation (any device; tests
-  // force it to check that variant on a device that has both).
-  enum class ElementLoads { best, per_invocation };
+  explicit SelfAttentionOp(vk::Context& context, Loads loads = Loads::best);
 
-  explicit SelfAttentionOp(vk::Context& context, ElementLoads loads = ElementLoads::best);
-
-  // The chosen variant's name, e.g. "decode_self_attention_broadcast".
-  const std::string& variant() const { return kernel_.variant().name; }
+  // The kernel record() runs for qkv [rows, 3 * width] in `heads` heads:
+  // quads where `loads` allow it, the head width and the model width are
+  // multiples of 4 and qkv fits the device's texel-buffer limits
+  // (fits_quad_texels); else plain.
+  const vk::Kernel& kernel_for(const vk::TensorView& qkv, int heads) const;
 
   // qkv float32 [rows, 3 * width], offsets uint32 [sequences + 1] on the
   // device holding `host_offsets` (the packed offsets, checked here: 0,
@@ -37,7 +35,8 @@ class SelfAttentionOp {
 
  private:
   vk::Context& context_;
-  vk::Kernel kernel_;
+  Loads loads_;
+  vk::Kernel quads_, plain_;
 };
 
 }  // namespace kpe::decode

@@ -77,7 +77,7 @@ class DecodeOps : public vk::testing::VulkanTest {
 
 TEST_F(DecodeOps, LinearMatchesCpuOverOddShapes) {
   vk::Context& ctx = context();
-  using Loads = kpe::decode::LinearOp::Loads;
+  using kpe::decode::Loads;
   // Rows not a multiple of the 16-row tile; widths not a multiple of 4 (the
   // scalar kernel) beside multiples (the texel kernel, or vec4 when storage
   // buffers are forced); 263 outputs.
@@ -166,12 +166,11 @@ TEST_F(DecodeOps, LayerNormMatchesCpuOverOddShapes) {
       }
 }
 
-// Self-attention of `lengths` on Vulkan against the CPU form.
-using ElementLoads = kpe::decode::SelfAttentionOp::ElementLoads;
-
+// Self-attention of `lengths` on Vulkan against the CPU form, through the
+// quads kernel where the widths are multiples of 4 and `loads` allow it.
 void expect_attention_matches(vk::Context& ctx, kpe::ThreadPool& pool, const std::vector<int64_t>& lengths,
                               int64_t width, int heads, float magnitude, const std::string& what,
-                              ElementLoads loads = ElementLoads::best) {
+                              kpe::decode::Loads loads = kpe::decode::Loads::best) {
   kpe::decode::SelfAttentionOp op(ctx, loads);
   const auto offsets = kpe_test::packed_offsets(lengths);
   const int64_t rows = offsets.back();
@@ -180,6 +179,10 @@ void expect_attention_matches(vk::Context& ctx, kpe::ThreadPool& pool, const std
   kpe::decode::self_attention(qkv.data(), offsets, width, heads, expected.data(), pool);
   const DeviceTensor dqkv = to_device(ctx, qkv, {rows, 3 * width}), doff = offsets_to_device(ctx, offsets),
                      dout = zeros(ctx, {rows, width});
+  const bool quads = loads == kpe::decode::Loads::best && width % 4 == 0 && (width / heads) % 4 == 0;
+  EXPECT_EQ(op.kernel_for(dqkv.view, heads).name(),
+            quads ? "decode_self_attention_quads" : "decode_self_attention_plain")
+      << what;
   run(ctx, [&](vk::CommandSequence& seq) { op.record(seq, dqkv.view, doff.view, offsets, heads, dout.view); });
   const auto actual = from_device(ctx, dout);
   for (float v : actual) ASSERT_TRUE(std::isfinite(v)) << what;
@@ -194,25 +197,19 @@ TEST_F(DecodeOps, SelfAttentionMatchesCpuOverMixedLengthsAndHeads) {
                                  "attention width " + std::to_string(width) + " heads " + std::to_string(heads));
 }
 
-// The variant that loads elements in every invocation, which devices with
-// small subgroups run, over odd widths and mixed and empty sequences.
-TEST_F(DecodeOps, SelfAttentionWithPerInvocationLoadsMatchesCpu) {
-  const vk::DeviceInfo& info = context().info();
-  const bool broadcasts = info.subgroup_size >= 8 && (info.subgroup_operations & VK_SUBGROUP_FEATURE_BALLOT_BIT);
-  EXPECT_EQ(kpe::decode::SelfAttentionOp(context()).variant(),
-            broadcasts ? "decode_self_attention_broadcast" : "decode_self_attention_plain");
-  EXPECT_EQ(kpe::decode::SelfAttentionOp(context(), ElementLoads::per_invocation).variant(),
-            "decode_self_attention_plain");
+// The storage-buffer kernel, which odd head widths and views beyond the
+// texel limits take, over widths and mixed and empty sequences.
+TEST_F(DecodeOps, SelfAttentionFromStorageBuffersMatchesCpu) {
   // Width 96 in one head: two chunks, the second half full.
   for (int64_t width : {48, 96})
     for (int heads : {1, 4})
       if (width % heads == 0)
         expect_attention_matches(context(), pool_, kpe_test::mixed_lengths(), width, heads, 1.5f,
-                                 "per-invocation attention width " + std::to_string(width) + " heads " +
+                                 "storage-buffer attention width " + std::to_string(width) + " heads " +
                                      std::to_string(heads),
-                                 ElementLoads::per_invocation);
-  expect_attention_matches(context(), pool_, {3, 0, 5, 0, 1}, 32, 2, 1.5f, "per-invocation empty sequences",
-                           ElementLoads::per_invocation);
+                                 kpe::decode::Loads::storage_buffers);
+  expect_attention_matches(context(), pool_, {3, 0, 5, 0, 1}, 32, 2, 1.5f, "storage-buffer empty sequences",
+                           kpe::decode::Loads::storage_buffers);
 }
 
 TEST_F(DecodeOps, SelfAttentionEdgeCases) {
@@ -221,6 +218,8 @@ TEST_F(DecodeOps, SelfAttentionEdgeCases) {
   expect_attention_matches(context(), pool_, {3, 0, 5, 0}, 32, 2, 1.5f, "empty sequences");
   expect_attention_matches(context(), pool_, {417}, 64, 4, 1.5f, "one sequence of 417 frames");
   expect_attention_matches(context(), pool_, {2, 333, 1}, 256, 1, 1.5f, "head_dim 256 over 4 chunks");
+  expect_attention_matches(context(), pool_, {2, 33, 1}, 96, 1, 1.5f, "head_dim 96: a half-full second chunk");
+  expect_attention_matches(context(), pool_, {5, 9}, 36, 9, 1.5f, "head_dim 4");
   // 1000 keys of head_dim 64: 128,000 inner iterations were the loops not unrolled.
   expect_attention_matches(context(), pool_, {1000}, 64, 1, 1.5f, "one sequence of 1000 frames");
 }
