@@ -15,8 +15,16 @@ kpe_add_spirv_library(kpe_decode_attention_shaders NAMESPACE decode
                       VARIANTS "quads ATTENTION_QUADS" "plain"
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
-kpe_add_spirv_library(kpe_decode_shaders NAMESPACE decode
-                      SOURCES layer_norm.comp add_sequence_rows.comp
+# layer_norm comes as quads (x, gamma and beta read as rgba32f texels;
+# width a multiple of 4) and plain.
+kpe_add_spirv_library(kpe_decode_layer_norm_shaders NAMESPACE decode
+                      SOURCES layer_norm.comp
+                      VARIANTS "quads LAYER_NORM_QUADS" "plain"
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
-target_link_libraries(kpe_decode_shaders PUBLIC kpe_decode_linear_shaders kpe_decode_attention_shaders)
+kpe_add_spirv_library(kpe_decode_shaders NAMESPACE decode
+                      SOURCES add_sequence_rows.comp
+                      INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                      DEPENDS ${decode_includes})
+target_link_libraries(kpe_decode_shaders PUBLIC kpe_decode_linear_shaders kpe_decode_attention_shaders
+                                                 kpe_decode_layer_norm_shaders)

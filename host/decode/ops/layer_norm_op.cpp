@@ -4,7 +4,7 @@
 
 #include "engine/base/error.h"
 #include "host/decode/ops/op_support.h"
-#include "kpe_decode_shaders.h"
+#include "kpe_decode_layer_norm_shaders.h"
 
 namespace kpe::decode {
 namespace {
@@ -16,10 +16,21 @@ struct Params {
 
 }  // namespace
 
-LayerNormOp::LayerNormOp(vk::Context& context)
+LayerNormOp::LayerNormOp(vk::Context& context, Loads loads)
     : context_(context),
-      kernel_("decode_layer_norm", {{"decode_layer_norm", shaders::decode::layer_norm(), {}}}, context.info(),
-              sizeof(Params)) {}
+      loads_(loads),
+      quads_("decode_layer_norm_quads", {{"decode_layer_norm_quads", shaders::decode::layer_norm_quads(), {}}},
+             context.info(), sizeof(Params)),
+      plain_("decode_layer_norm_plain", {{"decode_layer_norm_plain", shaders::decode::layer_norm_plain(), {}}},
+             context.info(), sizeof(Params)) {}
+
+const vk::Kernel& LayerNormOp::kernel_for(const vk::TensorView& x, const vk::TensorView& gamma,
+                                          const vk::TensorView& beta) const {
+  const vk::DeviceInfo& device = context_.info();
+  const bool quads = loads_ == Loads::best && x.shape.size() == 2 && x.shape[1] % 4 == 0 &&
+                     fits_quad_texels(x, device) && fits_quad_texels(gamma, device) && fits_quad_texels(beta, device);
+  return quads ? quads_ : plain_;
+}
 
 void LayerNormOp::record(vk::CommandSequence& seq, const vk::TensorView& x, const vk::TensorView& gamma,
                          const vk::TensorView& beta, float eps, const vk::TensorView& y) {
@@ -31,7 +42,7 @@ void LayerNormOp::record(vk::CommandSequence& seq, const vk::TensorView& x, cons
   check_view("layer_norm", "y", y, {rows, width});
   check_loop_iterations("layer_norm", "width " + std::to_string(width), 3 * width);  // three passes over a row
   if (rows == 0) return;
-  seq.bind_pipeline(context_.pipeline(kernel_.pipeline_desc({{0, kOpLocalSize}})));
+  seq.bind_pipeline(context_.pipeline(kernel_for(x, gamma, beta).pipeline_desc({{0, kOpLocalSize}})));
   seq.bind_buffers({x.binding(), gamma.binding(), beta.binding(), y.binding()});
   seq.push_constants(Params{static_cast<uint32_t>(rows), static_cast<uint32_t>(width), eps});
   dispatch_items(seq, context_.info(), "layer_norm", static_cast<uint64_t>(rows));

@@ -146,24 +146,31 @@ TEST_F(DecodeOps, LinearRefusesAnInputWidthBeyondAKernelLoop) {
 
 TEST_F(DecodeOps, LayerNormMatchesCpuOverOddShapes) {
   vk::Context& ctx = context();
-  kpe::decode::LayerNormOp op(ctx);
-  for (int64_t rows : {1, 7, 121, 1000})
-    for (int64_t width : {32, 48, 256, 263})
-      for (float center : {0.0f, 100.0f}) {
-        const uint32_t seed = static_cast<uint32_t>(rows * 13 + width);
-        const auto x = uniform(rows * width, center - 1, center + 1, seed);
-        const auto gamma = uniform(width, 0.5f, 1.5f, seed + 1), beta = uniform(width, -0.5f, 0.5f, seed + 2);
-        std::vector<float> expected(x.size());
-        kpe::decode::layer_norm(x.data(), rows, width, gamma.data(), beta.data(), 1e-5f, expected.data(), pool_);
-        const DeviceTensor dx = to_device(ctx, x, {rows, width}), dg = to_device(ctx, gamma, {width}),
-                           db = to_device(ctx, beta, {width});
-        // In place, as a post-norm layer normalises its residual stream.
-        run(ctx, [&](vk::CommandSequence& seq) { op.record(seq, dx.view, dg.view, db.view, 1e-5f, dx.view); });
-        // Around a mean of 100 float sums leave ~1e-5 of the centred values.
-        expect_close<float, float>(from_device(ctx, dx), expected, center == 0 ? kTol : 4e-5,
-                                   "layer_norm " + std::to_string(rows) + "x" + std::to_string(width) + " around " +
-                                       std::to_string(center));
-      }
+  using kpe::decode::Loads;
+  // Widths that are multiples of 4 take the quads kernel unless storage
+  // buffers are forced; 263 takes plain.
+  for (Loads loads : {Loads::best, Loads::storage_buffers}) {
+    kpe::decode::LayerNormOp op(ctx, loads);
+    for (int64_t rows : {1, 7, 121, 1000})
+      for (int64_t width : {32, 48, 256, 263})
+        for (float center : {0.0f, 100.0f}) {
+          const uint32_t seed = static_cast<uint32_t>(rows * 13 + width);
+          const auto x = uniform(rows * width, center - 1, center + 1, seed);
+          const auto gamma = uniform(width, 0.5f, 1.5f, seed + 1), beta = uniform(width, -0.5f, 0.5f, seed + 2);
+          std::vector<float> expected(x.size());
+          kpe::decode::layer_norm(x.data(), rows, width, gamma.data(), beta.data(), 1e-5f, expected.data(), pool_);
+          const DeviceTensor dx = to_device(ctx, x, {rows, width}), dg = to_device(ctx, gamma, {width}),
+                             db = to_device(ctx, beta, {width});
+          const std::string kernel = op.kernel_for(dx.view, dg.view, db.view).name();
+          EXPECT_EQ(kernel, loads == Loads::best && width % 4 == 0 ? "decode_layer_norm_quads" : "decode_layer_norm_plain");
+          // In place, as a post-norm layer normalises its residual stream.
+          run(ctx, [&](vk::CommandSequence& seq) { op.record(seq, dx.view, dg.view, db.view, 1e-5f, dx.view); });
+          // Around a mean of 100 float sums leave ~1e-5 of the centred values.
+          expect_close<float, float>(from_device(ctx, dx), expected, center == 0 ? kTol : 4e-5,
+                                     "layer_norm " + std::to_string(rows) + "x" + std::to_string(width) + " around " +
+                                         std::to_string(center) + " " + kernel);
+        }
+  }
 }
 
 // Self-attention of `lengths` on Vulkan against the CPU form, through the
