@@ -32,21 +32,43 @@ std::string num(double v) {
   return buf;
 }
 
-bool shown(const KpSequence& seq, int column, std::span<const uint8_t> available, int min_run) {
+bool shown(const KpTimeline& timeline, int column, std::span<const uint8_t> available, int min_run) {
   if (!available.empty() && !available[column]) return false;
   if (min_run <= 0) return true;
-  return !phrase_runs(seq, column, 1, min_run).empty() || !phrase_runs(seq, column, -1, min_run).empty();
+  const std::vector<ValueRun>& runs = timeline.columns[column];
+  return std::any_of(runs.begin(), runs.end(), [&](const ValueRun& r) { return r.frames.length() >= min_run; });
 }
 
 }  // namespace
 
-std::string kp_timeline_svg(const KpSequence& seq, const Catalog& catalog, std::span<const uint8_t> available,
+void KpTimelineBuilder::add(const KpSequence& piece, int64_t first_frame) {
+  for (int64_t i = 0; i < piece.frames; ++i)
+    for (int c = 0; c < kNumPhrases; ++c)
+      if (const auto run = runs_[c].feed(first_frame + i, piece.at(i, c)); run && run->value != 0)
+        timeline_.columns[c].push_back(*run);
+}
+
+KpTimeline KpTimelineBuilder::finish(int64_t frames) {
+  for (int c = 0; c < kNumPhrases; ++c)
+    if (const auto run = runs_[c].finish(frames); run && run->value != 0) timeline_.columns[c].push_back(*run);
+  timeline_.frames = frames;
+  return std::move(timeline_);
+}
+
+KpTimeline kp_timeline(const KpSequence& seq) {
+  KpTimelineBuilder builder;
+  builder.add(seq, 0);
+  return builder.finish(seq.frames);
+}
+
+std::string kp_timeline_svg(const KpTimeline& timeline, const Catalog& catalog, std::span<const uint8_t> available,
                             const TimelineOptions& options) {
-  const double cell = std::clamp(1200.0 / std::max<int64_t>(seq.frames, 1), 1.0, 8.0);
-  const double plot_width = cell * static_cast<double>(seq.frames);
+  const int64_t frames = timeline.frames;
+  const double cell = std::clamp(1200.0 / std::max<int64_t>(frames, 1), 1.0, 8.0);
+  const double plot_width = cell * static_cast<double>(frames);
   std::vector<std::vector<int>> groups(kNumPhraseTypes);
   for (int c = 0; c < catalog.size(); ++c)
-    if (shown(seq, c, available, options.min_run)) groups[static_cast<int>(catalog[c].type)].push_back(c);
+    if (shown(timeline, c, available, options.min_run)) groups[static_cast<int>(catalog[c].type)].push_back(c);
 
   std::string body;
   double y = kTop;
@@ -64,16 +86,12 @@ std::string kp_timeline_svg(const KpSequence& seq, const Catalog& catalog, std::
               "\" text-anchor=\"end\" font-size=\"9\">" + xml_escape(p.text(1)) + "</text>";
       body += "<rect x=\"" + num(kLabelWidth) + "\" y=\"" + num(y) + "\" width=\"" + num(plot_width) + "\" height=\"" +
               num(kRowHeight - 1) + "\" fill=\"#f4f4f4\"/>";
-      for (int64_t f = 0; f < seq.frames;) {
-        const int8_t v = seq.at(f, c);
-        int64_t end = f + 1;
-        while (end < seq.frames && seq.at(end, c) == v) ++end;
-        if (v != 0)
-          body += "<rect class=\"" + std::string(v > 0 ? "pos" : "neg") + "\" x=\"" +
-                  num(kLabelWidth + cell * static_cast<double>(f)) + "\" y=\"" + num(y) + "\" width=\"" +
-                  num(cell * static_cast<double>(end - f)) + "\" height=\"" + num(kRowHeight - 1) + "\" fill=\"" +
-                  (v > 0 ? kPositive : kNegative) + "\"/>";
-        f = end;
+      for (const ValueRun& r : timeline.columns[c]) {
+        const bool positive = r.value > 0;
+        body += "<rect class=\"" + std::string(positive ? "pos" : "neg") + "\" x=\"" +
+                num(kLabelWidth + cell * static_cast<double>(r.frames.first)) + "\" y=\"" + num(y) + "\" width=\"" +
+                num(cell * static_cast<double>(r.frames.length())) + "\" height=\"" + num(kRowHeight - 1) +
+                "\" fill=\"" + (positive ? kPositive : kNegative) + "\"/>";
       }
       body += "</g>\n";
       y += kRowHeight;
@@ -82,7 +100,7 @@ std::string kp_timeline_svg(const KpSequence& seq, const Catalog& catalog, std::
   }
 
   // Time axis under the rows: a tick each second (each 5 s past 20 s).
-  const double seconds = static_cast<double>(seq.frames) / options.fps;
+  const double seconds = static_cast<double>(frames) / options.fps;
   const int step = seconds > 20 ? 5 : 1;
   std::string axis = "<g class=\"axis\" font-size=\"10\">\n<line x1=\"" + num(kLabelWidth) + "\" y1=\"" + num(y + 4) +
                      "\" x2=\"" + num(kLabelWidth + plot_width) + "\" y2=\"" + num(y + 4) + "\" stroke=\"#333\"/>\n";
@@ -100,7 +118,7 @@ std::string kp_timeline_svg(const KpSequence& seq, const Catalog& catalog, std::
                     "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += "<text x=\"" + num(kMargin) + "\" y=\"20\" font-size=\"14\" font-weight=\"bold\">" + xml_escape(options.title) +
          "</text>\n";
-  svg += "<text x=\"" + num(kMargin) + "\" y=\"38\" font-size=\"10\">" + std::to_string(seq.frames) + " frames, " +
+  svg += "<text x=\"" + num(kMargin) + "\" y=\"38\" font-size=\"10\">" + std::to_string(frames) + " frames, " +
          num(seconds) + " s. <tspan fill=\"" + kPositive + "\">&#9632; +1</tspan>  <tspan fill=\"" + kNegative +
          "\">&#9632; -1</tspan>  blank: 0. Rows labelled with their +1 text.</text>\n";
   return svg + body + axis + "</svg>\n";

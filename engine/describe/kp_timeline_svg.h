@@ -5,10 +5,37 @@
 
 #include <span>
 #include <string>
+#include <vector>
 
 #include "engine/kpg/phrase_runs.h"
 
 namespace kpe {
+
+// The classes of a sequence as the picture draws them: each column's runs
+// of +1 and -1 of any length, in time order (0 is blank). As many as the
+// picture has cells: the output's size, not the input's.
+struct KpTimeline {
+  int64_t frames = 0;
+  std::vector<std::vector<ValueRun>> columns = std::vector<std::vector<ValueRun>>(kNumPhrases);
+};
+
+// The KpTimeline of a sequence that comes in pieces, in order (a long one is
+// read and extracted in batches): the run open in each column goes on in
+// the next piece.
+class KpTimelineBuilder {
+ public:
+  // The frames of the sequence from `first_frame` on.
+  void add(const KpSequence& piece, int64_t first_frame);
+  // After the last piece, of a sequence of `frames` frames.
+  KpTimeline finish(int64_t frames);
+
+ private:
+  std::vector<RunTracker> runs_ = std::vector<RunTracker>(kNumPhrases);
+  KpTimeline timeline_;
+};
+
+// The KpTimeline of a whole sequence.
+KpTimeline kp_timeline(const KpSequence& seq);
 
 struct TimelineOptions {
   std::string title;
@@ -21,7 +48,7 @@ struct TimelineOptions {
 // A standalone SVG document. Each phrase row is a <g class="phrase"
 // data-phrase="ID"> inside a <g class="type" data-type="pp">; its cells are
 // <rect class="pos"> / <rect class="neg"> spanning runs of equal classes.
-std::string kp_timeline_svg(const KpSequence& seq, const Catalog& catalog, std::span<const uint8_t> available,
+std::string kp_timeline_svg(const KpTimeline& timeline, const Catalog& catalog, std::span<const uint8_t> available,
                             const TimelineOptions& options);
 
 }  // namespace kpe

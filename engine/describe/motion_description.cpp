@@ -7,13 +7,6 @@
 namespace kpe {
 namespace {
 
-double mean_magnitude(const float* indicators, int column, const FrameRange& r) {
-  if (!indicators) return 0.0;
-  double sum = 0.0;
-  for (int64_t f = r.first; f <= r.last; ++f) sum += std::fabs(indicators[f * kNumPhrases + column]);
-  return sum / static_cast<double>(r.length());
-}
-
 // A run followed without a gap by a run of the opposite sign of the same
 // phrase reads as one sign change; each run takes part in at most one.
 bool dynamic(PhraseType t) { return t != PhraseType::prpp && t != PhraseType::lop; }
@@ -48,17 +41,40 @@ std::string seconds(int64_t frame, double fps) {
 
 }  // namespace
 
-MotionDescription describe_motion(const KpSequence& seq, const Catalog& catalog, std::span<const uint8_t> available,
-                                  const float* indicators, int min_run, double fps) {
+PhraseRunCollector::PhraseRunCollector(const Catalog& catalog, std::span<const uint8_t> available, int min_run)
+    : catalog_(&catalog), min_run_(min_run) {
+  for (int c = 0; c < catalog.size(); ++c)
+    if (available.empty() || available[c]) columns_.push_back({c, {}});
+}
+
+// A run's magnitude is the mean |indicator| over it, summed in frame order
+// from the run's first frame, whichever pieces it spans.
+void PhraseRunCollector::ended(const Column& c, const std::optional<ValueRun>& run) {
+  if (!run || run->value == 0 || run->frames.length() < min_run_) return;
+  const double magnitude = with_indicators_ ? c.magnitude_sum / static_cast<double>(run->frames.length()) : 0.0;
+  runs_.push_back({c.column, run->value, run->frames, magnitude});
+}
+
+void PhraseRunCollector::add(const KpSequence& piece, const float* indicators, int64_t first_frame) {
+  with_indicators_ = indicators != nullptr;
+  for (int64_t i = 0; i < piece.frames; ++i)
+    for (Column& c : columns_) {
+      if (const auto run = c.runs.feed(first_frame + i, piece.at(i, c.column))) {
+        ended(c, run);
+        c.magnitude_sum = 0.0;
+      }
+      if (indicators) c.magnitude_sum += std::fabs(indicators[i * kNumPhrases + c.column]);
+    }
+}
+
+MotionDescription PhraseRunCollector::finish(int64_t frames, double fps) {
+  for (const Column& c : columns_) ended(c, c.runs.finish(frames));
+  const Catalog& catalog = *catalog_;
   MotionDescription d;
-  d.frames = seq.frames;
+  d.frames = frames;
   d.fps = fps;
-  for (int c = 0; c < catalog.size(); ++c) {
-    if (!available.empty() && !available[c]) continue;
-    for (int sign : {1, -1})
-      for (const FrameRange& r : phrase_runs(seq, c, sign, min_run))
-        d.runs.push_back({c, sign, r, mean_magnitude(indicators, c, r)});
-  }
+  d.runs = std::move(runs_);
+  // Runs of one column never start together, so this order is total.
   std::sort(d.runs.begin(), d.runs.end(), [](const PhraseRun& a, const PhraseRun& b) {
     return a.frames.first != b.frames.first ? a.frames.first < b.frames.first : a.column < b.column;
   });
@@ -77,6 +93,13 @@ MotionDescription describe_motion(const KpSequence& seq, const Catalog& catalog,
       return a.frames.length() != b.frames.length() ? a.frames.length() > b.frames.length() : a.magnitude > b.magnitude;
     });
   return d;
+}
+
+MotionDescription describe_motion(const KpSequence& seq, const Catalog& catalog, std::span<const uint8_t> available,
+                                  const float* indicators, int min_run, double fps) {
+  PhraseRunCollector collector(catalog, available, min_run);
+  collector.add(seq, indicators, 0);
+  return collector.finish(seq.frames, fps);
 }
 
 std::string description_text(const MotionDescription& d, int max_phrases) {

@@ -46,6 +46,36 @@ struct MotionDescription {
   std::vector<DescriptionSpan> spans;
 };
 
+// describe_motion of a sequence that comes in pieces, in order (a long one
+// is read and extracted in batches). It holds the run open in each available
+// column with the sum of its |indicator|, and the runs found so far: as many
+// as the description lists, which is the output's size, not the input's
+// (at most frames / min_run per column and sign).
+class PhraseRunCollector {
+ public:
+  // `available`: kNumPhrases entries or empty (all).
+  PhraseRunCollector(const Catalog& catalog, std::span<const uint8_t> available, int min_run);
+  // The frames of the sequence from `first_frame` on; `indicators`:
+  // [piece.frames, kNumPhrases] or null.
+  void add(const KpSequence& piece, const float* indicators, int64_t first_frame);
+  // After the last piece, of a sequence of `frames` frames.
+  MotionDescription finish(int64_t frames, double fps);
+
+ private:
+  struct Column {
+    int column;
+    RunTracker runs;
+    double magnitude_sum = 0.0;  // of the open run
+  };
+  void ended(const Column& c, const std::optional<ValueRun>& run);
+
+  const Catalog* catalog_;
+  int min_run_;
+  std::vector<Column> columns_;
+  std::vector<PhraseRun> runs_;
+  bool with_indicators_ = false;
+};
+
 // `available`: kNumPhrases entries or empty (all); `indicators`: [frames,
 // kNumPhrases] or null.
 MotionDescription describe_motion(const KpSequence& seq, const Catalog& catalog, std::span<const uint8_t> available,

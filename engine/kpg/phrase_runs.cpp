@@ -4,12 +4,12 @@ namespace kpe {
 
 std::vector<FrameRange> phrase_runs(const KpSequence& seq, int column, int sign, int min_run) {
   std::vector<FrameRange> runs;
-  for (int64_t f = 0; f < seq.frames;) {
-    if (seq.at(f, column) != sign) { ++f; continue; }
-    const int64_t first = f;
-    while (f < seq.frames && seq.at(f, column) == sign) ++f;
-    if (f - first >= min_run) runs.push_back({first, f - 1});
-  }
+  RunTracker tracker;
+  auto keep = [&](const std::optional<ValueRun>& r) {
+    if (r && r->value == sign && r->frames.length() >= min_run) runs.push_back(r->frames);
+  };
+  for (int64_t f = 0; f < seq.frames; ++f) keep(tracker.feed(f, seq.at(f, column)));
+  keep(tracker.finish(seq.frames));
   return runs;
 }
 

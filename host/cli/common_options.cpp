@@ -75,14 +75,18 @@ CLI::Validator output_path() {
 int exit_status() { return g_exit_status; }
 void set_exit_status(int status) { g_exit_status = status; }
 
+void add_memory_option(CLI::App* sub, int64_t& memory_mb) {
+  sub->add_option("--memory", memory_mb, "memory for batches in flight, MB (default 256)")
+      ->check(between(16, int64_t{1} << 20));
+}
+
 void add_common_options(CLI::App* sub, CommonOptions& o) {
   sub->add_option("--profile", o.profile, "phrase definitions: paper (default) or official (the released code)")
       ->check(CLI::IsMember({"paper", "official"}));
   sub->add_option("--threshold", o.threshold,
                   "class 0 below this |indicator| (default: paper 1e-4, official 1e-3)")
       ->check(non_negative());
-  sub->add_option("--memory", o.memory_mb, "memory for batches in flight, MB (default 256)")
-      ->check(between(16, int64_t{1} << 20));
+  add_memory_option(sub, o.memory_mb);
   sub->add_flag("-q,--quiet", o.quiet, "no progress bar");
 }
 

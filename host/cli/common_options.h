@@ -1,4 +1,4 @@
-// Options that extract and verify share.
+// Options that extract, verify and kpg eval share, and --memory alone.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -19,6 +19,8 @@ struct CommonOptions {
 
 // --profile, --threshold, --memory, --quiet (each command adds its own --device).
 void add_common_options(CLI::App* sub, CommonOptions& o);
+// --memory alone, for commands whose other options differ.
+void add_memory_option(CLI::App* sub, int64_t& memory_mb);
 
 // Option checks whose messages say what is accepted in plain words
 // ("--memory: must be from 16 to 1048576, not 8"); CLI11's own print the

@@ -21,6 +21,7 @@ struct DescribeOptions {
   std::string profile = "paper";
   bool json = false;
   int max_phrases = 8;
+  int64_t memory_mb = 256;
   std::string svg;
   bool force = false;
 };
@@ -36,6 +37,7 @@ void add_describe_command(CLI::App& app) {
   sub->add_option("--max-phrases", o->max_phrases, "text form: phrases per time span, most salient first (default 8; 0: all)")
       ->check(non_negative());
   sub->add_option("--min-run", o->request.min_run, "frames a phrase's sign must last to count (default 5)");
+  add_memory_option(sub, o->memory_mb);
   sub->add_option("--svg", o->svg, "write the KP timeline of the sequence as SVG (needs --name unless the file has one sequence)")
       ->check(output_path());
   // Corpus input only: how its KP is extracted (a KP file holds its own).
@@ -49,6 +51,8 @@ void add_describe_command(CLI::App& app) {
     DescribeRequest& r = o->request;
     r.device = o->device;
     r.profile = profile_from_id(o->profile);
+    r.memory_budget = o->memory_mb << 20;
+    r.timeline = !o->svg.empty();
     if (!o->svg.empty()) check_output_is_not_input(o->svg, std::array{r.input});
     const DescribeResult result = run_describe(r);
     if (!o->svg.empty()) {
@@ -57,7 +61,7 @@ void add_describe_command(CLI::App& app) {
                     " (choose one with --name)");
       const DescribedMotion& m = result.motions.front();
       write_text_output(o->svg,
-                        kp_timeline_svg(m.sequence(), Catalog::get(result.profile), result.available,
+                        kp_timeline_svg(*m.timeline, Catalog::get(result.profile), result.available,
                                         {m.name, m.description.fps, r.min_run}),
                         o->force);
     }

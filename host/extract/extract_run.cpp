@@ -41,10 +41,8 @@ constexpr int64_t kBatchesInFlight = 5;
 // first (batch_memory); sequences longer than a batch are split (plan_split_batches), so
 // this bounds the memory of any corpus.
 int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) {
-  const double source_per_kp = reader.max_fps() / kKpFps;
-  const double bytes_per_frame = source_per_kp * reader.num_joints() * 3 * sizeof(float) +
-                                 kNumJoints * 3 * sizeof(float) + kNumPhrases +
-                                 (request.indicators ? kNumPhrases * sizeof(float) : 0);
+  const double bytes_per_frame =
+      reader.read_bytes_per_kp_frame() + kNumPhrases + (request.indicators ? kNumPhrases * sizeof(float) : 0);
   const int64_t memory = batch_memory(request.memory_budget, reader.chunk_cache_bytes());
   return std::max<int64_t>(1, static_cast<int64_t>(memory / kBatchesInFlight / bytes_per_frame));
 }

@@ -40,8 +40,7 @@ VerifyReport run_verify(const VerifyRequest& request) {
   // Per KP frame: its source frames, its KP-form joints and two extractions
   // with indicators (2 x (392 + 4 x 392) bytes); the reader's chunk cache
   // comes out of the budget first (batch_memory).
-  const double bytes_per_frame = reader.max_fps() / kKpFps * reader.num_joints() * 3 * sizeof(float) +
-                                 kNumJoints * 3 * sizeof(float) + 2 * 5 * kNumPhrases;
+  const double bytes_per_frame = reader.read_bytes_per_kp_frame() + 2 * 5 * kNumPhrases;
   const int64_t memory = batch_memory(request.memory_budget, reader.chunk_cache_bytes());
   const int64_t budget = std::max<int64_t>(1, static_cast<int64_t>(memory / bytes_per_frame));
 

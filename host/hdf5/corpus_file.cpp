@@ -208,6 +208,9 @@ const Skeleton& CorpusReader::skeleton() const { return *impl_->skeleton; }
 const SourceFormat& CorpusReader::format() const { return impl_->format; }
 const std::vector<double>& CorpusReader::sequence_fps() const { return impl_->fps; }
 double CorpusReader::max_fps() const { return impl_->max_fps; }
+double CorpusReader::read_bytes_per_kp_frame() const {
+  return max_fps() / kKpFps * num_joints() * 3 * sizeof(float) + kNumJoints * 3 * sizeof(float);
+}
 int64_t CorpusReader::chunk_cache_bytes() const { return impl_->chunk_cache_bytes; }
 
 SourceFormat CorpusReader::sequence_format(int64_t n) const { return impl_->format_of(n); }

@@ -54,6 +54,9 @@ class CorpusReader {
   // The highest rate of any sequence: the most source frames per 30 fps
   // frame, for sizing the memory of a batch (format().fps without /fps).
   double max_fps() const;
+  // Bytes a batch read holds per KP frame: its source frames (at max_fps)
+  // and its KP-form joints. Callers add what they make of each frame.
+  double read_bytes_per_kp_frame() const;
   int num_joints() const;  // J
   int64_t sequences() const;
   int64_t source_frames() const;  // F

@@ -1,5 +1,6 @@
 #include "host/kpg/describe_run.h"
 
+#include <algorithm>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -8,55 +9,135 @@
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"
 #include "host/hdf5/kp_file.h"
+#include "host/pipeline/batch_plan.h"
 
 namespace kpe {
 namespace {
 
-// Sequences to describe: the one named, or all.
-std::vector<int64_t> selected(const std::string& path, const std::vector<std::string>& names, const std::string& name) {
-  std::vector<int64_t> out;
-  for (int64_t n = 0; n < static_cast<int64_t>(names.size()); ++n)
-    if (name.empty() || names[n] == name) out.push_back(n);
-  if (out.empty()) throw InputError(path + ": no sequence '" + name + "'");
-  if (!name.empty()) out.resize(1);
-  return out;
+// Sequences [first, first + count) to describe: the one named, or all.
+struct Selection {
+  int64_t first = 0, count = 0;
+};
+
+Selection selected(const std::string& path, const std::vector<std::string>& names, const std::string& name) {
+  if (name.empty() && !names.empty()) return {0, static_cast<int64_t>(names.size())};
+  const auto it = name.empty() ? names.end() : std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw InputError(path + ": no sequence '" + name + "'");
+  return {it - names.begin(), 1};
 }
+
+// The selected sequences, fed to the describers piece by piece as batches
+// of at most `frame_budget` KP frames arrive (plan_split_batches over
+// them): `read(range)` reads one and returns its own rows (halos aside) of
+// classes and, when it has them, indicators.
+class Describer {
+ public:
+  Describer(const DescribeRequest& request, const Catalog& catalog, const std::vector<uint8_t>& available,
+            double fps, int64_t motions)
+      : request_(request),
+        catalog_(catalog),
+        available_(available),
+        fps_(fps),
+        with_timeline_(request.timeline && motions == 1) {}
+
+  template <typename Read>
+  DescribeResult run(const std::vector<std::string>& names, const std::vector<int64_t>& kp_lengths, Selection s,
+                     int64_t frame_budget, Read&& read) {
+    DescribeResult result;
+    const std::span<const int64_t> lengths(kp_lengths.data() + s.first, static_cast<size_t>(s.count));
+    for (SequenceRange range : plan_split_batches(lengths, frame_budget)) {
+      const auto [kp, indicators] = read(range.first + s.first, range);
+      for (const SequencePiece& p : sequence_pieces(range, lengths)) {
+        if (p.first_frame == 0) start();
+        const KpSequence piece{kp + p.row * kNumPhrases, p.frames};
+        runs_->add(piece, indicators ? indicators + p.row * kNumPhrases : nullptr, p.first_frame);
+        if (timeline_) timeline_->add(piece, p.first_frame);
+        if (p.last) result.motions.push_back(finish(names[s.first + p.sequence], lengths[p.sequence]));
+      }
+    }
+    return result;
+  }
+
+ private:
+  void start() {
+    runs_.emplace(catalog_, available_, request_.min_run);
+    if (with_timeline_) timeline_.emplace();
+  }
+  DescribedMotion finish(const std::string& name, int64_t frames) {
+    DescribedMotion m{name, runs_->finish(frames, fps_), {}};
+    if (timeline_) m.timeline = timeline_->finish(frames);
+    return m;
+  }
+
+  const DescribeRequest& request_;
+  const Catalog& catalog_;
+  const std::vector<uint8_t>& available_;
+  double fps_;
+  bool with_timeline_;
+  std::optional<PhraseRunCollector> runs_;      // of the sequence in progress
+  std::optional<KpTimelineBuilder> timeline_;
+};
 
 DescribeResult describe_kp_file(const DescribeRequest& r) {
   const KpReader reader = KpReader::open(r.input);
-  DescribeResult result;
-  result.profile = profile_from_id(reader.header().profile);
-  result.available = reader.header().available;
-  const Catalog& catalog = Catalog::get(result.profile);
-  for (int64_t n : selected(r.input, reader.names(), r.name)) {
-    const int64_t first = reader.offsets()[n], count = reader.offsets()[n + 1] - first;
-    DescribedMotion m{reader.names()[n], reader.read_kp(first, count), {}};
-    const std::vector<float> indicators =
-        reader.header().with_indicators ? reader.read_indicators(first, count) : std::vector<float>{};
-    m.description = describe_motion(m.sequence(), catalog, result.available,
-                                     indicators.empty() ? nullptr : indicators.data(), r.min_run, reader.fps());
-    result.motions.push_back(std::move(m));
-  }
+  const Profile profile = profile_from_id(reader.header().profile);
+  const std::vector<uint8_t>& available = reader.header().available;
+  const Selection s = selected(r.input, reader.names(), r.name);
+  const std::vector<int64_t>& offsets = reader.offsets();
+  std::vector<int64_t> lengths(offsets.size() - 1);
+  for (size_t n = 0; n < lengths.size(); ++n) lengths[n] = offsets[n + 1] - offsets[n];
+  const bool with_indicators = reader.header().with_indicators;
+  const int64_t bytes_per_frame = kNumPhrases * (1 + (with_indicators ? sizeof(float) : 0));
+  std::vector<int8_t> kp;
+  std::vector<float> indicators;
+  Describer describer(r, Catalog::get(profile), available, reader.fps(), s.count);
+  DescribeResult result = describer.run(
+      reader.names(), lengths, s, std::max<int64_t>(1, r.memory_budget / bytes_per_frame),
+      [&](int64_t first, const SequenceRange& range) {
+        const int64_t row = offsets[first] + range.begin;
+        // Each batch's storage goes before the next is read.
+        kp = {};
+        kp = reader.read_kp(row, range.frames);
+        if (with_indicators) {
+          indicators = {};
+          indicators = reader.read_indicators(row, range.frames);
+        }
+        return std::pair<const int8_t*, const float*>{kp.data(), with_indicators ? indicators.data() : nullptr};
+      });
+  result.profile = profile;
+  result.available = available;
   return result;
 }
 
 DescribeResult describe_corpus(const DescribeRequest& r) {
   const CorpusReader reader = CorpusReader::open(r.input);
-  DescribeResult result;
-  result.profile = r.profile;
   const Catalog& catalog = Catalog::get(r.profile);
-  result.available = phrase_availability(reader.skeleton(), catalog);
+  const std::vector<uint8_t> available = phrase_availability(reader.skeleton(), catalog);
   ThreadPool pool(r.threads);
-  const std::unique_ptr<Extractor> extractor = make_extractor(
-      r.device, {r.profile, r.threshold.value_or(default_threshold(r.profile)), result.available}, pool);
-  for (int64_t n : selected(r.input, reader.names(), r.name)) {
-    const MotionBatch batch = reader.read(n, 1, pool);
-    DescribedMotion m{reader.names()[n], std::vector<int8_t>(batch.frames() * kNumPhrases), {}};
-    std::vector<float> indicators(m.kp.size());
-    extractor->extract(view_of(batch), {m.kp.data(), indicators.data()});
-    m.description = describe_motion(m.sequence(), catalog, result.available, indicators.data(), r.min_run, kKpFps);
-    result.motions.push_back(std::move(m));
-  }
+  const std::unique_ptr<Extractor> extractor =
+      make_extractor(r.device, {r.profile, r.threshold.value_or(default_threshold(r.profile)), available}, pool);
+  const Selection s = selected(r.input, reader.names(), r.name);
+  // Per KP frame: its source frames, KP-form joints, classes and
+  // indicators; the reader's chunk cache comes out of the budget first.
+  const double bytes_per_frame = reader.read_bytes_per_kp_frame() + kNumPhrases * (1 + sizeof(float));
+  const int64_t memory = batch_memory(r.memory_budget, reader.chunk_cache_bytes());
+  MotionBatch batch;
+  std::vector<int8_t> kp;
+  std::vector<float> indicators;
+  Describer describer(r, catalog, available, kKpFps, s.count);
+  DescribeResult result = describer.run(
+      reader.names(), reader.kp_lengths(), s, std::max<int64_t>(1, static_cast<int64_t>(memory / bytes_per_frame)),
+      [&](int64_t first, SequenceRange range) {
+        range.first = first;
+        reader.read_into(range, batch, pool);
+        kp.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);
+        indicators.resize(kp.size());
+        extractor->extract(view_of(batch), {kp.data(), indicators.data()});
+        const size_t skip = static_cast<size_t>(range.halo_before()) * kNumPhrases;
+        return std::pair<const int8_t*, const float*>{kp.data() + skip, indicators.data() + skip};
+      });
+  result.profile = r.profile;
+  result.available = available;
   return result;
 }
 
@@ -73,7 +154,6 @@ DescribeResult run_describe(const DescribeRequest& request) {
   if (kind == "corpus") return describe_corpus(request);
   throw InputError(request.input + ": neither a KP file nor a motion corpus");
 }
-
 std::string describe_json(const DescribeResult& result) {
   const Catalog& catalog = Catalog::get(result.profile);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();

@@ -2,10 +2,12 @@
 // first, with indicators for salience), as phrase-run descriptions.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/describe/kp_timeline_svg.h"
 #include "engine/describe/motion_description.h"
 #include "engine/kp/catalog.h"
 
@@ -19,13 +21,16 @@ struct DescribeRequest {
   Profile profile = Profile::paper;
   std::optional<double> threshold;
   int threads = 0;
+  // Bytes for the KP (and a corpus's motion) read at once: a sequence longer
+  // than that is read, extracted and described in pieces.
+  int64_t memory_budget = 256ll << 20;
+  bool timeline = false;  // also the KP timeline, when one sequence is described
 };
 
 struct DescribedMotion {
   std::string name;
-  std::vector<int8_t> kp;  // [frames, kNumPhrases]
   MotionDescription description;
-  KpSequence sequence() const { return {kp.data(), static_cast<int64_t>(kp.size() / kNumPhrases)}; }
+  std::optional<KpTimeline> timeline;  // with DescribeRequest::timeline
 };
 
 struct DescribeResult {
@@ -34,6 +39,8 @@ struct DescribeResult {
   std::vector<DescribedMotion> motions;
 };
 
+// Memory: the batches of --memory plus what is described (the runs, and
+// the timeline's cells), which grows with the output, not the input.
 // Errors: no sequence named `name` ("FILE: no sequence 'NAME'"), a file that
 // is neither a KP file nor a motion corpus, --min-run below 1.
 DescribeResult run_describe(const DescribeRequest& request);

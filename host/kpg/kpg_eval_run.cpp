@@ -1,8 +1,10 @@
 #include "host/kpg/kpg_eval_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "engine/base/error.h"
 #include "engine/kpg/activity.h"
@@ -15,9 +17,6 @@
 
 namespace kpe {
 namespace {
-
-// Bytes per KP-form frame held at once: joints in, classes out.
-constexpr int64_t kBytesPerFrame = kNumJoints * 3 * sizeof(float) + kNumPhrases;
 
 struct MotionPrompts {
   std::vector<std::string> texts;
@@ -90,19 +89,36 @@ void check_replications(const std::string& context, const std::vector<KpgSample>
                               : "named rep{r}/... but the sequences before it are not"));
 }
 
-KpgSample score_motion(const std::string& name, const std::string& prompt, const Prompt& target,
-                       const KpSequence& seq, const Catalog& catalog, const std::vector<uint8_t>& available,
-                       int min_run) {
+MotionScorer::MotionScorer(const Prompt& target, const Catalog& catalog, const std::vector<uint8_t>& available,
+                           int min_run)
+    : target_(target), activity_(catalog, available, min_run) {
+  if (evaluable(target, available)) matcher_.emplace(target, min_run);
+}
+
+void MotionScorer::add(const KpSequence& piece, int64_t first_frame) {
+  activity_.add(piece, first_frame);
+  if (matcher_) matcher_->add(piece, first_frame);
+}
+
+KpgSample MotionScorer::finish(const std::string& name, const std::string& prompt, int64_t frames) {
   KpgSample s;
   s.name = name;
   s.prompt = prompt;
-  s.target = target;
+  s.target = target_;
   s.replication = replication_of(name);
-  s.activity = motion_activity(seq, catalog, available, min_run);
-  if (!evaluable(target, available)) return s;
-  s.frames = evaluate_prompt(target, seq, min_run);
+  s.activity = activity_.finish(frames);
+  if (!matcher_) return s;
+  s.frames = matcher_->finish(frames);
   s.hit = s.frames.has_value();
   return s;
+}
+
+KpgSample score_motion(const std::string& name, const std::string& prompt, const Prompt& target,
+                       const KpSequence& seq, const Catalog& catalog, const std::vector<uint8_t>& available,
+                       int min_run) {
+  MotionScorer scorer(target, catalog, available, min_run);
+  scorer.add(seq, 0);
+  return scorer.finish(name, prompt, seq.frames);
 }
 
 KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
@@ -117,28 +133,43 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
   ThreadPool pool(request.threads);
   std::unique_ptr<Extractor> extractor = make_extractor(request.device, settings, pool);
 
+  // Per KP frame: its source frames, KP-form joints and classes. Sequences
+  // longer than a batch are split, as in extract; the scorer of the one
+  // that goes on in the next batch is carried there.
+  const int64_t memory = batch_memory(request.memory_budget, reader.chunk_cache_bytes());
+  const int64_t budget =
+      std::max<int64_t>(1, static_cast<int64_t>(memory / (reader.read_bytes_per_kp_frame() + kNumPhrases)));
+
   KpgEvalResult result;
   result.device = extractor->device_name();
   result.min_run = request.min_run;
   result.samples.resize(reader.sequences());
   MotionBatch batch;
   std::vector<int8_t> kp;
+  std::optional<MotionScorer> carried;
   Progress progress("kpg eval", reader.sequences(), request.quiet);
-  for (const SequenceRange& range : plan_batches(reader.kp_lengths(), request.memory_budget / kBytesPerFrame)) {
-    reader.read_into(range.first, range.count, batch, pool);
+  for (const SequenceRange& range : plan_split_batches(reader.kp_lengths(), budget)) {
+    reader.read_into(range, batch, pool);
     kp.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);
     extractor->extract(view_of(batch), {kp.data(), nullptr});
-    auto score = [&](int64_t i) {
-      const int64_t n = range.first + i;
-      const KpSequence seq{kp.data() + batch.offsets[i] * kNumPhrases, batch.offsets[i + 1] - batch.offsets[i]};
-      result.samples[n] = score_motion(reader.names()[n], prompts.texts[n], prompts.targets[n], seq, catalog,
-                                       settings.available, request.min_run);
-    };
-    pool.parallel_for(range.count, 64, [&](int64_t begin, int64_t end) {
-      for (int64_t i = begin; i < end; ++i) score(i);
+    const std::vector<SequencePiece> pieces = sequence_pieces(range, reader.kp_lengths());
+    std::vector<std::optional<MotionScorer>> scorers(pieces.size());
+    if (range.split_before) scorers.front() = std::move(carried);
+    const int8_t* own = kp.data() + range.halo_before() * kNumPhrases;
+    pool.parallel_for(static_cast<int64_t>(pieces.size()), 64, [&](int64_t begin, int64_t end) {
+      for (int64_t i = begin; i < end; ++i) {
+        const SequencePiece& p = pieces[i];
+        std::optional<MotionScorer>& scorer = scorers[i];
+        if (!scorer) scorer.emplace(prompts.targets[p.sequence], catalog, settings.available, request.min_run);
+        scorer->add({own + p.row * kNumPhrases, p.frames}, p.first_frame);
+        if (p.last)
+          result.samples[p.sequence] = scorer->finish(reader.names()[p.sequence], prompts.texts[p.sequence],
+                                                      reader.kp_lengths()[p.sequence]);
+      }
     });
-    result.frames += batch.frames();
-    progress.advance(range.count);
+    if (range.split_after) carried = std::move(scorers.back());
+    result.frames += range.frames;
+    progress.advance(range.count - (range.split_after ? 1 : 0));
   }
   progress.finish();
   check_replications(reader.path(), result.samples);

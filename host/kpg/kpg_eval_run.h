@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "engine/kp/catalog.h"
+#include "engine/kpg/activity.h"
 #include "engine/kpg/kpg_score.h"
+#include "engine/kpg/prompt_eval.h"
 
 namespace kpe {
 
@@ -40,6 +42,23 @@ struct KpgEvalResult {
 // prompt: '...'"); a /names entry is not a line number of the prompt file,
 // or a replication does not hold every line of it exactly once; some but not all names are replications; --min-run below 1.
 KpgEvalResult run_kpg_eval(const KpgEvalRequest& request);
+
+// score_motion of a motion whose KP comes in pieces, in order (a long
+// sequence is extracted in batches); its memory is fixed, whatever the
+// sequence's length.
+class MotionScorer {
+ public:
+  MotionScorer(const Prompt& target, const Catalog& catalog, const std::vector<uint8_t>& available, int min_run);
+  // The frames of the motion from `first_frame` on.
+  void add(const KpSequence& piece, int64_t first_frame);
+  // After the last piece, of a motion of `frames` frames.
+  KpgSample finish(const std::string& name, const std::string& prompt, int64_t frames);
+
+ private:
+  Prompt target_;
+  ActivityTracker activity_;
+  std::optional<PromptMatcher> matcher_;  // when every phrase of the target is available
+};
 
 // The sample of one extracted motion: its activity and, when every phrase
 // of `target` is available, whether and where the prompt holds.

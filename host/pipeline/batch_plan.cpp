@@ -15,6 +15,19 @@ std::vector<int64_t> offsets_without_halos(const SequenceRange& range, std::span
   return own;
 }
 
+std::vector<SequencePiece> sequence_pieces(const SequenceRange& range, std::span<const int64_t> kp_frames) {
+  std::vector<SequencePiece> pieces;
+  int64_t row = 0;
+  for (int64_t i = 0; i < range.count; ++i) {
+    const int64_t n = range.first + i;
+    const int64_t begin = i == 0 ? range.begin : 0;
+    const int64_t end = i == range.count - 1 ? range.end : kp_frames[n];
+    pieces.push_back({n, begin, end - begin, row, end == kp_frames[n]});
+    row += end - begin;
+  }
+  return pieces;
+}
+
 std::vector<SequenceRange> plan_batches(std::span<const int64_t> kp_frames, int64_t frame_budget) {
   std::vector<SequenceRange> batches;
   SequenceRange current;

@@ -32,6 +32,20 @@ struct SequenceRange {
 // halo_after() rows belong to neighbouring batches.
 std::vector<int64_t> offsets_without_halos(const SequenceRange& range, std::span<const int64_t> read_offsets);
 
+// The part of one sequence in a batch: `frames` KP frames from its frame
+// `first_frame`, at row `row` of the batch's own rows (halos aside).
+struct SequencePiece {
+  int64_t sequence = 0;
+  int64_t first_frame = 0;
+  int64_t frames = 0;
+  int64_t row = 0;
+  bool last = false;  // the sequence ends in this batch
+};
+
+// The pieces of batch `range` of a plan over `kp_frames`, in order: for
+// consumers that carry a sequence's state from batch to batch.
+std::vector<SequencePiece> sequence_pieces(const SequenceRange& range, std::span<const int64_t> kp_frames);
+
 // The memory a run has for its batches once the reader's chunk cache is
 // taken out of `memory_budget`: the cache takes at most half of it. Chunks
 // larger than that exceed the budget by the rest (HDF5 inflates a whole

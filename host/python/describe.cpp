@@ -32,8 +32,7 @@ py::tuple describe(const py::object& kp_object, double fps, int min_run, const p
   std::string text, json;
   {
     py::gil_scoped_release release;
-    motion.kp.assign(kp.data(), kp.data() + kp.size());
-    motion.description = describe_motion(motion.sequence(), Catalog::get(result.profile), result.available,
+    motion.description = describe_motion({kp.data(), kp.shape(0)}, Catalog::get(result.profile), result.available,
                                          indicators_object.is_none() ? nullptr : indicators.data(), min_run, fps);
     text = description_text(motion.description);
     json = describe_json(result);

@@ -94,7 +94,7 @@ TEST(Describe, SvgIsWellFormedWithTheExpectedRows) {
   kp.set(kRel, std::string(300, '-'));
   kp.set(kArm, "++++0000++++");  // no run of 5: no row
   kp.set(390, std::string(100, '+'), 150);
-  const std::string svg = kp_timeline_svg(kp.seq(), paper(), {}, {"clip <1> & \"more\"", 30.0, 5});
+  const std::string svg = kp_timeline_svg(kp_timeline(kp.seq()), paper(), {}, {"clip <1> & \"more\"", 30.0, 5});
   const auto dir = std::filesystem::temp_directory_path();
   const std::string path = (dir / "kpe_test_timeline.svg").string(), out = (dir / "kpe_test_timeline.txt").string();
   std::ofstream(path) << svg;
