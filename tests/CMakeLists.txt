@@ -95,6 +95,14 @@ gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5." PROPERTIES TIMEOUT 120)
 add_executable(test_kpg_run host/kpg/test_kpg_run.cpp)
 target_link_libraries(test_kpg_run PRIVATE kpe_host_kpg GTest::gtest_main)
 gtest_discover_tests(test_kpg_run TEST_PREFIX "kpg_run." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+# Sequences split across batches in kpg eval and describe: the same samples,
+# descriptions and timelines at any budget; their peak memory on a sequence
+# of millions of frames.
+add_executable(test_kpg_split host/kpg/test_kpg_split.cpp)
+target_link_libraries(test_kpg_split PRIVATE kpe_host_kpg GTest::gtest_main)
+target_compile_definitions(test_kpg_split PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_kpg_split kpe)
+gtest_discover_tests(test_kpg_split TEST_PREFIX "kpg_split." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # The kpe command line, run as a user would.
 add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp)

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 
 #include "engine/describe/kp_timeline_svg.h"
@@ -125,6 +126,44 @@ TEST(Describe, SvgIsWellFormedWithTheExpectedRows) {
   EXPECT_EQ(ticks, "0s 1s 2s 3s 4s 5s 6s 7s 8s 9s 10s");
   EXPECT_EQ(title, "clip <1> & \"more\"");
   for (const std::string& p : {path, out, script_path}) std::filesystem::remove(p);
+}
+
+// Fed in random pieces, the collector and the timeline builder give the
+// runs (magnitudes to the bit), text and picture of the whole sequence.
+TEST(Describe, PiecesGiveTheDescriptionAndTimelineOfTheWhole) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    Kp kp(300);
+    for (int column : {kUp, kRightUp, kRel, kArm}) {
+      std::string pattern;
+      while (pattern.size() < 300) pattern += std::string(1 + rng() % 15, "+-0"[rng() % 3]);
+      kp.set(column, pattern.substr(0, 300));
+    }
+    std::vector<float> indicators(kp.cells.size());
+    for (float& v : indicators) v = std::uniform_real_distribution<float>(-1.0f, 1.0f)(rng);
+    PhraseRunCollector collector(paper(), {}, 5);
+    KpTimelineBuilder timeline;
+    for (int64_t f = 0; f < kp.frames;) {
+      const int64_t n = std::min<int64_t>(kp.frames - f, 1 + rng() % 20);
+      const KpSequence piece{kp.cells.data() + f * kNumPhrases, n};
+      collector.add(piece, indicators.data() + f * kNumPhrases, f);
+      timeline.add(piece, f);
+      f += n;
+    }
+    const MotionDescription split = collector.finish(kp.frames, 30.0);
+    const MotionDescription whole = describe_motion(kp.seq(), paper(), {}, indicators.data(), 5);
+    ASSERT_EQ(split.runs.size(), whole.runs.size());
+    EXPECT_GT(whole.runs.size(), 10u);
+    for (size_t i = 0; i < whole.runs.size(); ++i) {
+      EXPECT_EQ(split.runs[i].column, whole.runs[i].column);
+      EXPECT_EQ(split.runs[i].sign, whole.runs[i].sign);
+      EXPECT_EQ(split.runs[i].frames, whole.runs[i].frames);
+      EXPECT_EQ(split.runs[i].magnitude, whole.runs[i].magnitude);
+    }
+    EXPECT_EQ(description_text(split), description_text(whole));
+    EXPECT_EQ(kp_timeline_svg(timeline.finish(kp.frames), paper(), {}, {"t", 30.0, 5}),
+              kp_timeline_svg(kp_timeline(kp.seq()), paper(), {}, {"t", 30.0, 5}));
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "engine/kpg/activity.h"
@@ -108,6 +109,99 @@ TEST(KpgEval, Activity) {
   available[0] = 0;
   EXPECT_DOUBLE_EQ(motion_activity(kp.seq(), c, available, m), 1.0 / 124.0);
   EXPECT_DOUBLE_EQ(motion_activity(kp.seq(), c, {}, 4), 4.0 / 126.0);
+}
+
+// A pattern of random runs of +, - and 0, 1 to 12 frames each.
+std::string random_pattern(std::mt19937& rng, size_t frames) {
+  std::string out;
+  while (out.size() < frames) out += std::string(1 + rng() % 12, "+-0"[rng() % 3]);
+  out.resize(frames);
+  return out;
+}
+
+// The rules of prompt_eval.h read off the patterns frame by frame.
+std::vector<FrameRange> runs_in(const std::string& p, char c) {
+  std::vector<FrameRange> out;
+  for (size_t f = 0; f < p.size();) {
+    size_t e = f;
+    while (e < p.size() && p[e] == p[f]) ++e;
+    if (p[f] == c && e - f >= static_cast<size_t>(m)) out.push_back({int64_t(f), int64_t(e) - 1});
+    f = e;
+  }
+  return out;
+}
+
+std::optional<FrameRange> by_definition(const Prompt& pr, const std::string& a, const std::string& b) {
+  const char sa = pr.first.sign > 0 ? '+' : '-', sb = pr.second.sign > 0 ? '+' : '-';
+  const std::string& pb = pr.second.column == kA ? a : b;
+  switch (pr.category) {
+    case PromptCategory::single:
+    case PromptCategory::repeat: {
+      const auto runs = runs_in(a, sa);
+      if (static_cast<int>(runs.size()) < pr.repetitions) return std::nullopt;
+      return FrameRange{runs[0].first, runs[pr.repetitions - 1].last};
+    }
+    case PromptCategory::flip:
+      for (size_t i = 0; i + 2 * m <= a.size(); ++i)
+        if (a.substr(i, m) == std::string(m, sa) && a.substr(i + m, m) == std::string(m, sa == '+' ? '-' : '+'))
+          return FrameRange{int64_t(i), int64_t(i) + 2 * m - 1};
+      return std::nullopt;
+    case PromptCategory::sequence: {
+      const auto runs_a = runs_in(a, sa);
+      if (runs_a.empty()) return std::nullopt;
+      for (const FrameRange& r : runs_in(pb, sb))
+        if (r.first > runs_a[0].last) return FrameRange{runs_a[0].first, r.last};
+      return std::nullopt;
+    }
+    case PromptCategory::simultaneous: {
+      std::string both(a.size(), '0');
+      for (size_t f = 0; f < a.size(); ++f)
+        if (a[f] == sa && pb[f] == sb) both[f] = '+';
+      const auto runs = runs_in(both, '+');
+      if (runs.empty()) return std::nullopt;
+      return runs[0];
+    }
+  }
+  return std::nullopt;
+}
+
+// Fed in random pieces, the matcher and the activity give the answers of
+// the whole sequence, and the matcher those of the rules.
+TEST(KpgEval, PiecesGiveTheAnswersOfTheWholeAndOfTheRules) {
+  std::mt19937 rng(7);
+  const Catalog& c = Catalog::get(Profile::paper);
+  int held = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::string a = random_pattern(rng, 80), b = random_pattern(rng, 80);
+    const Kp kp(a, b);
+    std::vector<int64_t> cuts{0};  // piece boundaries
+    while (cuts.back() < kp.frames) cuts.push_back(std::min<int64_t>(kp.frames, cuts.back() + 1 + rng() % 9));
+    const int sign = trial % 2 ? 1 : -1;
+    const std::vector<Prompt> prompts = {
+        {PromptCategory::single, {kA, sign}, {}, 1},          {PromptCategory::repeat, {kA, sign}, {}, 2},
+        {PromptCategory::repeat, {kA, sign}, {}, 3},          {PromptCategory::flip, {kA, sign}, {}, 1},
+        {PromptCategory::sequence, {kA, sign}, {kB, 1}, 1},   {PromptCategory::sequence, {kA, sign}, {kA, sign}, 1},
+        {PromptCategory::sequence, {kA, sign}, {kA, -sign}, 1}, {PromptCategory::simultaneous, {kA, sign}, {kB, -1}, 1},
+    };
+    for (const Prompt& p : prompts) {
+      SCOPED_TRACE(a + " / " + b + ": " + std::string(category_id(p.category)));
+      PromptMatcher matcher(p, m);
+      for (size_t i = 0; i + 1 < cuts.size(); ++i)
+        matcher.add({kp.cells.data() + cuts[i] * kNumPhrases, cuts[i + 1] - cuts[i]}, cuts[i]);
+      const std::optional<FrameRange> expected = by_definition(p, a, b);
+      EXPECT_EQ(matcher.finish(kp.frames), expected);
+      EXPECT_EQ(evaluate_prompt(p, kp.seq(), m), expected);
+      held += expected.has_value();
+    }
+    ActivityTracker activity(c, {}, m);
+    for (size_t i = 0; i + 1 < cuts.size(); ++i)
+      activity.add({kp.cells.data() + cuts[i] * kNumPhrases, cuts[i + 1] - cuts[i]}, cuts[i]);
+    EXPECT_EQ(activity.finish(kp.frames), motion_activity(kp.seq(), c, {}, m));
+    EXPECT_EQ(motion_activity(kp.seq(), c, {}, m),
+              ((runs_in(a, '+').empty() && runs_in(a, '-').empty() ? 0 : 1) +
+               (runs_in(b, '+').empty() && runs_in(b, '-').empty() ? 0 : 1)) / 126.0);
+  }
+  EXPECT_GT(held, 300);  // the prompts hold often enough to test where
 }
 
 TEST(KpgEval, Score) {

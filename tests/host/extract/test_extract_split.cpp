@@ -4,11 +4,7 @@
 // profiles, with indicators, at each sequence's own rate). The memory of a
 // run over a sequence of millions of frames stays within --memory plus a
 // fixed overhead, and a chunked, compressed /joints is inflated about once.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -22,14 +18,17 @@
 #include "host/extract/extract_run.h"
 #include "host/extract/verify_run.h"
 #include "host/hdf5/corpus_file.h"
-#include "host/hdf5/h5.h"
+#include "tests/support/peak_memory_support.h"
 #include "tests/support/test_hdf5_support.h"
 #include "tests/support/vulkan_test_support.h"
 
 namespace kpe {
 namespace {
 
+using kpe_test::kFixedOverheadBytes;
+using kpe_test::peak_rss_of_kpe;
 using kpe_test::TempDir;
+using kpe_test::write_unwritten_corpus;
 
 // Walkers of these lengths at these rates: long sequences at 30 fps and
 // resampled ones, short ones, and one of the 2 frames KP needs.
@@ -144,54 +143,6 @@ TEST(SplitVerify, ComparesEveryFrameOnce) {
     EXPECT_EQ(split.comparison.types[t].max_indicator_diff, whole.comparison.types[t].max_indicator_diff) << t;
   }
 }
-
-// A kp17 corpus of one sequence of `frames` frames that stores none of them:
-// /joints is chunked and unwritten, so every coordinate reads as the fill
-// value 0 (a still, degenerate pose: class 0 throughout). A few KB on disk.
-void write_unwritten_corpus(const std::string& path, int64_t frames) {
-  Hdf5Lock lock;
-  const H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
-  const hsize_t dims[3] = {static_cast<hsize_t>(frames), kNumJoints, 3};
-  const hsize_t chunk[3] = {4096, kNumJoints, 3};
-  const H5Handle space(H5Screate_simple(3, dims, nullptr));
-  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-  H5Pset_chunk(dcpl.get(), 3, chunk);
-  const H5Handle joints(H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
-                                   H5P_DEFAULT));
-  const std::vector<int64_t> offsets{0, frames};
-  write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
-  write_string_dataset(file.get(), "names", std::vector<std::string>{"long"}, path);
-  write_string_attribute(file.get(), "skeleton", "kp17", path);
-  write_double_attribute(file.get(), "fps", 30.0, path);
-}
-
-// Peak resident memory (bytes) of `kpe ARGS...` run as a child. fork, not
-// vfork or posix_spawn: a child sharing this process's memory until exec
-// would report this process's peak; a forked copy starts at its current
-// resident size, small next to kpe's.
-int64_t peak_rss_of_kpe(std::vector<std::string> args) {
-  args.insert(args.begin(), KPE_BINARY);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);  // verify prints its report
-    dup2(null, 1);
-    execv(KPE_BINARY, argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  rusage usage{};
-  EXPECT_EQ(wait4(pid, &status, 0, &usage), pid);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "kpe " << args[1] << " failed";
-  return int64_t{usage.ru_maxrss} * 1024;
-}
-
-// The fixed overhead beyond --memory: the binary and its libraries, thread
-// stacks and per-thread extraction buffers, HDF5's own caches, the writer's
-// chunk buffers and the per-sequence tables. Measured at about 30 MB.
-constexpr int64_t kFixedOverheadBytes = int64_t{64} << 20;
 
 TEST(SplitMemory, OneLongSequenceStaysWithinTheBudget) {
   TempDir dir;

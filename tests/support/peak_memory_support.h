@@ -1,0 +1,71 @@
+// Peak-memory tests of `kpe` runs (KPE_BINARY, set by the test target) on
+// one sequence of millions of frames that costs a few KB on disk.
+#pragma once
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/motion/joints.h"
+#include "host/hdf5/h5.h"
+
+namespace kpe_test {
+
+// The fixed overhead beyond --memory: the binary and its libraries, thread
+// stacks and per-thread extraction buffers, HDF5's own caches, the writer's
+// chunk buffers and the per-sequence tables. Measured at about 30 MB.
+constexpr int64_t kFixedOverheadBytes = int64_t{64} << 20;
+
+// A kp17 corpus of one sequence of `frames` frames that stores none of them:
+// /joints is chunked and unwritten, so every coordinate reads as the fill
+// value 0 (a still, degenerate pose: class 0 throughout). A few KB on disk.
+// With `text`, the sequence has it as its /texts entry.
+inline void write_unwritten_corpus(const std::string& path, int64_t frames, const std::string& text = "") {
+  using namespace kpe;
+  Hdf5Lock lock;
+  const H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  const hsize_t dims[3] = {static_cast<hsize_t>(frames), kNumJoints, 3};
+  const hsize_t chunk[3] = {4096, kNumJoints, 3};
+  const H5Handle space(H5Screate_simple(3, dims, nullptr));
+  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_chunk(dcpl.get(), 3, chunk);
+  const H5Handle joints(H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                                   H5P_DEFAULT));
+  const std::vector<int64_t> offsets{0, frames};
+  write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
+  write_string_dataset(file.get(), "names", std::vector<std::string>{"long"}, path);
+  if (!text.empty()) write_string_dataset(file.get(), "texts", std::vector<std::string>{text}, path);
+  write_string_attribute(file.get(), "skeleton", "kp17", path);
+  write_double_attribute(file.get(), "fps", 30.0, path);
+}
+
+// Peak resident memory (bytes) of `kpe ARGS...` run as a child, its stdout
+// discarded. fork, not vfork or posix_spawn: a child sharing this process's
+// memory until exec would report this process's peak; a forked copy starts
+// at its current resident size, small next to kpe's.
+inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
+  args.insert(args.begin(), KPE_BINARY);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    execv(KPE_BINARY, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  EXPECT_EQ(wait4(pid, &status, 0, &usage), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "kpe " << args[1] << " failed";
+  return int64_t{usage.ru_maxrss} * 1024;
+}
+
+}  // namespace kpe_test
