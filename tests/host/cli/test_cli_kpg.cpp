@@ -165,7 +165,7 @@ TEST(CliKpg, EvalBadInput) {
 }
 
 // A corpus described directly equals its KP file (extracted with indicators)
-// described; the SVG is written for one sequence only.
+// described; the SVG is written for one sequence only; --memory is checked.
 TEST(CliKpg, Describe) {
   TempDir dir;
   const std::string corpus = dir.file("walk.h5"), kp = dir.file("kp.h5"), svg = dir.file("walk.svg");
@@ -194,6 +194,14 @@ TEST(CliKpg, Describe) {
 
   expect_clean_failure(dir, "describe " + kp + " --name nobody", {kp, "'nobody'"});
   expect_clean_failure(dir, "describe " + kp + " --svg " + dir.file("two.svg"), {kp, "--name"});
+  // --memory as extract takes it.
+  const CliRun bounded = kpe(dir, "describe " + kp + " --name walk_1 --json --memory 16");
+  ASSERT_EQ(bounded.status, 0) << bounded.err;
+  EXPECT_EQ(bounded.out, from_kp.out);
+  const CliRun too_little = kpe(dir, "describe " + kp + " --memory 8");
+  EXPECT_NE(too_little.status, 0);
+  EXPECT_NE(too_little.err.find("--memory: must be an integer from 16 to 1048576, not 8"), std::string::npos)
+      << too_little.err;
 }
 
 }  // namespace
