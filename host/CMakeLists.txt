@@ -30,7 +30,8 @@ add_library(kpe_vulkan STATIC
 target_link_libraries(kpe_vulkan PUBLIC kpe_base Vulkan::Vulkan)
 
 # HDF5 I/O: corpus and KP files, atomic outputs, our own parallel chunk
-# encoders (scale-offset, shuffle, deflate) feeding H5Dwrite_chunk.
+# encoders (scale-offset, shuffle, deflate) feeding H5Dwrite_chunk, our own
+# parallel inflate of gzip /joints chunks from H5Dread_chunk.
 add_library(kpe_host_hdf5 STATIC
   hdf5/atomic_output.cpp
   hdf5/chunk_filters.cpp
@@ -39,6 +40,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/corpus_checks.cpp
   hdf5/corpus_file.cpp
   hdf5/corpus_writer.cpp
+  hdf5/deflate_chunk_reader.cpp
   hdf5/growing_dataset.cpp
   hdf5/file_info.cpp
   hdf5/h5.cpp

@@ -81,6 +81,7 @@ gtest_discover_tests(test_extract_split TEST_PREFIX "extract_split." PROPERTIES 
 add_executable(test_hdf5
   host/hdf5/test_atomic_output.cpp
   host/hdf5/test_corpus_writer.cpp
+  host/hdf5/test_deflate_chunk_reader.cpp
   host/hdf5/test_hdf5_corpus.cpp
   host/hdf5/test_hdf5_h5py.cpp
   host/hdf5/test_hdf5_info.cpp

@@ -6,6 +6,7 @@
 #include "engine/base/error.h"
 #include "engine/motion/conform_batch.h"
 #include "host/hdf5/corpus_checks.h"
+#include "host/hdf5/deflate_chunk_reader.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/sequence_offsets.h"
 
@@ -84,6 +85,8 @@ struct CorpusReader::Impl {
   std::vector<double> fps;  // [N] from /fps, or empty
   double max_fps = 0;
   int64_t chunk_cache_bytes = 0;
+  // A gzip-chunked /joints, inflated on the pool; null for other layouts.
+  std::unique_ptr<DeflateChunkReader> deflate;
 
   double fps_of(size_t n) const { return fps.empty() ? format.fps : fps[n]; }
   SourceFormat format_of(int64_t n) const {
@@ -101,7 +104,8 @@ struct CorpusReader::Impl {
   // Source frames of the last read, kept to reuse their storage.
   mutable std::vector<float> source;
 
-  void read_frames(int64_t first_frame, int64_t count) const;
+  // Into `source`, on `pool` where given and the layout allows.
+  void read_frames(int64_t first_frame, int64_t count, ThreadPool* pool = nullptr) const;
   // The source of sequences as conform_entries reads them, joints from
   // `first_frame` on in `source`.
   SourceBatch source_batch(int64_t first_frame) const;
@@ -128,6 +132,9 @@ void CorpusReader::Impl::set_chunk_cache() {
   joints.reset();
   joints = checked_h5(H5Dopen2(file.get(), "joints", dapl.get()), path, "cannot open dataset '/joints'",
                       ErrorCategory::input);
+  deflate = DeflateChunkReader::open(joints.get(), path);
+  // It holds two chunks between reads: the kept one and the next.
+  if (deflate) chunk_cache_bytes = 2 * deflate->chunk_bytes();
 }
 
 void CorpusReader::Impl::set_kp_lengths() {
@@ -144,9 +151,10 @@ void CorpusReader::Impl::check_range(int64_t first, int64_t count) const {
 }
 
 // One hyperslab read; HDF5 converts float64 files to float32 on the way.
-void CorpusReader::Impl::read_frames(int64_t first_frame, int64_t count) const {
+void CorpusReader::Impl::read_frames(int64_t first_frame, int64_t count, ThreadPool* pool) const {
   source.resize(static_cast<size_t>(count) * num_joints * 3);
   if (count == 0) return;
+  if (deflate && pool) return deflate->read(first_frame, count, source.data(), *pool);
   Hdf5Lock lock;
   const H5Handle file_space(H5Dget_space(joints.get()));
   const hsize_t start[3] = {static_cast<hsize_t>(first_frame), 0, 0};
@@ -263,7 +271,7 @@ void CorpusReader::read_into(const SequenceRange& range, MotionBatch& batch, Thr
   const SourceBatch whole = c.source_batch(0);
   const int64_t first_frame = c.offsets[entries.front().sequence] + entry_source_frames(whole, entries.front()).first;
   const int64_t end_frame = c.offsets[entries.back().sequence] + entry_source_frames(whole, entries.back()).end;
-  c.read_frames(first_frame, end_frame - first_frame);
+  c.read_frames(first_frame, end_frame - first_frame, &pool);
   conform_entries(*c.skeleton, c.source_batch(first_frame), entries, batch.offsets, batch.joints.data(), pool,
                   [&](int64_t n, int64_t frame, std::span<const float> values) {
                     check_coordinate_frames(c.path, c.names[n], frame, c.num_joints, c.format.metres_per_unit,

@@ -74,7 +74,8 @@ class CorpusReader {
   // Sequences first .. first+count-1 in KP form (17 KP joints, metres, z up,
   // 30 fps), offsets relative to the batch. One read of their frame range,
   // then the sequences (in pieces of up to 4,096 KP frames, at any rate)
-  // are checked and conformed in parallel on `pool`; error "FILE: sequence
+  // are checked and conformed in parallel on `pool` (a gzip /joints is
+  // inflated on it too, see chunk_cache_bytes); error "FILE: sequence
   // 'NAME' frame K joint J: non-finite coordinate" (or one beyond
   // kMaxCoordinateMetres), for the first bad sequence in order.
   MotionBatch read(int64_t first, int64_t count, ThreadPool& pool) const;
@@ -92,9 +93,12 @@ class CorpusReader {
   // chunk across the joints and coordinates of a range of frames). HDF5
   // reads a batch's chunks in order, so the row a batch ends inside is the
   // one left in the cache, still inflated when the next batch starts there:
-  // every chunk is inflated once. 0 for a contiguous /joints. HDF5 inflates
-  // a whole chunk to read any part of it, so this memory is spent even when
-  // chunks are larger than a batch (see batch_memory).
+  // every chunk is inflated once. A gzip /joints in chunks of whole frames
+  // is read by DeflateChunkReader instead, which holds two chunks: the one
+  // kept and the next, inflated ahead on the pool. 0 for a contiguous
+  // /joints. A whole chunk is inflated to read any part of it, so this
+  // memory is spent even when chunks are larger than a batch (see
+  // batch_memory).
   int64_t chunk_cache_bytes() const;
 
  private:

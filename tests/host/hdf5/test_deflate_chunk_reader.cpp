@@ -1,0 +1,137 @@
+// A gzip-chunked /joints read by the parallel inflate path
+// (DeflateChunkReader) gives the frames HDF5 reads from a contiguous copy,
+// for any chunk size and any batches, chunks never written read as the fill
+// value, and a damaged chunk is an error naming it.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "engine/motion/synthetic_motion.h"
+#include "host/hdf5/corpus_file.h"
+#include "host/hdf5/deflate_chunk_reader.h"
+#include "host/hdf5/h5.h"
+#include "tests/support/test_hdf5_support.h"
+
+namespace kpe {
+namespace {
+
+using kpe_test::TempDir;
+
+CorpusData walks(const std::vector<int64_t>& lengths) {
+  CorpusData data;
+  data.skeleton = "kp17";
+  data.num_joints = kNumJoints;
+  for (size_t n = 0; n < lengths.size(); ++n) {
+    const std::vector<float> walk = synthetic_walk(lengths[n], 21 + n);
+    data.joints.insert(data.joints.end(), walk.begin(), walk.end());
+    data.offsets.push_back(data.offsets.back() + lengths[n]);
+    data.names.push_back("walk " + std::to_string(n));
+  }
+  return data;
+}
+
+// Every batch of plan_split_batches at `budget` KP frames, concatenated.
+std::vector<float> read_all(const std::string& path, int64_t budget) {
+  const CorpusReader reader = CorpusReader::open(path);
+  ThreadPool pool(2);
+  MotionBatch batch;
+  std::vector<float> out;
+  for (const SequenceRange& range : plan_split_batches(reader.kp_lengths(), budget)) {
+    reader.read_into(range, batch, pool);
+    out.insert(out.end(), batch.joints.begin(), batch.joints.end());
+  }
+  return out;
+}
+
+bool uses_parallel_inflate(const std::string& path) {
+  Hdf5Lock lock;
+  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+  return DeflateChunkReader::open(joints.get(), path) != nullptr;
+}
+
+TEST(DeflateChunks, ReadAsContiguousForAnyChunkAndBatch) {
+  TempDir dir;
+  const CorpusData data = walks({700, 3, 1200, 45, 2});
+  write_corpus(dir.file("plain.h5"), data, false);
+  EXPECT_FALSE(uses_parallel_inflate(dir.file("plain.h5")));
+  // Chunks smaller than a batch, about one, larger than all (a partial
+  // last chunk in every case).
+  for (int64_t chunk : {7, 250, 5000}) {
+    const std::string gz = dir.file("gz" + std::to_string(chunk) + ".h5");
+    write_corpus(gz, data, false, 4, chunk);
+    ASSERT_TRUE(uses_parallel_inflate(gz));
+    for (int64_t budget : {1, 13, 300, 100000}) {
+      SCOPED_TRACE("chunks of " + std::to_string(chunk) + ", batches of " + std::to_string(budget));
+      const std::vector<float> expected = read_all(dir.file("plain.h5"), budget), got = read_all(gz, budget);
+      ASSERT_EQ(got.size(), expected.size());
+      EXPECT_EQ(0, std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)));
+    }
+  }
+}
+
+// A deflate /joints of `frames` frames in chunks of 100, of which only the
+// first chunk is written (all 1.5) and the second holds `second` as its
+// stored bytes; the rest is the fill value 0.25.
+void write_partly(const std::string& path, int64_t frames, const std::vector<uint8_t>& second) {
+  Hdf5Lock lock;
+  const H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  const hsize_t dims[3] = {static_cast<hsize_t>(frames), kNumJoints, 3}, chunk[3] = {100, kNumJoints, 3};
+  const H5Handle space(H5Screate_simple(3, dims, nullptr));
+  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_chunk(dcpl.get(), 3, chunk);
+  H5Pset_deflate(dcpl.get(), 4);
+  const float fill = 0.25f;
+  H5Pset_fill_value(dcpl.get(), H5T_NATIVE_FLOAT, &fill);
+  const H5Handle joints(
+      H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+  const std::vector<float> ones(100 * kNumJoints * 3, 1.5f);
+  const hsize_t count[3] = {100, kNumJoints, 3}, start[3] = {0, 0, 0};
+  const H5Handle mem(H5Screate_simple(3, count, nullptr));
+  H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  H5Dwrite(joints.get(), H5T_NATIVE_FLOAT, mem.get(), space.get(), H5P_DEFAULT, ones.data());
+  if (!second.empty()) {
+    const hsize_t offset[3] = {100, 0, 0};
+    H5Dwrite_chunk(joints.get(), H5P_DEFAULT, 0, offset, second.size(), second.data());
+  }
+}
+
+TEST(DeflateChunks, UnwrittenChunksReadAsTheFillValue) {
+  TempDir dir;
+  const std::string path = dir.file("partly.h5");
+  write_partly(path, 350, {});
+  Hdf5Lock lock;
+  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+  const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
+  ASSERT_NE(reader, nullptr);
+  ThreadPool pool(2);
+  std::vector<float> frames(350 * kNumJoints * 3);
+  constexpr int64_t kFloats = kNumJoints * 3;
+  reader->read(0, 150, frames.data(), pool);    // ends inside chunk 1
+  reader->read(150, 200, frames.data() + 150 * kFloats, pool);  // starts in the kept chunk
+  for (int64_t f = 0; f < 350; ++f) ASSERT_EQ(frames[f * kFloats + 5], f < 100 ? 1.5f : 0.25f) << f;
+}
+
+TEST(DeflateChunks, DamagedChunkIsNamed) {
+  TempDir dir;
+  const std::string path = dir.file("damaged.h5");
+  write_partly(path, 300, std::vector<uint8_t>(500, 0x5a));
+  Hdf5Lock lock;
+  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+  const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
+  ThreadPool pool(2);
+  std::vector<float> frames(300 * kNumJoints * 3);
+  try {
+    reader->read(0, 300, frames.data(), pool);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    kpe_test::expect_mentions(e.what(), {path, "'/joints'", "chunk at frame 100", "inflate"});
+  }
+}
+
+}  // namespace
+}  // namespace kpe
