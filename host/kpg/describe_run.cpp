@@ -28,8 +28,10 @@ Selection selected(const std::string& path, const std::vector<std::string>& name
 
 // The selected sequences, fed to the describers piece by piece as batches
 // of at most `frame_budget` KP frames arrive (plan_split_batches over
-// them): `read(range)` reads one and returns its own rows (halos aside) of
-// classes and, when it has them, indicators.
+// them): `read(first, range)` reads batch `range`, whose first sequence is
+// the file's `first`, and returns its own rows (halos aside) of classes and,
+// when the input has them, indicators. One sequence is in progress at a
+// time, its runs (and timeline) carried from batch to batch.
 class Describer {
  public:
   Describer(const DescribeRequest& request, const Catalog& catalog, const std::vector<uint8_t>& available,
