@@ -39,7 +39,6 @@ target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
 
 # libzip reads .npz containers. GLOBAL: the tests write zips with it too.
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
 
 # Readers of motion formats that other tools write (the engine half of

@@ -31,7 +31,9 @@ target_link_libraries(kpe_vulkan PUBLIC kpe_base Vulkan::Vulkan)
 
 # HDF5 I/O: corpus and KP files, atomic outputs, our own parallel chunk
 # encoders (scale-offset, shuffle, deflate) feeding H5Dwrite_chunk, our own
-# parallel inflate of gzip /joints chunks from H5Dread_chunk.
+# parallel inflate of gzip /joints chunks from H5Dread_chunk (libdeflate:
+# 2-3x zlib's inflate, which a one-stream chunk cannot spread over cores).
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 add_library(kpe_host_hdf5 STATIC
   hdf5/atomic_output.cpp
   hdf5/chunk_filters.cpp
@@ -52,7 +54,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/sequence_offsets.cpp
   hdf5/temp_output_name.cpp
 )
-target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine kpe_pipeline hdf5::hdf5 ZLIB::ZLIB
+target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine kpe_pipeline hdf5::hdf5 ZLIB::ZLIB PkgConfig::LIBDEFLATE
   nlohmann_json::nlohmann_json Threads::Threads)
 
 # Pipeline pieces every bulk run uses: bounded queues between stages, batch

@@ -1,9 +1,12 @@
 #include "host/hdf5/deflate_chunk_reader.h"
 
+#include <libdeflate.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
+#include <new>
 
 #include "engine/base/error.h"
 #include "host/hdf5/h5.h"
@@ -91,12 +94,17 @@ void DeflateChunkReader::inflate(Chunk& chunk, float* target) const {
                        std::to_string(bytes));
     std::memcpy(target, chunk.stored.data(), bytes);
   } else {
-    uLongf size = static_cast<uLongf>(bytes);
-    const int status = uncompress(reinterpret_cast<Bytef*>(target), &size, chunk.stored.data(),
-                                  static_cast<uLong>(chunk.stored.size()));
-    if (status != Z_OK || size != bytes)
-      throw InputError(where + ": does not inflate to its " + std::to_string(bytes) + " bytes (zlib status " +
-                       std::to_string(status) + ")");
+    // A decompressor per thread: libdeflate's are not shared between calls
+    // in flight, and allocating one per chunk costs more than small chunks.
+    thread_local const std::unique_ptr<libdeflate_decompressor, decltype(&libdeflate_free_decompressor)>
+        decompressor(libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
+    if (!decompressor) throw std::bad_alloc();
+    size_t size = 0;
+    const libdeflate_result status = libdeflate_zlib_decompress(decompressor.get(), chunk.stored.data(),
+                                                                chunk.stored.size(), target, bytes, &size);
+    if (status != LIBDEFLATE_SUCCESS || size != bytes)
+      throw InputError(where + ": does not inflate to its " + std::to_string(bytes) + " bytes (libdeflate status " +
+                       std::to_string(static_cast<int>(status)) + ")");
   }
   chunk.stored = {};
 }
