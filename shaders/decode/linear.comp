@@ -18,7 +18,7 @@
 // 16 x 16 measured best on lavapipe (2 cores, LLVM 15), with storage
 // buffers: its loads of x rows are per-lane gathers, the costly part, so
 // the tile amortizes each over as many columns as it can (with texels,
-// 8x16, 16x8, 8x8, 8x32, 16x32 and 32x16 were no faster, under load). 1920 x 256 -> 256: 8x4 11.9, 8x8 16.7,
+// 8x32, 16x32 and 32x16 were no faster, under load). 1920 x 256 -> 256: 8x4 11.9, 8x8 16.7,
 // 4x16 14.7, 8x16 20.4, 8x32 21.5, 12x16 22.4, 16x16 23.3 GFLOP/s; 16x32
 // reached 27.0 (7% more end to end) but its pipelines compile ~16 s longer
 // without a shader cache. Earlier, 240 x 256 -> 768 under load: 1x8 2.3,
