@@ -51,6 +51,16 @@ void remove_dead_leftovers(const fs::path& final) {
 
 std::string partial_path(const std::string& final_path) { return final_path + ".partial"; }
 
+void check_partial_name(const std::string& final_path) {
+  const fs::path final(final_path);
+  const long longest = ::pathconf(folder_of(final).c_str(), _PC_NAME_MAX);
+  const size_t bytes = fs::path(partial_path(final_path)).filename().string().size();
+  if (longest > 0 && bytes > static_cast<size_t>(longest))
+    throw OutputError(final_path + ": the name is too long for a resumable output: its partial file '" +
+                      final.filename().string() + ".partial' would have " + std::to_string(bytes) +
+                      " bytes, over the folder's " + std::to_string(longest) + " (shorten it, or import without --resume)");
+}
+
 // A read-only descriptor is enough for fsync.
 void sync_to_disk(const std::string& path, const std::string& context) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -69,6 +79,7 @@ AtomicOutput::AtomicOutput(std::string final_path, bool force, bool resumable)
   if (fs::exists(final_path_, ec) && !force_) throw_exists(final_path_);
   check_folder(final_path_);
   if (resumable_) {
+    check_partial_name(final_path_);
     temp_path_ = partial_path(final_path_);
     return;
   }

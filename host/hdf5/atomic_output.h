@@ -18,6 +18,11 @@ namespace kpe {
 
 // Where a resumable output is written until it is complete: "PATH.partial".
 std::string partial_path(const std::string& final_path);
+// Throws OutputError "PATH: the name is too long for a resumable output ..."
+// when NAME.partial would exceed the longest file name its folder takes:
+// unlike a temporary name, a partial name cannot be shortened, since a later
+// run must find it.
+void check_partial_name(const std::string& final_path);
 
 // fsync of a file or folder; OutputError "CONTEXT: cannot sync ..." on failure.
 void sync_to_disk(const std::string& path, const std::string& context);

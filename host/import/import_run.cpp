@@ -180,6 +180,7 @@ ImportSummary run_import(const ImportRequest& request) {
   for (const SourceFile& f : files) inputs.push_back(f.path.string());
   check_output_is_not_input(request.output, inputs);
   { AtomicOutput check(request.output, request.force); }
+  if (request.resume) check_partial_name(request.output);
   const CaptionSource captions(request.texts);
   const SourceReader reader(request.options);
   if (files.empty()) throw InputError("import: no motion files in the given sources");

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "engine/base/error.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/live_temp_files.h"
 #include "host/hdf5/temp_output_name.h"
@@ -120,6 +121,25 @@ TEST(AtomicOutput, ALegal244CharacterNameIsWritten) {
   output.commit();
   EXPECT_EQ(read_file_bytes(path), "whole");
   EXPECT_EQ(dir.entries().size(), 1u);
+}
+
+// A resumable output's partial name keeps the whole name (a later run must
+// find it), so a name it would push past the folder's limit is refused
+// before anything is written; one that fits is used as it is.
+TEST(AtomicOutput, APartialNameTooLongIsRefusedUpFront) {
+  TempDir dir;
+  const std::string long_path = dir.file(std::string(245, 'p') + ".h5");
+  try {
+    AtomicOutput output(long_path, false, /*resumable=*/true);
+    ADD_FAILURE() << "a 256-byte partial name was accepted";
+  } catch (const kpe::OutputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("too long for a resumable output"), std::string::npos) << message;
+    EXPECT_NE(message.find("would have 256 bytes, over the folder's 255"), std::string::npos) << message;
+  }
+  EXPECT_TRUE(dir.entries().empty());
+  AtomicOutput fits(dir.file(std::string(244, 'p') + ".5"), false, /*resumable=*/true);
+  EXPECT_EQ(std::filesystem::path(fits.temp_path()).filename().string(), std::string(244, 'p') + ".5.partial");
 }
 
 // The next output for the same path removes leftovers of dead runs, and
