@@ -12,9 +12,8 @@ std::unique_ptr<decode::Decoder> make_decoder(const std::string& device, const d
   if (device == "cpu") return std::make_unique<decode::CpuDecoder>(weights, pool);
   if (device == "vulkan" || device.rfind("vulkan:", 0) == 0) return decode::VulkanDecoder::open(device, weights);
   if (device == "auto") {
-    // The Vulkan decoder runs the actor architecture only.
-    if (weights.config.architecture == decode::Architecture::actor && vk::has_gpu())
-      return decode::VulkanDecoder::open("vulkan", weights);
+    // Not on lavapipe, which shares the CPU decoder's cores.
+    if (vk::has_gpu()) return decode::VulkanDecoder::open("vulkan", weights);
     return std::make_unique<decode::CpuDecoder>(weights, pool);
   }
   throw Error("unknown device '" + device + "' (expected cpu, vulkan, vulkan:N or auto)");

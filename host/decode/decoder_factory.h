@@ -1,7 +1,6 @@
 // Picks the decoding path for a --device value: "cpu", "vulkan", "vulkan:N"
-// or "auto" (the Vulkan decoder on a real GPU when one exists and the
-// architecture is actor, otherwise the CPU decoder: a CPU driver such as
-// lavapipe shares the CPU path's cores).
+// or "auto" (the Vulkan decoder on a real GPU when one exists, otherwise the
+// CPU decoder: a CPU driver such as lavapipe shares the CPU path's cores).
 #pragma once
 
 #include <memory>

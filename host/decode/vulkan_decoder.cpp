@@ -43,13 +43,25 @@ bool grow(vk::Context& context, vk::Buffer& buffer, VkDeviceSize bytes) {
   return buffer.size() != before;
 }
 
+// A copy between compute ops: it waits for the compute before it (which
+// wrote its source and read its destination), and the compute after it
+// waits for the copy.
+void record_copy(vk::CommandSequence& seq, const vk::Buffer& source, vk::Buffer& destination, VkDeviceSize bytes) {
+  seq.barrier(vk::Barrier::ComputeToTransfer);
+  seq.copy(source, destination, bytes);
+  seq.barrier(vk::Barrier::TransferToCompute);
+}
+
 }  // namespace
 
 struct VulkanDecoder::Slot {
   explicit Slot(vk::Context& context) : sequence(context, 2) {}
-  // Activations of one submission: frames x (d | d | 3d | d | ff | output_dim),
-  // offsets, and sequences x d for the memory tokens and the cross rows.
-  vk::Buffer x, normed, qkv, attended, hidden, out, offsets, memory, value, cross;
+  // Activations of one submission: frames x (d | d | 3d | d | ff | output_dim
+  // | d), offsets, and sequences x d for the memory tokens and the cross rows;
+  // for mld frames x d for the skip projection's output and each input
+  // block's output (the skips).
+  vk::Buffer x, normed, qkv, attended, hidden, out, joined, offsets, memory, value, cross;
+  std::vector<vk::Buffer> skips;
   vk::CommandSequence sequence;
   Shape recorded;  // sequences 0: nothing recorded
   uint32_t start = 0, end = 0;  // timestamp indices
@@ -65,9 +77,7 @@ VulkanDecoder::VulkanDecoder(vk::Context& context, const DecoderWeights& weights
       self_attention_(context),
       add_rows_(context) {
   const DecoderConfig& c = weights.config;
-  if (c.architecture != Architecture::actor)
-    throw Error(std::string("vulkan decoder: the ") + architecture_name(c.architecture) +
-                " architecture runs on the CPU decoder only (use --device cpu)");
+  if (c.architecture == Architecture::mld) skip_blocks_ = c.num_layers / 2;
   // The widest per-frame binding bounds the frames of one submission, within
   // maxStorageBufferRange and 32-bit element indices; the ops' dispatches of
   // at most width invocations per frame fit with it.
@@ -77,7 +87,10 @@ VulkanDecoder::VulkanDecoder(vk::Context& context, const DecoderWeights& weights
   max_frames_ = std::min(limit, max_frames_per_submission > 0 ? max_frames_per_submission : kDefaultMaxFrames);
   if (max_frames_ < 1) throw DeviceError("vulkan decoder: device limits leave no room for one frame");
   upload_weights();
-  for (auto& slot : slots_) slot = std::make_unique<Slot>(context_);
+  for (auto& slot : slots_) {
+    slot = std::make_unique<Slot>(context_);
+    slot->skips.resize(skip_blocks_);
+  }
 }
 
 std::unique_ptr<VulkanDecoder> VulkanDecoder::open(const std::string& device_spec, const DecoderWeights& weights) {
@@ -130,6 +143,28 @@ void VulkanDecoder::upload_weights() {
     add(v.norm3_w, w.norm3_w, {d});
     add(v.norm3_b, w.norm3_b, {d});
   }
+  // mld's halves of each linear_blocks weight [d, 2d], split on the host
+  // (vectors move without moving their values, which the upload reads).
+  std::vector<std::vector<float>> halves;
+  skip_projections_.resize(skip_blocks_);
+  for (int j = 0; j < skip_blocks_; ++j) {
+    const SkipProjectionWeights w = weights_.skip_projection(j);
+    std::vector<float> x_half(d * d), skip_half(d * d);
+    for (int64_t n = 0; n < d; ++n) {
+      std::memcpy(x_half.data() + n * d, w.weight + n * 2 * d, sizeof(float) * d);
+      std::memcpy(skip_half.data() + n * d, w.weight + n * 2 * d + d, sizeof(float) * d);
+    }
+    SkipProjectionViews& v = skip_projections_[j];
+    add(v.x_weight, x_half.data(), {d, d});
+    add(v.skip_weight, skip_half.data(), {d, d});
+    add(v.bias, w.bias, {d});
+    halves.push_back(std::move(x_half));
+    halves.push_back(std::move(skip_half));
+  }
+  if (skip_blocks_ > 0) {
+    add(final_norm_w_, weights_.final_norm_weight(), {d});
+    add(final_norm_b_, weights_.final_norm_bias(), {d});
+  }
   add(final_w_, weights_.final_weight(), {c.output_dim, d});
   add(final_b_, weights_.final_bias(), {c.output_dim});
 
@@ -168,6 +203,13 @@ void VulkanDecoder::decode(const DecodeBatch& batch, float* out) {
   for (size_t k = groups.size(); k < groups.size() + 2; ++k) collect(*slots_[k % 2], out);
 }
 
+const float* VulkanDecoder::query_positions(int64_t longest) {
+  if (config().architecture == Architecture::mld) return weights_.query_positions();
+  const int64_t d = config().d_model;
+  if (static_cast<int64_t>(positions_.size()) < longest * d) positions_ = sinusoidal_encoding(longest, d);
+  return positions_.data();
+}
+
 void VulkanDecoder::submit(Slot& slot, const DecodeBatch& batch, int64_t first, int64_t count, int64_t out_row) {
   const DecoderConfig& c = config();
   const int64_t d = c.d_model;
@@ -183,17 +225,19 @@ void VulkanDecoder::submit(Slot& slot, const DecodeBatch& batch, int64_t first, 
                                       {&slot.attended, frame_bytes * d},
                                       {&slot.hidden, frame_bytes * c.dim_feedforward},
                                       {&slot.out, frame_bytes * c.output_dim},
+                                      {&slot.joined, skip_blocks_ > 0 ? frame_bytes * d : 0},
                                       {&slot.offsets, (count + 1) * sizeof(uint32_t)},
                                       {&slot.memory, sequence_bytes},
                                       {&slot.value, sequence_bytes},
                                       {&slot.cross, sequence_bytes}})
     replaced = grow(context_, *buffer, bytes) || replaced;
+  for (vk::Buffer& skip : slot.skips) replaced = grow(context_, skip, frame_bytes * d) || replaced;
 
   // The queries are zeros plus the encoding of each frame's index.
-  if (static_cast<int64_t>(positions_.size()) < shape.longest * d) positions_ = sinusoidal_encoding(shape.longest, d);
+  const float* positions = query_positions(shape.longest);
   vk::fill_buffer(context_, slot.x, frame_bytes * d, [&](std::byte* dst) {
     for (int64_t s = 0; s < count; ++s)
-      std::memcpy(dst + offsets[s] * d * sizeof(float), positions_.data(), batch.lengths[first + s] * d * sizeof(float));
+      std::memcpy(dst + offsets[s] * d * sizeof(float), positions, batch.lengths[first + s] * d * sizeof(float));
   });
   vk::fill_buffer(context_, slot.offsets, (count + 1) * sizeof(uint32_t), [&](std::byte* dst) {
     for (int64_t s = 0; s <= count; ++s) {
@@ -245,7 +289,9 @@ void VulkanDecoder::record(Slot& slot, const Shape& shape, const std::vector<int
   seq.begin();
   const bool timed = context_.timestamps_supported();
   if (timed) slot.start = seq.write_timestamp();
-  for (const LayerViews& l : layers_) {
+  for (int i = 0; i < c.num_layers; ++i) {
+    if (skip_blocks_ > 0 && i > skip_blocks_) record_skip_projection(seq, slot, i - skip_blocks_ - 1, x);
+    const LayerViews& l = layers_[i];
     // Cross-attention to the one-token memory: softmax over one key is
     // exactly 1, so for every frame it is out_proj(W_v m + b_v).
     linear_.record(seq, memory, l.cross_v_w, &l.cross_v_b, Activation::none, nullptr, value);
@@ -278,10 +324,23 @@ void VulkanDecoder::record(Slot& slot, const Shape& shape, const std::vector<int
       feed_forward_block(x);
       layer_norm_.record(seq, x, l.norm3_w, l.norm3_b, eps, x);
     }
+    if (i < skip_blocks_) record_copy(seq, slot.x, slot.skips[i], x.bytes());
   }
+  if (skip_blocks_ > 0) layer_norm_.record(seq, x, final_norm_w_, final_norm_b_, eps, x);
   linear_.record(seq, x, final_w_, &final_b_, Activation::none, nullptr, out);
   if (timed) slot.end = seq.write_timestamp();
   slot.recorded = shape;
+}
+
+void VulkanDecoder::record_skip_projection(vk::CommandSequence& seq, Slot& slot, int j, const vk::TensorView& x) {
+  const SkipProjectionViews& p = skip_projections_[j];
+  // Output block j is paired with input block skip_blocks_ - 1 - j (the skips are popped).
+  const vk::TensorView skip{&slot.skips[skip_blocks_ - 1 - j], 0, x.shape, ElementType::float32},
+      joined{&slot.joined, 0, x.shape, ElementType::float32};
+  linear_.record(seq, skip, p.skip_weight, nullptr, Activation::none, nullptr, joined);
+  // Into joined, not x: other invocations still read the x it would overwrite.
+  linear_.record(seq, x, p.x_weight, &p.bias, Activation::none, &joined, joined);
+  record_copy(seq, slot.joined, slot.x, joined.bytes());
 }
 
 void VulkanDecoder::collect(Slot& slot, float* out) {

@@ -1,5 +1,6 @@
-// The actor decoder on a Vulkan device, composed of the host/decode/ops/
-// kernels in the CPU decoder's order (engine/decode/cpu_decoder.cpp): the
+// The actor and mld decoders on a Vulkan device, composed of the
+// host/decode/ops/ kernels in the CPU decoder's order
+// (engine/decode/cpu_decoder.cpp): the
 // weights live on the device from construction; a batch is split into
 // submissions of whole sequences that fit the device limits, each with the
 // packed frames of its sequences in one token dimension (no padding) and all
@@ -38,8 +39,7 @@ struct VulkanDecodeTimes {
 class VulkanDecoder final : public Decoder {
  public:
   // `max_frames_per_submission` <= 0: as many as the device limits allow.
-  // `weights` (checked) and `context` must outlive the decoder. Throws
-  // kpe::Error for an architecture other than actor (mld runs on the CPU).
+  // `weights` (checked) and `context` must outlive the decoder.
   VulkanDecoder(vk::Context& context, const DecoderWeights& weights, int64_t max_frames_per_submission = 0);
   // Opens the device named by `device_spec` ("vulkan", "vulkan:N") and owns it.
   static std::unique_ptr<VulkanDecoder> open(const std::string& device_spec, const DecoderWeights& weights);
@@ -62,6 +62,11 @@ class VulkanDecoder final : public Decoder {
     vk::TensorView linear1_w, linear1_b, linear2_w, linear2_b;
     vk::TensorView norm1_w, norm1_b, norm2_w, norm2_b, norm3_w, norm3_b;
   };
+  // mld's linear_blocks[j] split into its two [d, d] halves, so that the
+  // projection of concat(x, skip) is two products without the concatenation.
+  struct SkipProjectionViews {
+    vk::TensorView x_weight, skip_weight, bias;
+  };
   struct Slot;
   struct Shape {
     int64_t sequences = 0, frames = 0, longest = 0;
@@ -70,6 +75,10 @@ class VulkanDecoder final : public Decoder {
   void upload_weights();
   void submit(Slot& slot, const DecodeBatch& batch, int64_t first, int64_t count, int64_t out_row);
   void record(Slot& slot, const Shape& shape, const std::vector<int64_t>& offsets);
+  // mld: x = linear_blocks[j](concat(x, skip of input block skip_blocks_ - 1 - j)).
+  void record_skip_projection(vk::CommandSequence& seq, Slot& slot, int j, const vk::TensorView& x);
+  // The queries' positional rows 0 .. longest-1, [longest, d_model].
+  const float* query_positions(int64_t longest);
   void collect(Slot& slot, float* out);
 
   std::unique_ptr<vk::Context> owned_context_;
@@ -83,7 +92,10 @@ class VulkanDecoder final : public Decoder {
   vk::Buffer weight_buffer_;
   std::vector<LayerViews> layers_;
   vk::TensorView final_w_, final_b_;
-  std::vector<float> positions_;  // sinusoidal table, grown to the longest sequence seen
+  int skip_blocks_ = 0;  // mld's input (and output) blocks; 0 for actor
+  std::vector<SkipProjectionViews> skip_projections_;
+  vk::TensorView final_norm_w_, final_norm_b_;  // mld only
+  std::vector<float> positions_;  // actor's sinusoidal table, grown to the longest sequence seen
   std::array<std::unique_ptr<Slot>, 2> slots_;
   VulkanDecodeTimes times_;
 };

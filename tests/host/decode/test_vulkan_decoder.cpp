@@ -1,7 +1,7 @@
-// The Vulkan decoder against PyTorch (the committed actor fixtures) and the
-// CPU decoder, its independence of the rest of a batch, batches split across
-// submissions and resubmitted recordings, the factory (mld stays on the CPU),
-// and `kpe decode --device vulkan` end to end against `--device cpu`.
+// The Vulkan decoder against PyTorch (the committed actor and mld fixtures)
+// and the CPU decoder, its independence of the rest of a batch, batches split
+// across submissions and resubmitted recordings, the factory, and
+// `kpe decode --device vulkan` end to end against `--device cpu`.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +10,6 @@
 #include <sys/wait.h>
 #include <tuple>
 
-#include "engine/base/error.h"
 #include "engine/decode/cpu_decoder.h"
 #include "host/decode/decoder_factory.h"
 #include "host/decode/vulkan_decoder.h"
@@ -31,6 +30,14 @@ using test::load_decoder_fixture;
 constexpr double kCpuTolerance = 1e-5;
 
 DecodeBatch whole_batch(const Latents& l) { return {l.z, l.lengths, l.labels}; }
+
+// The actor fixtures, then MLD's.
+std::vector<std::string> all_fixture_paths() {
+  std::vector<std::string> paths = test::decoder_fixture_paths();
+  const std::vector<std::string> mld = test::mld_fixture_paths();
+  paths.insert(paths.end(), mld.begin(), mld.end());
+  return paths;
+}
 
 std::vector<float> decode_with(Decoder& decoder, const DecodeBatch& batch) {
   std::vector<float> out(batch.frames() * decoder.config().output_dim);
@@ -69,8 +76,14 @@ TEST_P(PyTorchFixture, VulkanDecoderMatchesPyTorchAndTheCpuDecoder) {
   EXPECT_EQ(decoder.last_times().submissions, 1);
 }
 
+std::string fixture_test_name(const ::testing::TestParamInfo<std::string>& info) {
+  return std::filesystem::path(info.param).stem().string();
+}
+
 INSTANTIATE_TEST_SUITE_P(Fixtures, PyTorchFixture, ::testing::ValuesIn(test::decoder_fixture_paths()),
-                         [](const auto& info) { return std::filesystem::path(info.param).stem().string(); });
+                         fixture_test_name);
+INSTANTIATE_TEST_SUITE_P(MldFixtures, PyTorchFixture, ::testing::ValuesIn(test::mld_fixture_paths()),
+                         fixture_test_name);
 
 using VulkanDecoderTest = vk::testing::VulkanTest;
 
@@ -80,7 +93,7 @@ using VulkanDecoderTest = vk::testing::VulkanTest;
 // in an order that does not depend on the row count, so any frame of another
 // sequence leaking in would show as a difference.
 TEST_F(VulkanDecoderTest, SequenceOutputIndependentOfTheBatch) {
-  for (const std::string& path : test::decoder_fixture_paths()) {
+  for (const std::string& path : all_fixture_paths()) {
     const DecoderFixture f = load_decoder_fixture(path);
     const int64_t out_dim = f.weights.config.output_dim, d = f.weights.config.d_model;
     VulkanDecoder decoder(context(), f.weights);
@@ -109,9 +122,10 @@ TEST_F(VulkanDecoderTest, SequenceOutputIndependentOfTheBatch) {
 
 // The fixture's sequences three times over, in submissions of one sequence
 // each (through both slots in turn, three times per fixture at least) or of
-// up to 301 frames, give the one-submission result exactly.
+// up to 301 frames, give the one-submission result exactly (for mld with the
+// skips' slot buffers grown as the submissions grow).
 TEST_F(VulkanDecoderTest, BatchSplitAcrossSubmissionsGivesTheSameResult) {
-  for (const std::string& path : test::decoder_fixture_paths()) {
+  for (const std::string& path : all_fixture_paths()) {
     const DecoderFixture f = load_decoder_fixture(path);
     Latents thrice;
     for (int k = 0; k < 3; ++k) {
@@ -192,35 +206,24 @@ TEST_F(VulkanDecoderTest, SubmissionsFitTheDeviceBindingRange) {
   EXPECT_LE(decoder.max_frames_per_submission() * row_bytes, context().info().max_storage_buffer_range);
 }
 
-// --device vulkan and vulkan:N open the Vulkan decoder; auto only on a real
-// GPU (lavapipe shares the CPU decoder's cores).
+// --device vulkan and vulkan:N open the Vulkan decoder, for either
+// architecture; auto only on a real GPU (lavapipe shares the CPU decoder's
+// cores).
 TEST_F(VulkanDecoderTest, FactoryOpensTheVulkanDecoder) {
-  const DecoderFixture f = load_decoder_fixture(std::string(KPE_DECODE_FIXTURES) + "/d32_h1_l1_relu_post.h5");
   ThreadPool pool(1);
   const std::string index = std::to_string(context().info().index);
-  EXPECT_EQ(make_decoder("vulkan", f.weights, pool)->device_name().rfind("vulkan:", 0), 0u);
-  EXPECT_EQ(make_decoder("vulkan:" + index, f.weights, pool)->device_name().rfind("vulkan:" + index + " ", 0), 0u);
-  const std::string automatic = make_decoder("auto", f.weights, pool)->device_name();
-  if (vk::has_gpu()) {
-    EXPECT_EQ(automatic.rfind("vulkan:", 0), 0u);
-  } else {
-    EXPECT_EQ(automatic, "cpu");
-  }
-}
-
-// The mld architecture runs on the CPU decoder only: --device vulkan is
-// refused with a message saying so, and auto takes the CPU decoder.
-TEST_F(VulkanDecoderTest, MldIsRefusedAndAutoTakesTheCpuDecoder) {
-  const DecoderFixture f = load_decoder_fixture(test::mld_fixture_paths().front());
-  ASSERT_EQ(f.weights.config.architecture, Architecture::mld);
-  ThreadPool pool(1);
-  EXPECT_EQ(make_decoder("auto", f.weights, pool)->device_name(), "cpu");
-  try {
-    make_decoder("vulkan", f.weights, pool);
-    ADD_FAILURE() << "an mld decoder opened on Vulkan";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("mld architecture runs on the CPU decoder only"), std::string::npos)
-        << e.what();
+  for (const std::string& path : {std::string(KPE_DECODE_FIXTURES) + "/d32_h1_l1_relu_post.h5",
+                                  test::mld_fixture_paths().front()}) {
+    const DecoderFixture f = load_decoder_fixture(path);
+    EXPECT_EQ(make_decoder("vulkan", f.weights, pool)->device_name().rfind("vulkan:", 0), 0u) << path;
+    EXPECT_EQ(make_decoder("vulkan:" + index, f.weights, pool)->device_name().rfind("vulkan:" + index + " ", 0), 0u)
+        << path;
+    const std::string automatic = make_decoder("auto", f.weights, pool)->device_name();
+    if (vk::has_gpu()) {
+      EXPECT_EQ(automatic.rfind("vulkan:", 0), 0u) << path;
+    } else {
+      EXPECT_EQ(automatic, "cpu") << path;
+    }
   }
 }
 
@@ -241,8 +244,9 @@ std::vector<float> read_out(const std::string& path) {
 TEST_F(VulkanDecoderTest, KpeDecodeOnVulkanEqualsTheCpuPath) {
   kpe_test::TempDir dir;
   const double threshold = 0.05;
-  // A class-conditional float decoder, and a KP decoder with its threshold.
+  // A class-conditional float decoder, an mld decoder, and a KP decoder with its threshold.
   for (const auto& [name, options] : {std::pair<std::string, std::string>{"d128_h4_l2_relu_pre_classes.h5", ""},
+                                      {"mld/mld_d64_h4_l5_ff128_gelu_pre.h5", ""},
                                       {"d32_h4_l8_gelu_pre.h5", " --threshold 0.05"}}) {
     const std::string fixture = std::string(KPE_DECODE_FIXTURES) + "/" + name;
     const std::string inputs =
