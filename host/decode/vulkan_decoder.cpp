@@ -56,10 +56,10 @@ void record_copy(vk::CommandSequence& seq, const vk::Buffer& source, vk::Buffer&
 
 struct VulkanDecoder::Slot {
   explicit Slot(vk::Context& context) : sequence(context, 2) {}
-  // Activations of one submission: frames x (d | d | 3d | d | ff | output_dim
-  // | d), offsets, and sequences x d for the memory tokens and the cross rows;
-  // for mld frames x d for the skip projection's output and each input
-  // block's output (the skips).
+  // Activations of one submission: frames x (d | d | 3d | d | ff | output_dim),
+  // offsets, and sequences x d for the memory tokens and the cross rows; for
+  // mld also frames x d for the skip projection's output (joined) and for
+  // each input block's output (skips).
   vk::Buffer x, normed, qkv, attended, hidden, out, joined, offsets, memory, value, cross;
   std::vector<vk::Buffer> skips;
   vk::CommandSequence sequence;
