@@ -4,6 +4,8 @@
 // value, and a damaged chunk is an error naming it.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstring>
 #include <string>
 #include <vector>
@@ -74,10 +76,14 @@ TEST(DeflateChunks, ReadAsContiguousForAnyChunkAndBatch) {
 
 // A deflate /joints of `frames` frames in chunks of 100, of which only the
 // first chunk is written (all 1.5) and the second holds `second` as its
-// stored bytes; the rest is the fill value 0.25.
-void write_partly(const std::string& path, int64_t frames, const std::vector<uint8_t>& second) {
+// stored bytes; the rest is the fill value 0.25. The file starts with a
+// user block of `user_block` bytes (HDF5's addresses start after it).
+void write_partly(const std::string& path, int64_t frames, const std::vector<uint8_t>& second,
+                  hsize_t user_block = 0) {
   Hdf5Lock lock;
-  const H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  const H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  H5Pset_userblock(fcpl.get(), user_block);
+  const H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT));
   const hsize_t dims[3] = {static_cast<hsize_t>(frames), kNumJoints, 3}, chunk[3] = {100, kNumJoints, 3};
   const H5Handle space(H5Screate_simple(3, dims, nullptr));
   const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
@@ -98,21 +104,49 @@ void write_partly(const std::string& path, int64_t frames, const std::vector<uin
   }
 }
 
+// Also with a user block before the HDF5 data: the reader reads chunks
+// from the file itself, at HDF5's addresses plus the block.
 TEST(DeflateChunks, UnwrittenChunksReadAsTheFillValue) {
+  for (hsize_t user_block : {0, 512, 4096}) {
+    SCOPED_TRACE("user block of " + std::to_string(user_block) + " bytes");
+    TempDir dir;
+    const std::string path = dir.file("partly.h5");
+    write_partly(path, 350, {}, user_block);
+    Hdf5Lock lock;
+    const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+    const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
+    ASSERT_NE(reader, nullptr);
+    ThreadPool pool(2);
+    std::vector<float> frames(350 * kNumJoints * 3);
+    constexpr int64_t kFloats = kNumJoints * 3;
+    reader->read(0, 150, frames.data(), pool);                    // ends inside chunk 1
+    reader->read(150, 200, frames.data() + 150 * kFloats, pool);  // starts in the kept chunk
+    for (int64_t f = 0; f < 350; ++f) ASSERT_EQ(frames[f * kFloats + 5], f < 100 ? 1.5f : 0.25f) << f;
+  }
+}
+
+// A file cut short under a run, after HDF5 read its chunk index: a chunk
+// past the new end is an error naming it, not zeros.
+TEST(DeflateChunks, ChunkPastTheEndOfTheFileIsNamed) {
   TempDir dir;
-  const std::string path = dir.file("partly.h5");
-  write_partly(path, 350, {});
+  const std::string path = dir.file("cut.h5");
+  write_corpus(path, walks({500}), false, 4, 100);
   Hdf5Lock lock;
   const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
   const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
   ASSERT_NE(reader, nullptr);
   ThreadPool pool(2);
-  std::vector<float> frames(350 * kNumJoints * 3);
-  constexpr int64_t kFloats = kNumJoints * 3;
-  reader->read(0, 150, frames.data(), pool);    // ends inside chunk 1
-  reader->read(150, 200, frames.data() + 150 * kFloats, pool);  // starts in the kept chunk
-  for (int64_t f = 0; f < 350; ++f) ASSERT_EQ(frames[f * kFloats + 5], f < 100 ? 1.5f : 0.25f) << f;
+  std::vector<float> frames(500 * kNumJoints * 3);
+  reader->read(0, 50, frames.data(), pool);  // chunk 0, and chunk 1 ahead
+  ASSERT_EQ(0, truncate(path.c_str(), 1024));
+  try {
+    reader->read(50, 200, frames.data(), pool);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    kpe_test::expect_mentions(e.what(), {path, "'/joints'", "chunk at frame 200", "past the end of the file"});
+  }
 }
 
 TEST(DeflateChunks, DamagedChunkIsNamed) {
