@@ -8,6 +8,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 # the .npy reader.
 add_executable(test_engine
   engine/base/test_format_bytes.cpp
+  engine/base/test_huge_page_buffer.cpp
   engine/io/test_npy.cpp
   engine/base/test_thread_pool.cpp
   engine/base/test_utf8.cpp
