@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <cstdlib>
 #include <new>
 #include <utility>
 
@@ -14,6 +15,13 @@ constexpr size_t kHugePage = size_t{2} << 20;
 
 HugePageBuffer::HugePageBuffer(size_t bytes) {
   if (bytes == 0) return;
+  if (bytes < kHugePage) {
+    // A huge page would be mostly unused, and the kernel clears all of it.
+    data_ = static_cast<uint8_t*>(std::calloc(bytes, 1));
+    if (!data_) throw std::bad_alloc();
+    size_ = bytes;
+    return;
+  }
   const size_t size = (bytes + kHugePage - 1) / kHugePage * kHugePage;
   void* p = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (p == MAP_FAILED) throw std::bad_alloc();
@@ -24,7 +32,10 @@ HugePageBuffer::HugePageBuffer(size_t bytes) {
 }
 
 HugePageBuffer::~HugePageBuffer() {
-  if (data_) munmap(data_, size_);
+  if (size_ < kHugePage)
+    std::free(data_);
+  else
+    munmap(data_, size_);
 }
 
 HugePageBuffer::HugePageBuffer(HugePageBuffer&& other) noexcept

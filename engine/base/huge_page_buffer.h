@@ -17,8 +17,8 @@ namespace kpe {
 class HugePageBuffer {
  public:
   HugePageBuffer() = default;
-  // At least `bytes` of zeros (whole huge pages); std::bad_alloc when the
-  // system refuses them.
+  // At least `bytes` of zeros (whole huge pages from 2 MiB on, from malloc
+  // below); std::bad_alloc when the system refuses them.
   explicit HugePageBuffer(size_t bytes);
   ~HugePageBuffer();
   HugePageBuffer(HugePageBuffer&& other) noexcept;

@@ -133,8 +133,8 @@ void CorpusReader::Impl::set_chunk_cache() {
   joints = checked_h5(H5Dopen2(file.get(), "joints", dapl.get()), path, "cannot open dataset '/joints'",
                       ErrorCategory::input);
   deflate = DeflateChunkReader::open(joints.get(), path);
-  // It holds two chunks between reads: the kept one and the next.
-  if (deflate) chunk_cache_bytes = 2 * deflate->chunk_bytes();
+  // It holds two rows of chunks between reads: the kept one and the next.
+  if (deflate) chunk_cache_bytes = 2 * deflate->row_bytes();
 }
 
 void CorpusReader::Impl::set_kp_lengths() {

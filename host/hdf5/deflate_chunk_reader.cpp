@@ -18,30 +18,47 @@
 
 namespace kpe {
 
-// Its buffers are reused from chunk to chunk (see spare_), so they only
-// grow: `stored` holds `stored_size` bytes of its size.
-struct DeflateChunkReader::Chunk {
+// The stored chunks of one row. Its buffers are reused from row to row
+// (see spare_), so they only grow.
+struct DeflateChunkReader::Row {
+  struct Chunk {
+    size_t offset = 0, size = 0;  // in `stored`; size 0: never written (the fill value)
+    unsigned skipped = 0;         // HDF5's filter mask: the filters it skipped for this chunk
+  };
   int64_t index = 0;
-  HugePageBuffer stored;
-  size_t stored_size = 0;  // 0: never written (the fill value)
-  bool filtered = true;    // false: stored as is (HDF5 skipped the filter)
-  HugePageBuffer frames;   // the chunk inflated ahead
+  std::vector<Chunk> chunks;  // joint blocks major, coordinate blocks minor
+  HugePageBuffer stored;      // their bytes, one after another
+  HugePageBuffer frames;      // the row inflated ahead
+};
+
+// One chunk to inflate, into the frames of its row.
+struct DeflateChunkReader::Job {
+  const Row* row;
+  size_t chunk;
+  float* target;
 };
 
 std::unique_ptr<DeflateChunkReader> DeflateChunkReader::open(hid_t dataset, const std::string& context) {
   Hdf5Lock lock;
   const H5Handle dcpl(H5Dget_create_plist(dataset));
-  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED || H5Pget_nfilters(dcpl.get()) != 1) return nullptr;
+  const int filters = H5Pget_nfilters(dcpl.get());
+  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED || filters < 1 || filters > 2) return nullptr;
   unsigned flags = 0, config = 0;
-  size_t values = 0;
-  if (H5Pget_filter2(dcpl.get(), 0, &flags, &values, nullptr, 0, nullptr, &config) != H5Z_FILTER_DEFLATE)
+  size_t values = 1;
+  unsigned element_size = 0;
+  if (filters == 2 && (H5Pget_filter2(dcpl.get(), 0, &flags, &values, &element_size, 0, nullptr, &config) !=
+                           H5Z_FILTER_SHUFFLE ||
+                       element_size != sizeof(float)))
+    return nullptr;
+  values = 0;
+  if (H5Pget_filter2(dcpl.get(), filters - 1, &flags, &values, nullptr, 0, nullptr, &config) != H5Z_FILTER_DEFLATE)
     return nullptr;
   const H5Handle type(H5Dget_type(dataset));
   if (H5Tequal(type.get(), H5T_NATIVE_FLOAT) <= 0) return nullptr;
   const std::vector<hsize_t> shape = dataset_shape(dataset);
   hsize_t chunk[3] = {0, 0, 0};
-  if (shape.size() != 3 || H5Pget_chunk(dcpl.get(), 3, chunk) != 3 || chunk[0] == 0 || chunk[1] != shape[1] ||
-      chunk[2] != shape[2])
+  if (shape.size() != 3 || H5Pget_chunk(dcpl.get(), 3, chunk) != 3 || chunk[0] == 0 || chunk[1] == 0 ||
+      chunk[2] == 0)
     return nullptr;
   float fill = 0.0f;
   if (H5Pget_fill_value(dcpl.get(), H5T_NATIVE_FLOAT, &fill) < 0) return nullptr;
@@ -57,22 +74,26 @@ std::unique_ptr<DeflateChunkReader> DeflateChunkReader::open(hid_t dataset, cons
   // closes its own.
   const int fd = fcntl(*static_cast<int*>(handle), F_DUPFD_CLOEXEC, 0);
   if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot duplicate the descriptor of " + context);
-  const int64_t chunks = static_cast<int64_t>((shape[0] + chunk[0] - 1) / chunk[0]);
-  return std::unique_ptr<DeflateChunkReader>(new DeflateChunkReader(dataset, context, fd, user_block,
-                                                                    static_cast<int64_t>(chunk[0]),
-                                                                    static_cast<int64_t>(shape[1] * shape[2]),
-                                                                    chunks, fill));
+  const int64_t dims[3] = {static_cast<int64_t>(shape[0]), static_cast<int64_t>(shape[1]),
+                           static_cast<int64_t>(shape[2])};
+  const int64_t chunk_dims[3] = {static_cast<int64_t>(chunk[0]), static_cast<int64_t>(chunk[1]),
+                                 static_cast<int64_t>(chunk[2])};
+  return std::unique_ptr<DeflateChunkReader>(
+      new DeflateChunkReader(dataset, context, fd, user_block, dims, chunk_dims, filters == 2, fill));
 }
 
 DeflateChunkReader::DeflateChunkReader(hid_t dataset, const std::string& context, int fd, uint64_t base,
-                                       int64_t chunk_frames, int64_t frame_floats, int64_t chunks, float fill)
+                                       const int64_t shape[3], const int64_t chunk[3], bool shuffled, float fill)
     : dataset_(dataset),
       context_(context),
       fd_(fd),
       base_(base),
-      chunk_frames_(chunk_frames),
-      frame_floats_(frame_floats),
-      chunks_(chunks),
+      shape_{shape[0], shape[1], shape[2]},
+      chunk_{chunk[0], chunk[1], chunk[2]},
+      frame_floats_(shape[1] * shape[2]),
+      chunks_per_row_(((shape[1] + chunk[1] - 1) / chunk[1]) * ((shape[2] + chunk[2] - 1) / chunk[2])),
+      rows_((shape[0] + chunk[0] - 1) / chunk[0]),
+      shuffled_(shuffled),
       fill_(fill) {}
 
 DeflateChunkReader::~DeflateChunkReader() {
@@ -80,155 +101,211 @@ DeflateChunkReader::~DeflateChunkReader() {
   close(fd_);
 }
 
-std::shared_ptr<DeflateChunkReader::Chunk> DeflateChunkReader::load(int64_t k) {
-  const size_t bytes = static_cast<size_t>(chunk_bytes());
-  const int64_t start = k * chunk_frames_;
-  const hsize_t offset[3] = {static_cast<hsize_t>(start), 0, 0};
-  const std::string what = "cannot read dataset '/joints' chunk at frame " + std::to_string(start);
-  std::shared_ptr<Chunk> chunk;
+std::shared_ptr<DeflateChunkReader::Row> DeflateChunkReader::load(int64_t r) {
+  const size_t raw = static_cast<size_t>(chunk_[0] * chunk_[1] * chunk_[2]) * sizeof(float);
+  const int64_t start = r * chunk_[0];
+  const std::string where = context_ + ": dataset '/joints' chunk at frame " + std::to_string(start);
+  std::shared_ptr<Row> row;
   if (spare_.empty()) {
-    chunk = std::make_shared<Chunk>();
+    row = std::make_shared<Row>();
   } else {
-    chunk = std::move(spare_.back());
+    row = std::move(spare_.back());
     spare_.pop_back();
   }
-  chunk->index = k;
-  chunk->stored_size = 0;
-  unsigned mask = 0;
-  haddr_t address = HADDR_UNDEF;
-  hsize_t stored = 0;
+  row->index = r;
+  row->chunks.assign(static_cast<size_t>(chunks_per_row_), {});
+  std::vector<haddr_t> addresses(row->chunks.size(), HADDR_UNDEF);
+  size_t total = 0;
   {
     Hdf5Lock lock;
-    check_h5(H5Dget_chunk_info_by_coord(dataset_, offset, &mask, &address, &stored), context_, what,
-             ErrorCategory::input);
+    size_t c = 0;
+    for (int64_t j = 0; j < shape_[1]; j += chunk_[1]) {
+      for (int64_t k = 0; k < shape_[2]; k += chunk_[2], ++c) {
+        const hsize_t offset[3] = {static_cast<hsize_t>(start), static_cast<hsize_t>(j), static_cast<hsize_t>(k)};
+        hsize_t stored = 0;
+        check_h5(H5Dget_chunk_info_by_coord(dataset_, offset, &row->chunks[c].skipped, &addresses[c], &stored),
+                 context_, "cannot read dataset '/joints' chunk at frame " + std::to_string(start),
+                 ErrorCategory::input);
+        if (addresses[c] == HADDR_UNDEF) continue;  // never written
+        // Deflate never grows data beyond compressBound: a larger size is
+        // a damaged index, refused before allocating it.
+        if (stored == 0 || stored > compressBound(static_cast<uLong>(raw)))
+          throw InputError(where + ": stores " + std::to_string(stored) + " bytes for " + std::to_string(raw));
+        row->chunks[c].offset = total;
+        row->chunks[c].size = static_cast<size_t>(stored);
+        total += row->chunks[c].size;
+      }
+    }
   }
-  if (address == HADDR_UNDEF) return chunk;  // never written
-  const std::string where = context_ + ": dataset '/joints' chunk at frame " + std::to_string(start);
-  // Deflate never grows data beyond compressBound: a larger size is a
-  // damaged index, refused before allocating it.
-  if (stored > compressBound(static_cast<uLong>(bytes)))
-    throw InputError(where + ": stores " + std::to_string(stored) + " bytes for " + std::to_string(bytes));
-  chunk->stored.reserve(static_cast<size_t>(stored));
+  row->stored.reserve(total);
   // A damaged index may point anywhere: past the end of the file is a
   // short read, refused; inside it, wrong bytes fail to inflate.
-  for (size_t done = 0; done < stored;) {
-    const ssize_t got = pread(fd_, chunk->stored.data() + done, static_cast<size_t>(stored) - done,
-                              static_cast<off_t>(base_ + address + done));
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) throw InputError(where + ": cannot read (" + std::strerror(errno) + ")");
-    if (got == 0)
-      throw InputError(where + ": its " + std::to_string(stored) + " bytes run past the end of the file");
-    done += static_cast<size_t>(got);
+  for (size_t c = 0; c < row->chunks.size(); ++c) {
+    const Row::Chunk& chunk = row->chunks[c];
+    for (size_t done = 0; done < chunk.size;) {
+      const ssize_t got = pread(fd_, row->stored.data() + chunk.offset + done, chunk.size - done,
+                                static_cast<off_t>(base_ + addresses[c] + done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got < 0) throw InputError(where + ": cannot read (" + std::strerror(errno) + ")");
+      if (got == 0)
+        throw InputError(where + ": its " + std::to_string(chunk.size) + " bytes run past the end of the file");
+      done += static_cast<size_t>(got);
+    }
   }
-  chunk->stored_size = static_cast<size_t>(stored);
-  chunk->filtered = (mask & 1u) == 0;
-  return chunk;
+  return row;
 }
 
-void DeflateChunkReader::inflate(Chunk& chunk, float* target) const {
-  const size_t bytes = static_cast<size_t>(chunk_bytes());
-  const std::string where = context_ + ": dataset '/joints' chunk at frame " + std::to_string(chunk.index * chunk_frames_);
-  if (chunk.stored_size == 0) {
-    std::fill_n(target, bytes / sizeof(float), fill_);
-  } else if (!chunk.filtered) {
-    if (chunk.stored_size != bytes)
-      throw InputError(where + ": stores " + std::to_string(chunk.stored_size) + " bytes unfiltered for " +
-                       std::to_string(bytes));
-    std::memcpy(target, chunk.stored.data(), bytes);
-  } else {
+void DeflateChunkReader::inflate(const Row& row, size_t c, float* target) const {
+  const Row::Chunk& chunk = row.chunks[c];
+  const size_t floats = static_cast<size_t>(chunk_[0] * chunk_[1] * chunk_[2]), raw = floats * sizeof(float);
+  const int64_t coord_blocks = (shape_[2] + chunk_[2] - 1) / chunk_[2];
+  const int64_t j0 = static_cast<int64_t>(c) / coord_blocks * chunk_[1], k0 = static_cast<int64_t>(c) % coord_blocks * chunk_[2];
+  const int64_t joints = std::min(chunk_[1], shape_[1] - j0), coords = std::min(chunk_[2], shape_[2] - k0);
+  const auto where = [&] {
+    return context_ + ": dataset '/joints' chunk at frame " + std::to_string(row.index * chunk_[0]) +
+           (chunks_per_row_ > 1 ? ", joint " + std::to_string(j0) + ", coordinate " + std::to_string(k0) : "");
+  };
+  // The part of the row's frames [C, J, 3] this chunk [C, Jc, Kc] covers.
+  const auto each_value = [&](auto&& set) {
+    for (int64_t f = 0; f < chunk_[0]; ++f)
+      for (int64_t j = 0; j < joints; ++j)
+        for (int64_t k = 0; k < coords; ++k)
+          set(target + (f * shape_[1] + j0 + j) * shape_[2] + k0 + k, static_cast<size_t>((f * chunk_[1] + j) * chunk_[2] + k));
+  };
+  if (chunk.size == 0) {
+    each_value([&](float* to, size_t) { *to = fill_; });
+    return;
+  }
+  const unsigned deflate_bit = shuffled_ ? 2u : 1u;
+  const bool deflated = (chunk.skipped & deflate_bit) == 0, shuffled = shuffled_ && (chunk.skipped & 1u) == 0;
+  // A chunk laid out as the row's frames (whole frames, not shuffled)
+  // inflates straight into them; any other through a scratch buffer.
+  const bool direct = joints == shape_[1] && coords == shape_[2] && chunk_[1] == shape_[1] &&
+                      chunk_[2] == shape_[2] && !shuffled;
+  const uint8_t* bytes = row.stored.data() + chunk.offset;
+  thread_local HugePageBuffer scratch;
+  if (deflated) {
     // A decompressor per thread: libdeflate's are not shared between calls
     // in flight, and allocating one per chunk costs more than small chunks.
     thread_local const std::unique_ptr<libdeflate_decompressor, decltype(&libdeflate_free_decompressor)>
         decompressor(libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
     if (!decompressor) throw std::bad_alloc();
+    uint8_t* into = reinterpret_cast<uint8_t*>(target);
+    if (!direct) {
+      scratch.reserve(raw);
+      into = scratch.data();
+    }
     size_t size = 0;
-    const libdeflate_result status = libdeflate_zlib_decompress(decompressor.get(), chunk.stored.data(),
-                                                                chunk.stored_size, target, bytes, &size);
-    if (status != LIBDEFLATE_SUCCESS || size != bytes)
-      throw InputError(where + ": does not inflate to its " + std::to_string(bytes) + " bytes (libdeflate status " +
+    const libdeflate_result status =
+        libdeflate_zlib_decompress(decompressor.get(), bytes, chunk.size, into, raw, &size);
+    if (status != LIBDEFLATE_SUCCESS || size != raw)
+      throw InputError(where() + ": does not inflate to its " + std::to_string(raw) + " bytes (libdeflate status " +
                        std::to_string(static_cast<int>(status)) + ")");
+    if (direct) return;
+    bytes = scratch.data();
+  } else if (chunk.size != raw) {
+    throw InputError(where() + ": stores " + std::to_string(chunk.size) + " bytes unfiltered for " +
+                     std::to_string(raw));
+  }
+  if (shuffled) {
+    // HDF5's shuffle stores byte b of every value in the b-th quarter.
+    each_value([&](float* to, size_t i) {
+      const uint8_t value[4] = {bytes[i], bytes[floats + i], bytes[2 * floats + i], bytes[3 * floats + i]};
+      std::memcpy(to, value, sizeof value);
+    });
+  } else {
+    each_value([&](float* to, size_t i) { std::memcpy(to, bytes + i * sizeof(float), sizeof(float)); });
   }
 }
 
-void DeflateChunkReader::recycle(const std::shared_ptr<Chunk>& chunk) { spare_.push_back(chunk); }
+void DeflateChunkReader::inflate_all(const std::vector<Job>& jobs, ThreadPool& pool) const {
+  pool.parallel_for(static_cast<int64_t>(jobs.size()), 1, [&](int64_t begin, int64_t end) {
+    for (int64_t j = begin; j < end; ++j) inflate(*jobs[j].row, jobs[j].chunk, jobs[j].target);
+  });
+}
+
+void DeflateChunkReader::recycle(const std::shared_ptr<Row>& row) { spare_.push_back(row); }
 
 void DeflateChunkReader::read(int64_t first, int64_t count, float* out, ThreadPool& pool) {
   if (count <= 0) return;
-  const int64_t first_chunk = first / chunk_frames_, last_chunk = (first + count - 1) / chunk_frames_;
-  const size_t bytes = static_cast<size_t>(chunk_bytes());
-  // The frames of chunk k (inflated at `chunk`) that the read covers.
-  auto copy_part = [&](int64_t k, const float* chunk) {
-    const int64_t start = k * chunk_frames_;
-    const int64_t from = std::max(first, start), to = std::min(first + count, start + chunk_frames_);
-    std::memcpy(out + (from - first) * frame_floats_, chunk + (from - start) * frame_floats_,
+  const int64_t rows = chunk_[0];  // frames per row
+  const int64_t first_row = first / rows, last_row = (first + count - 1) / rows;
+  const size_t bytes = static_cast<size_t>(row_bytes());
+  // The frames of row r (inflated at `frames`) that the read covers.
+  auto copy_part = [&](int64_t r, const float* frames) {
+    const int64_t start = r * rows;
+    const int64_t from = std::max(first, start), to = std::min(first + count, start + rows);
+    std::memcpy(out + (from - first) * frame_floats_, frames + (from - start) * frame_floats_,
                 static_cast<size_t>((to - from) * frame_floats_) * sizeof(float));
   };
-  int64_t next = first_chunk;
-  if (first_chunk == kept_chunk_) copy_part(next++, kept_.floats());
+  int64_t next = first_row;
+  if (first_row == kept_row_) copy_part(next++, kept_.floats());
 
-  // A chunk wholly inside the read inflates into `out`, one it covers only
-  // in part into scratch: the last into kept_, for the next read.
-  struct Job {
-    std::shared_ptr<Chunk> chunk;
-    float* target;
-  };
+  // A row wholly inside the read inflates into `out`, one it covers only in
+  // part into scratch: the last into kept_, for the next read.
+  std::vector<std::shared_ptr<Row>> loaded;
   std::vector<Job> jobs;
-  HugePageBuffer first_part;
-  for (int64_t k = next; k <= last_chunk; ++k) {
-    const int64_t start = k * chunk_frames_;
-    const bool whole = start >= first && start + chunk_frames_ <= first + count;
-    if (ahead_ && ahead_->index == k) {
-      const std::shared_ptr<Chunk> chunk = std::move(ahead_);
+  for (int64_t r = next; r <= last_row; ++r) {
+    const int64_t start = r * rows;
+    const bool whole = start >= first && start + rows <= first + count;
+    if (ahead_ && ahead_->index == r) {
+      const std::shared_ptr<Row> row = std::move(ahead_);
       ahead_.reset();
       ahead_done_.get();  // its error, if it has one
       if (whole) {
-        std::memcpy(out + (start - first) * frame_floats_, chunk->frames.data(), bytes);
-      } else if (k == last_chunk) {
-        std::swap(kept_, chunk->frames);
-        kept_chunk_ = k;
-        copy_part(k, kept_.floats());
+        std::memcpy(out + (start - first) * frame_floats_, row->frames.data(), bytes);
+      } else if (r == last_row) {
+        std::swap(kept_, row->frames);
+        kept_row_ = r;
+        copy_part(r, kept_.floats());
       } else {
-        copy_part(k, chunk->frames.floats());
+        copy_part(r, row->frames.floats());
       }
-      recycle(chunk);
+      recycle(row);
       continue;
     }
     float* target = nullptr;
     if (whole) {
       target = out + (start - first) * frame_floats_;
-    } else if (k == last_chunk) {
+    } else if (r == last_row) {
       kept_.reserve(bytes);
-      kept_chunk_ = -1;  // until it is inflated
+      kept_row_ = -1;  // until it is inflated
       target = kept_.floats();
     } else {
-      first_part.reserve(bytes);
-      target = first_part.floats();
+      first_part_.reserve(bytes);
+      target = first_part_.floats();
     }
-    jobs.push_back({load(k), target});
+    loaded.push_back(load(r));
+    for (size_t c = 0; c < loaded.back()->chunks.size(); ++c) jobs.push_back({loaded.back().get(), c, target});
   }
-  pool.parallel_for(static_cast<int64_t>(jobs.size()), 1, [&](int64_t begin, int64_t end) {
-    for (int64_t j = begin; j < end; ++j) inflate(*jobs[j].chunk, jobs[j].target);
-  });
-  for (const Job& job : jobs) {
-    if (job.target == first_part.floats()) copy_part(job.chunk->index, first_part.floats());
-    if (job.target == kept_.floats()) {
-      kept_chunk_ = job.chunk->index;
-      copy_part(job.chunk->index, kept_.floats());
+  inflate_all(jobs, pool);
+  for (const std::shared_ptr<Row>& row : loaded) {
+    const int64_t start = row->index * rows;
+    const bool whole = start >= first && start + rows <= first + count;
+    if (!whole && row->index == last_row) {
+      kept_row_ = row->index;
+      copy_part(row->index, kept_.floats());
+    } else if (!whole) {
+      copy_part(row->index, first_part_.floats());
     }
-    recycle(job.chunk);
+    recycle(row);
   }
 
-  // The next read starts in the chunk kept or the one after: inflate that
-  // one ahead, on a worker, while this read's frames are used.
-  const int64_t after = last_chunk + 1;
-  if (after >= chunks_ || (ahead_ && ahead_->index == after)) return;
+  // The next read starts in the row kept or the one after: inflate that
+  // one ahead, on the pool, while this read's frames are used.
+  const int64_t after = last_row + 1;
+  if (after >= rows_ || (ahead_ && ahead_->index == after)) return;
   if (ahead_done_.valid()) {  // one this read did not use
     ahead_done_.wait();
     recycle(ahead_);
   }
   ahead_ = load(after);
   ahead_->frames.reserve(bytes);
-  ahead_done_ = pool.submit([this, chunk = ahead_] { inflate(*chunk, chunk->frames.floats()); });
+  ahead_done_ = pool.submit([this, row = ahead_, &pool] {
+    std::vector<Job> row_jobs;
+    for (size_t c = 0; c < row->chunks.size(); ++c) row_jobs.push_back({row.get(), c, row->frames.floats()});
+    inflate_all(row_jobs, pool);
+  });
 }
 
 }  // namespace kpe

@@ -1,5 +1,5 @@
-// HugePageBuffer: whole huge pages of zeros, kept by reserve() while large
-// enough, moved without copying.
+// HugePageBuffer: zeros, in whole huge pages from 2 MiB on, kept by
+// reserve() while large enough, moved without copying.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,8 +17,9 @@ TEST(HugePageBuffer, WholeHugePagesOfZeros) {
   const HugePageBuffer empty;
   EXPECT_EQ(empty.size(), 0u);
   EXPECT_EQ(empty.data(), nullptr);
-  const HugePageBuffer small(1);
-  EXPECT_EQ(small.size(), 2 * kMiB);
+  const HugePageBuffer small(1000);  // from malloc
+  EXPECT_EQ(small.size(), 1000u);
+  EXPECT_EQ(small.data()[999], 0);
   const HugePageBuffer buffer(5 * kMiB + 3);
   ASSERT_EQ(buffer.size(), 6 * kMiB);
   EXPECT_TRUE(std::all_of(buffer.data(), buffer.data() + buffer.size(), [](uint8_t b) { return b == 0; }));

@@ -6,7 +6,11 @@
 
 #include <unistd.h>
 
+#include <zlib.h>
+
+#include <array>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -72,6 +76,102 @@ TEST(DeflateChunks, ReadAsContiguousForAnyChunkAndBatch) {
       EXPECT_EQ(0, std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)));
     }
   }
+}
+
+// A copy of corpus `from` at `to` whose /joints is stored in chunks of
+// `chunk` ([C, Jc, Kc]) with deflate, after HDF5's shuffle if `shuffle`.
+void rechunk(const std::string& from, const std::string& to, const std::array<hsize_t, 3>& chunk, bool shuffle) {
+  std::filesystem::copy_file(from, to);
+  Hdf5Lock lock;
+  const H5Handle file(H5Fopen(to.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+  std::vector<float> joints;
+  std::vector<hsize_t> shape;
+  {
+    const H5Handle old(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+    shape = dataset_shape(old.get());
+    joints.resize(shape[0] * shape[1] * shape[2]);
+    H5Dread(old.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, joints.data());
+  }
+  H5Ldelete(file.get(), "joints", H5P_DEFAULT);
+  const H5Handle space(H5Screate_simple(3, shape.data(), nullptr));
+  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_chunk(dcpl.get(), 3, chunk.data());
+  if (shuffle) H5Pset_shuffle(dcpl.get());
+  H5Pset_deflate(dcpl.get(), 4);
+  const H5Handle dataset(
+      H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+  ASSERT_GE(H5Dwrite(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, joints.data()), 0) << to;
+}
+
+// Chunks across joints and coordinates (h5py's default for a gzip /joints
+// is one joint coordinate per chunk), edge chunks that pass the dataset on
+// every axis, and the shuffle filter.
+TEST(DeflateChunks, ChunksOfAnyShapeAndShuffleReadAsContiguous) {
+  TempDir dir;
+  const CorpusData data = walks({700, 3, 1200, 45, 2});
+  write_corpus(dir.file("plain.h5"), data, false);
+  const std::vector<std::pair<std::array<hsize_t, 3>, bool>> layouts = {
+      {{250, 1, 1}, false}, {{250, 4, 2}, false}, {{9, 17, 1}, true}, {{600, 17, 3}, true}, {{1950, 17, 3}, true}, {{64, 5, 3}, true}};
+  for (const auto& [chunk, shuffle] : layouts) {
+    const std::string gz = dir.file("gz" + std::to_string(chunk[0]) + "x" + std::to_string(chunk[1]) + "x" +
+                                    std::to_string(chunk[2]) + (shuffle ? "s" : "") + ".h5");
+    ASSERT_NO_FATAL_FAILURE(rechunk(dir.file("plain.h5"), gz, chunk, shuffle));
+    ASSERT_TRUE(uses_parallel_inflate(gz));
+    for (int64_t budget : {7, 100000}) {
+      SCOPED_TRACE(gz + ", batches of " + std::to_string(budget));
+      const std::vector<float> expected = read_all(dir.file("plain.h5"), budget), got = read_all(gz, budget);
+      ASSERT_EQ(got.size(), expected.size());
+      EXPECT_EQ(0, std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)));
+    }
+  }
+}
+
+// Chunks for which HDF5 skipped a filter (its filter mask; HDF5 writes such
+// chunks when an optional filter fails) read as HDF5 reads them.
+TEST(DeflateChunks, SkippedFiltersReadAsHdf5ReadsThem) {
+  TempDir dir;
+  const std::string path = dir.file("skipped.h5");
+  constexpr hsize_t kFrames = 40, kChunk = 10;
+  {
+    Hdf5Lock lock;
+    const H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    const hsize_t dims[3] = {kFrames, kNumJoints, 3}, chunk[3] = {kChunk, kNumJoints, 3};
+    const H5Handle space(H5Screate_simple(3, dims, nullptr));
+    const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), 3, chunk);
+    H5Pset_shuffle(dcpl.get());
+    H5Pset_deflate(dcpl.get(), 4);
+    const H5Handle joints(
+        H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+    const size_t floats = kChunk * kNumJoints * 3;
+    std::vector<float> values(floats);
+    for (size_t i = 0; i < floats; ++i) values[i] = 0.5f + static_cast<float>(i);
+    std::vector<uint8_t> plain(floats * 4), shuffled(floats * 4);
+    std::memcpy(plain.data(), values.data(), plain.size());
+    for (size_t i = 0; i < floats; ++i)
+      for (size_t b = 0; b < 4; ++b) shuffled[b * floats + i] = plain[i * 4 + b];
+    std::vector<uint8_t> deflated(compressBound(plain.size()));
+    uLongf size = deflated.size();
+    compress2(deflated.data(), &size, plain.data(), plain.size(), 4);
+    deflated.resize(size);
+    // Chunk 0: shuffle skipped, deflated; 1: deflate skipped, shuffled;
+    // 2: both skipped; 3: never written.
+    const hsize_t at0[3] = {0, 0, 0}, at1[3] = {kChunk, 0, 0}, at2[3] = {2 * kChunk, 0, 0};
+    H5Dwrite_chunk(joints.get(), H5P_DEFAULT, 1u, at0, deflated.size(), deflated.data());
+    H5Dwrite_chunk(joints.get(), H5P_DEFAULT, 2u, at1, shuffled.size(), shuffled.data());
+    H5Dwrite_chunk(joints.get(), H5P_DEFAULT, 3u, at2, plain.size(), plain.data());
+  }
+  Hdf5Lock lock;
+  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+  std::vector<float> expected(kFrames * kNumJoints * 3), got(expected.size());
+  ASSERT_GE(H5Dread(joints.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, expected.data()), 0);
+  ASSERT_EQ(expected[kChunk * kNumJoints * 3 + 1], 1.5f);  // HDF5 undid the shuffle of chunk 1
+  const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
+  ASSERT_NE(reader, nullptr);
+  ThreadPool pool(2);
+  reader->read(0, kFrames, got.data(), pool);
+  EXPECT_EQ(0, std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)));
 }
 
 // A deflate /joints of `frames` frames in chunks of 100, of which only the
