@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -74,19 +75,27 @@ std::unique_ptr<DeflateChunkReader> DeflateChunkReader::open(hid_t dataset, cons
   // closes its own.
   const int fd = fcntl(*static_cast<int*>(handle), F_DUPFD_CLOEXEC, 0);
   if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot duplicate the descriptor of " + context);
+  struct stat status;
+  if (fstat(fd, &status) != 0) {
+    close(fd);
+    throw InputError(context + ": cannot read (" + std::strerror(errno) + ")");
+  }
   const int64_t dims[3] = {static_cast<int64_t>(shape[0]), static_cast<int64_t>(shape[1]),
                            static_cast<int64_t>(shape[2])};
   const int64_t chunk_dims[3] = {static_cast<int64_t>(chunk[0]), static_cast<int64_t>(chunk[1]),
                                  static_cast<int64_t>(chunk[2])};
   return std::unique_ptr<DeflateChunkReader>(
-      new DeflateChunkReader(dataset, context, fd, user_block, dims, chunk_dims, filters == 2, fill));
+      new DeflateChunkReader(dataset, context, fd, static_cast<uint64_t>(status.st_size), user_block, dims,
+                             chunk_dims, filters == 2, fill));
 }
 
-DeflateChunkReader::DeflateChunkReader(hid_t dataset, const std::string& context, int fd, uint64_t base,
-                                       const int64_t shape[3], const int64_t chunk[3], bool shuffled, float fill)
+DeflateChunkReader::DeflateChunkReader(hid_t dataset, const std::string& context, int fd, uint64_t file_size,
+                                       uint64_t base, const int64_t shape[3], const int64_t chunk[3], bool shuffled,
+                                       float fill)
     : dataset_(dataset),
       context_(context),
       fd_(fd),
+      file_size_(file_size),
       base_(base),
       shape_{shape[0], shape[1], shape[2]},
       chunk_{chunk[0], chunk[1], chunk[2]},
@@ -131,6 +140,8 @@ std::shared_ptr<DeflateChunkReader::Row> DeflateChunkReader::load(int64_t r) {
         // a damaged index, refused before allocating it.
         if (stored == 0 || stored > compressBound(static_cast<uLong>(raw)))
           throw InputError(where + ": stores " + std::to_string(stored) + " bytes for " + std::to_string(raw));
+        if (base_ + addresses[c] > file_size_ || stored > file_size_ - base_ - addresses[c])
+          throw InputError(where + ": its " + std::to_string(stored) + " bytes run past the end of the file");
         row->chunks[c].offset = total;
         row->chunks[c].size = static_cast<size_t>(stored);
         total += row->chunks[c].size;
@@ -155,19 +166,56 @@ std::shared_ptr<DeflateChunkReader::Row> DeflateChunkReader::load(int64_t r) {
   return row;
 }
 
+namespace {
+
+// Inflates the first out_size bytes of the zlib stream `in` into `out`,
+// leaving the rest of the stream unread; false when it is damaged or
+// shorter. zlib, not libdeflate: libdeflate inflates whole streams only.
+bool inflate_prefix(const uint8_t* in, size_t in_size, uint8_t* out, size_t out_size) {
+  z_stream stream{};
+  if (inflateInit(&stream) != Z_OK) throw std::bad_alloc();
+  stream.next_in = const_cast<uint8_t*>(in);
+  stream.next_out = out;
+  int status = Z_OK;
+  // zlib counts in 32 bits: feed and take at most 1 GiB per call.
+  constexpr size_t kStep = size_t{1} << 30;
+  size_t in_left = in_size, out_left = out_size;
+  while (out_left > 0 && status == Z_OK) {
+    if (stream.avail_in == 0 && in_left > 0) {
+      stream.avail_in = static_cast<uInt>(std::min(in_left, kStep));
+      in_left -= stream.avail_in;
+    }
+    if (stream.avail_out == 0) {
+      stream.avail_out = static_cast<uInt>(std::min(out_left, kStep));
+      out_left -= stream.avail_out;
+    }
+    status = inflate(&stream, Z_NO_FLUSH);
+    if (status == Z_BUF_ERROR && stream.avail_in == 0 && in_left == 0) break;  // the stream stops short
+    if (status == Z_BUF_ERROR) status = Z_OK;
+    out_left += stream.avail_out;
+    stream.avail_out = 0;
+  }
+  inflateEnd(&stream);
+  return out_left == 0 && (status == Z_OK || status == Z_STREAM_END);
+}
+
+}  // namespace
+
 void DeflateChunkReader::inflate(const Row& row, size_t c, float* target) const {
   const Row::Chunk& chunk = row.chunks[c];
   const size_t floats = static_cast<size_t>(chunk_[0] * chunk_[1] * chunk_[2]), raw = floats * sizeof(float);
   const int64_t coord_blocks = (shape_[2] + chunk_[2] - 1) / chunk_[2];
   const int64_t j0 = static_cast<int64_t>(c) / coord_blocks * chunk_[1], k0 = static_cast<int64_t>(c) % coord_blocks * chunk_[2];
   const int64_t joints = std::min(chunk_[1], shape_[1] - j0), coords = std::min(chunk_[2], shape_[2] - k0);
+  // The frames of the chunk inside the dataset: all but in the last row.
+  const int64_t frames = row_frames(row.index);
   const auto where = [&] {
     return context_ + ": dataset '/joints' chunk at frame " + std::to_string(row.index * chunk_[0]) +
            (chunks_per_row_ > 1 ? ", joint " + std::to_string(j0) + ", coordinate " + std::to_string(k0) : "");
   };
-  // The part of the row's frames [C, J, 3] this chunk [C, Jc, Kc] covers.
+  // The part of the row's frames [frames, J, 3] this chunk [C, Jc, Kc] covers.
   const auto each_value = [&](auto&& set) {
-    for (int64_t f = 0; f < chunk_[0]; ++f)
+    for (int64_t f = 0; f < frames; ++f)
       for (int64_t j = 0; j < joints; ++j)
         for (int64_t k = 0; k < coords; ++k)
           set(target + (f * shape_[1] + j0 + j) * shape_[2] + k0 + k, static_cast<size_t>((f * chunk_[1] + j) * chunk_[2] + k));
@@ -180,11 +228,26 @@ void DeflateChunkReader::inflate(const Row& row, size_t c, float* target) const 
   const bool deflated = (chunk.skipped & deflate_bit) == 0, shuffled = shuffled_ && (chunk.skipped & 1u) == 0;
   // A chunk laid out as the row's frames (whole frames, not shuffled)
   // inflates straight into them; any other through a scratch buffer.
-  const bool direct = joints == shape_[1] && coords == shape_[2] && chunk_[1] == shape_[1] &&
-                      chunk_[2] == shape_[2] && !shuffled;
+  const bool direct = chunk_[1] == shape_[1] && chunk_[2] == shape_[2] && !shuffled;
   const uint8_t* bytes = row.stored.data() + chunk.offset;
   thread_local HugePageBuffer scratch;
-  if (deflated) {
+  if (deflated && frames < chunk_[0] && !shuffled) {
+    // A chunk that passes the end of the dataset (chunks of an extendible
+    // dataset can be far larger than its frames) holds the frames inside
+    // first: only those are inflated, so a small file declaring huge
+    // chunks costs what its frames do.
+    const size_t prefix = static_cast<size_t>(frames * chunk_[1] * chunk_[2]) * sizeof(float);
+    uint8_t* into = reinterpret_cast<uint8_t*>(target);
+    if (!direct) {
+      scratch.reserve(prefix);
+      into = scratch.data();
+    }
+    if (!inflate_prefix(bytes, chunk.size, into, prefix))
+      throw InputError(where() + ": does not inflate to the " + std::to_string(prefix) + " bytes of its " +
+                       std::to_string(frames) + " frames");
+    if (direct) return;
+    bytes = scratch.data();
+  } else if (deflated) {
     // A decompressor per thread: libdeflate's are not shared between calls
     // in flight, and allocating one per chunk costs more than small chunks.
     thread_local const std::unique_ptr<libdeflate_decompressor, decltype(&libdeflate_free_decompressor)>
@@ -231,6 +294,7 @@ void DeflateChunkReader::read(int64_t first, int64_t count, float* out, ThreadPo
   const int64_t rows = chunk_[0];  // frames per row
   const int64_t first_row = first / rows, last_row = (first + count - 1) / rows;
   const size_t bytes = static_cast<size_t>(row_bytes());
+  const auto bytes_of = [&](int64_t r) { return static_cast<size_t>(row_frames(r) * frame_floats_) * sizeof(float); };
   // The frames of row r (inflated at `frames`) that the read covers.
   auto copy_part = [&](int64_t r, const float* frames) {
     const int64_t start = r * rows;
@@ -268,11 +332,11 @@ void DeflateChunkReader::read(int64_t first, int64_t count, float* out, ThreadPo
     if (whole) {
       target = out + (start - first) * frame_floats_;
     } else if (r == last_row) {
-      kept_.reserve(bytes);
+      kept_.reserve(bytes_of(r));
       kept_row_ = -1;  // until it is inflated
       target = kept_.floats();
     } else {
-      first_part_.reserve(bytes);
+      first_part_.reserve(bytes_of(r));
       target = first_part_.floats();
     }
     loaded.push_back(load(r));
@@ -300,7 +364,7 @@ void DeflateChunkReader::read(int64_t first, int64_t count, float* out, ThreadPo
     recycle(ahead_);
   }
   ahead_ = load(after);
-  ahead_->frames.reserve(bytes);
+  ahead_->frames.reserve(bytes_of(after));
   ahead_done_ = pool.submit([this, row = ahead_, &pool] {
     std::vector<Job> row_jobs;
     for (size_t c = 0; c < row->chunks.size(); ++c) row_jobs.push_back({row.get(), c, row->frames.floats()});

@@ -20,6 +20,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <future>
 #include <memory>
@@ -61,13 +62,15 @@ class DeflateChunkReader {
  private:
   struct Row;
   struct Job;
-  DeflateChunkReader(hid_t dataset, const std::string& context, int fd, uint64_t base, const int64_t shape[3],
-                     const int64_t chunk[3], bool shuffled, float fill);
+  DeflateChunkReader(hid_t dataset, const std::string& context, int fd, uint64_t file_size, uint64_t base,
+                     const int64_t shape[3], const int64_t chunk[3], bool shuffled, float fill);
+  // Frames of row r inside the dataset: C, but fewer in the last row.
+  int64_t row_frames(int64_t r) const { return std::min(chunk_[0], shape_[0] - r * chunk_[0]); }
   // The stored bytes of row r: where its chunks are from HDF5 under the
   // lock, their bytes from the file with pread. Reuses a spare row.
   std::shared_ptr<Row> load(int64_t r);
-  // Inflates chunk `c` of `row` into `target` (the row's frames, [C, J, 3]);
-  // InputError when damaged.
+  // Inflates chunk `c` of `row` into `target` (the row's frames inside the
+  // dataset, [row_frames, J, 3]); InputError when damaged.
   void inflate(const Row& row, size_t c, float* target) const;
   // Inflates all of `jobs` on `pool`.
   void inflate_all(const std::vector<Job>& jobs, ThreadPool& pool) const;
@@ -79,6 +82,7 @@ class DeflateChunkReader {
   hid_t dataset_;
   std::string context_;
   int fd_;         // a duplicate of the file's descriptor
+  uint64_t file_size_;  // when opened: no chunk is stored past it
   uint64_t base_;  // where HDF5's addresses start in the file (after a user block)
   int64_t shape_[3], chunk_[3];
   int64_t frame_floats_;      // J * 3

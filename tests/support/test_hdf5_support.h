@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -22,6 +23,7 @@
 #include "engine/base/error.h"
 #include "engine/base/thread_pool.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/hdf5/h5.h"
 #include "host/hdf5/kp_file.h"
 #include "tests/support/temp_dir.h"
 
@@ -39,6 +41,35 @@ namespace fs = std::filesystem;
 inline kpe::ThreadPool& test_pool() {
   static kpe::ThreadPool pool(2);
   return pool;
+}
+
+// A copy of corpus `from` at `to` whose /joints is stored in chunks of
+// `chunk` ([C, Jc, Kc]) with deflate, after HDF5's shuffle if `shuffle`;
+// `extendible` makes its frames unlimited, so that C may pass them.
+inline void copy_with_gzip_joints(const std::string& from, const std::string& to,
+                                  const std::array<hsize_t, 3>& chunk, bool shuffle, bool extendible = false) {
+  using namespace kpe;
+  fs::copy_file(from, to);
+  Hdf5Lock lock;
+  const H5Handle file(H5Fopen(to.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+  std::vector<float> joints;
+  std::vector<hsize_t> shape;
+  {
+    const H5Handle old(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+    shape = dataset_shape(old.get());
+    joints.resize(shape[0] * shape[1] * shape[2]);
+    ASSERT_GE(H5Dread(old.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, joints.data()), 0) << from;
+  }
+  H5Ldelete(file.get(), "joints", H5P_DEFAULT);
+  const hsize_t unlimited[3] = {H5S_UNLIMITED, shape[1], shape[2]};
+  const H5Handle space(H5Screate_simple(3, shape.data(), extendible ? unlimited : nullptr));
+  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_chunk(dcpl.get(), 3, chunk.data());
+  if (shuffle) H5Pset_shuffle(dcpl.get());
+  H5Pset_deflate(dcpl.get(), 4);
+  const H5Handle dataset(
+      H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+  ASSERT_GE(H5Dwrite(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, joints.data()), 0) << to;
 }
 
 // The message of the kpe::Error `f` throws; a test failure if it throws none.

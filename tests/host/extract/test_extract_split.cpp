@@ -203,5 +203,42 @@ TEST(SplitChunks, EachChunkIsReadAboutOnce) {
   EXPECT_LT(read, 2 * file_bytes) << read << " bytes read of a " << file_bytes << "-byte corpus";
 }
 
+// An extendible /joints whose one gzip chunk holds a million frames, 300
+// of them inside the dataset: only those are inflated, so the run costs
+// what its frames do (inflating the whole chunk takes 204 MB), and the
+// output is the contiguous corpus's.
+TEST(SplitChunks, ChunksFarLargerThanTheFramesCostWhatTheFramesDo) {
+  TempDir dir;
+  CorpusData data;
+  data.skeleton = "kp17";
+  data.num_joints = kNumJoints;
+  data.joints = synthetic_walk(300, 5);
+  data.offsets = {0, 300};
+  data.names = {"walk"};
+  write_corpus(dir.file("plain.h5"), data, false);
+  for (bool shuffle : {false, true}) {
+    SCOPED_TRACE(shuffle ? "shuffled" : "not shuffled");
+    const std::string corpus = dir.file(shuffle ? "huge-shuffled.h5" : "huge.h5");
+    ASSERT_NO_FATAL_FAILURE(
+        kpe_test::copy_with_gzip_joints(dir.file("plain.h5"), corpus, {1'000'000, kNumJoints, 3}, shuffle, true));
+    const std::string out = dir.file(shuffle ? "huge-shuffled.kp.h5" : "huge.kp.h5");
+    const int64_t peak = peak_rss_of_kpe({"extract", corpus, "-o", out, "--device", "cpu", "--memory", "16",
+                                          "--threads", "2", "--quiet"});
+    // A shuffled chunk is inflated whole: its fourth byte plane starts
+    // three quarters in.
+    if (!shuffle) EXPECT_LT(peak, (int64_t{16} << 20) + kFixedOverheadBytes) << peak / (1 << 20) << " MiB";
+    ExtractRequest request;
+    request.corpus = dir.file("plain.h5");
+    request.output = dir.file("plain.kp.h5");
+    request.device = "cpu";
+    request.quiet = true;
+    request.force = true;
+    run_extract(request);
+    const KpReader got = KpReader::open(out), expected = KpReader::open(dir.file("plain.kp.h5"));
+    ASSERT_EQ(got.frames(), expected.frames());
+    EXPECT_EQ(got.read_kp(0, got.frames()), expected.read_kp(0, expected.frames()));
+  }
+}
+
 }  // namespace
 }  // namespace kpe

@@ -10,7 +10,6 @@
 
 #include <array>
 #include <cstring>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -78,31 +77,6 @@ TEST(DeflateChunks, ReadAsContiguousForAnyChunkAndBatch) {
   }
 }
 
-// A copy of corpus `from` at `to` whose /joints is stored in chunks of
-// `chunk` ([C, Jc, Kc]) with deflate, after HDF5's shuffle if `shuffle`.
-void rechunk(const std::string& from, const std::string& to, const std::array<hsize_t, 3>& chunk, bool shuffle) {
-  std::filesystem::copy_file(from, to);
-  Hdf5Lock lock;
-  const H5Handle file(H5Fopen(to.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
-  std::vector<float> joints;
-  std::vector<hsize_t> shape;
-  {
-    const H5Handle old(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
-    shape = dataset_shape(old.get());
-    joints.resize(shape[0] * shape[1] * shape[2]);
-    H5Dread(old.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, joints.data());
-  }
-  H5Ldelete(file.get(), "joints", H5P_DEFAULT);
-  const H5Handle space(H5Screate_simple(3, shape.data(), nullptr));
-  const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-  H5Pset_chunk(dcpl.get(), 3, chunk.data());
-  if (shuffle) H5Pset_shuffle(dcpl.get());
-  H5Pset_deflate(dcpl.get(), 4);
-  const H5Handle dataset(
-      H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
-  ASSERT_GE(H5Dwrite(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, joints.data()), 0) << to;
-}
-
 // Chunks across joints and coordinates (h5py's default for a gzip /joints
 // is one joint coordinate per chunk), edge chunks that pass the dataset on
 // every axis, and the shuffle filter.
@@ -115,7 +89,7 @@ TEST(DeflateChunks, ChunksOfAnyShapeAndShuffleReadAsContiguous) {
   for (const auto& [chunk, shuffle] : layouts) {
     const std::string gz = dir.file("gz" + std::to_string(chunk[0]) + "x" + std::to_string(chunk[1]) + "x" +
                                     std::to_string(chunk[2]) + (shuffle ? "s" : "") + ".h5");
-    ASSERT_NO_FATAL_FAILURE(rechunk(dir.file("plain.h5"), gz, chunk, shuffle));
+    ASSERT_NO_FATAL_FAILURE(kpe_test::copy_with_gzip_joints(dir.file("plain.h5"), gz, chunk, shuffle));
     ASSERT_TRUE(uses_parallel_inflate(gz));
     for (int64_t budget : {7, 100000}) {
       SCOPED_TRACE(gz + ", batches of " + std::to_string(budget));
