@@ -73,6 +73,21 @@ def make_seeds(kind, kpe, folder):
         subprocess.run([kpe, "sample", "-o", corpus, "--sequences", "3", "--min-frames", "8",
                         "--max-frames", "20"], check=True, stdout=subprocess.DEVNULL)
         seeds.append(corpus)
+        if kind == "corpus":
+            # gzip /joints as h5py writes them (its own chunks: one joint
+            # coordinate each; whole-frame chunks with the shuffle filter):
+            # kpe parses these chunks itself (DeflateChunkReader).
+            import h5py
+            for name, options in (("gzip", {}), ("shuffle", {"chunks": (8, 17, 3), "shuffle": True})):
+                seeds.append(os.path.join(folder, "corpus-%s.h5" % name))
+                with h5py.File(corpus, "r") as a, h5py.File(seeds[-1], "w") as b:
+                    for key, value in a.attrs.items():
+                        b.attrs[key] = value
+                    for item in a:
+                        if item == "joints":
+                            b.create_dataset(item, data=a[item][()], compression="gzip", **options)
+                        else:
+                            a.copy(item, b)
         if kind == "kp":
             seeds = []
             for compression in ("scaleoffset", "none"):
