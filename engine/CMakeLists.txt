@@ -1,6 +1,6 @@
 # Device-independent core, one folder per layer:
-#   base/    what every layer uses (errors, sizes in messages, UTF-8 checks, the thread
-#            pool): kpe_base
+#   base/    what every layer uses (errors, sizes and input content in messages, UTF-8
+#            checks, the thread pool): kpe_base
 #   io/      file formats read without their home tools: .npy through a
 #            ByteReader (kpe_engine); restricted pickles, zip (kpe_import)
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
@@ -11,6 +11,7 @@
 #   import/  readers of real motion formats into source-form joints: kpe_import
 add_library(kpe_base STATIC
   base/format_bytes.cpp
+  base/shown_text.cpp
   base/thread_pool.cpp
   base/utf8.cpp
 )

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/import/humanml3d_features.h"
 
 namespace kpe::decode {
@@ -41,14 +42,14 @@ void check_config(const DecoderConfig& c, const std::string& context) {
 Activation activation_from_name(const std::string& name, const std::string& context) {
   if (name == "gelu") return Activation::gelu;
   if (name == "relu") return Activation::relu;
-  throw InputError(context + ": decoder attribute activation '" + name + "' is not gelu or relu");
+  throw InputError(context + ": decoder attribute activation " + shown_text(name) + " is not gelu or relu");
 }
 
 OutputKind output_kind_from_name(const std::string& name, const std::string& context) {
   if (name == "kp") return OutputKind::kp;
   if (name == "humanml3d") return OutputKind::humanml3d;
   if (name == "raw") return OutputKind::raw;
-  throw InputError(context + ": decoder attribute output '" + name + "' is not kp, humanml3d or raw");
+  throw InputError(context + ": decoder attribute output " + shown_text(name) + " is not kp, humanml3d or raw");
 }
 
 const char* output_kind_name(OutputKind kind) {
@@ -63,7 +64,7 @@ const char* output_kind_name(OutputKind kind) {
 Architecture architecture_from_name(const std::string& name, const std::string& context) {
   if (name == "actor") return Architecture::actor;
   if (name == "mld") return Architecture::mld;
-  throw InputError(context + ": decoder architecture '" + name + "' is not actor or mld");
+  throw InputError(context + ": decoder architecture " + shown_text(name) + " is not actor or mld");
 }
 
 const char* architecture_name(Architecture architecture) {

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
@@ -43,14 +44,14 @@ class Tokens {
   void expect(std::string_view keyword, std::string_view where) {
     const std::string_view token = next();
     if (token != keyword)
-      fail(std::string(where) + ": expected '" + std::string(keyword) + "', found " + shown(token));
+      fail(std::string(where) + ": expected '" + std::string(keyword) + "', found " + shown_token(token));
   }
   double number(std::string_view item) {
     const std::string_view token = next();
     double value = 0.0;
     if (parse_number(token.data(), token.data() + token.size(), value) != token.data() + token.size())
-      fail(std::string(item) + ": " + shown(token) + " is not a number");
-    if (!std::isfinite(value)) fail(std::string(item) + ": non-finite value " + shown(token));
+      fail(std::string(item) + ": " + shown_token(token) + " is not a number");
+    if (!std::isfinite(value)) fail(std::string(item) + ": non-finite value " + shown_token(token));
     return value;
   }
   int64_t count(std::string_view item) {
@@ -58,7 +59,7 @@ class Tokens {
     int64_t value = 0;
     const auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
     if (ec != std::errc() || p != token.data() + token.size() || value < 0)
-      fail(std::string(item) + ": " + shown(token) + " is not a count");
+      fail(std::string(item) + ": " + shown_token(token) + " is not a count");
     return value;
   }
   // Moves to the start of the line after the current one.
@@ -72,14 +73,16 @@ class Tokens {
     throw InputError(std::string(file_) + ":" + std::to_string(line) + ": " + problem);
   }
 
+  // A token as an error line shows it; an empty one is the end of the text.
+  static std::string shown_token(std::string_view token) {
+    return token.empty() ? "end of file" : shown_text(token);
+  }
+
   std::string_view text() const { return text_; }
   size_t pos() const { return pos_; }
   int line() const { return line_; }
 
  private:
-  static std::string shown(std::string_view token) {
-    return token.empty() ? "end of file" : "'" + std::string(token) + "'";
-  }
   void skip_space() {
     while (pos_ < text_.size() && is_space(text_[pos_])) {
       if (text_[pos_] == '\n') ++line_;
@@ -129,7 +132,7 @@ class HierarchyParser {
     j.name = name;
     j.parent = parent;
     motion_.joints.push_back(std::move(j));
-    const std::string item = "joint '" + std::string(name) + "'";
+    const std::string item = "joint " + shown_text(name);
     tokens_.expect("{", item);
     offset(self, item);
     tokens_.expect("CHANNELS", item);
@@ -143,13 +146,13 @@ class HierarchyParser {
         tokens_.expect("Site", item);
         end_site(self);
       } else {
-        tokens_.fail(item + ": unknown keyword " + (keyword.empty() ? "end of file" : "'" + std::string(keyword) + "'"));
+        tokens_.fail(item + ": unknown keyword " + Tokens::shown_token(keyword));
       }
     }
   }
 
   void end_site(int parent) {
-    const std::string item = "End Site of '" + motion_.joints[parent].name + "'";
+    const std::string item = "End Site of " + shown_text(motion_.joints[parent].name);
     BvhJoint site;
     site.name = motion_.joints[parent].name + "_End";
     site.parent = parent;
@@ -179,9 +182,9 @@ class HierarchyParser {
       const std::string_view name = tokens_.next();
       if (!channel_from_name(name, c))
         tokens_.fail(item + ": CHANNELS " + std::to_string(n) + " lists " + std::to_string(i) +
-                     " channels, then " + (name.empty() ? "end of file" : "'" + std::string(name) + "'"));
+                     " channels, then " + Tokens::shown_token(name));
       const int bit = 1 << static_cast<int>(c);
-      if (seen & bit) tokens_.fail(item + ": channel '" + std::string(name) + "' repeated");
+      if (seen & bit) tokens_.fail(item + ": channel " + shown_text(name) + " repeated");
       seen |= bit;
       j.channels.push_back(c);
     }
@@ -227,10 +230,10 @@ void parse_frames(Tokens& tokens, BvhMotion& motion, std::string_view file) {
       if (next == nullptr || (next != end && !is_space(*next))) {
         const char* token_end = p;
         while (token_end != end && !is_space(*token_end)) ++token_end;
-        fail("frame " + std::to_string(t) + ": '" + std::string(p, token_end) + "' is not a number");
+        fail("frame " + std::to_string(t) + ": " + shown_text(std::string_view(p, token_end - p)) + " is not a number");
       }
       if (!std::isfinite(v))
-        fail("frame " + std::to_string(t) + ": non-finite value '" + std::string(p, next) + "' in column " +
+        fail("frame " + std::to_string(t) + ": non-finite value " + shown_text(std::string_view(p, next - p)) + " in column " +
              std::to_string(count));
       if (count == columns)
         fail("frame " + std::to_string(t) + " has more than the " + std::to_string(columns) +

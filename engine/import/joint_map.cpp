@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
@@ -123,14 +124,14 @@ JointMap parse_joint_map(std::string_view text, std::string_view file) {
     if (line.empty()) continue;
     const size_t eq = line.find('=');
     if (eq == std::string_view::npos)
-      throw InputError(at + "expected 'kp_joint = source_joint', found '" + std::string(line) + "'");
+      throw InputError(at + "expected 'kp_joint = source_joint', found " + shown_text(line));
     const std::string_view kp_id = trimmed(line.substr(0, eq));
     const std::string_view source = trimmed(line.substr(eq + 1));
     const int kp = kp_joint_from_id(kp_id);
     if (kp < 0) {
       std::vector<int> all(kNumJoints);
       for (int j = 0; j < kNumJoints; ++j) all[j] = j;
-      throw InputError(at + "unknown KP joint '" + std::string(kp_id) + "' (known: " + joint_list(all) + ")");
+      throw InputError(at + "unknown KP joint " + shown_text(kp_id) + " (known: " + joint_list(all) + ")");
     }
     if (source.empty()) throw InputError(at + std::string(kp_id) + " has no source joint");
     if (given_on[kp] != 0)
@@ -164,7 +165,7 @@ KpSelection select_kp_joints(const JointMap& map, std::span<const std::string> j
     const std::string& name = map.source[j];
     if (name.empty()) continue;
     const auto count = std::count(joint_names.begin(), joint_names.end(), name);
-    const std::string item = "joint '" + name + "' (KP " + std::string(joint_id(static_cast<Joint>(j))) +
+    const std::string item = "joint " + shown_text(name) + " (KP " + std::string(joint_id(static_cast<Joint>(j))) +
                              " in joint map " + map.naming + ")";
     if (count == 0) throw InputError(std::string(file) + ": " + item + " is not in the skeleton");
     if (count > 1)

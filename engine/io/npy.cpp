@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
@@ -139,7 +140,7 @@ struct Dtype {
 
 Dtype parse_dtype(const ByteReader& in, const std::string& descr) {
   const auto unsupported = [&](const std::string& why) -> Dtype {
-    fail(in, "unsupported dtype '" + descr + "'" + (why.empty() ? "" : " (" + why + ")"));
+    fail(in, "unsupported dtype " + shown_text(descr) + (why.empty() ? "" : " (" + why + ")"));
   };
   if (descr.size() < 2) return unsupported("");
   const char order = descr[0];

@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
@@ -187,13 +188,13 @@ class Unpickler {
     NodePtr n = new_node(Node::Type::callable);
     n->text = module + "." + name;
     if (!callable_of(module, name, n->callable))
-      fail("global " + n->text + " is not allowed (kpe reads only NumPy arrays, dtypes and scalars)");
+      fail("global " + shown_text(n->text) + " is not allowed (kpe reads only NumPy arrays, dtypes and scalars)");
     push(n);
   }
 
   Dtype dtype_of(const Node& n) {
     if (n.type != Node::Type::dtype) fail("gives an array or scalar something that is not a numpy.dtype");
-    if (n.dtype.byte_order == 0) fail("uses numpy.dtype " + n.text + " without its state");
+    if (n.dtype.byte_order == 0) fail("uses numpy.dtype " + shown_text(n.text) + " without its state");
     return n.dtype;
   }
   NodePtr reduce(const Node& callable, const Node& args);
@@ -247,7 +248,7 @@ NodePtr Unpickler::reduce(const Node& callable, const Node& args) {
                          ((n->dtype.kind == 'i' || n->dtype.kind == 'u') &&
                           (size == 1 || size == 2 || size == 4 || size == 8)) ||
                          (n->dtype.kind == 'b' && size == 1) || (n->dtype.kind == 'O' && size == 8);
-      if (!known) fail("uses numpy.dtype '" + code + "', which kpe does not read");
+      if (!known) fail("uses numpy.dtype " + shown_text(code) + ", which kpe does not read");
       return n;
     }
     case Callable::scalar: {
@@ -306,7 +307,7 @@ void Unpickler::build_dtype(Node& dtype, const Node& state) {
     if (!is_value(*state.items[i], PickleValue::Kind::none))
       fail("uses a structured or sub-array numpy.dtype, which kpe does not read");
   const char order = state.items[1]->text[0];
-  if (order != '<' && order != '>' && order != '|' && order != '=') fail("gives numpy.dtype byte order '" + state.items[1]->text + "'");
+  if (order != '<' && order != '>' && order != '|' && order != '=') fail("gives numpy.dtype byte order " + shown_text(state.items[1]->text));
   dtype.dtype.byte_order = order == '=' ? '<' : order;
 }
 
@@ -480,7 +481,7 @@ class Converter {
     if (!open_.insert(node).second) fail("contains itself");
     auto v = std::make_shared<PickleValue>();
     switch (node->type) {
-      case Node::Type::callable: fail("holds the global " + node->text + " as a value");
+      case Node::Type::callable: fail("holds the global " + shown_text(node->text) + " as a value");
       case Node::Type::dtype: fail("holds a numpy.dtype outside an array");
       case Node::Type::array:
         if (!node->built) fail("holds a numpy.ndarray without its state");

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
@@ -47,7 +48,7 @@ bool ZipArchive::has_member(std::string_view name) const {
 }
 
 std::string ZipArchive::where(std::string_view member) const {
-  return path_.string() + ": member '" + std::string(member) + "'";
+  return path_.string() + ": member " + shown_text(member);
 }
 
 std::vector<uint8_t> ZipArchive::read(std::string_view name, uint64_t max_bytes) const {

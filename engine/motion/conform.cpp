@@ -5,13 +5,14 @@
 #include <string>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 
 UpAxis up_axis_from_id(std::string_view id) {
   if (id == "z" || id == "Z") return UpAxis::z;
   if (id == "y" || id == "Y") return UpAxis::y;
-  throw InputError("unknown up_axis '" + std::string(id) + "' (expected z or y)");
+  throw InputError("unknown up_axis " + shown_text(id) + " (expected z or y)");
 }
 
 namespace {
@@ -27,7 +28,7 @@ constexpr UnitName kUnits[] = {{"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0
 double metres_per_unit(std::string_view units) {
   for (const UnitName& u : kUnits)
     if (units == u.id) return u.metres;
-  throw InputError("unknown units '" + std::string(units) + "' (expected m, cm, mm or in)");
+  throw InputError("unknown units " + shown_text(units) + " (expected m, cm, mm or in)");
 }
 
 std::string_view units_id(double metres) {
@@ -110,7 +111,7 @@ void to_metres_z_up(std::span<float> points, const SourceFormat& format) {
 void conform_frames_into(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
                          const SourceFormat& format, int64_t k0, int64_t k1, float* out) {
   if (!skeleton.accepts(num_joints))
-    throw InputError("skeleton '" + skeleton.name + "' does not take " + std::to_string(num_joints) +
+    throw InputError("skeleton " + shown_text(skeleton.name) + " does not take " + std::to_string(num_joints) +
                      " joints per frame");
   constexpr int kWidth = kNumJoints * 3;
   if (conforms_frame_by_frame(format)) {

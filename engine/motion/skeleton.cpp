@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
@@ -59,7 +60,7 @@ const Skeleton& skeleton_by_name(std::string_view name) {
     if (s.name == name) return s;
   std::string known;
   for (const std::string& n : skeleton_names()) known += (known.empty() ? "" : ", ") + n;
-  throw Error("unknown skeleton '" + std::string(name) + "' (known: " + known + ")");
+  throw Error("unknown skeleton " + shown_text(name) + " (known: " + known + ")");
 }
 
 std::vector<std::string> skeleton_names() {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "engine/base/shown_text.h"
 #include "engine/motion/conform.h"
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
@@ -11,12 +12,15 @@
 namespace kpe::cli {
 namespace {
 
+// Notes and the reasons files were skipped name input files and quote their
+// content: each goes through one_line like every other error line.
 void print_import_report(const ImportRequest& r, const ImportSummary& s) {
-  if (s.partial_left) std::fprintf(stderr, "kpe import: note: %s\n", s.partial_left->c_str());
+  if (s.partial_left) std::fprintf(stderr, "kpe import: note: %s\n", one_line(*s.partial_left).c_str());
   if (s.resumed_files > 0)
     std::fprintf(stderr, "kpe import: resumed after %lld files done\n", static_cast<long long>(s.resumed_files));
-  for (const std::string& note : s.notes) std::fprintf(stderr, "kpe import: note: %s\n", note.c_str());
-  for (const ImportFailure& f : s.failures) std::fprintf(stderr, "kpe import: skipped %s\n", f.reason.c_str());
+  for (const std::string& note : s.notes) std::fprintf(stderr, "kpe import: note: %s\n", one_line(note).c_str());
+  for (const ImportFailure& f : s.failures)
+    std::fprintf(stderr, "kpe import: skipped %s\n", one_line(f.reason).c_str());
   const double seconds = std::max(s.seconds, 1e-9);
   std::printf("%s: %lld files, %lld sequences, %lld frames (%s) in %.2f s (%.1f files/s, %.2f M frames/s)",
               r.output.c_str(), static_cast<long long>(s.files), static_cast<long long>(s.sequences),

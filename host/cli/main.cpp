@@ -1,9 +1,11 @@
 // The kpe command line: import, extract, verify, info, sample, kpg, describe, decode.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "host/cli/commands.h"
 #include "host/cli/fatal_signals.h"
 #include "host/cli/resource_errors.h"
@@ -23,13 +25,18 @@ int main(int argc, char** argv) {
   kpe::cli::add_kpg_command(app);
   kpe::cli::add_describe_command(app);
   kpe::cli::add_decode_command(app);
+  // Error lines stay one line whatever the input held (see one_line); CLI11
+  // quotes the arguments it refuses, and a path may hold a newline.
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) {
+    return kpe::one_line(e.what()) + CLI::FailureMessage::simple(a, e).substr(std::strlen(e.what()));
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::exception& e) {
     const std::optional<std::string> resource = kpe::cli::resource_error_line(app, e);
-    std::fprintf(stderr, "kpe: %s\n", resource ? resource->c_str() : e.what());
+    std::fprintf(stderr, "kpe: %s\n", kpe::one_line(resource ? *resource : e.what()).c_str());
     return 1;
   }
   return kpe::cli::exit_status();

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/base/thread_pool.h"
 #include "engine/import/humanml3d_features.h"
 #include "engine/io/npy.h"
@@ -90,8 +91,8 @@ DecodeSummary run_decode(const DecodeRequest& request) {
   if (request.to_corpus)
     for (int64_t s = 0; s < latents.count(); ++s)
       if (latents.lengths[s] < 2)
-        throw InputError(request.latents + ": sequence '" + latents.names[s] +
-                         "' has 1 frame; a corpus sequence needs at least 2");
+        throw InputError(request.latents + ": sequence " + shown_text(latents.names[s]) +
+                         " has 1 frame; a corpus sequence needs at least 2");
   // Declared before every user, so it goes last.
   ThreadPool pool(request.threads);
   std::unique_ptr<decode::Decoder> decoder = make_decoder(request.device, weights, pool);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "engine/base/shown_text.h"
 #include "host/decode/h5_arrays.h"
 #include "host/hdf5/h5.h"
 
@@ -27,7 +28,7 @@ int integer_attribute(hid_t group, const char* name, const std::string& context)
 DecoderConfig read_config(hid_t group, const std::string& context) {
   for (const std::string& name : attribute_names(group))
     if (std::find(kAttributes.begin(), kAttributes.end(), name) == kAttributes.end())
-      throw InputError(context + ": unknown decoder attribute '" + name + "'");
+      throw InputError(context + ": unknown decoder attribute " + shown_text(name));
   DecoderConfig c;
   c.architecture = decode::architecture_from_name(
       read_optional_string_attribute(group, "architecture", context).value_or("actor"), context);

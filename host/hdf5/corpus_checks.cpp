@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "engine/base/shown_text.h"
 #include "engine/motion/conform.h"
 
 namespace kpe {
@@ -34,15 +35,15 @@ void check_fps(const std::string& context, double fps) {
 
 void check_sequence_fps(const std::string& context, const std::string& name, double fps) {
   if (!positive_finite(fps))
-    throw InputError(context + ": dataset '/fps': sequence '" + name +
-                     "': fps must be a positive number, not " + number_text(fps));
+    throw InputError(context + ": dataset '/fps': sequence " + shown_text(name) +
+                     ": fps must be a positive number, not " + number_text(fps));
 }
 
 void check_joint_count(const std::string& context, const Skeleton& skeleton, int64_t joints) {
   if (!skeleton.accepts(static_cast<int>(joints)))
     throw InputError(context + ": dataset '/joints' has " + std::to_string(joints) +
-                     " joints per frame, which skeleton '" + skeleton.name +
-                     "' does not take (it takes " + joined(skeleton.joint_counts) + ")");
+                     " joints per frame, which skeleton " + shown_text(skeleton.name) +
+                     " does not take (it takes " + joined(skeleton.joint_counts) + ")");
 }
 
 void check_entry_count(const std::string& context, const std::string& dataset, size_t entries,
@@ -58,14 +59,14 @@ int64_t checked_kp_length(const std::string& context, const std::string& name, i
     // resampled_length's count, in a double: it may be beyond int64.
     std::ostringstream resampled;
     resampled << std::fixed << std::setprecision(0) << std::floor((frames - 1) * (kKpFps / fps) + 1e-6) + 1;
-    throw InputError(context + ": sequence '" + name + "': fps " + number_text(fps) +
+    throw InputError(context + ": sequence " + shown_text(name) + ": fps " + number_text(fps) +
                      " is below the lowest rate accepted, " + number_text(kMinSourceFps) +
                      " fps: resampling its " + std::to_string(frames) + " frames to 30 fps would make " +
                      resampled.str());
   }
   const int64_t length = resampled_length(frames, fps);
   if (length < 2)
-    throw InputError(context + ": sequence '" + name + "': " + std::to_string(length) +
+    throw InputError(context + ": sequence " + shown_text(name) + ": " + std::to_string(length) +
                      " frame(s) at 30 fps; Kinematic Phrases need at least 2");
   return length;
 }
@@ -94,7 +95,7 @@ std::string bad_coordinate_problem(float value, double metres_per_unit) {
 
 void throw_bad_coordinate(const std::string& context, const std::string& name, int64_t frame,
                           int64_t joint, float value, double metres_per_unit) {
-  throw InputError(context + ": sequence '" + name + "' frame " + std::to_string(frame) +
+  throw InputError(context + ": sequence " + shown_text(name) + " frame " + std::to_string(frame) +
                    " joint " + std::to_string(joint) + ": " +
                    bad_coordinate_problem(value, metres_per_unit));
 }

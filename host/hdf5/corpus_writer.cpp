@@ -5,6 +5,7 @@
 #include <map>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/base/utf8.h"
 #include "engine/motion/conform.h"
 #include "engine/motion/skeleton.h"
@@ -183,9 +184,9 @@ struct CorpusWriter::Impl {
 void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const float> values,
                                         double rate) const {
   if (!is_valid_utf8(name))
-    throw InputError(path + ": sequence '" + name + "': the name is not valid UTF-8");
+    throw InputError(path + ": sequence " + shown_text(name) + ": the name is not valid UTF-8");
   if (values.size() % frame_floats() != 0)
-    throw InputError(path + ": sequence '" + name + "': " + std::to_string(values.size()) +
+    throw InputError(path + ": sequence " + shown_text(name) + ": " + std::to_string(values.size()) +
                      " coordinates are not a whole number of frames of " +
                      std::to_string(header.num_joints) + " x 3");
   const auto frames = static_cast<int64_t>(values.size() / frame_floats());
@@ -194,7 +195,7 @@ void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const
   checked_kp_length(path, name, frames, rate);
   check_coordinate_frames(path, name, 0, header.num_joints, metres_per_unit(header.units), values);
   if (layout.total_frames >= 0 && offsets.back() + frames > layout.total_frames)
-    throw Error(path + ": sequence '" + name + "' goes past the " +
+    throw Error(path + ": sequence " + shown_text(name) + " goes past the " +
                 std::to_string(layout.total_frames) + " frames the writer was opened for");
 }
 

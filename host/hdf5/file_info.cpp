@@ -7,6 +7,7 @@
 
 #include "engine/base/error.h"
 #include "engine/base/format_bytes.h"
+#include "engine/base/shown_text.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/kp_file.h"
@@ -191,7 +192,7 @@ json describe_h5(const std::string& path) {
     if (d["kind"] == "corpus") d["summary"] = corpus_summary(path);
     if (d["kind"] == "kp") d["summary"] = kp_summary(path);
   } catch (const Error& e) {
-    d["problem"] = e.what();
+    d["problem"] = one_line(e.what());  // an error line: also UTF-8, as JSON needs
   }
   return d;
 }

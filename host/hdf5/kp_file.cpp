@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/motion/motion.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/chunk_filters.h"
@@ -120,7 +121,7 @@ void check_batch(const std::string& context, bool want_indicators, const float* 
                 std::to_string(frames) + " frames");
   for (size_t n = 0; n < names.size(); ++n)
     if (offsets[n + 1] < offsets[n])
-      throw Error(context + ": append: sequence '" + names[n] + "': batch offsets decrease");
+      throw Error(context + ": append: sequence " + shown_text(names[n]) + ": batch offsets decrease");
 }
 
 // --- Reading ---
@@ -336,8 +337,8 @@ void KpWriter::append(const int8_t* kp, const float* indicators, int64_t frames,
   size_t n = 1;
   if (w.open_sequence) {  // the first rows continue the sequence left open
     if (names.empty() || names.front() != w.names.back())
-      throw Error(w.context + ": append: sequence '" + w.names.back() + "' was left open but this batch " +
-                  (names.empty() ? "is empty" : "starts with sequence '" + names.front() + "'"));
+      throw Error(w.context + ": append: sequence " + shown_text(w.names.back()) + " was left open but this batch " +
+                  (names.empty() ? "is empty" : "starts with sequence " + shown_text(names.front())));
     w.offsets.back() = w.frames + batch_offsets[n++];
   }
   for (; n < batch_offsets.size(); ++n) w.offsets.push_back(w.frames + batch_offsets[n]);
@@ -350,7 +351,7 @@ void KpWriter::append(const int8_t* kp, const float* indicators, int64_t frames,
 void KpWriter::commit() {
   Impl& w = *impl_;
   if (w.committed) throw Error(w.context + ": commit called twice");
-  if (w.open_sequence) throw Error(w.context + ": commit: sequence '" + w.names.back() + "' was left open");
+  if (w.open_sequence) throw Error(w.context + ": commit: sequence " + shown_text(w.names.back()) + " was left open");
   if (w.pending_rows > 0) w.submit_pending();
   w.chunks->finish();
   w.chunks.reset();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/base/format_bytes.h"
+#include "engine/base/shown_text.h"
 #include "host/hdf5/contained_call.h"
 #include "host/hdf5/h5.h"
 
@@ -113,8 +114,8 @@ void check_dataset(Walk& walk, hid_t dataset, const std::string& item) {
 herr_t check_link(hid_t, const char* name, const H5L_info_t* info, void* data) {
   Walk& walk = *static_cast<Walk*>(data);
   if (info->type != H5L_TYPE_HARD && info->type != H5L_TYPE_SOFT)
-    refuse(walk, std::string("link '/") + name + "' points into another file; kpe reads only data stored in "
-                                                  "the file itself");
+    refuse(walk, "link " + shown_text("/" + std::string(name)) +
+                     " points into another file; kpe reads only data stored in the file itself");
   return 0;
 }
 
@@ -125,8 +126,8 @@ herr_t visit_object(hid_t file, const char* name, const H5O_info_t* info, void* 
     after_failure(walk);
     return 0;
   }
-  const std::string item = std::string(info->type == H5O_TYPE_GROUP ? "group" : "dataset") + " '/" +
-                           (std::strcmp(name, ".") == 0 ? "" : name) + "'";
+  const std::string item = std::string(info->type == H5O_TYPE_GROUP ? "group " : "dataset ") +
+                           shown_text("/" + std::string(std::strcmp(name, ".") == 0 ? "" : name));
   if (H5Aiterate2(object.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, read_attribute, &walk) < 0)
     after_failure(walk);
   if (info->type == H5O_TYPE_DATASET) check_dataset(walk, object.get(), item);

@@ -1,6 +1,7 @@
 #include "host/hdf5/sequence_offsets.h"
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 
@@ -17,7 +18,7 @@ void check_sequence_offsets(const std::string& context, std::span<const int64_t>
     throw InputError(context + ": dataset '/offsets' must start at 0, not " +
                      std::to_string(offsets.front()));
   for (size_t n = 0; n < sequences; ++n) {
-    const std::string sequence = context + ": sequence '" + names[n] + "'";
+    const std::string sequence = context + ": sequence " + shown_text(names[n]);
     // Compared before subtracting: offsets near the int64 limits would
     // overflow into plausible lengths.
     if (offsets[n + 1] < offsets[n])

@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/base/thread_pool.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_writer.h"
@@ -63,7 +64,7 @@ class CorpusAppender {
   void add(const SourceFile& file, ImportedMotion& motion) {
     try {
       if (names_.contains(motion.name))
-        throw InputError(file.path.string() + ": motion name '" + motion.name + "' is already in the corpus");
+        throw InputError(file.path.string() + ": motion name " + shown_text(motion.name) + " is already in the corpus");
       if (!writer_) open(motion);
       if (motion.skeleton != header_.skeleton || motion.num_joints != header_.num_joints)
         throw InputError(file.path.string() + ": skeleton " + motion.skeleton + " with " +
@@ -100,9 +101,11 @@ class CorpusAppender {
     }
   }
 
+  // The reason is kept as an error line shows it: /import_errors is read
+  // as UTF-8, and a path or a file's content may not be.
   void fail(const std::string& name, const std::string& reason) {
     if (request_.strict) give_up(reason);
-    summary_.failures.push_back({name, reason});
+    summary_.failures.push_back({name, one_line(reason)});
   }
 
   // Resumable imports: the corpus so far, with `done` files of the walk.

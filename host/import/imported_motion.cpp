@@ -1,6 +1,7 @@
 #include "host/import/imported_motion.h"
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/motion/skeleton.h"
 #include "host/hdf5/corpus_checks.h"
 
@@ -10,7 +11,7 @@ ImportedMotion imported_motion(std::string name, const std::string& skeleton, in
                                std::vector<float> joints, const SourceFormat& format,
                                const std::string& source) {
   if (!skeleton_by_name(skeleton).accepts(num_joints))
-    throw InputError(source + ": skeleton '" + skeleton + "' does not take " + std::to_string(num_joints) +
+    throw InputError(source + ": skeleton " + shown_text(skeleton) + " does not take " + std::to_string(num_joints) +
                      " joints per frame");
   const size_t bad = first_bad_coordinate(joints, format.metres_per_unit);
   if (bad != joints.size())

@@ -1,6 +1,7 @@
 // Generic joint arrays: .npy [T, J, 3] or [1, T, J, 3] (T2M-GPT writes the
 // leading 1), and every such member of a .npz.
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/import/humanml3d_features.h"
 #include "engine/import/mdm_results.h"
 #include "engine/io/npy.h"
@@ -49,7 +50,7 @@ std::vector<ImportedMotion> read_npy_source(const SourceFile& file, const Import
   if (lower_extension(file.path) == ".npz") {
     for (auto& [member, array] : read_npz_arrays(file.path))
       out.push_back(motion_of(file.name + "/" + member, array.shape, std::move(array.data), options, skeleton,
-                              where + ": member '" + member + "'"));
+                              where + ": member " + shown_text(member)));
     if (out.empty()) throw InputError(where + ": no numeric arrays");
     return out;
   }

@@ -2,6 +2,7 @@
 
 #include <span>
 
+#include "engine/base/shown_text.h"
 #include "engine/io/npy.h"
 #include "engine/io/zip_archive.h"
 
@@ -21,7 +22,7 @@ NamedArrays read_npz_arrays(const std::filesystem::path& path) {
     if (!member.ends_with(".npy")) continue;
     const std::vector<uint8_t> bytes = zip.read(member, kMaxNpzMemberBytes);
     const std::span<const std::byte> view(reinterpret_cast<const std::byte*>(bytes.data()), bytes.size());
-    const std::string where = path.string() + ": member '" + member + "'";
+    const std::string where = path.string() + ": member " + shown_text(member);
     MemoryByteReader header_reader(view, where);
     if (!numeric(read_npy_header(header_reader).descr)) continue;
     MemoryByteReader reader(view, where);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"
@@ -22,7 +23,7 @@ struct Selection {
 Selection selected(const std::string& path, const std::vector<std::string>& names, const std::string& name) {
   if (name.empty() && !names.empty()) return {0, static_cast<int64_t>(names.size())};
   const auto it = name.empty() ? names.end() : std::find(names.begin(), names.end(), name);
-  if (it == names.end()) throw InputError(path + ": no sequence '" + name + "'");
+  if (it == names.end()) throw InputError(path + ": no sequence " + shown_text(name));
   return {it - names.begin(), 1};
 }
 

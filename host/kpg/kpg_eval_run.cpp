@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/kpg/activity.h"
 #include "engine/kpg/prompt_eval.h"
 #include "engine/kpg/prompt_parser.h"
@@ -54,7 +55,7 @@ MotionPrompts prompts_of(const CorpusReader& reader, const KpgEvalRequest& reque
     for (const std::string& name : names) {
       const int64_t line = line_number(name);
       if (line < 0 || line >= static_cast<int64_t>(lines.size()))
-        throw InputError(reader.path() + ": sequence '" + name + "': not a line number of " + request.prompts +
+        throw InputError(reader.path() + ": sequence " + shown_text(name) + ": not a line number of " + request.prompts +
                          " (0.." + std::to_string(static_cast<int64_t>(lines.size()) - 1) + ")");
       out.texts.push_back(lines[line]);
       std::vector<int>& count = motions_per_line[replication_of(name)];
@@ -67,7 +68,7 @@ MotionPrompts prompts_of(const CorpusReader& reader, const KpgEvalRequest& reque
     try {
       out.targets.push_back(parser.parse(out.texts[n]));
     } catch (const InputError& e) {
-      throw InputError(reader.path() + ": sequence '" + names[n] + "': " + e.what());
+      throw InputError(reader.path() + ": sequence " + shown_text(names[n]) + ": " + e.what());
     }
   }
   return out;
@@ -84,7 +85,7 @@ void check_replications(const std::string& context, const std::vector<KpgSample>
   const bool first = samples.front().replication >= 0;
   for (const KpgSample& s : samples)
     if ((s.replication >= 0) != first)
-      throw InputError(context + ": sequence '" + s.name + "': " +
+      throw InputError(context + ": sequence " + shown_text(s.name) + ": " +
                        (first ? "not named rep{r}/... like the sequences before it"
                               : "named rep{r}/... but the sequences before it are not"));
 }

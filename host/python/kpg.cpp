@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "engine/kpg/prompt_generation.h"
 #include "engine/kpg/prompt_parser.h"
 #include "host/kpg/kpg_eval_run.h"
@@ -69,7 +70,7 @@ std::string evaluate(const py::object& motions, const std::vector<std::string>& 
     try {
       targets.push_back(parser.parse(prompt_texts[n]));
     } catch (const InputError& e) {
-      throw InputError(std::string(kEvaluate) + ": sequence '" + input.names[n] + "': " + e.what());
+      throw InputError(std::string(kEvaluate) + ": sequence " + shown_text(input.names[n]) + ": " + e.what());
     }
   }
   std::vector<int8_t> kp(static_cast<size_t>(input.kp_frames()) * kNumPhrases);

@@ -1,0 +1,140 @@
+// Input content in kpe's error lines: a file that holds control bytes, an
+// escape sequence (ESC [ 2 J clears the screen), bytes that are not UTF-8 or
+// a megabyte-long token still fails with one line that names the file and
+// the item and shows that content escaped (see engine/base/shown_text.h).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "engine/base/utf8.h"
+#include "tests/host/import/import_fixtures.h"
+#include "tests/support/cli_support.h"
+
+namespace kpe {
+namespace {
+
+using kpe_test::CliRun;
+using kpe_test::TempDir;
+using namespace std::string_literals;
+
+// synthetic_bvh with its first `from` replaced by `to`.
+std::string bvh_with(const std::string& from, const std::string& to) {
+  std::string text = kpe_test::synthetic_bvh();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+// A .npy whose header dict is `dict`, padded as NumPy pads it; no data.
+std::string npy_with_header(const std::string& dict) {
+  std::string header = dict;
+  header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
+  header += '\n';
+  std::string out = "\x93NUMPY\x01";
+  out += '\0';
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  return out + header;
+}
+
+// One line, ended by its newline, with no other control byte and nothing
+// that is not UTF-8 in it.
+void expect_one_clean_line(const std::string& err) {
+  ASSERT_FALSE(err.empty());
+  EXPECT_EQ(err.back(), '\n');
+  const std::string line = err.substr(0, err.size() - 1);
+  for (const char c : line) {
+    const auto byte = static_cast<unsigned char>(c);
+    EXPECT_FALSE(byte < 0x20 || byte == 0x7f) << "control byte " << int{byte} << " in: " << line;
+  }
+  EXPECT_TRUE(is_valid_utf8(line)) << line;
+}
+
+// `kpe import FILE OPTIONS` fails: non-zero status, one clean line naming the file
+// and holding every one of `shown`, no output left behind. Returns the line.
+std::string expect_import_fails(const std::string& name, const std::string& bytes,
+                         std::initializer_list<std::string> shown, const std::string& options = "") {
+  SCOPED_TRACE(name);
+  TempDir dir;
+  const std::filesystem::path file = dir.path() / name;
+  kpe_test::write_file(file, bytes);
+  const auto before = dir.entries();
+  const CliRun run = kpe_test::run_kpe(dir, "import " + file.string() + " -o " + dir.file("c.h5") + " -q " + options);
+  EXPECT_NE(run.status, 0);
+  expect_one_clean_line(run.err);
+  EXPECT_NE(run.err.find(file.string() + ":"), std::string::npos) << run.err;
+  for (const std::string& s : shown) EXPECT_NE(run.err.find(s), std::string::npos) << s << " not in " << run.err;
+  EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
+  return run.err;
+}
+
+TEST(CliHostileInput, BvhJointNameWithControlBytes) {
+  expect_import_fails("joint.bvh", bvh_with("JOINT LeftKnee\n    {\n      OFFSET 0 -45 0",
+                                            "JOINT Left\x1b[2J\x07\x7fKnee\n    {\n      OFFSET 0 -45 x"),
+                      {R"(joint 'Left\x1b[2J\x07\x7fKnee' OFFSET: 'x' is not a number)"});
+}
+
+TEST(CliHostileInput, BvhJointNameThatIsNotUtf8) {
+  expect_import_fails("latin1.bvh", bvh_with("JOINT LeftKnee\n    {\n      OFFSET 0 -45 0",
+                                             "JOINT Caf\xe9\xc2\x9b\n    {\n      OFFSET 0 -45 x"),
+                      {R"(joint 'Caf\xe9\u009b' OFFSET: 'x' is not a number)"});
+}
+
+TEST(CliHostileInput, BvhChannelNameWithAnEscapeSequence) {
+  expect_import_fails("channel.bvh",
+                      bvh_with("OFFSET 10 0 0\n    CHANNELS 3 Zrotation", "OFFSET 10 0 0\n    CHANNELS 3 Z\x1b[2Jrot"),
+                      {R"(joint 'LeftHip': CHANNELS 3 lists 0 channels, then 'Z\x1b[2Jrot')"});
+}
+
+TEST(CliHostileInput, BvhNumberTokenWithControlBytes) {
+  const std::string nul = "1\0" "00\x1b[2J"s;
+  expect_import_fails("number.bvh", bvh_with("\n0 100 0 0", "\n0 " + nul + " 0 0"),
+                      {R"(frame 0: '1\x0000\x1b[2J' is not a number)"});
+}
+
+TEST(CliHostileInput, BvhMegabyteTokenIsCut) {
+  const std::string err =
+      expect_import_fails("long.bvh", bvh_with("OFFSET 10 0 0", "OFFSET 10 " + std::string(1 << 20, 'A') + " 0"),
+                          {"joint 'LeftHip' OFFSET: 'AAAA", "AAAA'... (1048576 bytes) is not a number"});
+  EXPECT_LT(err.size(), 1024u) << "the token was not cut";
+}
+
+TEST(CliHostileInput, NpyHeaderFieldWithANewline) {
+  expect_import_fails("header.npy",
+                      npy_with_header("{'descr': '<f4\n\x1b[2J', 'fortran_order': False, 'shape': (2, 22, 3), }"),
+                      {R"(unsupported dtype '<f4\n\x1b[2J')"});
+}
+
+// libzip reads a name that is not flagged UTF-8 as CP437, so a control byte
+// arrives as a glyph (ESC as U+2190); what a UTF-8 name may still carry are
+// the controls of UTF-8 itself: here NEL (C1) and a right-to-left override.
+TEST(CliHostileInput, NpzMemberNameWithControls) {
+  TempDir fixtures;
+  const std::filesystem::path npz = fixtures.path() / "m.npz";
+  kpe_test::write_npz(npz, {{"joints\xc2\x85\xe2\x80\xae.npy", "not an array"}});
+  expect_import_fails("members.npz", kpe_test::slurp(npz.string()),
+                      {R"(member 'joints\u0085\u202e.npy': not a .npy file)"}, "--format npy");
+}
+
+// A file name is input content too: a bad file whose name holds a newline is
+// listed on one line, and the import goes on past it.
+TEST(CliHostileInput, BulkImportListsAFileNameWithANewlineOnOneLine) {
+  TempDir dir;
+  const std::filesystem::path src = dir.path() / "src";
+  kpe_test::write_file(src / "a.bvh", kpe_test::synthetic_bvh());
+  kpe_test::write_file(src / "bad\nname\x1b[2J.bvh", kpe_test::synthetic_bvh(3));
+  kpe_test::write_file(src / "c.bvh", kpe_test::synthetic_bvh());
+  const CliRun run = kpe_test::run_kpe(dir, "import " + src.string() + " -o " + dir.file("c.h5") + " -q");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("3 files, 2 sequences"), std::string::npos) << run.out;
+  const std::string skipped = "kpe import: skipped " + (src / R"(bad\nname\x1b[2J.bvh)").string() + ":";
+  const size_t at = run.err.find(skipped);
+  ASSERT_NE(at, std::string::npos) << run.err;
+  const std::string line = run.err.substr(at, run.err.find('\n', at) + 1 - at);
+  expect_one_clean_line(line);
+  EXPECT_NE(line.find("truncated"), std::string::npos) << line;
+}
+
+}  // namespace
+}  // namespace kpe
