@@ -53,20 +53,6 @@ SourceFormat read_format(hid_t file, const std::string& context) {
   return format;
 }
 
-// One row of chunks of a chunked /joints (see chunk_cache_bytes()), in
-// the file's type (the cache holds chunks inflated, before conversion).
-int64_t joints_chunk_cache_bytes(hid_t joints) {
-  const H5Handle dcpl(H5Dget_create_plist(joints));
-  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED) return 0;
-  hsize_t chunk[3] = {0, 0, 0};
-  if (H5Pget_chunk(dcpl.get(), 3, chunk) != 3) return 0;
-  const std::vector<hsize_t> shape = dataset_shape(joints);
-  const H5Handle type(H5Dget_type(joints));
-  int64_t row_bytes = static_cast<int64_t>(chunk[0] * chunk[1] * chunk[2] * H5Tget_size(type.get()));
-  for (int d = 1; d < 3; ++d) row_bytes *= static_cast<int64_t>((shape[d] + chunk[d] - 1) / chunk[d]);
-  return row_bytes;
-}
-
 // Hash slots of the chunk cache: a prime well above the chunks it holds.
 constexpr size_t kChunkCacheSlots = 10007;
 
@@ -124,7 +110,7 @@ void CorpusReader::Impl::read_sequence_fps() {
 }
 
 void CorpusReader::Impl::set_chunk_cache() {
-  chunk_cache_bytes = joints_chunk_cache_bytes(joints.get());
+  chunk_cache_bytes = chunk_row_bytes(joints.get());
   if (chunk_cache_bytes == 0) return;
   const H5Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
   H5Pset_chunk_cache(dapl.get(), kChunkCacheSlots, static_cast<size_t>(chunk_cache_bytes), 1.0);

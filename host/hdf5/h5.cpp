@@ -296,6 +296,23 @@ std::vector<hsize_t> dataset_shape(hid_t dataset) {
   return dims;
 }
 
+int64_t chunk_row_bytes(hid_t dataset) {
+  const H5Handle dcpl(H5Dget_create_plist(dataset));
+  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED) return 0;
+  const std::vector<hsize_t> shape = dataset_shape(dataset);
+  std::vector<hsize_t> chunk(shape.size());
+  if (shape.empty() || H5Pget_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) !=
+                           static_cast<int>(chunk.size()))
+    return 0;
+  const H5Handle type(H5Dget_type(dataset));
+  int64_t bytes = static_cast<int64_t>(H5Tget_size(type.get()));
+  for (size_t d = 0; d < chunk.size(); ++d) {
+    bytes *= static_cast<int64_t>(chunk[d]);
+    if (d > 0) bytes *= static_cast<int64_t>((shape[d] + chunk[d] - 1) / chunk[d]);
+  }
+  return bytes;
+}
+
 std::vector<std::string> dataset_filters(hid_t dataset) {
   const H5Handle dcpl(H5Dget_create_plist(dataset));
   std::vector<std::string> names;

@@ -107,6 +107,12 @@ std::vector<std::string> member_names(hid_t group);
 std::vector<std::string> attribute_names(hid_t object);
 bool has_attribute(hid_t obj, const std::string& name);
 std::vector<hsize_t> dataset_shape(hid_t dataset);
+// Bytes of one row of chunks of a chunked dataset (a chunk's extent along
+// the first dimension, every chunk across the others), in the file's type:
+// what a chunk cache holds inflated so that reads of consecutive row ranges
+// decode each chunk once (the chunk a range ends in is where the next
+// starts). 0 for a dataset that is not chunked.
+int64_t chunk_row_bytes(hid_t dataset);
 // Filter names of a chunked dataset's pipeline, in order: "scaleoffset",
 // "deflate", "shuffle", "fletcher32", "nbit", "szip" or "filter ID".
 std::vector<std::string> dataset_filters(hid_t dataset);

@@ -23,9 +23,9 @@ namespace {
 constexpr int kGzipLevel = 1;
 constexpr int8_t kKpFill = 0;
 constexpr float kIndicatorFill = 0.0f;
-// Chunk cache of a reader's row datasets: several chunks, so that reading
-// consecutive row ranges decodes each chunk once.
-constexpr size_t kReadCacheBytes = size_t{64} << 20;
+// Hash slots of a reader's chunk caches: a prime well above the chunks they
+// hold (one row of chunks each, see open_row_dataset).
+constexpr size_t kReadCacheSlots = 1021;
 
 bool uses_gzip(KpCompression c) {
   return c == KpCompression::gzip || c == KpCompression::scaleoffset_gzip;
@@ -126,11 +126,22 @@ void check_batch(const std::string& context, bool want_indicators, const float* 
 
 // --- Reading ---
 
-H5Handle open_row_dataset(hid_t file, const char* name, const std::string& context) {
+// With a chunk cache of one row of its chunks (chunk_row_bytes): enough for
+// consecutive row ranges to decode each chunk once, and no more, since a
+// reader's ranges are consecutive; `cache_bytes` tells how much.
+H5Handle open_row_dataset(hid_t file, const char* name, const std::string& context, int64_t& cache_bytes) {
+  const auto open = [&](hid_t dapl) {
+    return checked_h5(H5Dopen2(file, name, dapl), context, std::string("cannot open dataset '/") + name + "'",
+                      ErrorCategory::input);
+  };
+  {
+    // Closed before the second open: a dataset opened twice shares one cache.
+    const H5Handle probe = open(H5P_DEFAULT);
+    cache_bytes = chunk_row_bytes(probe.get());
+  }
   const H5Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
-  H5Pset_chunk_cache(dapl.get(), 1021, kReadCacheBytes, 1.0);
-  return checked_h5(H5Dopen2(file, name, dapl.get()), context,
-                    std::string("cannot open dataset '/") + name + "'", ErrorCategory::input);
+  H5Pset_chunk_cache(dapl.get(), kReadCacheSlots, static_cast<size_t>(cache_bytes), 1.0);
+  return open(dapl.get());
 }
 
 // Checks that `dataset` holds [frames, width] values of `cls` and `bytes`.
@@ -373,6 +384,7 @@ struct KpReader::Impl {
   int64_t frames = 0;
   std::vector<int64_t> offsets;
   std::vector<std::string> names;
+  int64_t kp_cache_bytes = 0, indicators_cache_bytes = 0;
 
   void check_range(int64_t first, int64_t count) const {
     if (first < 0 || count < 0 || first + count > frames)
@@ -395,7 +407,7 @@ KpReader KpReader::open(const std::string& path) {
   if (!has_link(r->file.get(), "kp")) throw InputError(path + ": missing dataset '/kp' (not a KP file)");
   r->header = read_header(r->file.get(), path);
   r->fps = read_number_attribute(r->file.get(), "fps", path);
-  r->kp = open_row_dataset(r->file.get(), "kp", path);
+  r->kp = open_row_dataset(r->file.get(), "kp", path, r->kp_cache_bytes);
   const auto shape = check_row_dataset(r->kp.get(), "kp", H5T_INTEGER, 1, "int8", path);
   r->frames = static_cast<int64_t>(shape[0]);
   const size_t width = shape[1];
@@ -404,7 +416,7 @@ KpReader KpReader::open(const std::string& path) {
                      std::to_string(r->header.phrases.size()) + " and '/available' " +
                      std::to_string(r->header.available.size()) + " entries");
   if (has_link(r->file.get(), "indicators")) {
-    r->indicators = open_row_dataset(r->file.get(), "indicators", path);
+    r->indicators = open_row_dataset(r->file.get(), "indicators", path, r->indicators_cache_bytes);
     if (check_row_dataset(r->indicators.get(), "indicators", H5T_FLOAT, 4, "float32", path) != shape)
       throw InputError(path + ": dataset '/indicators' does not have the shape of '/kp'");
   }
@@ -425,6 +437,7 @@ int64_t KpReader::sequences() const { return static_cast<int64_t>(impl_->names.s
 int KpReader::width() const { return static_cast<int>(impl_->header.phrases.size()); }
 const std::vector<int64_t>& KpReader::offsets() const { return impl_->offsets; }
 const std::vector<std::string>& KpReader::names() const { return impl_->names; }
+int64_t KpReader::chunk_cache_bytes() const { return impl_->kp_cache_bytes + impl_->indicators_cache_bytes; }
 
 std::vector<int8_t> KpReader::read_kp(int64_t first, int64_t count) const {
   impl_->check_range(first, count);

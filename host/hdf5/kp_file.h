@@ -109,6 +109,9 @@ class KpReader {
   // Rows first .. first+count-1, [count, P] row-major.
   std::vector<int8_t> read_kp(int64_t first, int64_t count) const;
   std::vector<float> read_indicators(int64_t first, int64_t count) const;  // throws if absent
+  // Memory the chunk caches take while rows are read: one row of chunks of
+  // /kp and of /indicators, inflated (see batch_memory).
+  int64_t chunk_cache_bytes() const;
 
  private:
   struct Impl;

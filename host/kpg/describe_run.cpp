@@ -90,19 +90,24 @@ DescribeResult describe_kp_file(const DescribeRequest& r) {
   std::vector<int64_t> lengths(offsets.size() - 1);
   for (size_t n = 0; n < lengths.size(); ++n) lengths[n] = offsets[n + 1] - offsets[n];
   const bool with_indicators = reader.header().with_indicators;
+  // Per frame: its classes and indicators; the reader's chunk caches come
+  // out of the budget first.
   const int64_t bytes_per_frame = kNumPhrases * (1 + (with_indicators ? sizeof(float) : 0));
+  const int64_t memory = batch_memory(r.memory_budget, reader.chunk_cache_bytes());
   std::vector<int8_t> kp;
   std::vector<float> indicators;
   Describer describer(r, Catalog::get(profile), available, reader.fps(), s.count);
   DescribeResult result = describer.run(
-      reader.names(), lengths, s, std::max<int64_t>(1, r.memory_budget / bytes_per_frame),
+      reader.names(), lengths, s, std::max<int64_t>(1, memory / bytes_per_frame),
       [&](int64_t first, const SequenceRange& range) {
         const int64_t row = offsets[first] + range.begin;
-        // Each batch's storage goes before the next is read.
-        kp = {};
+        // Each batch's storage goes before the next is read, so that one
+        // batch is held at a time: assigned an empty vector (`kp = {}` assigns
+        // an empty list, which keeps the storage).
+        kp = std::vector<int8_t>();
         kp = reader.read_kp(row, range.frames);
         if (with_indicators) {
-          indicators = {};
+          indicators = std::vector<float>();
           indicators = reader.read_indicators(row, range.frames);
         }
         return std::pair<const int8_t*, const float*>{kp.data(), with_indicators ? indicators.data() : nullptr};

@@ -1,5 +1,6 @@
 // Peak-memory tests of `kpe` runs (KPE_BINARY, set by the test target) on
-// one sequence of millions of frames that costs a few KB on disk.
+// one sequence of millions of frames that costs a few KB (a corpus) or MB
+// (a KP file) on disk.
 #pragma once
 
 #include <fcntl.h>
@@ -13,7 +14,10 @@
 #include <vector>
 
 #include "engine/motion/joints.h"
+#include "host/hdf5/chunk_filters.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/kp_file.h"
+#include "tests/support/test_hdf5_support.h"
 
 namespace kpe_test {
 
@@ -43,6 +47,49 @@ inline void write_unwritten_corpus(const std::string& path, int64_t frames, cons
   if (!text.empty()) write_string_dataset(file.get(), "texts", std::vector<std::string>{text}, path);
   write_string_attribute(file.get(), "skeleton", "kp17", path);
   write_double_attribute(file.get(), "fps", 30.0, path);
+}
+
+// A KP file with indicators (kpe's layout, the header of kp_header) of one
+// sequence "long" of `frames` frames, every class and indicator 0, that costs
+// a few MB on disk: /kp and /indicators are deflated (as --compression gzip
+// stores /kp) and every chunk is the same few bytes, stored as they are.
+// Unlike unwritten chunks, which read as the fill value, these are read and
+// inflated through the reader's chunk caches, as an extracted file's are.
+inline void write_constant_kp_file(const std::string& path, int64_t frames) {
+  using namespace kpe;
+  const KpFileHeader header = kp_header(KpCompression::gzip, true);
+  const auto width = static_cast<hsize_t>(header.phrases.size());
+  {
+    KpWriter writer(path, header, false, test_pool());
+    const std::vector<int8_t> kp(2 * width, 0);
+    const std::vector<float> indicators(2 * width, 0.0f);
+    const std::vector<int64_t> offsets{0, 2};
+    const std::vector<std::string> names{"long"};
+    writer.append(kp.data(), indicators.data(), 2, offsets, names);
+    writer.commit();
+  }
+  Hdf5Lock lock;
+  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+  for (const char* name : {"kp", "indicators", "offsets"}) ASSERT_GE(H5Ldelete(file.get(), name, H5P_DEFAULT), 0);
+  const auto write_constant = [&](const char* name, hid_t type) {
+    const hsize_t dims[2] = {static_cast<hsize_t>(frames), width};
+    const hsize_t chunk[2] = {static_cast<hsize_t>(kKpChunkFrames), width};
+    const H5Handle space(H5Screate_simple(2, dims, nullptr));
+    const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), 2, chunk);
+    H5Pset_deflate(dcpl.get(), 1);
+    const H5Handle dataset(H5Dcreate2(file.get(), name, type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+    const std::vector<uint8_t> zeros(chunk[0] * chunk[1] * H5Tget_size(type), 0);
+    const std::vector<uint8_t> packed = zlib_compress(zeros, 1);
+    for (hsize_t row = 0; row < dims[0]; row += chunk[0]) {
+      const hsize_t offset[2] = {row, 0};
+      ASSERT_GE(H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset, packed.size(), packed.data()), 0);
+    }
+  };
+  write_constant("kp", H5T_STD_I8LE);
+  write_constant("indicators", H5T_IEEE_F32LE);
+  const std::vector<int64_t> offsets{0, frames};
+  write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
 }
 
 // Peak resident memory (bytes) of `kpe ARGS...` run as a child, its stdout

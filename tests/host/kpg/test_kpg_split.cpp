@@ -75,6 +75,24 @@ TEST(KpgSplitMemory, OneLongSequenceStaysWithinTheBudget) {
   EXPECT_NE(kpe_test::read_file_bytes(dir.file("long.svg")).find("2000000 frames"), std::string::npos);
 }
 
+// describe reads a KP file in pieces too: with indicators, each frame is 5
+// bytes per phrase, and the reader's chunk caches (a row of chunks of each
+// dataset) come out of the budget.
+TEST(KpgSplitMemory, DescribeOfALongKpFileWithIndicatorsStaysWithinTheBudget) {
+  TempDir dir;
+  const std::string kp = dir.file("long.kp.h5");
+  constexpr int64_t kFrames = 2'000'000;
+  kpe_test::write_constant_kp_file(kp, kFrames);
+  const int64_t memory_mib = 16;
+  const int64_t bound = (memory_mib << 20) + kpe_test::kFixedOverheadBytes;
+  const std::string memory = std::to_string(memory_mib);
+  const int64_t svg = kpe_test::peak_rss_of_kpe({"describe", kp, "--memory", memory, "--svg", dir.file("long.svg")});
+  EXPECT_LT(svg, bound) << "describe --svg peak RSS " << svg / (1 << 20) << " MiB";
+  EXPECT_NE(kpe_test::read_file_bytes(dir.file("long.svg")).find("2000000 frames"), std::string::npos);
+  const int64_t json = kpe_test::peak_rss_of_kpe({"describe", kp, "--memory", memory, "--json"});
+  EXPECT_LT(json, bound) << "describe --json peak RSS " << json / (1 << 20) << " MiB";
+}
+
 void expect_same_samples(const std::vector<KpgSample>& a, const std::vector<KpgSample>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (size_t n = 0; n < a.size(); ++n) {
