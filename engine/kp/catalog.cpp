@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
@@ -103,7 +104,7 @@ std::string_view profile_id(Profile p) { return p == Profile::paper ? "paper" : 
 Profile profile_from_id(std::string_view id) {
   if (id == "paper") return Profile::paper;
   if (id == "official") return Profile::official;
-  throw Error("unknown profile '" + std::string(id) + "' (expected paper or official)");
+  throw Error("unknown profile " + shown_text(id) + " (expected paper or official)");
 }
 
 double default_threshold(Profile p) { return p == Profile::paper ? 1e-4 : 1e-3; }

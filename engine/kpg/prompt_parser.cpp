@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
@@ -50,7 +51,7 @@ Prompt PromptParser::parse(std::string_view text) const {
     const Clause* b = clause(text.substr(at + sep.size()));
     if (a && b) return {category, *a, *b, 1};
   }
-  throw InputError("not a KPG prompt: '" + std::string(text) + "'");
+  throw InputError("not a KPG prompt: " + shown_text(text));
 }
 
 std::vector<std::string> read_prompt_lines(const std::string& path) {

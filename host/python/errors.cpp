@@ -9,6 +9,7 @@
 #include <Python.h>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "host/python/bindings.h"
 
 namespace kpe::python {
@@ -50,7 +51,9 @@ void bind_errors(py::module_& m) {
         case ErrorCategory::output: type = output; break;
         case ErrorCategory::device: type = device; break;
       }
-      PyErr_SetString(type, e.what());
+      // As the CLI prints it: Python decodes the message as UTF-8, which a
+      // path or a file's content in it need not be.
+      PyErr_SetString(type, one_line(e.what()).c_str());
     }
   });
 }

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "engine/base/shown_text.h"
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/h5.h"
 #include "tests/support/test_hdf5_support.h"
@@ -262,7 +263,7 @@ TEST(CorpusWriter, BadSequencesAreRefusedAndTheRestIsWritten) {
     } catch (const kpe::InputError& e) {
       const std::string message = e.what();
       EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-      expect_mentions(message, {path, "sequence '" + name + "'"});
+      expect_mentions(message, {path, "sequence " + kpe::shown_text(name)});
       expect_mentions(message, mentions);
     }
   };
@@ -276,7 +277,7 @@ TEST(CorpusWriter, BadSequencesAreRefusedAndTheRestIsWritten) {
   std::vector<float> huge = sequence_values(3, 0);
   huge[(1 * kJ + 2) * 3] = 3e38f;
   refused("huge", huge, std::nullopt, {"frame 1 joint 2: coordinate 3e+38 (3e+38 m) is beyond the 10 km"});
-  refused("r\xffn", sequence_values(3, 0), std::nullopt, {"the name is not valid UTF-8"});
+  refused("r\xffn", sequence_values(3, 0), std::nullopt, {R"(sequence 'r\xffn': the name is not valid UTF-8)"});
   refused("ragged", std::vector<float>(2 * kJ * 3 + 4, 0.0f), std::nullopt, {"not a whole number of frames of 17 x 3"});
   refused("zero", sequence_values(4, 0), 0.0, {"'/fps'", "positive number"});
   refused("notanumber", sequence_values(4, 0), std::nan(""), {"'/fps'", "positive number"});
