@@ -136,5 +136,16 @@ TEST(CliHostileInput, BulkImportListsAFileNameWithANewlineOnOneLine) {
   EXPECT_NE(line.find("truncated"), std::string::npos) << line;
 }
 
+// An argument is input too: CLI11's refusal of a path keeps its first line
+// (the error; its second is CLI11's pointer to --help) one line.
+TEST(CliHostileInput, RefusedArgumentIsShownOnOneLine) {
+  TempDir dir;
+  const CliRun run = kpe_test::run_kpe(dir, "import 'no\x1b[2Jsuch\nfile' -o " + dir.file("c.h5"));
+  EXPECT_NE(run.status, 0);
+  const std::string first = run.err.substr(0, run.err.find('\n') + 1);
+  expect_one_clean_line(first);
+  EXPECT_NE(first.find(R"(no\x1b[2Jsuch\nfile: no such file)"), std::string::npos) << run.err;
+}
+
 }  // namespace
 }  // namespace kpe
