@@ -8,8 +8,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 # the .npy reader.
 add_executable(test_engine
   engine/base/test_format_bytes.cpp
-  engine/base/test_shown_text.cpp
   engine/io/test_npy.cpp
+  engine/base/test_shown_text.cpp
   engine/base/test_thread_pool.cpp
   engine/base/test_utf8.cpp
   engine/kp/test_catalog.cpp
