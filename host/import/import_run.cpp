@@ -101,11 +101,11 @@ class CorpusAppender {
     }
   }
 
-  // The reason is kept as an error line shows it: /import_errors is read
-  // as UTF-8, and a path or a file's content may not be.
+  // Name and reason are kept as an error line shows them: /import_errors is
+  // read as UTF-8, which a file name or a file's content need not be.
   void fail(const std::string& name, const std::string& reason) {
     if (request_.strict) give_up(reason);
-    summary_.failures.push_back({name, one_line(reason)});
+    summary_.failures.push_back({one_line(name), one_line(reason)});
   }
 
   // Resumable imports: the corpus so far, with `done` files of the walk.

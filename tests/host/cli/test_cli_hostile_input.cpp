@@ -8,6 +8,8 @@
 #include <string>
 
 #include "engine/base/utf8.h"
+#include "host/hdf5/h5.h"
+#include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
 
@@ -117,23 +119,33 @@ TEST(CliHostileInput, NpzMemberNameWithControls) {
                       {R"(member 'joints\u0085\u202e.npy': not a .npy file)"}, "--format npy");
 }
 
-// A file name is input content too: a bad file whose name holds a newline is
-// listed on one line, and the import goes on past it.
-TEST(CliHostileInput, BulkImportListsAFileNameWithANewlineOnOneLine) {
+// A file name is input content too: a bad file whose name holds a newline,
+// or bytes that are not UTF-8, is listed on one line, the import goes on past
+// it, and /import_errors holds it as the line shows it (UTF-8, as h5py reads).
+TEST(CliHostileInput, BulkImportListsHostileFileNamesOnOneLine) {
   TempDir dir;
   const std::filesystem::path src = dir.path() / "src";
   kpe_test::write_file(src / "a.bvh", kpe_test::synthetic_bvh());
   kpe_test::write_file(src / "bad\nname\x1b[2J.bvh", kpe_test::synthetic_bvh(3));
-  kpe_test::write_file(src / "c.bvh", kpe_test::synthetic_bvh());
-  const CliRun run = kpe_test::run_kpe(dir, "import " + src.string() + " -o " + dir.file("c.h5") + " -q");
+  kpe_test::write_file(src / "caf\xe9.bvh", kpe_test::synthetic_bvh());  // a good file, a name that is not UTF-8
+  kpe_test::write_file(src / "d.bvh", kpe_test::synthetic_bvh());
+  const std::string corpus = dir.file("c.h5");
+  const CliRun run = kpe_test::run_kpe(dir, "import " + src.string() + " -o " + corpus + " -q");
   ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_NE(run.out.find("3 files, 2 sequences"), std::string::npos) << run.out;
-  const std::string skipped = "kpe import: skipped " + (src / R"(bad\nname\x1b[2J.bvh)").string() + ":";
-  const size_t at = run.err.find(skipped);
-  ASSERT_NE(at, std::string::npos) << run.err;
-  const std::string line = run.err.substr(at, run.err.find('\n', at) + 1 - at);
-  expect_one_clean_line(line);
-  EXPECT_NE(line.find("truncated"), std::string::npos) << line;
+  EXPECT_NE(run.out.find("4 files, 2 sequences"), std::string::npos) << run.out;
+  const std::vector<std::string> reasons = {
+      (src / R"(bad\nname\x1b[2J.bvh)").string() + ":102: truncated: 2 frame lines of the 3 that Frames: declares",
+      (src / R"(caf\xe9.bvh)").string() + R"(: sequence 'caf\xe9': the name is not valid UTF-8)"};
+  for (const std::string& reason : reasons) {
+    const size_t at = run.err.find("kpe import: skipped " + reason + "\n");
+    ASSERT_NE(at, std::string::npos) << reason << " not in " << run.err;
+    expect_one_clean_line(run.err.substr(at, run.err.find('\n', at) + 1 - at));
+  }
+  Hdf5Lock lock;
+  const H5Handle file = open_hdf5_file(corpus);
+  EXPECT_EQ(read_string_dataset(file.get(), kImportErrorNames, corpus),
+            (std::vector<std::string>{R"(bad\nname\x1b[2J)", R"(caf\xe9)"}));
+  EXPECT_EQ(read_string_dataset(file.get(), kImportErrorReasons, corpus), reasons);
 }
 
 // An argument is input too: CLI11's refusal of a path keeps its first line
