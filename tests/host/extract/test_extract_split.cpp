@@ -226,7 +226,9 @@ TEST(SplitChunks, ChunksFarLargerThanTheFramesCostWhatTheFramesDo) {
                                           "--threads", "2", "--quiet"});
     // A shuffled chunk is inflated whole: its fourth byte plane starts
     // three quarters in.
-    if (!shuffle) EXPECT_LT(peak, (int64_t{16} << 20) + kFixedOverheadBytes) << peak / (1 << 20) << " MiB";
+    if (!shuffle) {
+      EXPECT_LT(peak, (int64_t{16} << 20) + kFixedOverheadBytes) << peak / (1 << 20) << " MiB";
+    }
     ExtractRequest request;
     request.corpus = dir.file("plain.h5");
     request.output = dir.file("plain.kp.h5");
