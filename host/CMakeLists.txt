@@ -49,10 +49,12 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/kp_file.cpp
   hdf5/live_temp_files.cpp
   hdf5/metadata_probe.cpp
+  hdf5/probed_strings.cpp
   hdf5/same_file.cpp
   hdf5/scaleoffset_int8.cpp
   hdf5/sequence_offsets.cpp
   hdf5/temp_output_name.cpp
+  hdf5/variable_strings.cpp
 )
 target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine kpe_pipeline hdf5::hdf5 ZLIB::ZLIB PkgConfig::LIBDEFLATE
   nlohmann_json::nlohmann_json Threads::Threads)

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -23,6 +24,8 @@
 
 namespace kpe {
 namespace {
+
+std::atomic<uint64_t> calls_started{0};
 
 // ---- In the child ----------------------------------------------------------
 
@@ -125,6 +128,7 @@ void end_if_out_of_memory(int out_fd) {
 
 std::string run_contained(const std::string& context, const std::string& what, const ContainmentLimits& limits,
                           const std::function<void(int out_fd)>& body) {
+  ++calls_started;
   int pipe_fds[2];
   if (::pipe2(pipe_fds, O_CLOEXEC) != 0)
     throw InputError(context + ": cannot check the HDF5 file (pipe: " + std::strerror(errno) + ")");
@@ -172,5 +176,7 @@ std::string run_contained(const std::string& context, const std::string& what, c
                        std::to_string(WEXITSTATUS(*status)) + ")");
   }
 }
+
+uint64_t contained_calls_started() { return calls_started; }
 
 }  // namespace kpe

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -45,5 +46,9 @@ void end_if_out_of_memory(int out_fd);
 // when the process forks; the child inherits the library's state whole.
 std::string run_contained(const std::string& context, const std::string& what, const ContainmentLimits& limits,
                           const std::function<void(int out_fd)>& body);
+
+// How many contained calls this process has started: tests count them to see
+// which reads needed a child of their own.
+uint64_t contained_calls_started();
 
 }  // namespace kpe

@@ -1,6 +1,5 @@
 #include "host/hdf5/growing_dataset.h"
 
-#include <optional>
 #include <vector>
 
 #include "host/hdf5/h5.h"
@@ -55,7 +54,6 @@ void grow_string_dataset(hid_t loc, const std::string& name, std::span<const std
 }
 
 void cut_grown_dataset(hid_t loc, const std::string& name, hsize_t count, const std::string& context) {
-  std::optional<std::vector<std::string>> strings;
   {
     const H5Handle dataset = checked_h5(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), context,
                                         "cannot open dataset '/" + name + "'", ErrorCategory::input);
@@ -64,22 +62,12 @@ void cut_grown_dataset(hid_t loc, const std::string& name, hsize_t count, const 
       check_h5(H5Dset_extent(dataset.get(), &count), context, "cannot resize dataset '/" + name + "'");
       return;
     }
-    strings.emplace();
-    if (count > 0) {
-      const H5Handle file_space(H5Dget_space(dataset.get()));
-      const hsize_t start = 0;
-      H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
-      const H5Handle mem_space(H5Screate_simple(1, &count, nullptr));
-      const H5Handle type = vlen_utf8_type();
-      std::vector<char*> chars(count);
-      check_h5(H5Dread(dataset.get(), type.get(), mem_space.get(), file_space.get(), H5P_DEFAULT, chars.data()),
-               context, "cannot read dataset '/" + name + "'", ErrorCategory::input);
-      for (const char* c : chars) strings->emplace_back(c ? c : "");
-      H5Dvlen_reclaim(type.get(), mem_space.get(), H5P_DEFAULT, chars.data());
-    }
   }
+  // The file is left by a killed run, perhaps damaged: its strings are read
+  // as those of any untrusted input.
+  const std::vector<std::string> strings = read_string_dataset_head(loc, name, count, context);
   check_h5(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), context, "cannot replace dataset '/" + name + "'");
-  grow_string_dataset(loc, name, *strings, 0, context);
+  grow_string_dataset(loc, name, strings, 0, context);
 }
 
 }  // namespace kpe

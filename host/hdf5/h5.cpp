@@ -1,17 +1,20 @@
 #include "host/hdf5/h5.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
-#include <functional>
-#include <new>
+#include <optional>
 
 #include "engine/base/error.h"
 #include "engine/base/utf8.h"
 #include "engine/io/regular_file.h"
 #include "host/hdf5/contained_call.h"
 #include "host/hdf5/metadata_probe.h"
+#include "host/hdf5/probed_strings.h"
+#include "host/hdf5/variable_strings.h"
 
 namespace kpe {
 namespace {
@@ -50,21 +53,6 @@ H5Handle vlen_utf8_type() {
   return type;
 }
 
-// The memory type that reads strings stored as `file_type` without
-// conversion: same length kind and charset (HDF5 refuses to convert between
-// charsets).
-H5Handle string_memory_type(hid_t file_type) {
-  H5Handle type(H5Tcopy(H5T_C_S1));
-  H5Tset_cset(type.get(), H5Tget_cset(file_type));
-  if (H5Tis_variable_str(file_type) > 0) {
-    H5Tset_size(type.get(), H5T_VARIABLE);
-  } else {
-    H5Tset_size(type.get(), H5Tget_size(file_type));
-    H5Tset_strpad(type.get(), H5Tget_strpad(file_type));
-  }
-  return type;
-}
-
 // Fixed-length strings end at the first NUL (null-terminated or padded)
 // or are padded with spaces.
 std::string trim_fixed(const char* chars, size_t size, H5T_str_t pad) {
@@ -74,64 +62,49 @@ std::string trim_fixed(const char* chars, size_t size, H5T_str_t pad) {
   return s;
 }
 
-using RawRead = std::function<herr_t(hid_t mem_type, void* buffer)>;
-
-// In a contained child: reads `count` variable-length strings, whose
-// references into the global heap are what crashes libhdf5 on damaged
-// files, and sends each to the parent as its length (uint64) then its bytes.
-void send_variable_strings(int out_fd, hid_t mem_type, size_t count, const RawRead& read,
-                           const std::string& item) {
-  std::vector<char*> pointers;
-  try {
-    pointers.resize(count, nullptr);
-  } catch (const std::bad_alloc&) {
-    end_contained(out_fd, ContainedExit::out_of_memory);
-  }
-  if (read(mem_type, pointers.data()) < 0) {
-    end_if_out_of_memory(out_fd);
-    end_contained(out_fd, ContainedExit::refused, "cannot read " + item + " (" + hdf5_error_detail() + ")");
-  }
-  // One write for all: a write per string would cost a system call each.
-  std::string message;
-  try {
-    for (const char* p : pointers) {
-      const uint64_t length = p ? std::strlen(p) : 0;
-      message.append(reinterpret_cast<const char*>(&length), sizeof length);
-      message.append(p ? p : "", length);
-    }
-  } catch (const std::bad_alloc&) {
-    end_contained(out_fd, ContainedExit::out_of_memory);
-  }
-  send_to_parent(out_fd, message.data(), message.size());
+// Reads `count` variable-length strings in a contained child, whose
+// references into the global heap are what crashes libhdf5 on damaged files.
+std::vector<std::string> read_variable_strings(hid_t mem_type, size_t count, const RawRead& read,
+                                               const std::string& context, const std::string& item) {
+  const std::string sent = run_contained(context, item, {}, [&](int out_fd) {
+    std::string message;
+    if (append_variable_strings(out_fd, mem_type, count, read, SIZE_MAX, message) == StringsRead::failed)
+      end_contained(out_fd, ContainedExit::refused, "cannot read " + item + " (" + hdf5_error_detail() + ")");
+    send_to_parent(out_fd, message.data(), message.size());
+  });
+  size_t at = 0;
+  std::optional<std::vector<std::string>> strings = strings_at(sent, at, count);
+  if (!strings || at != sent.size()) throw InputError(context + ": cannot read " + item + " (incomplete)");
+  return std::move(*strings);
 }
 
-// Reads `count` strings stored as `file_type` through `read` (variable-length
-// ones in a contained child, see send_variable_strings); refuses any
-// that is not valid UTF-8 (kpe copies names and captions to its outputs,
-// where h5py decodes them as UTF-8).
-std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRead& read,
-                                      const std::string& context, const std::string& item) {
+// A whole attribute (of `object`) or dataset (`object` itself, no
+// attribute): a read whose strings the probe may have kept.
+struct WholeItem {
+  hid_t object;
+  std::optional<std::string> attribute;
+};
+
+// Reads `count` strings stored as `file_type` through `read`: variable-length
+// ones as the probe kept them for a `whole` item (see probed_strings.h), else
+// in a contained child; refuses any that is not valid UTF-8 (kpe copies names
+// and captions to its outputs, where h5py decodes them as UTF-8).
+std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRead& read, const std::string& context,
+                                      const std::string& item, const std::optional<WholeItem>& whole) {
   if (H5Tget_class(file_type) != H5T_STRING)
     throw InputError(context + ": " + item + " must hold strings, not " + type_description(file_type));
   std::vector<std::string> out;
   if (count == 0) return out;
   const H5Handle mem_type = string_memory_type(file_type);
-  out.reserve(count);
   if (H5Tis_variable_str(file_type) > 0) {
-    const std::string sent = run_contained(context, item, {}, [&](int out_fd) {
-      send_variable_strings(out_fd, mem_type.get(), count, read, item);
-    });
-    for (size_t at = 0; at + sizeof(uint64_t) <= sent.size();) {
-      uint64_t length;
-      std::memcpy(&length, sent.data() + at, sizeof length);
-      out.push_back(sent.substr(at + sizeof length, length));
-      at += sizeof length + length;
-    }
-    if (out.size() != count) throw InputError(context + ": cannot read " + item + " (incomplete)");
+    std::optional<std::vector<std::string>> probed;
+    if (whole) probed = take_probed_strings(whole->object, whole->attribute, count);
+    out = probed ? std::move(*probed) : read_variable_strings(mem_type.get(), count, read, context, item);
   } else {
     const size_t size = H5Tget_size(file_type);
     std::vector<char> chars(size * count);
     check_h5(read(mem_type.get(), chars.data()), context, "cannot read " + item, ErrorCategory::input);
+    out.reserve(count);
     for (size_t i = 0; i < count; ++i)
       out.push_back(trim_fixed(chars.data() + i * size, size, H5Tget_strpad(file_type)));
   }
@@ -270,9 +243,14 @@ H5Handle open_hdf5_file(const std::string& path) {
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 < 0) throw InputError(path + ": cannot read (" + hdf5_error_detail() + ")");
   if (is_hdf5 == 0) throw InputError(path + ": not an HDF5 file");
-  probe_hdf5_metadata(path);
-  return checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
-                    "cannot open the HDF5 file, it is truncated or damaged", ErrorCategory::input);
+  forget_probed_strings();
+  struct stat before;
+  if (::stat(path.c_str(), &before) != 0) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
+  ProbedStrings strings = probe_hdf5_metadata(path);
+  H5Handle file = checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
+                             "cannot open the HDF5 file, it is truncated or damaged", ErrorCategory::input);
+  keep_probed_strings(file.get(), before, std::move(strings));
+  return file;
 }
 
 H5Handle create_hdf5_file(const std::string& path, const std::string& context) {
@@ -345,7 +323,7 @@ std::string read_string_attribute(hid_t obj, const std::string& name, const std:
   require_single_value(attribute.get(), name, context);
   const H5Handle type(H5Aget_type(attribute.get()));
   const RawRead read = [&](hid_t mem, void* buf) { return H5Aread(attribute.get(), mem, buf); };
-  return read_strings(type.get(), 1, read, context, "attribute '" + name + "'").front();
+  return read_strings(type.get(), 1, read, context, "attribute '" + name + "'", WholeItem{obj, name}).front();
 }
 
 std::optional<std::string> read_optional_string_attribute(hid_t obj, const std::string& name,
@@ -398,7 +376,37 @@ std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
     return H5Dread(dataset.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
   };
   const size_t count = dataset_shape(dataset.get())[0];
-  return read_strings(type.get(), count, read, context, "dataset '/" + name + "'");
+  return read_strings(type.get(), count, read, context, "dataset '/" + name + "'", WholeItem{dataset.get(), {}});
+}
+
+std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& name, hsize_t count,
+                                                  const std::string& context) {
+  const H5Handle dataset = open_rank1_dataset(loc, name, context);
+  const hsize_t size = dataset_shape(dataset.get())[0];
+  if (count > size)
+    throw InputError(context + ": dataset '/" + name + "' holds " + std::to_string(size) + " values, not " +
+                     std::to_string(count));
+  const H5Handle type(H5Dget_type(dataset.get()));
+  const H5Handle file_space(H5Dget_space(dataset.get()));
+  const hsize_t start = 0;
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
+  const H5Handle mem_space(H5Screate_simple(1, &count, nullptr));
+  const RawRead read = [&](hid_t mem, void* buf) {
+    return H5Dread(dataset.get(), mem, mem_space.get(), file_space.get(), H5P_DEFAULT, buf);
+  };
+  return read_strings(type.get(), count, read, context, "dataset '/" + name + "'", std::nullopt);
+}
+
+H5Handle string_memory_type(hid_t file_type) {
+  H5Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_cset(type.get(), H5Tget_cset(file_type));
+  if (H5Tis_variable_str(file_type) > 0) {
+    H5Tset_size(type.get(), H5T_VARIABLE);
+  } else {
+    H5Tset_size(type.get(), H5Tget_size(file_type));
+    H5Tset_strpad(type.get(), H5Tget_strpad(file_type));
+  }
+  return type;
 }
 
 void write_string_dataset(hid_t loc, const std::string& name, std::span<const std::string> values,

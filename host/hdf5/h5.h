@@ -92,9 +92,10 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
 // library forever), then lets probe_hdf5_metadata() read the metadata in a
 // child process first, so that a file that crashes or hangs libhdf5, or
 // that stores data outside itself, is refused before it is parsed
-// in-process. Errors (InputError) say whether the path is missing, a folder
-// or another non-regular file, unreadable, not HDF5, damaged, or HDF5 that
-// cannot be opened (truncated or damaged).
+// in-process (the variable-length strings the probe read are kept for the
+// reads that follow, see probed_strings.h). Errors (InputError) say whether
+// the path is missing, a folder or another non-regular file, unreadable, not
+// HDF5, damaged, or HDF5 that cannot be opened (truncated or damaged).
 H5Handle open_hdf5_file(const std::string& path);
 // Creates a new file at `path`, failing if it exists.
 H5Handle create_hdf5_file(const std::string& path, const std::string& context);
@@ -135,6 +136,13 @@ void write_double_attribute(hid_t obj, const std::string& name, double value,
 // Reads a rank-1 string dataset, variable or fixed length, any charset.
 std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
                                              const std::string& context);
+// Reads the first `count` strings of one (InputError when it holds fewer).
+std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& name, hsize_t count,
+                                                  const std::string& context);
+// The memory type that reads strings stored as `file_type` without
+// conversion: same length kind and charset (HDF5 refuses to convert between
+// charsets).
+H5Handle string_memory_type(hid_t file_type);
 // Writes a rank-1 variable-length UTF-8 string dataset.
 void write_string_dataset(hid_t loc, const std::string& name, std::span<const std::string> values,
                           const std::string& context);

@@ -3,19 +3,29 @@
 #include <cstdint>
 #include <cstring>
 #include <new>
+#include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include "engine/base/format_bytes.h"
 #include "host/hdf5/contained_call.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/variable_strings.h"
 
 namespace kpe {
 namespace {
 
-// The probe's state in the child: where refusals go.
+// The probe's state in the child: where refusals go, and the variable-length
+// strings kept for the parent (as records: the object's address, whether an
+// attribute and its name, the number of strings, the strings), at most
+// `budget` bytes of them. They are sent at the end, as a refusal must be the
+// only thing a refusing child sends.
 struct Walk {
   int out_fd;
+  size_t budget;
+  std::string kept;
+  haddr_t object = HADDR_UNDEF;  // whose attributes are being read
 };
 
 [[noreturn]] void refuse(const Walk& walk, const std::string& message) {
@@ -53,6 +63,23 @@ void read_whole(Walk& walk, hid_t type, hid_t space, hssize_t points, Read&& rea
     H5Dvlen_reclaim(mem_type.get(), space, H5P_DEFAULT, buffer.data());
 }
 
+// Reads a variable-length string item whole as read_strings reads it (in
+// string_memory_type), keeping its strings while they fit in the budget.
+void read_variable_strings(Walk& walk, hid_t type, hssize_t points, const RawRead& read, const ProbedItem& item) {
+  if (points <= 0) return;
+  const size_t start = walk.kept.size();
+  append_uint64(walk.kept, item.object);
+  append_uint64(walk.kept, item.attribute.has_value());
+  if (item.attribute) append_string(walk.kept, *item.attribute);
+  append_uint64(walk.kept, static_cast<uint64_t>(points));
+  const H5Handle mem_type = string_memory_type(type);
+  const StringsRead result = append_variable_strings(walk.out_fd, mem_type.get(), static_cast<size_t>(points), read,
+                                                     walk.budget, walk.kept);
+  if (result == StringsRead::appended) return;
+  walk.kept.resize(start);
+  if (result == StringsRead::failed) after_failure(walk);
+}
+
 herr_t read_attribute(hid_t object, const char* name, const H5A_info_t*, void* data) {
   Walk& walk = *static_cast<Walk*>(data);
   const H5Handle attribute(H5Aopen(object, name, H5P_DEFAULT));
@@ -66,8 +93,12 @@ herr_t read_attribute(hid_t object, const char* name, const H5A_info_t*, void* d
     after_failure(walk);
     return 0;
   }
-  read_whole(walk, type.get(), space.get(), H5Sget_simple_extent_npoints(space.get()),
-             [&](hid_t mem, void* buffer) { return H5Aread(attribute.get(), mem, buffer); });
+  const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+  const RawRead read = [&](hid_t mem, void* buffer) { return H5Aread(attribute.get(), mem, buffer); };
+  if (H5Tis_variable_str(type.get()) > 0)
+    read_variable_strings(walk, type.get(), points, read, {walk.object, name});
+  else
+    read_whole(walk, type.get(), space.get(), points, read);
   return 0;
 }
 
@@ -101,11 +132,13 @@ void check_dataset(Walk& walk, hid_t dataset, const std::string& item) {
   }
   // Strings (/names, /texts) are what kpe reads whole; numbers are read
   // in-process through the chunk index walked above.
-  if (H5Tget_class(type.get()) == H5T_STRING || H5Tdetect_class(type.get(), H5T_VLEN) > 0)
-    read_whole(walk, type.get(), space.get(), points,
-               [&](hid_t mem, void* buffer) {
-                 return H5Dread(dataset, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
-               });
+  const RawRead read = [&](hid_t mem, void* buffer) {
+    return H5Dread(dataset, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+  };
+  if (H5Tis_variable_str(type.get()) > 0)
+    read_variable_strings(walk, type.get(), points, read, {walk.object, std::nullopt});
+  else if (H5Tget_class(type.get()) == H5T_STRING || H5Tdetect_class(type.get(), H5T_VLEN) > 0)
+    read_whole(walk, type.get(), space.get(), points, read);
 }
 
 // Links into other files (external links) would make kpe open a file this
@@ -127,23 +160,46 @@ herr_t visit_object(hid_t file, const char* name, const H5O_info_t* info, void* 
   }
   const std::string item = std::string(info->type == H5O_TYPE_GROUP ? "group" : "dataset") + " '/" +
                            (std::strcmp(name, ".") == 0 ? "" : name) + "'";
+  walk.object = info->addr;
   if (H5Aiterate2(object.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, read_attribute, &walk) < 0)
     after_failure(walk);
   if (info->type == H5O_TYPE_DATASET) check_dataset(walk, object.get(), item);
   return 0;
 }
 
+// The strings the child kept, by item. Throws InputError when the message
+// is cut short.
+ProbedStrings probed_strings_of(std::string_view message, const std::string& path) {
+  ProbedStrings probed;
+  for (size_t at = 0; at < message.size();) {
+    const std::optional<uint64_t> object = uint64_at(message, at);
+    const std::optional<uint64_t> is_attribute = uint64_at(message, at);
+    std::optional<std::string> attribute;
+    if (is_attribute.value_or(0) != 0) attribute = string_at(message, at);
+    const std::optional<uint64_t> count = uint64_at(message, at);
+    std::optional<std::vector<std::string>> strings;
+    if (count) strings = strings_at(message, at, *count);
+    if (!object || !is_attribute || (*is_attribute != 0 && !attribute) || !strings)
+      throw InputError(path + ": cannot check the HDF5 file (what the probe read came back incomplete)");
+    probed.emplace(ProbedItem{*object, std::move(attribute)}, std::move(*strings));
+  }
+  return probed;
+}
+
 }  // namespace
 
-void probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits) {
-  run_contained(path, "its metadata", limits, [&](int out_fd) {
-    Walk walk{out_fd};
+ProbedStrings probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits) {
+  const std::string sent = run_contained(path, "its metadata", limits, [&](int out_fd) {
+    // The rest of the memory limit is for reading the items, one at a time.
+    Walk walk{out_fd, limits.extra_bytes / 8, {}};
     const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
     if (!file) return after_failure(walk);
     if (H5Lvisit(file.get(), H5_INDEX_NAME, H5_ITER_INC, check_link, &walk) < 0) after_failure(walk);
     if (H5Ovisit2(file.get(), H5_INDEX_NAME, H5_ITER_INC, visit_object, &walk, H5O_INFO_BASIC) < 0)
       after_failure(walk);
+    send_to_parent(out_fd, walk.kept.data(), walk.kept.size());
   });
+  return probed_strings_of(sent, path);
 }
 
 }  // namespace kpe

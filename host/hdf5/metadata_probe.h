@@ -11,12 +11,16 @@
 #include <string>
 
 #include "host/hdf5/contained_call.h"
+#include "host/hdf5/probed_strings.h"
 
 namespace kpe {
 
 // Opens `path` in a contained child, visits every link, group and dataset,
 // reads every attribute and every string or variable-length dataset whole,
-// walks every chunk index, and checks dataset layouts. Throws InputError:
+// walks every chunk index, and checks dataset layouts. Returns the
+// variable-length strings it read, as far as they fit in an eighth of the
+// memory limit (kept for the reads that follow, see probed_strings.h).
+// Throws InputError:
 //   "PATH: damaged HDF5 file (the HDF5 library crashed reading its metadata: Segmentation fault)"
 //   "PATH: damaged HDF5 file (reading its metadata took over 10 s)"
 //   "PATH: damaged HDF5 file (reading its metadata needed over 1 GiB)"
@@ -24,6 +28,6 @@ namespace kpe {
 //   "PATH: dataset '/joints' is a virtual dataset; ..." (and external storage, external links)
 // Errors HDF5 reports without crashing are left to the in-process open,
 // whose messages name the item. The caller holds the HDF5 lock.
-void probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits = {});
+ProbedStrings probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits = {});
 
 }  // namespace kpe
