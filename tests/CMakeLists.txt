@@ -77,7 +77,8 @@ gtest_discover_tests(test_extract_split TEST_PREFIX "extract_split." PROPERTIES 
 # HDF5 I/O: corpus and KP files, streamed corpora, the scale-offset encoder against HDF5's own
 # filter, atomic outputs, `kpe info` descriptions, h5py interoperability
 # (skipped without a Python that has h5py), untrusted inputs (FIFOs, the
-# metadata probe; the timeout catches a FIFO that blocks).
+# metadata probe and the strings it keeps; the timeout catches a FIFO that
+# blocks).
 add_executable(test_hdf5
   host/hdf5/test_atomic_output.cpp
   host/hdf5/test_corpus_writer.cpp
@@ -87,6 +88,7 @@ add_executable(test_hdf5
   host/hdf5/test_hdf5_info.cpp
   host/hdf5/test_hdf5_kp.cpp
   host/hdf5/test_hdf5_scaleoffset.cpp
+  host/hdf5/test_probed_strings.cpp
   host/hdf5/test_untrusted_hdf5.cpp
 )
 target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
