@@ -160,10 +160,13 @@ gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
 # `kpe import`: every format end to end on files the tests write (BVH, .npy
 # in C and Fortran order, AMASS .npz with a synthetic body model, HumanML3D
 # joints and features, MDM pickles written by NumPy), names, captions, rates,
-# bad files; the real recordings of ../shared/motion-samples.
+# bad files, resumes (damaged partial files through the kpe binary); the real
+# recordings of ../shared/motion-samples.
 add_executable(test_import_run host/import/test_import_run.cpp)
 target_link_libraries(test_import_run PRIVATE kpe_import_run PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_run PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+target_compile_definitions(test_import_run PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_import_run kpe)
 gtest_discover_tests(test_import_run TEST_PREFIX "import_run.")
 
 # The decoder's ops in their CPU form against naive float64 evaluations.

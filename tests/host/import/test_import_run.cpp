@@ -9,7 +9,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -24,6 +26,7 @@
 #include "host/hdf5/h5.h"
 #include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
+#include "tests/support/cli_support.h"
 #include "tests/support/engine_test_support.h"
 #include "tests/support/numpy_python.h"
 #include "tests/support/test_hdf5_support.h"
@@ -620,6 +623,103 @@ TEST(ImportResume, AnInterruptedCheckpointFallsBackToTheRecord) {
   EXPECT_EQ(read_resume_record(src.dir.file("c.h5"))->done, 16);
   const ImportSummary s = run_import(src.request("c.h5"));
   EXPECT_EQ(s.resumed_files, 16);
+  expect_same_corpus(read_written(src.dir.file("c.h5")), read_written(src.dir.file("whole.h5")));
+}
+
+// Where a string of a partial file lies: the global heap object holding its
+// bytes is (index u16, references u16, reserved u32, size u64, bytes) in a
+// collection that starts with "GCOL", and a dataset refers to it as (length
+// u32, collection address u64, index u32). The offset of the string's bytes
+// (not one inside a longer string), and of the reference to them.
+size_t heap_object_of(const std::string& bytes, const std::string& value) {
+  for (size_t at = bytes.find(value); at != std::string::npos; at = bytes.find(value, at + 1)) {
+    uint64_t size = 0;
+    if (at >= 16) std::memcpy(&size, bytes.data() + at - 8, 8);
+    if (size == value.size()) return at;
+  }
+  return std::string::npos;
+}
+
+size_t heap_reference_of(const std::string& bytes, const std::string& value) {
+  const size_t at = heap_object_of(bytes, value);
+  if (at == std::string::npos) return at;
+  uint16_t index = 0;
+  std::memcpy(&index, bytes.data() + at - 16, 2);
+  const uint64_t collection = bytes.rfind("GCOL", at);
+  const uint32_t length = static_cast<uint32_t>(value.size()), index32 = index;
+  char reference[16];
+  std::memcpy(reference, &length, 4);
+  std::memcpy(reference + 4, &collection, 8);
+  std::memcpy(reference + 12, &index32, 4);
+  return bytes.find(std::string(reference, 16));
+}
+
+// A heap index past its collection's objects: libhdf5 1.10 reads far outside
+// the collection and crashes (see test_untrusted_hdf5.cpp).
+void damage_heap_reference(const std::string& path, const std::string& value) {
+  std::string bytes = kpe_test::read_file_bytes(path);
+  const size_t reference = heap_reference_of(bytes, value);
+  ASSERT_NE(reference, std::string::npos) << value;
+  const uint32_t index = 0x7fffffff;
+  std::memcpy(bytes.data() + reference + 12, &index, 4);
+  write_file(path, bytes);
+}
+
+// The first byte of a string's heap object made one that is never UTF-8.
+void damage_string_bytes(const std::string& path, const std::string& value) {
+  std::string bytes = kpe_test::read_file_bytes(path);
+  const size_t at = heap_object_of(bytes, value);
+  ASSERT_NE(at, std::string::npos) << value;
+  bytes[at] = '\xff';
+  write_file(path, bytes);
+}
+
+// The strings a resume cuts back are read in a contained child: a partial
+// file whose heap would crash libhdf5 fails, the process lives on.
+TEST(ImportResume, CuttingADamagedStringDatasetIsContained) {
+  ResumeSources src;
+  import_killed_after(src.request("c.h5"), 24);
+  const std::string partial = partial_path(src.dir.file("c.h5"));
+  damage_heap_reference(partial, "m001");
+  Hdf5Lock lock;
+  // Opened for writing as a resume opens it, without the probe.
+  const H5Handle file(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+  ASSERT_TRUE(file);
+  kpe_test::expect_mentions(kpe_test::error_of([&] { cut_grown_dataset(file.get(), "names", 14, partial); }),
+                            {partial + ": damaged HDF5 file (the HDF5 library crashed reading dataset '/names'"});
+}
+
+// `kpe import --resume` on a partial file damaged where a killed run cannot
+// damage it but a disk can, its strings: one line naming the file and the
+// problem, exit status 1, the folder as it was. The sound file resumes to
+// the uninterrupted corpus.
+TEST(ImportResume, ADamagedPartialFileFailsInOneLine) {
+  ResumeSources src;
+  run_import(request_for({src.dir.file("src")}, src.dir.file("whole.h5")));
+  import_killed_after(src.request("c.h5"), 24);
+  const std::string partial = partial_path(src.dir.file("c.h5"));
+  const std::string sound = kpe_test::read_file_bytes(partial);
+  const std::string resume = "import " + src.dir.file("src") + " -o " + src.dir.file("c.h5") + " --resume --quiet";
+  const std::vector<std::pair<void (*)(const std::string&, const std::string&), std::string>> damages = {
+      {damage_heap_reference, partial + ": damaged HDF5 file (the HDF5 library crashed reading"},
+      {damage_string_bytes, partial + ": dataset '/names' entry 1 is not valid UTF-8"}};
+  for (const auto& [damage, message] : damages) {
+    SCOPED_TRACE(message);
+    write_file(partial, sound);
+    damage(partial, "m001");
+    std::vector<std::string> before = src.dir.entries();
+    const kpe_test::CliRun run = kpe_test::run_kpe(src.dir, resume);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+    EXPECT_NE(run.err.find(message), std::string::npos) << run.err;
+    std::vector<std::string> after = src.dir.entries();
+    std::sort(before.begin(), before.end());
+    std::sort(after.begin(), after.end());
+    EXPECT_EQ(after, before);
+  }
+  write_file(partial, sound);
+  const kpe_test::CliRun run = kpe_test::run_kpe(src.dir, resume);
+  ASSERT_EQ(run.status, 0) << run.err;
   expect_same_corpus(read_written(src.dir.file("c.h5")), read_written(src.dir.file("whole.h5")));
 }
 
