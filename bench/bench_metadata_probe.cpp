@@ -3,15 +3,16 @@
 // median wall time of probe_hdf5_metadata() and the CPU time of its child
 // (user + system: what the probe costs on a shared machine, where the wall
 // time waits for a core), and the median wall time of a whole
-// CorpusReader::open (probe included), on corpora of a few and of many
-// sequences. Each corpus is checked first: the reader must give back the
-// names written.
+// CorpusReader::open (probe included) with the contained calls it makes, on
+// corpora of a few and of many sequences. Each corpus is checked first: the
+// reader must give back the names written.
 // Usage: bench_metadata_probe [folder] [sequences,...] [repeats]
 // (defaults: /tmp, 16,100000, 21).
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "bench/bench_check.h"
+#include "host/hdf5/contained_call.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/metadata_probe.h"
@@ -81,11 +83,13 @@ int main(int argc, char** argv) {
       kpe::probe_hdf5_metadata(path);
     });
     const double child_cpu = (children_cpu_ms() - cpu_before) / repeats;
+    const uint64_t calls_before = kpe::contained_calls_started();
     const double open = median_ms(repeats, [&] { kpe::CorpusReader::open(path); });
+    const double calls = static_cast<double>(kpe::contained_calls_started() - calls_before) / repeats;
     std::printf("%lld sequences (%.1f MiB): probe %.2f ms (child CPU %.2f ms), CorpusReader::open with the "
-                "probe %.2f ms (medians of %d)\n",
+                "probe %.2f ms, %.0f contained call(s) (medians of %d)\n",
                 static_cast<long long>(sequences), std::filesystem::file_size(path) / 1048576.0, probe, child_cpu,
-                open, repeats);
+                open, calls, repeats);
     std::filesystem::remove(path);
   }
   return 0;

@@ -384,7 +384,7 @@ std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& 
   const H5Handle dataset = open_rank1_dataset(loc, name, context);
   const hsize_t size = dataset_shape(dataset.get())[0];
   if (count > size)
-    throw InputError(context + ": dataset '/" + name + "' holds " + std::to_string(size) + " values, not " +
+    throw InputError(context + ": dataset '/" + name + "' holds " + std::to_string(size) + " values, fewer than " +
                      std::to_string(count));
   const H5Handle type(H5Dget_type(dataset.get()));
   const H5Handle file_space(H5Dget_space(dataset.get()));

@@ -149,7 +149,7 @@ TEST_F(ProbedStrings, AValueIsHandedOverOnceAndAPartialReadHasItsChild) {
             std::vector<std::string>{kErrors[0]});
   EXPECT_EQ(kpe::contained_calls_started(), calls + 2);
   expect_mentions(error_of([&] { kpe::read_string_dataset_head(file.get(), "names", 7, path); }),
-                  {path + ": dataset '/names' holds 6 values, not 7"});
+                  {path + ": dataset '/names' holds 6 values, fewer than 7"});
 }
 
 // The file rewritten after the probe (a string's bytes changed in place, the
