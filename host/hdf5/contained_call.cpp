@@ -36,6 +36,13 @@ void limit_child(const ContainmentLimits& limits, size_t address_space) {
   sigprocmask(SIG_SETMASK, &none, nullptr);
   signal(SIGALRM, SIG_DFL);
   signal(SIGXCPU, SIG_DFL);
+  // What the C library prints as it aborts (a damaged heap corrupts its
+  // allocator's) would break kpe's one-line error: the pipe says it all.
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (null >= 0) {
+    ::dup2(null, STDERR_FILENO);
+    ::close(null);
+  }
   const rlim_t seconds = static_cast<rlim_t>(std::ceil(limits.seconds));
   const rlimit cpu{seconds, seconds + 1};
   setrlimit(RLIMIT_CPU, &cpu);

@@ -3,7 +3,9 @@
 // time limits) turns a child that overruns into "damaged HDF5 file".
 #include <signal.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 
 #include "host/hdf5/contained_call.h"
@@ -159,6 +161,23 @@ TEST(ContainedCall, ChildThatCrashesLoopsOrRefusesIsReported) {
                     });
                   }),
                   {"f.h5: dataset '/x' is odd"});
+}
+
+// glibc prints "munmap_chunk(): invalid pointer" as it aborts on an
+// allocator a damaged heap corrupted: not on kpe's stderr.
+TEST(ContainedCall, WhatAChildPrintsAsItDiesStaysOutOfStderr) {
+  kpe::Hdf5Lock lock;
+  testing::internal::CaptureStderr();
+  const std::string error = error_of([] {
+    kpe::run_contained("f.h5", "x", {}, [](int) {
+      const char noise[] = "munmap_chunk(): invalid pointer\n";
+      ssize_t written = ::write(STDERR_FILENO, noise, sizeof noise - 1);
+      (void)written;
+      abort();
+    });
+  });
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(error, "f.h5: damaged HDF5 file (the HDF5 library crashed reading x: Aborted)");
 }
 
 }  // namespace
