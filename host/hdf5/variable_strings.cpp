@@ -45,9 +45,11 @@ StringsRead append_variable_strings(int out_fd, hid_t mem_type, size_t count, co
       for (const char* p : pointers) append_string(message, p ? p : "");
     }
   }
-  // The metadata probe reads item after item in one child.
-  for (char* p : pointers)
-    if (p) H5free_memory(p);
+  // The metadata probe reads item after item in one child. What a failed
+  // read leaves in `pointers` is not to be trusted.
+  if (read_ok)
+    for (char* p : pointers)
+      if (p) H5free_memory(p);
   return result;
 }
 
