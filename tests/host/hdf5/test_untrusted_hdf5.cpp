@@ -78,8 +78,9 @@ TEST_F(UntrustedHdf5, HeapIndexThatCrashesLibhdf5MeansDamaged) {
   const uint32_t index = 0x7fffffff;
   std::memcpy(bytes.data() + entry + 12, &index, 4);
   write_text_file(path, bytes);
-  // In the probe's child or in the one that reads /names: which child
-  // reads garbage and which one faults depends on memory layout.
+  // In the probe's child, or in the one that reads /names when the probe
+  // kept nothing for it: which child reads garbage and which one faults
+  // depends on memory layout.
   const std::string crashed = path + ": damaged HDF5 file (the HDF5 library crashed reading";
   expect_mentions(error_of([&] { kpe::CorpusReader::open(path); }), {crashed});
   expect_mentions(error_of([&] { kpe::describe_h5(path); }), {crashed});
