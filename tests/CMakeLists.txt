@@ -79,7 +79,8 @@ gtest_discover_tests(test_extract_split TEST_PREFIX "extract_split." PROPERTIES 
 # HDF5 I/O: corpus and KP files, streamed corpora, the scale-offset encoder against HDF5's own
 # filter, atomic outputs, `kpe info` descriptions, h5py interoperability
 # (skipped without a Python that has h5py), untrusted inputs (FIFOs, the
-# metadata probe; the timeout catches a FIFO that blocks).
+# metadata probe and the strings it keeps; the timeout catches a FIFO that
+# blocks).
 add_executable(test_hdf5
   host/hdf5/test_atomic_output.cpp
   host/hdf5/test_corpus_writer.cpp
@@ -89,6 +90,7 @@ add_executable(test_hdf5
   host/hdf5/test_hdf5_info.cpp
   host/hdf5/test_hdf5_kp.cpp
   host/hdf5/test_hdf5_scaleoffset.cpp
+  host/hdf5/test_probed_strings.cpp
   host/hdf5/test_untrusted_hdf5.cpp
 )
 target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
@@ -160,10 +162,13 @@ gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
 # `kpe import`: every format end to end on files the tests write (BVH, .npy
 # in C and Fortran order, AMASS .npz with a synthetic body model, HumanML3D
 # joints and features, MDM pickles written by NumPy), names, captions, rates,
-# bad files; the real recordings of ../shared/motion-samples.
+# bad files, resumes (damaged partial files through the kpe binary); the real
+# recordings of ../shared/motion-samples.
 add_executable(test_import_run host/import/test_import_run.cpp)
 target_link_libraries(test_import_run PRIVATE kpe_import_run PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_run PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+target_compile_definitions(test_import_run PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_import_run kpe)
 gtest_discover_tests(test_import_run TEST_PREFIX "import_run.")
 
 # The decoder's ops in their CPU form against naive float64 evaluations.

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -24,6 +25,8 @@
 namespace kpe {
 namespace {
 
+std::atomic<uint64_t> calls_started{0};
+
 // ---- In the child ----------------------------------------------------------
 
 void limit_child(const ContainmentLimits& limits, size_t address_space) {
@@ -33,6 +36,13 @@ void limit_child(const ContainmentLimits& limits, size_t address_space) {
   sigprocmask(SIG_SETMASK, &none, nullptr);
   signal(SIGALRM, SIG_DFL);
   signal(SIGXCPU, SIG_DFL);
+  // What the C library prints as it aborts (a damaged heap corrupts its
+  // allocator's) would break kpe's one-line error: the pipe says it all.
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (null >= 0) {
+    ::dup2(null, STDERR_FILENO);
+    ::close(null);
+  }
   const rlim_t seconds = static_cast<rlim_t>(std::ceil(limits.seconds));
   const rlimit cpu{seconds, seconds + 1};
   setrlimit(RLIMIT_CPU, &cpu);
@@ -125,6 +135,7 @@ void end_if_out_of_memory(int out_fd) {
 
 std::string run_contained(const std::string& context, const std::string& what, const ContainmentLimits& limits,
                           const std::function<void(int out_fd)>& body) {
+  ++calls_started;
   int pipe_fds[2];
   if (::pipe2(pipe_fds, O_CLOEXEC) != 0)
     throw InputError(context + ": cannot check the HDF5 file (pipe: " + std::strerror(errno) + ")");
@@ -172,5 +183,7 @@ std::string run_contained(const std::string& context, const std::string& what, c
                        std::to_string(WEXITSTATUS(*status)) + ")");
   }
 }
+
+uint64_t contained_calls_started() { return calls_started; }
 
 }  // namespace kpe
