@@ -95,7 +95,9 @@ KpContents extract_at(const TempDir& dir, const std::string& corpus, const std::
   request.threads = 2;
   const ExtractSummary summary = run_extract(request);
   // Small budgets really split: more batches than sequences.
-  if (memory_budget < (int64_t{1} << 20)) EXPECT_GT(summary.batches, 6);
+  if (memory_budget < (int64_t{1} << 20)) {
+    EXPECT_GT(summary.batches, 6);
+  }
   return read_kp_file(request.output);
 }
 
