@@ -362,7 +362,10 @@ TEST(Cli, ImportResumesAfterAKill) {
   ASSERT_TRUE(record);
   EXPECT_GE(record->done, seen_done);
   EXPECT_LT(record->done, kFiles);
-  EXPECT_EQ(CorpusReader::open(partial_path(corpus)).sequences(), record->done);
+  // Killed inside a later checkpoint, the partial file may hold more
+  // sequences than its record counts (the datasets grow before the record
+  // is rewritten); the resume cuts them back.
+  EXPECT_GE(CorpusReader::open(partial_path(corpus)).sequences(), record->done);
 
   const CliRun resumed = kpe(dir, "import " + src + " -o " + corpus + " --resume --quiet");
   ASSERT_EQ(resumed.status, 0) << resumed.err;
