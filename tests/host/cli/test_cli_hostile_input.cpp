@@ -28,18 +28,6 @@ std::string bvh_with(const std::string& from, const std::string& to) {
   return text.replace(at, from.size(), to);
 }
 
-// A .npy whose header dict is `dict`, padded as NumPy pads it; no data.
-std::string npy_with_header(const std::string& dict) {
-  std::string header = dict;
-  header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
-  header += '\n';
-  std::string out = "\x93NUMPY\x01";
-  out += '\0';
-  out += static_cast<char>(header.size() & 0xff);
-  out += static_cast<char>(header.size() >> 8);
-  return out + header;
-}
-
 // One line, ended by its newline, with no other control byte and nothing
 // that is not UTF-8 in it.
 void expect_one_clean_line(const std::string& err) {
@@ -104,7 +92,7 @@ TEST(CliHostileInput, BvhMegabyteTokenIsCut) {
 
 TEST(CliHostileInput, NpyHeaderFieldWithANewline) {
   expect_import_fails("header.npy",
-                      npy_with_header("{'descr': '<f4\n\x1b[2J', 'fortran_order': False, 'shape': (2, 22, 3), }"),
+                      kpe_test::npy_header("{'descr': '<f4\n\x1b[2J', 'fortran_order': False, 'shape': (2, 22, 3), }"),
                       {R"(unsupported dtype '<f4\n\x1b[2J')"});
 }
 

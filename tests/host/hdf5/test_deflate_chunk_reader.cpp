@@ -50,12 +50,19 @@ std::vector<float> read_all(const std::string& path, int64_t budget) {
   return out;
 }
 
-bool uses_parallel_inflate(const std::string& path) {
+// The /joints of `path`, opened read-only under the HDF5 lock, and its
+// DeflateChunkReader (null when the layout is for H5Dread).
+struct OpenJoints {
+  explicit OpenJoints(const std::string& path)
+      : file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)),
+        joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT)),
+        reader(DeflateChunkReader::open(joints.get(), path)) {}
   Hdf5Lock lock;
-  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
-  return DeflateChunkReader::open(joints.get(), path) != nullptr;
-}
+  H5Handle file, joints;
+  std::unique_ptr<DeflateChunkReader> reader;
+};
+
+bool uses_parallel_inflate(const std::string& path) { return OpenJoints(path).reader != nullptr; }
 
 TEST(DeflateChunks, ReadAsContiguousForAnyChunkAndBatch) {
   TempDir dir;
@@ -135,16 +142,13 @@ TEST(DeflateChunks, SkippedFiltersReadAsHdf5ReadsThem) {
     H5Dwrite_chunk(joints.get(), H5P_DEFAULT, 2u, at1, shuffled.size(), shuffled.data());
     H5Dwrite_chunk(joints.get(), H5P_DEFAULT, 3u, at2, plain.size(), plain.data());
   }
-  Hdf5Lock lock;
-  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
+  const OpenJoints open(path);
   std::vector<float> expected(kFrames * kNumJoints * 3), got(expected.size());
-  ASSERT_GE(H5Dread(joints.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, expected.data()), 0);
+  ASSERT_GE(H5Dread(open.joints.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, expected.data()), 0);
   ASSERT_EQ(expected[kChunk * kNumJoints * 3 + 1], 1.5f);  // HDF5 undid the shuffle of chunk 1
-  const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
-  ASSERT_NE(reader, nullptr);
+  ASSERT_NE(open.reader, nullptr);
   ThreadPool pool(2);
-  reader->read(0, kFrames, got.data(), pool);
+  open.reader->read(0, kFrames, got.data(), pool);
   EXPECT_EQ(0, std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)));
 }
 
@@ -186,10 +190,8 @@ TEST(DeflateChunks, UnwrittenChunksReadAsTheFillValue) {
     TempDir dir;
     const std::string path = dir.file("partly.h5");
     write_partly(path, 350, {}, user_block);
-    Hdf5Lock lock;
-    const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-    const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
-    const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
+    const OpenJoints open(path);
+    DeflateChunkReader* const reader = open.reader.get();
     ASSERT_NE(reader, nullptr);
     ThreadPool pool(2);
     std::vector<float> frames(350 * kNumJoints * 3);
@@ -206,10 +208,8 @@ TEST(DeflateChunks, ChunkPastTheEndOfTheFileIsNamed) {
   TempDir dir;
   const std::string path = dir.file("cut.h5");
   write_corpus(path, walks({500}), false, 4, 100);
-  Hdf5Lock lock;
-  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
-  const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
+  const OpenJoints open(path);
+  DeflateChunkReader* const reader = open.reader.get();
   ASSERT_NE(reader, nullptr);
   ThreadPool pool(2);
   std::vector<float> frames(500 * kNumJoints * 3);
@@ -227,10 +227,8 @@ TEST(DeflateChunks, DamagedChunkIsNamed) {
   TempDir dir;
   const std::string path = dir.file("damaged.h5");
   write_partly(path, 300, std::vector<uint8_t>(500, 0x5a));
-  Hdf5Lock lock;
-  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
-  const std::unique_ptr<DeflateChunkReader> reader = DeflateChunkReader::open(joints.get(), path);
+  const OpenJoints open(path);
+  DeflateChunkReader* const reader = open.reader.get();
   ThreadPool pool(2);
   std::vector<float> frames(300 * kNumJoints * 3);
   try {

@@ -16,6 +16,19 @@
 
 namespace kpe_test {
 
+// The .npy (format 1.0) magic, version and header whose dict is `dict`,
+// padded as NumPy pads it; the data follows.
+inline std::string npy_header(const std::string& dict) {
+  std::string header = dict;
+  header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
+  header += '\n';
+  std::string out = "\x93NUMPY\x01";
+  out += '\0';
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  return out + header;
+}
+
 // A little-endian .npy (format 1.0) of `values` given in C order, stored in
 // C or Fortran order, as float32 ("<f4") or float64 ("<f8").
 template <class T>
@@ -24,15 +37,9 @@ std::string npy_bytes(const std::vector<int64_t>& shape, const std::vector<T>& v
   std::string dims;
   for (int64_t d : shape) dims += std::to_string(d) + ", ";
   if (shape.size() > 1) dims.resize(dims.size() - 2);
-  std::string header = std::string("{'descr': '<f") + (sizeof(T) == 4 ? "4" : "8") +
-                       "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': (" + dims + "), }";
-  header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
-  header += '\n';
-  std::string out = "\x93NUMPY\x01";
-  out += '\0';
-  out += static_cast<char>(header.size() & 0xff);
-  out += static_cast<char>(header.size() >> 8);
-  out += header;
+  std::string out = npy_header(std::string("{'descr': '<f") + (sizeof(T) == 4 ? "4" : "8") +
+                               "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': (" + dims +
+                               "), }");
   // Element k in storage order: C order walks the last index fastest,
   // Fortran order the first.
   const size_t n = values.size();
