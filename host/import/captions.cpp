@@ -4,24 +4,12 @@
 #include <sstream>
 
 #include "engine/base/error.h"
+#include "engine/base/utf8.h"
 
 namespace kpe {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool valid_utf8(const std::string& s) {
-  size_t i = 0;
-  while (i < s.size()) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
-    if (extra < 0 || i + extra >= s.size()) return false;
-    for (int k = 1; k <= extra; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
-    i += extra + 1;
-  }
-  return true;
-}
 
 std::string trimmed(const std::string& s) {
   const size_t first = s.find_first_not_of(" \t\r");
@@ -35,7 +23,7 @@ std::vector<std::string> lines_of(const fs::path& path) {
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) {
-    if (!valid_utf8(line))
+    if (!is_valid_utf8(line))
       throw InputError(path.string() + ": line " + std::to_string(lines.size() + 1) + ": not UTF-8");
     lines.push_back(line);
   }

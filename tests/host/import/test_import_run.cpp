@@ -245,6 +245,21 @@ TEST(ImportRun, NamesFollowTheSortedWalkThenFileSources) {
   EXPECT_TRUE(w.texts_all.empty());  // one caption each: /texts says it all
 }
 
+// A caption file that is not UTF-8 (a Latin-1 byte; an overlong "/",
+// which a decoder may turn into a path separator) is refused naming its
+// line, before any output exists.
+TEST(ImportRun, CaptionsThatAreNotUtf8AreRefused) {
+  TempDir dir;
+  write_file(dir.path() / "src" / "a.npy", npy_bytes<float>({3, 17, 3}, ramp(3, 17)));
+  for (const std::string bad : {"caf\xe9", "a\xc0\xaf" "b"}) {
+    write_file(dir.path() / "captions.tsv", "x\tfine\na\t" + bad + "\n");
+    ImportRequest r = request_for({dir.file("src")}, dir.file("c.h5"));
+    r.texts = dir.file("captions.tsv");
+    kpe_test::expect_mentions(kpe_test::error_of([&] { run_import(r); }), {"captions.tsv", "line 2", "not UTF-8"});
+    EXPECT_FALSE(fs::exists(dir.file("c.h5")));
+  }
+}
+
 // A synthetic body model of J joints (52: SMPL+H, 55: SMPL-X): vertex j is
 // joint j's rest position (J_regressor the identity), a chain (parent j - 1)
 // with joint j at (0.01 j, 0, 1 + 0.02 j); one shape direction lifts every
