@@ -93,9 +93,10 @@ class CorpusReader {
   // chunk across the joints and coordinates of a range of frames). HDF5
   // reads a batch's chunks in order, so the row a batch ends inside is the
   // one left in the cache, still inflated when the next batch starts there:
-  // every chunk is inflated once. A gzip /joints in chunks of whole frames
-  // is read by DeflateChunkReader instead, which holds two chunks: the one
-  // kept and the next, inflated ahead on the pool. 0 for a contiguous
+  // every chunk is inflated once. A float32 gzip /joints (any chunk shape,
+  // shuffled or not) is read by DeflateChunkReader instead, which holds two
+  // rows of chunks: the one kept and the next, inflated ahead on the pool
+  // (see deflate_chunk_reader.h). 0 for a contiguous
   // /joints. A whole chunk is inflated to read any part of it, so this
   // memory is spent even when chunks are larger than a batch (see
   // batch_memory).

@@ -176,27 +176,35 @@ bool inflate_prefix(const uint8_t* in, size_t in_size, uint8_t* out, size_t out_
   if (inflateInit(&stream) != Z_OK) throw std::bad_alloc();
   stream.next_in = const_cast<uint8_t*>(in);
   stream.next_out = out;
-  int status = Z_OK;
-  // zlib counts in 32 bits: feed and take at most 1 GiB per call.
+  // zlib counts in 32 bits: it is given at most 1 GiB of input and of
+  // output at a time.
   constexpr size_t kStep = size_t{1} << 30;
   size_t in_left = in_size, out_left = out_size;
-  while (out_left > 0 && status == Z_OK) {
-    if (stream.avail_in == 0 && in_left > 0) {
+  bool filled = false;
+  for (;;) {
+    if (stream.avail_in == 0) {
       stream.avail_in = static_cast<uInt>(std::min(in_left, kStep));
       in_left -= stream.avail_in;
     }
     if (stream.avail_out == 0) {
+      if (out_left == 0) {
+        filled = true;
+        break;
+      }
       stream.avail_out = static_cast<uInt>(std::min(out_left, kStep));
       out_left -= stream.avail_out;
     }
-    status = inflate(&stream, Z_NO_FLUSH);
-    if (status == Z_BUF_ERROR && stream.avail_in == 0 && in_left == 0) break;  // the stream stops short
-    if (status == Z_BUF_ERROR) status = Z_OK;
-    out_left += stream.avail_out;
-    stream.avail_out = 0;
+    const int status = inflate(&stream, Z_NO_FLUSH);
+    if (status == Z_STREAM_END) {
+      filled = stream.avail_out == 0 && out_left == 0;
+      break;
+    }
+    // No progress with all the input given: the stream stops short.
+    const bool input_left = stream.avail_in > 0 || in_left > 0;
+    if (status != Z_OK && !(status == Z_BUF_ERROR && input_left)) break;
   }
   inflateEnd(&stream);
-  return out_left == 0 && (status == Z_OK || status == Z_STREAM_END);
+  return filled;
 }
 
 }  // namespace

@@ -151,8 +151,8 @@ TEST(ContainedCall, ChildThatCrashesLoopsOrRefusesIsReported) {
                   {"f.h5: damaged HDF5 file (the HDF5 library crashed reading dataset '/x': Segmentation fault)"});
   expect_mentions(error_of([] {
                     kpe::run_contained("f.h5", "dataset '/x'", {.seconds = 0.2}, [](int) {
-                      for (volatile int i = 0;; i = i + 1) {
-                      }
+                      volatile int spins = 0;
+                      for (;;) spins = spins + 1;
                     });
                   }),
                   {"f.h5: damaged HDF5 file (reading dataset '/x' took over 0.2 s)"});
