@@ -2,7 +2,8 @@
 #   base/    what every layer uses (errors, sizes and input content in messages, UTF-8
 #            checks, the thread pool): kpe_base
 #   io/      file formats read without their home tools: .npy through a
-#            ByteReader (kpe_engine); restricted pickles, zip (kpe_import)
+#            ByteReader (kpe_engine); restricted pickles (the opcode machine and
+#            the NumPy reconstruction apart), zip (kpe_import)
 #   motion/  joints, skeletons, conformance to KP form, procedural sample motion
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
 #   kpg/     KPG prompts (generation, parsing), their evaluation rules, the
@@ -56,6 +57,8 @@ add_library(kpe_import STATIC
   import/named_arrays.cpp
   import/smpl_sequences.cpp
   io/pickle.cpp
+  io/pickle_machine.cpp
+  io/pickle_numpy.cpp
   io/zip_archive.cpp
 )
 target_link_libraries(kpe_import PUBLIC kpe_engine PRIVATE PkgConfig::LIBZIP)
