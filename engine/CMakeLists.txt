@@ -1,6 +1,6 @@
 # Device-independent core, one folder per layer:
 #   base/    what every layer uses (errors, sizes and input content in messages, UTF-8
-#            checks, the thread pool): kpe_base
+#            checks and what a stored name or caption may hold, the thread pool): kpe_base
 #   io/      file formats read without their home tools: .npy through a
 #            ByteReader (kpe_engine); restricted pickles (the opcode machine and
 #            the NumPy reconstruction apart), zip (kpe_import)
@@ -11,6 +11,7 @@
 #   describe/ KP sequences as text and as an SVG timeline: kpe_describe
 #   import/  readers of real motion formats into source-form joints: kpe_import
 add_library(kpe_base STATIC
+  base/corpus_text.cpp
   base/format_bytes.cpp
   base/huge_page_buffer.cpp
   base/shown_text.cpp

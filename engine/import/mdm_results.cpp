@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "engine/base/corpus_text.h"
 #include "engine/base/error.h"
 
 namespace kpe {
@@ -54,7 +55,8 @@ std::vector<MdmSample> mdm_samples(const PickleValue& results, const std::string
   if (motion.shape.size() != 4 || motion.shape[1] != kHumanml3dJoints || motion.shape[2] != 3)
     src.fail("'motion' has shape " + shape_text(motion.shape) + ", not [N, 22, 3, T]");
   const int64_t n = motion.shape[0], t_max = motion.shape[3];
-  if (samples < 1 || repetitions < 1 || samples * repetitions != n)
+  // By division: num_samples x num_repetitions may wrap.
+  if (samples < 1 || repetitions < 1 || n % samples != 0 || n / samples != repetitions)
     src.fail("hold " + std::to_string(n) + " motions, not num_repetitions " + std::to_string(repetitions) +
              " x num_samples " + std::to_string(samples));
   if (lengths_array.shape != std::vector<int64_t>{n})
@@ -74,6 +76,8 @@ std::vector<MdmSample> mdm_samples(const PickleValue& results, const std::string
     sample.name = name;
     const PickleValue& text = *texts.items[s];
     if (text.kind != PickleValue::Kind::string) src.fail("'text' of " + sample.name + " is not a string");
+    if (const std::string problem = caption_problem(text.text); !problem.empty())
+      src.fail("'text' of " + sample.name + " " + problem);
     sample.text = text.text;
     sample.frames = lengths[s];
     if (sample.frames < 2 || sample.frames > t_max)

@@ -29,7 +29,8 @@ inline const SourceFormat kMdmFormat{kHumanml3dFps, UpAxis::y, 1.0};
 
 // The samples of the dict read from `source` (which names it in messages).
 // Throws kpe::InputError for a missing key, a wrong shape or type, a length
-// above T or below 2, a count that is not num_repetitions * num_samples.
+// above T or below 2, a count that is not num_repetitions * num_samples, a
+// prompt a corpus cannot hold as a caption (caption_problem).
 std::vector<MdmSample> mdm_samples(const PickleValue& results, const std::string& source);
 
 // read_npy_pickle then mdm_samples.

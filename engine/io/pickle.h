@@ -27,7 +27,7 @@ struct PickledArray {
   std::vector<uint8_t> bytes;                        // numbers: product(shape) * itemsize
   std::vector<std::shared_ptr<const PickleValue>> objects;  // kind 'O': product(shape) values
 
-  int64_t size() const;  // product of the shape
+  int64_t size() const;  // product of the shape (at most kMaxPickledArrayElements)
   // The elements converted, for a numeric or bool array; throws kpe::Error
   // for an object array.
   std::vector<double> to_doubles() const;
@@ -54,10 +54,29 @@ struct PickleValue {
 // "dict", "list", "int", ... for messages.
 const char* kind_name(PickleValue::Kind kind);
 
+// What one pickle may cost beyond its own bytes: the objects, stack, memo
+// and arrays the reader makes of it take at most pickle_memory_bound(its
+// size), and so do its values expanded, a value the memo shares counted
+// once per reference (as a reader that copies each reference, e.g. MDM's
+// prompts into samples, would hold it). NumPy's pickles of arrays hold
+// about their own size; a crafted one (megabytes of one-byte opcodes that
+// each make an object, one memoised string given to a thousand arrays or
+// samples) is refused with an InputError saying so.
+inline constexpr uint64_t kPickleBaseBytes = uint64_t{16} << 20;
+inline constexpr uint64_t kPickleBytesPerByte = 4;
+constexpr uint64_t pickle_memory_bound(uint64_t pickle_bytes) {
+  return kPickleBaseBytes + kPickleBytesPerByte * pickle_bytes;
+}
+// An array has at most 2^40 elements, its shape's products checked as they
+// are formed, and holds exactly the data its shape and dtype need: both are
+// checked before anything is sized from the shape.
+inline constexpr uint64_t kMaxPickledArrayElements = uint64_t{1} << 40;
+
 // Interprets one pickle. `source` names the file in messages and
 // `base_offset` is where the pickle starts in it (offsets in messages are
 // file offsets). Throws kpe::InputError for a refused opcode or global, a
-// truncated or malformed pickle, an unsupported dtype.
+// truncated or malformed pickle, an unsupported dtype, an array whose data
+// is not what its shape declares, a pickle past pickle_memory_bound.
 PickleValue read_pickle(std::string_view bytes, const std::string& source, uint64_t base_offset = 0);
 
 // A .npy file of dtype object ('|O'): the pickled array it holds. A 0-d

@@ -3,6 +3,7 @@
 #include <bit>
 
 #include "engine/base/error.h"
+#include "engine/base/format_bytes.h"
 #include "engine/base/shown_text.h"
 #include "engine/io/pickle_numpy.h"
 
@@ -22,13 +23,30 @@ bool callable_of(const std::string& module, const std::string& name, Callable& o
   return false;
 }
 
+// What the machine's bookkeeping costs beside the objects: a node is
+// allocated on its own and owned through the arena's vector; a memo entry
+// is a hash node and its bucket.
+constexpr uint64_t kAllocationBytes = 16;
+constexpr uint64_t kNodeBytes = sizeof(Node) + kAllocationBytes + sizeof(std::unique_ptr<Node>);
+constexpr uint64_t kMemoEntryBytes = 48;
+
 }  // namespace
+
+void PickleMachine::charge(uint64_t bytes) {
+  // budget_ - charged_ cannot wrap: charged_ never passes budget_.
+  if (bytes > budget_ - charged_)
+    fail("would hold more than " + format_bytes(budget_) + " in memory, the most kpe allows for a pickle of " +
+         format_bytes(in_.size()) + ": " + format_bytes(kPickleBaseBytes) + " + " +
+         std::to_string(kPickleBytesPerByte) + " bytes per byte");
+  charged_ += bytes;
+}
 
 void PickleMachine::fail(const std::string& problem) const {
   throw InputError(source_ + ": pickle at byte " + std::to_string(base_ + op_at_) + ": " + problem);
 }
 
 NodePtr PickleMachine::new_node(Node::Type type) {
+  charge(kNodeBytes);
   nodes_.push_back(std::make_unique<Node>());
   nodes_.back()->type = type;
   return nodes_.back().get();
@@ -90,6 +108,13 @@ std::vector<NodePtr> PickleMachine::pop_mark() {
   return items;
 }
 
+// A reference costs its slot whether it stays on the stack or moves into a
+// list, tuple or dict.
+void PickleMachine::push(NodePtr n) {
+  charge(sizeof(NodePtr));
+  stack_.push_back(n);
+}
+
 void PickleMachine::push_int(int64_t v) {
   auto n = value_node(PickleValue::Kind::integer);
   n->integer = v;
@@ -108,7 +133,11 @@ void PickleMachine::push_tuple(std::vector<NodePtr> items) {
   push(n);
 }
 
-void PickleMachine::memo_put(uint64_t index) { memo_[index] = top(); }
+void PickleMachine::memo_put(uint64_t index) {
+  NodePtr value = top();
+  if (!memo_.contains(index)) charge(kMemoEntryBytes);
+  memo_[index] = value;
+}
 
 void PickleMachine::memo_get(uint64_t index) {
   const auto it = memo_.find(index);
@@ -151,8 +180,9 @@ NodePtr PickleMachine::reduce(const Node& callable, const Node& args) {
           (a[1]->text != "latin1" && a[1]->text != "latin-1"))
         fail("calls _codecs.encode other than as (str, 'latin1')");
       // UTF-8 code points below 256 -> one byte each.
-      std::string out;
       const std::string& s = a[0]->text;
+      charge(s.size());
+      std::string out;
       for (size_t i = 0; i < s.size(); ++i) {
         const auto c = static_cast<unsigned char>(s[i]);
         if (c < 0x80) {

@@ -58,13 +58,19 @@ class PickleMachine {
   // `source` names the file in messages, `base` is where the pickle starts
   // in it.
   PickleMachine(std::string_view bytes, const std::string& source, uint64_t base)
-      : in_(bytes), source_(source), base_(base) {}
+      : in_(bytes), source_(source), base_(base), budget_(pickle_memory_bound(bytes.size())) {}
 
   NodePtr run();  // the result; valid while the machine lives
 
   // InputError "SOURCE: pickle at byte N: PROBLEM", N the file offset of the
   // opcode being interpreted.
   [[noreturn]] void fail(const std::string& problem) const;
+  // Counts `bytes` the reading is about to hold (objects, their references,
+  // memo entries, array data) against pickle_memory_bound, and fails past
+  // it, before they are allocated.
+  void charge(uint64_t bytes);
+  uint64_t bound() const { return budget_; }
+  uint64_t size() const { return in_.size(); }
   NodePtr new_node(Node::Type type = Node::Type::value);
   NodePtr value_node(PickleValue::Kind kind);
 
@@ -77,7 +83,7 @@ class PickleMachine {
   NodePtr pop();
   NodePtr& top();
   std::vector<NodePtr> pop_mark();  // the objects pushed since the last MARK, which is removed
-  void push(NodePtr n) { stack_.push_back(n); }
+  void push(NodePtr n);
   void push_int(int64_t v);
   void push_text(PickleValue::Kind kind, std::string text);
   void push_tuple(std::vector<NodePtr> items);
@@ -94,6 +100,8 @@ class PickleMachine {
   uint64_t base_;
   size_t pos_ = 0;
   size_t op_at_ = 0;  // offset of the opcode being interpreted
+  uint64_t budget_;
+  uint64_t charged_ = 0;
   std::vector<NodePtr> stack_;
   std::vector<size_t> marks_;  // stack sizes at each open MARK
   std::unordered_map<uint64_t, NodePtr> memo_;

@@ -18,31 +18,59 @@ void swap_bytes(uint8_t* data, size_t count, int itemsize) {
   for (size_t i = 0; i < count; ++i) std::reverse(data + i * itemsize, data + (i + 1) * itemsize);
 }
 
-// For each element in C order, its index in Fortran order.
-std::vector<size_t> fortran_positions(const std::vector<int64_t>& shape, size_t count) {
-  std::vector<size_t> stride(shape.size(), 1);
-  for (size_t k = 1; k < shape.size(); ++k) stride[k] = stride[k - 1] * static_cast<size_t>(shape[k - 1]);
-  std::vector<size_t> out(count);
+// Calls `f(c, f)` for each element of an array of `shape` (`count`
+// elements): its index in C order and in Fortran order, where the pickle
+// stored it. The Fortran offset follows the C-order index as it counts, so
+// no table of positions is made (8 bytes an element, sized from a shape
+// that may not be backed by data).
+template <class F>
+void for_each_fortran_position(const std::vector<int64_t>& shape, uint64_t count, F&& f) {
+  if (count == 0) return;
+  // Fortran strides in elements: prefix products of the shape, each at most
+  // `count` (no dimension is 0 here).
+  std::vector<uint64_t> stride(shape.size(), 1);
+  for (size_t k = 1; k < shape.size(); ++k) stride[k] = stride[k - 1] * static_cast<uint64_t>(shape[k - 1]);
   std::vector<int64_t> index(shape.size(), 0);
-  for (size_t i = 0; i < count; ++i) {
-    size_t f = 0;
-    for (size_t k = 0; k < shape.size(); ++k) f += static_cast<size_t>(index[k]) * stride[k];
-    out[i] = f;
+  uint64_t offset = 0;
+  for (uint64_t c = 0; c < count; ++c) {
+    f(c, offset);
     for (size_t k = shape.size(); k-- > 0;) {
-      if (++index[k] < shape[k]) break;
+      if (++index[k] < shape[k]) {
+        offset += stride[k];
+        break;
+      }
+      offset -= stride[k] * static_cast<uint64_t>(shape[k] - 1);
       index[k] = 0;
     }
   }
-  return out;
 }
 
-std::vector<uint8_t> native_bytes(PickleMachine& m, const std::string& raw, const Dtype& dtype, size_t count) {
-  if (raw.size() != count * static_cast<size_t>(dtype.itemsize))
+// The data of `count` elements of `dtype` must be exactly count x itemsize
+// bytes (count is at most 2^40 and itemsize 8, so the product cannot wrap).
+void check_data_bytes(PickleMachine& m, const std::string& raw, const Dtype& dtype, uint64_t count) {
+  if (raw.size() != count * static_cast<uint64_t>(dtype.itemsize))
     m.fail("holds " + std::to_string(raw.size()) + " data bytes for " + std::to_string(count) + " elements of " +
            std::to_string(dtype.itemsize) + " bytes");
-  std::vector<uint8_t> bytes(raw.begin(), raw.end());
-  if (dtype.byte_order == '>' && dtype.itemsize > 1) swap_bytes(bytes.data(), count, dtype.itemsize);
-  return bytes;
+}
+
+// Elements stored big endian, in native (little endian) order.
+void to_native_order(std::vector<uint8_t>& bytes, const Dtype& dtype) {
+  if (dtype.byte_order == '>' && dtype.itemsize > 1)
+    swap_bytes(bytes.data(), bytes.size() / static_cast<size_t>(dtype.itemsize), dtype.itemsize);
+}
+
+// The number of elements of a shape tuple, each product checked as it is
+// formed: (2^32, 2^32) would wrap to 0 and pass a check on the result.
+uint64_t element_count(PickleMachine& m, const Node& shape) {
+  uint64_t count = 1;
+  for (const NodePtr& d : shape.items) {
+    if (!is_value(*d, PickleValue::Kind::integer) || d->integer < 0) m.fail("gives numpy.ndarray a bad dimension");
+    const auto n = static_cast<uint64_t>(d->integer);
+    if (n != 0 && count > kMaxPickledArrayElements / n)
+      m.fail("gives numpy.ndarray more than 2^40 elements");
+    count *= n;
+  }
+  return count;
 }
 
 }  // namespace
@@ -79,10 +107,12 @@ NodePtr numpy_scalar(PickleMachine& m, const Node& callable, const std::vector<N
   const Dtype dtype = dtype_of(m, *a[0]);
   if (dtype.kind == 'O') return a[1];
   if (!is_value(*a[1], PickleValue::Kind::bytes)) m.fail("gives " + callable.text + " no bytes");
+  check_data_bytes(m, a[1]->text, dtype, 1);
   PickledArray one;
   one.kind = dtype.kind;
   one.itemsize = dtype.itemsize;
-  one.bytes = native_bytes(m, a[1]->text, dtype, 1);
+  one.bytes.assign(a[1]->text.begin(), a[1]->text.end());
+  to_native_order(one.bytes, dtype);
   auto n = m.value_node(dtype.kind == 'f'   ? PickleValue::Kind::real
                         : dtype.kind == 'b' ? PickleValue::Kind::boolean
                                             : PickleValue::Kind::integer);
@@ -116,32 +146,39 @@ void build_array(PickleMachine& m, Node& array, const Node& state) {
   const Node& fortran = *state.items[first + 2];
   const Node& data = *state.items[first + 3];
   if (!is_value(shape, PickleValue::Kind::tuple)) m.fail("gives numpy.ndarray a shape that is not a tuple");
-  size_t count = 1;
-  for (const NodePtr& d : shape.items) {
-    if (!is_value(*d, PickleValue::Kind::integer) || d->integer < 0 || d->integer > (int64_t{1} << 40))
-      m.fail("gives numpy.ndarray a bad dimension");
-    array.shape.push_back(d->integer);
-    count *= static_cast<size_t>(d->integer);
-    if (count > (size_t{1} << 40)) m.fail("gives numpy.ndarray too many elements");
-  }
+  const uint64_t count = element_count(m, shape);
   if (!is_value(fortran, PickleValue::Kind::boolean)) m.fail("gives numpy.ndarray a Fortran flag that is not a bool");
   array.dtype = dtype_of(m, *state.items[first + 1]);
-  const bool reorder = fortran.boolean && array.shape.size() > 1;
-  const std::vector<size_t> positions = reorder ? fortran_positions(array.shape, count) : std::vector<size_t>{};
+  // The data is counted against the shape before anything is sized from it;
+  // then the array costs its own copy of the data and no more.
   if (array.dtype.kind == 'O') {
     if (!is_value(data, PickleValue::Kind::list) || data.items.size() != count)
       m.fail("gives an object array of " + std::to_string(count) + " elements no list of as many");
-    array.objects = data.items;
-    if (reorder)
-      for (size_t i = 0; i < count; ++i) array.objects[i] = data.items[positions[i]];
+    m.charge(count * sizeof(NodePtr));
   } else {
     if (!is_value(data, PickleValue::Kind::bytes)) m.fail("gives a numeric array no bytes");
-    array.bytes = native_bytes(m, data.text, array.dtype, count);
-    if (reorder) {
-      const std::vector<uint8_t> stored = array.bytes;
-      const size_t size = static_cast<size_t>(array.dtype.itemsize);
-      for (size_t i = 0; i < count; ++i) std::memcpy(&array.bytes[i * size], &stored[positions[i] * size], size);
+    check_data_bytes(m, data.text, array.dtype, count);
+    m.charge(count * static_cast<uint64_t>(array.dtype.itemsize));
+  }
+  for (const NodePtr& d : shape.items) array.shape.push_back(d->integer);
+  const bool reorder = fortran.boolean && array.shape.size() > 1;
+  if (array.dtype.kind == 'O') {
+    if (!reorder) {
+      array.objects = data.items;
+    } else {
+      array.objects.resize(count);
+      for_each_fortran_position(array.shape, count, [&](uint64_t c, uint64_t f) { array.objects[c] = data.items[f]; });
     }
+  } else if (!reorder) {
+    array.bytes.assign(data.text.begin(), data.text.end());
+    to_native_order(array.bytes, array.dtype);
+  } else {
+    const auto size = static_cast<size_t>(array.dtype.itemsize);
+    array.bytes.resize(count * size);
+    for_each_fortran_position(array.shape, count, [&](uint64_t c, uint64_t f) {
+      std::memcpy(&array.bytes[c * size], data.text.data() + f * size, size);
+    });
+    to_native_order(array.bytes, array.dtype);
   }
   array.built = true;
 }

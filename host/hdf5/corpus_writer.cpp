@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <map>
 
+#include "engine/base/corpus_text.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
-#include "engine/base/utf8.h"
 #include "engine/motion/conform.h"
 #include "engine/motion/skeleton.h"
 #include "host/hdf5/atomic_output.h"
@@ -183,8 +183,8 @@ struct CorpusWriter::Impl {
 
 void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const float> values,
                                         double rate) const {
-  if (!is_valid_utf8(name))
-    throw InputError(path + ": sequence " + shown_text(name) + ": the name is not valid UTF-8");
+  if (const std::string problem = corpus_text_problem(name); !problem.empty())
+    throw InputError(path + ": sequence " + shown_text(name) + ": the name " + problem);
   if (values.size() % frame_floats() != 0)
     throw InputError(path + ": sequence " + shown_text(name) + ": " + std::to_string(values.size()) +
                      " coordinates are not a whole number of frames of " +
@@ -410,6 +410,8 @@ void CorpusWriter::append(const std::string& name, std::span<const float> joints
   if (fps) check_sequence_fps(w.path, name, *fps);
   const double rate = fps.value_or(w.header.fps);
   w.check_sequence(name, joints, rate);
+  if (const std::string problem = text ? corpus_text_problem(*text) : ""; !problem.empty())
+    throw InputError(w.path + ": sequence " + shown_text(name) + ": the text " + problem);
   w.names.push_back(name);
   w.offsets.push_back(w.offsets.back() + static_cast<int64_t>(joints.size() / w.frame_floats()));
   w.fps.push_back(rate);

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "engine/base/error.h"
-#include "engine/base/utf8.h"
+#include "engine/base/corpus_text.h"
 
 namespace kpe {
 namespace {
@@ -23,8 +23,8 @@ std::vector<std::string> lines_of(const fs::path& path) {
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) {
-    if (!is_valid_utf8(line))
-      throw InputError(path.string() + ": line " + std::to_string(lines.size() + 1) + ": not UTF-8");
+    if (const std::string problem = caption_problem(line); !problem.empty())
+      throw InputError(path.string() + ": line " + std::to_string(lines.size() + 1) + ": " + problem);
     lines.push_back(line);
   }
   if (in.bad()) throw InputError(path.string() + ": read error");

@@ -13,7 +13,8 @@
 namespace kpe {
 
 // The captions of one file, in order, blank lines skipped. Throws
-// kpe::InputError naming the file when it cannot be read or is not UTF-8.
+// kpe::InputError naming the file when it cannot be read, or a line that a
+// corpus cannot hold (caption_problem: not UTF-8, a NUL byte, over 16 KiB).
 std::vector<std::string> read_caption_file(const std::filesystem::path& path);
 
 // Where an import finds captions (--texts):
@@ -23,7 +24,8 @@ std::vector<std::string> read_caption_file(const std::filesystem::path& path);
 class CaptionSource {
  public:
   // Throws kpe::InputError for an unreadable --texts file or folder, or a
-  // line of a --texts file without a tab (naming the line).
+  // line of a --texts file without a tab or that read_caption_file refuses
+  // (naming the line).
   explicit CaptionSource(const std::string& texts_option);
 
   // Every caption of the motion `name` read from `motion_path` (empty when

@@ -12,55 +12,25 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/corpus_text.h"
 #include "engine/base/error.h"
 #include "engine/import/mdm_results.h"
 #include "engine/io/pickle.h"
+#include "tests/support/pickle_bytes.h"
 #include "tests/support/temp_dir.h"
 
 namespace {
 
 using kpe::PickleValue;
+using kpe_test::PickleBytes;
+using kpe_test::write_object_npy;
 using Kind = PickleValue::Kind;
 namespace fs = std::filesystem;
-
-// Pickle opcodes written one by one.
-struct PickleBytes {
-  std::string s;
-  PickleBytes& op(unsigned char c) { return s.push_back(static_cast<char>(c)), *this; }
-  PickleBytes& le(uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-    return *this;
-  }
-  PickleBytes& proto(int p) { return op(0x80).op(static_cast<unsigned char>(p)); }
-  PickleBytes& str(const std::string& v) { return op('X').le(v.size(), 4), s += v, *this; }
-  PickleBytes& short_str(const std::string& v) { return op(0x8c).le(v.size(), 1), s += v, *this; }
-  PickleBytes& bytes(const std::string& v) { return op('B').le(v.size(), 4), s += v, *this; }
-  PickleBytes& int1(int v) { return op('K').le(v, 1); }
-  PickleBytes& int4(int32_t v) { return op('J').le(static_cast<uint32_t>(v), 4); }
-  PickleBytes& real(double v) {
-    op('G');
-    const uint64_t bits = std::bit_cast<uint64_t>(v);
-    for (int i = 7; i >= 0; --i) s.push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
-    return *this;
-  }
-  PickleBytes& global(const std::string& module, const std::string& name) {
-    return op('c'), s += module + "\n" + name + "\n", *this;
-  }
-  // numpy.dtype(code, False, True) with its state: byte order `order`.
-  PickleBytes& dtype(const std::string& code, const std::string& order) {
-    global("numpy", "dtype").str(code).op(0x89).op(0x88).op(0x87).op('R');
-    op('(').int1(3).str(order).op('N').op('N').op('N').int4(-1).int4(-1).int1(0).op('t');
-    return op('b');
-  }
-};
 
 // A [2, 3] float32 array stored big endian in Fortran order: element
 // [i][j] = 10 i + j, so the stored sequence is 0, 10, 1, 11, 2, 12.
 PickleBytes& fortran_big_endian_array(PickleBytes& p) {
-  p.global("numpy.core.multiarray", "_reconstruct").global("numpy", "ndarray").int1(0).op(0x85);
-  p.op('C').le(1, 1).s += "b";
-  p.op(0x87).op('R');
-  p.op('(').int1(1).int1(2).int1(3).op(0x86).dtype("f4", ">").op(0x88);
+  p.empty_array().op('(').int1(1).int1(2).int1(3).op(0x86).dtype("f4", ">").op(0x88);
   std::string data;
   for (float v : {0.0f, 10.0f, 1.0f, 11.0f, 2.0f, 12.0f}) {
     const uint32_t bits = std::bit_cast<uint32_t>(v);
@@ -201,14 +171,88 @@ TEST(Pickle, RefusesOtherOpcodesCallsAndCycles) {
   expect_mentions(error_of([&] { kpe::read_pickle(text_dtype.s, "u.pkl"); }), {"u.pkl", "'U8'"});
 }
 
-// A .npy 1.0 file of dtype object holding `pickle`.
-void write_object_npy(const std::string& path, const std::string& pickle) {
-  std::string header = "{'descr': '|O', 'fortran_order': False, 'shape': (), }";
-  while ((10 + header.size() + 1) % 64) header += ' ';
-  header += '\n';
-  std::ofstream out(path, std::ios::binary);
-  out << "\x93NUMPY" << '\x01' << '\x00' << static_cast<char>(header.size() & 0xff)
-      << static_cast<char>(header.size() >> 8) << header << pickle;
+constexpr int64_t kMiB = int64_t{1} << 20;
+
+// Every array path (C and Fortran order, each numeric dtype, objects)
+// counts the data a state holds against the declared shape before anything
+// is sized from the shape: here 2^40 elements and 12 bytes (the Fortran
+// reorder's positions alone were 8 TB).
+TEST(Pickle, RefusesAHugeDeclaredShapeBeforeAllocating) {
+  const std::vector<int64_t> shape{int64_t{1} << 20, int64_t{1} << 20};
+  for (bool fortran : {false, true}) {
+    for (const char* code : {"f4", "f8", "i1", "i2", "i4", "i8", "u1", "u2", "u4", "u8", "b1"}) {
+      SCOPED_TRACE(std::string(code) + (fortran ? " Fortran" : " C"));
+      PickleBytes p;
+      p.proto(2).array(shape, code, std::string(12, '\0'), fortran, code[0] == 'b' || code[1] == '1' ? "|" : "<");
+      expect_mentions(error_of([&] { kpe::read_pickle(p.op('.').s, "huge.pkl"); }),
+                      {"huge.pkl", "holds 12 data bytes for 1099511627776 elements"});
+    }
+    PickleBytes objects;
+    objects.proto(2).empty_array().array_state(shape, "O8", "|", fortran).op(']').op('(').op('N').op('N').op('e');
+    expect_mentions(error_of([&] { kpe::read_pickle(objects.end_array().op('.').s, "huge.pkl"); }),
+                    {"huge.pkl", "object array of 1099511627776 elements"});
+  }
+}
+
+// Shape products are checked as they are formed: (2^32, 2^32) wrapped to
+// 0 elements, and an array of that shape with no data was accepted.
+TEST(Pickle, RefusesAShapeWhoseElementCountOverflows) {
+  for (const std::vector<int64_t>& shape : {std::vector<int64_t>{int64_t{1} << 32, int64_t{1} << 32},
+                                            std::vector<int64_t>{1 << 24, 22, 3, int64_t{1} << 40}}) {
+    PickleBytes p;
+    p.proto(2).array(shape, "f4", "").op('.');
+    expect_mentions(error_of([&] { kpe::read_pickle(p.s, "wrap.pkl"); }), {"wrap.pkl", "more than 2^40 elements"});
+  }
+}
+
+// 2 MB of NONE opcodes: each made an object of a few hundred bytes. What
+// the machine holds is bounded by the pickle's size.
+TEST(Pickle, RefusesAPickleThatWouldHoldFarMoreThanItsSize) {
+  const std::string nones = "\x80\x02" + std::string(2 * kMiB, 'N') + ".";
+  expect_mentions(error_of([&] { kpe::read_pickle(nones, "nones.pkl"); }),
+                  {"nones.pkl", "pickle at byte", "would hold more than 24.0 MiB (25165836 bytes)", "2.0 MiB (2097155 bytes)"});
+}
+
+// One 100 KB data string stored once in the memo and given to 1,000
+// arrays: each array held its own copy (100 MB from a 200 KB pickle).
+TEST(Pickle, RefusesOneMemoisedDataStringRebuiltIntoManyArrays) {
+  PickleBytes p;
+  p.proto(2).op(']').op('(');
+  p.empty_array().array_state({25'000}, "f4", "<", false).bytes(std::string(100'000, '\0')).put(1).end_array();
+  for (int i = 1; i < 1000; ++i) p.empty_array().array_state({25'000}, "f4", "<", false).get(1).end_array();
+  p.op('e').op('.');
+  expect_mentions(error_of([&] { kpe::read_pickle(p.s, "arrays.pkl"); }), {"arrays.pkl", "would hold more than"});
+}
+
+// A value the memo shares is held once, but a reader that copies each
+// reference (MDM's captions into samples) would hold it as often as it is
+// referenced: one 100 KB string in 1,000 entries, and a list of ten
+// references to a list of ten references ... (ten levels: 10^10 strings).
+TEST(Pickle, RefusesSharedValuesThatExpandFarBeyondItsSize) {
+  PickleBytes flat;
+  flat.proto(2).op(']').op('(').str(std::string(100'000, 'a')).put(1);
+  for (int i = 1; i < 1000; ++i) flat.get(1);
+  flat.op('e').op('.');
+  expect_mentions(error_of([&] { kpe::read_pickle(flat.s, "flat.pkl"); }), {"flat.pkl", "expands to more than"});
+  PickleBytes nested;
+  nested.proto(2);
+  const std::function<void(uint32_t)> level = [&](uint32_t k) {  // level k-1 built, stored, referenced 9 times more
+    if (k == 0) return void(nested.str("laugh"));
+    nested.op(']').op('(');
+    level(k - 1);
+    nested.put(k - 1);
+    for (int i = 0; i < 9; ++i) nested.get(k - 1);
+    nested.op('e');
+  };
+  level(10);
+  nested.op('.');
+  expect_mentions(error_of([&] { kpe::read_pickle(nested.s, "laughs.pkl"); }),
+                  {"laughs.pkl", "expands to more than"});
+  // MDM's own sharing, a prompt referenced once per repetition, is far
+  // below the bound.
+  PickleBytes reps;
+  reps.proto(2).op(']').op('(').str("a person walks forward").put(1).get(1).get(1).op('e').op('.');
+  EXPECT_EQ(kpe::read_pickle(reps.s, "reps.pkl").items.size(), 3u);
 }
 
 TEST(Pickle, ReadsAnObjectNpyAndNamesItInErrors) {
@@ -229,6 +273,7 @@ struct MdmTree {
   std::vector<int64_t> lengths{7, 5, 2, 6, 3, 4};
   int64_t stated_samples = 0;     // num_samples written, if not `samples`
   std::vector<std::string> skip;  // keys left out
+  std::vector<std::string> texts;  // the prompts, if not "prompt K"
 
   static std::shared_ptr<PickleValue> node(Kind kind) {
     auto v = std::make_shared<PickleValue>();
@@ -260,7 +305,7 @@ struct MdmTree {
     auto text = node(Kind::list);
     for (int s = 0; s < n; ++s) {
       auto t = node(Kind::string);
-      t->text = "prompt " + std::to_string(s % samples);
+      t->text = texts.empty() ? "prompt " + std::to_string(s % samples) : texts[s];
       text->items.push_back(t);
     }
     auto integer = [](int64_t i) {
@@ -331,6 +376,23 @@ TEST(MdmResults, RefusesBadLayouts) {
   PickleValue list;
   list.kind = Kind::list;
   expect_mentions(error_of([&] { kpe::mdm_samples(list, "results.npy"); }), {"results.npy", "not a dict"});
+}
+
+// A prompt is stored as the sample's caption: one that is not UTF-8, holds
+// a NUL byte or passes kMaxCaptionBytes is refused, naming the sample.
+TEST(MdmResults, RefusesCaptionsACorpusCannotHold) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"caf\xe9", "'text' of rep1/00001 is not valid UTF-8"},
+      {std::string("walks\0runs", 10), "'text' of rep1/00001 holds a NUL byte (at byte 5)"},
+      {std::string(kpe::kMaxCaptionBytes + 1, 'a'), "'text' of rep1/00001 is 16385 bytes, over the 16384"}};
+  for (const auto& [text, problem] : cases) {
+    MdmTree tree;
+    tree.texts = {"a", "b", "c", text, "e", "f"};
+    expect_mentions(error_of([&] { kpe::mdm_samples(tree.build(), "results.npy"); }), {"results.npy", problem});
+  }
+  MdmTree at_limit;
+  at_limit.texts = {"a", "b", "c", std::string(kpe::kMaxCaptionBytes, 'a'), "e", "f"};
+  EXPECT_EQ(kpe::mdm_samples(at_limit.build(), "results.npy")[3].text.size(), kpe::kMaxCaptionBytes);
 }
 
 // MDM's sample script: np.save of the results dict (protocol 3), or the same

@@ -289,6 +289,26 @@ TEST(CorpusWriter, BadSequencesAreRefusedAndTheRestIsWritten) {
   EXPECT_THROW(writer.commit(), kpe::Error);
 }
 
+// HDF5 stores names and texts as NUL-terminated strings: a NUL byte would
+// cut one silently ("a\0b" and "a\0c" would both be "a"), and a text that
+// is not UTF-8 would make every reader refuse the corpus. Both are refused
+// for whatever writes a corpus (import, decode --to-corpus, write_corpus).
+TEST(CorpusWriter, NamesAndTextsThatHdf5CannotHoldAreRefused) {
+  TempDir dir;
+  const std::string path = dir.file("c.h5");
+  CorpusWriter writer(path, kKp17, false);
+  const auto refused = [&](const std::string& name, std::optional<std::string> text, const std::string& problem) {
+    expect_mentions(error_of([&] { writer.append(name, sequence_values(3, 0), std::nullopt, text); }),
+                    {path, "sequence " + kpe::shown_text(name) + ": " + problem});
+  };
+  refused(std::string("a\0b", 3), std::nullopt, "the name holds a NUL byte (at byte 1)");
+  refused("a", std::string("walks\0", 6), "the text holds a NUL byte (at byte 5)");
+  refused("a", "caf\xe9", "the text is not valid UTF-8");
+  writer.append("a", sequence_values(3, 0), std::nullopt, "walks");
+  writer.commit();
+  EXPECT_EQ(CorpusReader::open(path).names(), std::vector<std::string>{"a"});
+}
+
 TEST(CorpusWriter, TheHeaderIsCheckedFirst) {
   TempDir dir;
   const std::string path = dir.file("c.h5");

@@ -255,7 +255,7 @@ TEST(ImportRun, CaptionsThatAreNotUtf8AreRefused) {
     write_file(dir.path() / "captions.tsv", "x\tfine\na\t" + bad + "\n");
     ImportRequest r = request_for({dir.file("src")}, dir.file("c.h5"));
     r.texts = dir.file("captions.tsv");
-    kpe_test::expect_mentions(kpe_test::error_of([&] { run_import(r); }), {"captions.tsv", "line 2", "not UTF-8"});
+    kpe_test::expect_mentions(kpe_test::error_of([&] { run_import(r); }), {"captions.tsv", "line 2", "not valid UTF-8"});
     EXPECT_FALSE(fs::exists(dir.file("c.h5")));
   }
 }

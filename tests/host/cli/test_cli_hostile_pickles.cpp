@@ -1,0 +1,150 @@
+// `kpe import` on crafted MDM pickles and captions: a file of bytes to a
+// few megabytes that declares a huge array, is megabytes of opcodes that each
+// make an object, or references one caption from every sample, is refused
+// with one line naming the file (and the sample), leaves nothing behind and
+// costs memory bounded by what it holds; a caption that is not UTF-8, holds
+// a NUL byte or passes the caption limit is refused at import, in a pickle
+// and in a caption file alike.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/base/corpus_text.h"
+#include "tests/host/import/import_fixtures.h"
+#include "tests/support/cli_support.h"
+#include "tests/support/error_message.h"
+#include "tests/support/peak_memory_support.h"
+#include "tests/support/pickle_bytes.h"
+
+namespace kpe {
+namespace {
+
+using kpe_test::MdmPickle;
+using kpe_test::TempDir;
+using namespace std::string_literals;
+
+constexpr int64_t kMiB = int64_t{1} << 20;
+
+// The address space a refused import runs under: a regression then fails
+// with bad_alloc (and the test with it) rather than taking the machine.
+constexpr int64_t kAddressSpaceBytes = int64_t{2} << 30;
+
+// `kpe import SOURCE -o c.h5 -q` (SOURCE the file `name` holding `bytes`, or
+// with `files` the folder they are written to), measured: non-zero status,
+// one clean line naming `named` (the source by default) and holding every
+// one of `shown`, nothing left behind, peak RSS under `peak_budget`.
+void expect_import_refused(const std::string& name, const std::string& bytes,
+                           std::initializer_list<std::string> shown, int64_t peak_budget,
+                           const std::vector<std::pair<std::string, std::string>>& beside = {},
+                           const std::string& named = "") {
+  SCOPED_TRACE(name);
+  TempDir dir, logs;
+  const std::filesystem::path file = dir.path() / name;
+  kpe_test::write_file(file, bytes);
+  for (const auto& [other, content] : beside) kpe_test::write_file(dir.path() / other, content);
+  const auto before = dir.entries();
+  const std::string err_path = logs.file("stderr.txt");
+  const kpe_test::MeasuredRun run = kpe_test::measured_kpe_run(
+      {"import", file.string(), "-o", dir.file("c.h5"), "-q"}, err_path, kAddressSpaceBytes);
+  const std::string err = kpe_test::slurp(err_path);
+  EXPECT_NE(run.status, 0);
+  kpe_test::expect_one_clean_line(err);
+  const std::string expected_name = named.empty() ? file.string() : (dir.path() / named).string();
+  EXPECT_NE(err.find(expected_name + ":"), std::string::npos) << err;
+  for (const std::string& s : shown) EXPECT_NE(err.find(s), std::string::npos) << s << " not in " << err;
+  EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
+  EXPECT_LT(run.peak_bytes, peak_budget) << "peak RSS " << run.peak_bytes / kMiB << " MiB";
+}
+
+// 584 bytes whose motion declares [1, 22, 3, 2^22] in Fortran order with 12
+// bytes of data: the reorder's positions (2.2 GB) were sized from the shape
+// before the data was counted.
+TEST(CliHostilePickles, HugeFortranShapeIsRefusedBeforeAllocating) {
+  MdmPickle results;
+  results.samples = 1;
+  results.frames = int64_t{1} << 22;
+  results.fortran = true;
+  results.explicit_motion_data = true;
+  results.motion_data = std::string(12, '\0');
+  const std::string file = kpe_test::object_npy(results.pickle());
+  EXPECT_LT(file.size(), 1024u);
+  expect_import_refused("results.npy", file, {"12 data bytes for 276824064 elements of 4 bytes"}, 64 * kMiB);
+}
+
+// 20 MB of NONE opcodes: every one made an object of a few hundred bytes
+// (4 GB). What the reader holds is bounded by the file's size.
+TEST(CliHostilePickles, TwentyMegabytesOfNoneOpcodesAreRefusedInBoundedMemory) {
+  const std::string file = kpe_test::object_npy("\x80\x02" + std::string(20'000'000, 'N') + ".");
+  expect_import_refused("results.npy", file, {"pickle at byte", "would hold more than"}, 8 * 20 * kMiB);
+}
+
+// One 1 MB caption stored once and referenced by 1,000 samples: a 1.6 MB
+// file became a 1 GB corpus. A caption is at most kMaxCaptionBytes.
+TEST(CliHostilePickles, OneMegabyteCaptionReferencedByEverySampleIsRefused) {
+  MdmPickle results;
+  results.samples = 1000;
+  results.shared_caption = std::string(1 << 20, 'a');
+  expect_import_refused("results.npy", kpe_test::object_npy(results.pickle()),
+                        {"'text' of rep0/00000 is 1048576 bytes, over the 16384 a caption may hold"}, 64 * kMiB);
+}
+
+// Captions within the limit, one referenced by 5,000 samples: 80 MB of text
+// from a 2.7 MB file. What a pickle's values expand to, a shared value
+// counted once per reference, is bounded by its size.
+TEST(CliHostilePickles, CaptionReferencedByManySamplesIsRefusedPastTheExpansionBound) {
+  MdmPickle results;
+  results.samples = 5000;
+  results.shared_caption = std::string(kMaxCaptionBytes, 'a');
+  expect_import_refused("results.npy", kpe_test::object_npy(results.pickle()), {"expands to more than"},
+                        64 * kMiB);
+}
+
+MdmPickle with_caption(const std::string& caption) {
+  MdmPickle results;
+  results.captions = {"a person walks", caption};
+  return results;
+}
+
+// A caption that is not UTF-8 was written into a corpus that `extract` and
+// `kpg eval` then refused; one with a NUL byte was cut at it.
+TEST(CliHostilePickles, CaptionThatIsNotUtf8IsRefusedNamingTheSample) {
+  expect_import_refused("results.npy", kpe_test::object_npy(with_caption("caf\xe9").pickle()),
+                        {"MDM results 'text' of rep0/00001 is not valid UTF-8"}, 64 * kMiB);
+}
+
+TEST(CliHostilePickles, CaptionWithANulIsRefusedNamingTheSample) {
+  expect_import_refused("results.npy", kpe_test::object_npy(with_caption("walks\0 then runs"s).pickle()),
+                        {"MDM results 'text' of rep0/00001 holds a NUL byte (at byte 5)"}, 64 * kMiB);
+}
+
+// Caption files: the .txt beside a motion and a --texts table file.
+TEST(CliHostileCaptions, CaptionFileWithANulIsRefused) {
+  expect_import_refused("walk.bvh", kpe_test::synthetic_bvh(),
+                        {"walk.txt: line 2: holds a NUL byte (at byte 8)"}, 64 * kMiB,
+                        {{"walk.txt", "a person walks\na person\0 runs\n"s}}, "walk.txt");
+}
+
+TEST(CliHostileCaptions, CaptionLineOverTheLimitIsRefused) {
+  expect_import_refused("walk.bvh", kpe_test::synthetic_bvh(),
+                        {"walk.txt: line 1: is 16385 bytes, over the 16384 a caption may hold"}, 64 * kMiB,
+                        {{"walk.txt", std::string(kMaxCaptionBytes + 1, 'a') + "\n"}}, "walk.txt");
+}
+
+TEST(CliHostileCaptions, TextsTableWithANulIsRefusedBeforeAnyImport) {
+  TempDir dir;
+  kpe_test::write_file(dir.path() / "walk.bvh", kpe_test::synthetic_bvh());
+  const std::string table = dir.file("texts.tsv");
+  kpe_test::write_file(table, "walk\ta person walks\nwalk\0run\ta person runs\n"s);
+  const auto before = dir.entries();
+  const kpe_test::CliRun run = kpe_test::run_kpe(
+      dir, "import " + dir.file("walk.bvh") + " --texts " + table + " -o " + dir.file("c.h5") + " -q");
+  EXPECT_NE(run.status, 0);
+  kpe_test::expect_one_clean_line(run.err);
+  EXPECT_NE(run.err.find(table + ": line 2: holds a NUL byte (at byte 4)"), std::string::npos) << run.err;
+  EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
+}
+
+}  // namespace
+}  // namespace kpe
