@@ -63,7 +63,7 @@ class Converter {
       case Node::Type::array:
         if (!node->built) fail("holds a numpy.ndarray without its state");
         v->kind = PickleValue::Kind::array;
-        v->array.shape = node->shape;
+        v->array.shape = std::move(node->shape);
         v->array.kind = node->dtype.kind;
         v->array.itemsize = node->dtype.itemsize;
         v->array.bytes = std::move(node->bytes);

@@ -63,7 +63,7 @@ const char* kind_name(PickleValue::Kind kind);
 // each make an object, one memoised string given to a thousand arrays or
 // samples) is refused with an InputError saying so.
 inline constexpr uint64_t kPickleBaseBytes = uint64_t{16} << 20;
-inline constexpr uint64_t kPickleBytesPerByte = 4;
+inline constexpr uint64_t kPickleBytesPerByte = 2;
 constexpr uint64_t pickle_memory_bound(uint64_t pickle_bytes) {
   return kPickleBaseBytes + kPickleBytesPerByte * pickle_bytes;
 }

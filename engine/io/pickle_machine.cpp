@@ -224,7 +224,10 @@ NodePtr PickleMachine::run() {
       case '}': push(value_node(PickleValue::Kind::dict)); break;
       case ']': push(value_node(PickleValue::Kind::list)); break;
       case ')': push(value_node(PickleValue::Kind::tuple)); break;
-      case '(': marks_.push_back(stack_.size()); break;
+      case '(':
+        charge(sizeof(size_t));
+        marks_.push_back(stack_.size());
+        break;
       case 'X': push_text(PickleValue::Kind::string, take_string(unsigned_le(4))); break;
       case 0x8c: push_text(PickleValue::Kind::string, take_string(unsigned_le(1))); break;
       case 0x8d: push_text(PickleValue::Kind::string, take_string(unsigned_le(8))); break;

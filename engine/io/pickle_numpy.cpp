@@ -59,9 +59,15 @@ void to_native_order(std::vector<uint8_t>& bytes, const Dtype& dtype) {
     swap_bytes(bytes.data(), bytes.size() / static_cast<size_t>(dtype.itemsize), dtype.itemsize);
 }
 
+// NumPy's own limit (NPY_MAXDIMS since NumPy 2; 32 before): a shape is
+// small whatever the pickle, though one shape tuple may serve many arrays.
+constexpr size_t kMaxDimensions = 64;
+
 // The number of elements of a shape tuple, each product checked as it is
 // formed: (2^32, 2^32) would wrap to 0 and pass a check on the result.
 uint64_t element_count(PickleMachine& m, const Node& shape) {
+  if (shape.items.size() > kMaxDimensions)
+    m.fail("gives numpy.ndarray " + std::to_string(shape.items.size()) + " dimensions (NumPy allows 64)");
   uint64_t count = 1;
   for (const NodePtr& d : shape.items) {
     if (!is_value(*d, PickleValue::Kind::integer) || d->integer < 0) m.fail("gives numpy.ndarray a bad dimension");

@@ -104,8 +104,9 @@ struct MeasuredRun {
 // runs under that RLIMIT_AS, so that a regression on a hostile input fails
 // with bad_alloc rather than taking the machine. fork, not vfork or
 // posix_spawn: a child sharing this process's memory until exec would
-// report this process's peak; a forked copy starts at its current resident
-// size, small next to kpe's.
+// report this process's peak; a forked copy starts at this process's peak,
+// which it resets to its current resident size (small next to kpe's) before
+// exec.
 inline MeasuredRun measured_kpe_run(std::vector<std::string> args, const std::string& err_path = "",
                                     int64_t address_space_bytes = 0) {
   args.insert(args.begin(), KPE_BINARY);
@@ -117,6 +118,8 @@ inline MeasuredRun measured_kpe_run(std::vector<std::string> args, const std::st
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
     if (!err_path.empty()) dup2(open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
+    const int clear_refs = open("/proc/self/clear_refs", O_WRONLY);  // "5": reset the peak RSS
+    if (clear_refs >= 0 && write(clear_refs, "5", 1) == 1) close(clear_refs);
     if (address_space_bytes > 0) {
       const rlimit limit{static_cast<rlim_t>(address_space_bytes), static_cast<rlim_t>(address_space_bytes)};
       setrlimit(RLIMIT_AS, &limit);

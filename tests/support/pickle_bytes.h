@@ -86,8 +86,10 @@ struct MdmPickle {
     p.proto(3).op('}').op('(');
     const std::vector<int64_t> shape =
         motion_shape.empty() ? std::vector<int64_t>{samples, 22, 3, frames} : motion_shape;
-    const std::string zeros(static_cast<size_t>(samples * 22 * 3 * frames) * 4, '\0');
-    p.str("motion").array(shape, "f4", explicit_motion_data ? motion_data : zeros, fortran);
+    p.str("motion").array(shape, "f4",
+                          explicit_motion_data ? motion_data
+                                               : std::string(static_cast<size_t>(samples * 22 * 3 * frames) * 4, '\0'),
+                          fortran);
     p.str("text").op(']');
     for (int64_t k = 0; k < samples; k += 1000) {  // APPENDS in batches, as pickle writes them
       p.op('(');

@@ -203,14 +203,21 @@ TEST(Pickle, RefusesAShapeWhoseElementCountOverflows) {
     p.proto(2).array(shape, "f4", "").op('.');
     expect_mentions(error_of([&] { kpe::read_pickle(p.s, "wrap.pkl"); }), {"wrap.pkl", "more than 2^40 elements"});
   }
+  // A shape is small whatever the pickle: at most NumPy's 64 dimensions.
+  PickleBytes ranks;
+  ranks.proto(2).array(std::vector<int64_t>(65, 1), "f4", std::string(4, '\0')).op('.');
+  expect_mentions(error_of([&] { kpe::read_pickle(ranks.s, "rank.pkl"); }), {"rank.pkl", "65 dimensions"});
 }
 
-// 2 MB of NONE opcodes: each made an object of a few hundred bytes. What
-// the machine holds is bounded by the pickle's size.
+// 4 MB of NONE opcodes: each made an object of a few hundred bytes. What
+// the machine holds is bounded by the pickle's size; so is each MARK's.
 TEST(Pickle, RefusesAPickleThatWouldHoldFarMoreThanItsSize) {
-  const std::string nones = "\x80\x02" + std::string(2 * kMiB, 'N') + ".";
-  expect_mentions(error_of([&] { kpe::read_pickle(nones, "nones.pkl"); }),
-                  {"nones.pkl", "pickle at byte", "would hold more than 24.0 MiB (25165836 bytes)", "2.0 MiB (2097155 bytes)"});
+  for (const char op : {'N', '('}) {
+    const std::string ops = "\x80\x02" + std::string(4 * kMiB, op) + ".";
+    expect_mentions(error_of([&] { kpe::read_pickle(ops, "ops.pkl"); }),
+                    {"ops.pkl", "pickle at byte", "would hold more than 24.0 MiB (25165830 bytes) in memory",
+                     "for a pickle of 4.0 MiB (4194307 bytes)"});
+  }
 }
 
 // One 100 KB data string stored once in the memo and given to 1,000

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/base/corpus_text.h"
+#include "engine/io/pickle.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/error_message.h"
@@ -31,12 +32,20 @@ constexpr int64_t kMiB = int64_t{1} << 20;
 // with bad_alloc (and the test with it) rather than taking the machine.
 constexpr int64_t kAddressSpaceBytes = int64_t{2} << 30;
 
+// What importing a pickle of `file_bytes` may cost: kpe's fixed overhead,
+// the file read whole, and what the reader may hold for it. The crafted
+// files below took 2-4 GB.
+int64_t pickle_import_budget(size_t file_bytes) {
+  return kpe_test::kFixedOverheadBytes + static_cast<int64_t>(file_bytes + pickle_memory_bound(file_bytes));
+}
+
 // `kpe import SOURCE -o c.h5 -q` (SOURCE the file `name` holding `bytes`, or
 // with `files` the folder they are written to), measured: non-zero status,
 // one clean line naming `named` (the source by default) and holding every
-// one of `shown`, nothing left behind, peak RSS under `peak_budget`.
+// one of `shown`, nothing left behind, peak RSS under `peak_budget` (by
+// default pickle_import_budget of the file).
 void expect_import_refused(const std::string& name, const std::string& bytes,
-                           std::initializer_list<std::string> shown, int64_t peak_budget,
+                           std::initializer_list<std::string> shown, int64_t peak_budget = 0,
                            const std::vector<std::pair<std::string, std::string>>& beside = {},
                            const std::string& named = "") {
   SCOPED_TRACE(name);
@@ -55,6 +64,7 @@ void expect_import_refused(const std::string& name, const std::string& bytes,
   EXPECT_NE(err.find(expected_name + ":"), std::string::npos) << err;
   for (const std::string& s : shown) EXPECT_NE(err.find(s), std::string::npos) << s << " not in " << err;
   EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
+  if (peak_budget == 0) peak_budget = pickle_import_budget(bytes.size());
   EXPECT_LT(run.peak_bytes, peak_budget) << "peak RSS " << run.peak_bytes / kMiB << " MiB";
 }
 
@@ -70,35 +80,41 @@ TEST(CliHostilePickles, HugeFortranShapeIsRefusedBeforeAllocating) {
   results.motion_data = std::string(12, '\0');
   const std::string file = kpe_test::object_npy(results.pickle());
   EXPECT_LT(file.size(), 1024u);
-  expect_import_refused("results.npy", file, {"12 data bytes for 276824064 elements of 4 bytes"}, 64 * kMiB);
+  expect_import_refused("results.npy", file, {"12 data bytes for 276824064 elements of 4 bytes"});
 }
 
 // 20 MB of NONE opcodes: every one made an object of a few hundred bytes
-// (4 GB). What the reader holds is bounded by the file's size.
+// (4 GB). What the reader holds is bounded by the file's size
+// (pickle_memory_bound: 56 MB here).
 TEST(CliHostilePickles, TwentyMegabytesOfNoneOpcodesAreRefusedInBoundedMemory) {
   const std::string file = kpe_test::object_npy("\x80\x02" + std::string(20'000'000, 'N') + ".");
-  expect_import_refused("results.npy", file, {"pickle at byte", "would hold more than"}, 8 * 20 * kMiB);
+  expect_import_refused("results.npy", file, {"pickle at byte", "would hold more than 54.1 MiB"});
 }
 
 // One 1 MB caption stored once and referenced by 1,000 samples: a 1.6 MB
-// file became a 1 GB corpus. A caption is at most kMaxCaptionBytes.
+// file became a 1 GB corpus. What a pickle's values expand to, a shared
+// value counted once per reference, is bounded by its size; and a caption
+// is at most kMaxCaptionBytes, shared or not.
 TEST(CliHostilePickles, OneMegabyteCaptionReferencedByEverySampleIsRefused) {
   MdmPickle results;
   results.samples = 1000;
   results.shared_caption = std::string(1 << 20, 'a');
   expect_import_refused("results.npy", kpe_test::object_npy(results.pickle()),
-                        {"'text' of rep0/00000 is 1048576 bytes, over the 16384 a caption may hold"}, 64 * kMiB);
+                        {"pickle expands to more than 19.0 MiB (19957144 bytes) (a value the memo shares counted at "
+                         "each reference), the most kpe allows for a pickle of 1.5 MiB (1589964 bytes)"});
+  MdmPickle once;
+  once.captions = {"a person walks", std::string(1 << 20, 'a')};
+  expect_import_refused("results.npy", kpe_test::object_npy(once.pickle()),
+                        {"'text' of rep0/00001 is 1048576 bytes, over the 16384 a caption may hold"});
 }
 
 // Captions within the limit, one referenced by 5,000 samples: 80 MB of text
-// from a 2.7 MB file. What a pickle's values expand to, a shared value
-// counted once per reference, is bounded by its size.
+// from a 2.7 MB file.
 TEST(CliHostilePickles, CaptionReferencedByManySamplesIsRefusedPastTheExpansionBound) {
   MdmPickle results;
   results.samples = 5000;
   results.shared_caption = std::string(kMaxCaptionBytes, 'a');
-  expect_import_refused("results.npy", kpe_test::object_npy(results.pickle()), {"expands to more than"},
-                        64 * kMiB);
+  expect_import_refused("results.npy", kpe_test::object_npy(results.pickle()), {"expands to more than"});
 }
 
 MdmPickle with_caption(const std::string& caption) {
@@ -111,24 +127,25 @@ MdmPickle with_caption(const std::string& caption) {
 // `kpg eval` then refused; one with a NUL byte was cut at it.
 TEST(CliHostilePickles, CaptionThatIsNotUtf8IsRefusedNamingTheSample) {
   expect_import_refused("results.npy", kpe_test::object_npy(with_caption("caf\xe9").pickle()),
-                        {"MDM results 'text' of rep0/00001 is not valid UTF-8"}, 64 * kMiB);
+                        {"MDM results 'text' of rep0/00001 is not valid UTF-8"});
 }
 
 TEST(CliHostilePickles, CaptionWithANulIsRefusedNamingTheSample) {
   expect_import_refused("results.npy", kpe_test::object_npy(with_caption("walks\0 then runs"s).pickle()),
-                        {"MDM results 'text' of rep0/00001 holds a NUL byte (at byte 5)"}, 64 * kMiB);
+                        {"MDM results 'text' of rep0/00001 holds a NUL byte (at byte 5)"});
 }
 
 // Caption files: the .txt beside a motion and a --texts table file.
 TEST(CliHostileCaptions, CaptionFileWithANulIsRefused) {
   expect_import_refused("walk.bvh", kpe_test::synthetic_bvh(),
-                        {"walk.txt: line 2: holds a NUL byte (at byte 8)"}, 64 * kMiB,
+                        {"walk.txt: line 2: holds a NUL byte (at byte 8)"}, kpe_test::kFixedOverheadBytes,
                         {{"walk.txt", "a person walks\na person\0 runs\n"s}}, "walk.txt");
 }
 
 TEST(CliHostileCaptions, CaptionLineOverTheLimitIsRefused) {
   expect_import_refused("walk.bvh", kpe_test::synthetic_bvh(),
-                        {"walk.txt: line 1: is 16385 bytes, over the 16384 a caption may hold"}, 64 * kMiB,
+                        {"walk.txt: line 1: is 16385 bytes, over the 16384 a caption may hold"},
+                        kpe_test::kFixedOverheadBytes,
                         {{"walk.txt", std::string(kMaxCaptionBytes + 1, 'a') + "\n"}}, "walk.txt");
 }
 
