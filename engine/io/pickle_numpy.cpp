@@ -85,7 +85,9 @@ NodePtr numpy_dtype(PickleMachine& m, const std::string& code) {
   NodePtr n = m.new_node(Node::Type::dtype);
   n->text = code;
   n->dtype.kind = code.empty() ? 0 : code[0];
-  n->dtype.itemsize = code.size() > 1 ? std::atoi(code.c_str() + 1) : 0;
+  // Every code kpe reads is two characters; a longer one is never parsed (atoi of
+  // a long run of digits would overflow).
+  n->dtype.itemsize = code.size() > 1 && code.size() <= 3 ? std::atoi(code.c_str() + 1) : 0;
   n->dtype.byte_order = 0;  // set by BUILD
   const int size = n->dtype.itemsize;
   const bool known = (n->dtype.kind == 'f' && (size == 4 || size == 8)) ||
