@@ -3,8 +3,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/base/error.h"
 #include "engine/base/corpus_text.h"
+#include "engine/base/error.h"
 
 namespace kpe {
 namespace {
