@@ -23,6 +23,7 @@ endif()
 
 set(KPE_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "where the package kpe is assembled")
 pybind11_add_module(kpe_python MODULE
+  array_input.cpp
   catalog.cpp
   corpus.cpp
   decoder.cpp

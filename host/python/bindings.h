@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/base/thread_pool.h"
+#include "host/python/array_input.h"
 
 namespace kpe::python {
 
@@ -31,24 +32,10 @@ void bind_devices(py::module_& m);
 ThreadPool& shared_pool();
 
 // The pool a call with `threads` uses: the shared one for None (or 0), else
-// one of its own, held in `own`.
-ThreadPool& pool_for(std::optional<int> threads, std::optional<ThreadPool>& own);
-
-// InputError "CONTEXT: NAME must be an array of DTYPE or convertible to one".
-[[noreturn]] void throw_not_an_array(const std::string& context, const std::string& name, const py::dtype& dtype);
-
-// A C-contiguous array of T viewing `object` when its dtype and layout
-// allow, else a converted copy; InputError "CONTEXT: NAME must be ..." when
-// it cannot be converted.
-template <typename T>
-py::array_t<T, py::array::c_style> as_array(const py::handle& object, const std::string& context,
-                                            const std::string& name) {
-  auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(object);
-  if (!a) {
-    PyErr_Clear();
-    throw_not_an_array(context, name, py::dtype::of<T>());
-  }
-  return py::reinterpret_borrow<py::array_t<T, py::array::c_style>>(a);
-}
+// one of its own, held in `own`. UsageError "CONTEXT: threads ..." for a
+// negative count or one above ThreadPool::kMaxThreads; DeviceError
+// "CONTEXT: threads: cannot start thread N of M ..." when the system
+// refuses a worker (address space or process limits).
+ThreadPool& pool_for(std::optional<int> threads, std::optional<ThreadPool>& own, const std::string& context);
 
 }  // namespace kpe::python

@@ -52,7 +52,7 @@ void write_corpus_file(const std::filesystem::path& path, const py::object& join
   if (offsets_object.is_none()) {
     data.offsets = {0, static_cast<int64_t>(joints.shape(0))};
   } else {
-    const auto offsets = as_array<int64_t>(offsets_object, kWrite, "offsets");
+    const auto offsets = as_index_array(offsets_object, kWrite, "offsets");
     data.offsets.assign(offsets.data(), offsets.data() + offsets.size());
   }
   if (names.is_none()) {

@@ -25,7 +25,7 @@ class PyDecoder {
  public:
   PyDecoder(const std::filesystem::path& weights_path, const std::string& device, std::optional<int> threads)
       : path_(weights_path.string()), weights_(read_decoder_weights(path_)) {
-    pool_ = &pool_for(threads, own_pool_);
+    pool_ = &pool_for(threads, own_pool_, "kpe.Decoder");
     decoder_ = make_decoder(device, weights_, *pool_);
   }
 
@@ -42,7 +42,7 @@ class PyDecoder {
       throw Error(path_ + ": threshold applies to KP decoders; this decoder's output is " + output());
     decode::Latents latents;
     const auto z = as_array<float>(z_object, kContext, "z");
-    const auto lengths = as_array<int64_t>(lengths_object, kContext, "lengths");
+    const auto lengths = as_index_array(lengths_object, kContext, "lengths");
     if (z.ndim() != 2 || lengths.ndim() != 1)
       throw InputError(std::string(kContext) + ": z must be [count, d_model] and lengths [count]");
     latents.width = static_cast<int>(z.shape(1));
@@ -50,7 +50,7 @@ class PyDecoder {
     latents.lengths.assign(lengths.data(), lengths.data() + lengths.size());
     for (int64_t n = 0; n < latents.count(); ++n) latents.names.push_back(std::to_string(n));
     if (!y_object.is_none()) {
-      const auto y = as_array<int64_t>(y_object, kContext, "y");
+      const auto y = as_index_array(y_object, kContext, "y");
       latents.labels.assign(y.data(), y.data() + y.size());
     }
     decode::check_latents(latents, config, kContext);

@@ -10,6 +10,28 @@ namespace {
 
 constexpr const char* kContext = "kpe.describe";
 
+[[noreturn]] void throw_not_a_kp_value(int64_t index, const std::string& value) {
+  throw InputError(std::string(kContext) + ": kp frame " + std::to_string(index / kNumPhrases) + " column " +
+                   std::to_string(index % kNumPhrases) + ": " + value + " is not a KP value (-1, 0 or 1)");
+}
+
+// Every value of kp is -1, 0 or 1: the runs are read as signs, so 7 would
+// count as +1. A kp of another dtype must also have converted exactly (0.5
+// becomes 0 and uint8 255 becomes -1 otherwise).
+void check_kp_values(const py::object& kp_object, const py::array_t<int8_t, py::array::c_style>& kp) {
+  if (!(py::isinstance<py::array>(kp_object) && py::reinterpret_borrow<py::array>(kp_object).dtype().equal(kp.dtype()))) {
+    const py::object original = py::module_::import("numpy").attr("asarray")(kp_object);
+    const py::array changed = py::module_::import("numpy").attr("flatnonzero")(original.attr("__ne__")(kp));
+    if (changed.size() > 0) {
+      const auto index = changed.attr("__getitem__")(0).cast<int64_t>();
+      throw_not_a_kp_value(index, py::str(original.attr("flat")[py::int_(index)]));
+    }
+  }
+  const int8_t* values = kp.data();
+  for (int64_t i = 0; i < kp.size(); ++i)
+    if (values[i] < -1 || values[i] > 1) throw_not_a_kp_value(i, std::to_string(values[i]));
+}
+
 // The JSON of `kpe describe --json` for this one sequence, and its text;
 // the package parses the JSON into dicts.
 py::tuple describe(const py::object& kp_object, double fps, int min_run, const py::object& indicators_object,
@@ -19,6 +41,7 @@ py::tuple describe(const py::object& kp_object, double fps, int min_run, const p
   const auto kp = as_array<int8_t>(kp_object, kContext, "kp");
   if (kp.ndim() != 2 || kp.shape(1) != kNumPhrases)
     throw InputError(std::string(kContext) + ": kp must have shape [frames, " + std::to_string(kNumPhrases) + "]");
+  check_kp_values(kp_object, kp);
   py::array_t<float, py::array::c_style> indicators;
   if (!indicators_object.is_none()) {
     indicators = as_array<float>(indicators_object, kContext, "indicators");

@@ -25,11 +25,6 @@ PyObject* new_class(py::module_& m, const char* name, const char* doc, py::tuple
 
 }  // namespace
 
-void throw_not_an_array(const std::string& context, const std::string& name, const py::dtype& dtype) {
-  throw InputError(context + ": " + name + " must be an array of " + dtype.attr("name").cast<std::string>() +
-                   " or convertible to one");
-}
-
 void bind_errors(py::module_& m) {
   const py::handle value_error(PyExc_ValueError), os_error(PyExc_OSError), runtime_error(PyExc_RuntimeError);
   PyObject* error = new_class(m, "Error", "An error of the kpe engine: its one-line message names the item and the problem.",

@@ -15,7 +15,7 @@ py::object extract(const py::object& joints, const std::string& skeleton, double
   const MotionInput input = motion_input(joints, offsets, py::none(), {skeleton, fps, up_axis, units}, kContext);
   const ExtractSettings settings = extract_settings(*input.skeleton, profile, threshold);
   std::optional<ThreadPool> own_pool;
-  ThreadPool& pool = pool_for(threads, own_pool);
+  ThreadPool& pool = pool_for(threads, own_pool, kContext);
   py::array_t<int8_t> kp({input.kp_frames(), int64_t{kNumPhrases}});
   py::array_t<float> indicators;
   if (with_indicators) indicators = py::array_t<float>({input.kp_frames(), int64_t{kNumPhrases}});
@@ -42,7 +42,10 @@ joints: one sequence [T, J, 3]; a ragged batch [F, J, 3] with `offsets`
   ([N + 1] frame offsets, sequence n is frames offsets[n] .. offsets[n+1]-1);
   or a list of [T, J, 3] arrays. C-contiguous float32 is read in place;
   any other dtype or layout is converted first (a copy), a list is
-  concatenated (a copy).
+  concatenated (a copy). A copy larger than the memory this process can
+  use (the machine's, or RLIMIT_AS) is refused before it is made (a
+  broadcast view of a few bytes can declare terabytes). offsets must
+  have an integer dtype: a float one is refused, not truncated.
 skeleton: the joint layout of J: kp17, kp15, smplx, smpl, smplh, humanml3d.
 fps, up_axis ("z" or "y"), units ("m", "cm", "mm", "in"): the source form;
   the motion is conformed to KP form (metres, z up, 30 fps) as
@@ -51,8 +54,10 @@ fps, up_axis ("z" or "y"), units ("m", "cm", "mm", "in"): the source form;
 profile: "paper" (default) or "official"; threshold: the profile's when None.
 device: "cpu" (default), "vulkan", "vulkan:N" or "auto".
 indicators: also return the float32 indicators.
-threads: CPU threads for this call; None or 0: the module's pool of every
-  core (threads=1 suits data-loader workers that run in parallel).
+threads: CPU threads for this call, at most 1024; None or 0: the module's
+  pool of every core (threads=1 suits data-loader workers that run in
+  parallel). Each thread reserves a stack (ulimit -s) of address space:
+  a count the system cannot start is a kpe.DeviceError.
 
 Returns kp, int8 [F30, 392] ({-1, 0, 1}; sequences concatenated at 30 fps,
 in catalog column order), or (kp, indicators) with indicators=True. The

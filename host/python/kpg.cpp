@@ -62,7 +62,7 @@ std::string evaluate(const py::object& motions, const std::vector<std::string>& 
   const ExtractSettings settings = extract_settings(*input.skeleton, profile, threshold);
   const Catalog& catalog = Catalog::get(settings.profile);
   std::optional<ThreadPool> own_pool;
-  ThreadPool& pool = pool_for(threads, own_pool);
+  ThreadPool& pool = pool_for(threads, own_pool, kEvaluate);
   py::gil_scoped_release release;
   const PromptParser parser(catalog);
   std::vector<Prompt> targets;

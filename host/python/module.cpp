@@ -1,4 +1,7 @@
 // kpe._kpe: the engine in-process for Python (the package kpe re-exports it).
+#include <string>
+#include <system_error>
+
 #include "engine/base/error.h"
 #include "host/python/bindings.h"
 
@@ -11,11 +14,21 @@ ThreadPool& shared_pool() {
   return *pool;
 }
 
-ThreadPool& pool_for(std::optional<int> threads, std::optional<ThreadPool>& own) {
-  if (!threads || *threads == 0) return shared_pool();
-  if (*threads < 0) throw Error("threads " + std::to_string(*threads) + " is not a number of threads (None or 0: all cores)");
-  own.emplace(*threads);
-  return *own;
+ThreadPool& pool_for(std::optional<int> threads, std::optional<ThreadPool>& own, const std::string& context) {
+  if (threads && *threads < 0)
+    throw Error(context + ": threads " + std::to_string(*threads) + " is not a number of threads (None or 0: all cores)");
+  try {
+    if (!threads || *threads == 0) return shared_pool();
+    own.emplace(*threads);
+    return *own;
+  } catch (const std::system_error& e) {
+    // The system refused a worker below ThreadPool::kMaxThreads: each
+    // reserves a stack (ulimit -s, 8 MiB by default) of address space, so a
+    // memory limit (ulimit -v) or the process limit (ulimit -u) stops it.
+    throw DeviceError(context + ": threads: " + e.what());
+  } catch (const Error& e) {  // more than kMaxThreads
+    throw Error(context + ": threads: " + e.what(), e.category());
+  }
 }
 
 }  // namespace kpe::python

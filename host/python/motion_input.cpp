@@ -86,7 +86,7 @@ MotionInput motion_input(const py::handle& joints, const py::handle& offsets, co
     if (offsets.is_none()) {
       in.offsets.push_back(in.joints.shape(0));
     } else {
-      const auto o = as_array<int64_t>(offsets, context, "offsets");
+      const auto o = as_index_array(offsets, context, "offsets");
       if (o.ndim() != 1) throw InputError(context + ": offsets must have shape [sequences + 1], not " + shape_text(o));
       in.offsets.assign(o.data(), o.data() + o.size());
     }

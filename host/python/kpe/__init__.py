@@ -34,6 +34,8 @@ __all__ = [
 def describe(kp, fps=30.0, min_run=5, *, indicators=None, skeleton="kp17", profile="paper"):
     """One KP sequence (int8 [frames, 392]) in words, as `kpe describe` gives it.
 
+    kp: any dtype holding only -1, 0 and 1 exactly (another value, 0.5 or 7,
+    is a kpe.InputError naming its frame and column);
     fps: the frame rate of kp (30 for kpe.extract's output); min_run: frames a
     sign must last to count as a run (>= 1); indicators: float32 [frames, 392]
     for the magnitudes that order phrases by salience; skeleton: phrases it
