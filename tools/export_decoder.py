@@ -21,9 +21,21 @@ Sources (--source):
           encoder_decoder (MLD's released configs) is supported; PE_TYPE mld
           (a learned table) and actor (a sinusoidal buffer) both store their
           query table as query_pos_decoder.pe.
-  module  a plain nn.Module saved whole with torch.save(module), or a
-          state_dict, already in the canonical names (seqTransDecoder.layers.*,
+  module  a state_dict already in the canonical names (seqTransDecoder.layers.*,
           finallayer.*, optional actionBiases; or MLD's decoder names).
+
+Checkpoints are read without running code from them (tools/checkpoint_reader.py:
+torch.load(weights_only=True) after an inert pass over the pickle): only
+tensors and plain containers. A module saved whole (torch.save(model)) or a
+file naming any other class is refused: save its state_dict() where you trust
+it, or build the model in-process with --module PKG.MOD:FACTORY (FACTORY()
+returns the nn.Module or its state_dict; it is your code, imported from the
+current directory or PYTHONPATH) in place of the checkpoint.
+
+Outputs are as kpe's: written to a temporary file beside OUTPUT and renamed
+(nothing partial is left), never over the checkpoint (also through a link),
+an existing OUTPUT only with --force. Errors are one line on stderr,
+"export_decoder.py: FILE: problem", with exit status 1 (2 for bad arguments).
 
 The tensors give the architecture, d_model, num_layers, dim_feedforward and
 output_dim; the hyperparameters they cannot give are options: --nhead,
@@ -43,10 +55,16 @@ modules' decoder tensors (exit 0), or exits 77 when h5py or torch is missing.
 """
 
 import argparse
+import importlib
 import os
 import re
+import signal
 import sys
 import tempfile
+
+from checkpoint_reader import CheckpointError, first_line, load_tensors, shown, state_dict_of
+
+PROGRAM = "export_decoder.py"
 
 COMPUTED_BUFFERS = re.compile(r"(^|\.)(sequence_pos_encoder|sequence_pos_encoding)\.pe$")
 LAYER_KEY = re.compile(r"^seqTransDecoder\.layers\.(\d+)\.")
@@ -72,13 +90,16 @@ def canonical_tensors(state, source):
             continue
         if source == "tmr" and key.startswith("final_layer."):
             key = "finallayer." + key[len("final_layer."):]
+        if not value.is_floating_point():
+            raise CheckpointError(f"{shown(key)} is a {value.dtype} tensor, not a floating-point weight")
         out[key] = value.detach().to("cpu").float().numpy()
     if is_mld(out):
         if "decoder.middle_block.multihead_attn.in_proj_weight" not in out:
-            raise SystemExit(f"export_decoder: the {source} source is MLD's arch all_encoder (no cross-attention); "
-                             "only arch encoder_decoder is supported")
+            raise CheckpointError(f"the {source} source is MLD's arch all_encoder (no cross-attention); "
+                                  "only arch encoder_decoder is supported")
     elif "finallayer.weight" not in out:
-        raise SystemExit(f"export_decoder: no finallayer (or final_layer) weight in the {source} source")
+        raise CheckpointError(f"no finallayer (or final_layer) weight in the {source} source"
+                              + (" (is --source right?)" if source == "module" else ""))
     return out
 
 
@@ -86,15 +107,25 @@ def is_mld(tensors):
     return "decoder.middle_block.linear1.weight" in tensors
 
 
+def matrix(tensors, name):
+    """The 2-D weight `name` of `tensors`; CheckpointError when it is absent or not 2-D."""
+    if name not in tensors:
+        raise CheckpointError(f"no {name} in the source")
+    if tensors[name].ndim != 2:
+        raise CheckpointError(f"{name} has shape {list(tensors[name].shape)}, not [rows, columns]")
+    return tensors[name]
+
+
 def hyperparameters(tensors, nhead, activation, norm_first, layer_norm_eps, output):
     if is_mld(tensors):
         blocks = {int(m.group(1)) for m in map(MLD_INPUT_BLOCK_KEY.match, tensors) if m}
         architecture, num_layers, final = "mld", 2 * len(blocks) + 1, "final_layer.weight"
-        ff = tensors["decoder.middle_block.linear1.weight"].shape[0]
+        ff = matrix(tensors, "decoder.middle_block.linear1.weight").shape[0]
     else:
         layers = {int(m.group(1)) for m in map(LAYER_KEY.match, tensors) if m}
         architecture, num_layers, final = "actor", len(layers), "finallayer.weight"
-        ff = tensors["seqTransDecoder.layers.0.linear1.weight"].shape[0]
+        ff = matrix(tensors, "seqTransDecoder.layers.0.linear1.weight").shape[0]
+    matrix(tensors, final)
     return {
         "architecture": architecture,
         "d_model": tensors[final].shape[1],
@@ -121,22 +152,80 @@ def write_decoder_group(h5file, tensors, attrs, compress=False):
         group.attrs[key] = value
 
 
-def load_state(path, source):
+class OutputError(Exception):
+    """The output cannot be written: one line (without the file name)."""
+
+
+def module_state(spec):
+    """The state_dict of the module FACTORY() builds, for --module PKG.MOD:FACTORY."""
     import torch
-    obj = torch.load(path, map_location="cpu")
-    if isinstance(obj, torch.nn.Module):
-        return obj.state_dict()
-    if isinstance(obj, dict) and "state_dict" in obj and isinstance(obj["state_dict"], dict):
-        return obj["state_dict"]
-    return obj
+    module_name, _, attribute = spec.partition(":")
+    if not module_name or not attribute:
+        raise CheckpointError("not PKG.MOD:FACTORY (a module to import and a callable in it)")
+    sys.path.insert(0, os.getcwd())
+    try:
+        target = importlib.import_module(module_name)
+        for part in attribute.split("."):
+            target = getattr(target, part)
+        built = target()
+    except Exception as e:
+        raise CheckpointError(f"{type(e).__name__}: {first_line(e)}") from None
+    finally:
+        sys.path.remove(os.getcwd())
+    if isinstance(built, torch.nn.Module):
+        return built.state_dict()
+    return state_dict_of(built, f"{attribute}()")
 
 
-def export(path, source, output_path, nhead, activation, norm_first, eps, output):
+def check_output(output_path, checkpoint, force):
+    """OutputError unless `output_path` may be written: never the checkpoint
+    itself (also through a link), an existing file only with `force`."""
+    if checkpoint and os.path.exists(output_path) and os.path.exists(checkpoint) and (
+            os.path.samefile(output_path, checkpoint) or os.path.realpath(output_path) == os.path.realpath(checkpoint)):
+        raise OutputError(f"is the input {shown(checkpoint)}; the exporter never writes over its input")
+    if os.path.lexists(output_path) and not force:
+        raise OutputError("output exists (use --force to overwrite)")
+    if os.path.isdir(output_path):
+        raise OutputError("is a directory")
+
+
+def write_output(output_path, tensors, attrs, force):
+    """Writes the weights file to a temporary file beside `output_path` and
+    renames it there: an existing file is replaced only with `force` (and
+    without it one created meanwhile is kept: the temporary file is linked,
+    which fails on an existing name); nothing is left on failure."""
     import h5py
-    tensors = canonical_tensors(load_state(path, source), source)
+    directory, name = os.path.split(os.path.abspath(output_path))
+    try:
+        fd, temporary = tempfile.mkstemp(prefix=f".{name}.export-tmp-", dir=directory)
+    except OSError as e:
+        raise OutputError(f"cannot write in {shown(directory)}: {e.strerror}") from None
+    os.close(fd)
+    try:
+        with h5py.File(temporary, "w") as f:
+            write_decoder_group(f, tensors, attrs)
+        if force:
+            os.replace(temporary, output_path)
+        else:
+            os.link(temporary, output_path)
+    except FileExistsError:
+        raise OutputError("output exists (use --force to overwrite)") from None
+    except OSError as e:
+        raise OutputError(f"cannot write: {shown(e.strerror) if e.strerror else first_line(e)}") from None
+    finally:
+        if os.path.lexists(temporary):
+            os.unlink(temporary)
+
+
+def export(path, source, output_path, nhead, activation, norm_first, eps, output, force=False, module=None):
+    """Exports the checkpoint at `path` (or, with `module`, the model its
+    factory builds) to `output_path`. CheckpointError names a problem of the
+    input, OutputError one of the output."""
+    check_output(output_path, path, force)
+    state = module_state(module) if module else load_tensors(path)
+    tensors = canonical_tensors(state, source)
     attrs = hyperparameters(tensors, nhead, activation, norm_first, eps, output)
-    with h5py.File(output_path, "w") as f:
-        write_decoder_group(f, tensors, attrs)
+    write_output(output_path, tensors, attrs, force)
     return tensors, attrs
 
 
@@ -228,7 +317,7 @@ def self_test():
         actor["encoder.muQuery"] = torch.zeros(3, 16)
         tmr = {("final_layer." + k[len("finallayer."):] if k.startswith("finallayer.") else k): v
                for k, v in state.items()}
-        sources = {"actor": actor, "tmr": tmr, "module": module}
+        sources = {"actor": actor, "tmr": tmr, "module": module.state_dict()}
         for source, obj in sources.items():
             src = os.path.join(tmp, source + ".pt")
             dst = os.path.join(tmp, source + ".h5")
@@ -247,7 +336,7 @@ def self_test():
         decoder_only.final_layer = vae.final_layer
         expected = {"architecture": "mld", "d_model": 16, "nhead": 2, "num_layers": 5, "dim_feedforward": 24,
                     "output_dim": 7}
-        for source, obj in {"mld": lightning, "module": decoder_only}.items():
+        for source, obj in {"mld": lightning, "module": decoder_only.state_dict()}.items():
             src = os.path.join(tmp, "mld_" + source + ".ckpt")
             dst = os.path.join(tmp, "mld_" + source + ".h5")
             torch.save(obj, src)
@@ -258,10 +347,19 @@ def self_test():
     return 0
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("checkpoint", nargs="?", help="the .pt / .ckpt / .tar file")
+class OneLineParser(argparse.ArgumentParser):
+    def error(self, message):
+        print(f"{PROGRAM}: {shown(message)} (--help)", file=sys.stderr)
+        sys.exit(2)
+
+
+def parse_arguments(argv):
+    parser = OneLineParser(prog=PROGRAM, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("checkpoint", nargs="?", help="the .pt / .ckpt / .tar file (a zip archive of torch.save)")
     parser.add_argument("-o", "--output", help="weights .h5 to write")
+    parser.add_argument("-f", "--force", action="store_true", help="overwrite an existing output")
+    parser.add_argument("--module", metavar="PKG.MOD:FACTORY",
+                        help="export the nn.Module (or state_dict) FACTORY() returns, instead of a checkpoint")
     parser.add_argument("--source", choices=["actor", "tmr", "mld", "module"], default="module")
     parser.add_argument("--nhead", type=int, default=4, help="attention heads (default 4, as ACTOR and TMR)")
     parser.add_argument("--activation", choices=["gelu", "relu"], default="gelu")
@@ -270,14 +368,47 @@ def main():
     parser.add_argument("--output-kind", dest="output_kind", choices=["kp", "humanml3d", "raw"], default="raw",
                         help="what the output rows are (attribute `output`)")
     parser.add_argument("--self-test", action="store_true", help="export a module built here in every source form")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
+    if not args.self_test:
+        if bool(args.checkpoint) == bool(args.module):
+            parser.error("one checkpoint or --module PKG.MOD:FACTORY is required")
+        if not args.output:
+            parser.error("-o OUTPUT is required")
+    return args
+
+
+def stop_on_signal(number, frame):
+    # SystemExit unwinds through write_output's cleanup of its temporary file.
+    sys.exit(128 + number)
+
+
+def main(argv=None):
+    args = parse_arguments(argv)
     if args.self_test:
         return self_test()
-    if not args.checkpoint or not args.output:
-        parser.error("a checkpoint and -o OUTPUT are required")
-    tensors, attrs = export(args.checkpoint, args.source, args.output, args.nhead, args.activation, args.norm_first,
-                            args.layer_norm_eps, args.output_kind)
-    print(f"{args.output}: {len(tensors)} tensors, " + ", ".join(f"{k}={v}" for k, v in attrs.items()))
+    for number in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(number, stop_on_signal)
+    try:
+        tensors, attrs = export(args.checkpoint, args.source, args.output, args.nhead, args.activation,
+                                args.norm_first, args.layer_norm_eps, args.output_kind, args.force, args.module)
+    except CheckpointError as e:
+        print(f"{PROGRAM}: {shown(args.module or args.checkpoint)}: {e}", file=sys.stderr)
+        return 1
+    except OutputError as e:
+        print(f"{PROGRAM}: {shown(args.output)}: {e}", file=sys.stderr)
+        return 1
+    except ImportError as e:
+        if e.name not in ("torch", "h5py"):
+            raise
+        print(f"{PROGRAM}: needs torch and h5py ({e.name} is missing: apt-get install python3-torch python3-h5py)",
+              file=sys.stderr)
+        return 1
+    except MemoryError:
+        print(f"{PROGRAM}: {shown(args.module or args.checkpoint)}: out of memory", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+    print(f"{shown(args.output)}: {len(tensors)} tensors, " + ", ".join(f"{k}={v}" for k, v in attrs.items()))
     return 0
 
 
