@@ -8,7 +8,6 @@ no output or temporary file behind. (CTest: skipped, 77, without torch,
 h5py or pytest in /usr/bin/python3.)"""
 import os
 import pickle
-import resource
 import subprocess
 import sys
 import zipfile
@@ -194,7 +193,8 @@ def test_a_tensor_past_the_end_of_its_storage_is_refused(work):
 
 
 def test_a_compressed_member_is_refused(work):
-    with zipfile.ZipFile(work / "good.pt") as z, zipfile.ZipFile(work / "deflated.pt", "w", zipfile.ZIP_DEFLATED) as out:
+    deflated = zipfile.ZipFile(work / "deflated.pt", "w", zipfile.ZIP_DEFLATED)
+    with zipfile.ZipFile(work / "good.pt") as z, deflated as out:
         for info in z.infolist():
             out.writestr(info.filename, z.read(info.filename))
     expect_refused(work, ["deflated.pt", "-o", "out.h5"], "deflated.pt", "is compressed")
