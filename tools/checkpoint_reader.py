@@ -15,7 +15,10 @@ A checkpoint is a pickle, and unpickling calls whatever the file names
    record and each tensor lie inside its storage. (torch 1.13 trusts the
    declared count: a 24-byte record declaring 1e9 elements became a tensor
    reading past its buffer.)
-3. torch.load(weights_only=True) then builds the tensors.
+3. torch.load(weights_only=True) then builds the tensors; where it cannot
+   read a plain value (torch 1.13's knows no floats, which a Lightning
+   checkpoint's optimizer state holds), the checking unpickler of step 2
+   builds them itself, each tensor a view of its record's bytes.
 
 Each refusal is a CheckpointError whose message is one line saying what
 the file holds and what to do about it.
@@ -25,16 +28,19 @@ import collections
 import io
 import os
 import pickle
+import re
 import stat
 import zipfile
 
 MAX_PICKLE_BYTES = 64 << 20
 
-# Bytes per element of the storage types torch.save names ("torch FloatStorage").
-STORAGE_ITEM_SIZES = {
-    "UntypedStorage": 1, "ByteStorage": 1, "CharStorage": 1, "BoolStorage": 1, "ShortStorage": 2, "HalfStorage": 2,
-    "BFloat16Storage": 2, "IntStorage": 4, "FloatStorage": 4, "LongStorage": 8, "DoubleStorage": 8,
-    "ComplexFloatStorage": 8, "ComplexDoubleStorage": 16,
+# Bytes per element and torch dtype of the storage types torch.save names ("torch FloatStorage").
+STORAGE_TYPES = {
+    "UntypedStorage": (1, "uint8"), "ByteStorage": (1, "uint8"), "CharStorage": (1, "int8"),
+    "BoolStorage": (1, "bool"), "ShortStorage": (2, "int16"), "HalfStorage": (2, "float16"),
+    "BFloat16Storage": (2, "bfloat16"), "IntStorage": (4, "int32"), "FloatStorage": (4, "float32"),
+    "LongStorage": (8, "int64"), "DoubleStorage": (8, "float64"), "ComplexFloatStorage": (8, "complex64"),
+    "ComplexDoubleStorage": (16, "complex128"),
 }
 
 SAVE_STATE_DICT = ("save its state_dict() instead, where you trust the file: "
@@ -57,13 +63,14 @@ def first_line(error):
 
 
 class _Storage:
-    def __init__(self, key, numel):
-        self.key, self.numel = key, numel
+    def __init__(self, key, numel, flat=None):
+        self.key, self.numel, self.flat = key, numel, flat  # flat: its elements as a 1-D tensor, when built
 
 
 class _StorageType:
     def __init__(self, name):
-        self.name, self.item_size = name, STORAGE_ITEM_SIZES[name]
+        self.name = name
+        self.item_size, self.dtype = STORAGE_TYPES[name]
 
 
 def _is_int(value):
@@ -71,7 +78,8 @@ def _is_int(value):
 
 
 def _rebuild_tensor(storage, offset, size, stride, *rest):
-    """Checks a tensor's place in its storage; returns its shape."""
+    """Checks a tensor's place in its storage; returns the tensor (a view of
+    a built storage) or its shape."""
     if not isinstance(storage, _Storage):
         raise CheckpointError("a tensor is built on something other than a storage of the archive")
     if not (_is_int(offset) and isinstance(size, tuple) and isinstance(stride, tuple) and len(size) == len(stride)
@@ -84,7 +92,7 @@ def _rebuild_tensor(storage, offset, size, stride, *rest):
         if last >= storage.numel:
             raise CheckpointError(f"a tensor of shape {list(size)} reaches element {last} of storage "
                                   f"{shown(storage.key)}, which has {storage.numel}")
-    return size
+    return storage.flat.as_strided(size, stride, offset) if storage.flat is not None else size
 
 
 def _rebuild_parameter(data, *rest):
@@ -93,18 +101,20 @@ def _rebuild_parameter(data, *rest):
 
 class _InertUnpickler(pickle.Unpickler):
     """Runs the pickle with stand-ins for the names it may use; anything
-    else is refused before it is looked up."""
+    else is refused before it is looked up. With `read` (a record's key ->
+    its bytes) the storages and tensors are built from the records, else
+    only checked."""
 
-    def __init__(self, data, records):
+    def __init__(self, data, records, read=None):
         super().__init__(io.BytesIO(data))
-        self.records = records
+        self.records, self.read, self.storages = records, read, {}
 
     def find_class(self, module, name):
         if (module, name) == ("collections", "OrderedDict"):
             return collections.OrderedDict
         if (module, name) == ("torch", "Size"):
             return tuple
-        if module == "torch" and name in STORAGE_ITEM_SIZES:
+        if module == "torch" and name in STORAGE_TYPES:
             return _StorageType(name)
         if module == "torch._utils" and name == "_rebuild_tensor_v2":
             return _rebuild_tensor
@@ -125,7 +135,15 @@ class _InertUnpickler(pickle.Unpickler):
         if numel < 0 or declared != held:
             raise CheckpointError(f"storage {shown(key)} declares {numel} elements of {storage_type.name} "
                                   f"({declared} bytes); its record holds {held} bytes")
-        return _Storage(key, numel)
+        if key not in self.storages:
+            self.storages[key] = _Storage(key, numel, self.read and self._built(key, storage_type))
+        return self.storages[key]
+
+    def _built(self, key, storage_type):
+        import torch
+        dtype = getattr(torch, storage_type.dtype)
+        data = self.read(key)
+        return torch.frombuffer(bytearray(data), dtype=dtype) if data else torch.empty(0, dtype=dtype)
 
 
 def _archive(path):
@@ -153,38 +171,59 @@ def _archive(path):
             raise CheckpointError(f"its pickle is {pickles[0].file_size} bytes; a checkpoint's is at most "
                                   f"{MAX_PICKLE_BYTES} bytes")
         try:
-            return archive.read(pickles[0]), records
+            return archive.read(pickles[0]), records, prefix
         except (zipfile.BadZipFile, OSError, EOFError) as e:
             raise CheckpointError(f"cannot read its pickle: {first_line(e)}") from None
 
 
-def check_checkpoint(path):
-    """Steps 1 and 2 of the module's description for the file at `path`."""
+def _unpickled(data, records, read=None):
     try:
-        info = os.stat(path)
-    except OSError as e:
-        raise CheckpointError(f"cannot read: {e.strerror}") from None
-    if not stat.S_ISREG(info.st_mode):
-        raise CheckpointError("not a regular file")
-    data, records = _archive(path)
-    try:
-        _InertUnpickler(data, records).load()
+        return _InertUnpickler(data, records, read).load()
     except CheckpointError:
         raise
     except Exception as e:  # any malformed pickle: a stand-in got arguments it does not take, a truncated stream
         raise CheckpointError(f"its pickle is damaged: {type(e).__name__}: {first_line(e)}") from None
 
 
+def _built_from_records(path, data, records, prefix):
+    """The checkpoint's objects built by the checking unpickler itself, the
+    storages read from their (checked) records."""
+    with zipfile.ZipFile(path) as archive:
+        try:
+            return _unpickled(data, records, lambda key: archive.read(prefix + key))
+        except (zipfile.BadZipFile, OSError, EOFError) as e:
+            raise CheckpointError(f"cannot read a record: {first_line(e)}") from None
+
+
+def check_checkpoint(path):
+    """Steps 1 and 2 of the module's description for the file at `path`;
+    returns its pickle, its records' sizes and their prefix."""
+    try:
+        info = os.stat(path)
+    except OSError as e:
+        raise CheckpointError(f"cannot read: {e.strerror}") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise CheckpointError("not a regular file")
+    data, records, prefix = _archive(path)
+    _unpickled(data, records)
+    return data, records, prefix
+
+
 def load_tensors(path):
     """The state_dict of the checkpoint at `path` (a state_dict itself, or a
     Lightning checkpoint's "state_dict"): names to tensors."""
-    check_checkpoint(path)
+    checked = check_checkpoint(path)
     import torch
     try:
         obj = torch.load(path, map_location="cpu", weights_only=True)
     except pickle.UnpicklingError as e:
-        raise CheckpointError(f"refused by torch.load(weights_only=True): "
-                              f"{first_line(e).rpartition('WeightsUnpickler error: ')[2]}") from None
+        reason = first_line(e).rpartition("WeightsUnpickler error: ")[2]
+        if not re.fullmatch(r"Unsupported operand \d+", reason):
+            raise CheckpointError(f"refused by torch.load(weights_only=True): {reason}") from None
+        # torch 1.13's weights_only loader knows no floats (BINFLOAT), which
+        # a Lightning checkpoint's optimizer state holds: the checking
+        # unpickler, which has just passed the file, builds it instead.
+        obj = _built_from_records(path, *checked)
     except Exception as e:
         raise CheckpointError(f"torch.load: {type(e).__name__}: {first_line(e)}") from None
     return state_dict_of(obj, "the file")

@@ -180,8 +180,9 @@ def module_state(spec):
 def check_output(output_path, checkpoint, force):
     """OutputError unless `output_path` may be written: never the checkpoint
     itself (also through a link), an existing file only with `force`."""
-    if checkpoint and os.path.exists(output_path) and os.path.exists(checkpoint) and (
-            os.path.samefile(output_path, checkpoint) or os.path.realpath(output_path) == os.path.realpath(checkpoint)):
+    # samefile compares device and inode: it sees through symbolic links, hard links and "dir/../".
+    if checkpoint and os.path.exists(output_path) and os.path.exists(checkpoint) and os.path.samefile(output_path,
+                                                                                                      checkpoint):
         raise OutputError(f"is the input {shown(checkpoint)}; the exporter never writes over its input")
     if os.path.lexists(output_path) and not force:
         raise OutputError("output exists (use --force to overwrite)")
@@ -202,6 +203,9 @@ def write_output(output_path, tensors, attrs, force):
         raise OutputError(f"cannot write in {shown(directory)}: {e.strerror}") from None
     os.close(fd)
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)  # mkstemp's 0600 is for the name's sake, not the output's
         with h5py.File(temporary, "w") as f:
             write_decoder_group(f, tensors, attrs)
         if force:

@@ -141,6 +141,33 @@ def test_a_factory_that_fails_is_one_line(work):
                    "ValueError: no weights here")
 
 
+def test_a_lightning_checkpoint_with_floats_and_shared_storages_is_exported_exactly(work):
+    # Floats (the optimizer's lr), int keys, views at offsets of one storage:
+    # plain values that torch 1.13's weights_only loader cannot read all of.
+    model = build_decoder()
+    optimizer = torch.optim.Adam(model.parameters(), lr=0.25)
+    model.finallayer.weight.sum().backward()
+    optimizer.step()
+    state = model.state_dict()
+    flat = torch.arange(100.0)
+    shared = {"decoder." + k: v for k, v in state.items()}
+    shared["decoder.finallayer.bias"] = flat[7:12]  # a view at an offset
+    state["finallayer.bias"] = flat[7:12].clone()
+    torch.save({"state_dict": shared, "epoch": 3, "pytorch-lightning_version": "1.9.0",
+                "optimizer_states": [optimizer.state_dict()], "views": [flat[::3], flat.view(10, 10).t()]},
+               work / "pl.ckpt")
+    torch.save(state, work / "same.pt")
+    status, _, err, _ = run_exporter("--source", "actor", "pl.ckpt", "-o", "pl.h5", cwd=work)
+    assert status == 0, err
+    status, _, err, _ = run_exporter("same.pt", "-o", "same.h5", cwd=work)
+    assert status == 0, err
+    with h5py.File(work / "pl.h5") as a, h5py.File(work / "same.h5") as b:
+        assert sorted(a["decoder"]) == sorted(b["decoder"])
+        for k in a["decoder"]:
+            assert (a["decoder"][k][()] == b["decoder"][k][()]).all(), k
+        assert list(a["decoder"]["finallayer.bias"][()]) == [7, 8, 9, 10, 11]
+
+
 # ---- damaged and foreign files -----------------------------------------------
 
 def test_a_truncated_checkpoint_is_refused(work):
@@ -222,6 +249,9 @@ def test_an_existing_output_is_kept_without_force(work):
     with h5py.File(work / "out.h5") as f:
         assert "finallayer.weight" in f["decoder"]
     assert leftovers(work) == ["good.pt", "out.h5"]
+    umask = os.umask(0)
+    os.umask(umask)
+    assert os.stat(work / "out.h5").st_mode & 0o777 == 0o666 & ~umask  # as a file opened for writing
 
 
 @pytest.mark.parametrize("force", [[], ["--force"]])

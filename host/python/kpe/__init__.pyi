@@ -22,17 +22,17 @@ def extract(
     fps: float = 30.0,
     up_axis: str = "z",
     units: str = "m",
-    offsets: Optional[npt.ArrayLike] = None,
+    offsets: Optional[npt.ArrayLike] = None,  # an integer dtype: a float one is refused (kpe.InputError)
     profile: str = "paper",
     threshold: Optional[float] = None,
     device: str = "cpu",
     indicators: bool = False,
-    threads: Optional[int] = None,
+    threads: Optional[int] = None,  # at most 1,024; one the system cannot start: kpe.DeviceError
 ) -> Union[npt.NDArray[np.int8], tuple[npt.NDArray[np.int8], npt.NDArray[np.float32]]]: ...
 def catalog(*, profile: str = "paper") -> list[dict[str, Any]]: ...
 def available(skeleton: str, *, profile: str = "paper") -> npt.NDArray[np.bool_]: ...
 def describe(
-    kp: npt.ArrayLike,
+    kp: npt.ArrayLike,  # only -1, 0 and 1, exactly (another value: kpe.InputError)
     fps: float = 30.0,
     min_run: int = 5,
     *,
