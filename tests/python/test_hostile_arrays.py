@@ -152,6 +152,7 @@ def test_every_integer_dtype_of_offsets_is_read(dtype):
 @pytest.mark.parametrize("dtype, value, shown", [(np.int8, 7, "7"), (np.int8, -2, "-2"), (np.float64, 0.5, "0.5"),
                                                  (np.uint8, 255, "255"), (np.int16, 257, "257"),
                                                  (np.float32, np.nan, "nan")])
+@pytest.mark.filterwarnings("ignore:invalid value encountered in cast")  # NumPy's, converting the NaN
 def test_describe_refuses_values_outside_minus_one_to_one(dtype, value, shown):
     kp = np.zeros((40, 392), dtype)
     kp[3, 5] = value
@@ -166,3 +167,18 @@ def test_describe_reads_signs_of_any_dtype_that_holds_them_exactly():
     expected = kpe.describe(kp)
     assert kpe.describe(kp.astype(np.float64)) == expected
     assert kpe.describe(kp.astype(np.int64).tolist()) == expected
+
+
+def test_decoder_lengths_and_labels_that_are_not_integers_are_refused():
+    path = os.path.join(os.environ.get("KPE_DECODE_FIXTURES", ""), "d128_h4_l2_relu_pre_classes.h5")
+    if not os.path.exists(path):
+        pytest.skip(f"no fixture {path}")
+    decoder = kpe.Decoder(path, device="cpu", threads=1)
+    z = np.zeros((2, 128), np.float32)
+    with pytest.raises(kpe.InputError) as e:
+        decoder.decode(z, np.array([10.0, 12.5]), [0, 1])
+    assert str(e.value) == "kpe.Decoder.decode: lengths must be integers, not float64"
+    with pytest.raises(kpe.InputError) as e:
+        decoder.decode(z, [10, 12], np.array([0.0, 1.0], np.float32))
+    assert str(e.value) == "kpe.Decoder.decode: y must be integers, not float32"
+    assert decoder.decode(z, np.array([10, 12], np.int32), np.array([0, 1], np.uint8))["out"].shape[0] == 22
