@@ -187,7 +187,7 @@ gtest_discover_tests(test_decode TEST_PREFIX "decode.")
 
 # Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
 # module it builds (skipped, 77, without torch and h5py).
-add_executable(test_decode_run host/decode/test_decode_run.cpp)
+add_executable(test_decode_run host/decode/test_decode_run.cpp host/decode/test_decode_hostile.cpp)
 target_link_libraries(test_decode_run PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_decode_run PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}"
   KPE_BINARY="$<TARGET_FILE:kpe>")

@@ -1,6 +1,7 @@
 #include "engine/decode/decoder_weights.h"
 
 #include <cmath>
+#include <limits>
 
 #include "engine/base/error.h"
 
@@ -84,6 +85,11 @@ std::vector<std::pair<std::string, std::vector<int64_t>>> required_tensors(const
 }
 
 void check_weights(DecoderWeights& w, const std::string& context) {
+  check_tensor_shapes(w, context);
+  for (const auto& [name, tensor] : w.tensors) check_values(name, tensor, context);
+}
+
+void check_tensor_shapes(DecoderWeights& w, const std::string& context) {
   check_config(w.config, context);
   if (w.config.architecture == Architecture::mld) {
     // The learned table fixes the longest sequence; its shape is checked below.
@@ -98,15 +104,14 @@ void check_weights(DecoderWeights& w, const std::string& context) {
     if (it->second.shape != shape)
       throw InputError(context + ": decoder tensor " + name + " has shape " + shape_text(it->second.shape) +
                        ", expected " + shape_text(shape) + " from the attributes");
-    check_values(name, it->second, context);
   }
   w.config.num_classes = 0;
   for (const auto& [name, tensor] : w.tensors) {
     if (name == kActionBiases && w.config.architecture == Architecture::actor) {
-      if (tensor.shape.size() != 2 || tensor.shape[1] != w.config.d_model || tensor.shape[0] < 1)
+      if (tensor.shape.size() != 2 || tensor.shape[1] != w.config.d_model || tensor.shape[0] < 1 ||
+          tensor.shape[0] > std::numeric_limits<int>::max())
         throw InputError(context + ": decoder tensor actionBiases has shape " + shape_text(tensor.shape) +
                          ", expected [classes, " + std::to_string(w.config.d_model) + "]");
-      check_values(name, tensor, context);
       w.config.num_classes = static_cast<int>(tensor.shape[0]);
       continue;
     }

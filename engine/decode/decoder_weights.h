@@ -72,5 +72,8 @@ std::vector<std::pair<std::string, std::vector<int64_t>>> required_tensors(const
 // query_pos_decoder.pe set config.max_length first. Errors are InputErrors
 // "CONTEXT: decoder tensor NAME ...".
 void check_weights(DecoderWeights& weights, const std::string& context);
+// check_weights without the values: the config, the names and the shapes, so
+// that a reader checks what a file declares before reading what it holds.
+void check_tensor_shapes(DecoderWeights& weights, const std::string& context);
 
 }  // namespace kpe::decode

@@ -7,11 +7,15 @@
 
 namespace kpe::decode {
 
+void check_latent_width(int64_t width, const DecoderConfig& c, const std::string& context) {
+  if (width != c.d_model)
+    throw InputError(context + ": /z has " + std::to_string(width) + " columns, the decoder's d_model is " +
+                     std::to_string(c.d_model));
+}
+
 void check_latents(const Latents& l, const DecoderConfig& c, const std::string& context) {
   const int64_t n = l.count();
-  if (l.width != c.d_model)
-    throw InputError(context + ": /z has " + std::to_string(l.width) + " columns, the decoder's d_model is " +
-                     std::to_string(c.d_model));
+  check_latent_width(l.width, c, context);
   if (static_cast<int64_t>(l.z.size()) != n * l.width)
     throw InputError(context + ": /z has " + std::to_string(l.z.size() / std::max(l.width, 1)) + " rows for " +
                      std::to_string(n) + " lengths");

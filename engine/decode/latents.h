@@ -25,5 +25,8 @@ struct Latents {
 // the count, and labels are 0..num_classes-1 (labels for a decoder without
 // actionBiases are an error too: they would be ignored silently).
 void check_latents(const Latents& latents, const DecoderConfig& config, const std::string& context);
+// The first of those checks, on /z's columns alone (readers make it before
+// reading /z).
+void check_latent_width(int64_t width, const DecoderConfig& config, const std::string& context);
 
 }  // namespace kpe::decode

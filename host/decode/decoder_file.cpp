@@ -61,8 +61,13 @@ decode::DecoderWeights read_decoder_weights(const std::string& path) {
                                     ErrorCategory::input);
   decode::DecoderWeights weights;
   weights.config = read_config(group.get(), path);
+  // Shapes first: a tensor is read only once the attributes say it has the
+  // shape it declares, so the declared shape alone costs no memory.
+  const std::string context = path + ": /decoder";
   for (const std::string& name : member_names(group.get()))
-    weights.tensors[name] = read_float_array(group.get(), name, path + ": /decoder");
+    weights.tensors[name].shape = float_array_shape(group.get(), name, context);
+  decode::check_tensor_shapes(weights, path);
+  for (auto& [name, tensor] : weights.tensors) tensor = read_float_array(group.get(), name, context);
   decode::check_weights(weights, path);
   return weights;
 }

@@ -1,25 +1,40 @@
 #include "host/decode/h5_arrays.h"
 
 #include "host/hdf5/h5.h"
+#include "host/hdf5/stored_values.h"
 
 namespace kpe {
+namespace {
 
-decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::string& context) {
+H5Handle open_number_dataset(hid_t loc, const std::string& name, const std::string& context) {
   if (!has_link(loc, name)) throw InputError(context + ": missing dataset '" + name + "'");
-  const H5Handle dataset = checked_h5(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), context,
-                                      "cannot open dataset '" + name + "'", ErrorCategory::input);
+  H5Handle dataset = checked_h5(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), context,
+                                "cannot open dataset '" + name + "'", ErrorCategory::input);
   const H5Handle type(H5Dget_type(dataset.get()));
   const H5T_class_t cls = H5Tget_class(type.get());
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
     throw InputError(context + ": dataset '" + name + "' must hold numbers, not " + type_description(type.get()));
+  return dataset;
+}
+
+std::vector<int64_t> shape_of(hid_t dataset) {
+  std::vector<int64_t> shape;
+  for (hsize_t s : dataset_shape(dataset)) shape.push_back(static_cast<int64_t>(s));
+  return shape;
+}
+
+}  // namespace
+
+std::vector<int64_t> float_array_shape(hid_t loc, const std::string& name, const std::string& context) {
+  return shape_of(open_number_dataset(loc, name, context).get());
+}
+
+decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::string& context) {
+  const H5Handle dataset = open_number_dataset(loc, name, context);
   decode::Tensor t;
-  size_t count = 1;
-  for (hsize_t s : dataset_shape(dataset.get())) {
-    t.shape.push_back(static_cast<int64_t>(s));
-    count *= s;
-  }
-  t.values.resize(count);
-  if (count > 0)
+  t.shape = shape_of(dataset.get());
+  t.values.resize(stored_value_count(dataset.get(), sizeof(float), context, "dataset '" + name + "'"));
+  if (!t.values.empty())
     check_h5(H5Dread(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.values.data()), context,
              "cannot read dataset '" + name + "'", ErrorCategory::input);
   return t;

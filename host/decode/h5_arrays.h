@@ -12,8 +12,13 @@
 
 namespace kpe {
 
+// The shape of an integer or floating-point dataset, read without its values
+// (InputError naming "/PATH" when it is missing or not numeric), so that
+// callers check it before a read sized by it.
+std::vector<int64_t> float_array_shape(hid_t loc, const std::string& name, const std::string& context);
 // A whole integer or floating-point dataset as float32 with its shape
-// (InputError naming "/PATH" when it is missing or not numeric).
+// (InputError naming "/PATH" when it is missing or not numeric, or when the
+// file does not store the values its shape declares: see stored_values.h).
 decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::string& context);
 // A contiguous float32 dataset of `shape` (OutputError on failure).
 void write_float_array(hid_t loc, const std::string& name, const std::vector<int64_t>& shape, const float* data,

@@ -4,13 +4,33 @@
 #include "host/hdf5/h5.h"
 
 namespace kpe {
+namespace {
+
+// Every dataset's shape against /z's and the decoder's before any is read,
+// so that a declared shape costs nothing: /z [N, d_model], the others [N].
+void check_shapes(hid_t file, const std::string& path, const decode::DecoderConfig& config) {
+  const std::vector<int64_t> z = float_array_shape(file, "z", path);
+  if (z.size() != 2) throw InputError(path + ": /z must be two-dimensional [N, d_model]");
+  decode::check_latent_width(z[1], config, path);
+  for (const char* name : {"lengths", "names", "y"}) {
+    if (!has_link(file, name)) continue;
+    const H5Handle dataset = checked_h5(H5Dopen2(file, name, H5P_DEFAULT), path,
+                                        std::string("cannot open dataset '/") + name + "'", ErrorCategory::input);
+    const std::vector<hsize_t> shape = dataset_shape(dataset.get());
+    if (shape.size() != 1 || static_cast<int64_t>(shape[0]) != z[0])
+      throw InputError(path + ": /" + name + " must have shape [" + std::to_string(z[0]) +
+                       "], one entry per row of /z");
+  }
+}
+
+}  // namespace
 
 decode::Latents read_latents(const std::string& path, const decode::DecoderConfig& config) {
   Hdf5Lock lock;
   const H5Handle file = open_hdf5_file(path);
+  check_shapes(file.get(), path, config);
   decode::Latents latents;
   decode::Tensor z = read_float_array(file.get(), "z", path);
-  if (z.shape.size() != 2) throw InputError(path + ": /z must be two-dimensional [N, d_model]");
   latents.width = static_cast<int>(z.shape[1]);
   latents.z = std::move(z.values);
   latents.lengths = read_int64_dataset(file.get(), "lengths", path);

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include "host/hdf5/contained_call.h"
 #include "host/hdf5/metadata_probe.h"
 #include "host/hdf5/probed_strings.h"
+#include "host/hdf5/stored_values.h"
 #include "host/hdf5/variable_strings.h"
 
 namespace kpe {
@@ -147,7 +149,7 @@ std::vector<T> read_numbers(hid_t loc, const std::string& name, const std::strin
   if (cls != H5T_INTEGER && !(reals && cls == H5T_FLOAT))
     throw InputError(context + ": dataset '/" + name + "' must hold " +
                      (reals ? "numbers" : "integers") + ", not " + type_description(type.get()));
-  std::vector<T> values(dataset_shape(dataset.get())[0]);
+  std::vector<T> values(stored_value_count(dataset.get(), sizeof(T), context, "dataset '/" + name + "'"));
   if (values.empty()) return values;
   check_h5(H5Dread(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
            context, "cannot read dataset '/" + name + "'", ErrorCategory::input);
@@ -392,7 +394,9 @@ std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
   const RawRead read = [&](hid_t mem, void* buf) {
     return H5Dread(dataset.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
   };
-  const size_t count = dataset_shape(dataset.get())[0];
+  // Each string costs its std::string at least, and a fixed-length one its bytes.
+  const size_t count = stored_value_count(dataset.get(), std::max(H5Tget_size(type.get()), sizeof(std::string)),
+                                          context, "dataset '/" + name + "'");
   return read_strings(type.get(), count, read, context, "dataset '/" + name + "'", WholeItem{dataset.get(), {}});
 }
 

@@ -92,27 +92,58 @@ inline void write_constant_kp_file(const std::string& path, int64_t frames) {
   write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
 }
 
-// Peak resident memory (bytes) of `kpe ARGS...` run as a child, its stdout
-// discarded. fork, not vfork or posix_spawn: a child sharing this process's
-// memory until exec would report this process's peak; a forked copy starts
-// at its current resident size, small next to kpe's.
-inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
+// A run of `kpe ARGS...` as a child: its exit status (-1 when a signal
+// ended it), its stderr and its peak resident memory (bytes), its stdout
+// discarded; under an address-space limit (RLIMIT_AS) of `address_space`
+// bytes when > 0, so that a run that would allocate gigabytes fails instead
+// of taking the machine's memory. fork, not vfork or posix_spawn: a child
+// sharing this process's memory until exec would report this process's peak;
+// a forked copy starts at its current resident size, small next to kpe's.
+struct MeasuredRun {
+  int status = -1;
+  std::string err;
+  int64_t peak_rss = 0;
+};
+
+inline MeasuredRun measured_kpe_run(std::vector<std::string> args, int64_t address_space = 0) {
   args.insert(args.begin(), KPE_BINARY);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  int err_pipe[2];
+  if (pipe(err_pipe) != 0) return {};
   const pid_t pid = fork();
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
+    dup2(err_pipe[1], 2);
+    close(err_pipe[0]);
+    if (address_space > 0) {
+      const rlimit limit{static_cast<rlim_t>(address_space), static_cast<rlim_t>(address_space)};
+      setrlimit(RLIMIT_AS, &limit);
+    }
     execv(KPE_BINARY, argv.data());
     _exit(127);
   }
+  close(err_pipe[1]);
+  MeasuredRun run;
+  char buffer[4096];
+  for (ssize_t n; (n = read(err_pipe[0], buffer, sizeof buffer)) > 0;) run.err.append(buffer, static_cast<size_t>(n));
+  close(err_pipe[0]);
   int status = 0;
   rusage usage{};
   EXPECT_EQ(wait4(pid, &status, 0, &usage), pid);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "kpe " << args[1] << " failed";
-  return int64_t{usage.ru_maxrss} * 1024;
+  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.peak_rss = int64_t{usage.ru_maxrss} * 1024;
+  return run;
+}
+
+// Peak resident memory (bytes) of `kpe ARGS...`, which must succeed.
+inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
+  const std::string command = args.empty() ? "" : args[0];
+  const MeasuredRun run = measured_kpe_run(std::move(args));
+  EXPECT_EQ(run.status, 0) << "kpe " << command << " failed: " << run.err;
+  return run.peak_rss;
 }
 
 }  // namespace kpe_test
