@@ -9,6 +9,7 @@
 #include "host/hdf5/deflate_chunk_reader.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/sequence_offsets.h"
+#include "host/hdf5/stored_values.h"
 
 namespace kpe {
 namespace {
@@ -268,6 +269,11 @@ void CorpusReader::read_into(const SequenceRange& range, MotionBatch& batch, Thr
 CorpusData read_corpus(const std::string& path) {
   const CorpusReader reader = CorpusReader::open(path);
   const auto& c = *reader.impl_;
+  {
+    // Whole, unlike the batch reads: only what the file stores.
+    Hdf5Lock lock;
+    stored_value_count(c.joints.get(), sizeof(float), path, "dataset '/joints'");
+  }
   c.read_frames(0, c.frames);
   CorpusData data;
   data.skeleton = c.skeleton->name;

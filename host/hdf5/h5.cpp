@@ -104,6 +104,7 @@ std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRe
     out = probed ? std::move(*probed) : read_variable_strings(mem_type.get(), count, read, context, item);
   } else {
     const size_t size = H5Tget_size(file_type);
+    if (size != 0 && count > SIZE_MAX / size) throw InputError(context + ": " + item + " is too large to read");
     std::vector<char> chars(size * count);
     check_h5(read(mem_type.get(), chars.data()), context, "cannot read " + item, ErrorCategory::input);
     out.reserve(count);

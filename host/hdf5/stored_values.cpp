@@ -8,6 +8,11 @@
 namespace kpe {
 namespace {
 
+// Values a whole read may take beyond what the file stores: an unwritten
+// chunk at the end of a dataset grown by a run that was killed (the partial
+// file of an interrupted import) reads as the fill value and costs little.
+constexpr int64_t kMaxUnstoredValues = int64_t{1} << 20;
+
 // Values the file holds for `dataset`, at most: a chunked dataset's written
 // chunks each cover a chunk of the shape (those at its edges less); its
 // other values were never written and read as the fill value.
@@ -59,7 +64,7 @@ int64_t stored_value_count(hid_t dataset, uint64_t bytes_per_value, const std::s
     throw InputError(context + ": " + item + " declares shape [" + shape +
                      "], too many values to read into memory");
   const int64_t stored = values_stored(dataset, declared);
-  if (stored < declared)
+  if (declared - stored > kMaxUnstoredValues)
     throw InputError(context + ": " + item + " declares " + std::to_string(declared) + " values (shape [" + shape +
                      "]) but the file stores " + std::to_string(stored) + " of them");
   return declared;

@@ -19,12 +19,11 @@ int64_t checked_value_count(std::span<const hsize_t> dims, uint64_t bytes_per_va
 
 // The values of `dataset` (`item` names it, e.g. "dataset '/offsets'"),
 // checked for a whole read into memory of `bytes_per_value` bytes each:
-// their count and bytes must not overflow, and the file must store them all
-// (a contiguous dataset its bytes, a chunked one a chunk for each part of
-// the shape). InputError "CONTEXT: ITEM declares N values (shape [...]) but
-// the file stores M of them" otherwise (chunks never written read as the
-// fill value). The caller
-// holds the HDF5 lock.
+// their count and bytes must not overflow, and the file must store them (a
+// contiguous dataset its bytes, a chunked one a chunk for each part of the
+// shape), but for at most 2^20 values (an unwritten last chunk, read as the
+// fill value). InputError "CONTEXT: ITEM declares N values (shape [...]) but
+// the file stores M of them" otherwise. The caller holds the HDF5 lock.
 int64_t stored_value_count(hid_t dataset, uint64_t bytes_per_value, const std::string& context,
                            const std::string& item);
 

@@ -95,12 +95,13 @@ TEST(DecodeHostile, ATensorDeclaringABillionValuesOfTheWrongShapeIsNotRead) {
 TEST(DecodeHostile, ATensorOfTheAttributesShapeThatTheFileDoesNotStoreIsNotRead) {
   TempDir dir;
   const std::string weights = weights_copy(dir);
-  // output_dim 31,250,000: finallayer.weight [31250000, 32] is 1e9 values.
+  // output_dim 31,250,000: finallayer.weight [31250000, 32] is 1e9 values;
+  // finallayer.bias, 31,250,000 of them, is read first (in name order).
   set_number_attribute(weights, "output_dim", 31250000);
   put_unwritten_dataset(weights, "decoder", "finallayer.weight", {31250000, 32});
   put_unwritten_dataset(weights, "decoder", "finallayer.bias", {31250000});
   ASSERT_LT(std::filesystem::file_size(weights), 100000u);
-  expect_decode_refused(dir, weights, kRawFixture, {weights + ":", "declares", "stores 0"});
+  expect_decode_refused(dir, weights, kRawFixture, {weights + ":", "finallayer.bias", "declares 31250000 values", "stores 0"});
 }
 
 TEST(DecodeHostile, LatentsDeclaringABillionValuesAreNotRead) {
