@@ -53,6 +53,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/same_file.cpp
   hdf5/scaleoffset_int8.cpp
   hdf5/stored_values.cpp
+  hdf5/sequence_names.cpp
   hdf5/sequence_offsets.cpp
   hdf5/temp_output_name.cpp
   hdf5/variable_strings.cpp

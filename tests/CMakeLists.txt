@@ -126,6 +126,14 @@ add_dependencies(test_cli_inputs kpe)
 gtest_discover_tests(test_cli_inputs TEST_PREFIX "cli_inputs."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 120)
 
+# Outputs under attack: --memory as a ceiling, streamed samples, names given
+# twice, declared-but-unstored datasets, output names too long.
+add_executable(test_cli_outputs host/cli/test_cli_hostile_outputs_run.cpp)
+target_link_libraries(test_cli_outputs PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
+target_compile_definitions(test_cli_outputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_cli_outputs kpe)
+gtest_discover_tests(test_cli_outputs TEST_PREFIX "cli_outputs." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
 # kpe kpg as a user runs it.
 add_executable(test_cli_kpg host/cli/test_cli_kpg.cpp)
 target_link_libraries(test_cli_kpg PRIVATE kpe_host_kpg GTest::gtest_main)

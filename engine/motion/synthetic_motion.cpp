@@ -98,14 +98,39 @@ std::vector<float> synthetic_walk(int64_t frames, uint64_t seed) {
   return out;
 }
 
-MotionBatch synthetic_corpus(const SyntheticCorpusSpec& spec) {
-  MotionBatch batch;
+namespace {
+
+// Sequence after sequence of the corpus: its length and the seed of its
+// walker, both drawn from the corpus's generator in that order.
+template <class Each>
+void draw_sequences(const SyntheticCorpusSpec& spec, Each&& each) {
   std::mt19937_64 rng(spec.seed);
   std::uniform_int_distribution<int> length(spec.min_frames, spec.max_frames);
   for (int64_t n = 0; n < spec.sequences; ++n) {
     const int frames = length(rng);
-    batch.append("walk_" + std::to_string(n), synthetic_walk(frames, rng()));
+    each(n, frames, rng());
   }
+}
+
+std::string walk_name(int64_t n) { return "walk_" + std::to_string(n); }
+
+}  // namespace
+
+int64_t synthetic_corpus_frames(const SyntheticCorpusSpec& spec) {
+  int64_t total = 0;
+  draw_sequences(spec, [&](int64_t, int frames, uint64_t) { total += frames; });
+  return total;
+}
+
+void for_each_synthetic_sequence(const SyntheticCorpusSpec& spec, const SyntheticSequenceSink& sink) {
+  draw_sequences(spec, [&](int64_t n, int frames, uint64_t seed) { sink(walk_name(n), synthetic_walk(frames, seed)); });
+}
+
+MotionBatch synthetic_corpus(const SyntheticCorpusSpec& spec) {
+  MotionBatch batch;
+  for_each_synthetic_sequence(spec, [&](const std::string& name, std::vector<float> joints) {
+    batch.append(name, joints);
+  });
   return batch;
 }
 

@@ -5,6 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include "engine/motion/motion.h"
 
@@ -18,6 +21,14 @@ struct SyntheticCorpusSpec {
 };
 
 MotionBatch synthetic_corpus(const SyntheticCorpusSpec& spec);
+
+// The sequences of synthetic_corpus one at a time, in order, each handed
+// to `sink` (its name and joints [frames, 17, 3]) as it is made, so that a
+// writer can stream a corpus of any size (`kpe sample`).
+using SyntheticSequenceSink = std::function<void(const std::string& name, std::vector<float> joints)>;
+void for_each_synthetic_sequence(const SyntheticCorpusSpec& spec, const SyntheticSequenceSink& sink);
+// The frames of all of them, without making them.
+int64_t synthetic_corpus_frames(const SyntheticCorpusSpec& spec);
 
 // One walker sequence of `frames` frames, [frames, 17, 3].
 std::vector<float> synthetic_walk(int64_t frames, uint64_t seed);

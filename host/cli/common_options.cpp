@@ -7,6 +7,7 @@
 #include "engine/base/error.h"
 #include "engine/io/regular_file.h"
 #include "host/cli/commands.h"
+#include "host/hdf5/atomic_output.h"
 
 namespace kpe::cli {
 namespace {
@@ -68,7 +69,13 @@ CLI::Validator input_file_or_folder() {
 }
 
 CLI::Validator output_path() {
-  return {[](std::string& path) -> std::string { return path.empty() ? "the output path is empty" : ""; },
+  return {[](std::string& path) -> std::string {
+            if (path.empty()) return "the output path is empty";
+            // An OutputError, not a usage message: it leaves parsing as the
+            // run's one error line (exit 1), as an existing output does.
+            check_output_name(path);
+            return "";
+          },
           "", "output_path"};
 }
 

@@ -32,7 +32,8 @@ CLI::Validator between(int64_t lo, int64_t hi);  // an integer in [lo, hi]
 // run forever), or also a folder for `file_or_folder`.
 CLI::Validator input_file();
 CLI::Validator input_file_or_folder();
-// Output paths: not empty (an empty name would fail only after a whole run).
+// Output paths: not empty and not too long for the filesystem (see
+// check_output_name): such a name would fail only after a whole run.
 CLI::Validator output_path();
 
 }  // namespace kpe::cli

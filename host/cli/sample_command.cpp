@@ -1,4 +1,4 @@
-// kpe sample: the built-in procedural corpus.
+// kpe sample: the built-in procedural corpus, written as it is made.
 #include <cstdio>
 #include <memory>
 
@@ -7,7 +7,7 @@
 #include "engine/motion/synthetic_motion.h"
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
-#include "host/hdf5/corpus_file.h"
+#include "host/hdf5/corpus_writer.h"
 
 namespace kpe::cli {
 
@@ -25,10 +25,19 @@ void add_sample_command(CLI::App& app) {
   sub->add_flag("-f,--force", *force, "overwrite an existing output");
   sub->callback([output, spec, force] {
     if (spec->max_frames < spec->min_frames) throw Error("sample: --max-frames is below --min-frames");
-    const MotionBatch batch = synthetic_corpus(*spec);
-    write_corpus(*output, corpus_data_of(batch), *force);
+    // Streamed: each sequence is written as it is made, so memory does not
+    // grow with the corpus but for its per-sequence tables (names, offsets).
+    // The total is known first, for the contiguous /joints write_corpus
+    // would store.
+    const int64_t total_frames = synthetic_corpus_frames(*spec);
+    CorpusWriter writer(*output, {.skeleton = "kp17", .num_joints = kNumJoints, .fps = kKpFps}, *force,
+                        {.total_frames = total_frames});
+    for_each_synthetic_sequence(*spec, [&](const std::string& name, std::vector<float> joints) {
+      writer.append(name, joints);
+    });
+    writer.commit();
     std::printf("%s: %lld sequences, %lld frames (kp17, 30 fps)\n", output->c_str(),
-                static_cast<long long>(batch.sequences()), static_cast<long long>(batch.frames()));
+                static_cast<long long>(writer.sequences()), static_cast<long long>(writer.frames()));
   });
 }
 

@@ -5,7 +5,7 @@
 namespace kpe {
 
 struct DecodeOutputFile::Impl {
-  std::string path;
+  std::string path;  // the output's name in errors
   int output_dim = 0;
   H5Handle file, out, kp;
 };
@@ -33,14 +33,15 @@ void write_block(hid_t dataset, hid_t mem_type, int64_t first_row, int64_t rows,
 
 }  // namespace
 
-DecodeOutputFile::DecodeOutputFile(const std::string& path, int64_t total_frames, int output_dim, bool has_kp)
+DecodeOutputFile::DecodeOutputFile(const std::string& path, const std::string& output, int64_t total_frames,
+                                   int output_dim, bool has_kp)
     : impl_(std::make_unique<Impl>()) {
   Hdf5Lock lock;
-  impl_->path = path;
+  impl_->path = output;
   impl_->output_dim = output_dim;
-  impl_->file = create_hdf5_file(path, path);
-  impl_->out = create_matrix(impl_->file.get(), "out", H5T_IEEE_F32LE, total_frames, output_dim, path);
-  if (has_kp) impl_->kp = create_matrix(impl_->file.get(), "kp", H5T_STD_I8LE, total_frames, output_dim, path);
+  impl_->file = create_hdf5_file(path, output);
+  impl_->out = create_matrix(impl_->file.get(), "out", H5T_IEEE_F32LE, total_frames, output_dim, output);
+  if (has_kp) impl_->kp = create_matrix(impl_->file.get(), "kp", H5T_STD_I8LE, total_frames, output_dim, output);
 }
 
 DecodeOutputFile::~DecodeOutputFile() {

@@ -24,8 +24,10 @@ struct DecodeOutputInfo {
 
 class DecodeOutputFile {
  public:
-  // Creates `path` with /out (and /kp) at their final size.
-  DecodeOutputFile(const std::string& path, int64_t total_frames, int output_dim, bool has_kp);
+  // Creates `path` with /out (and /kp) at their final size. Errors name
+  // `output`, the file the user asked for (`path` is its temporary name).
+  DecodeOutputFile(const std::string& path, const std::string& output, int64_t total_frames, int output_dim,
+                   bool has_kp);
   ~DecodeOutputFile();
   DecodeOutputFile(const DecodeOutputFile&) = delete;
   DecodeOutputFile& operator=(const DecodeOutputFile&) = delete;

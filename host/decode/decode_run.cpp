@@ -18,6 +18,7 @@
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/same_file.h"
+#include "host/hdf5/sequence_names.h"
 #include "host/pipeline/progress.h"
 
 namespace kpe {
@@ -88,11 +89,13 @@ DecodeSummary run_decode(const DecodeRequest& request) {
   const decode::DecoderConfig& config = weights.config;
   check_request(request, config);
   const decode::Latents latents = read_latents(request.latents, config);
-  if (request.to_corpus)
+  if (request.to_corpus) {
+    check_sequence_names(request.latents + ": dataset '/names'", latents.names);
     for (int64_t s = 0; s < latents.count(); ++s)
       if (latents.lengths[s] < 2)
         throw InputError(request.latents + ": sequence " + shown_text(latents.names[s]) +
                          " has 1 frame; a corpus sequence needs at least 2");
+  }
   // Declared before every user, so it goes last.
   ThreadPool pool(request.threads);
   std::unique_ptr<decode::Decoder> decoder = make_decoder(request.device, weights, pool);
@@ -110,7 +113,7 @@ DecodeSummary run_decode(const DecodeRequest& request) {
     corpus.emplace(request, total_frames);
   } else {
     output.emplace(request.output, request.force);
-    file.emplace(output->temp_path(), total_frames, config.output_dim, kp);
+    file.emplace(output->temp_path(), request.output, total_frames, config.output_dim, kp);
   }
 
   DecodeSummary summary;

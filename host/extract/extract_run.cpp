@@ -14,6 +14,7 @@
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/same_file.h"
+#include "host/hdf5/sequence_names.h"
 #include "host/pipeline/progress.h"
 
 namespace kpe {
@@ -39,12 +40,13 @@ constexpr int64_t kBatchesInFlight = 5;
 
 // KP frames per batch. The reader's chunk cache comes out of the budget
 // first (batch_memory); sequences longer than a batch are split (plan_split_batches), so
-// this bounds the memory of any corpus.
+// this bounds the memory of any corpus. The batches' storage is reserved up
+// front, so a batch is no larger than the corpus (frames_per_batch).
 int64_t frame_budget(const ExtractRequest& request, const CorpusReader& reader) {
   const double bytes_per_frame =
       reader.read_bytes_per_kp_frame() + kNumPhrases + (request.indicators ? kNumPhrases * sizeof(float) : 0);
   const int64_t memory = batch_memory(request.memory_budget, reader.chunk_cache_bytes());
-  return std::max<int64_t>(1, static_cast<int64_t>(memory / kBatchesInFlight / bytes_per_frame));
+  return frames_per_batch(static_cast<double>(memory) / kBatchesInFlight, bytes_per_frame, reader.kp_lengths());
 }
 
 // Storage for a batch of up to `frames` frames (halos included), reserved once so that batches
@@ -88,6 +90,8 @@ ExtractSummary run_extract(const ExtractRequest& request) {
   const auto t0 = Clock::now();
   check_output_is_not_input(request.output, std::array{request.corpus});
   CorpusReader reader = CorpusReader::open(request.corpus);
+  // A KP file's sequences are found by name: each must be one sequence.
+  check_sequence_names(request.corpus + ": dataset '/names'", reader.names());
   const Catalog& catalog = Catalog::get(request.profile);
   ExtractSettings settings{request.profile, request.threshold.value_or(default_threshold(request.profile)),
                            phrase_availability(reader.skeleton(), catalog)};

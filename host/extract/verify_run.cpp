@@ -42,7 +42,7 @@ VerifyReport run_verify(const VerifyRequest& request) {
   // comes out of the budget first (batch_memory).
   const double bytes_per_frame = reader.read_bytes_per_kp_frame() + 2 * 5 * kNumPhrases;
   const int64_t memory = batch_memory(request.memory_budget, reader.chunk_cache_bytes());
-  const int64_t budget = std::max<int64_t>(1, static_cast<int64_t>(memory / bytes_per_frame));
+  const int64_t budget = frames_per_batch(static_cast<double>(memory), bytes_per_frame, reader.kp_lengths());
 
   VerifyReport report;
   report.device = device->device_name();

@@ -1,9 +1,11 @@
 #include "host/hdf5/atomic_output.h"
 
 #include <fcntl.h>
+#include <limits.h>
 #include <stdio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -61,6 +63,25 @@ void check_partial_name(const std::string& final_path) {
                       " bytes, over the folder's " + std::to_string(longest) + " (shorten it, or import without --resume)");
 }
 
+void check_output_name(const std::string& final_path) {
+  const fs::path final(final_path);
+  const fs::path folder = folder_of(final);
+  const std::string name = final.filename().string();
+  const long name_max = ::pathconf(folder.c_str(), _PC_NAME_MAX);
+  const size_t longest_name = name_max > 0 ? static_cast<size_t>(name_max) : NAME_MAX;
+  if (name.size() > longest_name)
+    throw OutputError(final_path + ": the name is too long: '" + name.substr(0, 40) + "...' has " +
+                      std::to_string(name.size()) + " bytes, over the " + std::to_string(longest_name) +
+                      " its folder takes");
+  // The temporary file's path is the longer one with the longest serial.
+  const size_t temp = (folder / temp_output_name(name, this_process(), UINT64_MAX)).string().size();
+  const size_t bytes = std::max(final_path.size(), temp);
+  if (bytes >= PATH_MAX)
+    throw OutputError(final_path.substr(0, 80) + "...: the path is too long: it" +
+                      (temp > final_path.size() ? "s temporary file's path" : "") + " has " + std::to_string(bytes) +
+                      " bytes, over the " + std::to_string(PATH_MAX - 1) + " the system takes");
+}
+
 // A read-only descriptor is enough for fsync.
 void sync_to_disk(const std::string& path, const std::string& context) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -73,6 +94,7 @@ void sync_to_disk(const std::string& path, const std::string& context) {
 AtomicOutput::AtomicOutput(std::string final_path, bool force, bool resumable)
     : final_path_(std::move(final_path)), force_(force), resumable_(resumable) {
   if (final_path_.empty()) throw OutputError("the output path is empty");
+  check_output_name(final_path_);
   std::error_code ec;
   if (fs::is_directory(final_path_, ec)) throw OutputError(final_path_ + ": is a folder");
   remove_dead_leftovers(final_path_);

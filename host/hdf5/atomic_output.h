@@ -24,6 +24,13 @@ std::string partial_path(const std::string& final_path);
 // run must find it.
 void check_partial_name(const std::string& final_path);
 
+// Throws OutputError "PATH: the name is too long ..." when the output's
+// name exceeds the longest file name its folder takes, or when the path or
+// the path of its temporary file would exceed the longest path the system
+// takes: checked before a run, such an output would otherwise fail only when
+// the finished file is moved into place.
+void check_output_name(const std::string& final_path);
+
 // fsync of a file or folder; OutputError "CONTEXT: cannot sync ..." on failure.
 void sync_to_disk(const std::string& path, const std::string& context);
 

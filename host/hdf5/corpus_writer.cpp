@@ -14,6 +14,7 @@
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/growing_dataset.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/sequence_names.h"
 #include "host/hdf5/sequence_offsets.h"
 
 namespace kpe {
@@ -520,6 +521,7 @@ void write_corpus(const std::string& path, const CorpusData& data, bool force, i
                      std::to_string(data.num_joints) + " x 3 floats");
   const auto frames = static_cast<int64_t>(data.joints.size() / frame_floats);
   check_sequence_offsets(path, data.offsets, data.names, frames, "/joints", 2);
+  check_sequence_names(path, data.names);
   if (!data.texts.empty()) check_entry_count(path, "/texts", data.texts.size(), data.names.size());
   if (!data.sequence_fps.empty()) {
     check_entry_count(path, "/fps", data.sequence_fps.size(), data.names.size());

@@ -98,7 +98,7 @@ DescribeResult describe_kp_file(const DescribeRequest& r) {
   std::vector<float> indicators;
   Describer describer(r, Catalog::get(profile), available, reader.fps(), s.count);
   DescribeResult result = describer.run(
-      reader.names(), lengths, s, std::max<int64_t>(1, memory / bytes_per_frame),
+      reader.names(), lengths, s, frames_per_batch(static_cast<double>(memory), bytes_per_frame, lengths),
       [&](int64_t first, const SequenceRange& range) {
         const int64_t row = offsets[first] + range.begin;
         // Each batch's storage goes before the next is read, so that one
@@ -134,7 +134,7 @@ DescribeResult describe_corpus(const DescribeRequest& r) {
   std::vector<float> indicators;
   Describer describer(r, catalog, available, kKpFps, s.count);
   DescribeResult result = describer.run(
-      reader.names(), reader.kp_lengths(), s, std::max<int64_t>(1, static_cast<int64_t>(memory / bytes_per_frame)),
+      reader.names(), reader.kp_lengths(), s, frames_per_batch(static_cast<double>(memory), bytes_per_frame, reader.kp_lengths()),
       [&](int64_t first, SequenceRange range) {
         range.first = first;
         reader.read_into(range, batch, pool);

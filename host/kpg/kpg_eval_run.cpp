@@ -138,8 +138,8 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
   // longer than a batch are split, as in extract; the scorer of the one
   // that goes on in the next batch is carried there.
   const int64_t memory = batch_memory(request.memory_budget, reader.chunk_cache_bytes());
-  const int64_t budget =
-      std::max<int64_t>(1, static_cast<int64_t>(memory / (reader.read_bytes_per_kp_frame() + kNumPhrases)));
+  const int64_t budget = frames_per_batch(static_cast<double>(memory), reader.read_bytes_per_kp_frame() + kNumPhrases,
+                                          reader.kp_lengths());
 
   KpgEvalResult result;
   result.device = extractor->device_name();

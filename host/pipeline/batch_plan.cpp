@@ -8,6 +8,13 @@ int64_t batch_memory(int64_t memory_budget, int64_t chunk_cache_bytes) {
   return std::max(memory_budget / 2, memory_budget - chunk_cache_bytes);
 }
 
+int64_t frames_per_batch(double memory, double bytes_per_frame, std::span<const int64_t> kp_frames) {
+  int64_t total = 0;
+  for (int64_t n : kp_frames) total += n;
+  const double fit = memory / bytes_per_frame;
+  return std::max<int64_t>(1, fit < static_cast<double>(total) ? static_cast<int64_t>(fit) : total);
+}
+
 std::vector<int64_t> offsets_without_halos(const SequenceRange& range, std::span<const int64_t> read_offsets) {
   std::vector<int64_t> own(read_offsets.begin(), read_offsets.end());
   for (size_t n = 1; n < own.size(); ++n) own[n] -= range.halo_before();

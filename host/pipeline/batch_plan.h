@@ -53,6 +53,13 @@ std::vector<SequencePiece> sequence_pieces(const SequenceRange& range, std::span
 // than shrinking batches to a few frames.
 int64_t batch_memory(int64_t memory_budget, int64_t chunk_cache_bytes);
 
+// The frame budget of a batch: the KP frames `memory` bytes hold at
+// `bytes_per_frame` each, but no more than the input has (kp_frames, the
+// lengths of all its sequences), so that --memory is a ceiling, not a
+// reservation: a large budget on a small input takes what the input needs.
+// At least 1.
+int64_t frames_per_batch(double memory, double bytes_per_frame, std::span<const int64_t> kp_frames);
+
 // kp_frames[n] is the KP-form length of sequence n.
 std::vector<SequenceRange> plan_batches(std::span<const int64_t> kp_frames, int64_t frame_budget);
 // Batches of at most frame_budget frames (plus their halos), in order;

@@ -118,5 +118,35 @@ TEST(DecodeHostile, LatentsDeclaringABillionValuesAreNotRead) {
   expect_decode_refused(dir, kRawFixture, latents, {latents + ":", "/lengths", "[2]"});
 }
 
+TEST(DecodeHostile, ToCorpusRefusesLatentsNamingOneSequenceTwice) {
+  TempDir dir;
+  const decode::DecoderWeights weights = read_decoder_weights(kHml3dFixture);
+  const std::string latents = dir.file("z.h5");
+  const int d = weights.config.d_model;
+  write_latents(latents, {d, std::vector<float>(3 * d, 0.1f), {20, 20, 20}, {"a", "b", "a"}, {}});
+  expect_decode_refused(dir, kHml3dFixture, latents, {latents + ":", "'/names'", "'a' is there twice"},
+                        "--to-corpus");
+}
+
+// The temporary file is not what the user asked for: a write that fails
+// (here past RLIMIT_FSIZE, which fails as a full disk does once SIGXFSZ is
+// ignored) names the output.
+TEST(DecodeHostile, AFailedWriteNamesTheOutputNotItsTemporaryFile) {
+  TempDir dir;
+  const std::string latents = dir.file("z.h5");
+  // 4 x 5,000 frames of 7 float32 outputs: 560 KB, past the 64 KB limit.
+  write_latents(latents, {32, std::vector<float>(4 * 32, 0.1f), {5000, 5000, 5000, 5000}, {}, {}});
+  const auto before = dir.entries();
+  const std::string out = dir.file("out.h5");
+  const kpe_test::CliRun run = kpe_test::run_kpe(
+      dir, "decode --weights " + kRawFixture + " --latents " + latents + " -o " + out + " --device cpu --quiet",
+      "ulimit -f 64; trap '' XFSZ");
+  EXPECT_EQ(run.status, 1) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  EXPECT_NE(run.err.find(out + ":"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("kpe-tmp"), std::string::npos) << run.err;
+  EXPECT_EQ(dir.entries(), before) << "output left behind";
+}
+
 }  // namespace
 }  // namespace kpe
