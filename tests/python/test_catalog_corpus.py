@@ -36,6 +36,18 @@ def test_write_then_read_round_trips(tmp_path):
     assert (c["skeleton"], c["fps"], c["up_axis"], c["units"]) == ("smpl", 20.0, "y", "cm")
 
 
+def test_write_refuses_a_name_twice_and_nul_bytes(tmp_path):
+    # Names are keys, and HDF5 strings end at a NUL: both are refused before
+    # anything is written.
+    joints, offsets = ragged(np.random.default_rng(2), [10, 10, 10], 17)
+    path = tmp_path / "c.h5"
+    with pytest.raises(kpe.InputError, match=r"'walk' is there twice \(entries 0 and 2\)"):
+        kpe.write_corpus(str(path), joints, offsets, ["walk", "run", "walk"])
+    with pytest.raises(kpe.InputError, match=r"sequence 1 \('r\\x00un'\) holds a NUL byte"):
+        kpe.write_corpus(str(path), joints, offsets, ["walk", "r\0un", "jog"])
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_read_equals_h5py(cli, h5py, tmp_path):
     cli("sample", "-o", tmp_path / "s.h5", "--sequences", 5)
     c = kpe.read_corpus(str(tmp_path / "s.h5"))

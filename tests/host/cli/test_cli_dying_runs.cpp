@@ -20,6 +20,7 @@
 #include "host/hdf5/kp_file.h"
 #include "host/hdf5/temp_output_name.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/peak_memory_support.h"
 
 namespace kpe {
 namespace {
@@ -168,10 +169,13 @@ TEST(CliDyingRuns, AbsurdThreadCountsAreOneLine) {
 }
 
 // More memory for batches than the process may have: the allocation fails
-// and the line names the command's files.
+// and the line names the command's files. The corpus (one sequence of 50 M
+// frames it does not store) is large enough for batches of the whole budget:
+// --memory is a ceiling, so a small corpus would take only what it needs.
 TEST(CliDyingRuns, OutOfMemoryIsOneLineNamingTheFiles) {
   TempDir dir;
-  const std::string corpus = write_sample_corpus(dir, 4), output = dir.file("kp.h5");
+  const std::string corpus = dir.file("c.h5"), output = dir.file("kp.h5");
+  kpe_test::write_unwritten_corpus(corpus, 50'000'000);
   expect_one_line_failure(
       kpe_test::run_kpe(dir, "extract " + corpus + " -o " + output + " --device cpu --memory 16384",
                         "ulimit -v 2097152"),

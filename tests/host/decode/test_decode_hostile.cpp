@@ -32,10 +32,10 @@ constexpr int64_t kPeakBudget = int64_t{200} << 20;
 constexpr int64_t kAddressSpace = int64_t{3} << 30;
 
 // Replaces (or adds) dataset `name` of `group` in `path` by a deflated,
-// chunked float32 dataset of shape `dims` whose chunks are never written: a
-// few hundred bytes that declare every value.
+// chunked dataset of `type` and shape `dims` whose chunks are never written:
+// a few hundred bytes that declare every value.
 void put_unwritten_dataset(const std::string& path, const std::string& group, const std::string& name,
-                           const std::vector<hsize_t>& dims) {
+                           const std::vector<hsize_t>& dims, hid_t type = H5T_IEEE_F32LE) {
   Hdf5Lock lock;
   const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
   ASSERT_TRUE(file.valid()) << path;
@@ -48,7 +48,7 @@ void put_unwritten_dataset(const std::string& path, const std::string& group, co
   H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
   H5Pset_deflate(dcpl.get(), 6);
   const H5Handle dataset(
-      H5Dcreate2(loc.get(), name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+      H5Dcreate2(loc.get(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
   ASSERT_TRUE(dataset.valid()) << name;
 }
 
@@ -110,11 +110,11 @@ TEST(DecodeHostile, LatentsDeclaringABillionValuesAreNotRead) {
   write_latents(latents, {32, std::vector<float>(64, 0.5f), {3, 4}, {}, {}});
   // /z of the decoder's width whose rows the file never stores.
   put_unwritten_dataset(latents, "/", "z", {31250000, 32});
-  put_unwritten_dataset(latents, "/", "lengths", {31250000});
+  put_unwritten_dataset(latents, "/", "lengths", {31250000}, H5T_STD_I64LE);
   expect_decode_refused(dir, kRawFixture, latents, {latents + ":", "/z", "declares", "stores 0"});
   // /lengths declaring more entries than /z has rows: refused on its shape.
   write_latents(latents, {32, std::vector<float>(64, 0.5f), {3, 4}, {}, {}});
-  put_unwritten_dataset(latents, "/", "lengths", {1000000000});
+  put_unwritten_dataset(latents, "/", "lengths", {1000000000}, H5T_STD_I64LE);
   expect_decode_refused(dir, kRawFixture, latents, {latents + ":", "/lengths", "[2]"});
 }
 
