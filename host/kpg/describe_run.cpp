@@ -134,7 +134,8 @@ DescribeResult describe_corpus(const DescribeRequest& r) {
   std::vector<float> indicators;
   Describer describer(r, catalog, available, kKpFps, s.count);
   DescribeResult result = describer.run(
-      reader.names(), reader.kp_lengths(), s, frames_per_batch(static_cast<double>(memory), bytes_per_frame, reader.kp_lengths()),
+      reader.names(), reader.kp_lengths(), s,
+      frames_per_batch(static_cast<double>(memory), bytes_per_frame, reader.kp_lengths()),
       [&](int64_t first, SequenceRange range) {
         range.first = first;
         reader.read_into(range, batch, pool);

@@ -83,25 +83,23 @@ void expect_decode_refused(const TempDir& dir, const std::string& weights, const
   EXPECT_EQ(dir.entries(), before) << "output left behind";
 }
 
-TEST(DecodeHostile, ATensorDeclaringABillionValuesOfTheWrongShapeIsNotRead) {
+TEST(DecodeHostile, TensorsDeclaringABillionValuesAreNotRead) {
   TempDir dir;
-  const std::string weights = weights_copy(dir);
+  // Of a shape the attributes do not give: refused on its shape.
+  std::string weights = weights_copy(dir);
   put_unwritten_dataset(weights, "decoder", "finallayer.weight", {1000000000});
   ASSERT_LT(std::filesystem::file_size(weights), 100000u);
   expect_decode_refused(dir, weights, kRawFixture,
                         {weights + ":", "finallayer.weight", "[1000000000]", "expected [7, 32]"});
-}
-
-TEST(DecodeHostile, ATensorOfTheAttributesShapeThatTheFileDoesNotStoreIsNotRead) {
-  TempDir dir;
-  const std::string weights = weights_copy(dir);
-  // output_dim 31,250,000: finallayer.weight [31250000, 32] is 1e9 values;
-  // finallayer.bias, 31,250,000 of them, is read first (in name order).
+  // Of the shape the attributes give, but not stored: output_dim 31,250,000
+  // makes finallayer.weight [31250000, 32] 1e9 values; finallayer.bias,
+  // 31,250,000 of them, is read first (in name order).
+  weights = weights_copy(dir);
   set_number_attribute(weights, "output_dim", 31250000);
-  put_unwritten_dataset(weights, "decoder", "finallayer.weight", {31250000, 32});
   put_unwritten_dataset(weights, "decoder", "finallayer.bias", {31250000});
-  ASSERT_LT(std::filesystem::file_size(weights), 100000u);
-  expect_decode_refused(dir, weights, kRawFixture, {weights + ":", "finallayer.bias", "declares 31250000 values", "stores 0"});
+  put_unwritten_dataset(weights, "decoder", "finallayer.weight", {31250000, 32});
+  expect_decode_refused(dir, weights, kRawFixture,
+                        {weights + ":", "finallayer.bias", "declares 31250000 values", "stores 0"});
 }
 
 TEST(DecodeHostile, LatentsDeclaringABillionValuesAreNotRead) {
