@@ -49,15 +49,14 @@ void expect_import_refused(const std::string& name, const std::string& bytes,
                            const std::vector<std::pair<std::string, std::string>>& beside = {},
                            const std::string& named = "") {
   SCOPED_TRACE(name);
-  TempDir dir, logs;
+  TempDir dir;
   const std::filesystem::path file = dir.path() / name;
   kpe_test::write_file(file, bytes);
   for (const auto& [other, content] : beside) kpe_test::write_file(dir.path() / other, content);
   const auto before = dir.entries();
-  const std::string err_path = logs.file("stderr.txt");
   const kpe_test::MeasuredRun run = kpe_test::measured_kpe_run(
-      {"import", file.string(), "-o", dir.file("c.h5"), "-q"}, err_path, kAddressSpaceBytes);
-  const std::string err = kpe_test::slurp(err_path);
+      {"import", file.string(), "-o", dir.file("c.h5"), "-q"}, kAddressSpaceBytes);
+  const std::string& err = run.err;
   EXPECT_NE(run.status, 0);
   kpe_test::expect_one_clean_line(err);
   const std::string expected_name = named.empty() ? file.string() : (dir.path() / named).string();
@@ -65,7 +64,7 @@ void expect_import_refused(const std::string& name, const std::string& bytes,
   for (const std::string& s : shown) EXPECT_NE(err.find(s), std::string::npos) << s << " not in " << err;
   EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
   if (peak_budget == 0) peak_budget = pickle_import_budget(bytes.size());
-  EXPECT_LT(run.peak_bytes, peak_budget) << "peak RSS " << run.peak_bytes / kMiB << " MiB";
+  EXPECT_LT(run.peak_rss, peak_budget) << "peak RSS " << run.peak_rss / kMiB << " MiB";
 }
 
 // 584 bytes whose motion declares [1, 22, 3, 2^22] in Fortran order with 12
