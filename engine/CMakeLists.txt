@@ -11,6 +11,7 @@
 #   import/  readers of real motion formats into source-form joints: kpe_import
 add_library(kpe_base STATIC
   base/format_bytes.cpp
+  base/number_text.cpp
   base/huge_page_buffer.cpp
   base/shown_text.cpp
   base/thread_pool.cpp

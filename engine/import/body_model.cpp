@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
+#include "engine/base/checked_size.h"
 #include "engine/base/error.h"
 
 namespace kpe {
@@ -12,6 +14,15 @@ namespace {
 constexpr double kRootParentUint32 = 4294967295.0;
 // SMPL-X's joint count: the most any recognised model has.
 constexpr int kMaxJoints = 55;
+
+// Extent `axis` of an array as the int counts are held in.
+int extent_as_int(const Array& a, size_t axis, const char* name, const std::string& source) {
+  const std::optional<int> extent = checked_int(a.shape[axis]);
+  if (!extent)
+    throw InputError(source + ": array '" + name + "' has shape " + shape_text(a.shape) + ": extent " +
+                     std::to_string(axis) + " is beyond what kpe indexes");
+  return *extent;
+}
 
 BodyModelKind kind_from_joints(int joints, const std::string& source) {
   for (BodyModelKind k : {BodyModelKind::smpl, BodyModelKind::smplh, BodyModelKind::smplx})
@@ -153,14 +164,17 @@ std::array<double, 9> rodrigues(const double* w) {
 
 BodyModel::BodyModel(const NamedArrays& arrays, std::string source) : source_(std::move(source)) {
   const Array& v_template = require_shape(arrays, "v_template", {-1, 3}, source_);
-  num_vertices_ = static_cast<int>(v_template.shape[0]);
+  // With no vertices the arrays sized by them hold nothing whatever their
+  // other extents declare, and those extents size what this builds.
+  if (v_template.shape[0] == 0) throw InputError(source_ + ": array 'v_template' has no vertices");
+  num_vertices_ = extent_as_int(v_template, 0, "v_template", source_);
   const Array& shapedirs = require_shape(arrays, "shapedirs", {num_vertices_, 3, -1}, source_);
-  num_betas_ = static_cast<int>(shapedirs.shape[2]);
+  num_betas_ = extent_as_int(shapedirs, 2, "shapedirs", source_);
   const Array& regressor = require_array(arrays, "J_regressor", source_);
   if (regressor.shape.size() != 2)
     throw InputError(source_ + ": array 'J_regressor' has shape " + shape_text(regressor.shape) +
                      ", expected [J, V] (dense)");
-  num_joints_ = static_cast<int>(regressor.shape[0]);
+  num_joints_ = extent_as_int(regressor, 0, "J_regressor", source_);
   kind_ = kind_from_joints(num_joints_, source_);
   if (regressor.shape[1] != num_vertices_)
     throw InputError(source_ + ": array 'J_regressor' has " + std::to_string(regressor.shape[1]) +

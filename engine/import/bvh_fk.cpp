@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <span>
+#include <utility>
 
 namespace kpe {
 namespace {
@@ -11,7 +13,10 @@ namespace {
 constexpr int kBlock = 64;
 
 struct JointStep {
+  int joint;                   // index in motion.joints
   int parent;                  // slot of the parent's world transform
+  int slot;                    // slot this joint's world transform goes to
+  int output;                  // its index in an output frame, -1: not output
   std::array<float, 3> offset;
   std::array<int, 3> position_column;  // -1: translate by the offset
   std::array<int, 3> rotation_column;  // in composition order
@@ -19,15 +24,54 @@ struct JointStep {
   bool rotates;                        // false for End Sites
 };
 
-std::vector<JointStep> plan_of(const BvhMotion& motion) {
-  const int joints = static_cast<int>(motion.joints.size());
+// The steps that place `wanted` and their ancestors, in file order (parents
+// first), and nothing else: a file of 300,000 End Sites costs the few
+// joints kept. A joint's world transform lives in a slot from its step to
+// its last needed child's (or, for a leaf, its own output), and slots are
+// reused: a chain 40,000 joints deep needs two. Slot `slots` - 1 is the
+// identity that roots hang from.
+struct Plan {
   std::vector<JointStep> steps;
-  for (const BvhJoint& j : motion.joints) {
-    JointStep s{j.parent < 0 ? joints : j.parent, j.offset, {-1, -1, -1}, {}, {}, !j.end_site};
+  int slots = 0;
+  std::vector<std::pair<size_t, int>> repeats;  // (output index, the earlier output of the same joint)
+};
+
+Plan plan_of(const BvhMotion& motion, std::span<const int> wanted) {
+  const int joints = static_cast<int>(motion.joints.size());
+  constexpr int kNotNeeded = -2, kNoChild = -1;
+  std::vector<int> last_child(joints, kNotNeeded);  // kNotNeeded, kNoChild or the last needed child
+  for (const int w : wanted)
+    for (int j = w; j >= 0 && last_child[j] == kNotNeeded; j = motion.joints[j].parent) last_child[j] = kNoChild;
+  for (int j = 0; j < joints; ++j)
+    if (last_child[j] != kNotNeeded && motion.joints[j].parent >= 0) last_child[motion.joints[j].parent] = j;
+  Plan plan;
+  std::vector<int> output(joints, -1);
+  for (size_t k = 0; k < wanted.size(); ++k) {
+    if (output[wanted[k]] >= 0)
+      plan.repeats.emplace_back(k, output[wanted[k]]);  // a joint map may give one joint twice
+    else
+      output[wanted[k]] = static_cast<int>(k);
+  }
+
+  std::vector<int> slot_of(joints, -1), free_slots;
+  const int origin = -1;  // replaced by the identity's slot once the count is known
+  for (int j = 0; j < joints; ++j) {
+    if (last_child[j] == kNotNeeded) continue;
+    const BvhJoint& bj = motion.joints[j];
+    int slot;
+    if (free_slots.empty()) {
+      slot = plan.slots++;
+    } else {
+      slot = free_slots.back();
+      free_slots.pop_back();
+    }
+    slot_of[j] = slot;
+    JointStep s{j, bj.parent < 0 ? origin : slot_of[bj.parent], slot, output[j], bj.offset, {-1, -1, -1}, {}, {},
+                !bj.end_site};
     int r = 0;
-    for (size_t k = 0; k < j.channels.size(); ++k) {
-      const int c = static_cast<int>(j.channels[k]);
-      const int column = j.first_column + static_cast<int>(k);
+    for (size_t k = 0; k < bj.channels.size(); ++k) {
+      const int c = static_cast<int>(bj.channels[k]);
+      const int column = bj.first_column + static_cast<int>(k);
       if (c < 3) {
         s.position_column[c] = column;
       } else {
@@ -35,9 +79,16 @@ std::vector<JointStep> plan_of(const BvhMotion& motion) {
         s.rotation_axis[r++] = c - 3;
       }
     }
-    steps.push_back(s);
+    plan.steps.push_back(s);
+    // Freed after this step: the parent once its last needed child is
+    // placed, this joint when nothing hangs from it.
+    if (bj.parent >= 0 && last_child[bj.parent] == j) free_slots.push_back(slot_of[bj.parent]);
+    if (last_child[j] == kNoChild) free_slots.push_back(slot);
   }
-  return steps;
+  for (JointStep& s : plan.steps)
+    if (s.parent == origin) s.parent = plan.slots;
+  ++plan.slots;
+  return plan;
 }
 
 // sin and cos of angles in degrees, branch-free so that it vectorises:
@@ -106,13 +157,13 @@ void place(const JointStep& step, const float (*channels)[kBlock], const BlockTr
 
 }  // namespace
 
-void bvh_world_positions(const BvhMotion& motion, int64_t first, int64_t count, float* out) {
-  const std::vector<JointStep> steps = plan_of(motion);
-  const int joints = static_cast<int>(steps.size());
+void bvh_joint_positions(const BvhMotion& motion, std::span<const int> wanted, int64_t first, int64_t count,
+                         float* out) {
+  const Plan plan = plan_of(motion, wanted);
+  const size_t width = wanted.size();
   const int columns = motion.columns;
-  // One slot per joint, plus the identity that roots hang from.
-  std::vector<BlockTransform> world(joints + 1);
-  BlockTransform& origin = world[joints];
+  std::vector<BlockTransform> world(plan.slots);
+  BlockTransform& origin = world.back();
   for (int e = 0; e < 9; ++e) std::fill_n(origin.rotation[e], kBlock, e % 4 == 0 ? 1.0f : 0.0f);
   for (auto& p : origin.position) std::fill_n(p, kBlock, 0.0f);
   std::vector<float> channel_storage(static_cast<size_t>(std::max(columns, 1)) * kBlock, 0.0f);
@@ -124,19 +175,45 @@ void bvh_world_positions(const BvhMotion& motion, int64_t first, int64_t count, 
       const float* row = motion.frame(first + t0 + b);
       for (int c = 0; c < columns; ++c) channels[c][b] = row[c];
     }
-    for (int j = 0; j < joints; ++j) place(steps[j], channels, world[steps[j].parent], world[j]);
-    for (int b = 0; b < n; ++b) {
-      float* frame = out + (t0 + b) * joints * 3;
-      for (int j = 0; j < joints; ++j)
-        for (int r = 0; r < 3; ++r) frame[3 * j + r] = world[j].position[r][b];
+    for (const JointStep& step : plan.steps) {
+      BlockTransform& placed = world[step.slot];
+      place(step, channels, world[step.parent], placed);
+      if (step.output < 0) continue;  // copied out now: the slot may be reused by the next step
+      for (int b = 0; b < n; ++b) {
+        float* at = out + ((t0 + b) * width + step.output) * 3;
+        for (int r = 0; r < 3; ++r) at[r] = placed.position[r][b];
+      }
     }
+    for (const auto& [k, earlier] : plan.repeats)
+      for (int b = 0; b < n; ++b) {
+        float* frame = out + (t0 + b) * width * 3;
+        std::copy_n(frame + 3 * earlier, 3, frame + 3 * k);
+      }
   }
 }
 
-std::vector<float> bvh_world_positions(const BvhMotion& motion) {
-  std::vector<float> out(static_cast<size_t>(motion.frames) * motion.joints.size() * 3);
-  bvh_world_positions(motion, 0, motion.frames, out.data());
+std::vector<float> bvh_joint_positions(const BvhMotion& motion, std::span<const int> wanted) {
+  std::vector<float> out(static_cast<size_t>(motion.frames) * wanted.size() * 3);
+  bvh_joint_positions(motion, wanted, 0, motion.frames, out.data());
   return out;
+}
+
+namespace {
+
+std::vector<int> every_joint(const BvhMotion& motion) {
+  std::vector<int> all(motion.joints.size());
+  for (size_t j = 0; j < all.size(); ++j) all[j] = static_cast<int>(j);
+  return all;
+}
+
+}  // namespace
+
+void bvh_world_positions(const BvhMotion& motion, int64_t first, int64_t count, float* out) {
+  bvh_joint_positions(motion, every_joint(motion), first, count, out);
+}
+
+std::vector<float> bvh_world_positions(const BvhMotion& motion) {
+  return bvh_joint_positions(motion, every_joint(motion));
 }
 
 std::vector<float> bvh_rest_positions(const BvhMotion& motion) {

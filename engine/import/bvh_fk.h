@@ -12,13 +12,25 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/import/bvh_parser.h"
 
 namespace kpe {
 
-// [motion.frames, motion.joints.size(), 3] float32 in file units.
+// [motion.frames, wanted.size(), 3] float32 in file units: the joints
+// `wanted` (indices into motion.joints), in that order. Only they and their
+// ancestors are computed, in memory for the few at a time that a walk down
+// the hierarchy holds, so what it costs follows the joints kept, not the
+// joints the file declares.
+std::vector<float> bvh_joint_positions(const BvhMotion& motion, std::span<const int> wanted);
+
+// Frames first .. first + count - 1 of them into out ([count, wanted.size(), 3]).
+void bvh_joint_positions(const BvhMotion& motion, std::span<const int> wanted, int64_t first, int64_t count,
+                         float* out);
+
+// Every joint: [motion.frames, motion.joints.size(), 3].
 std::vector<float> bvh_world_positions(const BvhMotion& motion);
 
 // Frames first .. first + count - 1 into out ([count, joints, 3]).

@@ -3,14 +3,24 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <optional>
 
+#include "engine/base/checked_size.h"
 #include "engine/base/error.h"
+#include "engine/base/number_text.h"
 #include "engine/base/shown_text.h"
 
 namespace kpe {
 namespace {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+// Whether `p` ends a line: "\n", or a "\r" not followed by "\n" (old Mac
+// line ends); the "\r" of a "\r\n" is not, its "\n" is.
+bool ends_line(const char* p, const char* end) {
+  return *p == '\n' || (*p == '\r' && (p + 1 == end || p[1] != '\n'));
+}
 
 // Parses one number at [p, end), accepting a leading '+' that from_chars
 // does not. Returns the end of the number, or nullptr when there is none.
@@ -35,7 +45,7 @@ class Tokens {
   }
   std::string_view peek() {
     const size_t pos = pos_;
-    const int line = line_;
+    const int64_t line = line_;
     const std::string_view token = next();
     pos_ = pos;
     line_ = line;
@@ -64,12 +74,12 @@ class Tokens {
   }
   // Moves to the start of the line after the current one.
   void next_line() {
-    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+    while (pos_ < text_.size() && !ends_line(at(pos_), end())) ++pos_;
     if (pos_ < text_.size()) ++pos_, ++line_;
   }
 
   [[noreturn]] void fail(const std::string& problem) const { fail_at(token_line_, problem); }
-  [[noreturn]] void fail_at(int line, const std::string& problem) const {
+  [[noreturn]] void fail_at(int64_t line, const std::string& problem) const {
     throw InputError(std::string(file_) + ":" + std::to_string(line) + ": " + problem);
   }
 
@@ -80,12 +90,14 @@ class Tokens {
 
   std::string_view text() const { return text_; }
   size_t pos() const { return pos_; }
-  int line() const { return line_; }
+  int64_t line() const { return line_; }
 
  private:
+  const char* at(size_t pos) const { return text_.data() + pos; }
+  const char* end() const { return text_.data() + text_.size(); }
   void skip_space() {
     while (pos_ < text_.size() && is_space(text_[pos_])) {
-      if (text_[pos_] == '\n') ++line_;
+      if (ends_line(at(pos_), end())) ++line_;
       ++pos_;
     }
   }
@@ -93,8 +105,8 @@ class Tokens {
   std::string_view text_;
   std::string_view file_;
   size_t pos_ = 0;
-  int line_ = 1;
-  int token_line_ = 1;
+  int64_t line_ = 1;
+  int64_t token_line_ = 1;
 };
 
 bool channel_from_name(std::string_view name, BvhChannel& channel) {
@@ -107,6 +119,8 @@ bool channel_from_name(std::string_view name, BvhChannel& channel) {
   return false;
 }
 
+// The hierarchy, iteratively: a file nested 40,000 joints deep must not
+// take 40,000 stack frames. `open_` holds the joints whose '}' is to come.
 class HierarchyParser {
  public:
   HierarchyParser(Tokens& tokens, BvhMotion& motion) : tokens_(tokens), motion_(motion) {}
@@ -115,7 +129,8 @@ class HierarchyParser {
     tokens_.expect("HIERARCHY", "file start");
     while (tokens_.peek() == "ROOT") {
       tokens_.next();
-      joint(-1);
+      open_joint(-1);
+      joint_bodies();
     }
     if (motion_.joints.empty()) {
       tokens_.next();
@@ -124,43 +139,61 @@ class HierarchyParser {
   }
 
  private:
-  void joint(int parent) {
+  std::string item_of(int joint) const { return "joint " + shown_text(motion_.joints[joint].name); }
+
+  // A joint's name, '{', OFFSET and CHANNELS; its children and '}' follow.
+  void open_joint(int parent) {
     const std::string_view name = tokens_.next();
     if (name.empty() || name == "{") tokens_.fail("joint without a name");
-    const int self = static_cast<int>(motion_.joints.size());
-    BvhJoint j;
+    const int self = new_joint();
+    BvhJoint& j = motion_.joints[self];
     j.name = name;
     j.parent = parent;
-    motion_.joints.push_back(std::move(j));
-    const std::string item = "joint " + shown_text(name);
+    const std::string item = item_of(self);
     tokens_.expect("{", item);
     offset(self, item);
     tokens_.expect("CHANNELS", item);
     channels(self, item);
-    for (;;) {
+    open_.push_back(self);
+  }
+
+  // The children and '}' of the open joints, until the ROOT's '}'.
+  void joint_bodies() {
+    while (!open_.empty()) {
+      const int self = open_.back();
       const std::string_view keyword = tokens_.next();
-      if (keyword == "}") return;
-      if (keyword == "JOINT") {
-        joint(self);
+      if (keyword == "}") {
+        open_.pop_back();
+      } else if (keyword == "JOINT") {
+        open_joint(self);
       } else if (keyword == "End") {
-        tokens_.expect("Site", item);
+        tokens_.expect("Site", item_of(self));
         end_site(self);
       } else {
-        tokens_.fail(item + ": unknown keyword " + Tokens::shown_token(keyword));
+        tokens_.fail(item_of(self) + ": unknown keyword " + Tokens::shown_token(keyword));
       }
     }
   }
 
+  // Joints are indexed by int (parents, slots): a hierarchy of more than
+  // INT_MAX joints (a file of tens of GB) is refused, not wrapped.
+  int new_joint() {
+    const std::optional<int> self = checked_int(static_cast<int64_t>(motion_.joints.size()));
+    if (!self || *self == std::numeric_limits<int>::max()) tokens_.fail("more joints than kpe can index");
+    motion_.joints.emplace_back();
+    return *self;
+  }
+
   void end_site(int parent) {
     const std::string item = "End Site of " + shown_text(motion_.joints[parent].name);
-    BvhJoint site;
+    const int self = new_joint();
+    BvhJoint& site = motion_.joints[self];
     site.name = motion_.joints[parent].name + "_End";
     site.parent = parent;
     site.end_site = true;
     site.first_column = motion_.columns;
-    motion_.joints.push_back(std::move(site));
     tokens_.expect("{", item);
-    offset(static_cast<int>(motion_.joints.size()) - 1, item);
+    offset(self, item);
     tokens_.expect("}", item);
   }
 
@@ -172,7 +205,7 @@ class HierarchyParser {
   // 3 rotations, or 3 positions and 3 rotations, each axis once, any order.
   void channels(int joint, const std::string& item) {
     const int64_t n = tokens_.count(item + " CHANNELS");
-    const int line = tokens_.line();
+    const int64_t line = tokens_.line();
     if (n != 3 && n != 6)
       tokens_.fail(item + ": CHANNELS " + std::to_string(n) + " (expected 3 rotations or 6 positions and rotations)");
     BvhJoint& j = motion_.joints[joint];
@@ -193,11 +226,13 @@ class HierarchyParser {
       tokens_.fail_at(line, item + ": CHANNELS " + std::to_string(n) +
                                 " must hold X, Y and Z rotations" + (n == 6 ? " and positions" : ""));
     j.first_column = motion_.columns;
-    motion_.columns += static_cast<int>(n);
+    if (__builtin_add_overflow(motion_.columns, static_cast<int>(n), &motion_.columns))
+      tokens_.fail_at(line, item + ": more channels than kpe can index");
   }
 
   Tokens& tokens_;
   BvhMotion& motion_;
+  std::vector<int> open_;
 };
 
 // The frame lines after `Frame Time:`: exactly `frames` lines of `columns`
@@ -206,21 +241,26 @@ void parse_frames(Tokens& tokens, BvhMotion& motion, std::string_view file) {
   const std::string_view text = tokens.text();
   const char* p = text.data() + tokens.pos();
   const char* const end = text.data() + text.size();
-  int line = tokens.line();
+  int64_t line = tokens.line();
   const size_t columns = static_cast<size_t>(motion.columns);
-  // Every value takes at least two characters, so a count that the text cannot
-  // hold is reported as truncation, not allocated.
-  const size_t declared = static_cast<size_t>(motion.frames) * columns;
-  motion.values.resize(std::min(declared, static_cast<size_t>(end - p) / 2 + 1));
-  float* out = motion.values.data();
   auto fail = [&](const std::string& problem) -> void {
     throw InputError(std::string(file) + ":" + std::to_string(line) + ": " + problem);
   };
+  // Every frame line takes at least one byte: a count beyond the bytes left
+  // (or whose values overflow a size) is refused before anything is sized
+  // from it. Below that, every value takes at least two bytes, so no more is
+  // reserved than the text can hold, and a short file reads as truncated.
+  const auto bytes_left = static_cast<uint64_t>(end - p);
+  const std::optional<uint64_t> declared = checked_product({static_cast<uint64_t>(motion.frames), columns});
+  if (!declared || static_cast<uint64_t>(motion.frames) > bytes_left)
+    fail("Frames: " + std::to_string(motion.frames) + " is more frames than the " + std::to_string(bytes_left) +
+         " bytes after it can hold");
+  motion.values.reserve(std::min(*declared, bytes_left / 2 + 1));
   for (int64_t t = 0; t < motion.frames; ++t) {
     size_t count = 0;
     for (;;) {  // one line; blank lines do not count as frames
-      while (p != end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
-      if (p == end || *p == '\n') {
+      while (p != end && (*p == ' ' || *p == '\t' || (*p == '\r' && !ends_line(p, end)))) ++p;
+      if (p == end || ends_line(p, end)) {
         if (count != 0 || p == end) break;
         ++p, ++line;
         continue;
@@ -238,7 +278,8 @@ void parse_frames(Tokens& tokens, BvhMotion& motion, std::string_view file) {
       if (count == columns)
         fail("frame " + std::to_string(t) + " has more than the " + std::to_string(columns) +
              " values the hierarchy's channels need");
-      out[count++] = v;
+      motion.values.push_back(v);
+      ++count;
       p = next;
     }
     if (count == 0)
@@ -247,11 +288,10 @@ void parse_frames(Tokens& tokens, BvhMotion& motion, std::string_view file) {
     if (count != columns)
       fail("frame " + std::to_string(t) + " has " + std::to_string(count) + " values, expected " +
            std::to_string(columns));
-    out += columns;
     if (p != end) ++p, ++line;
   }
   while (p != end && is_space(*p)) {
-    if (*p == '\n') ++line;
+    if (ends_line(p, end)) ++line;
     ++p;
   }
   if (p != end) fail("more frame lines than the " + std::to_string(motion.frames) + " that Frames: declares");
@@ -273,6 +313,8 @@ double fps_from_frame_time(double frame_time) {
 }
 
 BvhMotion parse_bvh(std::string_view text, std::string_view file) {
+  // A UTF-8 byte order mark, as some Windows editors write, is not content.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   BvhMotion motion;
   Tokens tokens(text, file);
   HierarchyParser(tokens, motion).parse();
@@ -282,9 +324,13 @@ BvhMotion parse_bvh(std::string_view text, std::string_view file) {
   tokens.expect("Frame", "MOTION");
   tokens.expect("Time:", "MOTION");
   const double frame_time = tokens.number("Frame Time:");
-  if (!(frame_time > 0.0)) tokens.fail("Frame Time: " + std::to_string(frame_time) + " is not positive");
+  if (!(frame_time > 0.0)) tokens.fail("Frame Time: " + number_text(frame_time) + " is not positive");
   motion.frame_time = frame_time;
   motion.fps = fps_from_frame_time(frame_time);
+  if (!(motion.fps >= kMinBvhFps && motion.fps <= kMaxBvhFps))
+    tokens.fail("Frame Time: " + number_text(frame_time) + " s is " + number_text(motion.fps) +
+                " frames per second, outside the " + number_text(kMinBvhFps) + " to " + number_text(kMaxBvhFps) +
+                " kpe reads");
   tokens.next_line();
   parse_frames(tokens, motion, file);
   return motion;

@@ -1,5 +1,8 @@
 #include "engine/import/named_arrays.h"
 
+#include <optional>
+
+#include "engine/base/checked_size.h"
 #include "engine/base/error.h"
 
 namespace kpe {
@@ -14,9 +17,10 @@ std::string shape_text(const std::vector<int64_t>& shape) {
 const Array& require_array(const NamedArrays& arrays, std::string_view name, const std::string& source) {
   const auto it = arrays.find(name);
   if (it == arrays.end()) throw InputError(source + ": no array '" + std::string(name) + "'");
-  int64_t count = 1;
-  for (int64_t n : it->second.shape) count *= n;
-  if (count != static_cast<int64_t>(it->second.data.size()))
+  // A product that overflows cannot be the values held: refused as a mismatch.
+  const std::vector<uint64_t> extents(it->second.shape.begin(), it->second.shape.end());
+  const std::optional<uint64_t> count = checked_product(extents);
+  if (!count || *count != it->second.data.size())
     throw InputError(source + ": array '" + std::string(name) + "' of shape " +
                      shape_text(it->second.shape) + " holds " + std::to_string(it->second.data.size()) +
                      " values");

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/base/error.h"
+#include "engine/base/number_text.h"
 
 namespace kpe {
 namespace {
@@ -102,7 +103,7 @@ SmplSequence read_smpl_sequence(const NamedArrays& arrays, const std::string& so
   else
     throw InputError(source + ": no SMPL-family parameters (none of 'smplx_322', 'root_orient', 'poses')");
   if (!(seq.fps > 0 && seq.fps < 1e6))
-    throw InputError(source + ": frame rate " + std::to_string(seq.fps) + " is not a positive rate");
+    throw InputError(source + ": frame rate " + number_text(seq.fps) + " is not a positive rate");
   return seq;
 }
 

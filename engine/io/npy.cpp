@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "engine/base/checked_size.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 
@@ -204,16 +205,13 @@ std::string shape_text(const std::vector<int64_t>& shape) {
   return s + "]";
 }
 
-// Values of the shape, refusing a product beyond what memory could hold.
+// Values of the shape, refusing a product beyond what memory could hold
+// (8 bytes a value, the widest dtype, must not overflow either).
 uint64_t element_count(const ByteReader& in, const std::vector<int64_t>& shape) {
-  uint64_t count = 1;
-  const uint64_t limit = std::numeric_limits<uint64_t>::max() / 8;
-  for (int64_t d : shape) {
-    if (d != 0 && count > limit / static_cast<uint64_t>(d))
-      fail(in, ".npy shape " + shape_text(shape) + " is too large");
-    count *= static_cast<uint64_t>(d);
-  }
-  return count;
+  const std::vector<uint64_t> extents(shape.begin(), shape.end());  // the header's digits: never negative
+  const std::optional<uint64_t> count = checked_product(extents, std::numeric_limits<uint64_t>::max() / 8);
+  if (!count) fail(in, ".npy shape " + shape_text(shape) + " is too large");
+  return *count;
 }
 
 // Fortran (column-major) values of `shape` into C order.
@@ -264,27 +262,39 @@ NpyHeader read_npy_header(ByteReader& in) {
 }
 
 template <class T>
-NpyArray<T> read_npy(ByteReader& in) {
-  const NpyHeader header = read_npy_header(in);
+NpyArray<T> read_npy_data(ByteReader& in, const NpyHeader& header) {
   const Dtype dtype = parse_dtype(in, header.descr);
   const uint64_t count = element_count(in, header.shape);
-  const uint64_t bytes = count * dtype.bytes;
+  const uint64_t bytes = count * dtype.bytes;  // element_count leaves room for 8 bytes an element
   const uint64_t stored = in.size() - header.data_offset;
   if (stored != bytes)
     fail(in, std::string(stored < bytes ? "truncated .npy data" : ".npy data longer than its shape") +
                  ": shape " + shape_text(header.shape) + " of '" + header.descr + "' needs " +
                  std::to_string(bytes) + " bytes, " + std::to_string(stored) + " follow the header");
-  std::vector<std::byte> raw(bytes);
-  if (in.read(raw) != bytes) fail(in, "truncated .npy data");
   NpyArray<T> out;
   out.shape = header.shape;
   out.data.resize(count);
-  if (dtype.kind == Kind::floating && dtype.bytes == sizeof(T) && !dtype.swap)
-    std::memcpy(out.data.data(), raw.data(), bytes);  // the common case: no conversion
-  else
-    for (uint64_t i = 0; i < count; ++i) out.data[i] = value_at<T>(raw.data() + i * dtype.bytes, dtype);
+  if (dtype.kind == Kind::floating && dtype.bytes == sizeof(T) && !dtype.swap) {
+    read_exactly(in, out.data.data(), bytes, ".npy data");  // the common case: no conversion
+  } else {
+    // Converted a piece at a time as it is read: the file's bytes are never
+    // held beside the values (an .npz member inflates as it is read).
+    constexpr uint64_t kPieceElements = uint64_t{1} << 16;
+    std::vector<std::byte> raw(std::min(count, kPieceElements) * dtype.bytes);
+    for (uint64_t first = 0; first < count; first += kPieceElements) {
+      const uint64_t n = std::min(kPieceElements, count - first);
+      read_exactly(in, raw.data(), n * dtype.bytes, ".npy data");
+      for (uint64_t i = 0; i < n; ++i) out.data[first + i] = value_at<T>(raw.data() + i * dtype.bytes, dtype);
+    }
+  }
   if (header.fortran_order) out.data = to_c_order(out.data, out.shape);
   return out;
+}
+
+template <class T>
+NpyArray<T> read_npy(ByteReader& in) {
+  const NpyHeader header = read_npy_header(in);
+  return read_npy_data<T>(in, header);
 }
 
 template <class T>
@@ -293,6 +303,8 @@ NpyArray<T> read_npy_file(const std::string& path) {
   return read_npy<T>(in);
 }
 
+template NpyArray<float> read_npy_data<float>(ByteReader&, const NpyHeader&);
+template NpyArray<double> read_npy_data<double>(ByteReader&, const NpyHeader&);
 template NpyArray<float> read_npy<float>(ByteReader&);
 template NpyArray<double> read_npy<double>(ByteReader&);
 template NpyArray<float> read_npy_file<float>(const std::string&);

@@ -38,9 +38,14 @@ NpyHeader read_npy_header(ByteReader& in);
 // 'i1..i8', 'u1..u8' and booleans '|b1' of either byte order.
 template <class T>
 NpyArray<T> read_npy(ByteReader& in);
+// The data after read_npy_header(in) has read `header`.
+template <class T>
+NpyArray<T> read_npy_data(ByteReader& in, const NpyHeader& header);
 template <class T>
 NpyArray<T> read_npy_file(const std::string& path);
 
+extern template NpyArray<float> read_npy_data<float>(ByteReader&, const NpyHeader&);
+extern template NpyArray<double> read_npy_data<double>(ByteReader&, const NpyHeader&);
 extern template NpyArray<float> read_npy<float>(ByteReader&);
 extern template NpyArray<double> read_npy<double>(ByteReader&);
 extern template NpyArray<float> read_npy_file<float>(const std::string&);

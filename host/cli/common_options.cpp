@@ -1,5 +1,6 @@
 #include "host/cli/common_options.h"
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <system_error>
@@ -45,7 +46,7 @@ CLI::Validator non_negative() {
 CLI::Validator positive() {
   return {[](std::string& text) -> std::string {
             const std::optional<double> v = number_in<double>(text);
-            return v && *v > 0 ? "" : "must be a number > 0, not " + text;
+            return v && *v > 0 && std::isfinite(*v) ? "" : "must be a finite number > 0, not " + text;
           },
           "NUMBER > 0", "positive"};
 }

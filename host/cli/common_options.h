@@ -26,7 +26,7 @@ void add_memory_option(CLI::App* sub, int64_t& memory_mb);
 // ("--memory: must be from 16 to 1048576, not 8"); CLI11's own print the
 // limits of the type instead ("[0 - 1.79769e+308]").
 CLI::Validator non_negative();  // a number >= 0
-CLI::Validator positive();      // a number > 0
+CLI::Validator positive();      // a finite number > 0 (not inf or nan)
 CLI::Validator between(int64_t lo, int64_t hi);  // an integer in [lo, hi]
 // Input files: an existing regular file (a FIFO or device would block the
 // run forever), or also a folder for `file_or_folder`.

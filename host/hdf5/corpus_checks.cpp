@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 
+#include "engine/base/number_text.h"
 #include "engine/base/shown_text.h"
 #include "engine/motion/conform.h"
 
@@ -15,12 +14,6 @@ std::string joined(const std::vector<int>& values) {
   std::string out;
   for (int v : values) out += (out.empty() ? "" : " or ") + std::to_string(v);
   return out;
-}
-
-std::string number_text(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
 }
 
 bool positive_finite(double fps) { return fps > 0 && std::isfinite(fps); }
@@ -57,12 +50,11 @@ int64_t checked_kp_length(const std::string& context, const std::string& name, i
                           double fps) {
   if (fps < kMinSourceFps) {
     // resampled_length's count, in a double: it may be beyond int64.
-    std::ostringstream resampled;
-    resampled << std::fixed << std::setprecision(0) << std::floor((frames - 1) * (kKpFps / fps) + 1e-6) + 1;
+    const double resampled = std::floor((frames - 1) * (kKpFps / fps) + 1e-6) + 1;
     throw InputError(context + ": sequence " + shown_text(name) + ": fps " + number_text(fps) +
                      " is below the lowest rate accepted, " + number_text(kMinSourceFps) +
                      " fps: resampling its " + std::to_string(frames) + " frames to 30 fps would make " +
-                     resampled.str());
+                     count_text(resampled));
   }
   const int64_t length = resampled_length(frames, fps);
   if (length < 2)

@@ -16,9 +16,7 @@ std::vector<ImportedMotion> read_bvh_source(const SourceFile& file, const Import
   const BvhMotion motion = read_bvh(file.path);
   const std::vector<std::string> names = motion.joint_names();
   const KpSelection selection = select_kp_joints(map ? *map : joint_map_by_name(names, where), names, where);
-  const std::vector<float> world = bvh_world_positions(motion);
-  std::vector<float> kp =
-      gather_kp_joints(selection, world.data(), motion.frames, static_cast<int>(motion.joints.size()));
+  std::vector<float> kp = bvh_joint_positions(motion, selection.source_index);
   SourceFormat format{motion.fps, UpAxis::y, 1.0};
   std::vector<std::string> notes;
   if (!options.metres_per_unit) {

@@ -1,5 +1,8 @@
 // Generic joint arrays: .npy [T, J, 3] or [1, T, J, 3] (T2M-GPT writes the
 // leading 1), and every such member of a .npz.
+#include <optional>
+
+#include "engine/base/checked_size.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "engine/import/humanml3d_features.h"
@@ -31,13 +34,14 @@ ImportedMotion motion_of(std::string name, const std::vector<int64_t>& shape, st
   const bool batched = shape.size() == 4 && shape[0] == 1;
   if (!(shape.size() == 3 || batched) || shape.back() != 3)
     throw InputError(where + ": joints of shape " + shape_text(shape) + " (expected [T, J, 3] or [1, T, J, 3])");
-  const int64_t joints = shape[shape.size() - 2];
+  const std::optional<int> joints = checked_int(shape[shape.size() - 2]);
+  if (!joints) throw InputError(where + ": joints of shape " + shape_text(shape) + ": more joints than kpe indexes");
   const std::string chosen = !options.skeleton.empty() ? options.skeleton
                              : !skeleton.empty()       ? skeleton
-                                                       : skeleton_of(joints, where);
+                                                       : skeleton_of(*joints, where);
   const SourceFormat format = chosen == kMdmSkeleton ? kMdmFormat : SourceFormat{kKpFps, UpAxis::z, 1.0};
   std::vector<float> values(data.begin(), data.end());
-  return imported_motion(std::move(name), chosen, static_cast<int>(joints), std::move(values),
+  return imported_motion(std::move(name), chosen, *joints, std::move(values),
                          with_overrides(format, options), where);
 }
 

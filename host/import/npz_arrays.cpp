@@ -1,7 +1,12 @@
 #include "host/import/npz_arrays.h"
 
-#include <span>
+#include <algorithm>
+#include <limits>
+#include <memory>
 
+#include "engine/base/checked_size.h"
+#include "engine/base/error.h"
+#include "engine/base/format_bytes.h"
 #include "engine/base/shown_text.h"
 #include "engine/io/npy.h"
 #include "engine/io/zip_archive.h"
@@ -15,18 +20,32 @@ bool numeric(const std::string& descr) {
 
 }  // namespace
 
+uint64_t npz_inflation_budget(uint64_t archive_bytes) {
+  const uint64_t scaled =
+      checked_product({archive_bytes, kNpzInflationRatio}).value_or(std::numeric_limits<uint64_t>::max());
+  return std::max(scaled, kNpzInflationFloorBytes);
+}
+
 NamedArrays read_npz_arrays(const std::filesystem::path& path) {
   const ZipArchive zip(path);
+  const uint64_t archive_bytes = std::filesystem::file_size(path);
+  const uint64_t budget = npz_inflation_budget(archive_bytes);
+  uint64_t inflated = 0;  // by the members before
   NamedArrays arrays;
   for (const std::string& member : zip.member_names()) {
     if (!member.ends_with(".npy")) continue;
-    const std::vector<uint8_t> bytes = zip.read(member, kMaxNpzMemberBytes);
-    const std::span<const std::byte> view(reinterpret_cast<const std::byte*>(bytes.data()), bytes.size());
-    const std::string where = path.string() + ": member " + shown_text(member);
-    MemoryByteReader header_reader(view, where);
-    if (!numeric(read_npy_header(header_reader).descr)) continue;
-    MemoryByteReader reader(view, where);
-    NpyArray<double> a = read_npy<double>(reader);
+    const uint64_t size = zip.member_size(member);
+    if (size > budget - inflated)
+      throw InputError(path.string() + ": member " + shown_text(member) + ": inflates to " + format_bytes(size) +
+                       ", beyond the " + format_bytes(budget) + " that the members of an .npz of " +
+                       format_bytes(archive_bytes) + " may inflate to in all (" +
+                       std::to_string(kNpzInflationRatio) + " times its size, at least " +
+                       format_bytes(kNpzInflationFloorBytes) + ")");
+    inflated += size;
+    const std::unique_ptr<ByteReader> reader = zip.open(member, size);
+    const NpyHeader header = read_npy_header(*reader);
+    if (!numeric(header.descr)) continue;
+    NpyArray<double> a = read_npy_data<double>(*reader, header);
     arrays[member.substr(0, member.size() - 4)] = Array{std::move(a.shape), std::move(a.data)};
   }
   return arrays;

@@ -240,7 +240,7 @@ TEST(BvhParse, Errors) {
   expect_input_error("", "bad.bvh:1: file start: expected 'HIERARCHY', found end of file");
   std::string no_time = chain_bvh("Xrotation Yrotation Zrotation", {kZeros});
   no_time.replace(no_time.find("Frame Time: 0.0333333"), 21, "Frame Time: 0");
-  expect_input_error(no_time, "bad.bvh:23: Frame Time: 0.000000 is not positive");
+  expect_input_error(no_time, "bad.bvh:23: Frame Time: 0 is not positive");
 }
 
 TEST(BvhParse, ReadsFiles) {
