@@ -33,7 +33,7 @@ gtest_discover_tests(test_kpg TEST_PREFIX "kpg.")
 
 # Importers: BVH parsing and forward kinematics on hand-computed cases, joint
 # maps, units, and physical facts of the real recordings in ../shared.
-add_executable(test_import_bvh engine/import/test_bvh.cpp)
+add_executable(test_import_bvh engine/import/test_bvh.cpp engine/import/test_bvh_hostile.cpp)
 target_link_libraries(test_import_bvh PRIVATE kpe_import GTest::gtest_main)
 target_compile_definitions(test_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_bvh TEST_PREFIX "import_bvh.")
@@ -110,7 +110,8 @@ add_dependencies(test_kpg_split kpe)
 gtest_discover_tests(test_kpg_split TEST_PREFIX "kpg_split." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # The kpe command line, run as a user would.
-add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp host/cli/test_cli_hostile_input.cpp)
+add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp host/cli/test_cli_hostile_input.cpp
+  host/cli/test_cli_hostile_sizes.cpp)
 target_link_libraries(test_cli PRIVATE kpe_host PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")

@@ -17,8 +17,16 @@ bool breaks_the_line(uint32_t code) {
          (code >= 0x202a && code <= 0x202e) || (code >= 0x2066 && code <= 0x2069);
 }
 
+// Code points that print as nothing, so that two different tokens read the
+// same ("expected 'HIERARCHY', found 'HIERARCHY'" for a byte order mark):
+// zero-width spaces and joiners, direction marks, the word joiner and
+// invisible operators, and U+FEFF (the byte order mark).
+bool is_invisible(uint32_t code) {
+  return (code >= 0x200b && code <= 0x200f) || (code >= 0x2060 && code <= 0x2064) || code == 0xfeff;
+}
+
 void append_hex(std::string& out, const char* format, uint32_t value) {
-  char text[8];
+  char text[16];  // room for any uint32_t, which the compiler cannot rule out
   std::snprintf(text, sizeof text, format, value);
   out += text;
 }
@@ -44,7 +52,7 @@ size_t append_escaped(std::string& out, std::string_view text, size_t limit, boo
       out += "\\t";
     } else if (code < 0x20 || code == 0x7f) {
       append_hex(out, "\\x%02x", code);
-    } else if (breaks_the_line(code)) {
+    } else if (breaks_the_line(code) || is_invisible(code)) {
       append_hex(out, "\\u%04x", code);
     } else if (quoted && (code == '\\' || code == '\'')) {
       out += '\\';

@@ -19,8 +19,9 @@ constexpr size_t kShownTextBytes = 120;
 //   \xNN                       for the other C0 controls, DEL and every byte
 //                              that is not part of well-formed UTF-8,
 //   \u0085 \u2028 \u202e ...   for code points that are controls in UTF-8 (C1),
-//                              line and paragraph separators, and the
-//                              direction overrides that reorder a line,
+//                              line and paragraph separators, the
+//                              direction overrides that reorder a line, and
+//                              those that print as nothing (\u200b, \ufeff),
 //   \\ \'                      for the escape character and the quote,
 // and printable UTF-8 as it is. Content longer than kShownTextBytes ends
 // after them, at a character boundary: 'AAAA'... (1048576 bytes).

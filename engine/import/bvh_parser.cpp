@@ -237,7 +237,7 @@ class HierarchyParser {
 
 // The frame lines after `Frame Time:`: exactly `frames` lines of `columns`
 // numbers; blank lines are skipped.
-void parse_frames(Tokens& tokens, BvhMotion& motion, std::string_view file) {
+void parse_frames(Tokens& tokens, BvhMotion& motion, std::string_view file, int64_t frames_line) {
   const std::string_view text = tokens.text();
   const char* p = text.data() + tokens.pos();
   const char* const end = text.data() + text.size();
@@ -253,8 +253,8 @@ void parse_frames(Tokens& tokens, BvhMotion& motion, std::string_view file) {
   const auto bytes_left = static_cast<uint64_t>(end - p);
   const std::optional<uint64_t> declared = checked_product({static_cast<uint64_t>(motion.frames), columns});
   if (!declared || static_cast<uint64_t>(motion.frames) > bytes_left)
-    fail("Frames: " + std::to_string(motion.frames) + " is more frames than the " + std::to_string(bytes_left) +
-         " bytes after it can hold");
+    tokens.fail_at(frames_line, "Frames: " + std::to_string(motion.frames) + " is more frames than the " +
+                                    std::to_string(bytes_left) + " bytes after it can hold");
   motion.values.reserve(std::min(*declared, bytes_left / 2 + 1));
   for (int64_t t = 0; t < motion.frames; ++t) {
     size_t count = 0;
@@ -321,18 +321,22 @@ BvhMotion parse_bvh(std::string_view text, std::string_view file) {
   tokens.expect("MOTION", "after the hierarchy");
   tokens.expect("Frames:", "MOTION");
   motion.frames = tokens.count("Frames:");
+  const int64_t frames_line = tokens.line();
   tokens.expect("Frame", "MOTION");
   tokens.expect("Time:", "MOTION");
+  // As written: a number token (from_chars read all of it) holds nothing
+  // to escape, and a subnormal's digits survive.
+  const std::string written(tokens.peek());
   const double frame_time = tokens.number("Frame Time:");
-  if (!(frame_time > 0.0)) tokens.fail("Frame Time: " + number_text(frame_time) + " is not positive");
+  if (!(frame_time > 0.0)) tokens.fail("Frame Time: " + written + " is not positive");
   motion.frame_time = frame_time;
   motion.fps = fps_from_frame_time(frame_time);
   if (!(motion.fps >= kMinBvhFps && motion.fps <= kMaxBvhFps))
-    tokens.fail("Frame Time: " + number_text(frame_time) + " s is " + number_text(motion.fps) +
+    tokens.fail("Frame Time: " + written + " s is " + number_text(motion.fps) +
                 " frames per second, outside the " + number_text(kMinBvhFps) + " to " + number_text(kMaxBvhFps) +
                 " kpe reads");
   tokens.next_line();
-  parse_frames(tokens, motion, file);
+  parse_frames(tokens, motion, file, frames_line);
   return motion;
 }
 

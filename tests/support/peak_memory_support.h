@@ -10,6 +10,9 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -92,11 +95,19 @@ inline void write_constant_kp_file(const std::string& path, int64_t frames) {
   write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
 }
 
-// Peak resident memory (bytes) of `kpe ARGS...` run as a child, its stdout
-// discarded. fork, not vfork or posix_spawn: a child sharing this process's
-// memory until exec would report this process's peak; a forked copy starts
-// at its current resident size, small next to kpe's.
-inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
+// A run of `kpe ARGS...` as a child, its stdout discarded: the exit status
+// (-1: killed by a signal), the peak resident memory (bytes) and, with
+// `err_path`, stderr (written there, read back). fork, not vfork or
+// posix_spawn: a child sharing this process's memory until exec would report
+// this process's peak; a forked copy starts at its current resident size,
+// small next to kpe's.
+struct MeasuredKpeRun {
+  int status;
+  int64_t peak_rss;
+  std::string err;
+};
+
+inline MeasuredKpeRun measured_run_of_kpe(std::vector<std::string> args, const std::string& err_path = "") {
   args.insert(args.begin(), KPE_BINARY);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -105,14 +116,31 @@ inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
+    if (!err_path.empty()) {
+      const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(err, 2);
+    }
     execv(KPE_BINARY, argv.data());
     _exit(127);
   }
   int status = 0;
   rusage usage{};
   EXPECT_EQ(wait4(pid, &status, 0, &usage), pid);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "kpe " << args[1] << " failed";
-  return int64_t{usage.ru_maxrss} * 1024;
+  MeasuredKpeRun run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, int64_t{usage.ru_maxrss} * 1024, ""};
+  if (!err_path.empty()) {
+    std::ifstream in(err_path, std::ios::binary);
+    run.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::remove(err_path.c_str());
+  }
+  return run;
+}
+
+// Peak resident memory (bytes) of `kpe ARGS...`, which must succeed.
+inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
+  const std::string command = args.empty() ? "" : args[0];
+  const MeasuredKpeRun run = measured_run_of_kpe(std::move(args));
+  EXPECT_EQ(run.status, 0) << "kpe " << command << " failed";
+  return run.peak_rss;
 }
 
 }  // namespace kpe_test

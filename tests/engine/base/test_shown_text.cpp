@@ -31,6 +31,13 @@ TEST(ShownText, CodePointsThatBreakALineAreEscaped) {
   EXPECT_EQ(shown_text("\xe2\x81\xa6"), R"('\u2066')");    // left-to-right isolate
 }
 
+// A byte order mark or a zero-width space would make two tokens look alike.
+TEST(ShownText, CodePointsThatPrintAsNothingAreEscaped) {
+  EXPECT_EQ(shown_text("\xef\xbb\xbfHIERARCHY"), R"('\ufeffHIERARCHY')");
+  EXPECT_EQ(shown_text("Hi\xe2\x80\x8bps"), R"('Hi\u200bps')");
+  EXPECT_EQ(shown_text("caf\xc3\xa9"), "'caf\xc3\xa9'");  // printable stays as it is
+}
+
 TEST(ShownText, BytesThatAreNotUtf8AreEscaped) {
   EXPECT_EQ(shown_text("caf\xe9"), R"('caf\xe9')");                 // Latin-1
   EXPECT_EQ(shown_text("\x9b" "2J"), R"('\x9b2J')");                // a lone C1 byte

@@ -19,45 +19,17 @@
 #include "engine/kp/catalog.h"
 #include "engine/motion/conform.h"
 #include "engine/motion/skeleton.h"
+#include "tests/engine/import/bvh_test_files.h"
 #include "tests/support/engine_test_support.h"
 
 namespace {
 
 using kpe::Joint;
-
-// root (6 channels) -> mid (Z X Y) -> tip (`tip_channels`) -> End Site.
-std::string chain_bvh(const std::string& tip_channels, const std::vector<std::string>& frames) {
-  std::string text =
-      "HIERARCHY\n"
-      "ROOT root\n"
-      "{\n"
-      "  OFFSET 0 0 0\n"
-      "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-      "  JOINT mid\n"
-      "  {\n"
-      "    OFFSET 1 0 0\n"
-      "    CHANNELS 3 Zrotation Xrotation Yrotation\n"
-      "    JOINT tip\n"
-      "    {\n"
-      "      OFFSET 0 2 0\n"
-      "      CHANNELS 3 " + tip_channels + "\n"
-      "      End Site\n"
-      "      {\n"
-      "        OFFSET 0 0 3\n"
-      "      }\n"
-      "    }\n"
-      "  }\n"
-      "}\n"
-      "MOTION\n"
-      "Frames: " + std::to_string(frames.size()) + "\n"
-      "Frame Time: 0.0333333\n";
-  for (const std::string& f : frames) text += f + "\n";
-  return text;
-}
+using kpe_test::chain_bvh;
+using kpe_test::expect_input_error;
+using kpe_test::kZeros;
 
 using Vec3 = std::array<double, 3>;
-
-const std::string kZeros = "0 0 0 0 0 0 0 0 0 0 0 0";
 
 void expect_position(const std::vector<float>& world, int frame, int joint, int joints, const Vec3& expected) {
   for (int k = 0; k < 3; ++k)
@@ -189,15 +161,6 @@ TEST(BvhParse, FrameTimeRounding) {
   // 29.97 fps is 0.1% from 30: kept.
   EXPECT_NEAR(kpe::fps_from_frame_time(1.0 / 29.97), 29.97, 1e-9);
   EXPECT_NEAR(kpe::fps_from_frame_time(0.033), 1.0 / 0.033, 1e-9);
-}
-
-void expect_input_error(const std::string& text, const std::string& expected) {
-  try {
-    kpe::parse_bvh(text, "bad.bvh");
-    ADD_FAILURE() << "no error, expected: " << expected;
-  } catch (const kpe::InputError& e) {
-    EXPECT_EQ(std::string(e.what()), expected);
-  }
 }
 
 TEST(BvhParse, Errors) {

@@ -10,6 +10,7 @@
 #include "engine/base/utf8.h"
 #include "host/hdf5/h5.h"
 #include "host/import/import_run.h"
+#include "tests/host/cli/hostile_input_support.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
 
@@ -17,47 +18,11 @@ namespace kpe {
 namespace {
 
 using kpe_test::CliRun;
+using kpe_test::bvh_with;
+using kpe_test::expect_import_fails;
+using kpe_test::expect_one_clean_line;
 using kpe_test::TempDir;
 using namespace std::string_literals;
-
-// synthetic_bvh with its first `from` replaced by `to`.
-std::string bvh_with(const std::string& from, const std::string& to) {
-  std::string text = kpe_test::synthetic_bvh();
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
-}
-
-// One line, ended by its newline, with no other control byte and nothing
-// that is not UTF-8 in it.
-void expect_one_clean_line(const std::string& err) {
-  ASSERT_FALSE(err.empty());
-  EXPECT_EQ(err.back(), '\n');
-  const std::string line = err.substr(0, err.size() - 1);
-  for (const char c : line) {
-    const auto byte = static_cast<unsigned char>(c);
-    EXPECT_FALSE(byte < 0x20 || byte == 0x7f) << "control byte " << int{byte} << " in: " << line;
-  }
-  EXPECT_TRUE(is_valid_utf8(line)) << line;
-}
-
-// `kpe import FILE OPTIONS` fails: non-zero status, one clean line naming the file
-// and holding every one of `shown`, no output left behind. Returns the line.
-std::string expect_import_fails(const std::string& name, const std::string& bytes,
-                         std::initializer_list<std::string> shown, const std::string& options = "") {
-  SCOPED_TRACE(name);
-  TempDir dir;
-  const std::filesystem::path file = dir.path() / name;
-  kpe_test::write_file(file, bytes);
-  const auto before = dir.entries();
-  const CliRun run = kpe_test::run_kpe(dir, "import " + file.string() + " -o " + dir.file("c.h5") + " -q " + options);
-  EXPECT_NE(run.status, 0);
-  expect_one_clean_line(run.err);
-  EXPECT_NE(run.err.find(file.string() + ":"), std::string::npos) << run.err;
-  for (const std::string& s : shown) EXPECT_NE(run.err.find(s), std::string::npos) << s << " not in " << run.err;
-  EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
-  return run.err;
-}
 
 TEST(CliHostileInput, BvhJointNameWithControlBytes) {
   expect_import_fails("joint.bvh", bvh_with("JOINT LeftKnee\n    {\n      OFFSET 0 -45 0",
