@@ -196,6 +196,32 @@ TEST(Npy, BadFilesAreRefusedWithTheProblem) {
                   "too large");
 }
 
+// A declared shape is checked against what follows the header before
+// anything is sized from it: a product that would overflow (itself, or as
+// bytes at 8 an element) and one that the file does not hold are refused.
+TEST(Npy, HugeDeclaredShapesAreRefusedBeforeAnythingIsSized) {
+  expect_contains(refusal(npy_file(1, dict("<f8", false, "(288230376151711744, 8)"), "")),
+                  ".npy shape [288230376151711744, 8] is too large");
+  expect_contains(refusal(npy_file(1, dict("<f4", false, "(4294967296, 4294967297)"), "")), "too large");
+  expect_contains(refusal(npy_file(1, dict("<f4", false, "(1000000000000, 22, 3)"), encoded_all<float>({1, 2}))),
+                  "truncated .npy data: shape [1000000000000, 22, 3] of '<f4' needs 264000000000000 bytes, 8 follow");
+  // A zero extent holds nothing whatever the others declare.
+  const NpyArray<float> empty = parse<float>(npy_file(1, dict("<f4", false, "(0, 999999999999999999)"), ""));
+  EXPECT_EQ(empty.shape, (std::vector<int64_t>{0, 999999999999999999}));
+  EXPECT_TRUE(empty.data.empty());
+}
+
+// Values that need converting are converted a piece at a time as they are
+// read: more than one piece (65,536 values) converts as one does.
+TEST(Npy, ConversionAcrossPiecesIsExact) {
+  std::vector<double> values(3 * 65536 + 7);
+  for (size_t i = 0; i < values.size(); ++i) values[i] = static_cast<double>(i) * 0.5 - 1000.0;
+  const NpyArray<float> a = parse<float>(npy_file(1, dict(">f8", false, "(" + std::to_string(values.size()) + ",)"),
+                                                  encoded_all<double>(values, true)));
+  ASSERT_EQ(a.data.size(), values.size());
+  for (size_t i = 0; i < values.size(); ++i) ASSERT_EQ(a.data[i], static_cast<float>(values[i])) << i;
+}
+
 TEST(Npy, FilesAreReadAndNamedInErrors) {
   kpe_test::TempDir dir;
   const std::string path = dir.file("a.npy");

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -164,6 +165,41 @@ TEST_F(ZipArchiveTest, CorruptDeflatedData) {
   const kpe::ZipArchive zip(dir_ / "bad.npz");  // the structure is intact
   EXPECT_EQ(zip.read("trans.npy", 1 << 20), kMembers[1].bytes);
   expect_mentions(kpe_test::message_of<kpe::InputError>([&] { zip.read("poses.npy", 1 << 20); }), {"bad.npz", "poses.npy", "corrupt"});
+}
+
+// A member read through open() inflates as it is read: in pieces of any
+// size it is the member, its size() is the stated size, and its errors name
+// the archive and the member.
+TEST_F(ZipArchiveTest, MemberReaderInflatesPieceByPiece) {
+  write_zip(dir_ / "a.npz", kMembers);
+  const kpe::ZipArchive zip(dir_ / "a.npz");
+  EXPECT_EQ(zip.member_size("poses.npy"), 100000u);
+  const std::unique_ptr<kpe::ByteReader> member = zip.open("poses.npy", 100000);
+  EXPECT_EQ(member->size(), 100000u);
+  expect_mentions(member->name(), {"a.npz", "poses.npy"});
+  Bytes read;
+  std::vector<std::byte> piece(777);
+  for (size_t got; (got = member->read(piece)) > 0;)
+    for (size_t i = 0; i < got; ++i) read.push_back(static_cast<uint8_t>(piece[i]));
+  EXPECT_EQ(read, kMembers[0].bytes);
+  expect_mentions(kpe_test::message_of<kpe::InputError>([&] { zip.open("poses.npy", 99999); }),
+                  {"a.npz", "poses.npy", "100000", "99999"});
+}
+
+// A directory that understates a deflated member's size (a bomb declaring
+// little): reads stop at the stated size, and the rest is found and refused.
+TEST_F(ZipArchiveTest, MemberLongerThanItsStatedSize) {
+  write_zip(dir_ / "a.npz", {kMembers[0]});
+  Bytes bad = file_bytes(dir_ / "a.npz");
+  const size_t central = find_signature(bad, "PK\x01\x02");
+  ASSERT_NE(central, std::string::npos);
+  for (const size_t at : {size_t{22}, central + 24})  // the uncompressed size in the local and central headers
+    for (int k = 0; k < 4; ++k) bad[at + k] = k == 0 ? 0x88 : k == 1 ? 0x13 : 0;  // 5000
+  write_bytes(dir_ / "bad.npz", bad);
+  const kpe::ZipArchive zip(dir_ / "bad.npz");
+  EXPECT_EQ(zip.member_size("poses.npy"), 5000u);
+  const std::string message = kpe_test::message_of<kpe::InputError>([&] { zip.read("poses.npy", 1 << 20); });
+  expect_mentions(message, {"bad.npz", "poses.npy", "more data than its stated size"});
 }
 
 // NumPy's own .npz writers: the member list, each member byte for byte
