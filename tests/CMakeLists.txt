@@ -33,7 +33,8 @@ gtest_discover_tests(test_kpg TEST_PREFIX "kpg.")
 
 # Importers: BVH parsing and forward kinematics on hand-computed cases, joint
 # maps, units, and physical facts of the real recordings in ../shared.
-add_executable(test_import_bvh engine/import/test_bvh.cpp engine/import/test_bvh_hostile.cpp)
+add_executable(test_import_bvh engine/import/test_bvh.cpp engine/import/test_bvh_hostile.cpp
+  engine/import/test_joint_map.cpp)
 target_link_libraries(test_import_bvh PRIVATE kpe_import GTest::gtest_main)
 target_compile_definitions(test_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_bvh TEST_PREFIX "import_bvh.")
@@ -154,6 +155,7 @@ gtest_discover_tests(test_import_hml3d TEST_PREFIX "import_hml3d.")
 # when /usr/bin/python3 has NumPy.
 add_executable(test_import_smpl
   engine/import/test_body_model.cpp
+  engine/import/test_hostile_shapes.cpp
   engine/io/test_zip_archive.cpp
 )
 target_link_libraries(test_import_smpl PRIVATE kpe_import PkgConfig::LIBZIP GTest::gtest_main)

@@ -6,6 +6,7 @@
 
 #include "engine/base/checked_size.h"
 #include "engine/base/error.h"
+#include "engine/base/number_text.h"
 
 namespace kpe {
 namespace {
@@ -185,18 +186,18 @@ BodyModel::BodyModel(const NamedArrays& arrays, std::string source) : source_(st
   has_children_.assign(num_joints_, 0);
   const double root = kintree.data[0];
   if (root != -1.0 && root != kRootParentUint32)
-    throw InputError(source_ + ": array 'kintree_table': joint 0 has parent " + std::to_string(root) +
+    throw InputError(source_ + ": array 'kintree_table': joint 0 has parent " + number_text(root) +
                      ", expected -1 (the root)");
   for (int k = 0; k < num_joints_; ++k) {
     if (kintree.data[num_joints_ + k] != k)
       throw InputError(source_ + ": array 'kintree_table': row 1 column " + std::to_string(k) + " holds " +
-                       std::to_string(kintree.data[num_joints_ + k]) + ", expected the joint index " +
+                       number_text(kintree.data[num_joints_ + k]) + ", expected the joint index " +
                        std::to_string(k));
     if (k == 0) continue;
     const double p = kintree.data[k];
     if (!(p >= 0 && p < k && p == std::floor(p)))
       throw InputError(source_ + ": array 'kintree_table': joint " + std::to_string(k) + " has parent " +
-                       std::to_string(p) + ", expected a joint before it");
+                       number_text(p) + ", expected a joint before it");
     parents_[k] = static_cast<int>(p);
     has_children_[parents_[k]] = 1;
   }

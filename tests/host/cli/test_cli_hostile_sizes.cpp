@@ -143,6 +143,15 @@ TEST(CliHostileSizes, BvhWithAByteOrderMarkOrCrLineEndsImportsAsThePlainFile) {
   expect_import_fails("cr_truncated.bvh", truncated, {":102: truncated: 2 frame lines of the 3 that Frames: declares"});
 }
 
+// 2^32 + 22 joints of no frames: cut to an int it was 22, which the
+// humanml3d skeleton takes.
+TEST(CliHostileSizes, NpyJointCountBeyondAnIntIsRefused) {
+  expect_import_fails("wide.npy",
+                      kpe_test::npy_header("{'descr': '<f4', 'fortran_order': False, 'shape': (0, 4294967318, 3), }"),
+                      {"joints of shape [0, 4294967318, 3]: more joints than kpe indexes"},
+                      "--format npy --skeleton humanml3d");
+}
+
 // An .npy member of `bytes` zero bytes after its header, deflated by zlib
 // a piece at a time (the test never holds it inflated), in a zip written by
 // hand: local header, data, central directory.
