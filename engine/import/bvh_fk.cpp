@@ -13,7 +13,6 @@ namespace {
 constexpr int kBlock = 64;
 
 struct JointStep {
-  int joint;                   // index in motion.joints
   int parent;                  // slot of the parent's world transform
   int slot;                    // slot this joint's world transform goes to
   int output;                  // its index in an output frame, -1: not output
@@ -28,7 +27,7 @@ struct JointStep {
 // first), and nothing else: a file of 300,000 End Sites costs the few
 // joints kept. A joint's world transform lives in a slot from its step to
 // its last needed child's (or, for a leaf, its own output), and slots are
-// reused: a chain 40,000 joints deep needs two. Slot `slots` - 1 is the
+// reused: a chain 40,000 joints deep needs two. The last slot holds the
 // identity that roots hang from.
 struct Plan {
   std::vector<JointStep> steps;
@@ -66,7 +65,7 @@ Plan plan_of(const BvhMotion& motion, std::span<const int> wanted) {
       free_slots.pop_back();
     }
     slot_of[j] = slot;
-    JointStep s{j, bj.parent < 0 ? origin : slot_of[bj.parent], slot, output[j], bj.offset, {-1, -1, -1}, {}, {},
+    JointStep s{bj.parent < 0 ? origin : slot_of[bj.parent], slot, output[j], bj.offset, {-1, -1, -1}, {}, {},
                 !bj.end_site};
     int r = 0;
     for (size_t k = 0; k < bj.channels.size(); ++k) {
