@@ -28,8 +28,7 @@ std::string skeleton_of(int64_t joints, const std::string& where) {
   }
 }
 
-template <class T>
-ImportedMotion motion_of(std::string name, const std::vector<int64_t>& shape, std::vector<T> data,
+ImportedMotion motion_of(std::string name, const std::vector<int64_t>& shape, std::vector<float> data,
                          const ImportOptions& options, const std::string& skeleton, const std::string& where) {
   const bool batched = shape.size() == 4 && shape[0] == 1;
   if (!(shape.size() == 3 || batched) || shape.back() != 3)
@@ -40,8 +39,7 @@ ImportedMotion motion_of(std::string name, const std::vector<int64_t>& shape, st
                              : !skeleton.empty()       ? skeleton
                                                        : skeleton_of(*joints, where);
   const SourceFormat format = chosen == kMdmSkeleton ? kMdmFormat : SourceFormat{kKpFps, UpAxis::z, 1.0};
-  std::vector<float> values(data.begin(), data.end());
-  return imported_motion(std::move(name), chosen, *joints, std::move(values),
+  return imported_motion(std::move(name), chosen, *joints, std::move(data),
                          with_overrides(format, options), where);
 }
 
@@ -52,9 +50,11 @@ std::vector<ImportedMotion> read_npy_source(const SourceFile& file, const Import
   const std::string where = file.path.string();
   std::vector<ImportedMotion> out;
   if (lower_extension(file.path) == ".npz") {
-    for (auto& [member, array] : read_npz_arrays(file.path))
+    // As floats as they inflate: each member is held once, as the motion it becomes.
+    read_npz_members<float>(file.path, [&](std::string member, NpyArray<float> array) {
       out.push_back(motion_of(file.name + "/" + member, array.shape, std::move(array.data), options, skeleton,
                               where + ": member " + shown_text(member)));
+    });
     if (out.empty()) throw InputError(where + ": no numeric arrays");
     return out;
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "engine/base/checked_size.h"
 #include "engine/base/error.h"
@@ -26,13 +28,19 @@ uint64_t npz_inflation_budget(uint64_t archive_bytes) {
   return std::max(scaled, kNpzInflationFloorBytes);
 }
 
-NamedArrays read_npz_arrays(const std::filesystem::path& path) {
+template <class T>
+void read_npz_members(const std::filesystem::path& path,
+                      const std::function<void(std::string name, NpyArray<T> array)>& take) {
   const ZipArchive zip(path);
   const uint64_t archive_bytes = std::filesystem::file_size(path);
   const uint64_t budget = npz_inflation_budget(archive_bytes);
   uint64_t inflated = 0;  // by the members before
-  NamedArrays arrays;
-  for (const std::string& member : zip.member_names()) {
+  // In name order, each name once (a crafted zip may repeat one; the first
+  // is the one a name finds), so that sequences come in a stable order.
+  std::vector<std::string> members = zip.member_names();
+  std::sort(members.begin(), members.end());
+  members.erase(std::unique(members.begin(), members.end()), members.end());
+  for (const std::string& member : members) {
     if (!member.ends_with(".npy")) continue;
     const uint64_t size = zip.member_size(member);
     if (size > budget - inflated)
@@ -45,9 +53,20 @@ NamedArrays read_npz_arrays(const std::filesystem::path& path) {
     const std::unique_ptr<ByteReader> reader = zip.open(member, size);
     const NpyHeader header = read_npy_header(*reader);
     if (!numeric(header.descr)) continue;
-    NpyArray<double> a = read_npy_data<double>(*reader, header);
-    arrays[member.substr(0, member.size() - 4)] = Array{std::move(a.shape), std::move(a.data)};
+    take(member.substr(0, member.size() - 4), read_npy_data<T>(*reader, header));
   }
+}
+
+template void read_npz_members<float>(const std::filesystem::path&,
+                                      const std::function<void(std::string, NpyArray<float>)>&);
+template void read_npz_members<double>(const std::filesystem::path&,
+                                       const std::function<void(std::string, NpyArray<double>)>&);
+
+NamedArrays read_npz_arrays(const std::filesystem::path& path) {
+  NamedArrays arrays;
+  read_npz_members<double>(path, [&](std::string name, NpyArray<double> a) {
+    arrays[std::move(name)] = Array{std::move(a.shape), std::move(a.data)};
+  });
   return arrays;
 }
 

@@ -6,8 +6,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <string>
 
 #include "engine/import/named_arrays.h"
+#include "engine/io/npy.h"
 
 namespace kpe {
 
@@ -22,9 +25,20 @@ inline constexpr uint64_t kNpzInflationFloorBytes = uint64_t{64} << 20;
 // The bytes the members of an archive of `archive_bytes` may inflate to.
 uint64_t npz_inflation_budget(uint64_t archive_bytes);
 
-// InputError naming the archive (and member) for a corrupt zip or .npy, or
-// members that inflate past npz_inflation_budget. Members are converted as
-// they inflate: what this holds is the doubles.
+// Calls `take(member name without ".npy", array)` for each numeric member,
+// in name order, converted to T as it inflates: what a member costs is
+// its values as T. InputError naming the archive (and member) for a corrupt
+// zip or .npy, or members that inflate past npz_inflation_budget.
+template <class T>
+void read_npz_members(const std::filesystem::path& path,
+                      const std::function<void(std::string name, NpyArray<T> array)>& take);
+
+extern template void read_npz_members<float>(const std::filesystem::path&,
+                                             const std::function<void(std::string, NpyArray<float>)>&);
+extern template void read_npz_members<double>(const std::filesystem::path&,
+                                              const std::function<void(std::string, NpyArray<double>)>&);
+
+// Every numeric member as doubles (body models, SMPL-family parameters).
 NamedArrays read_npz_arrays(const std::filesystem::path& path);
 
 }  // namespace kpe
