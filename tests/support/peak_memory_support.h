@@ -10,9 +10,6 @@
 #include <unistd.h>
 
 #include <cstdint>
-#include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -95,19 +92,23 @@ inline void write_constant_kp_file(const std::string& path, int64_t frames) {
   write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
 }
 
-// A run of `kpe ARGS...` as a child, its stdout discarded: the exit status
-// (-1: killed by a signal), the peak resident memory (bytes) and, with
-// `err_path`, stderr (written there, read back). fork, not vfork or
-// posix_spawn: a child sharing this process's memory until exec would report
-// this process's peak; a forked copy starts at its current resident size,
-// small next to kpe's.
-struct MeasuredKpeRun {
-  int status;
-  int64_t peak_rss;
-  std::string err;
+// What a measured `kpe` run gave: its exit status (-1 when a signal ended
+// it) and peak resident memory in bytes.
+struct MeasuredRun {
+  int status = -1;
+  int64_t peak_bytes = 0;
 };
 
-inline MeasuredKpeRun measured_run_of_kpe(std::vector<std::string> args, const std::string& err_path = "") {
+// `kpe ARGS...` run as a child, its stdout discarded and its stderr written
+// to `err_path` (or kept, when empty). With `address_space_bytes`, the child
+// runs under that RLIMIT_AS, so that a regression on a hostile input fails
+// with bad_alloc rather than taking the machine. fork, not vfork or
+// posix_spawn: a child sharing this process's memory until exec would
+// report this process's peak; a forked copy starts at this process's peak,
+// which it resets to its current resident size (small next to kpe's) before
+// exec.
+inline MeasuredRun measured_kpe_run(std::vector<std::string> args, const std::string& err_path = "",
+                                    int64_t address_space_bytes = 0) {
   args.insert(args.begin(), KPE_BINARY);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -116,9 +117,12 @@ inline MeasuredKpeRun measured_run_of_kpe(std::vector<std::string> args, const s
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
-    if (!err_path.empty()) {
-      const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(err, 2);
+    if (!err_path.empty()) dup2(open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
+    const int clear_refs = open("/proc/self/clear_refs", O_WRONLY);  // "5": reset the peak RSS
+    if (clear_refs >= 0 && write(clear_refs, "5", 1) == 1) close(clear_refs);
+    if (address_space_bytes > 0) {
+      const rlimit limit{static_cast<rlim_t>(address_space_bytes), static_cast<rlim_t>(address_space_bytes)};
+      setrlimit(RLIMIT_AS, &limit);
     }
     execv(KPE_BINARY, argv.data());
     _exit(127);
@@ -126,21 +130,16 @@ inline MeasuredKpeRun measured_run_of_kpe(std::vector<std::string> args, const s
   int status = 0;
   rusage usage{};
   EXPECT_EQ(wait4(pid, &status, 0, &usage), pid);
-  MeasuredKpeRun run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, int64_t{usage.ru_maxrss} * 1024, ""};
-  if (!err_path.empty()) {
-    std::ifstream in(err_path, std::ios::binary);
-    run.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    std::remove(err_path.c_str());
-  }
-  return run;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, int64_t{usage.ru_maxrss} * 1024};
 }
 
-// Peak resident memory (bytes) of `kpe ARGS...`, which must succeed.
+// Peak resident memory (bytes) of `kpe ARGS...` run as a child (as
+// measured_kpe_run), which must succeed.
 inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
   const std::string command = args.empty() ? "" : args[0];
-  const MeasuredKpeRun run = measured_run_of_kpe(std::move(args));
+  const MeasuredRun run = measured_kpe_run(std::move(args));
   EXPECT_EQ(run.status, 0) << "kpe " << command << " failed";
-  return run.peak_rss;
+  return run.peak_bytes;
 }
 
 }  // namespace kpe_test

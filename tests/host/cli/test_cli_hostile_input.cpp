@@ -7,18 +7,18 @@
 #include <filesystem>
 #include <string>
 
-#include "engine/base/utf8.h"
 #include "host/hdf5/h5.h"
 #include "host/import/import_run.h"
 #include "tests/host/cli/hostile_input_support.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/error_message.h"
 
 namespace kpe {
 namespace {
 
-using kpe_test::CliRun;
 using kpe_test::bvh_with;
+using kpe_test::CliRun;
 using kpe_test::expect_import_fails;
 using kpe_test::expect_one_clean_line;
 using kpe_test::TempDir;

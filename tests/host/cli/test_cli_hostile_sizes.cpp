@@ -19,6 +19,7 @@
 #include "tests/host/cli/hostile_input_support.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/error_message.h"
 
 namespace kpe {
 namespace {
@@ -27,7 +28,7 @@ using kpe_test::bvh_with;
 using kpe_test::CliRun;
 using kpe_test::expect_import_fails;
 using kpe_test::expect_one_clean_line;
-using kpe_test::MeasuredKpeRun;
+using kpe_test::MeasuredRun;
 using kpe_test::TempDir;
 
 constexpr int64_t kMiB = int64_t{1} << 20;
@@ -47,10 +48,9 @@ CorpusData imported(const TempDir& dir, const std::string& name, const std::stri
   const std::filesystem::path file = dir.path() / name;
   kpe_test::write_file(file, bvh);
   const std::string corpus = dir.file(name + ".h5");
-  const MeasuredKpeRun run = kpe_test::measured_run_of_kpe({"import", file.string(), "-o", corpus, "-q"},
-                                                           dir.file("stderr.txt"));
-  EXPECT_EQ(run.status, 0) << run.err;
-  EXPECT_LT(run.peak_rss, peak_budget) << "peak RSS " << (run.peak_rss >> 20) << " MiB";
+  const MeasuredRun run = kpe_test::measured_kpe_run({"import", file.string(), "-o", corpus, "-q"}, dir.file("err.txt"));
+  EXPECT_EQ(run.status, 0) << kpe_test::slurp(dir.file("err.txt"));
+  EXPECT_LT(run.peak_bytes, peak_budget) << "peak RSS " << (run.peak_bytes >> 20) << " MiB";
   return std::filesystem::exists(corpus) ? read_corpus(corpus) : CorpusData{};
 }
 
@@ -221,9 +221,9 @@ TEST(CliHostileSizes, NpzMemberUnderTheBoundImports) {
   const std::filesystem::path file = dir.path() / "zeros.npz";
   kpe_test::write_file(file, zip_bomb("joints.npy", uint64_t{32} << 20));
   const std::string corpus = dir.file("c.h5");
-  const MeasuredKpeRun run =
-      kpe_test::measured_run_of_kpe({"import", file.string(), "-o", corpus, "-q", "--format", "npy"}, dir.file("err.txt"));
-  EXPECT_EQ(run.status, 0) << run.err;
+  const MeasuredRun run =
+      kpe_test::measured_kpe_run({"import", file.string(), "-o", corpus, "-q", "--format", "npy"}, dir.file("err.txt"));
+  EXPECT_EQ(run.status, 0) << kpe_test::slurp(dir.file("err.txt"));
   EXPECT_EQ(read_corpus(corpus).joints.size(), (uint64_t{32} << 20) / (4 * 66) * 66);
 }
 
