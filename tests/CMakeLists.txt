@@ -111,13 +111,14 @@ add_dependencies(test_kpg_split kpe)
 gtest_discover_tests(test_kpg_split TEST_PREFIX "kpg_split." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # The kpe command line, run as a user would.
-add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp host/cli/test_cli_hostile_input.cpp
-  host/cli/test_cli_hostile_sizes.cpp)
+add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp host/cli/test_cli_hostile_input.cpp)
 target_link_libraries(test_cli PRIVATE kpe_host PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+# Crafted counts, depths and sizes: BVH Frames, nesting and End Sites, .npz bombs.
+target_sources(test_cli PRIVATE host/cli/test_cli_hostile_sizes.cpp)
 
 # kpe on inputs that used to trap it: FIFOs, outputs that are inputs, empty
 # output paths, option ranges. The timeout catches a FIFO that blocks.
