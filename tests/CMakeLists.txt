@@ -9,6 +9,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 add_executable(test_engine
   engine/base/test_format_bytes.cpp
   engine/base/test_huge_page_buffer.cpp
+  engine/base/test_number_text.cpp
   engine/io/test_npy.cpp
   engine/base/test_shown_text.cpp
   engine/base/test_thread_pool.cpp

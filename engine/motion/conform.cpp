@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/base/error.h"
+#include "engine/base/number_text.h"
 #include "engine/base/shown_text.h"
 
 namespace kpe {
@@ -34,12 +35,12 @@ double metres_per_unit(std::string_view units) {
 std::string_view units_id(double metres) {
   for (const UnitName& u : kUnits)
     if (metres == u.metres) return u.id;
-  throw Error("no units of " + std::to_string(metres) + " m");
+  throw Error("no units of " + number_text(metres) + " m");
 }
 
 int64_t resampled_length(int64_t frames, double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps))
-    throw InputError("fps " + std::to_string(fps) + " is not a positive number");
+    throw InputError("fps " + number_text(fps) + " is not a positive number");
   if (frames <= 0) return 0;
   return static_cast<int64_t>(std::floor((frames - 1) * (30.0 / fps) + 1e-6)) + 1;
 }

@@ -109,6 +109,16 @@ TEST(CliHostileSizes, BvhFrameTimeOfAnInfiniteRateIsRefusedAtTheSource) {
                       {":99: Frame Time: 1e300 s is 1e-300 frames per second"});
 }
 
+// A finite rate far below the lowest accepted: the resampled length it
+// would give is written short (it was 302 digits).
+TEST(CliHostileSizes, TinyFpsIsRefusedWithShortNumbers) {
+  const std::string err = expect_import_fails("slow.bvh", kpe_test::synthetic_bvh(),
+                                              {"fps 1e-300 is below the lowest rate accepted, 1 fps",
+                                               "resampling its 2 frames to 30 fps would make 3e+301"},
+                                              "--fps 1e-300");
+  EXPECT_LT(err.size(), 300u) << err;
+}
+
 TEST(CliHostileSizes, FpsOptionMustBeAFinitePositiveNumber) {
   for (const std::string fps : {"inf", "nan", "0", "-30", "-inf"}) {
     SCOPED_TRACE(fps);
