@@ -24,14 +24,12 @@
 namespace kpe {
 namespace {
 
+constexpr int64_t kMiB = int64_t{1} << 20;
+
 using kpe_test::bvh_with;
-using kpe_test::CliRun;
 using kpe_test::expect_import_fails;
-using kpe_test::expect_one_clean_line;
 using kpe_test::MeasuredRun;
 using kpe_test::TempDir;
-
-constexpr int64_t kMiB = int64_t{1} << 20;
 
 // synthetic_bvh's 48 channels: a Frames count of 2^64 / 48 + 1 makes
 // frames x channels 2^64 + 32, which wraps to 32 values.
@@ -125,10 +123,10 @@ TEST(CliHostileSizes, FpsOptionMustBeAFinitePositiveNumber) {
     TempDir dir;
     kpe_test::write_file(dir.path() / "a.bvh", kpe_test::synthetic_bvh());
     const auto before = dir.entries();
-    const CliRun run = kpe_test::run_kpe(dir, "import " + dir.file("a.bvh") + " -o " + dir.file("c.h5") + " --fps " + fps);
+    const kpe_test::CliRun run = kpe_test::run_kpe(dir, "import " + dir.file("a.bvh") + " -o " + dir.file("c.h5") + " --fps " + fps);
     EXPECT_NE(run.status, 0);
     const std::string first = run.err.substr(0, run.err.find('\n') + 1);
-    expect_one_clean_line(first);
+    kpe_test::expect_one_clean_line(first);
     EXPECT_NE(first.find("--fps"), std::string::npos) << run.err;
     EXPECT_NE(first.find("must be a finite number > 0, not " + fps), std::string::npos) << run.err;
     EXPECT_EQ(dir.entries().size(), before.size());
