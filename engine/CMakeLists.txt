@@ -13,6 +13,7 @@
 add_library(kpe_base STATIC
   base/corpus_text.cpp
   base/format_bytes.cpp
+  base/number_text.cpp
   base/huge_page_buffer.cpp
   base/shown_text.cpp
   base/thread_pool.cpp

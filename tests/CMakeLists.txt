@@ -9,6 +9,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 add_executable(test_engine
   engine/base/test_format_bytes.cpp
   engine/base/test_huge_page_buffer.cpp
+  engine/base/test_number_text.cpp
   engine/io/test_npy.cpp
   engine/base/test_shown_text.cpp
   engine/base/test_thread_pool.cpp
@@ -33,7 +34,8 @@ gtest_discover_tests(test_kpg TEST_PREFIX "kpg.")
 
 # Importers: BVH parsing and forward kinematics on hand-computed cases, joint
 # maps, units, and physical facts of the real recordings in ../shared.
-add_executable(test_import_bvh engine/import/test_bvh.cpp)
+add_executable(test_import_bvh engine/import/test_bvh.cpp engine/import/test_bvh_hostile.cpp
+  engine/import/test_joint_map.cpp)
 target_link_libraries(test_import_bvh PRIVATE kpe_import GTest::gtest_main)
 target_compile_definitions(test_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_bvh TEST_PREFIX "import_bvh.")
@@ -117,6 +119,8 @@ target_compile_definitions(test_cli PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+# Crafted counts, depths and sizes: BVH Frames, nesting and End Sites, .npz bombs.
+target_sources(test_cli PRIVATE host/cli/test_cli_hostile_sizes.cpp)
 
 # kpe on inputs that used to trap it: FIFOs, outputs that are inputs, empty
 # output paths, option ranges. The timeout catches a FIFO that blocks.
@@ -162,6 +166,7 @@ gtest_discover_tests(test_import_hml3d TEST_PREFIX "import_hml3d.")
 # when /usr/bin/python3 has NumPy.
 add_executable(test_import_smpl
   engine/import/test_body_model.cpp
+  engine/import/test_hostile_shapes.cpp
   engine/io/test_zip_archive.cpp
 )
 target_link_libraries(test_import_smpl PRIVATE kpe_import PkgConfig::LIBZIP GTest::gtest_main)
