@@ -13,9 +13,8 @@
 
 #include "engine/base/corpus_text.h"
 #include "engine/io/pickle.h"
+#include "tests/host/cli/hostile_input_support.h"
 #include "tests/host/import/import_fixtures.h"
-#include "tests/support/cli_support.h"
-#include "tests/support/error_message.h"
 #include "tests/support/peak_memory_support.h"
 #include "tests/support/pickle_bytes.h"
 
@@ -26,12 +25,6 @@ using kpe_test::MdmPickle;
 using kpe_test::TempDir;
 using namespace std::string_literals;
 
-constexpr int64_t kMiB = int64_t{1} << 20;
-
-// The address space a refused import runs under: a regression then fails
-// with bad_alloc (and the test with it) rather than taking the machine.
-constexpr int64_t kAddressSpaceBytes = int64_t{2} << 30;
-
 // What importing a pickle of `file_bytes` may cost: kpe's fixed overhead,
 // the file read whole, and what the reader may hold for it. The crafted
 // files below took 2-4 GB.
@@ -39,32 +32,15 @@ int64_t pickle_import_budget(size_t file_bytes) {
   return kpe_test::kFixedOverheadBytes + static_cast<int64_t>(file_bytes + pickle_memory_bound(file_bytes));
 }
 
-// `kpe import SOURCE -o c.h5 -q` (SOURCE the file `name` holding `bytes`, or
-// with `files` the folder they are written to), measured: non-zero status,
-// one clean line naming `named` (the source by default) and holding every
-// one of `shown`, nothing left behind, peak RSS under `peak_budget` (by
-// default pickle_import_budget of the file).
+// `kpe import` of the file `name` holding `bytes` (and the files `beside`
+// it) is refused as expect_import_fails checks, naming `named` (the file by
+// default), under `peak_budget` (by default pickle_import_budget of the file).
 void expect_import_refused(const std::string& name, const std::string& bytes,
                            std::initializer_list<std::string> shown, int64_t peak_budget = 0,
                            const std::vector<std::pair<std::string, std::string>>& beside = {},
                            const std::string& named = "") {
-  SCOPED_TRACE(name);
-  TempDir dir;
-  const std::filesystem::path file = dir.path() / name;
-  kpe_test::write_file(file, bytes);
-  for (const auto& [other, content] : beside) kpe_test::write_file(dir.path() / other, content);
-  const auto before = dir.entries();
-  const kpe_test::MeasuredRun run = kpe_test::measured_kpe_run(
-      {"import", file.string(), "-o", dir.file("c.h5"), "-q"}, kAddressSpaceBytes);
-  const std::string& err = run.err;
-  EXPECT_NE(run.status, 0);
-  kpe_test::expect_one_clean_line(err);
-  const std::string expected_name = named.empty() ? file.string() : (dir.path() / named).string();
-  EXPECT_NE(err.find(expected_name + ":"), std::string::npos) << err;
-  for (const std::string& s : shown) EXPECT_NE(err.find(s), std::string::npos) << s << " not in " << err;
-  EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
-  if (peak_budget == 0) peak_budget = pickle_import_budget(bytes.size());
-  EXPECT_LT(run.peak_rss, peak_budget) << "peak RSS " << run.peak_rss / kMiB << " MiB";
+  kpe_test::expect_import_fails(name, bytes, shown, "", peak_budget > 0 ? peak_budget : pickle_import_budget(bytes.size()),
+                                beside, named);
 }
 
 // 584 bytes whose motion declares [1, 22, 3, 2^22] in Fortran order with 12
