@@ -7,6 +7,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# `cmake --install`: bin/kpe, the Python module (host/python), the command's
+# --help text in share/doc/kpe.
+include(GNUInstallDirs)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -14,7 +17,6 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Vulkan REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(GTest REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
@@ -37,7 +39,9 @@ option(KPE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KPE_BUILD_BENCHMARKS "Build the benchmarks in bench/" ON)
 # Before any add_test: the benchmarks register their brief checked runs with
 # CTest too (label `bench`).
+# GoogleTest only for them: `pip install .` builds with KPE_BUILD_TESTS=OFF.
 if(KPE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
   enable_testing()
 endif()
 

@@ -136,6 +136,16 @@ add_executable(kpe
 )
 target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_kpg CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# Installed as bin/kpe, with its --help text (every subcommand's) as the
+# documentation in share/doc/kpe/kpe-help.txt.
+set(KPE_HELP_TEXT ${CMAKE_BINARY_DIR}/doc/kpe-help.txt)
+add_custom_command(OUTPUT ${KPE_HELP_TEXT}
+  COMMAND ${CMAKE_COMMAND} -DKPE=$<TARGET_FILE:kpe> -DOUTPUT=${KPE_HELP_TEXT}
+          -P ${PROJECT_SOURCE_DIR}/cmake/KpeHelpText.cmake
+  DEPENDS kpe ${PROJECT_SOURCE_DIR}/cmake/KpeHelpText.cmake)
+add_custom_target(kpe_help_text ALL DEPENDS ${KPE_HELP_TEXT})
+install(TARGETS kpe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${KPE_HELP_TEXT} DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The batched decoder's ops on Vulkan, one class per kernel of
 # shaders/decode/, each recording into a caller's command sequence.

@@ -228,3 +228,6 @@ if(TARGET kpe_python)
     endforeach()
   endif()
 endif()
+
+# Installing kpe as a user does: cmake --install, pip install into a venv.
+add_subdirectory(install)
