@@ -9,7 +9,8 @@ and the command as kpe/bin/kpe (the console script `kpe` runs it, see
 kpe/__main__.py).
 
 Environment: KPE_BUILD_DIR, where the CMake build and setuptools' own files go
-(default build/pip in the checkout: a stable path, so ccache hits on a rebuild);
+(default build-pip in the checkout, ignored by git as the CMake build trees are:
+a stable path, so ccache hits on a rebuild);
 CMAKE_BUILD_PARALLEL_LEVEL, the build's jobs (default: every core).
 """
 import os
@@ -24,7 +25,7 @@ from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 SOURCE_DIR = Path(__file__).resolve().parent
-BUILD_DIR = Path(os.environ.get("KPE_BUILD_DIR") or SOURCE_DIR / "build" / "pip").resolve()
+BUILD_DIR = Path(os.environ.get("KPE_BUILD_DIR") or SOURCE_DIR / "build-pip").resolve()
 CMAKE_BUILD_DIR = BUILD_DIR / "cmake"
 
 
