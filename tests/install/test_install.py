@@ -101,6 +101,11 @@ def test_pip_venv(tmp_path):
     run([venv / "bin" / "pip", "install", "--no-build-isolation", "--no-index", "--no-cache-dir", SOURCE_DIR],
         tmp_path, env)
     assert files_of_checkout() == checkout, f"pip wrote into the checkout: {files_of_checkout() - checkout}"
+    # Built for the venv's interpreter, the one running pip, not /usr/bin/python3.
+    cache = (PIP_BUILD_DIR / "cmake" / "CMakeCache.txt").read_text()
+    built_for = re.search(r"^KPE_PYTHON_EXECUTABLE:INTERNAL=(.*)$", cache, re.M)
+    assert built_for, "the pip build's CMakeCache.txt names no KPE_PYTHON_EXECUTABLE"
+    assert Path(built_for.group(1)).parent == venv / "bin", f"built for {built_for.group(1)}, not the venv's python"
 
     site_packages = Path(run([python, "-c", "import sysconfig; print(sysconfig.get_path('platlib'))"],
                              tmp_path, env).strip())
