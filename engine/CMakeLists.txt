@@ -22,6 +22,7 @@ add_library(kpe_engine STATIC
   io/byte_reader.cpp
   io/npy.cpp
   io/regular_file.cpp
+  io/whole_file.cpp
   kp/catalog.cpp
   kp/extract.cpp
   kp/extract_cpu.cpp

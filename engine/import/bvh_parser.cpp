@@ -2,10 +2,10 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
+#include "engine/io/whole_file.h"
 
 namespace kpe {
 namespace {
@@ -291,13 +291,7 @@ BvhMotion parse_bvh(std::string_view text, std::string_view file) {
 }
 
 BvhMotion read_bvh(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path.string() + ": cannot open");
-  std::string text(static_cast<size_t>(in.tellg()), '\0');
-  in.seekg(0);
-  if (!in.read(text.data(), static_cast<std::streamsize>(text.size())))
-    throw InputError(path.string() + ": read failed");
-  return parse_bvh(text, path.string());
+  return parse_bvh(read_whole_file(path.string(), "BVH file", kMaxBvhFileBytes), path.string());
 }
 
 }  // namespace kpe

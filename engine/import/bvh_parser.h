@@ -44,6 +44,10 @@ double fps_from_frame_time(double frame_time);
 
 // `file` names the source in error messages.
 BvhMotion parse_bvh(std::string_view text, std::string_view file);
+// The most a BVH file may hold: 2 GiB (the text is held whole while it is
+// parsed; motion capture takes megabytes).
+inline constexpr uint64_t kMaxBvhFileBytes = uint64_t{2} << 30;
+// parse_bvh of a file read within read_whole_file's bounds.
 BvhMotion read_bvh(const std::filesystem::path& path);
 
 }  // namespace kpe

@@ -1,11 +1,10 @@
 #include "engine/import/joint_map.h"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
+#include "engine/io/whole_file.h"
 
 namespace kpe {
 namespace {
@@ -147,11 +146,7 @@ JointMap parse_joint_map(std::string_view text, std::string_view file) {
 }
 
 JointMap read_joint_map(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open joint map");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_joint_map(text.str(), path.string());
+  return parse_joint_map(read_whole_file(path.string(), "joint map", kMaxJointMapBytes), path.string());
 }
 
 KpSelection select_kp_joints(const JointMap& map, std::span<const std::string> joint_names,

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -37,6 +38,9 @@ JointMap joint_map_by_name(std::span<const std::string> joint_names, std::string
 // Throws kpe::InputError with the line number for bad lines, unknown KP
 // joints and repeats, and the list of missing KP joints.
 JointMap parse_joint_map(std::string_view text, std::string_view file);
+// The most a joint map file may hold: 1 MiB (one short line per KP joint).
+inline constexpr uint64_t kMaxJointMapBytes = uint64_t{1} << 20;
+// parse_joint_map of a file read within read_whole_file's bounds.
 JointMap read_joint_map(const std::filesystem::path& path);
 
 // The KP joints in KP order as source indices: the 17 KP joints when both

@@ -1,9 +1,9 @@
 #include "engine/kpg/prompt_parser.h"
 
-#include <fstream>
-
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
+#include "engine/base/text_lines.h"
+#include "engine/io/whole_file.h"
 
 namespace kpe {
 namespace {
@@ -54,28 +54,49 @@ Prompt PromptParser::parse(std::string_view text) const {
   throw InputError("not a KPG prompt: " + shown_text(text));
 }
 
-std::vector<std::string> read_prompt_lines(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read");
+std::string read_prompt_text(const std::string& path) {
+  return read_whole_file(path, "prompt file", kMaxPromptFileBytes);
+}
+
+namespace {
+
+template <class F>
+void for_each_prompt_line(std::string_view text, F&& f) {
+  for_each_line(text, [&](std::string_view line) {
+    if (line.ends_with('\r')) line.remove_suffix(1);
+    f(line);
+  });
+}
+
+}  // namespace
+
+int64_t count_prompt_lines(std::string_view text) {
+  int64_t count = 0;
+  for_each_prompt_line(text, [&](std::string_view) { ++count; });
+  return count;
+}
+
+std::vector<std::string> prompt_lines_at(std::string_view text, std::span<const int64_t> wanted) {
   std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(std::move(line));
-  }
+  lines.reserve(wanted.size());
+  int64_t number = 0;
+  for_each_prompt_line(text, [&](std::string_view line) {
+    if (lines.size() < wanted.size() && wanted[lines.size()] == number) lines.emplace_back(line);
+    ++number;
+  });
   return lines;
 }
 
 std::vector<Prompt> read_prompt_file(const std::string& path, const PromptParser& parser) {
-  const std::vector<std::string> lines = read_prompt_lines(path);
+  const std::string text = read_prompt_text(path);
   std::vector<Prompt> prompts;
-  prompts.reserve(lines.size());
-  for (size_t i = 0; i < lines.size(); ++i) {
+  for_each_prompt_line(text, [&](std::string_view line) {
     try {
-      prompts.push_back(parser.parse(lines[i]));
+      prompts.push_back(parser.parse(line));
     } catch (const InputError& e) {
-      throw InputError(path + " line " + std::to_string(i + 1) + ": " + e.what());
+      throw InputError(path + " line " + std::to_string(prompts.size() + 1) + ": " + e.what());
     }
-  }
+  });
   return prompts;
 }
 

@@ -3,6 +3,8 @@
 // column order it has).
 #pragma once
 
+#include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -30,11 +32,24 @@ class PromptParser {
   std::unordered_map<std::string, Prompt> flips_;    // both wordings
 };
 
+// The most a prompt file may hold: 256 MiB (the released kpg.txt is 554 KB).
+inline constexpr uint64_t kMaxPromptFileBytes = uint64_t{256} << 20;
+
+// The text of a prompt file, read within read_whole_file's bounds (a /proc
+// file, one that blocks or one over kMaxPromptFileBytes is refused in one
+// line naming it).
+std::string read_prompt_text(const std::string& path);
+
+// The lines of a prompt text, split as std::getline does, the '\r' of a CRLF
+// line end dropped: how many there are, and the texts of the lines numbered
+// `wanted` (0-based, ascending, each below the count), so that only those
+// are held however many lines the file has.
+int64_t count_prompt_lines(std::string_view text);
+std::vector<std::string> prompt_lines_at(std::string_view text, std::span<const int64_t> wanted);
+
 // Every line of a prompt file, in order. Throws InputError "PATH line N: not a
 // KPG prompt: 'TEXT'" for the first line that does not parse (an empty line
-// included), "PATH: cannot read" when the file cannot be opened.
+// included), and read_prompt_text's errors.
 std::vector<Prompt> read_prompt_file(const std::string& path, const PromptParser& parser);
-// The lines of a prompt file, as text (for reports).
-std::vector<std::string> read_prompt_lines(const std::string& path);
 
 }  // namespace kpe

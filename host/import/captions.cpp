@@ -1,10 +1,9 @@
 #include "host/import/captions.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "engine/base/error.h"
+#include "engine/base/text_lines.h"
 #include "engine/base/utf8.h"
+#include "engine/io/whole_file.h"
 
 namespace kpe {
 namespace {
@@ -18,16 +17,13 @@ std::string trimmed(const std::string& s) {
 }
 
 std::vector<std::string> lines_of(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read caption file");
+  const std::string text = read_whole_file(path.string(), "caption file", kMaxCaptionFileBytes);
   std::vector<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) {
+  for_each_line(text, [&](std::string_view line) {
     if (!is_valid_utf8(line))
       throw InputError(path.string() + ": line " + std::to_string(lines.size() + 1) + ": not UTF-8");
-    lines.push_back(line);
-  }
-  if (in.bad()) throw InputError(path.string() + ": read error");
+    lines.emplace_back(line);
+  });
   return lines;
 }
 

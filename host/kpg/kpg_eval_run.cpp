@@ -30,16 +30,41 @@ int64_t line_number(const std::string& name) {
   return std::stoll(digits);
 }
 
+// A motion's place in the benchmark: its replication (-1 without) and the
+// prompt-file line it answers.
+struct MotionLine {
+  int replication;
+  int64_t line;
+  bool operator<(const MotionLine& o) const {
+    return replication != o.replication ? replication < o.replication : line < o.line;
+  }
+};
+
 // A score over part of the benchmark, or with prompts counted twice, would
 // not be the benchmark's: every replication holds each line exactly once.
+// Checked on the motions sorted by replication and line, in memory that
+// grows with the corpus, not with the prompt file (a table of lines per
+// replication would cost millions of entries each for a file of empty lines).
 void check_one_motion_per_line(const CorpusReader& reader, const std::string& prompts,
-                               const std::map<int, std::vector<int>>& motions_per_line) {
-  for (const auto& [rep, counts] : motions_per_line)
-    for (size_t line = 0; line < counts.size(); ++line)
-      if (counts[line] != 1)
-        throw InputError(reader.path() + ": " + (rep >= 0 ? "replication " + std::to_string(rep) + " has " : "has ") +
-                         std::to_string(counts[line]) + " motions for line " + std::to_string(line) + " of " +
-                         prompts + " (one per line expected)");
+                               std::vector<MotionLine> motions, int64_t lines) {
+  std::sort(motions.begin(), motions.end());
+  const auto fail = [&](int rep, int64_t count, int64_t line) {
+    throw InputError(reader.path() + ": " + (rep >= 0 ? "replication " + std::to_string(rep) + " has " : "has ") +
+                     std::to_string(count) + " motions for line " + std::to_string(line) + " of " + prompts +
+                     " (one per line expected)");
+  };
+  for (size_t i = 0; i < motions.size();) {
+    const int rep = motions[i].replication;
+    int64_t expected = 0;  // the next line the replication must hold
+    for (; i < motions.size() && motions[i].replication == rep; ++expected) {
+      if (motions[i].line != expected) fail(rep, 0, expected);
+      size_t same = i;
+      while (same < motions.size() && motions[same].replication == rep && motions[same].line == expected) ++same;
+      if (same - i != 1) fail(rep, static_cast<int64_t>(same - i), expected);
+      i = same;
+    }
+    if (expected < lines) fail(rep, 0, expected);
+  }
 }
 
 MotionPrompts prompts_of(const CorpusReader& reader, const KpgEvalRequest& request, const PromptParser& parser) {
@@ -49,27 +74,49 @@ MotionPrompts prompts_of(const CorpusReader& reader, const KpgEvalRequest& reque
     if (reader.texts().empty())
       throw InputError(reader.path() + ": no /texts to take prompts from (give --prompts with line numbers in /names)");
     out.texts = reader.texts();
-  } else {
-    const std::vector<std::string> lines = read_prompt_lines(request.prompts);
-    std::map<int, std::vector<int>> motions_per_line;  // by replication
-    for (const std::string& name : names) {
-      const int64_t line = line_number(name);
-      if (line < 0 || line >= static_cast<int64_t>(lines.size()))
-        throw InputError(reader.path() + ": sequence " + shown_text(name) + ": not a line number of " + request.prompts +
-                         " (0.." + std::to_string(static_cast<int64_t>(lines.size()) - 1) + ")");
-      out.texts.push_back(lines[line]);
-      std::vector<int>& count = motions_per_line[replication_of(name)];
-      count.resize(lines.size());
-      ++count[line];
+    for (size_t n = 0; n < out.texts.size(); ++n) {
+      try {
+        out.targets.push_back(parser.parse(out.texts[n]));
+      } catch (const InputError& e) {
+        throw InputError(reader.path() + ": sequence " + shown_text(names[n]) + ": " + e.what());
+      }
     }
-    check_one_motion_per_line(reader, request.prompts, motions_per_line);
+    return out;
   }
-  for (size_t n = 0; n < out.texts.size(); ++n) {
+  const std::string text = read_prompt_text(request.prompts);
+  const int64_t lines = count_prompt_lines(text);
+  std::vector<MotionLine> motions;
+  motions.reserve(names.size());
+  for (const std::string& name : names) {
+    const int64_t line = line_number(name);
+    if (line < 0 || line >= lines)
+      throw InputError(reader.path() + ": sequence " + shown_text(name) + ": not a line number of " + request.prompts +
+                       " (0.." + std::to_string(lines - 1) + ")");
+    motions.push_back({replication_of(name), line});
+  }
+  check_one_motion_per_line(reader, request.prompts, motions, lines);
+  // Each line the corpus answers is held and parsed once, however many
+  // replications answer it.
+  std::vector<int64_t> wanted;
+  for (const MotionLine& m : motions) wanted.push_back(m.line);
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  const std::vector<std::string> wanted_texts = prompt_lines_at(text, wanted);
+  std::vector<Prompt> wanted_targets(wanted.size());
+  std::vector<std::string> problems(wanted.size());  // why a line does not parse
+  for (size_t k = 0; k < wanted.size(); ++k) {
     try {
-      out.targets.push_back(parser.parse(out.texts[n]));
+      wanted_targets[k] = parser.parse(wanted_texts[k]);
     } catch (const InputError& e) {
-      throw InputError(reader.path() + ": sequence " + shown_text(names[n]) + ": " + e.what());
+      problems[k] = e.what();
     }
+  }
+  for (size_t n = 0; n < names.size(); ++n) {
+    const auto k = static_cast<size_t>(std::lower_bound(wanted.begin(), wanted.end(), motions[n].line) - wanted.begin());
+    if (!problems[k].empty())
+      throw InputError(reader.path() + ": sequence " + shown_text(names[n]) + ": " + problems[k]);
+    out.texts.push_back(wanted_texts[k]);
+    out.targets.push_back(wanted_targets[k]);
   }
   return out;
 }
