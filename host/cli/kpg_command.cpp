@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <memory>
+#include <utility>
 
 #include "engine/kpg/prompt_generation.h"
 #include "host/cli/commands.h"
@@ -76,6 +77,9 @@ void add_eval_command(CLI::App* kpg) {
     r.memory_budget = o->common.memory_mb << 20;
     r.quiet = o->common.quiet;
     // Outputs are checked before the run so that a refused one costs nothing.
+    const std::array<std::pair<std::string, std::string>, 3> outputs{
+        {{"-o", o->json}, {"--csv", o->csv}, {"--markdown", o->markdown}}};
+    check_distinct_outputs(outputs);
     for (const std::string* path : {&o->json, &o->csv, &o->markdown})
       if (!path->empty()) {
         check_output_is_not_input(*path, std::array{r.motions, r.prompts});

@@ -12,6 +12,7 @@
 #include "host/hdf5/chunk_filters.h"
 #include "host/hdf5/chunk_writer.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/kp_checks.h"
 #include "host/hdf5/scaleoffset_int8.h"
 #include "host/hdf5/sequence_offsets.h"
 
@@ -407,6 +408,7 @@ KpReader KpReader::open(const std::string& path) {
   if (!has_link(r->file.get(), "kp")) throw InputError(path + ": missing dataset '/kp' (not a KP file)");
   r->header = read_header(r->file.get(), path);
   r->fps = read_number_attribute(r->file.get(), "fps", path);
+  check_kp_fps(path, r->fps);
   r->kp = open_row_dataset(r->file.get(), "kp", path, r->kp_cache_bytes);
   const auto shape = check_row_dataset(r->kp.get(), "kp", H5T_INTEGER, 1, "int8", path);
   r->frames = static_cast<int64_t>(shape[0]);
@@ -444,6 +446,7 @@ std::vector<int8_t> KpReader::read_kp(int64_t first, int64_t count) const {
   std::vector<int8_t> out(static_cast<size_t>(count) * width());
   Hdf5Lock lock;
   read_rows(impl_->kp.get(), H5T_NATIVE_INT8, first, count, width(), out.data(), impl_->path, "kp");
+  check_kp_classes(impl_->path, out, first, width());
   return out;
 }
 

@@ -2,6 +2,9 @@
 
 #include <sys/stat.h>
 
+#include <filesystem>
+#include <system_error>
+
 #include "engine/base/error.h"
 
 namespace kpe {
@@ -16,6 +19,22 @@ void check_output_is_not_input(const std::string& output, std::span<const std::s
   for (const std::string& input : inputs)
     if (!input.empty() && same_file(output, input))
       throw OutputError(output + ": is the input " + input + "; kpe never writes over its input");
+}
+
+bool same_path(const std::string& a, const std::string& b) {
+  if (same_file(a, b)) return true;
+  std::error_code ea, eb;
+  const std::filesystem::path pa = std::filesystem::weakly_canonical(a, ea);
+  const std::filesystem::path pb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb && pa == pb;
+}
+
+void check_distinct_outputs(std::span<const std::pair<std::string, std::string>> outputs) {
+  for (size_t i = 0; i < outputs.size(); ++i)
+    for (size_t j = i + 1; j < outputs.size(); ++j)
+      if (!outputs[i].second.empty() && !outputs[j].second.empty() && same_path(outputs[i].second, outputs[j].second))
+        throw Error(outputs[j].first + " " + outputs[j].second + ": is also the output of " + outputs[i].first + " (" +
+                    outputs[i].second + "); each output needs a file of its own");
 }
 
 }  // namespace kpe

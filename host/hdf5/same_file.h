@@ -6,6 +6,7 @@
 
 #include <span>
 #include <string>
+#include <utility>
 
 namespace kpe {
 
@@ -16,5 +17,16 @@ bool same_file(const std::string& a, const std::string& b);
 // input" when `output` is one of `inputs` (empty input paths are skipped).
 // Commands call it with their inputs before any output is prepared.
 void check_output_is_not_input(const std::string& output, std::span<const std::string> inputs);
+
+// True when `a` and `b` name one file: the same existing file, or, for an
+// output not written yet, the same place once ".", ".." and the symbolic
+// links of its existing part are resolved.
+bool same_path(const std::string& a, const std::string& b);
+
+// Throws a usage Error "OPTION2 PATH2: is also the output of OPTION1 (PATH1);
+// each output needs a file of its own" when two of `outputs` ({option, path};
+// empty paths skipped) name one file: the second would replace the first.
+// Commands call it before any output is prepared.
+void check_distinct_outputs(std::span<const std::pair<std::string, std::string>> outputs);
 
 }  // namespace kpe
