@@ -46,6 +46,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/growing_dataset.cpp
   hdf5/file_info.cpp
   hdf5/h5.cpp
+  hdf5/kp_checks.cpp
   hdf5/kp_file.cpp
   hdf5/live_temp_files.cpp
   hdf5/metadata_probe.cpp
@@ -113,6 +114,7 @@ target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_decode_vulkan kpe_i
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
 add_library(kpe_host_kpg STATIC
+  kpg/describe_json.cpp
   kpg/describe_run.cpp
   kpg/kpg_eval_run.cpp
   kpg/kpg_report.cpp

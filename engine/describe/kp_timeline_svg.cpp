@@ -3,25 +3,43 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 #include <vector>
+
+#include "engine/base/utf8.h"
 
 namespace kpe {
 namespace {
 
 constexpr double kLabelWidth = 330, kRowHeight = 11, kGroupGap = 16, kTop = 52, kMargin = 12;
+constexpr double kMaxTicks = 500;
 constexpr const char* kPositive = "#1f6fb4";  // +1
 constexpr const char* kNegative = "#e8762b";  // -1
 
-std::string xml_escape(const std::string& s) {
+// Text as XML 1.0 character data. Besides the markup characters, what XML
+// forbids outright becomes U+FFFD: C0 controls other than tab, newline and
+// carriage return (a \x01 in a name made the document ill-formed), U+FFFE
+// and U+FFFF, and bytes that are not UTF-8 (the document says it is).
+std::string xml_escape(std::string_view s) {
   std::string out;
-  for (char c : s) {
-    switch (c) {
+  for (size_t i = 0; i < s.size();) {
+    uint32_t code;
+    const int length = utf8_sequence_at(s, i, code);
+    const bool allowed = length > 0 && (code >= 0x20 || code == '\t' || code == '\n' || code == '\r') &&
+                         code != 0xfffe && code != 0xffff;
+    if (!allowed) {
+      out += "\xef\xbf\xbd";  // U+FFFD
+      i += length > 0 ? length : 1;
+      continue;
+    }
+    switch (code) {
       case '&': out += "&amp;"; break;
       case '<': out += "&lt;"; break;
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
-      default: out += c;
+      default: out.append(s.substr(i, length));
     }
+    i += length;
   }
   return out;
 }
@@ -41,17 +59,32 @@ bool shown(const KpTimeline& timeline, int column, std::span<const uint8_t> avai
 
 }  // namespace
 
+void KpTimelineBuilder::end_open_runs(int64_t frames) {
+  for (int c = 0; c < kNumPhrases; ++c)
+    if (const auto run = runs_[c].finish(frames); run && run->value != 0) timeline_.columns[c].push_back(*run);
+}
+
 void KpTimelineBuilder::add(const KpSequence& piece, int64_t first_frame) {
-  for (int64_t i = 0; i < piece.frames; ++i)
+  if (stopped_at_) return;
+  for (int64_t i = 0; i < piece.frames; ++i) {
     for (int c = 0; c < kNumPhrases; ++c)
-      if (const auto run = runs_[c].feed(first_frame + i, piece.at(i, c)); run && run->value != 0)
+      if (const auto run = runs_[c].feed(first_frame + i, piece.at(i, c)); run && run->value != 0) {
         timeline_.columns[c].push_back(*run);
+        ++cells_;
+      }
+    if (cells_ >= max_cells_) {
+      stopped_at_ = first_frame + i + 1;
+      end_open_runs(*stopped_at_);
+      return;
+    }
+  }
 }
 
 KpTimeline KpTimelineBuilder::finish(int64_t frames) {
-  for (int c = 0; c < kNumPhrases; ++c)
-    if (const auto run = runs_[c].finish(frames); run && run->value != 0) timeline_.columns[c].push_back(*run);
+  if (!stopped_at_) end_open_runs(frames);
   timeline_.frames = frames;
+  timeline_.drawn_frames = stopped_at_.value_or(frames);
+  timeline_.max_cells = max_cells_;
   return std::move(timeline_);
 }
 
@@ -99,13 +132,16 @@ std::string kp_timeline_svg(const KpTimeline& timeline, const Catalog& catalog, 
     body += "</g>\n";
   }
 
-  // Time axis under the rows: a tick each second (each 5 s past 20 s).
+  // Time axis under the rows: a tick each second (each 5 s past 20 s, and
+  // ten times sparser for each tenfold past kMaxTicks ticks, so that the
+  // axis stays short at any length and rate).
   const double seconds = static_cast<double>(frames) / options.fps;
-  const int step = seconds > 20 ? 5 : 1;
+  int64_t step = seconds > 20 ? 5 : 1;
+  while (seconds / static_cast<double>(step) > kMaxTicks) step *= 10;
   std::string axis = "<g class=\"axis\" font-size=\"10\">\n<line x1=\"" + num(kLabelWidth) + "\" y1=\"" + num(y + 4) +
                      "\" x2=\"" + num(kLabelWidth + plot_width) + "\" y2=\"" + num(y + 4) + "\" stroke=\"#333\"/>\n";
-  for (int s = 0; s <= static_cast<int>(seconds); s += step) {
-    const double x = kLabelWidth + cell * s * options.fps;
+  for (int64_t s = 0; static_cast<double>(s) <= seconds; s += step) {
+    const double x = kLabelWidth + cell * static_cast<double>(s) * options.fps;
     axis += "<line x1=\"" + num(x) + "\" y1=\"" + num(kTop) + "\" x2=\"" + num(x) + "\" y2=\"" + num(y + 8) +
             "\" stroke=\"#999\" stroke-width=\"0.5\"/><text x=\"" + num(x) + "\" y=\"" + num(y + 19) +
             "\" text-anchor=\"middle\">" + std::to_string(s) + " s</text>\n";
@@ -120,7 +156,11 @@ std::string kp_timeline_svg(const KpTimeline& timeline, const Catalog& catalog, 
          "</text>\n";
   svg += "<text x=\"" + num(kMargin) + "\" y=\"38\" font-size=\"10\">" + std::to_string(frames) + " frames, " +
          num(seconds) + " s. <tspan fill=\"" + kPositive + "\">&#9632; +1</tspan>  <tspan fill=\"" + kNegative +
-         "\">&#9632; -1</tspan>  blank: 0. Rows labelled with their +1 text.</text>\n";
+         "\">&#9632; -1</tspan>  blank: 0. Rows labelled with their +1 text." +
+         (timeline.drawn_frames < frames ? " Drawn up to frame " + std::to_string(timeline.drawn_frames) +
+                                               ": at most " + std::to_string(timeline.max_cells) + " cells are kept."
+                                         : std::string()) +
+         "</text>\n";
   return svg + body + axis + "</svg>\n";
 }
 

@@ -3,6 +3,8 @@
 // blank, a time axis in seconds, row labels from the text forms.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,21 +19,33 @@ namespace kpe {
 struct KpTimeline {
   int64_t frames = 0;
   std::vector<std::vector<ValueRun>> columns = std::vector<std::vector<ValueRun>>(kNumPhrases);
+  // The frames the cells cover: all `frames`, or the first ones only when
+  // the sequence has more cells than the builder keeps (max_cells).
+  int64_t drawn_frames = 0;
+  int64_t max_cells = 0;
 };
 
 // The KpTimeline of a sequence that comes in pieces, in order (a long one is
 // read and extracted in batches): the run open in each column goes on in
-// the next piece.
+// the next piece. A sequence that flickers has a cell per frame and column,
+// so the cells kept are bounded: once `max_cells` have ended, the runs open
+// then end there and the rest is not drawn.
 class KpTimelineBuilder {
  public:
+  explicit KpTimelineBuilder(int64_t max_cells = INT64_MAX) : max_cells_(max_cells) {}
   // The frames of the sequence from `first_frame` on.
   void add(const KpSequence& piece, int64_t first_frame);
   // After the last piece, of a sequence of `frames` frames.
   KpTimeline finish(int64_t frames);
 
  private:
+  void end_open_runs(int64_t frames);
+
   std::vector<RunTracker> runs_ = std::vector<RunTracker>(kNumPhrases);
   KpTimeline timeline_;
+  int64_t max_cells_;
+  int64_t cells_ = 0;
+  std::optional<int64_t> stopped_at_;
 };
 
 // The KpTimeline of a whole sequence.

@@ -41,8 +41,9 @@ std::string seconds(int64_t frame, double fps) {
 
 }  // namespace
 
-PhraseRunCollector::PhraseRunCollector(const Catalog& catalog, std::span<const uint8_t> available, int min_run)
-    : catalog_(&catalog), min_run_(min_run) {
+PhraseRunCollector::PhraseRunCollector(const Catalog& catalog, std::span<const uint8_t> available, int min_run,
+                                       int64_t max_runs)
+    : catalog_(&catalog), min_run_(min_run), max_runs_(max_runs) {
   for (int c = 0; c < catalog.size(); ++c)
     if (available.empty() || available[c]) columns_.push_back({c, {}});
 }
@@ -55,9 +56,14 @@ void PhraseRunCollector::ended(const Column& c, const std::optional<ValueRun>& r
   runs_.push_back({c.column, run->value, run->frames, magnitude});
 }
 
+void PhraseRunCollector::end_open_runs(int64_t frames) {
+  for (const Column& c : columns_) ended(c, c.runs.finish(frames));
+}
+
 void PhraseRunCollector::add(const KpSequence& piece, const float* indicators, int64_t first_frame) {
   with_indicators_ = indicators != nullptr;
-  for (int64_t i = 0; i < piece.frames; ++i)
+  if (stopped_at_) return;
+  for (int64_t i = 0; i < piece.frames; ++i) {
     for (Column& c : columns_) {
       if (const auto run = c.runs.feed(first_frame + i, piece.at(i, c.column))) {
         ended(c, run);
@@ -65,27 +71,35 @@ void PhraseRunCollector::add(const KpSequence& piece, const float* indicators, i
       }
       if (indicators) c.magnitude_sum += std::fabs(indicators[i * kNumPhrases + c.column]);
     }
+    if (static_cast<int64_t>(runs_.size()) >= max_runs_) {
+      stopped_at_ = first_frame + i + 1;
+      end_open_runs(*stopped_at_);
+      return;
+    }
+  }
 }
 
 MotionDescription PhraseRunCollector::finish(int64_t frames, double fps) {
-  for (const Column& c : columns_) ended(c, c.runs.finish(frames));
+  if (!stopped_at_) end_open_runs(frames);
   const Catalog& catalog = *catalog_;
   MotionDescription d;
   d.frames = frames;
   d.fps = fps;
+  d.described_frames = stopped_at_.value_or(frames);
+  d.max_runs = max_runs_;
   d.runs = std::move(runs_);
   // Runs of one column never start together, so this order is total.
   std::sort(d.runs.begin(), d.runs.end(), [](const PhraseRun& a, const PhraseRun& b) {
     return a.frames.first != b.frames.first ? a.frames.first < b.frames.first : a.column < b.column;
   });
-  const std::vector<DescribedPhrase> phrases = phrases_of(d.runs, catalog);  // in start order
+  std::vector<DescribedPhrase> phrases = phrases_of(d.runs, catalog);  // in start order
   const int64_t span_frames = std::max<int64_t>(1, std::llround(fps));
-  for (const DescribedPhrase& p : phrases) {
+  for (DescribedPhrase& p : phrases) {
     if (d.spans.empty() || p.frames.first >= d.spans.back().frames.first + span_frames)
       d.spans.push_back({p.frames, {}});
     DescriptionSpan& span = d.spans.back();
     span.frames.last = std::max(span.frames.last, p.frames.last);
-    span.phrases.push_back(p);
+    span.phrases.push_back(std::move(p));  // moved, not copied: one text per phrase is held
   }
   for (DescriptionSpan& span : d.spans)
     std::stable_sort(span.phrases.begin(), span.phrases.end(), [](const DescribedPhrase& a, const DescribedPhrase& b) {
@@ -112,6 +126,9 @@ std::string description_text(const MotionDescription& d, int max_phrases) {
     if (shown < span.phrases.size()) out += " (and " + std::to_string(span.phrases.size() - shown) + " more)";
     out += "\n";
   }
+  if (d.cut())
+    out += "(described up to frame " + std::to_string(d.described_frames) + " of " + std::to_string(d.frames) +
+           ": at most " + std::to_string(d.max_runs) + " runs are kept per sequence)\n";
   return out;
 }
 

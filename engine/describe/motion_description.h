@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,17 +45,29 @@ struct MotionDescription {
   double fps = 30.0;
   std::vector<PhraseRun> runs;  // every run, by start frame then column
   std::vector<DescriptionSpan> spans;
+  // The frames the runs describe: all `frames`, or the first ones only when
+  // the sequence has more runs than the collector keeps (max_runs).
+  int64_t described_frames = 0;
+  int64_t max_runs = 0;
+  bool cut() const { return described_frames < frames; }
 };
+
+// No limit on the runs a collector keeps.
+inline constexpr int64_t kAllRuns = INT64_MAX;
 
 // describe_motion of a sequence that comes in pieces, in order (a long one
 // is read and extracted in batches). It holds the run open in each available
 // column with the sum of its |indicator|, and the runs found so far: as many
 // as the description lists, which is the output's size, not the input's
-// (at most frames / min_run per column and sign).
+// (at most frames / min_run per column and sign). A sequence that flickers
+// has millions of runs in a few megabytes of file, so the runs kept are
+// bounded: once `max_runs` runs have ended, the runs open then end there and
+// the rest of the sequence is not described (MotionDescription::cut()).
 class PhraseRunCollector {
  public:
   // `available`: kNumPhrases entries or empty (all).
-  PhraseRunCollector(const Catalog& catalog, std::span<const uint8_t> available, int min_run);
+  PhraseRunCollector(const Catalog& catalog, std::span<const uint8_t> available, int min_run,
+                     int64_t max_runs = kAllRuns);
   // The frames of the sequence from `first_frame` on; `indicators`:
   // [piece.frames, kNumPhrases] or null.
   void add(const KpSequence& piece, const float* indicators, int64_t first_frame);
@@ -68,9 +81,13 @@ class PhraseRunCollector {
     double magnitude_sum = 0.0;  // of the open run
   };
   void ended(const Column& c, const std::optional<ValueRun>& run);
+  // Ends every open run at `frames`.
+  void end_open_runs(int64_t frames);
 
   const Catalog* catalog_;
   int min_run_;
+  int64_t max_runs_;
+  std::optional<int64_t> stopped_at_;  // the frame the run limit stopped the description at
   std::vector<Column> columns_;
   std::vector<PhraseRun> runs_;
   bool with_indicators_ = false;
@@ -82,7 +99,8 @@ MotionDescription describe_motion(const KpSequence& seq, const Catalog& catalog,
                                   const float* indicators, int min_run, double fps = 30.0);
 
 // One line per span: "0.00-1.20 s (frames 0-35): the person moves forwards;
-// ...", at most `max_phrases` phrases each (0: all), then "(and K more)".
+// ...", at most `max_phrases` phrases each (0: all), then "(and K more)";
+// for a cut description a last line that says where and why it stops.
 std::string description_text(const MotionDescription& description, int max_phrases = 0);
 
 }  // namespace kpe

@@ -6,9 +6,11 @@
 
 #include "engine/describe/kp_timeline_svg.h"
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
 #include "host/hdf5/same_file.h"
+#include "host/kpg/describe_json.h"
 #include "host/kpg/describe_run.h"
 #include "host/kpg/kpg_report.h"
 
@@ -52,27 +54,30 @@ void add_describe_command(CLI::App& app) {
     r.device = o->device;
     r.profile = profile_from_id(o->profile);
     r.memory_budget = o->memory_mb << 20;
+    // What one sequence's description keeps comes out of --memory too: a
+    // KP file of a few megabytes can hold tens of millions of runs.
+    r.max_runs = r.memory_budget / kDescribedRunBytes;
     r.timeline = !o->svg.empty();
     if (!o->svg.empty()) check_output_is_not_input(o->svg, std::array{r.input});
-    const DescribeResult result = run_describe(r);
-    if (!o->svg.empty()) {
-      if (result.motions.size() != 1)
-        throw Error(r.input + ": --svg draws one sequence and the file has " + std::to_string(result.motions.size()) +
-                    " (choose one with --name)");
-      const DescribedMotion& m = result.motions.front();
-      write_text_output(o->svg,
-                        kp_timeline_svg(*m.timeline, Catalog::get(result.profile), result.available,
-                                        {m.name, m.description.fps, r.min_run}),
-                        o->force);
-    }
-    std::string text;
-    if (o->json) {
-      text = describe_json(result);
-    } else {
-      for (const DescribedMotion& m : result.motions)
-        text += m.name + " (" + std::to_string(m.description.frames) + " frames)\n" + description_text(m.description, o->max_phrases);
-    }
-    std::fwrite(text.data(), 1, text.size(), stdout);
+    // Written as each motion is described, so that one is held at a time.
+    const auto write = [](std::string_view text) { std::fwrite(text.data(), 1, text.size(), stdout); };
+    DescribeJsonWriter json(write);
+    describe_each(r, [&](const DescribeResult& header, DescribedMotion&& m) {
+      if (!o->svg.empty())
+        write_text_output(o->svg,
+                          kp_timeline_svg(*m.timeline, Catalog::get(header.profile), header.available,
+                                          {m.name, m.description.fps, r.min_run}),
+                          o->force);
+      if (o->json) {
+        json.add(Catalog::get(header.profile), m);
+      } else {
+        // The name is file content: escaped as in error lines, so that it
+        // cannot drive the terminal or forge a line of the description.
+        write(one_line(m.name) + " (" + std::to_string(m.description.frames) + " frames)\n" +
+              description_text(m.description, o->max_phrases));
+      }
+    });
+    if (o->json) json.finish();
   });
 }
 

@@ -23,7 +23,7 @@ void add_info_command(CLI::App& app) {
       return;
     }
     if (path->empty()) throw Error("info: give a FILE.h5 or --devices");
-    std::fputs((*json ? describe_h5(*path).dump(2) + "\n" : describe_h5_text(*path)).c_str(), stdout);
+    std::fputs((*json ? describe_h5(*path).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n" : describe_h5_text(*path)).c_str(), stdout);
   });
 }
 

@@ -14,6 +14,7 @@
 int main(int argc, char** argv) {
   kpe::skip_hdf5_cleanup_at_exit();
   kpe::cli::remove_temp_files_on_fatal_signals();
+  kpe::cli::one_line_on_terminate();
   CLI::App app{"kpe: the Kinematic Phrase Engine (motion -> Kinematic Phrases)"};
   app.set_version_flag("--version", std::string("kpe ") + KPE_VERSION);
   app.require_subcommand(1);

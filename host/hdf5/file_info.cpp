@@ -132,7 +132,12 @@ json kp_summary(const std::string& path) {
           {"source", h.source}};
 }
 
-std::string value_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+// File content in the text form: strings escaped as in error lines (a name
+// or attribute may hold an escape sequence or a newline), other values as
+// JSON, which escapes controls and replaces bytes that are not UTF-8.
+std::string value_text(const json& v) {
+  return v.is_string() ? one_line(v.get<std::string>()) : v.dump(-1, ' ', false, json::error_handler_t::replace);
+}
 
 std::string summary_text(const json& d) {
   if (d.contains("problem")) return "  problem: " + d["problem"].get<std::string>() + "\n";
@@ -200,13 +205,13 @@ json describe_h5(const std::string& path) {
 std::string describe_h5_text(const std::string& path) {
   const json d = describe_h5(path);
   const std::string kind = d["kind"] == "kp" ? "KP file" : d["kind"] == "corpus" ? "corpus" : "HDF5 file";
-  std::string out = path + ": " + kind + ", " + format_bytes(d["file_bytes"].get<uint64_t>()) + "\n";
+  std::string out = one_line(path) + ": " + kind + ", " + format_bytes(d["file_bytes"].get<uint64_t>()) + "\n";
   out += summary_text(d);
   out += "datasets:\n";
   for (const json& e : d["datasets"]) out += dataset_text(e);
   out += "attributes:\n";
   for (const auto& [name, value] : d["attributes"].items())
-    out += "  " + name + " = " + value.dump() + "\n";
+    out += "  " + one_line(name) + " = " + value.dump(-1, ' ', true, json::error_handler_t::replace) + "\n";
   return out;
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
@@ -10,6 +9,7 @@
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"
 #include "host/hdf5/kp_file.h"
+#include "host/kpg/describe_json.h"
 #include "host/pipeline/batch_plan.h"
 
 namespace kpe {
@@ -20,11 +20,20 @@ struct Selection {
   int64_t first = 0, count = 0;
 };
 
-Selection selected(const std::string& path, const std::vector<std::string>& names, const std::string& name) {
-  if (name.empty() && !names.empty()) return {0, static_cast<int64_t>(names.size())};
-  const auto it = name.empty() ? names.end() : std::find(names.begin(), names.end(), name);
-  if (it == names.end()) throw InputError(path + ": no sequence " + shown_text(name));
-  return {it - names.begin(), 1};
+Selection selected(const DescribeRequest& r, const std::vector<std::string>& names) {
+  const std::string& name = r.name;
+  Selection s;
+  if (name.empty() && !names.empty()) {
+    s = {0, static_cast<int64_t>(names.size())};
+  } else {
+    const auto it = name.empty() ? names.end() : std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw InputError(r.input + ": no sequence " + shown_text(name));
+    s = {it - names.begin(), 1};
+  }
+  if (r.timeline && s.count != 1)
+    throw Error(r.input + ": --svg draws one sequence and the file has " + std::to_string(s.count) +
+                " (choose one with --name)");
+  return s;
 }
 
 // The selected sequences, fed to the describers piece by piece as batches
@@ -35,18 +44,12 @@ Selection selected(const std::string& path, const std::vector<std::string>& name
 // time, its runs (and timeline) carried from batch to batch.
 class Describer {
  public:
-  Describer(const DescribeRequest& request, const Catalog& catalog, const std::vector<uint8_t>& available,
-            double fps, int64_t motions)
-      : request_(request),
-        catalog_(catalog),
-        available_(available),
-        fps_(fps),
-        with_timeline_(request.timeline && motions == 1) {}
+  Describer(const DescribeRequest& request, const Catalog& catalog, const DescribeResult& header, double fps)
+      : request_(request), catalog_(catalog), header_(header), fps_(fps) {}
 
   template <typename Read>
-  DescribeResult run(const std::vector<std::string>& names, const std::vector<int64_t>& kp_lengths, Selection s,
-                     int64_t frame_budget, Read&& read) {
-    DescribeResult result;
+  void run(const std::vector<std::string>& names, const std::vector<int64_t>& kp_lengths, Selection s,
+           int64_t frame_budget, const DescribedMotionSink& sink, Read&& read) {
     const std::span<const int64_t> lengths(kp_lengths.data() + s.first, static_cast<size_t>(s.count));
     for (SequenceRange range : plan_split_batches(lengths, frame_budget)) {
       const auto [kp, indicators] = read(range.first + s.first, range);
@@ -55,16 +58,15 @@ class Describer {
         const KpSequence piece{kp + p.row * kNumPhrases, p.frames};
         runs_->add(piece, indicators ? indicators + p.row * kNumPhrases : nullptr, p.first_frame);
         if (timeline_) timeline_->add(piece, p.first_frame);
-        if (p.last) result.motions.push_back(finish(names[s.first + p.sequence], lengths[p.sequence]));
+        if (p.last) sink(header_, finish(names[s.first + p.sequence], lengths[p.sequence]));
       }
     }
-    return result;
   }
 
  private:
   void start() {
-    runs_.emplace(catalog_, available_, request_.min_run);
-    if (with_timeline_) timeline_.emplace();
+    runs_.emplace(catalog_, header_.available, request_.min_run, request_.max_runs);
+    if (request_.timeline) timeline_.emplace(request_.max_runs);
   }
   DescribedMotion finish(const std::string& name, int64_t frames) {
     DescribedMotion m{name, runs_->finish(frames, fps_), {}};
@@ -74,18 +76,18 @@ class Describer {
 
   const DescribeRequest& request_;
   const Catalog& catalog_;
-  const std::vector<uint8_t>& available_;
+  const DescribeResult& header_;
   double fps_;
-  bool with_timeline_;
   std::optional<PhraseRunCollector> runs_;      // of the sequence in progress
   std::optional<KpTimelineBuilder> timeline_;
 };
 
-DescribeResult describe_kp_file(const DescribeRequest& r) {
+void describe_kp_file(const DescribeRequest& r, const DescribedMotionSink& sink) {
   const KpReader reader = KpReader::open(r.input);
-  const Profile profile = profile_from_id(reader.header().profile);
-  const std::vector<uint8_t>& available = reader.header().available;
-  const Selection s = selected(r.input, reader.names(), r.name);
+  DescribeResult header;
+  header.profile = profile_from_id(reader.header().profile);
+  header.available = reader.header().available;
+  const Selection s = selected(r, reader.names());
   const std::vector<int64_t>& offsets = reader.offsets();
   std::vector<int64_t> lengths(offsets.size() - 1);
   for (size_t n = 0; n < lengths.size(); ++n) lengths[n] = offsets[n + 1] - offsets[n];
@@ -96,9 +98,9 @@ DescribeResult describe_kp_file(const DescribeRequest& r) {
   const int64_t memory = batch_memory(r.memory_budget, reader.chunk_cache_bytes());
   std::vector<int8_t> kp;
   std::vector<float> indicators;
-  Describer describer(r, Catalog::get(profile), available, reader.fps(), s.count);
-  DescribeResult result = describer.run(
-      reader.names(), lengths, s, std::max<int64_t>(1, memory / bytes_per_frame),
+  Describer describer(r, Catalog::get(header.profile), header, reader.fps());
+  describer.run(
+      reader.names(), lengths, s, std::max<int64_t>(1, memory / bytes_per_frame), sink,
       [&](int64_t first, const SequenceRange& range) {
         const int64_t row = offsets[first] + range.begin;
         // Each batch's storage goes before the next is read, so that one
@@ -112,19 +114,18 @@ DescribeResult describe_kp_file(const DescribeRequest& r) {
         }
         return std::pair<const int8_t*, const float*>{kp.data(), with_indicators ? indicators.data() : nullptr};
       });
-  result.profile = profile;
-  result.available = available;
-  return result;
 }
 
-DescribeResult describe_corpus(const DescribeRequest& r) {
+void describe_corpus(const DescribeRequest& r, const DescribedMotionSink& sink) {
   const CorpusReader reader = CorpusReader::open(r.input);
   const Catalog& catalog = Catalog::get(r.profile);
-  const std::vector<uint8_t> available = phrase_availability(reader.skeleton(), catalog);
+  DescribeResult header;
+  header.profile = r.profile;
+  header.available = phrase_availability(reader.skeleton(), catalog);
+  const Selection s = selected(r, reader.names());
   ThreadPool pool(r.threads);
-  const std::unique_ptr<Extractor> extractor =
-      make_extractor(r.device, {r.profile, r.threshold.value_or(default_threshold(r.profile)), available}, pool);
-  const Selection s = selected(r.input, reader.names(), r.name);
+  const std::unique_ptr<Extractor> extractor = make_extractor(
+      r.device, {r.profile, r.threshold.value_or(default_threshold(r.profile)), header.available}, pool);
   // Per KP frame: its source frames, KP-form joints, classes and
   // indicators; the reader's chunk cache comes out of the budget first.
   const double bytes_per_frame = reader.read_bytes_per_kp_frame() + kNumPhrases * (1 + sizeof(float));
@@ -132,10 +133,10 @@ DescribeResult describe_corpus(const DescribeRequest& r) {
   MotionBatch batch;
   std::vector<int8_t> kp;
   std::vector<float> indicators;
-  Describer describer(r, catalog, available, kKpFps, s.count);
-  DescribeResult result = describer.run(
+  Describer describer(r, catalog, header, kKpFps);
+  describer.run(
       reader.names(), reader.kp_lengths(), s, std::max<int64_t>(1, static_cast<int64_t>(memory / bytes_per_frame)),
-      [&](int64_t first, SequenceRange range) {
+      sink, [&](int64_t first, SequenceRange range) {
         range.first = first;
         reader.read_into(range, batch, pool);
         kp.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);
@@ -144,48 +145,34 @@ DescribeResult describe_corpus(const DescribeRequest& r) {
         const size_t skip = static_cast<size_t>(range.halo_before()) * kNumPhrases;
         return std::pair<const int8_t*, const float*>{kp.data() + skip, indicators.data() + skip};
       });
-  result.profile = r.profile;
-  result.available = available;
-  return result;
-}
-
-std::vector<double> seconds_of(const FrameRange& r, double fps) {
-  return {static_cast<double>(r.first) / fps, static_cast<double>(r.last + 1) / fps};
 }
 
 }  // namespace
 
-DescribeResult run_describe(const DescribeRequest& request) {
+void describe_each(const DescribeRequest& request, const DescribedMotionSink& sink) {
   if (request.min_run < 1) throw Error("--min-run " + std::to_string(request.min_run) + ": must be at least 1");
   const std::string kind = describe_h5(request.input).value("kind", "");
-  if (kind == "kp") return describe_kp_file(request);
-  if (kind == "corpus") return describe_corpus(request);
+  if (kind == "kp") return describe_kp_file(request, sink);
+  if (kind == "corpus") return describe_corpus(request, sink);
   throw InputError(request.input + ": neither a KP file nor a motion corpus");
 }
+
+DescribeResult run_describe(const DescribeRequest& request) {
+  DescribeResult result;
+  describe_each(request, [&](const DescribeResult& header, DescribedMotion&& motion) {
+    result.profile = header.profile;
+    result.available = header.available;
+    result.motions.push_back(std::move(motion));
+  });
+  return result;
+}
+
 std::string describe_json(const DescribeResult& result) {
-  const Catalog& catalog = Catalog::get(result.profile);
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const DescribedMotion& m : result.motions) {
-    const MotionDescription& d = m.description;
-    nlohmann::ordered_json j;
-    j["name"] = m.name;
-    j["frames"] = d.frames;
-    j["fps"] = d.fps;
-    j["runs"] = nlohmann::ordered_json::array();
-    for (const PhraseRun& r : d.runs)
-      j["runs"].push_back({{"phrase", catalog[r.column].id()}, {"column", r.column}, {"sign", r.sign},
-                           {"text", catalog[r.column].text(r.sign)}, {"frames", {r.frames.first, r.frames.last}},
-                           {"seconds", seconds_of(r.frames, d.fps)}, {"magnitude", r.magnitude}});
-    j["sentences"] = nlohmann::ordered_json::array();
-    for (const DescriptionSpan& s : d.spans) {
-      std::vector<std::string> phrases;
-      for (const DescribedPhrase& p : s.phrases) phrases.push_back(p.text);
-      j["sentences"].push_back({{"frames", {s.frames.first, s.frames.last}}, {"seconds", seconds_of(s.frames, d.fps)},
-                                {"phrases", phrases}});
-    }
-    out.push_back(std::move(j));
-  }
-  return out.dump(2) + "\n";
+  std::string text;
+  DescribeJsonWriter writer([&](std::string_view piece) { text += piece; });
+  for (const DescribedMotion& m : result.motions) writer.add(Catalog::get(result.profile), m);
+  writer.finish();
+  return text;
 }
 
 }  // namespace kpe

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,8 +25,19 @@ struct DescribeRequest {
   // Bytes for the KP (and a corpus's motion) read at once: a sequence longer
   // than that is read, extracted and described in pieces.
   int64_t memory_budget = 256ll << 20;
-  bool timeline = false;  // also the KP timeline, when one sequence is described
+  // Runs kept per sequence (PhraseRunCollector), and cells of its timeline
+  // (KpTimelineBuilder): the CLI derives it from --memory (kDescribedRunBytes
+  // each).
+  int64_t max_runs = kAllRuns;
+  // Also the KP timeline; then the input (or --name) must select one sequence.
+  bool timeline = false;
 };
+
+// What a run kept by a description costs, about: the run, its clause with
+// its text and its place in a sentence, with the slack of growing vectors
+// (measured at 330 bytes a run: 305 MiB more for a million runs), or a cell
+// of the SVG timeline with its markup.
+inline constexpr int64_t kDescribedRunBytes = 384;
 
 struct DescribedMotion {
   std::string name;
@@ -39,15 +51,21 @@ struct DescribeResult {
   std::vector<DescribedMotion> motions;
 };
 
-// Memory: the batches of --memory plus what is described (the runs, and
-// the timeline's cells), which grows with the output, not the input.
-// Errors: no sequence named `name` ("FILE: no sequence 'NAME'"), a file that
-// is neither a KP file nor a motion corpus, --min-run below 1.
+// Each motion described, handed over as it is finished: `header` holds the
+// profile and availability (no motions), `motion` is the caller's.
+using DescribedMotionSink = std::function<void(const DescribeResult& header, DescribedMotion&& motion)>;
+
+// Memory: the batches of --memory plus one sequence's description (at most
+// max_runs runs, and the timeline's cells) at a time.
+// Errors: no sequence named `name` ("FILE: no sequence 'NAME'"), a timeline
+// asked of more than one sequence, a file that is neither a KP file nor a
+// motion corpus, --min-run below 1; all before the first motion is handed over.
+void describe_each(const DescribeRequest& request, const DescribedMotionSink& sink);
+
+// describe_each, the motions collected.
 DescribeResult run_describe(const DescribeRequest& request);
 
-// {"name", "frames", "fps", "runs": [{"phrase", "column", "sign", "text",
-// "frames": [first, last], "seconds": [start, end], "magnitude"}],
-// "sentences": [{"frames", "seconds", "text"}]} per motion, as a JSON array.
+// DescribeJsonWriter's JSON of the motions of `result`.
 std::string describe_json(const DescribeResult& result);
 
 }  // namespace kpe

@@ -19,7 +19,7 @@ ordered_json accuracy_map(const std::map<std::string, AccuracyCount>& m) {
 }
 
 std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
@@ -58,7 +58,9 @@ std::string kpg_report_json(const KpgEvalResult& r) {
     samples.push_back(std::move(e));
   }
   j["samples"] = std::move(samples);
-  return j.dump(2) + "\n";
+  // Names and prompts are file content: bytes that are not UTF-8 become
+  // U+FFFD rather than failing the report.
+  return j.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string kpg_samples_csv(const KpgEvalResult& r) {
