@@ -126,6 +126,17 @@ add_dependencies(test_cli_inputs kpe)
 gtest_discover_tests(test_cli_inputs TEST_PREFIX "cli_inputs."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 120)
 
+# kpe's outputs and text inputs under attack: /proc text inputs (the timeout
+# catches a hang), a prompt file of a million empty lines, a sequence that
+# flickers into millions of runs, names that would drive the terminal or
+# break the SVG, KP rates and classes out of range, two outputs with one path.
+add_executable(test_cli_hostile_outputs host/cli/test_cli_hostile_outputs.cpp)
+target_link_libraries(test_cli_hostile_outputs PRIVATE kpe_host_kpg GTest::gtest_main)
+target_compile_definitions(test_cli_hostile_outputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_cli_hostile_outputs kpe)
+gtest_discover_tests(test_cli_hostile_outputs TEST_PREFIX "cli_hostile_outputs."
+  PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 600)
+
 # kpe kpg as a user runs it.
 add_executable(test_cli_kpg host/cli/test_cli_kpg.cpp)
 target_link_libraries(test_cli_kpg PRIVATE kpe_host_kpg GTest::gtest_main)

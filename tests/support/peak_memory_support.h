@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,7 +56,9 @@ inline void write_unwritten_corpus(const std::string& path, int64_t frames, cons
 // stores /kp) and every chunk is the same few bytes, stored as they are.
 // Unlike unwritten chunks, which read as the fill value, these are read and
 // inflated through the reader's chunk caches, as an extracted file's are.
-inline void write_constant_kp_file(const std::string& path, int64_t frames) {
+// With `kp_chunk` ([kKpChunkFrames, P] classes), every /kp chunk holds it
+// instead of zeros (a pattern that flickers makes millions of runs).
+inline void write_constant_kp_file(const std::string& path, int64_t frames, const std::vector<int8_t>& kp_chunk = {}) {
   using namespace kpe;
   const KpFileHeader header = kp_header(KpCompression::gzip, true);
   const auto width = static_cast<hsize_t>(header.phrases.size());
@@ -71,7 +74,7 @@ inline void write_constant_kp_file(const std::string& path, int64_t frames) {
   Hdf5Lock lock;
   const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
   for (const char* name : {"kp", "indicators", "offsets"}) ASSERT_GE(H5Ldelete(file.get(), name, H5P_DEFAULT), 0);
-  const auto write_constant = [&](const char* name, hid_t type) {
+  const auto write_constant = [&](const char* name, hid_t type, const std::vector<int8_t>& content) {
     const hsize_t dims[2] = {static_cast<hsize_t>(frames), width};
     const hsize_t chunk[2] = {static_cast<hsize_t>(kKpChunkFrames), width};
     const H5Handle space(H5Screate_simple(2, dims, nullptr));
@@ -79,40 +82,76 @@ inline void write_constant_kp_file(const std::string& path, int64_t frames) {
     H5Pset_chunk(dcpl.get(), 2, chunk);
     H5Pset_deflate(dcpl.get(), 1);
     const H5Handle dataset(H5Dcreate2(file.get(), name, type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
-    const std::vector<uint8_t> zeros(chunk[0] * chunk[1] * H5Tget_size(type), 0);
-    const std::vector<uint8_t> packed = zlib_compress(zeros, 1);
+    std::vector<uint8_t> raw(chunk[0] * chunk[1] * H5Tget_size(type), 0);
+    if (!content.empty()) {
+      ASSERT_EQ(content.size(), raw.size());
+      std::copy(content.begin(), content.end(), raw.begin());
+    }
+    const std::vector<uint8_t> packed = zlib_compress(raw, 1);
     for (hsize_t row = 0; row < dims[0]; row += chunk[0]) {
       const hsize_t offset[2] = {row, 0};
       ASSERT_GE(H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset, packed.size(), packed.data()), 0);
     }
   };
-  write_constant("kp", H5T_STD_I8LE);
-  write_constant("indicators", H5T_IEEE_F32LE);
+  write_constant("kp", H5T_STD_I8LE, kp_chunk);
+  write_constant("indicators", H5T_IEEE_F32LE, {});
   const std::vector<int64_t> offsets{0, frames};
   write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
 }
 
-// Peak resident memory (bytes) of `kpe ARGS...` run as a child, its stdout
-// discarded. fork, not vfork or posix_spawn: a child sharing this process's
-// memory until exec would report this process's peak; a forked copy starts
-// at its current resident size, small next to kpe's.
-inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
+struct MeasuredRun {
+  int status = -1;  // the exit status; -1 when killed (by the time limit: SIGALRM)
+  std::string err;
+  int64_t peak_rss = 0;  // bytes
+};
+
+// `kpe ARGS...` run as a child, its stdout written to `stdout_path`, its
+// stderr captured; with `address_space_bytes` (RLIMIT_AS, 0: none), so that
+// a regression fails an allocation rather than exhausting the machine, and
+// killed after `seconds` (SIGALRM survives exec). fork, not vfork or
+// posix_spawn: a child sharing this process's memory until exec would
+// report this process's peak; a forked copy starts at its current resident
+// size, small next to kpe's.
+inline MeasuredRun measured_kpe_run(std::vector<std::string> args, const std::string& stdout_path = "/dev/null",
+                                    int64_t address_space_bytes = 0, unsigned seconds = 600) {
   args.insert(args.begin(), KPE_BINARY);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  char err_path[] = "/tmp/kpe-stderr-XXXXXX";
+  const int err_fd = mkstemp(err_path);
   const pid_t pid = fork();
   if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
+    const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, 1);
+    dup2(err_fd, 2);
+    if (address_space_bytes > 0) {
+      const rlimit limit{static_cast<rlim_t>(address_space_bytes), static_cast<rlim_t>(address_space_bytes)};
+      setrlimit(RLIMIT_AS, &limit);
+    }
+    alarm(seconds);
     execv(KPE_BINARY, argv.data());
     _exit(127);
   }
   int status = 0;
   rusage usage{};
   EXPECT_EQ(wait4(pid, &status, 0, &usage), pid);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "kpe " << args[1] << " failed";
-  return int64_t{usage.ru_maxrss} * 1024;
+  close(err_fd);
+  MeasuredRun run;
+  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.err = read_file_bytes(err_path);
+  unlink(err_path);
+  run.peak_rss = int64_t{usage.ru_maxrss} * 1024;
+  return run;
+}
+
+// Peak resident memory (bytes) of `kpe ARGS...` run as a child, its stdout
+// discarded; the run must succeed.
+inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
+  const std::string command = args.at(0);
+  const MeasuredRun run = measured_kpe_run(std::move(args));
+  EXPECT_EQ(run.status, 0) << "kpe " << command << " failed: " << run.err;
+  return run.peak_rss;
 }
 
 }  // namespace kpe_test
