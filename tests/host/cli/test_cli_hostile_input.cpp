@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <string>
 
-#include "engine/base/utf8.h"
 #include "host/hdf5/h5.h"
 #include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
@@ -18,6 +17,7 @@ namespace {
 
 using kpe_test::CliRun;
 using kpe_test::TempDir;
+using kpe_test::expect_one_clean_line;
 using namespace std::string_literals;
 
 // synthetic_bvh with its first `from` replaced by `to`.
@@ -26,19 +26,6 @@ std::string bvh_with(const std::string& from, const std::string& to) {
   const size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   return text.replace(at, from.size(), to);
-}
-
-// One line, ended by its newline, with no other control byte and nothing
-// that is not UTF-8 in it.
-void expect_one_clean_line(const std::string& err) {
-  ASSERT_FALSE(err.empty());
-  EXPECT_EQ(err.back(), '\n');
-  const std::string line = err.substr(0, err.size() - 1);
-  for (const char c : line) {
-    const auto byte = static_cast<unsigned char>(c);
-    EXPECT_FALSE(byte < 0x20 || byte == 0x7f) << "control byte " << int{byte} << " in: " << line;
-  }
-  EXPECT_TRUE(is_valid_utf8(line)) << line;
 }
 
 // `kpe import FILE OPTIONS` fails: non-zero status, one clean line naming the file
