@@ -135,7 +135,7 @@ target_link_libraries(test_cli_hostile_outputs PRIVATE kpe_host_kpg GTest::gtest
 target_compile_definitions(test_cli_hostile_outputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli_hostile_outputs kpe)
 gtest_discover_tests(test_cli_hostile_outputs TEST_PREFIX "cli_hostile_outputs."
-  PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 600)
+  PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 120)
 
 # kpe kpg as a user runs it.
 add_executable(test_cli_kpg host/cli/test_cli_kpg.cpp)

@@ -10,6 +10,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The most a caption file (or a --texts file) may hold: 256 MiB (a caption
+// is a sentence, and a whole corpus's captions take megabytes). Read within
+// read_whole_file's bounds: a /proc file, one that blocks or one over this
+// is refused in one line naming it.
+constexpr uint64_t kMaxCaptionFileBytes = uint64_t{256} << 20;
+
 std::string trimmed(const std::string& s) {
   const size_t first = s.find_first_not_of(" \t\r");
   if (first == std::string::npos) return {};

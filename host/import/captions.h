@@ -4,7 +4,6 @@
 // such file beside each sample.
 #pragma once
 
-#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -13,13 +12,8 @@
 
 namespace kpe {
 
-// The most a caption file (or a --texts file) may hold: 256 MiB (a caption
-// is a sentence, and a whole corpus's captions take megabytes).
-inline constexpr uint64_t kMaxCaptionFileBytes = uint64_t{256} << 20;
-
 // The captions of one file, in order, blank lines skipped. Throws
-// kpe::InputError naming the file when it cannot be read (read_whole_file's
-// bounds) or is not UTF-8.
+// kpe::InputError naming the file when it cannot be read or is not UTF-8.
 std::vector<std::string> read_caption_file(const std::filesystem::path& path);
 
 // Where an import finds captions (--texts):

@@ -10,7 +10,6 @@
 #include <iterator>
 #include <string>
 
-#include "engine/base/utf8.h"
 #include "tests/support/test_hdf5_support.h"
 
 namespace kpe_test {
@@ -36,19 +35,6 @@ inline CliRun run_kpe(const TempDir& dir, const std::string& args, const std::st
   std::remove(out.c_str());
   std::remove(err.c_str());
   return run;
-}
-
-// One line, ended by its newline, with no other control byte and nothing
-// that is not UTF-8 in it: an error line as kpe prints it.
-inline void expect_one_clean_line(const std::string& err) {
-  ASSERT_FALSE(err.empty());
-  EXPECT_EQ(err.back(), '\n');
-  const std::string line = err.substr(0, err.size() - 1);
-  for (const char c : line) {
-    const auto byte = static_cast<unsigned char>(c);
-    EXPECT_FALSE(byte < 0x20 || byte == 0x7f) << "control byte " << int{byte} << " in: " << line;
-  }
-  EXPECT_TRUE(kpe::is_valid_utf8(line)) << line;
 }
 
 }  // namespace kpe_test

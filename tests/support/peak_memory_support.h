@@ -99,59 +99,54 @@ inline void write_constant_kp_file(const std::string& path, int64_t frames, cons
   write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
 }
 
+// What a measured `kpe` run gave: its exit status (-1 when a signal ended
+// it) and peak resident memory in bytes.
 struct MeasuredRun {
-  int status = -1;  // the exit status; -1 when killed (by the time limit: SIGALRM)
-  std::string err;
-  int64_t peak_rss = 0;  // bytes
+  int status = -1;
+  int64_t peak_bytes = 0;
 };
 
-// `kpe ARGS...` run as a child, its stdout written to `stdout_path`, its
-// stderr captured; with `address_space_bytes` (RLIMIT_AS, 0: none), so that
-// a regression fails an allocation rather than exhausting the machine, and
-// killed after `seconds` (SIGALRM survives exec). fork, not vfork or
+// `kpe ARGS...` run as a child, its stdout discarded and its stderr written
+// to `err_path` (or kept, when empty). With `address_space_bytes`, the child
+// runs under that RLIMIT_AS, so that a regression on a hostile input fails
+// with bad_alloc rather than taking the machine. fork, not vfork or
 // posix_spawn: a child sharing this process's memory until exec would
-// report this process's peak; a forked copy starts at its current resident
-// size, small next to kpe's.
-inline MeasuredRun measured_kpe_run(std::vector<std::string> args, const std::string& stdout_path = "/dev/null",
-                                    int64_t address_space_bytes = 0, unsigned seconds = 600) {
+// report this process's peak; a forked copy starts at this process's peak,
+// which it resets to its current resident size (small next to kpe's) before
+// exec.
+inline MeasuredRun measured_kpe_run(std::vector<std::string> args, const std::string& err_path = "",
+                                    int64_t address_space_bytes = 0) {
   args.insert(args.begin(), KPE_BINARY);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  char err_path[] = "/tmp/kpe-stderr-XXXXXX";
-  const int err_fd = mkstemp(err_path);
   const pid_t pid = fork();
   if (pid == 0) {
-    const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out, 1);
-    dup2(err_fd, 2);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    if (!err_path.empty()) dup2(open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
+    const int clear_refs = open("/proc/self/clear_refs", O_WRONLY);  // "5": reset the peak RSS
+    if (clear_refs >= 0 && write(clear_refs, "5", 1) == 1) close(clear_refs);
     if (address_space_bytes > 0) {
       const rlimit limit{static_cast<rlim_t>(address_space_bytes), static_cast<rlim_t>(address_space_bytes)};
       setrlimit(RLIMIT_AS, &limit);
     }
-    alarm(seconds);
     execv(KPE_BINARY, argv.data());
     _exit(127);
   }
   int status = 0;
   rusage usage{};
   EXPECT_EQ(wait4(pid, &status, 0, &usage), pid);
-  close(err_fd);
-  MeasuredRun run;
-  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = read_file_bytes(err_path);
-  unlink(err_path);
-  run.peak_rss = int64_t{usage.ru_maxrss} * 1024;
-  return run;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, int64_t{usage.ru_maxrss} * 1024};
 }
 
-// Peak resident memory (bytes) of `kpe ARGS...` run as a child, its stdout
-// discarded; the run must succeed.
+// Peak resident memory (bytes) of `kpe ARGS...` run as a child (as
+// measured_kpe_run), which must succeed.
 inline int64_t peak_rss_of_kpe(std::vector<std::string> args) {
-  const std::string command = args.at(0);
+  const std::string command = args.empty() ? "" : args[0];
   const MeasuredRun run = measured_kpe_run(std::move(args));
-  EXPECT_EQ(run.status, 0) << "kpe " << command << " failed: " << run.err;
-  return run.peak_rss;
+  EXPECT_EQ(run.status, 0) << "kpe " << command << " failed";
+  return run.peak_bytes;
 }
 
 }  // namespace kpe_test

@@ -11,13 +11,14 @@
 #include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/error_message.h"
 
 namespace kpe {
 namespace {
 
 using kpe_test::CliRun;
-using kpe_test::TempDir;
 using kpe_test::expect_one_clean_line;
+using kpe_test::TempDir;
 using namespace std::string_literals;
 
 // synthetic_bvh with its first `from` replaced by `to`.

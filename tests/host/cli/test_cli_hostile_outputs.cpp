@@ -18,6 +18,7 @@
 #include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/corpus_file.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/error_message.h"
 #include "tests/support/peak_memory_support.h"
 
 namespace kpe {
@@ -31,10 +32,23 @@ using kpe_test::measured_kpe_run;
 using namespace std::string_literals;
 
 // What a run may use before it is stopped, so that a regression fails an
-// allocation instead of exhausting the machine.
+// allocation instead of exhausting the machine. A hang is caught by the
+// ctest timeout (tests/CMakeLists.txt), as test_cli_inputs catches a FIFO.
 constexpr int64_t kAddressSpaceLimit = int64_t{4} << 30;
-// Generous: a hang is caught, a slow machine is not failed.
-constexpr unsigned kHangSeconds = 120;
+const std::string kAddressSpaceUlimit = "ulimit -v " + std::to_string(kAddressSpaceLimit >> 10);
+
+// A measured run (peak_memory_support.h) with its stderr.
+struct RunWithErrors {
+  MeasuredRun run;
+  std::string err;
+};
+
+RunWithErrors measured_with_errors(const std::vector<std::string>& args) {
+  const TempDir logs;  // not the run's folder, which must stay as it was
+  const std::string err_path = logs.file("stderr.txt");
+  const MeasuredRun run = measured_kpe_run(args, err_path, kAddressSpaceLimit);
+  return {run, kpe_test::read_file_bytes(err_path)};
+}
 
 // Synthetic walkers whose /texts are generated prompts, named `names`.
 void write_prompted_corpus(const std::string& path, const std::vector<std::string>& names) {
@@ -72,13 +86,13 @@ void set_fps(const std::string& path, double fps) {
 std::string expect_fails(const TempDir& dir, const std::vector<std::string>& args,
                          std::initializer_list<std::string> shown) {
   const auto before = dir.entries();
-  const MeasuredRun run = measured_kpe_run(args, "/dev/null", kAddressSpaceLimit, kHangSeconds);
-  EXPECT_NE(run.status, -1) << "killed: it hung";
+  const auto [run, err] = measured_with_errors(args);
+  EXPECT_NE(run.status, -1) << "killed by a signal";
   EXPECT_NE(run.status, 0);
-  expect_one_clean_line(run.err);
-  for (const std::string& s : shown) EXPECT_NE(run.err.find(s), std::string::npos) << s << " not in " << run.err;
+  expect_one_clean_line(err);
+  for (const std::string& s : shown) EXPECT_NE(err.find(s), std::string::npos) << s << " not in " << err;
   EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
-  return run.err;
+  return err;
 }
 
 // Every byte of `text` printable on a terminal: no control but the newline,
@@ -142,16 +156,14 @@ TEST(CliHostileOutputs, KpgEvalOfAMillionEmptyLinesStaysSmall) {
   write_prompted_corpus(corpus, names);
   kpe_test::write_text_file(prompts, std::string(1'000'000, '\n'));
   const auto before = dir.entries();
-  const MeasuredRun run = measured_kpe_run({"kpg", "eval", "--motions", corpus, "--prompts", prompts, "--device", "cpu",
-                                            "--memory", "16", "-q", "-o", dir.file("r.json")},
-                                           "/dev/null", kAddressSpaceLimit, kHangSeconds);
-  EXPECT_EQ(run.status, 1) << run.err;
-  expect_one_clean_line(run.err);
-  EXPECT_NE(run.err.find(corpus + ": replication 0 has 0 motions for line 1 of " + prompts), std::string::npos)
-      << run.err;
+  const auto [run, err] = measured_with_errors({"kpg", "eval", "--motions", corpus, "--prompts", prompts, "--device",
+                                                "cpu", "--memory", "16", "-q", "-o", dir.file("r.json")});
+  EXPECT_EQ(run.status, 1) << err;
+  expect_one_clean_line(err);
+  EXPECT_NE(err.find(corpus + ": replication 0 has 0 motions for line 1 of " + prompts), std::string::npos) << err;
   EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
-  EXPECT_LT(run.peak_rss, kpe_test::kFixedOverheadBytes + (int64_t{32} << 20))
-      << "peak " << (run.peak_rss >> 20) << " MiB";
+  EXPECT_LT(run.peak_bytes, kpe_test::kFixedOverheadBytes + (int64_t{32} << 20))
+      << "peak " << (run.peak_bytes >> 20) << " MiB";
 }
 
 // ---------- item: describe of a sequence that flickers ----------
@@ -177,13 +189,14 @@ class FlickeringKpFile : public ::testing::Test {
 };
 
 TEST_F(FlickeringKpFile, DescribeJsonKeepsWhatMemoryAllows) {
-  const std::string out = dir.file("d.json");
-  const MeasuredRun run =
-      measured_kpe_run({"describe", path, "--json", "--memory", "16"}, out, kAddressSpaceLimit, kHangSeconds);
-  ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_EQ(run.err, "");
-  EXPECT_LT(run.peak_rss, budget()) << "peak " << (run.peak_rss >> 20) << " MiB";
-  const nlohmann::json j = nlohmann::json::parse(kpe_test::read_file_bytes(out));
+  const auto [run, err] = measured_with_errors({"describe", path, "--json", "--memory", "16"});
+  ASSERT_EQ(run.status, 0) << err;
+  EXPECT_EQ(err, "");
+  EXPECT_LT(run.peak_bytes, budget()) << "peak " << (run.peak_bytes >> 20) << " MiB";
+  // The output itself, from a second run (a measured run's stdout is discarded).
+  const CliRun json = kpe_test::run_kpe(dir, "describe " + path + " --json --memory 16", kAddressSpaceUlimit);
+  ASSERT_EQ(json.status, 0) << json.err;
+  const nlohmann::json j = nlohmann::json::parse(json.out);
   ASSERT_EQ(j.size(), 1u);
   const int64_t max_runs = (int64_t{16} << 20) / 384;
   EXPECT_EQ(j[0]["frames"], kFrames);
@@ -198,21 +211,21 @@ TEST_F(FlickeringKpFile, DescribeJsonKeepsWhatMemoryAllows) {
 
 TEST_F(FlickeringKpFile, SvgTimelineKeepsWhatMemoryAllows) {
   const std::string svg = dir.file("t.svg");
-  const MeasuredRun run =
-      measured_kpe_run({"describe", path, "--svg", svg, "--memory", "16"}, "/dev/null", kAddressSpaceLimit, kHangSeconds);
-  ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_LT(run.peak_rss, budget()) << "peak " << (run.peak_rss >> 20) << " MiB";
+  const auto [run, err] = measured_with_errors({"describe", path, "--svg", svg, "--memory", "16"});
+  ASSERT_EQ(run.status, 0) << err;
+  EXPECT_LT(run.peak_bytes, budget()) << "peak " << (run.peak_bytes >> 20) << " MiB";
   const std::string text = kpe_test::read_file_bytes(svg);
   EXPECT_NE(text.find(" Drawn up to frame "), std::string::npos);
   EXPECT_NE(text.find(": at most 43690 cells are kept."), std::string::npos);
 }
 
 TEST_F(FlickeringKpFile, DescribeTextSaysWhereItStops) {
-  const std::string out = dir.file("d.txt");
-  const MeasuredRun run = measured_kpe_run({"describe", path, "--memory", "16"}, out, kAddressSpaceLimit, kHangSeconds);
-  ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_LT(run.peak_rss, budget()) << "peak " << (run.peak_rss >> 20) << " MiB";
-  const std::string text = kpe_test::read_file_bytes(out);
+  const auto [run, err] = measured_with_errors({"describe", path, "--memory", "16"});
+  ASSERT_EQ(run.status, 0) << err;
+  EXPECT_LT(run.peak_bytes, budget()) << "peak " << (run.peak_bytes >> 20) << " MiB";
+  const CliRun described = kpe_test::run_kpe(dir, "describe " + path + " --memory 16", kAddressSpaceUlimit);
+  ASSERT_EQ(described.status, 0) << described.err;
+  const std::string& text = described.out;
   const size_t last = text.rfind('\n', text.size() - 2);
   EXPECT_EQ(text.substr(last + 1, 23), "(described up to frame ") << text.substr(last + 1);
   EXPECT_NE(text.find(" of 400000: at most 43690 runs are kept per sequence)\n"), std::string::npos);
