@@ -1,5 +1,8 @@
 #include "engine/io/regular_file.h"
 
+#include <linux/magic.h>
+#include <sys/statfs.h>
+
 #include <filesystem>
 #include <system_error>
 
@@ -20,6 +23,21 @@ const char* kind_of(fs::file_type type) {
   }
 }
 
+// File systems whose files are made as they are read: a size of 0 that says
+// nothing of what a read gives, reads that block (/proc/kmsg, trace_pipe) or
+// never end.
+const char* generated_file_system(const std::string& path) {
+  struct statfs fs {};
+  if (::statfs(path.c_str(), &fs) != 0) return nullptr;  // opening it names the problem
+  switch (static_cast<unsigned long>(fs.f_type)) {
+    case PROC_SUPER_MAGIC: return "/proc";
+    case SYSFS_MAGIC: return "/sys";
+    case DEBUGFS_MAGIC: return "debugfs";
+    case TRACEFS_MAGIC: return "tracefs";
+    default: return nullptr;
+  }
+}
+
 }  // namespace
 
 void check_regular_file(const std::string& path) {
@@ -30,6 +48,12 @@ void check_regular_file(const std::string& path) {
   if (status.type() == fs::file_type::directory) throw InputError(path + ": is a folder, not a file");
   if (status.type() != fs::file_type::regular)
     throw InputError(path + ": not a regular file (" + kind_of(status.type()) + ")");
+}
+
+void check_stored_file(const std::string& path) {
+  check_regular_file(path);
+  if (const char* fs = generated_file_system(path))
+    throw InputError(path + ": is a " + fs + " file (made as it is read, not stored)");
 }
 
 }  // namespace kpe

@@ -12,4 +12,11 @@ namespace kpe {
 // Symbolic links are followed.
 void check_regular_file(const std::string& path);
 
+// check_regular_file, and a file whose content is stored: a file on /proc,
+// /sys, debugfs or tracefs is a "regular file" whose reads are made as they
+// happen (its size is 0, /proc/kmsg blocks, others never end), refused with
+// "PATH: is a /proc file (made as it is read, not stored)". For inputs read
+// to their end; the CLI's validators keep check_regular_file alone.
+void check_stored_file(const std::string& path);
+
 }  // namespace kpe

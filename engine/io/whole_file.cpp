@@ -1,9 +1,7 @@
 #include "engine/io/whole_file.h"
 
 #include <fcntl.h>
-#include <linux/magic.h>
 #include <sys/stat.h>
-#include <sys/statfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,21 +15,6 @@
 
 namespace kpe {
 namespace {
-
-// File systems whose files are made as they are read: a size of 0 that says
-// nothing of what a read gives, reads that block (/proc/kmsg, trace_pipe) or
-// never end.
-const char* generated_file_system(const std::string& path) {
-  struct statfs fs {};
-  if (::statfs(path.c_str(), &fs) != 0) return nullptr;  // open() below names the problem
-  switch (static_cast<unsigned long>(fs.f_type)) {
-    case PROC_SUPER_MAGIC: return "/proc";
-    case SYSFS_MAGIC: return "/sys";
-    case DEBUGFS_MAGIC: return "debugfs";
-    case TRACEFS_MAGIC: return "tracefs";
-    default: return nullptr;
-  }
-}
 
 class Descriptor {
  public:
@@ -57,9 +40,7 @@ class Descriptor {
 }  // namespace
 
 std::string read_whole_file(const std::string& path, std::string_view what, uint64_t max_bytes) {
-  check_regular_file(path);
-  if (const char* fs = generated_file_system(path))
-    throw InputError(path + ": is a " + fs + " file (made as it is read), not a " + std::string(what));
+  check_stored_file(path);
   const Descriptor fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
   if (fd.get() < 0) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
   struct stat st {};

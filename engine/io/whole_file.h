@@ -17,8 +17,8 @@ namespace kpe {
 inline constexpr int kWholeFileReadSeconds = 60;
 
 // The bytes of `path`, a `what` ("prompt file") of at most `max_bytes`.
-// Throws InputError naming the path: check_regular_file's errors, "is a /proc
-// file" (or /sys, debugfs, tracefs: file systems whose files are generated),
+// Throws InputError naming the path: check_stored_file's errors ("is a /proc
+// file": also /sys, debugfs, tracefs, whose files are made as they are read),
 // "blocks on read", "is N bytes; a WHAT is at most M", "cannot read (REASON)",
 // "reading it took over 60 s".
 std::string read_whole_file(const std::string& path, std::string_view what, uint64_t max_bytes);

@@ -56,7 +56,7 @@ std::vector<SourceFile> list_source_files(std::span<const std::string> sources,
     if (fs::is_directory(status)) {
       walk_folder(path, extensions, files);
     } else {
-      check_regular_file(source);
+      check_stored_file(source);  // a /proc file would be read forever
       files.push_back({path, path.stem().string(), false});
     }
   }

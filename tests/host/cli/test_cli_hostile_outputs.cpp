@@ -110,7 +110,9 @@ void expect_no_controls(const std::string& text) {
 // ---------- item: text inputs that never end ----------
 
 // /proc files are "regular files" of size 0: /proc/kmsg blocks (read as
-// root), /proc/self/status is generated. Each text input refuses them.
+// root), /proc/self/status is generated. Each text input refuses them, and
+// so does import of a motion file of any format (MDM's and HumanML3D's
+// readers hung on /proc/kmsg too).
 TEST(CliHostileOutputs, ProcFilesAsTextInputsAreRefusedWithoutHanging) {
   TempDir dir;
   const std::string corpus = dir.file("c.h5");
@@ -121,13 +123,14 @@ TEST(CliHostileOutputs, ProcFilesAsTextInputsAreRefusedWithoutHanging) {
   for (const std::string& proc : procs) {
     SCOPED_TRACE(proc);
     expect_fails(dir, {"kpg", "eval", "--motions", corpus, "--prompts", proc, "--device", "cpu", "-o", dir.file("r.json")},
-                 {proc + ": is a /proc file", "not a prompt file"});
+                 {proc + ": is a /proc file (made as it is read, not stored)"});
     expect_fails(dir, {"import", dir.file("walk.bvh"), "-o", dir.file("i.h5"), "-q", "--texts", proc},
-                 {proc + ": is a /proc file", "not a caption file"});
+                 {proc + ": is a /proc file (made as it is read, not stored)"});
     expect_fails(dir, {"import", dir.file("walk.bvh"), "-o", dir.file("i.h5"), "-q", "--map", proc},
-                 {proc + ": is a /proc file", "not a joint map"});
-    expect_fails(dir, {"import", proc, "-o", dir.file("i.h5"), "-q", "--format", "bvh"},
-                 {proc + ": is a /proc file", "not a BVH file"});
+                 {proc + ": is a /proc file (made as it is read, not stored)"});
+    for (const char* format : {"bvh", "mdm", "humanml3d", "npy"})
+      expect_fails(dir, {"import", proc, "-o", dir.file("i.h5"), "-q", "--format", format},
+                   {proc + ": is a /proc file (made as it is read, not stored)"});
   }
 }
 
