@@ -130,7 +130,9 @@ gtest_discover_tests(test_cli_inputs TEST_PREFIX "cli_inputs."
 # catches a hang), a prompt file of a million empty lines, a sequence that
 # flickers into millions of runs, names that would drive the terminal or
 # break the SVG, KP rates and classes out of range, two outputs with one path.
-add_executable(test_cli_hostile_outputs host/cli/test_cli_hostile_outputs.cpp)
+# fatal_signals.cpp is part of the kpe binary only: built in for its terminate handler's test.
+add_executable(test_cli_hostile_outputs host/cli/test_cli_hostile_outputs.cpp
+  ${PROJECT_SOURCE_DIR}/host/cli/fatal_signals.cpp)
 target_link_libraries(test_cli_hostile_outputs PRIVATE kpe_host_kpg GTest::gtest_main)
 target_compile_definitions(test_cli_hostile_outputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli_hostile_outputs kpe)

@@ -6,6 +6,8 @@
 // line naming the file and the item, nothing left behind, and peak memory or
 // time within a bound where the item is about them.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -16,7 +18,9 @@
 
 #include "engine/kpg/prompt_generation.h"
 #include "engine/motion/synthetic_motion.h"
+#include "host/cli/fatal_signals.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/hdf5/live_temp_files.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/error_message.h"
 #include "tests/support/peak_memory_support.h"
@@ -367,6 +371,37 @@ TEST(CliHostileOutputs, KpgEvalRefusesTwoOutputsWithOnePath) {
                      dir.file("link.json"), "--force"},
                {"--markdown " + dir.file("link.json") + ": is also the output of --csv (" + json + ")"});
   EXPECT_EQ(kpe_test::read_file_bytes(json), "kept");
+}
+
+// ---------- item: an exception that reaches std::terminate ----------
+
+// std::bad_alloc thrown where no exception may pass (here a noexcept
+// function; in describe it was a JSON tree's destructor, which allocates)
+// gave terminate's two lines and an abort. kpe's handler: one line, the
+// temporary outputs removed, status 1.
+void throw_bad_alloc() { throw std::bad_alloc(); }
+void (*volatile allocation)() = throw_bad_alloc;  // volatile: the compiler cannot see that it throws
+void allocate_where_nothing_may_throw() noexcept { allocation(); }
+
+TEST(CliHostileOutputs, AnUncaughtBadAllocIsOneLine) {
+  TempDir dir;
+  const std::string temp = dir.file(".out.h5.tmp"), err = dir.file("stderr.txt");
+  kpe_test::write_text_file(temp, "partial");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::freopen(err.c_str(), "w", stderr);
+    const LiveTempFile live(temp);
+    cli::one_line_on_terminate();
+    allocate_where_nothing_may_throw();
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(kpe_test::read_file_bytes(err), "kpe: out of memory (std::bad_alloc)\n");
+  EXPECT_FALSE(std::filesystem::exists(temp)) << "the temporary output was left behind";
 }
 
 }  // namespace
