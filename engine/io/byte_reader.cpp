@@ -6,12 +6,14 @@
 #include <filesystem>
 
 #include "engine/base/error.h"
+#include "engine/io/regular_file.h"
 
 namespace kpe {
 
 FileByteReader::FileByteReader(std::string path) : path_(std::move(path)) {
+  // Also not a /proc file: its size says 0 and its reads may block.
+  check_stored_file(path_);
   std::error_code ec;
-  if (std::filesystem::is_directory(path_, ec)) throw InputError(path_ + ": is a folder, not a file");
   in_.open(path_, std::ios::binary);
   if (!in_) throw InputError(path_ + ": cannot open (" + std::strerror(errno) + ")");
   size_ = std::filesystem::file_size(path_, ec);

@@ -115,13 +115,14 @@ void expect_no_controls(const std::string& text) {
 
 // /proc files are "regular files" of size 0: /proc/kmsg blocks (read as
 // root), /proc/self/status is generated. Each text input refuses them, and
-// so does import of a motion file of any format (MDM's and HumanML3D's
-// readers hung on /proc/kmsg too).
+// so does import of a motion file of any format and of a .npy beside it
+// (MDM's and HumanML3D's readers hung on /proc/kmsg too).
 TEST(CliHostileOutputs, ProcFilesAsTextInputsAreRefusedWithoutHanging) {
   TempDir dir;
   const std::string corpus = dir.file("c.h5");
   write_prompted_corpus(corpus, {"a", "b"});
   kpe_test::write_text_file(dir.file("walk.bvh"), "not read");
+  kpe_test::write_text_file(dir.file("vecs.npy"), "not read");
   std::vector<std::string> procs{"/proc/self/status"};
   if (std::filesystem::exists("/proc/kmsg")) procs.push_back("/proc/kmsg");
   for (const std::string& proc : procs) {
@@ -131,6 +132,9 @@ TEST(CliHostileOutputs, ProcFilesAsTextInputsAreRefusedWithoutHanging) {
     expect_fails(dir, {"import", dir.file("walk.bvh"), "-o", dir.file("i.h5"), "-q", "--texts", proc},
                  {proc + ": is a /proc file (made as it is read, not stored)"});
     expect_fails(dir, {"import", dir.file("walk.bvh"), "-o", dir.file("i.h5"), "-q", "--map", proc},
+                 {proc + ": is a /proc file (made as it is read, not stored)"});
+    expect_fails(dir, {"import", dir.file("vecs.npy"), "-o", dir.file("i.h5"), "-q", "--format", "humanml3d-vecs",
+                       "--mean", proc, "--std", proc},
                  {proc + ": is a /proc file (made as it is read, not stored)"});
     for (const char* format : {"bvh", "mdm", "humanml3d", "npy"})
       expect_fails(dir, {"import", proc, "-o", dir.file("i.h5"), "-q", "--format", format},
