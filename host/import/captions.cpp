@@ -1,15 +1,20 @@
 #include "host/import/captions.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "engine/base/corpus_text.h"
 #include "engine/base/error.h"
+#include "engine/base/text_lines.h"
+#include "engine/io/whole_file.h"
 
 namespace kpe {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The most a caption file (or a --texts file) may hold: 256 MiB (a caption
+// is a sentence, and a whole corpus's captions take megabytes). Read within
+// read_whole_file's bounds: a /proc file, one that blocks or one over this
+// is refused in one line naming it.
+constexpr uint64_t kMaxCaptionFileBytes = uint64_t{256} << 20;
 
 std::string trimmed(const std::string& s) {
   const size_t first = s.find_first_not_of(" \t\r");
@@ -18,16 +23,13 @@ std::string trimmed(const std::string& s) {
 }
 
 std::vector<std::string> lines_of(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read caption file");
+  const std::string text = read_whole_file(path.string(), "caption file", kMaxCaptionFileBytes);
   std::vector<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) {
+  for_each_line(text, [&](std::string_view line) {
     if (const std::string problem = caption_problem(line); !problem.empty())
       throw InputError(path.string() + ": line " + std::to_string(lines.size() + 1) + ": " + problem);
-    lines.push_back(line);
-  }
-  if (in.bad()) throw InputError(path.string() + ": read error");
+    lines.emplace_back(line);
+  });
   return lines;
 }
 

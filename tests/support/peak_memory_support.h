@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,7 +56,9 @@ inline void write_unwritten_corpus(const std::string& path, int64_t frames, cons
 // stores /kp) and every chunk is the same few bytes, stored as they are.
 // Unlike unwritten chunks, which read as the fill value, these are read and
 // inflated through the reader's chunk caches, as an extracted file's are.
-inline void write_constant_kp_file(const std::string& path, int64_t frames) {
+// With `kp_chunk` ([kKpChunkFrames, P] classes), every /kp chunk holds it
+// instead of zeros (a pattern that flickers makes millions of runs).
+inline void write_constant_kp_file(const std::string& path, int64_t frames, const std::vector<int8_t>& kp_chunk = {}) {
   using namespace kpe;
   const KpFileHeader header = kp_header(KpCompression::gzip, true);
   const auto width = static_cast<hsize_t>(header.phrases.size());
@@ -71,7 +74,7 @@ inline void write_constant_kp_file(const std::string& path, int64_t frames) {
   Hdf5Lock lock;
   const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
   for (const char* name : {"kp", "indicators", "offsets"}) ASSERT_GE(H5Ldelete(file.get(), name, H5P_DEFAULT), 0);
-  const auto write_constant = [&](const char* name, hid_t type) {
+  const auto write_constant = [&](const char* name, hid_t type, const std::vector<int8_t>& content) {
     const hsize_t dims[2] = {static_cast<hsize_t>(frames), width};
     const hsize_t chunk[2] = {static_cast<hsize_t>(kKpChunkFrames), width};
     const H5Handle space(H5Screate_simple(2, dims, nullptr));
@@ -79,15 +82,19 @@ inline void write_constant_kp_file(const std::string& path, int64_t frames) {
     H5Pset_chunk(dcpl.get(), 2, chunk);
     H5Pset_deflate(dcpl.get(), 1);
     const H5Handle dataset(H5Dcreate2(file.get(), name, type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
-    const std::vector<uint8_t> zeros(chunk[0] * chunk[1] * H5Tget_size(type), 0);
-    const std::vector<uint8_t> packed = zlib_compress(zeros, 1);
+    std::vector<uint8_t> raw(chunk[0] * chunk[1] * H5Tget_size(type), 0);
+    if (!content.empty()) {
+      ASSERT_EQ(content.size(), raw.size());
+      std::copy(content.begin(), content.end(), raw.begin());
+    }
+    const std::vector<uint8_t> packed = zlib_compress(raw, 1);
     for (hsize_t row = 0; row < dims[0]; row += chunk[0]) {
       const hsize_t offset[2] = {row, 0};
       ASSERT_GE(H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset, packed.size(), packed.data()), 0);
     }
   };
-  write_constant("kp", H5T_STD_I8LE);
-  write_constant("indicators", H5T_IEEE_F32LE);
+  write_constant("kp", H5T_STD_I8LE, kp_chunk);
+  write_constant("indicators", H5T_IEEE_F32LE, {});
   const std::vector<int64_t> offsets{0, frames};
   write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
 }
