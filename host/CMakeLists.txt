@@ -42,6 +42,8 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/corpus_checks.cpp
   hdf5/corpus_file.cpp
   hdf5/corpus_writer.cpp
+  hdf5/resumable_import_record.cpp
+  hdf5/resume_record_slots.cpp
   hdf5/deflate_chunk_reader.cpp
   hdf5/growing_dataset.cpp
   hdf5/file_info.cpp
@@ -49,6 +51,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/kp_file.cpp
   hdf5/live_temp_files.cpp
   hdf5/metadata_probe.cpp
+  hdf5/partial_file_lock.cpp
   hdf5/probed_strings.cpp
   hdf5/same_file.cpp
   hdf5/scaleoffset_int8.cpp

@@ -73,6 +73,9 @@ void add_import_command(CLI::App& app) {
   sub->add_flag("--resume", request->resume,
                 "continue an interrupted import of the same sources and options from OUTPUT.partial (or start one): "
                 "a corpus checkpointed every 2 s, renamed to OUTPUT when complete");
+  sub->add_option("--checkpoint-files", request->checkpoint_files,
+                  "with --resume: checkpoint at least every N files read (default 10000; also every 2 s)")
+      ->check(positive());
   sub->add_flag("-f,--force", request->force, "overwrite an existing output; without --resume also remove OUTPUT.partial");
   sub->add_flag("-q,--quiet", request->quiet, "no progress bar");
   sub->callback([request, format, up_axis, units, scale, fps] {

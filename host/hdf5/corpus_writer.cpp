@@ -12,20 +12,13 @@
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/hdf5/corpus_writer_impl.h"
+#include "host/hdf5/resumable_import_record.h"
 #include "host/hdf5/growing_dataset.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/sequence_offsets.h"
 
 namespace kpe {
-namespace {
-
-// The resume record: the fingerprint, written once; the datasets the
-// writer grows, in the order they first appeared; and the counts of the last
-// checkpoint: the caller's items done, then the values of each dataset.
-constexpr const char* kResumeGroup = "resume";
-constexpr const char* kResumeFingerprint = "resume/fingerprint";
-constexpr const char* kResumeDatasets = "resume/datasets";
-constexpr const char* kResumeCounts = "resume/counts";
 
 bool is_corpus_dataset(const std::string& top) {
   return top == "joints" || top == "offsets" || top == "names" || top == "texts" || top == "fps";
@@ -67,29 +60,12 @@ H5Handle create_joints(hid_t file, const CorpusLayout& layout, int num_joints,
                     context, "cannot create dataset '/joints'");
 }
 
-// The per-sequence datasets; empty texts or fps are not written.
-struct SequenceTables {
-  std::span<const int64_t> offsets;
-  std::span<const std::string> names, texts;
-  std::span<const double> fps;
-};
-
-using StringDatasets = std::vector<std::pair<std::string, std::vector<std::string>>>;
-
-// The groups on the way to a dataset at `name` below the root.
 void create_groups_of(hid_t file, const std::string& name, const std::string& path) {
   for (size_t slash = name.find('/'); slash != std::string::npos; slash = name.find('/', slash + 1)) {
     const std::string group = name.substr(0, slash);
     if (!has_link(file, group))
       checked_h5(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
                  "cannot create group '/" + group + "'");
-  }
-}
-
-void write_added_datasets(hid_t file, const StringDatasets& datasets, const std::string& path) {
-  for (const auto& [name, values] : datasets) {
-    create_groups_of(file, name, path);
-    write_string_dataset(file, name, values, path);
   }
 }
 
@@ -100,9 +76,7 @@ void write_root_attributes(hid_t f, const CorpusHeader& header, const std::strin
   write_string_attribute(f, "units", header.units, path);
 }
 
-// The datasets below the root that are neither the corpus's nor the resume
-// record: those an importer added.
-std::vector<std::string> added_dataset_names(hid_t file) {
+std::vector<std::string> added_dataset_names(hid_t file, const std::string& skipped_group) {
   std::vector<std::string> links;
   H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC,
            [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
@@ -113,11 +87,27 @@ std::vector<std::string> added_dataset_names(hid_t file) {
   std::vector<std::string> added;
   for (const std::string& link : links) {
     const std::string top = link.substr(0, link.find('/'));
-    if (is_corpus_dataset(top) || top == kResumeGroup) continue;
+    if (is_corpus_dataset(top) || top == skipped_group) continue;
     const H5Handle object(H5Oopen(file, link.c_str(), H5P_DEFAULT));
     if (object && H5Iget_type(object.get()) == H5I_DATASET) added.push_back(link);
   }
   return added;
+}
+
+namespace {
+
+// The per-sequence datasets; empty texts or fps are not written.
+struct SequenceTables {
+  std::span<const int64_t> offsets;
+  std::span<const std::string> names, texts;
+  std::span<const double> fps;
+};
+
+void write_added_datasets(hid_t file, const StringDatasets& datasets, const std::string& path) {
+  for (const auto& [name, values] : datasets) {
+    create_groups_of(file, name, path);
+    write_string_dataset(file, name, values, path);
+  }
 }
 
 // Everything after /joints: the per-sequence datasets and the root
@@ -138,48 +128,6 @@ void finish_corpus_file(H5Handle& file, const std::string& path, const CorpusHea
 }
 
 }  // namespace
-
-struct CorpusWriter::Impl {
-  Impl(const std::string& path, const CorpusHeader& header, bool force, const CorpusLayout& layout,
-       bool resumable)
-      : path(path), header(header), layout(layout), output(path, force, resumable), resumable(resumable) {
-    buffer.reserve(static_cast<size_t>(layout.chunk_frames) * frame_floats());
-  }
-
-  std::string path;
-  CorpusHeader header;
-  CorpusLayout layout;
-  // Declared before the handles: they close before the temporary file of an
-  // uncommitted output is removed.
-  AtomicOutput output;
-  H5Handle file, joints;
-  std::vector<float> buffer;  // [buffered frames, J, 3], at most layout.chunk_frames frames
-  int64_t written = 0;        // frames in /joints
-  std::vector<int64_t> offsets{0};
-  std::vector<std::string> names, texts;
-  std::vector<double> fps;
-  StringDatasets added;
-  bool any_text = false, any_fps = false, committed = false;
-  bool resumable;
-  // Resumable: the values each grown dataset holds in the file, and the
-  // datasets in the order the record lists them (of which `listed` are in
-  // the record's list in the file).
-  std::map<std::string, hsize_t> on_disk;
-  std::vector<std::string> grown;
-  hsize_t listed = 0;
-
-  size_t frame_floats() const { return static_cast<size_t>(header.num_joints) * 3; }
-  int64_t buffered() const { return static_cast<int64_t>(buffer.size() / frame_floats()); }
-  void check_sequence(const std::string& name, std::span<const float> joints, double rate) const;
-  void buffer_frames(std::span<const float> joints);
-  void flush();
-  void grow(const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t count);
-  void grow(const std::string& name, std::span<const std::string> values);
-  void write_tables();
-  void write_record(int64_t done);
-  void sync();
-  void cut_to_record(const std::string& partial);
-};
 
 void CorpusWriter::Impl::check_sequence(const std::string& name, std::span<const float> values,
                                         double rate) const {
@@ -262,20 +210,6 @@ void CorpusWriter::Impl::write_tables() {
   for (const auto& [name, values] : added) grow(name, values);
 }
 
-void CorpusWriter::Impl::write_record(int64_t done) {
-  grow_string_dataset(file.get(), kResumeDatasets, grown, listed, path);
-  listed = grown.size();
-  std::vector<int64_t> counts{done};
-  for (const std::string& name : grown) counts.push_back(static_cast<int64_t>(on_disk.at(name)));
-  grow_vector_dataset(file.get(), kResumeCounts, H5T_STD_I64LE, H5T_NATIVE_INT64, counts.data(), 0,
-                      counts.size(), path);
-}
-
-void CorpusWriter::Impl::sync() {
-  check_h5(H5Fflush(file.get(), H5F_SCOPE_LOCAL), path, "cannot flush the partial file");
-  sync_to_disk(output.temp_path(), path);
-}
-
 CorpusWriter::CorpusWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 CorpusWriter::CorpusWriter(const std::string& path, const CorpusHeader& header, bool force,
@@ -286,117 +220,6 @@ CorpusWriter::CorpusWriter(const std::string& path, const CorpusHeader& header, 
   Hdf5Lock lock;
   impl_->file = create_hdf5_file(impl_->output.temp_path(), path);
   impl_->joints = create_joints(impl_->file.get(), layout, header.num_joints, path);
-}
-
-CorpusWriter CorpusWriter::create_resumable(const std::string& path, const CorpusHeader& header, bool force,
-                                            std::vector<std::string> fingerprint, const CorpusLayout& layout) {
-  check_header(path, header);
-  check_layout(path, layout);
-  if (layout.total_frames >= 0) throw Error(path + ": a resumable corpus grows, it has no size up front");
-  auto impl = std::make_unique<Impl>(path, header, force, layout, true);
-  const std::string& partial = impl->output.temp_path();
-  std::error_code ec;
-  std::filesystem::remove(partial, ec);
-  Hdf5Lock lock;
-  impl->file = create_hdf5_file(partial, path);
-  impl->joints = create_joints(impl->file.get(), layout, header.num_joints, path);
-  write_root_attributes(impl->file.get(), header, path);
-  create_groups_of(impl->file.get(), kResumeFingerprint, path);
-  write_string_dataset(impl->file.get(), kResumeFingerprint, fingerprint, path);
-  CorpusWriter writer(std::move(impl));
-  writer.checkpoint(0);
-  return writer;
-}
-
-namespace {
-
-// The record's list of grown datasets and their counts, as far as both go
-// (a checkpoint interrupted while writing the record may have lengthened
-// the list only).
-std::vector<std::pair<std::string, hsize_t>> recorded_counts(hid_t f, const std::string& partial,
-                                                             int64_t* done) {
-  const std::vector<std::string> names = read_string_dataset(f, kResumeDatasets, partial);
-  const std::vector<int64_t> counts = read_int64_dataset(f, kResumeCounts, partial);
-  if (counts.empty()) throw InputError(partial + ": the resume record has no count of the items done");
-  *done = counts[0];
-  std::vector<std::pair<std::string, hsize_t>> out;
-  for (size_t i = 0; i < names.size() && i + 1 < counts.size(); ++i)
-    out.emplace_back(names[i], static_cast<hsize_t>(counts[i + 1]));
-  return out;
-}
-
-}  // namespace
-
-// A checkpoint writes the datasets, syncs them, then writes the record: an
-// interruption before the record is complete leaves datasets longer than it
-// says (never shorter, as they only grow) or not listed at all. Each is cut
-// back to the record, so the file is what the last whole checkpoint wrote.
-void CorpusWriter::Impl::cut_to_record(const std::string& partial) {
-  const hid_t f = file.get();
-  int64_t done = 0;
-  const auto counts = recorded_counts(f, partial, &done);
-  std::vector<std::string> present = added_dataset_names(f);
-  for (const char* table : {"offsets", "names", "texts", "fps"})
-    if (has_link(f, table)) present.emplace_back(table);
-  for (const std::string& name : present) {
-    const auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == name; });
-    if (it == counts.end()) {
-      check_h5(H5Ldelete(f, name.c_str(), H5P_DEFAULT), partial, "cannot remove the unrecorded dataset '/" + name + "'");
-      continue;
-    }
-    cut_grown_dataset(f, name, it->second, partial);
-  }
-  for (const auto& [name, count] : counts) {
-    grown.push_back(name);
-    on_disk[name] = count;
-  }
-  listed = grown.size();
-  cut_grown_dataset(f, kResumeDatasets, listed, partial);
-}
-
-CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force) {
-  const std::string partial = partial_path(path);
-  Hdf5Lock lock;
-  open_hdf5_file(partial);  // its errors say why the file cannot be opened at all
-  H5Handle file = checked_h5(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), partial,
-                             "cannot open the partial file for writing", ErrorCategory::input);
-  const hid_t f = file.get();
-  CorpusHeader header;
-  header.skeleton = read_string_attribute(f, "skeleton", partial);
-  header.fps = read_number_attribute(f, "fps", partial);
-  header.up_axis = read_string_attribute(f, "up_axis", partial);
-  header.units = read_string_attribute(f, "units", partial);
-  H5Handle joints = checked_h5(H5Dopen2(f, "joints", H5P_DEFAULT), partial, "cannot open dataset '/joints'",
-                               ErrorCategory::input);
-  const std::vector<hsize_t> shape = dataset_shape(joints.get());
-  if (shape.size() != 3) throw InputError(partial + ": dataset '/joints' is not [frames, joints, 3]");
-  header.num_joints = static_cast<int>(shape[1]);
-  check_header(partial, header);
-  CorpusLayout layout;
-  const H5Handle dcpl(H5Dget_create_plist(joints.get()));
-  hsize_t chunk[3];
-  if (H5Pget_chunk(dcpl.get(), 3, chunk) != 3) throw InputError(partial + ": dataset '/joints' is not chunked");
-  layout.chunk_frames = static_cast<int64_t>(chunk[0]);
-
-  auto impl = std::make_unique<Impl>(path, header, force, layout, true);
-  Impl& w = *impl;
-  w.file = std::move(file);
-  w.cut_to_record(partial);
-  w.offsets = read_int64_dataset(f, "offsets", partial);
-  w.names = read_string_dataset(f, "names", partial);
-  const size_t n = w.names.size();
-  if (w.offsets.size() != n + 1) throw InputError(partial + ": /offsets does not have one entry more than /names");
-  w.any_text = has_link(f, "texts");
-  w.texts = w.any_text ? read_string_dataset(f, "texts", partial) : std::vector<std::string>(n);
-  w.any_fps = has_link(f, "fps");
-  w.fps = w.any_fps ? read_float64_dataset(f, "fps", partial) : std::vector<double>(n, header.fps);
-  for (const std::string& name : added_dataset_names(f)) w.added.emplace_back(name, read_string_dataset(f, name, partial));
-  // Frames written since the last checkpoint are not part of it.
-  w.written = w.offsets.back();
-  const hsize_t dims[3] = {static_cast<hsize_t>(w.written), shape[1], 3};
-  check_h5(H5Dset_extent(joints.get(), dims), partial, "cannot resize dataset '/joints'");
-  w.joints = std::move(joints);
-  return CorpusWriter(std::move(impl));
 }
 
 CorpusWriter::~CorpusWriter() = default;
@@ -430,7 +253,7 @@ void CorpusWriter::set_string_dataset(const std::string& name, std::vector<std::
   Impl& w = *impl_;
   if (w.committed) throw Error(w.path + ": dataset added after commit");
   const std::string top = name.substr(0, name.find('/'));
-  if (name.empty() || name.front() == '/' || name.back() == '/' || is_corpus_dataset(top) || top == kResumeGroup)
+  if (name.empty() || name.front() == '/' || name.back() == '/' || is_corpus_dataset(top) || top == kResumeGroupName)
     throw Error(w.path + ": cannot add dataset '/" + name + "' (empty or taken by the corpus)");
   const auto it = std::find_if(w.added.begin(), w.added.end(), [&](const auto& a) { return a.first == name; });
   if (it == w.added.end())
@@ -444,17 +267,6 @@ std::vector<std::string> CorpusWriter::string_dataset(const std::string& name) c
   return it == impl_->added.end() ? std::vector<std::string>{} : it->second;
 }
 
-void CorpusWriter::checkpoint(int64_t done) {
-  Impl& w = *impl_;
-  if (!w.resumable) throw Error(w.path + ": checkpoint of a writer that is not resumable");
-  if (w.committed) throw Error(w.path + ": checkpoint after commit");
-  Hdf5Lock lock;
-  w.flush();
-  w.write_tables();
-  w.sync();
-  w.write_record(done);
-  w.sync();
-}
 
 void CorpusWriter::commit() {
   Impl& w = *impl_;
@@ -467,9 +279,7 @@ void CorpusWriter::commit() {
     Hdf5Lock lock;
     w.joints.reset();
     if (w.resumable) {
-      w.write_tables();
-      check_h5(H5Ldelete(w.file.get(), kResumeGroup, H5P_DEFAULT), w.path, "cannot remove the resume record");
-      check_h5(H5Fclose(w.file.release()), w.path, "cannot finish writing the file");
+      w.finish_resumable();
     } else {
       finish_corpus_file(w.file, w.path, w.header,
                          {w.offsets, w.names, w.any_text ? w.texts : std::span<const std::string>(),
@@ -488,20 +298,6 @@ int64_t CorpusWriter::sequences() const { return static_cast<int64_t>(impl_->nam
 int64_t CorpusWriter::frames() const { return impl_->offsets.back(); }
 int64_t CorpusWriter::buffered_frames() const { return impl_->buffered(); }
 int64_t CorpusWriter::chunk_frames() const { return impl_->layout.chunk_frames; }
-
-std::optional<ResumeRecord> read_resume_record(const std::string& path) {
-  const std::string partial = partial_path(path);
-  std::error_code ec;
-  if (!std::filesystem::exists(partial, ec)) return std::nullopt;
-  Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(partial);
-  ResumeRecord record;
-  // Interrupted before its first checkpoint was whole: nothing to keep.
-  if (!has_link(file.get(), kResumeCounts) || !has_link(file.get(), kResumeFingerprint)) return record;
-  record.fingerprint = read_string_dataset(file.get(), kResumeFingerprint, partial);
-  recorded_counts(file.get(), partial, &record.done);
-  return record;
-}
 
 // --- The whole-corpus writer of corpus_file.h ---
 

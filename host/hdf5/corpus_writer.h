@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "host/hdf5/resumable_import_record.h"
+
 namespace kpe {
 
 // Root attributes, and the joints per frame of every sequence.
@@ -33,20 +35,6 @@ struct CorpusLayout {
   int64_t total_frames = -1;
 };
 
-// What a resumable corpus file (PATH.partial) records besides the corpus:
-// the lines that define its content (sources, options) and how many source
-// items of the caller's walk are in it.
-struct ResumeRecord {
-  std::vector<std::string> fingerprint;
-  int64_t done = 0;
-};
-
-// The record of PATH's partial file (see AtomicOutput's partial_path), read
-// without changing the file; nullopt when there is none, an empty
-// fingerprint and 0 done when it was interrupted before its first whole
-// checkpoint. InputError when it is not a readable HDF5 file.
-std::optional<ResumeRecord> read_resume_record(const std::string& path);
-
 // Writes one corpus file atomically (see AtomicOutput): the file appears
 // whole on commit(), and a writer destroyed without commit() leaves nothing.
 // Memory: at most chunk_frames frames of joints, plus the names, texts,
@@ -54,13 +42,11 @@ std::optional<ResumeRecord> read_resume_record(const std::string& path);
 //
 // A resumable writer (create_resumable, reopen_resumable) writes PATH.partial
 // instead, which each checkpoint() leaves a valid corpus (with the added
-// datasets so far and a resume record in the group /resume) synced to disk,
-// and which stays when the writer is destroyed without commit(). A
-// checkpoint writes and syncs the data before the record that counts it, and
-// a reopened file is cut back to its record: whatever was written after the
-// last whole checkpoint (frames of full chunks, a checkpoint interrupted
-// part way) is dropped. commit() removes /resume and renames the file into
-// place.
+// datasets so far and a resume record) synced to disk,
+// and which stays when the writer is destroyed without commit(); a
+// reopened file is cut back to its last whole checkpoint (see
+// resumable_import_record.h). commit() removes the record, checks that the
+// file holds none, and renames it into place.
 class CorpusWriter {
  public:
   // Checks the header as CorpusReader::open would (InputError) and that the

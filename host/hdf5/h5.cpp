@@ -253,8 +253,10 @@ H5Handle open_hdf5_file(const std::string& path) {
   return file;
 }
 
-H5Handle create_hdf5_file(const std::string& path, const std::string& context) {
-  return checked_h5(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), context,
+H5Handle create_hdf5_file(const std::string& path, const std::string& context, hsize_t user_block_bytes) {
+  const H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  if (user_block_bytes > 0) H5Pset_userblock(fcpl.get(), user_block_bytes);
+  return checked_h5(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT), context,
                     "cannot create '" + path + "'");
 }
 

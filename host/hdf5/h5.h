@@ -97,8 +97,9 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
 // the path is missing, a folder or another non-regular file, unreadable, not
 // HDF5, damaged, or HDF5 that cannot be opened (truncated or damaged).
 H5Handle open_hdf5_file(const std::string& path);
-// Creates a new file at `path`, failing if it exists.
-H5Handle create_hdf5_file(const std::string& path, const std::string& context);
+// Creates a new file at `path`, failing if it exists, with a user block of
+// `user_block_bytes` (0, or a power of 2 from 512) that HDF5 leaves alone.
+H5Handle create_hdf5_file(const std::string& path, const std::string& context, hsize_t user_block_bytes = 0);
 
 // --- Inspection (caller holds the lock) ---
 

@@ -68,10 +68,15 @@ std::vector<std::string> CaptionSource::captions(const std::string& name, const 
     const auto it = table_->find(name);
     return it == table_->end() ? std::vector<std::string>{} : it->second;
   }
-  const fs::path file = folder_ ? *folder_ / (name + ".txt") : fs::path(motion_path).replace_extension(".txt");
+  const fs::path file = *caption_file(name, motion_path);
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return {};
   return read_caption_file(file);
+}
+
+std::optional<fs::path> CaptionSource::caption_file(const std::string& name, const fs::path& motion_path) const {
+  if (table_) return std::nullopt;
+  return folder_ ? *folder_ / (name + ".txt") : fs::path(motion_path).replace_extension(".txt");
 }
 
 }  // namespace kpe

@@ -29,6 +29,10 @@ class CaptionSource {
   // Every caption of the motion `name` read from `motion_path` (empty when
   // it has none).
   std::vector<std::string> captions(const std::string& name, const std::filesystem::path& motion_path) const;
+  // The file captions() reads for that motion (whether or not it exists);
+  // nullopt with a --texts file, which holds them all.
+  std::optional<std::filesystem::path> caption_file(const std::string& name,
+                                                    const std::filesystem::path& motion_path) const;
 
  private:
   std::optional<std::filesystem::path> folder_;

@@ -1,19 +1,22 @@
 // What defines the result of an import, as lines a person can read: the
-// options that change the corpus and every source file with its size and
-// modification time. A resumed import continues a partial corpus only when
-// the lines are the same.
+// options that change the corpus, and every source file and the caption
+// file it would be given, each with its size and modification time (UTC). A
+// resumed import continues a partial corpus only when the lines are the
+// same.
 #pragma once
 
 #include <span>
 #include <string>
 #include <vector>
 
+#include "host/import/captions.h"
 #include "host/import/import_run.h"
 #include "host/import/source_files.h"
 
 namespace kpe {
 
-std::vector<std::string> import_fingerprint(const ImportRequest& request, std::span<const SourceFile> files);
+std::vector<std::string> import_fingerprint(const ImportRequest& request, std::span<const SourceFile> files,
+                                            const CaptionSource& captions);
 
 // Throws InputError "PARTIAL: another import (...)" naming the first line
 // that differs.

@@ -12,6 +12,7 @@
 #include "engine/base/thread_pool.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_writer.h"
+#include "host/hdf5/partial_file_lock.h"
 #include "host/hdf5/same_file.h"
 #include "host/import/captions.h"
 #include "host/import/import_fingerprint.h"
@@ -193,8 +194,12 @@ ImportSummary run_import(const ImportRequest& request) {
   const std::string partial = partial_path(request.output);
   std::vector<std::string> fingerprint;
   std::optional<ResumeRecord> record;
+  // Held until the run ends, whatever it does with the partial file: a live
+  // import's partial is neither continued, replaced nor removed by another.
+  std::optional<PartialFileLock> partial_lock;
   if (request.resume) {
-    fingerprint = import_fingerprint(request, files);
+    partial_lock.emplace(request.output);
+    fingerprint = import_fingerprint(request, files, captions);
     try {
       record = read_resume_record(request.output);
     } catch (const InputError& e) {
@@ -204,10 +209,13 @@ ImportSummary run_import(const ImportRequest& request) {
     if (record && record->fingerprint.empty()) record.reset();
     if (record) check_same_import(partial, record->fingerprint, fingerprint);
   } else if (std::error_code ec; std::filesystem::exists(partial, ec)) {
-    if (request.force)
+    if (request.force) {
+      partial_lock.emplace(request.output);
       std::filesystem::remove(partial, ec);
-    else
+      std::filesystem::remove(resumed_copy_path(request.output), ec);
+    } else {
       summary.partial_left = partial + ": partial file of an interrupted import left as it is (--resume continues it, --force removes it)";
+    }
   }
 
   ThreadPool pool(request.threads);

@@ -24,6 +24,7 @@
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/growing_dataset.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/resume_record_slots.h"
 #include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
@@ -660,7 +661,8 @@ size_t heap_reference_of(const std::string& bytes, const std::string& value) {
   if (at == std::string::npos) return at;
   uint16_t index = 0;
   std::memcpy(&index, bytes.data() + at - 16, 2);
-  const uint64_t collection = bytes.rfind("GCOL", at);
+  // HDF5 addresses count from the superblock, after the partial file's user block.
+  const uint64_t collection = bytes.rfind("GCOL", at) - kResumeUserBlockBytes;
   const uint32_t length = static_cast<uint32_t>(value.size()), index32 = index;
   char reference[16];
   std::memcpy(reference, &length, 4);
@@ -723,6 +725,8 @@ TEST(ImportResume, ADamagedPartialFileFailsInOneLine) {
     write_file(partial, sound);
     damage(partial, "m001");
     std::vector<std::string> before = src.dir.entries();
+    // The killed run's lock file, which the next run takes over and removes.
+    std::erase(before, ".c.h5.lock");
     const kpe_test::CliRun run = kpe_test::run_kpe(src.dir, resume);
     EXPECT_EQ(run.status, 1);
     EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
