@@ -117,6 +117,18 @@ target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
+# kpe import --resume against concurrent runs, kills at every write of its
+# partial file (kill_at_write.c, preloaded), edited captions and damaged
+# partial files.
+add_library(kpe_kill_at_write MODULE support/kill_at_write.c)
+target_link_libraries(kpe_kill_at_write PRIVATE ${CMAKE_DL_LIBS})
+add_executable(test_cli_resume host/cli/test_cli_resume.cpp)
+target_link_libraries(test_cli_resume PRIVATE kpe_host_hdf5 kpe_engine PkgConfig::LIBZIP GTest::gtest_main)
+target_compile_definitions(test_cli_resume PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>"
+                           KPE_KILL_AT_WRITE_LIBRARY="$<TARGET_FILE:kpe_kill_at_write>")
+add_dependencies(test_cli_resume kpe kpe_kill_at_write)
+gtest_discover_tests(test_cli_resume TEST_PREFIX "cli_resume." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 120)
+
 # kpe on inputs that used to trap it: FIFOs, outputs that are inputs, empty
 # output paths, option ranges. The timeout catches a FIFO that blocks.
 add_executable(test_cli_inputs host/cli/test_cli_inputs.cpp)
