@@ -67,6 +67,7 @@ struct CorpusWriter::Impl {
   // last record written.
   std::map<std::string, hsize_t> on_disk;
   std::vector<std::string> grown;
+  std::map<std::string, uint64_t> addresses;  // of the objects the record names
   int record_fd = -1;
   uint64_t generation = 0;
 

@@ -261,7 +261,8 @@ H5Handle create_hdf5_file(const std::string& path, const std::string& context, h
 }
 
 bool has_link(hid_t loc, const std::string& name) {
-  return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
+  // "." is the location itself (an object opened by address), which H5Lexists refuses.
+  return name == "." || H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
 }
 
 bool has_attribute(hid_t obj, const std::string& name) {

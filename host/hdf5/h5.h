@@ -103,6 +103,7 @@ H5Handle create_hdf5_file(const std::string& path, const std::string& context, h
 
 // --- Inspection (caller holds the lock) ---
 
+// Whether `name` leads somewhere from `loc`; "." (`loc` itself) always does.
 bool has_link(hid_t loc, const std::string& name);
 // The names of a group's members and of an object's attributes, in name order.
 std::vector<std::string> member_names(hid_t group);

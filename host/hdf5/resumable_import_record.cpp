@@ -67,9 +67,35 @@ int64_t file_bytes(int fd) {
   return ::fstat(fd, &info) == 0 ? static_cast<int64_t>(info.st_size) : 0;
 }
 
-std::optional<uint64_t> recorded_count(const RecordSlot& slot, const std::string& name) {
-  const auto it = std::find_if(slot.counts.begin(), slot.counts.end(), [&](const auto& c) { return c.first == name; });
-  return it == slot.counts.end() ? std::nullopt : std::optional<uint64_t>(it->second);
+const RecordedDataset* recorded(const RecordSlot& slot, const std::string& name) {
+  const auto it = std::find_if(slot.datasets.begin(), slot.datasets.end(), [&](const auto& d) { return d.name == name; });
+  return it == slot.datasets.end() ? nullptr : &*it;
+}
+
+// The address of the object at `name`.
+uint64_t address_of(hid_t file, const std::string& name, const std::string& context) {
+  const H5Handle object = checked_h5(H5Oopen(file, name.c_str(), H5P_DEFAULT), context, "cannot open '/" + name + "'");
+  H5O_info_t info;
+  check_h5(H5Oget_info2(object.get(), &info, H5O_INFO_BASIC), context, "cannot locate '/" + name + "'");
+  return info.addr;
+}
+
+// read(dataset, ".") on a dataset the record names, opened by its address;
+// errors name it.
+template <class Read>
+auto read_recorded(hid_t from, uint64_t address, const std::string& name, const std::string& partial, Read read) {
+  const H5Handle dataset = checked_h5(H5Oopen_by_addr(from, address), partial, "cannot open dataset '/" + name + "'",
+                                      ErrorCategory::input);
+  if (H5Iget_type(dataset.get()) != H5I_DATASET)
+    throw InputError(partial + ": the resume record's '/" + name + "' is not a dataset");
+  try {
+    return read(dataset.get(), std::string("."));
+  } catch (const InputError& e) {
+    std::string message = e.what();
+    const std::string self = "'/.'";
+    if (const size_t at = message.find(self); at != std::string::npos) message.replace(at, self.size(), "'/" + name + "'");
+    throw InputError(message);
+  }
 }
 
 // A damaged /joints may declare any extent (HDF5 cuts one chunk by chunk
@@ -93,21 +119,19 @@ void check_joints_extent(const std::string& partial, hid_t joints, uint64_t fram
                      " of its resume record (damaged)");
 }
 
-// The header and /joints chunk of a partial file, checked as a reader and
-// the writer that continues it need them.
-std::pair<CorpusHeader, CorpusLayout> partial_header(hid_t f, const std::string& partial) {
+// The header and the chunk of `joints` of a partial file, checked as a
+// reader and the writer that continues it need them.
+std::pair<CorpusHeader, CorpusLayout> partial_header(hid_t f, hid_t joints, const std::string& partial) {
   CorpusHeader header;
   header.skeleton = read_string_attribute(f, "skeleton", partial);
   header.fps = read_number_attribute(f, "fps", partial);
   header.up_axis = read_string_attribute(f, "up_axis", partial);
   header.units = read_string_attribute(f, "units", partial);
-  const H5Handle joints = checked_h5(H5Dopen2(f, "joints", H5P_DEFAULT), partial, "cannot open dataset '/joints'",
-                                     ErrorCategory::input);
-  const std::vector<hsize_t> shape = dataset_shape(joints.get());
+  const std::vector<hsize_t> shape = dataset_shape(joints);
   if (shape.size() != 3) throw InputError(partial + ": dataset '/joints' is not [frames, joints, 3]");
   header.num_joints = static_cast<int>(std::min<hsize_t>(shape[1], 1 << 20));
   check_header(partial, header);
-  const H5Handle dcpl(H5Dget_create_plist(joints.get()));
+  const H5Handle dcpl(H5Dget_create_plist(joints));
   hsize_t chunk[3];
   if (H5Pget_chunk(dcpl.get(), 3, chunk) != 3) throw InputError(partial + ": dataset '/joints' is not chunked");
   const int64_t chunk_bytes = static_cast<int64_t>(std::min<hsize_t>(chunk[0], kMaxResumableChunkBytes)) *
@@ -139,6 +163,11 @@ std::vector<T> read_numbers_head(hid_t f, const std::string& name, uint64_t coun
   check_h5(H5Dread(dataset.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, values.data()), partial,
            "cannot read dataset '/" + name + "'", ErrorCategory::input);
   return values;
+}
+
+std::vector<std::string> recorded_fingerprint(hid_t from, const RecordSlot& slot, const std::string& partial) {
+  return read_recorded(from, slot.fingerprint_address, kResumeFingerprint, partial,
+                       [&](hid_t loc, const std::string& self) { return read_string_dataset(loc, self, partial); });
 }
 
 void send_string(int out, const std::string& s) {
@@ -203,8 +232,14 @@ void check_holds_no_record(const std::string& file, const std::string& path) {
 }  // namespace
 
 void CorpusWriter::Impl::write_record(int64_t done) {
-  RecordSlot slot{++generation, done, {{kJointsCount, static_cast<uint64_t>(written)}}};
-  for (const std::string& name : grown) slot.counts.emplace_back(name, on_disk.at(name));
+  const auto address = [&](const std::string& name) {
+    auto [it, added] = addresses.try_emplace(name, 0);
+    if (added) it->second = address_of(file.get(), name, path);
+    return it->second;
+  };
+  RecordSlot slot{++generation, done, address(kResumeFingerprint), {}};
+  slot.datasets.push_back({kJointsCount, static_cast<uint64_t>(written), address("joints")});
+  for (const std::string& name : grown) slot.datasets.push_back({name, on_disk.at(name), address(name)});
   write_record_slot(record_fd, slot, path);
 }
 
@@ -250,17 +285,26 @@ std::unique_ptr<CorpusWriter::Impl> CorpusWriter::Impl::start_resumable(
 }
 
 void CorpusWriter::Impl::copy_recorded(hid_t from, const RecordSlot& slot, const std::string& partial, int64_t bytes) {
-  const auto count_of = [&](const std::string& name) {
-    const std::optional<uint64_t> count = recorded_count(slot, name);
-    if (!count) no_whole_record(partial);
-    return *count;
+  const auto dataset = [&](const std::string& name) -> const RecordedDataset& {
+    const RecordedDataset* d = recorded(slot, name);
+    if (!d) no_whole_record(partial);
+    return *d;
   };
-  const uint64_t frames = count_of(kJointsCount);
-  {
-    const H5Handle source = checked_h5(H5Dopen2(from, "joints", H5P_DEFAULT), partial,
-                                       "cannot open dataset '/joints'", ErrorCategory::input);
-    check_joints_extent(partial, source.get(), frames, bytes);
-    const H5Handle file_space(H5Dget_space(source.get()));
+  const auto strings = [&](const RecordedDataset& d) {
+    return read_recorded(from, d.address, d.name, partial, [&](hid_t loc, const std::string& self) {
+      return read_string_dataset_head(loc, self, d.count, partial);
+    });
+  };
+  const auto numbers = [&]<class T>(const RecordedDataset& d, hid_t mem_type, T) {
+    return read_recorded(from, d.address, d.name, partial, [&](hid_t loc, const std::string& self) {
+      return read_numbers_head<T>(loc, self, d.count, mem_type, partial);
+    });
+  };
+  const RecordedDataset& joints_record = dataset(kJointsCount);
+  const uint64_t frames = joints_record.count;
+  read_recorded(from, joints_record.address, "joints", partial, [&](hid_t source, const std::string&) {
+    check_joints_extent(partial, source, frames, bytes);
+    const H5Handle file_space(H5Dget_space(source));
     std::vector<float> block;
     for (uint64_t at = 0; at < frames;) {
       const hsize_t start[3] = {at, 0, 0};
@@ -269,27 +313,27 @@ void CorpusWriter::Impl::copy_recorded(hid_t from, const RecordSlot& slot, const
       H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr);
       const H5Handle mem_space(H5Screate_simple(3, size, nullptr));
       block.resize(size[0] * frame_floats());
-      check_h5(H5Dread(source.get(), H5T_NATIVE_FLOAT, mem_space.get(), file_space.get(), H5P_DEFAULT, block.data()),
+      check_h5(H5Dread(source, H5T_NATIVE_FLOAT, mem_space.get(), file_space.get(), H5P_DEFAULT, block.data()),
                partial, "cannot read dataset '/joints' frames " + std::to_string(at), ErrorCategory::input);
       buffer_frames(block);
       at += size[0];
     }
     flush();
-  }
-  offsets = read_numbers_head<int64_t>(from, "offsets", count_of("offsets"), H5T_NATIVE_INT64, partial);
-  names = read_string_dataset_head(from, "names", count_of("names"), partial);
+    return 0;
+  });
+  offsets = numbers(dataset("offsets"), H5T_NATIVE_INT64, int64_t{});
+  names = strings(dataset("names"));
   check_sequence_offsets(partial, offsets, names, static_cast<int64_t>(frames), "/joints", 2);
   const size_t n = names.size();
-  any_text = recorded_count(slot, "texts").has_value();
-  texts = any_text ? read_string_dataset_head(from, "texts", count_of("texts"), partial) : std::vector<std::string>(n);
-  any_fps = recorded_count(slot, "fps").has_value();
-  fps = any_fps ? read_numbers_head<double>(from, "fps", count_of("fps"), H5T_NATIVE_DOUBLE, partial)
-                : std::vector<double>(n, header.fps);
+  any_text = recorded(slot, "texts") != nullptr;
+  texts = any_text ? strings(dataset("texts")) : std::vector<std::string>(n);
+  any_fps = recorded(slot, "fps") != nullptr;
+  fps = any_fps ? numbers(dataset("fps"), H5T_NATIVE_DOUBLE, double{}) : std::vector<double>(n, header.fps);
   check_entry_count(partial, "/texts", texts.size(), n);
   check_entry_count(partial, "/fps", fps.size(), n);
-  for (const auto& [name, count] : slot.counts)
-    if (!is_corpus_dataset(name.substr(0, name.find('/'))) && name != kJointsCount)
-      added.emplace_back(name, read_string_dataset_head(from, name, count, partial));
+  for (const RecordedDataset& d : slot.datasets)
+    if (!is_corpus_dataset(d.name.substr(0, d.name.find('/'))) && d.name != kJointsCount)
+      added.emplace_back(d.name, strings(d));
   write_tables();
   sync();
   write_record(slot.done);
@@ -323,8 +367,12 @@ CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force)
     const int64_t bytes = file_bytes(old.get());
     try {
       with_partial_contained(partial, bytes, [&](hid_t from, int) {
-        const std::vector<std::string> fingerprint = read_string_dataset(from, kResumeFingerprint, partial);
-        const auto [header, layout] = partial_header(from, partial);
+        const std::vector<std::string> fingerprint = recorded_fingerprint(from, *slot, partial);
+        const RecordedDataset* joints = recorded(*slot, kJointsCount);
+        if (!joints) no_whole_record(partial);
+        const auto [header, layout] = read_recorded(from, joints->address, "joints", partial, [&](hid_t d, const std::string&) {
+          return partial_header(from, d, partial);
+        });
         Impl::start_resumable(path, copy, header, true, fingerprint, layout)->copy_recorded(from, *slot, partial, bytes);
       });
     } catch (...) {
@@ -346,12 +394,13 @@ CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force)
   H5Handle file = checked_h5(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), partial,
                              "cannot open the partial file for writing", ErrorCategory::input);
   const hid_t f = file.get();
-  const auto [header, layout] = partial_header(f, partial);
+  H5Handle joints = checked_h5(H5Dopen2(f, "joints", H5P_DEFAULT), partial, "cannot open dataset '/joints'",
+                               ErrorCategory::input);
+  const auto [header, layout] = partial_header(f, joints.get(), partial);
   auto impl = std::make_unique<Impl>(path, header, force, layout, true);
   Impl& w = *impl;
   w.file = std::move(file);
-  w.joints = checked_h5(H5Dopen2(f, "joints", H5P_DEFAULT), partial, "cannot open dataset '/joints'",
-                        ErrorCategory::input);
+  w.joints = std::move(joints);
   w.offsets = read_int64_dataset(f, "offsets", partial);
   w.names = read_string_dataset(f, "names", partial);
   const size_t n = w.names.size();
@@ -363,10 +412,10 @@ CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force)
     w.added.emplace_back(name, read_string_dataset(f, name, partial));
   w.written = static_cast<int64_t>(dataset_shape(w.joints.get())[0]);
   check_sequence_offsets(partial, w.offsets, w.names, w.written, "/joints", 2);
-  for (const auto& [name, count] : slot->counts) {
-    if (name == kJointsCount) continue;
-    w.grown.push_back(name);
-    w.on_disk[name] = count;
+  for (const RecordedDataset& d : slot->datasets) {
+    if (d.name == kJointsCount) continue;
+    w.grown.push_back(d.name);
+    w.on_disk[d.name] = d.count;
   }
   w.record_fd = fd.release();
   w.generation = slot->generation;
@@ -397,7 +446,7 @@ std::optional<ResumeRecord> read_resume_record(const std::string& path) {
     no_whole_record(partial);
   }
   record.fingerprint = received_strings(with_partial_contained(partial, file_bytes(fd.get()), [&](hid_t f, int out) {
-    for (const std::string& line : read_string_dataset(f, kResumeFingerprint, partial)) send_string(out, line);
+    for (const std::string& line : recorded_fingerprint(f, *slots.newest, partial)) send_string(out, line);
   }));
   record.done = slots.newest->done;
   return record;

@@ -58,14 +58,16 @@ void write_all(int fd, const std::string& bytes, uint64_t offset, const std::str
 std::string encode_record_slot(const RecordSlot& slot) {
   std::string payload;
   put<int64_t>(payload, slot.done);
-  put<uint32_t>(payload, static_cast<uint32_t>(slot.counts.size()));
-  for (const auto& [name, count] : slot.counts) {
-    put<uint16_t>(payload, static_cast<uint16_t>(name.size()));
-    payload += name;
-    put<uint64_t>(payload, count);
+  put<uint64_t>(payload, slot.fingerprint_address);
+  put<uint32_t>(payload, static_cast<uint32_t>(slot.datasets.size()));
+  for (const RecordedDataset& d : slot.datasets) {
+    put<uint16_t>(payload, static_cast<uint16_t>(d.name.size()));
+    payload += d.name;
+    put<uint64_t>(payload, d.count);
+    put<uint64_t>(payload, d.address);
   }
   if (kHeaderBytes + payload.size() > kResumeSlotBytes)
-    throw Error("a resume record of " + std::to_string(slot.counts.size()) + " datasets does not fit its " +
+    throw Error("a resume record of " + std::to_string(slot.datasets.size()) + " datasets does not fit its " +
                 std::to_string(kResumeSlotBytes) + "-byte slot");
   std::string out(kMagic, sizeof kMagic);
   put<uint64_t>(out, slot.generation);
@@ -90,13 +92,16 @@ std::optional<RecordSlot> decode_record_slot(const std::string& bytes) {
   const std::string payload = bytes.substr(kHeaderBytes, payload_bytes);
   Cursor in{payload};
   slot.done = in.get<int64_t>();
+  slot.fingerprint_address = in.get<uint64_t>();
   const uint32_t n = in.get<uint32_t>();
   for (uint32_t i = 0; in.ok && i < n; ++i) {
     const uint16_t length = in.get<uint16_t>();
     if (!in.ok || payload.size() - in.at < length) return std::nullopt;
-    std::string name = payload.substr(in.at, length);
+    RecordedDataset d{payload.substr(in.at, length)};
     in.at += length;
-    slot.counts.emplace_back(std::move(name), in.get<uint64_t>());
+    d.count = in.get<uint64_t>();
+    d.address = in.get<uint64_t>();
+    slot.datasets.push_back(std::move(d));
   }
   if (!in.ok || in.at != payload.size()) return std::nullopt;
   return slot;

@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace kpe {
@@ -21,12 +20,23 @@ namespace kpe {
 inline constexpr uint64_t kResumeUserBlockBytes = 4096;
 inline constexpr uint64_t kResumeSlotBytes = kResumeUserBlockBytes / 2;
 
+// A dataset as a checkpoint left it: its values ("joints": frames) and the
+// address of its object header, by which it is opened again (the groups on
+// the way to it may be what a killed run was rewriting).
+struct RecordedDataset {
+  std::string name;
+  uint64_t count = 0;
+  uint64_t address = 0;
+
+  bool operator==(const RecordedDataset&) const = default;
+};
+
 struct RecordSlot {
   uint64_t generation = 0;  // 1 for a file's first checkpoint
   int64_t done = 0;         // the caller's items in the file
-  // The values each dataset holds at this checkpoint ("joints": frames),
-  // in the order they first appeared.
-  std::vector<std::pair<std::string, uint64_t>> counts;
+  uint64_t fingerprint_address = 0;
+  // In the order the datasets first appeared.
+  std::vector<RecordedDataset> datasets;
 };
 
 // One slot's bytes; Error when the record does not fit a slot (a writer

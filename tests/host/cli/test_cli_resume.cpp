@@ -122,16 +122,20 @@ void expect_one_line(const CliRun& run, std::initializer_list<std::string> menti
   for (const std::string& m : mentions) EXPECT_NE(run.err.find(m), std::string::npos) << m << " not in " << run.err;
 }
 
-// A resumable import of `s` killed at its `write`-th write to the partial file.
-void import_killed_at(const Sources& s, int64_t write) {
-  const CliRun run = kpe_test::run_kpe(s.dir, s.resume_args(), preloaded("KPE_KILL_AT_WRITE=" + std::to_string(write)));
+// A resumable import of `s` killed at its `write`-th write to the partial
+// file, before it (or, `torn`, after half of it).
+void import_killed_at(const Sources& s, int64_t write, bool torn = false) {
+  const CliRun run = kpe_test::run_kpe(
+      s.dir, s.resume_args(),
+      preloaded("KPE_KILL_AT_WRITE=" + std::to_string(write) + " KPE_KILL_TEARS=" + (torn ? "1" : "0")));
   ASSERT_TRUE(run.status == -1 || run.status == 128 + SIGKILL) << "not killed at write " << write << ": " << run.err;
 }
 
 // The import killed before each of its writes to the partial file in turn
 // (every step of every checkpoint, of the file's creation and of the
-// commit), then resumed: the resumed run succeeds and gives the corpus of
-// an uninterrupted import, with nothing left beside it.
+// commit), and again half way through each (a torn write), then resumed:
+// the resumed run succeeds and gives the corpus of an uninterrupted import,
+// with nothing left beside it.
 TEST(CliResume, KilledAtEveryWriteResumesToTheUninterruptedCorpus) {
   Sources s;
   ASSERT_EQ(kpe_test::run_kpe(s.dir, "import " + s.src + " -o " + s.dir.file("whole.h5") + " --quiet").status, 0);
@@ -142,9 +146,11 @@ TEST(CliResume, KilledAtEveryWriteResumesToTheUninterruptedCorpus) {
   std::vector<std::string> with_corpus = entries_but_lock(s);
   with_corpus.push_back("c.h5");
   std::sort(with_corpus.begin(), with_corpus.end());
-  for (int64_t write = 1; write <= writes; ++write) {
-    SCOPED_TRACE("killed at write " + std::to_string(write) + " of " + std::to_string(writes));
-    import_killed_at(s, write);
+  for (int64_t step = 0; step < 2 * writes; ++step) {
+    const int64_t write = step % writes + 1;
+    const bool torn = step >= writes;
+    SCOPED_TRACE("killed at write " + std::to_string(write) + " of " + std::to_string(writes) + (torn ? ", torn" : ""));
+    import_killed_at(s, write, torn);
     const CliRun resumed = kpe_test::run_kpe(s.dir, s.resume_args(), kCpuBound);
     ASSERT_EQ(resumed.status, 0) << resumed.err;
     expect_same(held(s.out), whole);
