@@ -53,21 +53,4 @@ void grow_string_dataset(hid_t loc, const std::string& name, std::span<const std
   grow_vector_dataset(loc, name, type.get(), type.get(), pointers.data(), from, pointers.size(), context);
 }
 
-void cut_grown_dataset(hid_t loc, const std::string& name, hsize_t count, const std::string& context) {
-  {
-    const H5Handle dataset = checked_h5(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), context,
-                                        "cannot open dataset '/" + name + "'", ErrorCategory::input);
-    const H5Handle file_type(H5Dget_type(dataset.get()));
-    if (H5Tget_class(file_type.get()) != H5T_STRING) {
-      check_h5(H5Dset_extent(dataset.get(), &count), context, "cannot resize dataset '/" + name + "'");
-      return;
-    }
-  }
-  // The file is left by a killed run, perhaps damaged: its strings are read
-  // as those of any untrusted input.
-  const std::vector<std::string> strings = read_string_dataset_head(loc, name, count, context);
-  check_h5(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), context, "cannot replace dataset '/" + name + "'");
-  grow_string_dataset(loc, name, strings, 0, context);
-}
-
 }  // namespace kpe

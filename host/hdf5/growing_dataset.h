@@ -21,13 +21,4 @@ void grow_vector_dataset(hid_t loc, const std::string& name, hid_t file_type, hi
 void grow_string_dataset(hid_t loc, const std::string& name, std::span<const std::string> values,
                          hsize_t from, const std::string& context);
 
-// Cuts a grown dataset back to its first `count` values (an interrupted
-// checkpoint may have written more). A string dataset is read as any
-// untrusted input's strings are (read_string_dataset_head: the file of a
-// killed run may be damaged, and a damaged one gives an InputError) and
-// written anew: cut in place, it would keep references to heap objects past
-// the cut, which HDF5 frees when those places are written again, whatever
-// now lives there.
-void cut_grown_dataset(hid_t loc, const std::string& name, hsize_t count, const std::string& context);
-
 }  // namespace kpe

@@ -200,7 +200,11 @@ std::string with_partial_contained(const std::string& partial, int64_t bytes,
   limits.seconds += static_cast<double>(bytes) / 20e6;
   return run_contained(partial, "its resume record", limits, [&](int out) {
     try {
-      const hid_t id = H5Fopen(partial.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      // Read-only, and without HDF5's own lock: PartialFileLock says who
+      // writes, and a test may look into the file of a run it has stopped.
+      const H5Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+      H5Pset_file_locking(fapl.get(), false, true);
+      const hid_t id = H5Fopen(partial.c_str(), H5F_ACC_RDONLY, fapl.get());
       if (id < 0) end_if_out_of_memory(out);
       const H5Handle file = checked_h5(id, partial, "cannot open the HDF5 file, it is truncated or damaged",
                                        ErrorCategory::input);

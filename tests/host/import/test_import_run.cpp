@@ -691,19 +691,20 @@ void damage_string_bytes(const std::string& path, const std::string& value) {
   write_file(path, bytes);
 }
 
-// The strings a resume cuts back are read in a contained child: a partial
-// file whose heap would crash libhdf5 fails, the process lives on.
-TEST(ImportResume, CuttingADamagedStringDatasetIsContained) {
+// A resume reads the partial file in a contained child, copying what its
+// record counts: a partial file whose heap would crash libhdf5 fails, the
+// process lives on, and the file is kept as it was.
+TEST(ImportResume, ReopeningADamagedPartialFileIsContained) {
   ResumeSources src;
   import_killed_after(src.request("c.h5"), 24);
   const std::string partial = partial_path(src.dir.file("c.h5"));
   damage_heap_reference(partial, "m001");
-  Hdf5Lock lock;
-  // Opened for writing as a resume opens it, without the probe.
-  const H5Handle file(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
-  ASSERT_TRUE(file);
-  kpe_test::expect_mentions(kpe_test::error_of([&] { cut_grown_dataset(file.get(), "names", 14, partial); }),
-                            {partial + ": damaged HDF5 file (the HDF5 library crashed reading dataset '/names'"});
+  const std::string damaged = kpe_test::read_file_bytes(partial);
+  kpe_test::expect_mentions(
+      kpe_test::error_of([&] { CorpusWriter::reopen_resumable(src.dir.file("c.h5"), false); }),
+      {partial + ": damaged HDF5 file (the HDF5 library crashed reading dataset '/names'"});
+  EXPECT_EQ(kpe_test::read_file_bytes(partial), damaged);
+  EXPECT_FALSE(fs::exists(resumed_copy_path(src.dir.file("c.h5"))));
 }
 
 // `kpe import --resume` on a partial file damaged where a killed run cannot
