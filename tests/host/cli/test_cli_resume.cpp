@@ -3,6 +3,7 @@
 // between runs, a damaged partial file. Kills and stops come from
 // kill_at_write.c, preloaded into kpe: they fall at a chosen write, not at
 // a chosen time, so the tests are exact on any machine.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -22,6 +23,7 @@
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/partial_file_lock.h"
+#include "host/hdf5/resume_record_slots.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/test_hdf5_support.h"
@@ -281,6 +283,38 @@ TEST(CliResume, APartialFileDeclaringHugeJointsFailsInOneLine) {
                   {partial + ": dataset '/joints' declares 140000000000000000 frames"});
   EXPECT_EQ(kpe_test::slurp(partial), bytes);
   EXPECT_EQ(entries_but_lock(s), entries);
+}
+
+// The two slots of the record: the newest whole one is the record, a torn
+// one (its checksum wrong) leaves the other, and a file never checkpointed
+// reads as blank.
+TEST(ResumeRecordSlots, ATornSlotLeavesTheOtherOne) {
+  TempDir dir;
+  const std::string path = dir.file("slots");
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  EXPECT_TRUE(read_record_slots(fd, path).blank);
+  const RecordSlot older{1, 4, 96, {{"joints", 20, 800}, {"names", 4, 1200}}};
+  const RecordSlot newer{2, 8, 96, {{"joints", 40, 800}, {"names", 8, 1200}, {"texts", 8, 4000}}};
+  write_record_slot(fd, older, path);
+  write_record_slot(fd, newer, path);
+  RecordSlots slots = read_record_slots(fd, path);
+  ASSERT_TRUE(slots.newest);
+  EXPECT_EQ(slots.newest->generation, 2u);
+  EXPECT_EQ(slots.newest->done, 8);
+  EXPECT_EQ(slots.newest->datasets, newer.datasets);
+  // Generation 2 lives in slot 0: a byte of it changed, slot 1 is the record.
+  ASSERT_EQ(::pwrite(fd, "\x7f", 1, 40), 1);
+  slots = read_record_slots(fd, path);
+  ASSERT_TRUE(slots.newest);
+  EXPECT_EQ(slots.newest->generation, 1u);
+  EXPECT_EQ(slots.newest->datasets, older.datasets);
+  EXPECT_FALSE(slots.blank);
+  clear_record_slots(fd, path);
+  slots = read_record_slots(fd, path);
+  EXPECT_FALSE(slots.newest);
+  EXPECT_TRUE(slots.blank);
+  ::close(fd);
 }
 
 }  // namespace
