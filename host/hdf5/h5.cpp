@@ -256,13 +256,16 @@ H5Handle open_hdf5_file(const std::string& path) {
   return file;
 }
 
-H5Handle create_hdf5_file(const std::string& path, const std::string& context) {
-  return checked_h5(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), context,
+H5Handle create_hdf5_file(const std::string& path, const std::string& context, hsize_t user_block_bytes) {
+  const H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  if (user_block_bytes > 0) H5Pset_userblock(fcpl.get(), user_block_bytes);
+  return checked_h5(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT), context,
                     "cannot create '" + path + "'");
 }
 
 bool has_link(hid_t loc, const std::string& name) {
-  return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
+  // "." is the location itself (an object opened by address), which H5Lexists refuses.
+  return name == "." || H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
 }
 
 bool has_attribute(hid_t obj, const std::string& name) {

@@ -24,6 +24,7 @@
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/growing_dataset.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/resume_record_slots.h"
 #include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
@@ -660,7 +661,8 @@ size_t heap_reference_of(const std::string& bytes, const std::string& value) {
   if (at == std::string::npos) return at;
   uint16_t index = 0;
   std::memcpy(&index, bytes.data() + at - 16, 2);
-  const uint64_t collection = bytes.rfind("GCOL", at);
+  // HDF5 addresses count from the superblock, after the partial file's user block.
+  const uint64_t collection = bytes.rfind("GCOL", at) - kResumeUserBlockBytes;
   const uint32_t length = static_cast<uint32_t>(value.size()), index32 = index;
   char reference[16];
   std::memcpy(reference, &length, 4);
@@ -689,19 +691,20 @@ void damage_string_bytes(const std::string& path, const std::string& value) {
   write_file(path, bytes);
 }
 
-// The strings a resume cuts back are read in a contained child: a partial
-// file whose heap would crash libhdf5 fails, the process lives on.
-TEST(ImportResume, CuttingADamagedStringDatasetIsContained) {
+// A resume reads the partial file in a contained child, copying what its
+// record counts: a partial file whose heap would crash libhdf5 fails, the
+// process lives on, and the file is kept as it was.
+TEST(ImportResume, ReopeningADamagedPartialFileIsContained) {
   ResumeSources src;
   import_killed_after(src.request("c.h5"), 24);
   const std::string partial = partial_path(src.dir.file("c.h5"));
   damage_heap_reference(partial, "m001");
-  Hdf5Lock lock;
-  // Opened for writing as a resume opens it, without the probe.
-  const H5Handle file(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
-  ASSERT_TRUE(file);
-  kpe_test::expect_mentions(kpe_test::error_of([&] { cut_grown_dataset(file.get(), "names", 14, partial); }),
-                            {partial + ": damaged HDF5 file (the HDF5 library crashed reading dataset '/names'"});
+  const std::string damaged = kpe_test::read_file_bytes(partial);
+  kpe_test::expect_mentions(
+      kpe_test::error_of([&] { CorpusWriter::reopen_resumable(src.dir.file("c.h5"), false); }),
+      {partial + ": damaged HDF5 file (the HDF5 library crashed reading dataset '/names'"});
+  EXPECT_EQ(kpe_test::read_file_bytes(partial), damaged);
+  EXPECT_FALSE(fs::exists(resumed_copy_path(src.dir.file("c.h5"))));
 }
 
 // `kpe import --resume` on a partial file damaged where a killed run cannot
@@ -723,6 +726,8 @@ TEST(ImportResume, ADamagedPartialFileFailsInOneLine) {
     write_file(partial, sound);
     damage(partial, "m001");
     std::vector<std::string> before = src.dir.entries();
+    // The killed run's lock file, which the next run takes over and removes.
+    std::erase(before, ".c.h5.lock");
     const kpe_test::CliRun run = kpe_test::run_kpe(src.dir, resume);
     EXPECT_EQ(run.status, 1);
     EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
