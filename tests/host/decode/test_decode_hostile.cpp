@@ -40,7 +40,9 @@ void put_unwritten_dataset(const std::string& path, const std::string& group, co
   const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
   ASSERT_TRUE(file.valid()) << path;
   const H5Handle loc(H5Gopen2(file.get(), group.c_str(), H5P_DEFAULT));
-  if (has_link(loc.get(), name)) ASSERT_GE(H5Ldelete(loc.get(), name.c_str(), H5P_DEFAULT), 0);
+  if (has_link(loc.get(), name)) {
+    ASSERT_GE(H5Ldelete(loc.get(), name.c_str(), H5P_DEFAULT), 0);
+  }
   std::vector<hsize_t> chunk(dims);
   chunk[0] = std::min<hsize_t>(dims[0], 4096);
   const H5Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
