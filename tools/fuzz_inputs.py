@@ -1,237 +1,186 @@
 #!/usr/bin/python3
-"""Fuzz kpe's input readers with damaged files: byte flips and truncations.
+"""Fuzz kpe's input readers with damaged and crafted files.
 
-For each input kind it builds small seed files (or takes --seeds), mutates
-them, runs the kpe binary on each mutant under a wall-clock timeout and an
-address-space limit, and reports:
+For each input kind it builds small seed files, then makes mutants: byte
+flips and truncations of the seeds ("flip"), and crafted files from the
+kind's structure generators (size fields at and past their limits, deep
+nesting, memo reuse in pickles, huge declared shapes, End Sites by the
+hundred thousand, compressed bombs, hostile text, absurd values: see
+--list). Each mutant is saved in WORKDIR/findings/ (with the commands it
+goes through) BEFORE kpe runs on it, so a run that takes the machine down
+still leaves it; it is removed again when every run was clean. kpe runs
+under an address-space limit (--memory-mb) and a file-size limit, and
+wait4 gives each run's peak RSS and wall time. Faults:
 
-  crash      kpe was killed by a signal (segfault, abort, ...)
-  hang       kpe ran past --timeout and was killed
-  leftover   kpe failed, yet files remain in its (fresh, empty) output folder
-  multiline  kpe failed with more than one line on stderr
-  contained  kpe refused the file as a "damaged HDF5 file" because a
-             contained child (the metadata probe, or one reading strings)
-             crashed, hung or ran out of memory, or because its shape claims
-             more than it stores (not a fault: what would have crashed or
-             hung kpe itself; kept too)
-  exit 0     kpe accepted the mutant (not a fault: a flip in raw data is
-             still a valid file)
+  crash        kpe was killed by a signal (segfault, abort, ...)
+  hang         kpe ran past --timeout and was killed
+  over-budget  peak RSS over --budget-mb for an input under 10 MB (50 times
+               the input above), "out of memory" under the address-space
+               limit, an output past the file-size limit, or slower than
+               --time-budget
+  leftover     kpe failed, yet files remain in its (fresh, empty) output folder
+  multiline    kpe failed with more than one line on stderr
+  raw-output   control bytes (ESC, BEL, bare CR, ...) on stdout or stderr
+  bad-output   kpe accepted the input but wrote what it then refuses (an
+               imported corpus `kpe extract` refuses, an ill-formed SVG, a
+               committed corpus still holding /resume)
 
-Every faulty mutant is kept under WORKDIR/findings/ with the command that
-failed, to reproduce it. Not part of CI: a developer runs it for minutes:
+Not faults, counted: "contained" (kpe refused the file as a "damaged HDF5
+file" because a contained child crashed, hung or ran out of memory: what
+would have crashed kpe itself) and "exit 0" (a flip in raw data is still a
+valid file). Not part of CI: a developer runs it for minutes per kind:
 
   /usr/bin/python3 tools/fuzz_inputs.py --kpe build/kpe --kind corpus --minutes 3
+  /usr/bin/python3 tools/fuzz_inputs.py --kpe build/kpe --kind all --minutes 2
 
-Seeds are written with numpy (the Debian /usr/bin/python3 has it); corpora
-and KP files with kpe itself (`kpe sample`, `kpe extract`).
+Seeds are written with numpy and h5py (the Debian /usr/bin/python3 has
+them); corpora and KP files with kpe itself.
 """
 
 import argparse
+import json
 import os
 import random
-import resource
 import shutil
-import signal
-import subprocess
 import sys
 import tempfile
 import time
-import zipfile
-import pickle
 
-KINDS = ("corpus", "kp", "bvh", "npy", "npz", "pickle")
-SAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "motion-samples")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+from fuzz import runner  # noqa: E402
+from fuzz.kinds import all_kinds  # noqa: E402
 
-def run(cmd, timeout, memory_bytes, cwd):
-    """Runs cmd; returns (returncode or None on timeout, stderr text)."""
-    def limits():
-        os.setsid()
-        resource.setrlimit(resource.RLIMIT_AS, (memory_bytes, memory_bytes))
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-    env = dict(os.environ, LP_NUM_THREADS="1")
-    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            preexec_fn=limits, env=env)
-    try:
-        _, err = proc.communicate(timeout=timeout)
-        return proc.returncode, err.decode("utf-8", "replace")
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
-        return None, ""
+COLUMNS = ("mutants", "kpe_runs") + runner.FAULTS + ("contained", "accepted")
 
 
-# ---- Seeds -------------------------------------------------------------------
-
-def make_seeds(kind, kpe, folder):
-    """Small seed files of `kind` in `folder`."""
-    import numpy as np  # the Debian python3 has it
-    rng = np.random.default_rng(1)
-    seeds = []
-    if kind in ("corpus", "kp"):
-        corpus = os.path.join(folder, "corpus.h5")
-        subprocess.run([kpe, "sample", "-o", corpus, "--sequences", "3", "--min-frames", "8",
-                        "--max-frames", "20"], check=True, stdout=subprocess.DEVNULL)
-        seeds.append(corpus)
-        if kind == "corpus":
-            # gzip /joints as h5py writes them (its own chunks: one joint
-            # coordinate each; whole-frame chunks with the shuffle filter):
-            # kpe parses these chunks itself (DeflateChunkReader).
-            import h5py
-            for name, options in (("gzip", {}), ("shuffle", {"chunks": (8, 17, 3), "shuffle": True})):
-                seeds.append(os.path.join(folder, "corpus-%s.h5" % name))
-                with h5py.File(corpus, "r") as a, h5py.File(seeds[-1], "w") as b:
-                    for key, value in a.attrs.items():
-                        b.attrs[key] = value
-                    for item in a:
-                        if item == "joints":
-                            b.create_dataset(item, data=a[item][()], compression="gzip", **options)
-                        else:
-                            a.copy(item, b)
-        if kind == "kp":
-            seeds = []
-            for compression in ("scaleoffset", "none"):
-                kp = os.path.join(folder, "kp-%s.h5" % compression)
-                subprocess.run([kpe, "extract", corpus, "-o", kp, "--device", "cpu", "-q",
-                                "--compression", compression], check=True, stdout=subprocess.DEVNULL)
-                seeds.append(kp)
-    elif kind == "bvh":
-        bvh = os.path.join(SAMPLES, "bvh", "cmu", "131_03.bvh")
-        if os.path.exists(bvh):
-            # The hierarchy and a few frames: damage in either part matters.
-            with open(bvh, "rb") as f:
-                lines = f.read().split(b"\n")
-            motion = lines.index(b"MOTION") if b"MOTION" in lines else lines.index(b"MOTION\r")
-            frames = lines[motion + 3:motion + 13]
-            text = lines[:motion + 1] + [b"Frames: %d" % len(frames)] + [lines[motion + 2]] + frames
-            seeds.append(os.path.join(folder, "clip.bvh"))
-            with open(seeds[-1], "wb") as f:
-                f.write(b"\n".join(text) + b"\n")
-    elif kind == "npy":
-        joints = rng.standard_normal((12, 22, 3)).astype(np.float32)
-        seeds.append(os.path.join(folder, "motion.npy"))
-        np.save(seeds[-1], joints)
-    elif kind == "npz":
-        seeds.append(os.path.join(folder, "motion.npz"))
-        np.savez(seeds[-1], joints=rng.standard_normal((12, 22, 3)).astype(np.float32),
-                 fps=np.array(30.0))
-        seeds.append(os.path.join(folder, "compressed.npz"))
-        np.savez_compressed(seeds[-1], joints=rng.standard_normal((12, 22, 3)).astype(np.float32))
-    elif kind == "pickle":
-        # MDM's results.npy: a pickled dict in a .npy (allow_pickle).
-        results = {"motion": rng.standard_normal((2, 22, 3, 16)).astype(np.float32),
-                   "text": ["a person walks", "a person jumps"], "lengths": np.array([16, 12]),
-                   "num_samples": 2, "num_repetitions": 1}
-        seeds.append(os.path.join(folder, "results.npy"))
-        np.save(seeds[-1], np.array(results, dtype=object), allow_pickle=True)
-    return seeds
+def save_pending(path, text):
+    with open(path, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
 
 
-def commands(kind, kpe, path, out_dir):
-    """The kpe runs a mutant of `kind` goes through, each writing (if at all) in out_dir."""
-    out = os.path.join(out_dir, "out.h5")
-    if kind == "corpus":
-        return [[kpe, "info", path], [kpe, "extract", path, "-o", out, "--device", "cpu", "-q"]]
-    if kind == "kp":
-        return [[kpe, "info", path], [kpe, "describe", path, "--json"]]
-    fmt = {"bvh": "bvh", "npy": "npy", "npz": "npy", "pickle": "mdm"}[kind]
-    return [[kpe, "import", path, "-o", out, "--format", fmt, "--strict", "-q"]]
+def fresh(folder):
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    return folder
 
 
-# ---- Mutations ---------------------------------------------------------------
-
-def mutate(data, rng):
-    """Byte flips (half of them near the ends, where HDF5 and zip keep their
-    metadata), a truncation, or both."""
-    data = bytearray(data)
-    how = rng.choice(("flip", "flip", "truncate", "both"))
-    if how in ("flip", "both"):
-        for _ in range(rng.randint(1, 8)):
-            if rng.random() < 0.5:
-                pos = rng.randrange(len(data))
-            else:
-                edge = min(len(data), 4096)
-                pos = rng.randrange(edge) if rng.random() < 0.5 else len(data) - 1 - rng.randrange(edge)
-            if rng.random() < 0.5:
-                data[pos] ^= 1 << rng.randrange(8)
-            else:
-                data[pos] = rng.randrange(256)
-    if how in ("truncate", "both"):
-        del data[rng.randrange(1, len(data)):]
-    return bytes(data), how
-
-
-# ---- The loop ----------------------------------------------------------------
-
-def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--kpe", required=True, help="the kpe binary")
-    p.add_argument("--kind", required=True, choices=KINDS)
-    p.add_argument("--seeds", nargs="*", help="seed files (default: small ones made here)")
-    p.add_argument("--minutes", type=float, default=3.0)
-    p.add_argument("--runs", type=int, default=0, help="stop after this many mutants (default: by time)")
-    p.add_argument("--timeout", type=float, default=20.0, help="seconds per kpe run before it counts as a hang")
-    p.add_argument("--memory-mb", type=int, default=4096, help="address-space limit per kpe run")
-    p.add_argument("--seed", type=int, default=1, help="random seed")
-    p.add_argument("--workdir", help="where mutants and findings go (default: a new temp folder)")
-    a = p.parse_args()
-
-    kpe = os.path.abspath(a.kpe)
-    work = a.workdir or tempfile.mkdtemp(prefix="kpe-fuzz-%s-" % a.kind)
-    os.makedirs(work, exist_ok=True)
+def fuzz_kind(kind, kpe, a, limits, rng, work, log):
+    """Runs one kind's mutants until its time is up; returns its counts."""
+    folder = os.path.join(work, kind.name)
+    os.makedirs(folder, exist_ok=True)
     findings = os.path.join(work, "findings")
     os.makedirs(findings, exist_ok=True)
-    seeds = a.seeds or make_seeds(a.kind, kpe, work)
+    seeds = kind.seeds(kpe, folder)
     if not seeds:
-        sys.exit("fuzz_inputs: no seeds for %s (give --seeds)" % a.kind)
-    seed_bytes = [(s, open(s, "rb").read()) for s in seeds]
-    ext = os.path.splitext(seeds[0])[1]
-
-    rng = random.Random(a.seed)
-    counts = dict(runs=0, kpe_runs=0, crash=0, hang=0, leftover=0, multiline=0, contained=0, accepted=0)
+        print("%s: no seeds (the shared motion samples or decoder fixtures missing?)" % kind.name)
+        return None
+    structure = [g for g in kind.generators() if g != "flip"]
+    chosen = a.generators.split(",") if a.generators else None
+    if chosen:
+        unknown = [g for g in chosen if g not in kind.generators()]
+        if unknown:
+            sys.exit("fuzz_inputs: %s has no generator %s (--list)" % (kind.name, ", ".join(unknown)))
+    counts = dict.fromkeys(COLUMNS, 0)
+    by_generator = {}
+    out_dir = os.path.join(folder, "out")
     deadline = time.monotonic() + a.minutes * 60
-    mutant = os.path.join(work, "mutant" + ext)
-    out_dir = os.path.join(work, "out")
-    while time.monotonic() < deadline and (a.runs == 0 or counts["runs"] < a.runs):
-        seed_path, data = rng.choice(seed_bytes)
-        damaged, how = mutate(data, rng)
-        with open(mutant, "wb") as f:
-            f.write(damaged)
-        counts["runs"] += 1
-        for cmd in commands(a.kind, kpe, mutant, out_dir):
-            shutil.rmtree(out_dir, ignore_errors=True)
-            os.makedirs(out_dir)
-            code, err = run(cmd, a.timeout, a.memory_mb << 20, out_dir)
+    while time.monotonic() < deadline and (a.runs == 0 or counts["mutants"] < a.runs):
+        n = counts["mutants"] = counts["mutants"] + 1
+        # Half byte flips, half structure, unless --generators chooses.
+        gen = rng.choice(chosen) if chosen else ("flip" if not structure or rng.random() < 0.5
+                                                 else rng.choice(structure))
+        seed = rng.choice(seeds)
+        stem = "%s-%05d-%s" % (kind.name, n, gen)
+        mutant = os.path.join(findings, "pending-" + stem + kind.ext)
+        how = kind.generate(gen, rng, mutant, seed)
+        size = os.path.getsize(mutant)
+        cmds = kind.commands(kpe, kind.install(mutant, fresh(out_dir)), out_dir, seed)
+        save_pending(mutant + ".txt", "kind %s, seed %s, generator %s: %s (%d bytes)\n%s\n" % (
+            kind.name, os.path.basename(seed), gen, how, size, "\n".join(" ".join(c) for c in cmds)))
+        faults, report = [], []
+        for i in range(len(cmds)):
+            cmd = kind.commands(kpe, kind.install(mutant, fresh(out_dir)), out_dir, seed)[i]
+            run = runner.run_kpe(cmd, out_dir, limits)
+            runner.judge(run, size, out_dir, limits, kind.expected_files)
             counts["kpe_runs"] += 1
-            faults = []
-            if code is None:
-                faults.append("hang")
-            elif code < 0:
-                faults.append("crash")
-            elif code == 0:
+            if run.code == 0:
                 counts["accepted"] += 1
-            else:
-                if os.listdir(out_dir):
-                    faults.append("leftover")
-                # '\n' only: splitlines() also splits at the control bytes a
-                # flip puts into a quoted token.
-                if len([line for line in err.split("\n") if line.strip()]) > 1:
-                    faults.append("multiline")
-                if "damaged HDF5 file" in err:
-                    faults.append("contained")
-            for fault in faults:
+                kind.check_accepted(kpe, run, out_dir, lambda c: runner.run_kpe(c, out_dir, limits))
+            elif "damaged HDF5 file" in run.err:
+                counts["contained"] += 1
+            log.write(json.dumps(dict(kind=kind.name, n=n, generator=gen, how=how, bytes=size, cmd=cmd[1:2],
+                                      code=run.code, peak_rss_mb=round(run.peak_rss / runner.MB, 1),
+                                      wall_s=round(run.wall, 3), faults=run.faults)) + "\n")
+            for fault in run.faults:
                 counts[fault] += 1
-                name = "%s-%05d-%s%s" % (fault, counts["runs"], cmd[1], ext)
-                shutil.copy(mutant, os.path.join(findings, name))
-                with open(os.path.join(findings, name + ".txt"), "w") as f:
-                    f.write("seed %s, %s\n%s\nexit %s\n%s\nleft: %s\n" % (
-                        os.path.basename(seed_path), how, " ".join(cmd), code, err,
-                        os.listdir(out_dir)))
-    print("%s: %d mutants, %d kpe runs: %d crashes, %d hangs, %d leftovers, %d multi-line errors; "
-          "%d contained (damaged HDF5 files), %d accepted (exit 0); findings in %s" % (
-              a.kind, counts["runs"], counts["kpe_runs"], counts["crash"], counts["hang"],
-              counts["leftover"], counts["multiline"], counts["contained"], counts["accepted"], findings))
-    sys.exit(1 if counts["crash"] or counts["hang"] or counts["leftover"] or counts["multiline"] else 0)
+                by_generator.setdefault(gen, {}).setdefault(fault, 0)
+                by_generator[gen][fault] += 1
+            faults += [f for f in run.faults if f not in faults]
+            report.append("%s\nexit %s, peak RSS %.1f MB, %.2f s\n%s\n%s\nleft: %s\n" % (
+                " ".join(cmd), run.code, run.peak_rss / runner.MB, run.wall, "; ".join(run.notes), run.err.strip(),
+                sorted(os.listdir(out_dir))))
+        log.flush()
+        if faults:
+            name = os.path.join(findings, "%s-%s%s" % ("+".join(faults), stem, kind.ext))
+            os.rename(mutant, name)
+            os.rename(mutant + ".txt", name + ".txt")
+            with open(name + ".txt", "a") as f:
+                f.write("\n".join(report))
+        else:
+            os.remove(mutant)
+            os.remove(mutant + ".txt")
+    shutil.rmtree(out_dir, ignore_errors=True)
+    print("%s: %d mutants, %d kpe runs: %d crashes, %d hangs, %d over budget, %d leftovers, %d multi-line errors, "
+          "%d raw output, %d bad output; %d contained, %d accepted (exit 0)" % (
+              kind.name, counts["mutants"], counts["kpe_runs"], counts["crash"], counts["hang"], counts["over-budget"],
+              counts["leftover"], counts["multiline"], counts["raw-output"], counts["bad-output"], counts["contained"],
+              counts["accepted"]))
+    for gen, faults in sorted(by_generator.items()):
+        print("  %s: %s" % (gen, ", ".join("%d %s" % (v, k) for k, v in sorted(faults.items()))))
+    sys.stdout.flush()
+    return counts
+
+
+def main():
+    kinds = all_kinds()
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--kpe", help="the kpe binary")
+    p.add_argument("--kind", choices=sorted(kinds) + ["all"], help="input kind, or all (each for --minutes)")
+    p.add_argument("--generators", help="comma-separated generators of the kind only (default: half flips, "
+                                        "half the structure generators)")
+    p.add_argument("--list", action="store_true", help="list each kind's generators")
+    p.add_argument("--minutes", type=float, default=3.0, help="per kind")
+    p.add_argument("--runs", type=int, default=0, help="stop after this many mutants per kind (default: by time)")
+    p.add_argument("--timeout", type=float, default=40.0, help="seconds per kpe run before it counts as a hang")
+    p.add_argument("--time-budget", type=float, default=20.0, help="seconds per kpe run before it is over budget")
+    p.add_argument("--budget-mb", type=int, default=512, help="peak RSS budget for an input under 10 MB")
+    p.add_argument("--memory-mb", type=int, default=2048, help="address-space limit per kpe run (RLIMIT_AS)")
+    p.add_argument("--file-mb", type=int, default=512, help="file-size limit per kpe run (RLIMIT_FSIZE)")
+    p.add_argument("--seed", type=int, default=1, help="random seed")
+    p.add_argument("--workdir", help="where seeds, mutants and findings go (default: a new temp folder)")
+    a = p.parse_args()
+    if a.list:
+        for name, kind in sorted(kinds.items()):
+            print("%s: %s" % (name, ", ".join(kind.generators())))
+        return
+    if not a.kpe or not a.kind:
+        p.error("--kpe and --kind are required")
+    kpe = os.path.abspath(a.kpe)
+    limits = runner.Limits(address_space=a.memory_mb * runner.MB, file_size=a.file_mb * runner.MB,
+                           timeout=a.timeout, time_budget=a.time_budget, memory_budget=a.budget_mb * runner.MB)
+    work = a.workdir or tempfile.mkdtemp(prefix="kpe-fuzz-%s-" % a.kind)
+    os.makedirs(work, exist_ok=True)
+    rng = random.Random(a.seed)
+    faulty = False
+    with open(os.path.join(work, "runs.jsonl"), "a") as log:
+        for name in sorted(kinds) if a.kind == "all" else [a.kind]:
+            counts = fuzz_kind(kinds[name], kpe, a, limits, rng, work, log)
+            faulty = faulty or bool(counts and any(counts[f] for f in runner.FAULTS))
+    print("findings in %s" % os.path.join(work, "findings"))
+    sys.exit(1 if faulty else 0)
 
 
 if __name__ == "__main__":

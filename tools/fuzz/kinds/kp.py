@@ -1,0 +1,89 @@
+"""KP files (`kpe info`, `kpe describe` as JSON, text and SVG)."""
+
+import os
+import xml.etree.ElementTree as ElementTree
+
+import h5py
+import numpy as np
+
+from fuzz import h5edit, text
+from fuzz.kinds import Kind, quiet
+from fuzz.kinds.corpus import make_corpus
+
+
+class KpFile(Kind):
+    name = "kp"
+    ext = ".h5"
+
+    def seeds(self, kpe, folder):
+        corpus = os.path.join(folder, "corpus.h5")
+        make_corpus(kpe, corpus)
+        seeds = []
+        for compression in ("scaleoffset", "none"):
+            seeds.append(os.path.join(folder, "kp-%s.h5" % compression))
+            quiet([kpe, "extract", corpus, "-o", seeds[-1], "--device", "cpu", "-q", "--compression", compression])
+        with h5py.File(seeds[0], "r") as f:
+            self.first_name = f["names"][0].decode()
+        return seeds
+
+    def commands(self, kpe, path, out_dir, seed):
+        return [[kpe, "info", path], [kpe, "describe", path, "--json"], [kpe, "describe", path],
+                [kpe, "describe", path, "--name", self.first_name, "--svg", os.path.join(out_dir, "t.svg")]]
+
+    def check_accepted(self, kpe, run, out_dir, rerun):
+        svg = os.path.join(out_dir, "t.svg")
+        if "--svg" in run.cmd and os.path.exists(svg):
+            try:
+                ElementTree.parse(svg)
+            except ElementTree.ParseError as e:
+                run.faults.append("bad-output")
+                run.notes.append("the SVG is not well-formed XML: %s" % e)
+
+    # ---- structure ----
+
+    def gen_fps(self, rng, path, seed):
+        h5edit.copy(seed, path)
+        value = rng.choice(h5edit.ABSURD_NUMBERS)
+        h5edit.set_attribute(path, "/", "fps", value)
+        return "fps %r" % value
+
+    def gen_kp_values(self, rng, path, seed):
+        """/kp values outside -1..1 (read as signs today)."""
+        h5edit.copy(seed, path)
+        with h5py.File(path, "r+") as f:
+            kp = f["kp"][()]
+            value = rng.choice((2, -2, 127, -128, 5))
+            for _ in range(rng.randint(1, 20)):
+                kp[rng.randrange(kp.shape[0]), rng.randrange(kp.shape[1])] = value
+            f["kp"][...] = kp
+        return "kp value %d" % value
+
+    def gen_names(self, rng, path, seed):
+        h5edit.copy(seed, path)
+        with h5py.File(path, "r+") as f:
+            names = list(f["names"][()])
+            names[0] = text.hostile_string(rng) or b"x"
+            del f["names"]
+            f["names"] = h5edit.string_array(names)
+        self_name = names[0]
+        return "names[0] %r" % self_name
+
+    def gen_huge_extent(self, rng, path, seed):
+        h5edit.copy(seed, path)
+        return h5edit.declare_huge(path, rng.choice(("kp", "offsets", "names", "phrases", "available")), rng)
+
+    def gen_offsets(self, rng, path, seed):
+        h5edit.copy(seed, path)
+        with h5py.File(path, "r+") as f:
+            offsets = f["offsets"][()].astype(np.int64)
+            offsets[rng.randrange(len(offsets))] = rng.choice(h5edit.ABSURD_INTEGERS)
+            del f["offsets"]
+            f["offsets"] = offsets
+        return "offsets %s" % offsets.tolist()
+
+    def gen_attributes(self, rng, path, seed):
+        h5edit.copy(seed, path)
+        item = rng.choice(("threshold", "profile", "skeleton", "engine_version", "source"))
+        value = rng.choice(h5edit.ABSURD_NUMBERS) if item == "threshold" else text.hostile_string(rng)
+        h5edit.set_attribute(path, "/", item, np.void(value) if isinstance(value, bytes) and b"\x00" in value else value)
+        return "%s %r" % (item, value)
