@@ -24,6 +24,8 @@ wait4 gives each run's peak RSS and wall time. Faults:
   bad-output   kpe accepted the input but wrote what it then refuses (an
                imported corpus `kpe extract` refuses, an ill-formed SVG, a
                committed corpus still holding /resume)
+  accepted-invalid  kpe accepted a mutant its generator marks as one to
+               refuse (an fps of NaN or 0, a KP value of 2)
 
 Not faults, counted: "contained" (kpe refused the file as a "damaged HDF5
 file" because a contained child crashed, hung or ran out of memory: what
@@ -45,13 +47,14 @@ import shutil
 import sys
 import tempfile
 import time
+import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from fuzz import runner  # noqa: E402
-from fuzz.kinds import all_kinds  # noqa: E402
+from fuzz.kinds import Invalid, all_kinds  # noqa: E402
 
-COLUMNS = ("mutants", "kpe_runs") + runner.FAULTS + ("contained", "accepted")
+COLUMNS = ("mutants", "kpe_runs") + runner.FAULTS + ("contained", "accepted", "generator_errors")
 
 
 def save_pending(path, text):
@@ -95,7 +98,16 @@ def fuzz_kind(kind, kpe, a, limits, rng, work, log):
         seed = rng.choice(seeds)
         stem = "%s-%05d-%s" % (kind.name, n, gen)
         mutant = os.path.join(findings, "pending-" + stem + kind.ext)
-        how = kind.generate(gen, rng, mutant, seed)
+        try:
+            how = kind.generate(gen, rng, mutant, seed)
+        except Exception:  # noqa: BLE001: a generator's own bug must not end the run
+            counts["generator_errors"] += 1
+            if counts["generator_errors"] <= 3:
+                traceback.print_exc()
+            for leftover in (mutant, mutant + ".txt"):
+                if os.path.lexists(leftover):
+                    os.remove(leftover)
+            continue
         size = os.path.getsize(mutant)
         cmds = kind.commands(kpe, kind.install(mutant, fresh(out_dir)), out_dir, seed)
         save_pending(mutant + ".txt", "kind %s, seed %s, generator %s: %s (%d bytes)\n%s\n" % (
@@ -108,6 +120,8 @@ def fuzz_kind(kind, kpe, a, limits, rng, work, log):
             counts["kpe_runs"] += 1
             if run.code == 0:
                 counts["accepted"] += 1
+                if isinstance(how, Invalid):
+                    run.faults.append("accepted-invalid")
                 kind.check_accepted(kpe, run, out_dir, lambda c: runner.run_kpe(c, out_dir, limits))
             elif "damaged HDF5 file" in run.err:
                 counts["contained"] += 1
@@ -134,10 +148,10 @@ def fuzz_kind(kind, kpe, a, limits, rng, work, log):
             os.remove(mutant + ".txt")
     shutil.rmtree(out_dir, ignore_errors=True)
     print("%s: %d mutants, %d kpe runs: %d crashes, %d hangs, %d over budget, %d leftovers, %d multi-line errors, "
-          "%d raw output, %d bad output; %d contained, %d accepted (exit 0)" % (
+          "%d raw output, %d bad output, %d accepted invalid; %d contained, %d accepted (exit 0), %d generator errors" % (
               kind.name, counts["mutants"], counts["kpe_runs"], counts["crash"], counts["hang"], counts["over-budget"],
-              counts["leftover"], counts["multiline"], counts["raw-output"], counts["bad-output"], counts["contained"],
-              counts["accepted"]))
+              counts["leftover"], counts["multiline"], counts["raw-output"], counts["bad-output"], counts["accepted-invalid"], counts["contained"],
+              counts["accepted"], counts["generator_errors"]))
     for gen, faults in sorted(by_generator.items()):
         print("  %s: %s" % (gen, ", ".join("%d %s" % (v, k) for k, v in sorted(faults.items()))))
     sys.stdout.flush()

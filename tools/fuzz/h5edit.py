@@ -28,6 +28,10 @@ def set_attribute(path, item, name, value):
 
 
 def string_array(values):
+    """Variable-length strings, or fixed-length ones where a value holds a
+    NUL (which variable-length HDF5 strings cannot)."""
+    if any(b"\x00" in (v if isinstance(v, bytes) else v.encode()) for v in values):
+        return np.array([v if isinstance(v, bytes) else v.encode() for v in values])
     return np.array(values, dtype=h5py.string_dtype())
 
 

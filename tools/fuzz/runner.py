@@ -11,7 +11,7 @@ MB = 1 << 20
 USAGE_HINT = "Run with --help for more information."
 
 # Faults: what a run must never do. Each is counted and its mutant kept.
-FAULTS = ("crash", "hang", "over-budget", "leftover", "multiline", "raw-output", "bad-output")
+FAULTS = ("crash", "hang", "over-budget", "leftover", "multiline", "raw-output", "bad-output", "accepted-invalid")
 
 
 @dataclass

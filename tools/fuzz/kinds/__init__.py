@@ -17,6 +17,11 @@ def quiet(cmd, **kwargs):
     return subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, **kwargs)
 
 
+class Invalid(str):
+    """What a generator returns for a mutant kpe must refuse (an fps of
+    NaN, a KP value of 2): exit 0 on it is the fault "accepted-invalid"."""
+
+
 class Kind:
     """One input kind. A subclass sets name and ext, and defines seeds()
     and commands(); its structure generators are methods named gen_NAME

@@ -16,6 +16,7 @@ from fuzz.npy_format import npy_file, npy_header
 HUGE_SHAPES = ((2 ** 63 - 1, 22, 3), (2 ** 62, 17, 3), (2 ** 32, 2 ** 32, 3), (1, 2 ** 61, 22, 3),
                (10 ** 12, 22, 3), (3, 2 ** 31, 3), (12, 22, 2 ** 62), (0, 22, 3), (12, 0, 3), (12, 22, 3, 1, 1),
                (2 ** 64, 22, 3), (-12, 22, 3), (12, 22, 3) * 20)
+_bombs = {}  # zip files by inflated size, made once
 DESCRS = ("<f4", ">f4", "<f8", "<f2", "<i8", "|u1", "|O", "<c8", "|V12", "<U4", "|b1", "f4", "<f16", "<f4\x00")
 
 
@@ -114,14 +115,19 @@ class Npz(Kind):
     def gen_bomb(self, rng, path, seed):
         """A deflated member inflating to 256 MB-1 GB (a valid array of zeros)."""
         size = rng.choice((256 << 20, 1 << 30))
-        header, body = inflating_npy(size)
-        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
-            with z.open("joints.npy", "w", force_zip64=True) as member:
-                member.write(header)
-                block = bytes(1 << 20)
-                for _ in range(body >> 20):
-                    member.write(block)
-                member.write(bytes(body & ((1 << 20) - 1)))
+        if size not in _bombs:
+            header, body = inflating_npy(size)
+            buffer = io.BytesIO()
+            with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
+                with z.open("joints.npy", "w", force_zip64=True) as member:
+                    member.write(header)
+                    block = bytes(1 << 20)
+                    for _ in range(body >> 20):
+                        member.write(block)
+                    member.write(bytes(body & ((1 << 20) - 1)))
+            _bombs[size] = buffer.getvalue()
+        with open(path, "wb") as f:
+            f.write(_bombs[size])
         return "a member inflating to %d MB" % (size >> 20)
 
     def gen_lying_sizes(self, rng, path, seed):

@@ -6,7 +6,7 @@ import os
 import re
 
 from fuzz import text
-from fuzz.kinds import SAMPLES, Kind, corpus_must_extract
+from fuzz.kinds import SAMPLES, Invalid, Kind, corpus_must_extract
 
 FRAME_TIMES = (b"0", b"-0.01", b"nan", b"inf", b"1e-320", b"1e-7", b"1e308", b"0." + b"0" * 400 + b"1", b"abc")
 
@@ -78,19 +78,24 @@ class Bvh(Kind):
     def gen_frame_time(self, rng, path, seed):
         value = rng.choice(FRAME_TIMES)
         self.write(path, self.assemble(frame_time=b"Frame Time: " + value))
-        return "Frame Time: %s" % value[:40].decode()
+        how = "Frame Time: %s" % value[:40].decode()
+        return Invalid(how) if value in (b"0", b"-0.01", b"nan", b"inf", b"1e-320", b"abc") else how
 
     def gen_deep_nesting(self, rng, path, seed):
-        """A chain of joints thousands of levels deep (no channels, so the frames still fit)."""
+        """A chain of joints thousands of levels deep (each with its three
+        rotations in every frame, so the file stays valid at any depth)."""
         depth = rng.choice((1000, 10000, 40000, 100000))
-        block = [b"JOINT d\n{\nOFFSET 0 0 0.1\nCHANNELS 0"] * depth + [b"End Site\n{\nOFFSET 0 0 0.1\n}"] + [b"}"] * depth
-        self.write(path, self.assemble(hierarchy=self.after_root_channels(block)))
+        block = [b"JOINT d\n{\nOFFSET 0 0 0.1\nCHANNELS 3 Zrotation Yrotation Xrotation"] * depth
+        block += [b"End Site\n{\nOFFSET 0 0 0.1\n}"] + [b"}"] * depth
+        frames = [frame + b" 0 0 0" * depth for frame in self.frames]
+        self.write(path, self.assemble(hierarchy=self.after_root_channels(block), frames=frames))
         return "%d levels deep" % depth
 
     def gen_end_sites(self, rng, path, seed):
-        """Joints by the hundred thousand, each with an End Site, over more frames."""
+        """End Sites by the hundred thousand under one joint (they have no
+        channels: the frames stay valid), over more frames."""
         count = rng.choice((10000, 100000, 300000))
-        block = [b"JOINT e\n{\nOFFSET 0 0 0\nCHANNELS 0\nEnd Site\n{\nOFFSET 0 0 1\n}\n}"] * count
+        block = [b"End Site\n{\nOFFSET 0 0 1\n}"] * count
         frames = self.frames * rng.choice((1, 10, 30))
         self.write(path, self.assemble(hierarchy=self.after_root_channels(block), frames=frames))
         return "%d End Sites, %d frames" % (count, len(frames))

@@ -10,7 +10,7 @@ from fuzz.kinds import Kind, quiet
 
 
 def make_corpus(kpe, path, sequences=3):
-    quiet([kpe, "sample", "-o", path, "--sequences", str(sequences), "--min-frames", "8", "--max-frames", "20"])
+    quiet([kpe, "sample", "-o", path, "--sequences", str(sequences), "--min-frames", "8", "--max-frames", "20", "--force"])
 
 
 class Corpus(Kind):

@@ -7,7 +7,7 @@ import h5py
 import numpy as np
 
 from fuzz import h5edit, text
-from fuzz.kinds import Kind, quiet
+from fuzz.kinds import Invalid, Kind, quiet
 from fuzz.kinds.corpus import make_corpus
 
 
@@ -21,7 +21,7 @@ class KpFile(Kind):
         seeds = []
         for compression in ("scaleoffset", "none"):
             seeds.append(os.path.join(folder, "kp-%s.h5" % compression))
-            quiet([kpe, "extract", corpus, "-o", seeds[-1], "--device", "cpu", "-q", "--compression", compression])
+            quiet([kpe, "extract", corpus, "-o", seeds[-1], "--device", "cpu", "-q", "--compression", compression, "--force"])
         with h5py.File(seeds[0], "r") as f:
             self.first_name = f["names"][0].decode()
         return seeds
@@ -45,7 +45,7 @@ class KpFile(Kind):
         h5edit.copy(seed, path)
         value = rng.choice(h5edit.ABSURD_NUMBERS)
         h5edit.set_attribute(path, "/", "fps", value)
-        return "fps %r" % value
+        return "fps %r" % value if value > 1e-300 and value != float("inf") else Invalid("fps %r" % value)
 
     def gen_kp_values(self, rng, path, seed):
         """/kp values outside -1..1 (read as signs today)."""
@@ -56,7 +56,7 @@ class KpFile(Kind):
             for _ in range(rng.randint(1, 20)):
                 kp[rng.randrange(kp.shape[0]), rng.randrange(kp.shape[1])] = value
             f["kp"][...] = kp
-        return "kp value %d" % value
+        return Invalid("kp value %d" % value)
 
     def gen_names(self, rng, path, seed):
         h5edit.copy(seed, path)

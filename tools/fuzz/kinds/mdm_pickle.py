@@ -88,7 +88,9 @@ class MdmPickle(Kind):
             obj = results(rng)
             obj["motion"] = [obj["motion"]] * count
         self.write(path, pickle_bytes(obj))
-        return "a %d-float array referenced %d times (%s)" % (big.size, count, where)
+        if where == "motion":
+            return "the motion array referenced %d times in a list" % count
+        return "a %d-float array referenced %d times" % (big.size, count)
 
     def gen_huge_shape(self, rng, path, seed):
         """The motion array declares a huge shape, in C or Fortran order."""

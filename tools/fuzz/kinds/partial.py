@@ -33,7 +33,7 @@ def killed_import(kpe, src, corpus):
             try:
                 with h5py.File(partial, "r") as f:
                     done = int(f["resume/counts"][0]) if "resume/counts" in f else 0
-            except (OSError, KeyError, ValueError, IndexError):
+            except Exception:  # noqa: BLE001: h5py raises several kinds on a file being written
                 pass  # not there yet, or stopped inside a checkpoint
             if done > 0:
                 child.kill()
@@ -66,8 +66,13 @@ class Partial(Kind):
         for i in range(SOURCES):
             np.save(os.path.join(self.src, "m%04d.npy" % i), r.standard_normal((3, 17, 3)).astype(np.float32))
         work = os.path.join(folder, "partial-seed")
-        os.makedirs(work, exist_ok=True)
-        partial = killed_import(kpe, self.src, os.path.join(work, "c.h5"))
+        partial = None
+        for _ in range(3):  # on a busy machine the import may finish first: again
+            shutil.rmtree(work, ignore_errors=True)
+            os.makedirs(work)
+            partial = killed_import(kpe, self.src, os.path.join(work, "c.h5"))
+            if partial:
+                break
         if not partial:
             return []
         seed = os.path.join(folder, "c.h5.partial")
