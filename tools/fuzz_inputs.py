@@ -52,7 +52,8 @@ import traceback
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from fuzz import runner  # noqa: E402
-from fuzz.kinds import Invalid, all_kinds  # noqa: E402
+from fuzz.kinds import all_kinds  # noqa: E402
+from fuzz.runner import Invalid  # noqa: E402
 
 COLUMNS = ("mutants", "kpe_runs") + runner.FAULTS + ("contained", "accepted", "generator_errors")
 
@@ -120,7 +121,7 @@ def fuzz_kind(kind, kpe, a, limits, rng, work, log):
             counts["kpe_runs"] += 1
             if run.code == 0:
                 counts["accepted"] += 1
-                if isinstance(how, Invalid):
+                if isinstance(how, Invalid) and how.refused_by(cmd):
                     run.faults.append("accepted-invalid")
                 kind.check_accepted(kpe, run, out_dir, lambda c: runner.run_kpe(c, out_dir, limits))
             elif "damaged HDF5 file" in run.err:

@@ -8,6 +8,8 @@ import zlib
 import h5py
 import numpy as np
 
+from fuzz import text
+
 # A number attribute or dataset value at or past its limits.
 ABSURD_NUMBERS = (0.0, -1.0, float("nan"), float("inf"), -float("inf"), 1e-320, 1e-7, 1e308, 2.0 ** 63,
                   2.0 ** 31, -2.0 ** 31, 1e18, 0.5)
@@ -35,12 +37,38 @@ def string_array(values):
     return np.array(values, dtype=h5py.string_dtype())
 
 
-def replace_dataset(path, name, data=None, **options):
-    with h5py.File(path, "r+") as f:
-        old = f[name]
-        dtype = old.dtype
+def replace(f, name, values):
+    """Dataset `name` of the open file f now holds `values` (any shape and type)."""
+    if name in f:
         del f[name]
-        f.create_dataset(name, data=data, dtype=None if data is not None else dtype, **options)
+    f[name] = values
+
+
+def absurd_offsets(path, rng):
+    """One entry of /offsets at or past the limits (negative, past the frames, 2^63-1)."""
+    with h5py.File(path, "r+") as f:
+        offsets = f["offsets"][()].astype(np.int64)
+        offsets[rng.randrange(len(offsets))] = rng.choice(ABSURD_INTEGERS)
+        replace(f, "offsets", offsets)
+    return "offsets %s" % offsets.tolist()
+
+
+def damage_names(path, rng, name="names"):
+    """A string dataset of names made hostile (escapes, NUL, invalid UTF-8),
+    with a duplicate, a megabyte-long entry or one entry too few."""
+    with h5py.File(path, "r+") as f:
+        names = list(f[name][()])
+        how = rng.choice(("hostile", "hostile", "duplicate", "long", "fewer"))
+        if how == "hostile":
+            names[rng.randrange(len(names))] = text.hostile_string(rng) or b"x"
+        elif how == "duplicate":
+            names[1] = names[0]
+        elif how == "long":
+            names[0] = b"n" * rng.choice((1 << 16, 1 << 20))
+        else:
+            names = names[:-1]
+        replace(f, name, string_array(names))
+    return "/%s %s: %r" % (name, how, names[0][:40])
 
 
 def declare_huge(path, name, rng):

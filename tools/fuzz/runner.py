@@ -14,6 +14,22 @@ USAGE_HINT = "Run with --help for more information."
 FAULTS = ("crash", "hang", "over-budget", "leftover", "multiline", "raw-output", "bad-output", "accepted-invalid")
 
 
+class Invalid(str):
+    """What a generator returns for a mutant kpe must refuse (an fps of
+    NaN, a KP value of 2, a NUL in a name): exit 0 on it is the fault
+    "accepted-invalid". `only`: the subcommands that must refuse it (all
+    when None), as for duplicate names, which `extract` refuses and `info`
+    may show."""
+
+    def __new__(cls, text, only=None):
+        invalid = str.__new__(cls, text)
+        invalid.only = only
+        return invalid
+
+    def refused_by(self, cmd):
+        return self.only is None or cmd[1] in self.only
+
+
 @dataclass
 class Limits:
     address_space: int = 2048 * MB  # RLIMIT_AS of the child: a blow-up is ENOMEM, not the machine's memory

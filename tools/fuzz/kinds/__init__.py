@@ -5,6 +5,7 @@ import os
 import subprocess
 
 from fuzz import flips
+from fuzz.runner import Invalid
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
@@ -15,11 +16,6 @@ DECODE_FIXTURES = os.path.join(REPO, "tests", "data", "decode")
 def quiet(cmd, **kwargs):
     """A setup command of the harness itself (not a fuzzed run)."""
     return subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, **kwargs)
-
-
-class Invalid(str):
-    """What a generator returns for a mutant kpe must refuse (an fps of
-    NaN, a KP value of 2): exit 0 on it is the fault "accepted-invalid"."""
 
 
 class Kind:
@@ -43,6 +39,10 @@ class Kind:
     def check_accepted(self, kpe, run, out_dir, rerun):
         """On exit 0: faults in what the run wrote (rerun(cmd) runs kpe under the same limits)."""
 
+    def write(self, path, data):
+        with open(path, "wb") as f:
+            f.write(data)
+
     def generators(self):
         names = sorted(n[4:] for n in dir(self) if n.startswith("gen_"))
         return ["flip"] + names
@@ -62,6 +62,16 @@ def all_kinds():
     kinds = [corpus.Corpus(), kp.KpFile(), bvh.Bvh(), arrays.Npy(), arrays.Npz(), mdm_pickle.MdmPickle(),
              decoder.Weights(), decoder.Latents(), partial.Partial(), text_files.Captions(), text_files.Prompts()]
     return {k.name: k for k in kinds}
+
+
+def absurd_root_fps(path, rng):
+    """The file's fps attribute at or past its limits: non-positive or
+    non-finite ones must be refused."""
+    from fuzz import h5edit
+    value = rng.choice(h5edit.ABSURD_NUMBERS)
+    h5edit.set_attribute(path, "/", "fps", value)
+    how = "fps %r" % value
+    return how if 1e-300 < value < float("inf") else Invalid(how)
 
 
 def corpus_must_extract(kpe, run, out_dir, rerun, corpus="out.h5"):

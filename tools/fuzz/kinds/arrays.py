@@ -20,10 +20,6 @@ _bombs = {}  # zip files by inflated size, made once
 DESCRS = ("<f4", ">f4", "<f8", "<f2", "<i8", "|u1", "|O", "<c8", "|V12", "<U4", "|b1", "f4", "<f16", "<f4\x00")
 
 
-def import_command(kpe, path, out_dir):
-    return [kpe, "import", path, "-o", os.path.join(out_dir, "out.h5"), "--format", "npy", "--strict", "-q"]
-
-
 def joints(rng):
     return np.random.default_rng(rng.randrange(1 << 30)).standard_normal((12, 22, 3)).astype(np.float32)
 
@@ -51,7 +47,17 @@ def header_mutant(rng):
     return npy_header(None, None, raw_dict=raw) + data, "hostile header key"
 
 
-class Npy(Kind):
+class ArrayKind(Kind):
+    """Imported with --format npy: each accepted file's corpus must extract."""
+
+    def commands(self, kpe, path, out_dir, seed):
+        return [[kpe, "import", path, "-o", os.path.join(out_dir, "out.h5"), "--format", "npy", "--strict", "-q"]]
+
+    def check_accepted(self, kpe, run, out_dir, rerun):
+        corpus_must_extract(kpe, run, out_dir, rerun)
+
+
+class Npy(ArrayKind):
     name = "npy"
     ext = ".npy"
 
@@ -60,12 +66,6 @@ class Npy(Kind):
         path = os.path.join(folder, "motion.npy")
         np.save(path, joints(random.Random(1)))
         return [path]
-
-    def commands(self, kpe, path, out_dir, seed):
-        return [import_command(kpe, path, out_dir)]
-
-    def check_accepted(self, kpe, run, out_dir, rerun):
-        corpus_must_extract(kpe, run, out_dir, rerun)
 
     def gen_header(self, rng, path, seed):
         data, how = header_mutant(rng)
@@ -88,7 +88,7 @@ def inflating_npy(size):
     return npy_header("<f4", (frames, 22, 3)), frames * 22 * 3 * 4
 
 
-class Npz(Kind):
+class Npz(ArrayKind):
     name = "npz"
     ext = ".npz"
 
@@ -99,12 +99,6 @@ class Npz(Kind):
         np.savez(seeds[0], joints=joints(rng))
         np.savez_compressed(seeds[1], joints=joints(rng))
         return seeds
-
-    def commands(self, kpe, path, out_dir, seed):
-        return [import_command(kpe, path, out_dir)]
-
-    def check_accepted(self, kpe, run, out_dir, rerun):
-        corpus_must_extract(kpe, run, out_dir, rerun)
 
     def gen_member_header(self, rng, path, seed):
         data, how = header_mutant(rng)

@@ -45,10 +45,6 @@ class Bvh(Kind):
     def check_accepted(self, kpe, run, out_dir, rerun):
         corpus_must_extract(kpe, run, out_dir, rerun)
 
-    def write(self, path, data):
-        with open(path, "wb") as f:
-            f.write(data)
-
     def after_root_channels(self, block):
         """The hierarchy with `block` (lines) inserted as children of the root."""
         at = next(i for i, line in enumerate(self.hierarchy) if b"CHANNELS" in line) + 1
@@ -107,7 +103,7 @@ class Bvh(Kind):
         name = text.hostile_string(rng)
         hierarchy[i] = hierarchy[i].split(b" ")[0] + b" " + name
         self.write(path, self.assemble(hierarchy=hierarchy))
-        return "joint name %r" % name
+        return Invalid("joint name %r" % name) if b"\x00" in name else "joint name %r" % name
 
     def gen_text(self, rng, path, seed):
         """BOM, CR-only or mixed line ends, NUL bytes, invalid UTF-8."""

@@ -6,7 +6,7 @@ import h5py
 import numpy as np
 
 from fuzz import h5edit, text
-from fuzz.kinds import Kind, quiet
+from fuzz.kinds import Invalid, Kind, absurd_root_fps, quiet
 
 
 def make_corpus(kpe, path, sequences=3):
@@ -44,18 +44,14 @@ class Corpus(Kind):
 
     def gen_fps(self, rng, path, seed):
         h5edit.copy(seed, path)
-        value = rng.choice(h5edit.ABSURD_NUMBERS)
-        h5edit.set_attribute(path, "/", "fps", value)
-        return "fps %r" % value
+        return absurd_root_fps(path, rng)
 
     def gen_sequence_fps(self, rng, path, seed):
         h5edit.copy(seed, path)
         with h5py.File(path, "r+") as f:
             n = len(f["names"])
             values = [rng.choice(h5edit.ABSURD_NUMBERS) for _ in range(n)]
-            if "fps" in f:
-                del f["fps"]
-            f["fps"] = np.array(values, dtype=np.float64)
+            h5edit.replace(f, "fps", np.array(values, dtype=np.float64))
         return "/fps %r" % values
 
     def gen_header_strings(self, rng, path, seed):
@@ -67,13 +63,7 @@ class Corpus(Kind):
 
     def gen_offsets(self, rng, path, seed):
         h5edit.copy(seed, path)
-        with h5py.File(path, "r+") as f:
-            offsets = f["offsets"][()].astype(np.int64)
-            i = rng.randrange(len(offsets))
-            offsets[i] = rng.choice(h5edit.ABSURD_INTEGERS)
-            del f["offsets"]
-            f["offsets"] = offsets
-        return "offsets %s" % offsets.tolist()
+        return h5edit.absurd_offsets(path, rng)
 
     def gen_huge_extent(self, rng, path, seed):
         h5edit.copy(seed, path)
@@ -85,18 +75,8 @@ class Corpus(Kind):
 
     def gen_names(self, rng, path, seed):
         h5edit.copy(seed, path)
-        with h5py.File(path, "r+") as f:
-            names = [n for n in f["names"][()]]
-            how = rng.choice(("hostile", "duplicate", "long"))
-            if how == "hostile":
-                names[rng.randrange(len(names))] = text.hostile_string(rng) or b"x"
-            elif how == "duplicate":
-                names[1] = names[0]
-            else:
-                names[0] = b"n" * rng.choice((1 << 16, 1 << 20, 8 << 20))
-            del f["names"]
-            f["names"] = h5edit.string_array(names)
-        return "names: %s" % how
+        how = h5edit.damage_names(path, rng)
+        return Invalid(how, only=("extract",)) if " duplicate" in how else how
 
     def gen_texts(self, rng, path, seed):
         h5edit.copy(seed, path)
@@ -105,7 +85,5 @@ class Corpus(Kind):
             big = rng.choice((1 << 20, 8 << 20))
             how = rng.choice(("hostile", "big"))
             texts = [text.hostile_string(rng) for _ in range(n)] if how == "hostile" else [b"t" * big] * n
-            if "texts" in f:
-                del f["texts"]
-            f["texts"] = h5edit.string_array(texts)
+            h5edit.replace(f, "texts", h5edit.string_array(texts))
         return "texts: %s" % how

@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 
 from fuzz import h5edit, text
-from fuzz.kinds import DECODE_FIXTURES, Kind, corpus_must_extract
+from fuzz.kinds import DECODE_FIXTURES, Invalid, Kind, corpus_must_extract
 
 # Small ones: a motion decoder, a class-conditional one, a HumanML3D one (--to-corpus).
 FIXTURES = ("d32_h1_l1_relu_post.h5", "d128_h4_l2_relu_pre_classes.h5", "d256_h4_l1_ff1024_gelu_post_hml3d.h5")
@@ -37,19 +37,23 @@ def hml3d(seed):
     return "hml3d" in os.path.basename(seed)
 
 
-class Weights(Kind):
-    name = "decoder"
+class DecodeKind(Kind):
+    """Weights or latents: the fixtures are seeds of both; the other file of a run is the seed itself."""
     ext = ".h5"
 
     def seeds(self, kpe, folder):
         return fixture_seeds(folder)
 
-    def commands(self, kpe, path, out_dir, seed):
-        return [decode(kpe, path, seed, out_dir, hml3d(seed))]
-
     def check_accepted(self, kpe, run, out_dir, rerun):
         if "--to-corpus" in run.cmd:
             corpus_must_extract(kpe, run, out_dir, rerun)
+
+
+class Weights(DecodeKind):
+    name = "decoder"
+
+    def commands(self, kpe, path, out_dir, seed):
+        return [decode(kpe, path, seed, out_dir, hml3d(seed))]
 
     def tensor(self, rng, path):
         with h5py.File(path, "r") as f:
@@ -103,24 +107,15 @@ class Weights(Kind):
                 values = h5edit.string_array(["x"] * 3)
             else:
                 values = np.float32(1.0)
-            del f[name]
-            f[name] = values
+            h5edit.replace(f, name, values)
         return "%s %s" % (name, how)
 
 
-class Latents(Kind):
+class Latents(DecodeKind):
     name = "latents"
-    ext = ".h5"
-
-    def seeds(self, kpe, folder):
-        return fixture_seeds(folder)
 
     def commands(self, kpe, path, out_dir, seed):
         return [decode(kpe, seed, path, out_dir, hml3d(seed))]
-
-    def check_accepted(self, kpe, run, out_dir, rerun):
-        if "--to-corpus" in run.cmd:
-            corpus_must_extract(kpe, run, out_dir, rerun)
 
     # ---- structure ----
 
@@ -138,8 +133,7 @@ class Latents(Kind):
             lengths = f["lengths"][()].astype(np.int64)
             value = rng.choice(h5edit.ABSURD_INTEGERS + (65000, 65001, 100000))
             lengths[rng.randrange(len(lengths))] = value
-            del f["lengths"]
-            f["lengths"] = lengths
+            h5edit.replace(f, "lengths", lengths)
         return "lengths %s" % lengths.tolist()
 
     def gen_z(self, rng, path, seed):
@@ -157,34 +151,19 @@ class Latents(Kind):
                 z = z.reshape(-1)
             else:
                 z = z.astype(np.int64)
-            del f["z"]
-            f["z"] = z
+            h5edit.replace(f, "z", z)
         return "z %s" % how
 
     def gen_names(self, rng, path, seed):
-        """Names with NUL, escapes, invalid UTF-8; duplicates; too few."""
+        """Names with NUL, escapes, invalid UTF-8; duplicates (refused with --to-corpus); too few."""
         h5edit.copy(seed, path)
-        with h5py.File(path, "r+") as f:
-            names = list(f["names"][()])
-            how = rng.choice(("hostile", "duplicate", "fewer", "long"))
-            if how == "hostile":
-                names[0] = text.hostile_string(rng)
-            elif how == "duplicate":
-                names[1] = names[0]
-            elif how == "fewer":
-                names = names[:-1]
-            else:
-                names[0] = b"n" * (1 << 20)
-            del f["names"]
-            f["names"] = h5edit.string_array(names)
-        return "names %s" % how
+        how = h5edit.damage_names(path, rng)
+        return Invalid(how) if " duplicate" in how and hml3d(seed) else how
 
     def gen_labels(self, rng, path, seed):
         h5edit.copy(seed, path)
         with h5py.File(path, "r+") as f:
             n = len(f["lengths"])
             value = rng.choice(h5edit.ABSURD_INTEGERS)
-            if "y" in f:
-                del f["y"]
-            f["y"] = np.array([value] * n, dtype=np.int64)
+            h5edit.replace(f, "y", np.array([value] * n, dtype=np.int64))
         return "y %d" % value

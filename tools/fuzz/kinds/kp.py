@@ -7,7 +7,7 @@ import h5py
 import numpy as np
 
 from fuzz import h5edit, text
-from fuzz.kinds import Invalid, Kind, quiet
+from fuzz.kinds import Invalid, Kind, absurd_root_fps, quiet
 from fuzz.kinds.corpus import make_corpus
 
 
@@ -43,9 +43,7 @@ class KpFile(Kind):
 
     def gen_fps(self, rng, path, seed):
         h5edit.copy(seed, path)
-        value = rng.choice(h5edit.ABSURD_NUMBERS)
-        h5edit.set_attribute(path, "/", "fps", value)
-        return "fps %r" % value if value > 1e-300 and value != float("inf") else Invalid("fps %r" % value)
+        return absurd_root_fps(path, rng)
 
     def gen_kp_values(self, rng, path, seed):
         """/kp values outside -1..1 (read as signs today)."""
@@ -60,13 +58,7 @@ class KpFile(Kind):
 
     def gen_names(self, rng, path, seed):
         h5edit.copy(seed, path)
-        with h5py.File(path, "r+") as f:
-            names = list(f["names"][()])
-            names[0] = text.hostile_string(rng) or b"x"
-            del f["names"]
-            f["names"] = h5edit.string_array(names)
-        self_name = names[0]
-        return "names[0] %r" % self_name
+        return h5edit.damage_names(path, rng)
 
     def gen_huge_extent(self, rng, path, seed):
         h5edit.copy(seed, path)
@@ -74,12 +66,7 @@ class KpFile(Kind):
 
     def gen_offsets(self, rng, path, seed):
         h5edit.copy(seed, path)
-        with h5py.File(path, "r+") as f:
-            offsets = f["offsets"][()].astype(np.int64)
-            offsets[rng.randrange(len(offsets))] = rng.choice(h5edit.ABSURD_INTEGERS)
-            del f["offsets"]
-            f["offsets"] = offsets
-        return "offsets %s" % offsets.tolist()
+        return h5edit.absurd_offsets(path, rng)
 
     def gen_attributes(self, rng, path, seed):
         h5edit.copy(seed, path)

@@ -10,7 +10,7 @@ import struct
 import numpy as np
 
 from fuzz import text
-from fuzz.kinds import Kind, corpus_must_extract
+from fuzz.kinds import Invalid, Kind, corpus_must_extract
 from fuzz.npy_format import npy_header
 
 PLACEHOLDER = "Q" * 16
@@ -63,9 +63,8 @@ class MdmPickle(Kind):
     def check_accepted(self, kpe, run, out_dir, rerun):
         corpus_must_extract(kpe, run, out_dir, rerun)
 
-    def write(self, path, body):
-        with open(path, "wb") as f:
-            f.write(results_npy(body))
+    def write_body(self, path, body):
+        self.write(path, results_npy(body))
 
     # ---- structure ----
 
@@ -74,7 +73,7 @@ class MdmPickle(Kind):
         samples = rng.choice((100, 1000))
         size = rng.choice((1 << 16, 1 << 20))
         caption = "a person walks " + "x" * size
-        self.write(path, pickle_bytes(results(rng, samples=samples, frames=2, texts=[caption] * samples)))
+        self.write_body(path, pickle_bytes(results(rng, samples=samples, frames=2, texts=[caption] * samples)))
         return "a %d-byte caption referenced by %d samples" % (size, samples)
 
     def gen_memo_array(self, rng, path, seed):
@@ -87,7 +86,7 @@ class MdmPickle(Kind):
         else:
             obj = results(rng)
             obj["motion"] = [obj["motion"]] * count
-        self.write(path, pickle_bytes(obj))
+        self.write_body(path, pickle_bytes(obj))
         if where == "motion":
             return "the motion array referenced %d times in a list" % count
         return "a %d-float array referenced %d times" % (big.size, count)
@@ -101,14 +100,14 @@ class MdmPickle(Kind):
         obj["motion"] = DeclaredArray(obj["motion"], shape, fortran)
         if rng.random() < 0.3:
             obj["lengths"] = DeclaredArray(obj["lengths"], (10 ** 9,), fortran)
-        self.write(path, pickle_bytes(obj))
+        self.write_body(path, pickle_bytes(obj))
         return "motion declares %s, %s order" % (shape, "Fortran" if fortran else "C")
 
     def gen_none_bomb(self, rng, path, seed):
         """Millions of NONE opcodes left on the stack before the real pickle."""
         count = rng.choice((1 << 20, 8 << 20, 20 << 20))
         body = pickle_bytes(results(rng))
-        self.write(path, body[:2] + b"N" * count + body[2:])
+        self.write_body(path, body[:2] + b"N" * count + body[2:])
         return "%d NONE opcodes" % count
 
     def gen_deep_nesting(self, rng, path, seed):
@@ -124,7 +123,7 @@ class MdmPickle(Kind):
             nested = b")" + b"\x85" * depth  # EMPTY_TUPLE, then TUPLE1 of the top, again and again
         else:
             nested = b"(" * depth + b"X\x01\x00\x00\x00x"  # MARKs never closed, then a string
-        self.write(path, body.replace(target, nested, 1))
+        self.write_body(path, body.replace(target, nested, 1))
         return "%s %d deep" % (how, depth)
 
     def gen_memo_index(self, rng, path, seed):
@@ -137,7 +136,7 @@ class MdmPickle(Kind):
             prefix = b"N" + b"r" + struct.pack("<I", index) + b"0"
         else:
             prefix = b"j" + struct.pack("<I", index) + b"0"
-        self.write(path, body[:2] + prefix + body[2:])
+        self.write_body(path, body[:2] + prefix + body[2:])
         return "LONG_BIN%s %d" % (how.upper(), index)
 
     def gen_captions(self, rng, path, seed):
@@ -154,7 +153,9 @@ class MdmPickle(Kind):
             body = pickle_bytes(results(rng, texts=[None, 3.5]))
         else:
             body = pickle_bytes(results(rng, texts=["a"] * rng.choice((0, 1, 100000))))
-        self.write(path, body)
+        self.write_body(path, body)
+        if how == "hostile" and "\x00" in caption:
+            return Invalid("captions: a NUL")
         return "captions: %s" % how
 
     def gen_counts(self, rng, path, seed):
@@ -166,5 +167,5 @@ class MdmPickle(Kind):
             obj["lengths"] = np.array([value, 16], dtype=np.int64)
         else:
             obj[how] = value
-        self.write(path, pickle_bytes(obj))
+        self.write_body(path, pickle_bytes(obj))
         return "%s %d" % (how, value)

@@ -123,20 +123,17 @@ class Partial(Kind):
             if how == "counts":
                 counts = f["resume/counts"][()].astype(np.int64)
                 counts[rng.randrange(len(counts))] = rng.choice(h5edit.ABSURD_INTEGERS)
-                del f["resume/counts"]
-                f["resume/counts"] = counts
+                h5edit.replace(f, "resume/counts", counts)
                 return "counts %s" % counts.tolist()
             if how == "datasets":
                 names = list(f["resume/datasets"][()])
                 names.append(rng.choice((text.hostile_string(rng), b"joints", b"resume/counts", b"../x", b"")))
-                del f["resume/datasets"]
-                f["resume/datasets"] = h5edit.string_array(names)
+                h5edit.replace(f, "resume/datasets", h5edit.string_array(names))
                 return "datasets %r" % names[-3:]
             if how == "fingerprint":
                 lines = list(f["resume/fingerprint"][()])
                 lines[rng.randrange(len(lines))] = text.hostile_string(rng)
-                del f["resume/fingerprint"]
-                f["resume/fingerprint"] = h5edit.string_array(lines)
+                h5edit.replace(f, "resume/fingerprint", h5edit.string_array(lines))
                 return "a fingerprint line hostile"
             item = rng.choice(("resume/counts", "resume/datasets", "resume/fingerprint", "offsets", "names"))
             del f[item]

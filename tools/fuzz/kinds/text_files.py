@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 
 from fuzz import h5edit, text
-from fuzz.kinds import Kind, corpus_must_extract
+from fuzz.kinds import Invalid, Kind, corpus_must_extract
 from fuzz.kinds.corpus import make_corpus
 
 
@@ -46,16 +46,12 @@ class Captions(Kind):
     def check_accepted(self, kpe, run, out_dir, rerun):
         corpus_must_extract(kpe, run, out_dir, rerun)
 
-    def write(self, path, data):
-        with open(path, "wb") as f:
-            f.write(data)
-
     # ---- structure ----
 
     def gen_hostile(self, rng, path, seed):
         data, how = text.hostile_text_file(self.lines(), rng)
         self.write(path, data)
-        return how
+        return Invalid(how) if how == "nul" else how  # a NUL would cut the caption silently
 
     def gen_big_caption(self, rng, path, seed):
         size = rng.choice((1 << 20, 8 << 20))
@@ -107,8 +103,7 @@ class Prompts(Kind):
             path = os.path.join(folder, "motions-%s.h5" % name)
             make_corpus(kpe, path, sequences=len(names))
             with h5py.File(path, "r+") as f:
-                del f["names"]
-                f["names"] = h5edit.string_array(names)
+                h5edit.replace(f, "names", h5edit.string_array(names))
             self.motions.append(path)
         path = os.path.join(folder, "prompts.txt")
         with open(path, "wb") as f:
@@ -118,10 +113,6 @@ class Prompts(Kind):
     def commands(self, kpe, path, out_dir, seed):
         return [[kpe, "kpg", "eval", "--motions", motions, "--prompts", path, "-o", os.path.join(out_dir, "r.json"),
                  "--device", "cpu", "--threads", "1", "-q"] for motions in self.motions]
-
-    def write(self, path, data):
-        with open(path, "wb") as f:
-            f.write(data)
 
     # ---- structure ----
 
