@@ -148,11 +148,7 @@ def fuzz_kind(kind, kpe, a, limits, rng, work, log):
             os.remove(mutant)
             os.remove(mutant + ".txt")
     shutil.rmtree(out_dir, ignore_errors=True)
-    print("%s: %d mutants, %d kpe runs: %d crashes, %d hangs, %d over budget, %d leftovers, %d multi-line errors, "
-          "%d raw output, %d bad output, %d accepted invalid; %d contained, %d accepted (exit 0), %d generator errors" % (
-              kind.name, counts["mutants"], counts["kpe_runs"], counts["crash"], counts["hang"], counts["over-budget"],
-              counts["leftover"], counts["multiline"], counts["raw-output"], counts["bad-output"], counts["accepted-invalid"], counts["contained"],
-              counts["accepted"], counts["generator_errors"]))
+    print("%s: %s" % (kind.name, ", ".join("%d %s" % (counts[c], c) for c in COLUMNS)))
     for gen, faults in sorted(by_generator.items()):
         print("  %s: %s" % (gen, ", ".join("%d %s" % (v, k) for k, v in sorted(faults.items()))))
     sys.stdout.flush()

@@ -25,6 +25,9 @@ def copy(src, dst):
 
 
 def set_attribute(path, item, name, value):
+    """Sets an attribute; bytes holding a NUL (which HDF5 strings cannot) as an opaque value."""
+    if isinstance(value, bytes) and b"\x00" in value:
+        value = np.void(value)
     with h5py.File(path, "r+") as f:
         f[item].attrs[name] = value
 

@@ -2,6 +2,7 @@
 kpe commands a mutant goes through."""
 
 import os
+import shutil
 import subprocess
 
 from fuzz import flips
@@ -39,6 +40,11 @@ class Kind:
     def check_accepted(self, kpe, run, out_dir, rerun):
         """On exit 0: faults in what the run wrote (rerun(cmd) runs kpe under the same limits)."""
 
+    def edited_copy(self, seed, path, edit, *args):
+        """The seed copied to path, then edit(path, *args): what it did."""
+        shutil.copyfile(seed, path)
+        return edit(path, *args)
+
     def write(self, path, data):
         with open(path, "wb") as f:
             f.write(data)
@@ -64,14 +70,14 @@ def all_kinds():
     return {k.name: k for k in kinds}
 
 
-def absurd_root_fps(path, rng):
+def absurd_root_fps(path, rng, only=None):
     """The file's fps attribute at or past its limits: non-positive or
-    non-finite ones must be refused."""
+    non-finite ones must be refused (by the subcommands `only`, or all)."""
     from fuzz import h5edit
     value = rng.choice(h5edit.ABSURD_NUMBERS)
     h5edit.set_attribute(path, "/", "fps", value)
     how = "fps %r" % value
-    return how if 1e-300 < value < float("inf") else Invalid(how)
+    return how if 1e-300 < value < float("inf") else Invalid(how, only)
 
 
 def corpus_must_extract(kpe, run, out_dir, rerun, corpus="out.h5"):

@@ -10,7 +10,8 @@ from fuzz.kinds import Invalid, Kind, absurd_root_fps, quiet
 
 
 def make_corpus(kpe, path, sequences=3):
-    quiet([kpe, "sample", "-o", path, "--sequences", str(sequences), "--min-frames", "8", "--max-frames", "20", "--force"])
+    quiet([kpe, "sample", "-o", path, "--sequences", str(sequences), "--min-frames", "8", "--max-frames", "20",
+           "--force"])
 
 
 class Corpus(Kind):
@@ -43,8 +44,8 @@ class Corpus(Kind):
     # ---- structure ----
 
     def gen_fps(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return absurd_root_fps(path, rng)
+        # `info` shows a corpus whatever its rate; `extract` must refuse a bad one.
+        return self.edited_copy(seed, path, absurd_root_fps, rng, ("extract",))
 
     def gen_sequence_fps(self, rng, path, seed):
         h5edit.copy(seed, path)
@@ -58,20 +59,17 @@ class Corpus(Kind):
         h5edit.copy(seed, path)
         item = rng.choice(("skeleton", "units", "up_axis"))
         value = text.hostile_string(rng)
-        h5edit.set_attribute(path, "/", item, np.void(value) if b"\x00" in value else value)
+        h5edit.set_attribute(path, "/", item, value)
         return "%s %r" % (item, value)
 
     def gen_offsets(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.absurd_offsets(path, rng)
+        return self.edited_copy(seed, path, h5edit.absurd_offsets, rng)
 
     def gen_huge_extent(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.declare_huge(path, rng.choice(("joints", "offsets", "names")), rng)
+        return self.edited_copy(seed, path, h5edit.declare_huge, rng.choice(("joints", "offsets", "names")), rng)
 
     def gen_gzip_bomb(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.gzip_bomb(path, "joints", rng)
+        return self.edited_copy(seed, path, h5edit.gzip_bomb, "joints", rng)
 
     def gen_names(self, rng, path, seed):
         h5edit.copy(seed, path)

@@ -72,19 +72,15 @@ class Weights(DecodeKind):
             name, value = rng.choice(STRING_ATTRIBUTES), text.hostile_string(rng)
         else:
             name, value = text.hostile_string(rng).decode("utf-8", "replace") or "x", 1
-        if isinstance(value, bytes) and b"\x00" in value:
-            value = np.void(value)
         h5edit.set_attribute(path, "decoder", name, value)
         return "attribute %r = %r" % (name, value)
 
     def gen_huge_tensor(self, rng, path, seed):
         """A tensor whose dataset declares ~1e9 elements or more (never written)."""
-        h5edit.copy(seed, path)
-        return h5edit.declare_huge(path, self.tensor(rng, path), rng)
+        return self.edited_copy(seed, path, h5edit.declare_huge, self.tensor(rng, seed), rng)
 
     def gen_gzip_bomb(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.gzip_bomb(path, self.tensor(rng, path), rng)
+        return self.edited_copy(seed, path, h5edit.gzip_bomb, self.tensor(rng, seed), rng)
 
     def gen_tensor_shape(self, rng, path, seed):
         h5edit.copy(seed, path)
@@ -120,12 +116,10 @@ class Latents(DecodeKind):
     # ---- structure ----
 
     def gen_huge_extent(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.declare_huge(path, rng.choice(("z", "lengths", "names")), rng)
+        return self.edited_copy(seed, path, h5edit.declare_huge, rng.choice(("z", "lengths", "names")), rng)
 
     def gen_gzip_bomb(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.gzip_bomb(path, "z", rng)
+        return self.edited_copy(seed, path, h5edit.gzip_bomb, "z", rng)
 
     def gen_lengths(self, rng, path, seed):
         h5edit.copy(seed, path)

@@ -4,7 +4,6 @@ import os
 import xml.etree.ElementTree as ElementTree
 
 import h5py
-import numpy as np
 
 from fuzz import h5edit, text
 from fuzz.kinds import Invalid, Kind, absurd_root_fps, quiet
@@ -21,7 +20,8 @@ class KpFile(Kind):
         seeds = []
         for compression in ("scaleoffset", "none"):
             seeds.append(os.path.join(folder, "kp-%s.h5" % compression))
-            quiet([kpe, "extract", corpus, "-o", seeds[-1], "--device", "cpu", "-q", "--compression", compression, "--force"])
+            quiet([kpe, "extract", corpus, "-o", seeds[-1], "--device", "cpu", "-q", "--compression", compression,
+                   "--force"])
         with h5py.File(seeds[0], "r") as f:
             self.first_name = f["names"][0].decode()
         return seeds
@@ -42,8 +42,7 @@ class KpFile(Kind):
     # ---- structure ----
 
     def gen_fps(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return absurd_root_fps(path, rng)
+        return self.edited_copy(seed, path, absurd_root_fps, rng)
 
     def gen_kp_values(self, rng, path, seed):
         """/kp values outside -1..1 (read as signs today)."""
@@ -57,20 +56,18 @@ class KpFile(Kind):
         return Invalid("kp value %d" % value)
 
     def gen_names(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.damage_names(path, rng)
+        return self.edited_copy(seed, path, h5edit.damage_names, rng)
 
     def gen_huge_extent(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.declare_huge(path, rng.choice(("kp", "offsets", "names", "phrases", "available")), rng)
+        name = rng.choice(("kp", "offsets", "names", "phrases", "available"))
+        return self.edited_copy(seed, path, h5edit.declare_huge, name, rng)
 
     def gen_offsets(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.absurd_offsets(path, rng)
+        return self.edited_copy(seed, path, h5edit.absurd_offsets, rng)
 
     def gen_attributes(self, rng, path, seed):
         h5edit.copy(seed, path)
         item = rng.choice(("threshold", "profile", "skeleton", "engine_version", "source"))
         value = rng.choice(h5edit.ABSURD_NUMBERS) if item == "threshold" else text.hostile_string(rng)
-        h5edit.set_attribute(path, "/", item, np.void(value) if isinstance(value, bytes) and b"\x00" in value else value)
+        h5edit.set_attribute(path, "/", item, value)
         return "%s %r" % (item, value)

@@ -140,8 +140,8 @@ class Partial(Kind):
             return "no /%s" % item
 
     def gen_huge_record(self, rng, path, seed):
-        h5edit.copy(seed, path)
-        return h5edit.declare_huge(path, rng.choice(("resume/counts", "resume/datasets", "resume/fingerprint")), rng)
+        name = rng.choice(("resume/counts", "resume/datasets", "resume/fingerprint"))
+        return self.edited_copy(seed, path, h5edit.declare_huge, name, rng)
 
     def gen_cut(self, rng, path, seed):
         """The file cut where a kill inside a checkpoint could leave it: in its last quarter."""
