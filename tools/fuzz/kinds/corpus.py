@@ -10,8 +10,10 @@ from fuzz.kinds import Invalid, Kind, absurd_root_fps, quiet
 
 
 def make_corpus(kpe, path, sequences=3):
+    """A small corpus by `kpe sample` (8-20 frames a sequence); its path."""
     quiet([kpe, "sample", "-o", path, "--sequences", str(sequences), "--min-frames", "8", "--max-frames", "20",
            "--force"])
+    return path
 
 
 class Corpus(Kind):
@@ -19,9 +21,8 @@ class Corpus(Kind):
     ext = ".h5"
 
     def seeds(self, kpe, folder):
-        corpus = os.path.join(folder, "corpus.h5")
-        make_corpus(kpe, corpus)
-        seeds = [corpus]
+        seeds = [make_corpus(kpe, os.path.join(folder, "corpus.h5"))]
+        corpus = seeds[0]
         # gzip /joints as h5py writes them (its own chunks: one joint
         # coordinate each; whole-frame chunks with the shuffle filter):
         # kpe parses these chunks itself (DeflateChunkReader).

@@ -15,9 +15,7 @@ class KpFile(Kind):
     ext = ".h5"
 
     def seeds(self, kpe, folder):
-        corpus = os.path.join(folder, "corpus.h5")
-        make_corpus(kpe, corpus)
-        seeds = []
+        seeds, corpus = [], make_corpus(kpe, os.path.join(folder, "corpus.h5"))
         for compression in ("scaleoffset", "none"):
             seeds.append(os.path.join(folder, "kp-%s.h5" % compression))
             quiet([kpe, "extract", corpus, "-o", seeds[-1], "--device", "cpu", "-q", "--compression", compression,
