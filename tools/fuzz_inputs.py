@@ -26,6 +26,8 @@ wait4 gives each run's peak RSS and wall time. Faults:
                committed corpus still holding /resume)
   accepted-invalid  kpe accepted a mutant its generator marks as one to
                refuse (an fps of NaN or 0, a KP value of 2)
+  refused-valid  kpe refused a mutant its generator marks as one to accept
+               (a BVH with a UTF-8 BOM or CR-only line ends)
 
 Not faults, counted: "contained" (kpe refused the file as a "damaged HDF5
 file" because a contained child crashed, hung or ran out of memory: what
@@ -53,7 +55,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from fuzz import runner  # noqa: E402
 from fuzz.kinds import all_kinds  # noqa: E402
-from fuzz.runner import Invalid  # noqa: E402
+from fuzz.runner import Invalid, Valid  # noqa: E402
 
 COLUMNS = ("mutants", "kpe_runs") + runner.FAULTS + ("contained", "accepted", "generator_errors")
 
@@ -124,7 +126,9 @@ def fuzz_kind(kind, kpe, a, limits, rng, work, log):
                 if isinstance(how, Invalid) and how.refused_by(cmd):
                     run.faults.append("accepted-invalid")
                 kind.check_accepted(kpe, run, out_dir, lambda c: runner.run_kpe(c, out_dir, limits))
-            elif "damaged HDF5 file" in run.err:
+            elif isinstance(how, Valid) and run.code is not None and run.code > 0:
+                run.faults.append("refused-valid")
+            if run.code != 0 and "damaged HDF5 file" in run.err:
                 counts["contained"] += 1
             log.write(json.dumps(dict(kind=kind.name, n=n, generator=gen, how=how, bytes=size, cmd=cmd[1:2],
                                       code=run.code, peak_rss_mb=round(run.peak_rss / runner.MB, 1),

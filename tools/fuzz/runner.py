@@ -11,7 +11,8 @@ MB = 1 << 20
 USAGE_HINT = "Run with --help for more information."
 
 # Faults: what a run must never do. Each is counted and its mutant kept.
-FAULTS = ("crash", "hang", "over-budget", "leftover", "multiline", "raw-output", "bad-output", "accepted-invalid")
+FAULTS = ("crash", "hang", "over-budget", "leftover", "multiline", "raw-output", "bad-output", "accepted-invalid",
+          "refused-valid")
 
 
 class Invalid(str):
@@ -28,6 +29,11 @@ class Invalid(str):
 
     def refused_by(self, cmd):
         return self.only is None or cmd[1] in self.only
+
+
+class Valid(str):
+    """What a generator returns for a mutant kpe must accept (a BVH with a
+    UTF-8 BOM or CR-only line ends): a refusal is the fault "refused-valid"."""
 
 
 @dataclass

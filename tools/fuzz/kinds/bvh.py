@@ -7,6 +7,7 @@ import re
 
 from fuzz import text
 from fuzz.kinds import SAMPLES, Invalid, Kind, corpus_must_extract
+from fuzz.runner import Valid
 
 FRAME_TIMES = (b"0", b"-0.01", b"nan", b"inf", b"1e-320", b"1e-7", b"1e308", b"0." + b"0" * 400 + b"1", b"abc")
 
@@ -119,7 +120,9 @@ class Bvh(Kind):
             at = rng.randrange(len(data))
             data = data[:at] + piece + data[at:]
         self.write(path, data)
-        return how
+        # A BOM, CR-only or CRLF line ends are still a valid BVH file (mixed ends,
+        # NUL and invalid UTF-8 need not be).
+        return Valid(how) if how == "bom" or how.startswith("line ends") and how != "line ends mixed" else how
 
     def gen_values(self, rng, path, seed):
         """Frame values non-finite, absurd, too many or too few."""
