@@ -271,7 +271,7 @@ TEST(Pickle, ReadsAnObjectNpyAndNamesItInErrors) {
   write_object_npy(dir.file("evil.npy"), evil.s);
   expect_mentions(error_of([&] { kpe::read_npy_pickle(dir.file("evil.npy")); }),
                   {dir.file("evil.npy"), "subprocess.Popen", "byte 130"});  // after the 128-byte header
-  expect_mentions(error_of([&] { kpe::read_npy_pickle(dir.file("missing.npy")); }), {"missing.npy", "cannot open"});
+  expect_mentions(error_of([&] { kpe::read_npy_pickle(dir.file("missing.npy")); }), {"missing.npy", "no such file"});
 }
 
 // MDM's results as a value tree: motion[n, j, c, f] = 10000 n + 100 j + 10 c + f.

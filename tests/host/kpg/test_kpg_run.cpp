@@ -10,6 +10,7 @@
 #include "engine/base/error.h"
 #include "engine/motion/skeleton.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/hdf5/h5.h"
 #include "host/kpg/kpg_eval_run.h"
 #include "tests/support/test_hdf5_support.h"
 
@@ -98,15 +99,20 @@ CorpusData constructed_corpus(const std::string& skeleton_name, int joints) {
   return data;
 }
 
-KpgEvalResult eval(const TempDir& dir, const CorpusData& data, const std::string& device = "cpu",
-                   const std::string& prompts = "") {
-  write_corpus(dir.file("gen.h5"), data, true);
+// kpg eval of the corpus dir/gen.h5 as it is.
+KpgEvalResult eval_written(const TempDir& dir, const std::string& device = "cpu", const std::string& prompts = "") {
   KpgEvalRequest r;
   r.motions = dir.file("gen.h5");
   r.prompts = prompts;
   r.device = device;
   r.threads = 2;
   return run_kpg_eval(r);
+}
+
+KpgEvalResult eval(const TempDir& dir, const CorpusData& data, const std::string& device = "cpu",
+                   const std::string& prompts = "") {
+  write_corpus(dir.file("gen.h5"), data, true);
+  return eval_written(dir, device, prompts);
 }
 
 void expect_known_answers(const KpgEvalResult& result, bool eyes) {
@@ -191,9 +197,21 @@ TEST(KpgRun, PromptFileWithLineNumbers) {
     EXPECT_EQ(std::string(e.what()), dir.file("gen.h5") + ": replication 0 has 0 motions for line 12 of " +
                                          dir.file("more.txt") + " (one per line expected)");
   }
-  data.names[1] = "rep0/" + std::to_string(n - 1);  // line 11 twice, line 10 never
+  // Line 11 twice, line 10 never: a corpus kpe writes holds each name once
+  // (write_corpus refuses this one), so the names are rewritten as another
+  // tool (h5py) could write them.
+  write_corpus(dir.file("gen.h5"), data, true);
+  std::vector<std::string> names = data.names;
+  names[1] = "rep0/" + std::to_string(n - 1);
+  {
+    Hdf5Lock lock;
+    const H5Handle file(H5Fopen(dir.file("gen.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    ASSERT_TRUE(file.valid());
+    ASSERT_GE(H5Ldelete(file.get(), "names", H5P_DEFAULT), 0);
+    write_string_dataset(file.get(), "names", names, dir.file("gen.h5"));
+  }
   try {
-    eval(dir, data, "cpu", dir.file("prompts.txt"));
+    eval_written(dir, "cpu", dir.file("prompts.txt"));
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), dir.file("gen.h5") + ": replication 0 has 0 motions for line 10 of " +
