@@ -159,7 +159,8 @@ gtest_discover_tests(test_cli_outputs TEST_PREFIX "cli_outputs." PROPERTIES ENVI
 add_executable(test_cli_hostile_outputs host/cli/test_cli_hostile_outputs.cpp
   ${PROJECT_SOURCE_DIR}/host/cli/fatal_signals.cpp)
 target_link_libraries(test_cli_hostile_outputs PRIVATE kpe_host_kpg GTest::gtest_main)
-target_compile_definitions(test_cli_hostile_outputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+target_compile_definitions(test_cli_hostile_outputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>"
+  KPE_HDF5_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/hdf5")
 add_dependencies(test_cli_hostile_outputs kpe)
 gtest_discover_tests(test_cli_hostile_outputs TEST_PREFIX "cli_hostile_outputs."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 120)

@@ -8,6 +8,7 @@
 #include "engine/base/error.h"
 #include "engine/base/format_bytes.h"
 #include "engine/base/shown_text.h"
+#include "host/hdf5/contained_call.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/kp_file.h"
@@ -189,9 +190,20 @@ json describe_h5(const std::string& path) {
     const H5Handle file = open_hdf5_file(path);
     d["path"] = path;
     d["file_bytes"] = std::filesystem::file_size(path);
-    d["datasets"] = datasets_of(file.get());
-    d["attributes"] = attributes_of(file.get(), path);
-    d["kind"] = has_link(file.get(), "kp") ? "kp" : has_link(file.get(), "joints") ? "corpus" : "hdf5";
+    // The listing walks every dataset and attribute of a file info may be
+    // shown because it is damaged; a heap the probe passed can still crash
+    // the library on another walk (H5Aiterate2 on a byte-flipped corpus
+    // that extract reads), so it runs contained and comes back as JSON.
+    const std::string listing = run_contained(path, "its datasets and attributes", {}, [&](int out_fd) {
+      json l;
+      l["datasets"] = datasets_of(file.get());
+      l["attributes"] = attributes_of(file.get(), path);
+      l["kind"] = has_link(file.get(), "kp") ? "kp" : has_link(file.get(), "joints") ? "corpus" : "hdf5";
+      const std::string text = l.dump(-1, ' ', false, json::error_handler_t::replace);
+      send_to_parent(out_fd, text.data(), text.size());
+    });
+    json l = json::parse(listing);
+    for (const char* key : {"datasets", "attributes", "kind"}) d[key] = std::move(l[key]);
   }
   try {
     if (d["kind"] == "corpus") d["summary"] = corpus_summary(path);

@@ -280,6 +280,22 @@ TEST(CliHostileOutputs, InfoEscapesFileContentOnStdout) {
   EXPECT_EQ(nlohmann::json::parse(json.out)["summary"]["source"], header.source);
 }
 
+// A 13 KB corpus, a byte flip of a small one found by tools/fuzz_inputs.py
+// (kind corpus, seed 1): its metadata passes the probe and `extract` reads
+// it, but walking its attributes with H5Aiterate2 crashed libhdf5 inside
+// `kpe info` (SIGSEGV). The listing now runs contained: one line, exit 1.
+TEST(CliHostileOutputs, InfoOfAFileWhoseAttributeWalkCrashesTheLibraryIsOneLine) {
+  TempDir dir;
+  const std::string path = std::string(KPE_HDF5_FIXTURES) + "/attribute-walk-crash.h5";
+  for (const std::string json : {"", " --json"}) {
+    const CliRun run = kpe_test::run_kpe(dir, "info " + path + json);
+    EXPECT_EQ(run.status, 1) << run.err;
+    expect_one_clean_line(run.err);
+    EXPECT_NE(run.err.find(path + ": damaged HDF5 file"), std::string::npos) << run.err;
+    EXPECT_TRUE(run.out.empty()) << run.out;
+  }
+}
+
 TEST(CliHostileOutputs, SvgOfAHostileNameIsWellFormedXml) {
   if (!std::filesystem::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 to parse the SVG";
   TempDir dir;
