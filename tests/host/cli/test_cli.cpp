@@ -323,19 +323,19 @@ TEST(Cli, ImportResumesAfterAKill) {
   if (child == 0) {
     std::freopen("/dev/null", "w", stdout);
     std::freopen("/dev/null", "w", stderr);
-    execl(KPE_BINARY, KPE_BINARY, "import", src.c_str(), "-o", corpus.c_str(), "--resume", "--threads", "1",
-          "--quiet", static_cast<char*>(nullptr));
+    execl(KPE_BINARY, KPE_BINARY, "import", src.c_str(), "-o", corpus.c_str(), "--resume", "--checkpoint-files", "50",
+          "--threads", "1", "--quiet", static_cast<char*>(nullptr));
     _exit(127);
   }
   // HDF5 1.10 refuses to open a file another process has open for writing
   // unless its file locking is off.
   setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
   // The child runs in short slices and is stopped while its partial file is
-  // read, so however busy the machine, it cannot finish between two looks.
-  // Once the file exists, it waits stopped until a checkpoint is due.
+  // read, so however busy the machine, it cannot finish between two looks;
+  // it checkpoints every 50 files, so a record is written long before the
+  // 2,000 are done.
   int64_t seen_done = 0;
   int status = 0;
-  bool waited = false;
   for (;;) {
     usleep(200);
     kill(child, SIGSTOP);
@@ -351,10 +351,6 @@ TEST(Cli, ImportResumesAfterAKill) {
       kill(child, SIGKILL);
       ASSERT_EQ(waitpid(child, &status, 0), child);
       break;
-    }
-    if (!waited && std::filesystem::exists(partial_path(corpus))) {
-      usleep(2'100'000);
-      waited = true;
     }
     kill(child, SIGCONT);
   }
