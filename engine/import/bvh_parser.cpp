@@ -145,6 +145,10 @@ class HierarchyParser {
   void open_joint(int parent) {
     const std::string_view name = tokens_.next();
     if (name.empty() || name == "{") tokens_.fail("joint without a name");
+    // A NUL would cut the name wherever it is shown or matched as a C string
+    // (joint maps, error lines), so two joints could read as one.
+    if (name.find('\0') != std::string_view::npos)
+      tokens_.fail("joint name " + shown_text(name) + " holds a NUL byte");
     const int self = new_joint();
     BvhJoint& j = motion_.joints[self];
     j.name = name;

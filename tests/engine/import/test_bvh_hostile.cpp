@@ -119,6 +119,14 @@ TEST(BvhHostile, FrameTimesOfAbsurdRatesAreRefused) {
   EXPECT_EQ(kpe::parse_bvh(with_time("1000"), "slow.bvh").fps, 0.001);
 }
 
+// A NUL in a joint name would cut it wherever it is matched or shown as a
+// C string (a fuzz finding: such a file imported with exit 0).
+TEST(BvhHostile, JointNameWithANulIsRefused) {
+  std::string text = chain_bvh("Xrotation Yrotation Zrotation", {kZeros});
+  text.replace(text.find("JOINT mid"), 9, std::string("JOINT m\0id", 10));
+  expect_input_error(text, "bad.bvh:6: joint name 'm\\x00id' holds a NUL byte");
+}
+
 std::string with_line_ends(const std::string& text, const std::string& end) {
   std::string out;
   for (char c : text) out += c == '\n' ? end : std::string(1, c);
