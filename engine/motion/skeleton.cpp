@@ -63,6 +63,13 @@ const Skeleton& skeleton_by_name(std::string_view name) {
   throw Error("unknown skeleton " + shown_text(name) + " (known: " + known + ")");
 }
 
+const Skeleton* skeleton_of_joint_count(int64_t num_joints) {
+  for (const Skeleton& s : skeletons())
+    for (int count : s.joint_counts)
+      if (count == num_joints) return &s;
+  return nullptr;
+}
+
 std::vector<std::string> skeleton_names() {
   std::vector<std::string> names;
   for (const Skeleton& s : skeletons()) names.push_back(s.name);

@@ -28,6 +28,11 @@ struct Skeleton {
 const Skeleton& skeleton_by_name(std::string_view name);
 std::vector<std::string> skeleton_names();
 
+// The skeleton arrays of `num_joints` joints are taken as when none is named
+// (`kpe import` of generic arrays, kpe.extract): the one that accepts that
+// count (no two skeletons share one), or nullptr.
+const Skeleton* skeleton_of_joint_count(int64_t num_joints);
+
 // 1 where every joint the phrase reads exists in the skeleton.
 std::vector<uint8_t> phrase_availability(const Skeleton& skeleton, const Catalog& catalog);
 

@@ -8,6 +8,7 @@
 #include "engine/import/humanml3d_features.h"
 #include "engine/import/mdm_results.h"
 #include "engine/io/npy.h"
+#include "engine/motion/skeleton.h"
 #include "host/import/npz_arrays.h"
 #include "host/import/source_readers.h"
 
@@ -16,16 +17,8 @@ namespace {
 
 // The skeleton generic arrays of J joints are taken as without --skeleton.
 std::string skeleton_of(int64_t joints, const std::string& where) {
-  switch (joints) {
-    case 15: return "kp15";
-    case 17: return "kp17";
-    case 22: return "humanml3d";
-    case 24: return "smpl";
-    case 52: return "smplh";
-    case 25: case 55: case 127: return "smplx";
-    default:
-      throw InputError(where + ": no skeleton has " + std::to_string(joints) + " joints (--skeleton names one)");
-  }
+  if (const Skeleton* s = skeleton_of_joint_count(joints)) return s->name;
+  throw InputError(where + ": no skeleton has " + std::to_string(joints) + " joints (--skeleton names one)");
 }
 
 ImportedMotion motion_of(std::string name, const std::vector<int64_t>& shape, std::vector<float> data,

@@ -63,6 +63,15 @@ std::string copy_text(const py::array& a, const py::dtype& dtype, const std::str
   return name + " needs a " + dtype_name(dtype) + " copy of " + copy;
 }
 
+// InputError "CONTEXT: COPY_TEXT, more than the 23 GiB of memory this
+// process can use" for a copy of `bytes` beyond it.
+void check_copy_fits(uint64_t bytes, const std::string& context, const std::string& copy_text) {
+  const uint64_t limit = memory_this_process_can_use();
+  if (bytes > limit)
+    throw InputError(context + ": " + copy_text + ", more than the " + format_bytes(limit) +
+                     " of memory this process can use");
+}
+
 }  // namespace
 
 void throw_not_an_array(const std::string& context, const std::string& name, const py::dtype& dtype) {
@@ -76,10 +85,7 @@ py::array converted_array(const py::handle& object, const py::dtype& dtype, cons
     const auto a = py::reinterpret_borrow<py::array>(object);
     const int read_in_place = api::NPY_ARRAY_C_CONTIGUOUS_ | api::NPY_ARRAY_ALIGNED_;
     if (a.dtype().equal(dtype) && (a.flags() & read_in_place) == read_in_place) return a;
-    const uint64_t limit = memory_this_process_can_use();
-    if (copy_bytes(a, dtype) > limit)
-      throw InputError(context + ": " + copy_text(a, dtype, name) + ", more than the " + format_bytes(limit) +
-                       " of memory this process can use");
+    check_copy_fits(copy_bytes(a, dtype), context, copy_text(a, dtype, name));
   }
   // What py::array_t::ensure does, keeping the error to tell a MemoryError
   // from a value NumPy cannot convert.
@@ -95,6 +101,21 @@ py::array converted_array(const py::handle& object, const py::dtype& dtype, cons
     throw InputError(context + ": " + copy_text(py::reinterpret_borrow<py::array>(object), dtype, name) +
                      ", which does not fit in the memory left");
   throw InputError(context + ": " + name + ": its " + dtype_name(dtype) + " copy does not fit in the memory left");
+}
+
+py::array_t<float, py::array::c_style> new_float_array(const std::vector<py::ssize_t>& shape, const std::string& context,
+                                                       const std::string& name) {
+  uint64_t bytes = sizeof(float);
+  for (py::ssize_t d : shape)
+    if (__builtin_mul_overflow(bytes, static_cast<uint64_t>(d), &bytes)) bytes = std::numeric_limits<uint64_t>::max();
+  const std::string copy = name + " needs a float32 copy of " + format_bytes(bytes);
+  check_copy_fits(bytes, context, copy);
+  try {
+    return py::array_t<float, py::array::c_style>(shape);
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_MemoryError)) throw;
+    throw InputError(context + ": " + copy + ", which does not fit in the memory left");
+  }
 }
 
 py::array_t<int64_t, py::array::c_style> as_index_array(const py::handle& object, const std::string& context,

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace kpe::python {
 
@@ -37,6 +38,14 @@ py::array_t<T, py::array::c_style> as_array(const py::handle& object, const std:
   return py::reinterpret_steal<py::array_t<T, py::array::c_style>>(
       converted_array(object, py::dtype::of<T>(), context, name).release());
 }
+
+// A new C-contiguous float32 array of `shape` that the engine fills (a list
+// concatenated, a padded batch gathered): InputError "CONTEXT: NAME needs a
+// float32 copy of 38 GiB, more than the 23 GiB of memory this process can
+// use" before it is made, "..., which does not fit in the memory left" when
+// NumPy cannot allocate it.
+py::array_t<float, py::array::c_style> new_float_array(const std::vector<py::ssize_t>& shape, const std::string& context,
+                                                       const std::string& name);
 
 // as_array<int64_t> of an array (or sequence) whose dtype is an integer
 // one; InputError "CONTEXT: NAME must be integers, not float64" for any

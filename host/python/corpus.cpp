@@ -31,6 +31,10 @@ py::dict read_corpus_file(const std::filesystem::path& path) {
                           ? py::object(py::none())
                           : py::object(py::array_t<double>(static_cast<py::ssize_t>(data.sequence_fps.size()),
                                                            data.sequence_fps.data()));
+  // Each sequence's rate, what kpe.extract takes as fps: /fps, else the root fps.
+  std::vector<double> rates = data.sequence_fps;
+  if (rates.empty()) rates.assign(data.names.size(), data.fps);
+  d["rates"] = py::array_t<double>(static_cast<py::ssize_t>(rates.size()), rates.data());
   d["skeleton"] = data.skeleton;
   d["up_axis"] = data.up_axis;
   d["units"] = data.units;
@@ -77,7 +81,9 @@ void bind_corpus(py::module_& m) {
   m.def("read_corpus", &read_corpus_file, "path"_a,
         R"doc(A motion corpus file as stored: {"joints": float32 [F, J, 3],
 "offsets": int64 [N + 1], "names", "texts" (None without /texts), "fps",
-"sequence_fps" (None without /fps), "skeleton", "up_axis", "units"}.)doc");
+"sequence_fps" (None without /fps), "rates" (float64 [N], each sequence's
+rate: /fps, else the root fps; kpe.extract's fps), "skeleton", "up_axis",
+"units"}.)doc");
   m.def("write_corpus", &write_corpus_file, "path"_a, "joints"_a, "offsets"_a = py::none(), "names"_a = py::none(), py::kw_only(),
         "skeleton"_a = "kp17", "fps"_a = 30.0, "up_axis"_a = "z", "units"_a = "m", "texts"_a = py::none(),
         "sequence_fps"_a = py::none(), "force"_a = false,

@@ -50,12 +50,12 @@ py::dict parse(const std::string& line, const std::string& profile) {
 // The JSON report of `kpe kpg eval` for motions and their prompts (the
 // package parses it into a dict).
 std::string evaluate(const py::object& motions, const std::vector<std::string>& prompt_texts, const py::object& offsets,
-                     const py::object& names, const std::string& skeleton, double fps, const std::string& up_axis,
+                     const py::object& names, const std::string& skeleton, const py::object& fps, const std::string& up_axis,
                      const std::string& units, const std::string& profile, std::optional<double> threshold,
                      const std::string& device, int min_run, std::optional<int> threads) {
   const auto t0 = std::chrono::steady_clock::now();
   if (min_run < 1) throw Error(std::string(kEvaluate) + ": min_run " + std::to_string(min_run) + " must be at least 1");
-  const MotionInput input = motion_input(motions, offsets, names, {skeleton, fps, up_axis, units}, kEvaluate);
+  const MotionInput input = motion_input(motions, offsets, py::none(), names, {skeleton, fps, up_axis, units}, kEvaluate);
   if (static_cast<int64_t>(prompt_texts.size()) != input.sequences())
     throw InputError(std::string(kEvaluate) + ": " + std::to_string(prompt_texts.size()) + " prompts for " +
                      std::to_string(input.sequences()) + " motions (one prompt per motion)");

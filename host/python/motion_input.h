@@ -1,5 +1,6 @@
 // Motion handed over from Python (one [T, J, 3] array, a ragged [F, J, 3]
-// batch with offsets, or a list of [T, J, 3] arrays), checked as a corpus
+// batch with offsets, a list of [T, J, 3] arrays, or a padded [B, T, J, 3]
+// batch with lengths), at one rate or one per sequence, checked as a corpus
 // file is (host/hdf5/corpus_checks.h), and its extraction on a device:
 // what kpe.extract and kpe.kpg.evaluate share.
 #pragma once
@@ -17,8 +18,8 @@
 namespace kpe::python {
 
 struct MotionOptions {
-  std::string skeleton = "kp17";
-  double fps = 30.0;
+  std::string skeleton = "kp17";  // empty: the one of the joint count (skeleton_of_joint_count)
+  py::object fps = py::float_(30.0);  // a number, or one per sequence
   std::string up_axis = "z";
   std::string units = "m";
 };
@@ -29,6 +30,7 @@ struct MotionInput {
   py::array_t<float, py::array::c_style> joints;
   std::vector<int64_t> offsets;     // [N + 1] source frames
   std::vector<int64_t> kp_offsets;  // [N + 1] frames at 30 fps
+  std::vector<double> fps;          // [N] each sequence's rate, or empty: format.fps for all
   std::vector<std::string> names;   // [N]: the caller's, or "0", "1", ...
   const Skeleton* skeleton = nullptr;
   SourceFormat format;
@@ -39,9 +41,10 @@ struct MotionInput {
 };
 
 // With the GIL held. `offsets` may be None (one sequence, or a list's
-// arrays), `names` None or N strings. Errors are InputErrors "CONTEXT: ...".
-MotionInput motion_input(const py::handle& joints, const py::handle& offsets, const py::handle& names,
-                         const MotionOptions& options, const std::string& context);
+// arrays), `lengths` None unless `joints` is a padded batch, `names` None
+// or N strings. Errors are InputErrors "CONTEXT: ...".
+MotionInput motion_input(const py::handle& joints, const py::handle& offsets, const py::handle& lengths,
+                         const py::handle& names, const MotionOptions& options, const std::string& context);
 
 // The settings of an extraction of `skeleton` motion.
 ExtractSettings extract_settings(const Skeleton& skeleton, const std::string& profile, std::optional<double> threshold);

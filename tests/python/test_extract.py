@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import kpe
-from conftest import DEVICES, ragged
+from conftest import DEVICES, ragged, smooth_motion
 
 
 def cli_kp(cli, h5py, tmp_path, device, indicators=False):
@@ -133,3 +133,72 @@ def test_concurrent_calls_from_threads_give_the_sequential_results(device):
     for t in threads:
         t.join()
     assert results == expected
+
+
+# ---- mixed rates, KP offsets, padded batches, defaults ----------------------
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_a_rate_per_sequence_equals_cli_on_a_corpus_with_fps(cli, h5py, tmp_path, device):
+    lengths, rates = [90, 1102, 41, 60], [30.0, 120.0, 20.0, 30.0]
+    joints, offsets = ragged(np.random.default_rng(11), lengths, 24)
+    kpe.write_corpus(tmp_path / "corpus.h5", joints, offsets, skeleton="smpl", fps=30.0, sequence_fps=rates)
+    cli("extract", tmp_path / "corpus.h5", "-o", tmp_path / "kp.h5", "--device", device, "--quiet")
+    with h5py.File(tmp_path / "kp.h5", "r") as f:
+        expected, expected_offsets = f["kp"][...], f["offsets"][...]
+    c = kpe.read_corpus(str(tmp_path / "corpus.h5"))
+    assert c["rates"].dtype == np.float64 and list(c["rates"]) == rates
+    kp, kp_offsets = kpe.extract(c["joints"], offsets=c["offsets"], fps=c["rates"], device=device, return_offsets=True)
+    assert kp.tobytes() == expected.tobytes()
+    assert kp_offsets.dtype == np.int64 and list(kp_offsets) == list(expected_offsets)
+    assert list(np.diff(kp_offsets)) == [90, 276, 61, 60]
+    parts = [joints[offsets[n]:offsets[n + 1]] for n in range(len(lengths))]
+    kp_list, list_offsets = kpe.extract(parts, fps=rates, device=device, return_offsets=True)
+    assert kp_list.tobytes() == expected.tobytes() and list(list_offsets) == list(expected_offsets)
+
+
+def test_read_corpus_rates_are_the_root_fps_without_per_sequence_rates(tmp_path):
+    joints, offsets = ragged(np.random.default_rng(12), [20, 30, 25], 17)
+    kpe.write_corpus(tmp_path / "c.h5", joints, offsets, fps=60.0)
+    c = kpe.read_corpus(str(tmp_path / "c.h5"))
+    assert c["sequence_fps"] is None and list(c["rates"]) == [60.0] * 3
+
+
+def test_return_offsets_with_and_without_indicators():
+    joints, offsets = ragged(np.random.default_rng(13), [40, 61], 17)
+    kp, kp_offsets = kpe.extract(joints, offsets=offsets, fps=20.0, return_offsets=True)
+    assert list(kp_offsets) == [0, 59, 59 + 91] and kp.shape == (150, 392)
+    kp2, indicators, kp_offsets2 = kpe.extract(joints, offsets=offsets, fps=20.0, indicators=True, return_offsets=True)
+    assert kp2.tobytes() == kp.tobytes() and indicators.shape == kp.shape and list(kp_offsets2) == list(kp_offsets)
+    # A single array still gives kp alone, a number or one rate for it alike.
+    one = kpe.extract(joints[:40], fps=20.0)
+    assert isinstance(one, np.ndarray) and one.tobytes() == kpe.extract(joints[:40], fps=[20.0]).tobytes()
+    assert one.tobytes() == kp[:59].tobytes()
+
+
+def test_a_padded_batch_with_lengths_is_its_sequences():
+    lengths = [31, 120, 7, 64]
+    padded = np.stack([smooth_motion(np.random.default_rng(20 + b), 120, 22) for b in range(len(lengths))])
+    padded[0, 31:] = np.nan  # padding is never read
+    kw = dict(fps=[20.0, 20.0, 30.0, 60.0], up_axis="y")
+    kp, kp_offsets = kpe.extract(padded, lengths=np.array(lengths, np.int32), return_offsets=True, **kw)
+    expected, expected_offsets = kpe.extract([padded[b, :t] for b, t in enumerate(lengths)], return_offsets=True, **kw)
+    assert kp.tobytes() == expected.tobytes() and list(kp_offsets) == list(expected_offsets)
+    # Nothing padded: the batch is read where it lies, as a ragged one.
+    full = padded[1:2].repeat(3, axis=0)
+    flat = full.reshape(-1, 22, 3)
+    assert kpe.extract(full, lengths=[120] * 3, fps=20.0).tobytes() == \
+        kpe.extract(flat, offsets=[0, 120, 240, 360], fps=20.0).tobytes()
+
+
+def test_the_skeleton_follows_the_joint_count_as_kpe_import_takes_arrays():
+    for joints, name in [(15, "kp15"), (17, "kp17"), (22, "humanml3d"), (24, "smpl"), (52, "smplh"), (55, "smplx")]:
+        motion = smooth_motion(np.random.default_rng(joints), 40, joints)
+        assert kpe.extract(motion).tobytes() == kpe.extract(motion, skeleton=name).tobytes(), joints
+    with pytest.raises(kpe.InputError) as e:
+        kpe.extract(np.zeros((40, 23, 3), np.float32))
+    assert str(e.value) == "kpe.extract: no skeleton has 23 joints (skeleton= names one)"
+
+
+def test_the_defaults_are_those_of_the_cli():
+    signature = kpe.extract.__doc__.splitlines()[0]
+    assert "skeleton: Optional[str] = None" in signature and "device: str = 'auto'" in signature

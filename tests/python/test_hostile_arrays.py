@@ -110,6 +110,16 @@ def test_a_copy_that_fits_the_limit_but_not_the_memory_left():
                                            r"would be .+, which does not fit in the memory left")
 
 
+def test_a_padded_broadcast_view_is_refused_before_its_sequences_are_copied():
+    # Each padded row alone is a copy this process could hold (4 MiB); the
+    # 4,096 of them gathered (16 GiB) are refused from their lengths, under a
+    # 2 GiB limit, before any is converted.
+    lines = run_limited("report(lambda: kpe.extract(np.broadcast_to(np.zeros((1, 1, 1, 3), np.float32), "
+                        "(4096, 20_000, 17, 3)), lengths=[19_999] * 4096))", address_space=2 << 30)
+    expect_one_line(lines, kpe.InputError, r"kpe\.extract: joints needs a float32 copy of 15\.[0-9] GiB \([0-9]+ bytes\), "
+                                           r"more than the .+ of memory this process can use")
+
+
 def test_a_small_broadcast_view_is_still_converted():
     pose = np.random.default_rng(1).normal(size=(1, 17, 3)).astype(np.float32)
     view = np.broadcast_to(pose, (40, 17, 3))

@@ -15,20 +15,29 @@ class DeviceError(Error, RuntimeError): ...
 
 Joints = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
 
+Rates = Union[float, Sequence[float], npt.ArrayLike]  # one number, or one per sequence
+
 def extract(
-    joints: Joints,
+    joints: Joints,  # [T, J, 3], ragged [F, J, 3] with offsets, a list of [T, J, 3], or padded [B, T, J, 3] with lengths
     *,
-    skeleton: str = "kp17",
-    fps: float = 30.0,
+    skeleton: Optional[str] = None,  # None: from the joint count, as `kpe import` takes arrays
+    fps: Rates = 30.0,
     up_axis: str = "z",
     units: str = "m",
     offsets: Optional[npt.ArrayLike] = None,  # an integer dtype: a float one is refused (kpe.InputError)
+    lengths: Optional[npt.ArrayLike] = None,  # [B] integers, each 1..T, for a padded batch
     profile: str = "paper",
     threshold: Optional[float] = None,
-    device: str = "cpu",
+    device: str = "auto",
     indicators: bool = False,
+    return_offsets: bool = False,  # also the KP offsets, int64 [N + 1]
     threads: Optional[int] = None,  # at most 1,024; one the system cannot start: kpe.DeviceError
-) -> Union[npt.NDArray[np.int8], tuple[npt.NDArray[np.int8], npt.NDArray[np.float32]]]: ...
+) -> Union[
+    npt.NDArray[np.int8],
+    tuple[npt.NDArray[np.int8], npt.NDArray[np.float32]],  # indicators=True
+    tuple[npt.NDArray[np.int8], npt.NDArray[np.int64]],  # return_offsets=True
+    tuple[npt.NDArray[np.int8], npt.NDArray[np.float32], npt.NDArray[np.int64]],  # both
+]: ...
 def catalog(*, profile: str = "paper") -> list[dict[str, Any]]: ...
 def available(skeleton: str, *, profile: str = "paper") -> npt.NDArray[np.bool_]: ...
 def describe(
@@ -41,7 +50,7 @@ def describe(
     profile: str = "paper",
 ) -> dict[str, Any]: ...
 def devices() -> list[dict[str, str]]: ...
-def read_corpus(path: str) -> dict[str, Any]: ...
+def read_corpus(path: str) -> dict[str, Any]: ...  # "rates": float64 [N], each sequence's fps
 def write_corpus(
     path: str,
     joints: npt.ArrayLike,

@@ -12,7 +12,8 @@ def evaluate(motions, prompts, *, offsets=None, names=None, skeleton="kp17", fps
     """Score generated motions against their KPG prompts, one prompt per motion.
 
     motions: as kpe.extract takes joints (one array with offsets, or a list
-    of [T, J, 3] arrays), with the same skeleton, fps, up_axis, units,
+    of [T, J, 3] arrays), with the same skeleton, fps (one number or one per
+    motion), up_axis, units,
     profile, threshold, device and threads; prompts: one KPG prompt line per
     motion; names: one per motion (default "0", "1", ...), "rep{r}/..." names
     giving replications; min_run: frames a sign must last (the paper's 5).

@@ -1,4 +1,4 @@
-from typing import Any, Optional, Sequence
+from typing import Any, Optional, Sequence, Union
 
 import numpy.typing as npt
 
@@ -13,7 +13,7 @@ def evaluate(
     offsets: Optional[npt.ArrayLike] = None,
     names: Optional[Sequence[str]] = None,
     skeleton: str = "kp17",
-    fps: float = 30.0,
+    fps: Union[float, Sequence[float]] = 30.0,  # one number, or one per motion
     up_axis: str = "z",
     units: str = "m",
     profile: str = "paper",

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -407,3 +408,21 @@ TEST(Conform, PiecesAreTheFramesOfTheWhole) {
 }
 
 }  // namespace
+
+// The rule `kpe import` and kpe.extract share for arrays named no skeleton.
+TEST(Conform, SkeletonOfJointCount) {
+  const std::vector<std::pair<int, std::string>> expected = {
+      {15, "kp15"}, {17, "kp17"}, {22, "humanml3d"}, {24, "smpl"}, {52, "smplh"},
+      {25, "smplx"}, {55, "smplx"}, {127, "smplx"}};
+  for (const auto& [joints, name] : expected) {
+    const kpe::Skeleton* s = kpe::skeleton_of_joint_count(joints);
+    ASSERT_NE(s, nullptr) << joints;
+    EXPECT_EQ(s->name, name) << joints;
+  }
+  for (int joints : {0, 1, 16, 23, 53, 128}) EXPECT_EQ(kpe::skeleton_of_joint_count(joints), nullptr) << joints;
+  // Each count names one skeleton, so the rule does not depend on the table's order.
+  std::map<int, std::string> owner;
+  for (const std::string& name : kpe::skeleton_names())
+    for (int count : kpe::skeleton_by_name(name).joint_counts)
+      EXPECT_TRUE(owner.emplace(count, name).second) << count << ": " << owner[count] << " and " << name;
+}
