@@ -54,3 +54,19 @@ def test_evaluate_refuses_a_prompt_per_motion_mismatch_and_bad_prompts():
         kpe.kpg.evaluate([motion, motion], ["left wrist moves upwards"])
     with pytest.raises(kpe.InputError, match=r"^kpe\.kpg\.evaluate: sequence '0': not a KPG prompt: 'dance'$"):
         kpe.kpg.evaluate([motion], ["dance"])
+
+
+def test_evaluate_takes_a_rate_per_motion(cli, tmp_path):
+    # Motions of two generators at 20 and 60 fps in one call: the report of
+    # `kpe kpg eval` on a corpus whose /fps holds the same rates.
+    cli("sample", "-o", tmp_path / "sample.h5", "--sequences", 6, "--seed", 9)
+    corpus = kpe.read_corpus(str(tmp_path / "sample.h5"))
+    prompts = kpe.kpg.prompts()[:6]
+    rates = [20.0, 60.0] * 3
+    kpe.write_corpus(str(tmp_path / "motions.h5"), corpus["joints"], corpus["offsets"], texts=prompts,
+                     sequence_fps=rates)
+    cli("kpg", "eval", "--motions", tmp_path / "motions.h5", "-o", tmp_path / "report.json", "--device", "cpu",
+        "--quiet")
+    expected = json.loads((tmp_path / "report.json").read_text())
+    report = kpe.kpg.evaluate(corpus["joints"], prompts, offsets=corpus["offsets"], fps=rates)
+    assert report == expected
