@@ -1,5 +1,6 @@
 #include "host/decode/h5_arrays.h"
 
+#include "engine/base/format_bytes.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/stored_values.h"
 
@@ -33,7 +34,18 @@ decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::s
   const H5Handle dataset = open_number_dataset(loc, name, context);
   decode::Tensor t;
   t.shape = shape_of(dataset.get());
-  t.values.resize(stored_value_count(dataset.get(), sizeof(float), context, "dataset '" + name + "'"));
+  const int64_t count = stored_value_count(dataset.get(), sizeof(float), context, "dataset '" + name + "'");
+  // Trained weights and latents are close to incompressible (float32 noise
+  // deflates by about 1.1x), so a tensor that inflates far beyond what the
+  // file stores for it is a compression bomb: a megabyte of gzip chunks
+  // would otherwise cost hundreds of megabytes here.
+  const uint64_t bytes = static_cast<uint64_t>(count) * sizeof(float);
+  const uint64_t stored = H5Dget_storage_size(dataset.get());
+  if (bytes > kMaxTensorInflation * stored + kTensorInflationSlack)
+    throw InputError(context + ": dataset '" + name + "' inflates to " + format_bytes(bytes) + " from " +
+                     format_bytes(stored) + " stored, more than the " + std::to_string(kMaxTensorInflation) +
+                     " times (plus " + format_bytes(kTensorInflationSlack) + ") a weights or latents tensor may");
+  t.values.resize(static_cast<size_t>(count));
   if (!t.values.empty())
     check_h5(H5Dread(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.values.data()), context,
              "cannot read dataset '" + name + "'", ErrorCategory::input);

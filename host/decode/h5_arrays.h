@@ -16,9 +16,16 @@ namespace kpe {
 // (InputError naming "/PATH" when it is missing or not numeric), so that
 // callers check it before a read sized by it.
 std::vector<int64_t> float_array_shape(hid_t loc, const std::string& name, const std::string& context);
+// What a weights or latents tensor may inflate to from the bytes the file
+// stores for it: 64 times, plus 1 MiB (a small tensor of zeros or of the
+// fill value stays readable).
+inline constexpr uint64_t kMaxTensorInflation = 64;
+inline constexpr uint64_t kTensorInflationSlack = uint64_t{1} << 20;
+
 // A whole integer or floating-point dataset as float32 with its shape
-// (InputError naming "/PATH" when it is missing or not numeric, or when the
-// file does not store the values its shape declares: see stored_values.h).
+// (InputError naming "/PATH" when it is missing or not numeric, when the
+// file does not store the values its shape declares (see stored_values.h),
+// or when they inflate past kMaxTensorInflation times what it stores).
 decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::string& context);
 // A contiguous float32 dataset of `shape` (OutputError on failure).
 void write_float_array(hid_t loc, const std::string& name, const std::vector<int64_t>& shape, const float* data,

@@ -104,6 +104,37 @@ TEST(DecodeHostile, TensorsDeclaringABillionValuesAreNotRead) {
                         {weights + ":", "finallayer.bias", "declares 31250000 values", "stores 0"});
 }
 
+// A tensor of the shape the attributes give, stored as gzip chunks of one
+// value (allocated early, so the file holds them): 125 MB of float32 in a
+// file of a few hundred kilobytes, refused before it is read.
+TEST(DecodeHostile, TensorsThatInflateFarBeyondWhatTheFileStoresAreNotRead) {
+  TempDir dir;
+  const std::string weights = weights_copy(dir);
+  set_number_attribute(weights, "output_dim", 31250000);
+  {
+    Hdf5Lock lock;
+    const H5Handle file(H5Fopen(weights.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    const H5Handle group(H5Gopen2(file.get(), "decoder", H5P_DEFAULT));
+    ASSERT_GE(H5Ldelete(group.get(), "finallayer.bias", H5P_DEFAULT), 0);
+    const hsize_t dims[1] = {31250000}, chunk[1] = {1 << 20};
+    const float fill = 0.25f;
+    const H5Handle space(H5Screate_simple(1, dims, nullptr));
+    const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), 1, chunk);
+    H5Pset_deflate(dcpl.get(), 9);
+    H5Pset_fill_value(dcpl.get(), H5T_NATIVE_FLOAT, &fill);
+    H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_EARLY);
+    H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC);
+    const H5Handle bias(H5Dcreate2(group.get(), "finallayer.bias", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
+                                   dcpl.get(), H5P_DEFAULT));
+    ASSERT_TRUE(bias.valid());
+  }
+  put_unwritten_dataset(weights, "decoder", "finallayer.weight", {31250000, 32});
+  ASSERT_LT(std::filesystem::file_size(weights), 2000000u);
+  expect_decode_refused(dir, weights, kRawFixture,
+                        {weights + ":", "dataset 'finallayer.bias' inflates to 119.2 MiB", "more than the 64 times"});
+}
+
 TEST(DecodeHostile, LatentsDeclaringABillionValuesAreNotRead) {
   TempDir dir;
   const std::string latents = dir.file("z.h5");
