@@ -9,11 +9,13 @@
 #include <sstream>
 
 #include "engine/kpg/prompt_generation.h"
+#include "engine/motion/skeleton.h"
 #include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/kpg/kpg_eval_run.h"
 #include "tests/support/engine_test_support.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/numpy_python.h"
 #include "tests/support/test_hdf5_support.h"
 
 namespace kpe {
@@ -137,6 +139,74 @@ TEST(CliKpg, EvalReports) {
   }
   EXPECT_DOUBLE_EQ(expected.score.accuracy, hits / 40.0);
   EXPECT_EQ(split_lines(slurp(md)).size(), 3u);
+}
+
+// Walkers written as an smpl corpus (no eyes, so a prompt naming one is not
+// evaluated), the last one standing still (so a motion prompt misses), named
+// with the characters CSV must quote.
+CorpusData csv_corpus() {
+  const CorpusData walkers = corpus_data_of(synthetic_corpus({4, 30, 60, 7}));
+  const Skeleton& smpl = skeleton_by_name("smpl");
+  CorpusData data;
+  data.skeleton = "smpl";
+  data.num_joints = 24;
+  data.names = {"plain", "a,b", "say \"hi\"", "two\nlines"};
+  data.texts = {"left wrist is above left knee", "left elbow is at the left of left eye",
+                "left wrist moves upwards", "left wrist moves upwards"};
+  for (size_t n = 0; n < 4; ++n) {
+    const int64_t first = walkers.offsets[n], frames = walkers.offsets[n + 1] - first;
+    for (int64_t f = 0; f < frames; ++f) {
+      const int64_t source = n == 3 ? first : first + f;  // the last: its first frame throughout
+      std::vector<float> frame(24 * 3, 0.0f);
+      for (int j = 0; j < kNumJoints; ++j)
+        for (int k = 0; k < 3 && smpl.kp_index[j] >= 0; ++k) frame[smpl.kp_index[j] * 3 + k] = walkers.joints[(source * kNumJoints + j) * 3 + k];
+      data.joints.insert(data.joints.end(), frame.begin(), frame.end());
+    }
+    data.offsets.push_back(data.offsets.back() + frames);
+  }
+  return data;
+}
+
+// --csv read back by Python's csv module: every row has the header's six
+// fields (a miss and a prompt not evaluated too), and each row's fields are
+// the JSON report's sample, names with commas, quotes and newlines included.
+TEST(CliKpg, EvalCsvParses) {
+  if (!kpe_test::has_numpy_python()) GTEST_SKIP() << kpe_test::kNumpyPython << " missing";
+  TempDir dir;
+  const std::string corpus = dir.file("gen.h5"), json = dir.file("r.json"), csv = dir.file("s.csv");
+  write_corpus(corpus, csv_corpus(), false);
+  const CliRun run = kpe(dir, "kpg eval --motions " + corpus + " -o " + json + " --csv " + csv + " --device cpu");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json samples = nlohmann::json::parse(slurp(json))["samples"];
+  ASSERT_EQ(samples.size(), 4u);
+  // The corpus gives every kind of row.
+  EXPECT_EQ(samples[0]["hit"], true);
+  EXPECT_TRUE(samples[1]["hit"].is_null());
+  EXPECT_EQ(samples[3]["hit"], false);
+  kpe_test::run_numpy_script(dir.path(), R"(
+import csv, json, sys
+with open(sys.argv[1], newline="") as f:
+    rows = list(csv.reader(f))
+for n, row in enumerate(rows):
+    if len(row) != len(rows[0]):
+        sys.exit("row %d has %d fields, the header %d: %r" % (n, len(row), len(rows[0]), row))
+json.dump(rows, open(sys.argv[2], "w"))
+)", "'" + csv + "' '" + dir.file("rows.json") + "'");
+  ASSERT_FALSE(HasFatalFailure());
+  const nlohmann::json rows = nlohmann::json::parse(slurp(dir.file("rows.json")));
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0], nlohmann::json::array({"name", "prompt", "category", "hit", "first_frame", "last_frame"}));
+  for (size_t n = 0; n < 4; ++n) {
+    const nlohmann::json& s = samples[n];
+    const nlohmann::json& row = rows[n + 1];
+    EXPECT_EQ(row[0], s["name"]);
+    EXPECT_EQ(row[1], s["prompt"]);
+    EXPECT_EQ(row[2], s["category"]);
+    EXPECT_EQ(row[3], s["hit"].is_null() ? "" : s["hit"].get<bool>() ? "1" : "0") << n;
+    const bool framed = !s["frames"].is_null();
+    EXPECT_EQ(row[4], framed ? std::to_string(s["frames"][0].get<int64_t>()) : "") << n;
+    EXPECT_EQ(row[5], framed ? std::to_string(s["frames"][1].get<int64_t>()) : "") << n;
+  }
 }
 
 void expect_clean_failure(const TempDir& dir, const std::string& args, std::initializer_list<std::string> mentions) {
