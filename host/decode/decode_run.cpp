@@ -120,7 +120,7 @@ DecodeSummary run_decode(const DecodeRequest& request) {
   summary.device = decoder->device_name();
   summary.sequences = latents.count();
   summary.frames = total_frames;
-  Progress progress("decode", total_frames, request.quiet);
+  Progress progress("decode", total_frames, request.quiet, "frames");
   std::vector<float> values;
   std::vector<int8_t> classes;
   const int d = config.d_model;

@@ -127,7 +127,7 @@ ExtractSummary run_extract(const ExtractRequest& request) {
   BoundedQueue<ExtractedBatch> free_batches(kBatchesInFlight), to_compute(1), to_write(1);
   for (int64_t b = 0; b < kBatchesInFlight; ++b) free_batches.push(empty_batch(budget + 2, request.indicators));
   StageErrors errors;
-  Progress progress("extract", total_frames, request.quiet);
+  Progress progress("extract", total_frames, request.quiet, "frames");
 
   const auto read_batches = [&] {
     errors.guard([&] {

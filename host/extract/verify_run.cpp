@@ -48,7 +48,7 @@ VerifyReport run_verify(const VerifyRequest& request) {
   report.device = device->device_name();
   report.threshold = settings.threshold;
   report.sequences = reader.sequences();
-  Progress progress("verify", reader.kp_frames(0, reader.sequences()), request.quiet);
+  Progress progress("verify", reader.kp_frames(0, reader.sequences()), request.quiet, "frames");
   // Sequences longer than a batch are split, as in extract; each batch
   // compares its own rows, not the halo rows of its neighbours.
   MotionBatch batch;

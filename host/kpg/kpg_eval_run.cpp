@@ -195,7 +195,7 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
   MotionBatch batch;
   std::vector<int8_t> kp;
   std::optional<MotionScorer> carried;
-  Progress progress("kpg eval", reader.sequences(), request.quiet);
+  Progress progress("kpg eval", reader.sequences(), request.quiet, "motions");
   for (const SequenceRange& range : plan_split_batches(reader.kp_lengths(), budget)) {
     reader.read_into(range, batch, pool);
     kp.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace kpe {
@@ -23,6 +25,16 @@ Progress::~Progress() {
 }
 
 bool Progress::draws_on(std::FILE* out, bool quiet) { return !quiet && isatty(fileno(out)); }
+
+std::string Progress::time_left_text(double seconds) {
+  const long long whole = static_cast<long long>(std::ceil(std::max(seconds, 0.0)));
+  char text[32];
+  if (whole < 3600)
+    std::snprintf(text, sizeof text, "%lld:%02lld", whole / 60, whole % 60);
+  else
+    std::snprintf(text, sizeof text, "%lld:%02lld:%02lld", whole / 3600, whole / 60 % 60, whole % 60);
+  return text;
+}
 
 void Progress::advance(int64_t amount) {
   done_ += amount;
@@ -51,10 +63,18 @@ void Progress::draw(bool final) {
     std::snprintf(rate_text, sizeof rate_text, "%.2f M %s/s", rate / 1e6, unit_.c_str());
   else
     std::snprintf(rate_text, sizeof rate_text, "%.0f %s/s", rate, unit_.c_str());
-  std::fprintf(out_, "\r%s [%.*s%*s] %5.1f%%  %lld/%lld %s  %s%s", label_.c_str(), filled,
-               "##############################", kWidth - filled, "", 100.0 * fraction,
-               static_cast<long long>(done_), static_cast<long long>(total_), unit_.c_str(), rate_text,
-               final ? "\n" : "");
+  // The time left, while there is some and a rate to reckon it from; a bar
+  // whose total is unknown (0) has none.
+  const bool counting = !final && total_ > 0 && done_ < total_ && rate > 0;
+  const std::string time_left = counting ? "  ETA " + time_left_text((total_ - done_) / rate) : "";
+  const int width = std::fprintf(out_, "\r%s [%.*s%*s] %5.1f%%  %lld/%lld %s  %s%s", label_.c_str(), filled,
+                                 "##############################", kWidth - filled, "", 100.0 * fraction,
+                                 static_cast<long long>(done_), static_cast<long long>(total_), unit_.c_str(),
+                                 rate_text, time_left.c_str());
+  // Blanks over what a longer draw left (the ETA the final line drops).
+  if (width < drawn_width_) std::fprintf(out_, "%*s", drawn_width_ - width, "");
+  drawn_width_ = std::max(drawn_width_, width);
+  if (final) std::fputc('\n', out_);
   std::fflush(out_);
 }
 

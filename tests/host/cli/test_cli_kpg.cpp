@@ -16,6 +16,7 @@
 #include "tests/support/engine_test_support.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/numpy_python.h"
+#include "tests/support/terminal_run.h"
 #include "tests/support/test_hdf5_support.h"
 
 namespace kpe {
@@ -207,6 +208,19 @@ json.dump(rows, open(sys.argv[2], "w"))
     EXPECT_EQ(row[4], framed ? std::to_string(s["frames"][0].get<int64_t>()) : "") << n;
     EXPECT_EQ(row[5], framed ? std::to_string(s["frames"][1].get<int64_t>()) : "") << n;
   }
+}
+
+// On a terminal kpg eval draws its bar, which counts motions (one per
+// prompt), not frames.
+TEST(CliKpg, EvalBarCountsMotions) {
+  TempDir dir;
+  const std::string corpus = dir.file("gen.h5");
+  write_corpus(corpus, prompted_corpus(40), false);
+  const CliRun run = kpe_test::run_kpe_on_terminal(dir, "kpg eval --motions " + corpus + " --device cpu");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("\rkpg eval ["), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("40/40 motions"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("frames"), std::string::npos) << run.err;
 }
 
 void expect_clean_failure(const TempDir& dir, const std::string& args, std::initializer_list<std::string> mentions) {

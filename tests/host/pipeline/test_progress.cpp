@@ -1,8 +1,8 @@
-// Progress, the bar of `kpe extract` and `kpe verify`, captured in a
-// temporary file: drawn only when enabled, rate-limited to ten draws a
-// second, showing the label and the done/total frames, ending its line; and
-// drawn by default only on a terminal that is not quiet (a pseudo-terminal
-// here).
+// Progress, the bar of `kpe extract`, `verify`, `import`, `decode` and `kpg
+// eval`, captured in a temporary file: drawn only when enabled, rate-limited
+// to ten draws a second, showing the label, the done/total in its unit and
+// the time left while the total is known, ending its line; and drawn by
+// default only on a terminal that is not quiet (a pseudo-terminal here).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -45,7 +45,7 @@ void wait_for_next_draw() { std::this_thread::sleep_for(std::chrono::millisecond
 TEST(Progress, DisabledWritesNothing) {
   const Capture capture;
   {
-    Progress progress("extract", 100, capture.file(), false);
+    Progress progress("extract", 100, capture.file(), false, "frames");
     progress.advance(10);
     wait_for_next_draw();
     progress.advance(90);
@@ -56,7 +56,7 @@ TEST(Progress, DisabledWritesNothing) {
 
 TEST(Progress, ShowsLabelAndFramesAndEndsItsLine) {
   const Capture capture;
-  Progress progress("extract", 1000, capture.file(), true);
+  Progress progress("extract", 1000, capture.file(), true, "frames");
   wait_for_next_draw();
   progress.advance(250);
   const std::string first = capture.text();
@@ -80,7 +80,7 @@ TEST(Progress, ShowsLabelAndFramesAndEndsItsLine) {
 TEST(Progress, AnUnfinishedBarStillEndsItsLine) {
   const Capture capture;
   {
-    Progress progress("verify", 10, capture.file(), true);
+    Progress progress("verify", 10, capture.file(), true, "frames");
     wait_for_next_draw();
     progress.advance(3);
   }
@@ -107,11 +107,63 @@ TEST(Progress, NamesItsUnit) {
   EXPECT_EQ(text.find("frames"), std::string::npos) << text;
 }
 
+// kpg eval counts motions, one per prompt: its bar says so.
+TEST(Progress, KpgEvalCountsMotions) {
+  const Capture capture;
+  {
+    Progress progress("kpg eval", 7776, capture.file(), true, "motions");
+    wait_for_next_draw();
+    progress.advance(100);
+    progress.finish();
+  }
+  const std::string text = capture.text();
+  EXPECT_NE(text.find("100/7776 motions"), std::string::npos) << text;
+  EXPECT_EQ(text.find("frames"), std::string::npos) << text;
+}
+
+// While the total is known and not reached, a draw shows the time left at
+// the rate so far; the final line has none, and blanks over the one before
+// it.
+TEST(Progress, ShowsTheTimeLeftWhileThereIsSome) {
+  const Capture capture;
+  Progress progress("extract", 1000, capture.file(), true, "frames");
+  wait_for_next_draw();
+  progress.advance(250);
+  const std::string first = capture.text();
+  EXPECT_NE(first.find("  ETA "), std::string::npos) << first;
+  progress.advance(750);
+  progress.finish();
+  const std::string all = capture.text();
+  const std::string last = all.substr(all.rfind('\r'));
+  EXPECT_EQ(last.find("ETA"), std::string::npos) << last;
+  // "\r...\n" over "\r...": as wide, so no character of the ETA stays.
+  EXPECT_GE(last.size() - 1, first.size()) << "the final line leaves the ETA's characters on the terminal";
+}
+
+// A bar whose total is unknown (0) shows no time left.
+TEST(Progress, NoTimeLeftWithoutATotal) {
+  const Capture capture;
+  Progress progress("import", 0, capture.file(), true, "files");
+  wait_for_next_draw();
+  progress.advance(3);
+  EXPECT_EQ(capture.text().find("ETA"), std::string::npos) << capture.text();
+}
+
+TEST(Progress, TimeLeftText) {
+  EXPECT_EQ(Progress::time_left_text(0), "0:00");
+  EXPECT_EQ(Progress::time_left_text(0.2), "0:01");  // rounded up: time is left
+  EXPECT_EQ(Progress::time_left_text(59), "0:59");
+  EXPECT_EQ(Progress::time_left_text(61), "1:01");
+  EXPECT_EQ(Progress::time_left_text(3599), "59:59");
+  EXPECT_EQ(Progress::time_left_text(3723), "1:02:03");
+  EXPECT_EQ(Progress::time_left_text(-5), "0:00");
+}
+
 // Draws are at least 100 ms apart, so a run of E seconds draws at most
 // E / 0.1 times; one lasting over 0.1 s draws at least once.
 TEST(Progress, DrawsAtMostTenTimesASecond) {
   const Capture capture;
-  Progress progress("extract", 1 << 30, capture.file(), true);
+  Progress progress("extract", 1 << 30, capture.file(), true, "frames");
   const auto start = Clock::now();
   double elapsed = 0;
   for (int64_t calls = 0; elapsed < 0.35; ++calls) {
