@@ -21,7 +21,7 @@ struct DescribeOptions {
   DescribeRequest request;
   std::string device = "auto";
   std::string profile = "paper";
-  bool json = false;
+  bool json = false, text = false;
   int max_phrases = 8;
   int64_t memory_mb = 256;
   std::string svg;
@@ -35,12 +35,15 @@ void add_describe_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("describe", "Describe motions in words: their phrase runs, in time order");
   sub->add_option("input", o->request.input, "KP file or motion corpus .h5 (a corpus is extracted first)")->required();
   sub->add_option("--name", o->request.name, "the sequence to describe (default: every sequence)");
-  sub->add_flag("--json", o->json, "JSON with every run and sentence instead of text");
+  CLI::Option* json = sub->add_flag("--json", o->json, "JSON with every run and sentence instead of text");
+  sub->add_flag("--text", o->text, "the text on stdout: the default, but for --svg alone")->excludes(json);
   sub->add_option("--max-phrases", o->max_phrases, "text form: phrases per time span, most salient first (default 8; 0: all)")
       ->check(non_negative());
   sub->add_option("--min-run", o->request.min_run, "frames a phrase's sign must last to count (default 5)");
   add_memory_option(sub, o->memory_mb);
-  sub->add_option("--svg", o->svg, "write the KP timeline of the sequence as SVG (needs --name unless the file has one sequence)")
+  sub->add_option("--svg", o->svg,
+                  "write the KP timeline of the sequence as SVG, and nothing on stdout unless --text or --json is "
+                  "given (needs --name unless the file has one sequence)")
       ->check(output_path());
   // Corpus input only: how its KP is extracted (a KP file holds its own).
   sub->add_option("--device", o->device, "corpus input: cpu, vulkan, vulkan:N or auto (default)");
@@ -59,6 +62,8 @@ void add_describe_command(CLI::App& app) {
     r.max_runs = r.memory_budget / kDescribedRunBytes;
     r.timeline = !o->svg.empty();
     if (!o->svg.empty()) check_output_is_not_input(o->svg, std::array{r.input});
+    // One output unless both are asked for: --svg alone writes the SVG only.
+    const bool text = o->text || (!o->json && o->svg.empty());
     // Written as each motion is described, so that one is held at a time.
     const auto write = [](std::string_view text) { std::fwrite(text.data(), 1, text.size(), stdout); };
     DescribeJsonWriter json(write);
@@ -70,7 +75,7 @@ void add_describe_command(CLI::App& app) {
                           o->force);
       if (o->json) {
         json.add(Catalog::get(header.profile), m);
-      } else {
+      } else if (text) {
         // The name is file content: escaped as in error lines, so that it
         // cannot drive the terminal or forge a line of the description.
         write(one_line(m.name) + " (" + std::to_string(m.description.frames) + " frames)\n" +

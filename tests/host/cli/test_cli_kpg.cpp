@@ -288,5 +288,30 @@ TEST(CliKpg, Describe) {
       << too_little.err;
 }
 
+// --svg alone writes the SVG and nothing on stdout; with --text or --json it
+// writes both; --text and --json exclude each other.
+TEST(CliKpg, DescribeSvgIsTheOneOutputUnlessBothAreAsked) {
+  TempDir dir;
+  const std::string corpus = dir.file("walk.h5"), kp = dir.file("kp.h5"), svg = dir.file("walk.svg");
+  ASSERT_EQ(kpe(dir, "sample -o " + corpus + " --sequences 2 --seed 3").status, 0);
+  ASSERT_EQ(kpe(dir, "extract " + corpus + " -o " + kp + " --device cpu --indicators --quiet").status, 0);
+  const CliRun alone = kpe(dir, "describe " + kp + " --name walk_1 --svg " + svg);
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  EXPECT_EQ(alone.out, "");
+  EXPECT_NE(slurp(svg).find("</svg>"), std::string::npos);
+  const CliRun text = kpe(dir, "describe " + kp + " --name walk_1 --text --force --svg " + svg);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(text.out, kpe(dir, "describe " + kp + " --name walk_1").out);
+  EXPECT_EQ(text.out.rfind("walk_1 (", 0), 0u) << text.out;
+  std::filesystem::remove(svg);
+  const CliRun json = kpe(dir, "describe " + kp + " --name walk_1 --json --svg " + svg);
+  ASSERT_EQ(json.status, 0) << json.err;
+  EXPECT_EQ(nlohmann::json::parse(json.out)[0]["name"], "walk_1");
+  EXPECT_NE(slurp(svg).find("</svg>"), std::string::npos);
+  const CliRun both = kpe(dir, "describe " + kp + " --json --text");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.err.find("--text"), std::string::npos) << both.err;
+}
+
 }  // namespace
 }  // namespace kpe
