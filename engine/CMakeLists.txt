@@ -11,6 +11,7 @@
 #   describe/ KP sequences as text and as an SVG timeline: kpe_describe
 #   import/  readers of real motion formats into source-form joints: kpe_import
 add_library(kpe_base STATIC
+  base/closest_names.cpp
   base/corpus_text.cpp
   base/format_bytes.cpp
   base/number_text.cpp

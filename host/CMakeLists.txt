@@ -52,6 +52,7 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/kp_file.cpp
   hdf5/live_temp_files.cpp
   hdf5/metadata_probe.cpp
+  hdf5/name_listing.cpp
   hdf5/partial_file_lock.cpp
   hdf5/probed_strings.cpp
   hdf5/same_file.cpp

@@ -7,6 +7,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 # Engine core: catalog, closed-form phrases, the float64 oracle, conformance,
 # the .npy reader.
 add_executable(test_engine
+  engine/base/test_closest_names.cpp
   engine/base/test_format_bytes.cpp
   engine/base/test_huge_page_buffer.cpp
   engine/base/test_number_text.cpp

@@ -11,6 +11,7 @@
 
 #include "engine/base/error.h"
 #include "engine/base/utf8.h"
+#include "engine/import/motion_file_extensions.h"
 #include "engine/io/regular_file.h"
 #include "host/hdf5/contained_call.h"
 #include "host/hdf5/metadata_probe.h"
@@ -245,7 +246,12 @@ H5Handle open_hdf5_file(const std::string& path) {
     throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 < 0) throw InputError(path + ": cannot read (" + hdf5_error_detail() + ")");
-  if (is_hdf5 == 0) throw InputError(path + ": not an HDF5 file");
+  // A motion file where a corpus belongs is a newcomer's first step, not damage.
+  if (is_hdf5 == 0)
+    throw InputError(path + ": not an HDF5 file" +
+                     (has_motion_file_extension(path) ? " but a motion file: `kpe import " + path +
+                                                            " -o CORPUS.h5` makes a motion corpus of it"
+                                                      : ""));
   forget_probed_strings();
   struct stat before;
   if (::stat(path.c_str(), &before) != 0) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
@@ -404,17 +410,20 @@ std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
   return read_strings(type.get(), count, read, context, "dataset '/" + name + "'", WholeItem{dataset.get(), {}});
 }
 
-std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& name, hsize_t count,
-                                                  const std::string& context) {
+hsize_t rank1_dataset_size(hid_t loc, const std::string& name, const std::string& context) {
+  return dataset_shape(open_rank1_dataset(loc, name, context).get())[0];
+}
+
+std::vector<std::string> read_string_dataset_slice(hid_t loc, const std::string& name, hsize_t first,
+                                                   hsize_t count, const std::string& context) {
   const H5Handle dataset = open_rank1_dataset(loc, name, context);
   const hsize_t size = dataset_shape(dataset.get())[0];
-  if (count > size)
+  if (first > size || count > size - first)
     throw InputError(context + ": dataset '/" + name + "' holds " + std::to_string(size) + " values, fewer than " +
-                     std::to_string(count));
+                     std::to_string(first + count));
   const H5Handle type(H5Dget_type(dataset.get()));
   const H5Handle file_space(H5Dget_space(dataset.get()));
-  const hsize_t start = 0;
-  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &first, nullptr, &count, nullptr);
   const H5Handle mem_space(H5Screate_simple(1, &count, nullptr));
   const RawRead read = [&](hid_t mem, void* buf) {
     return H5Dread(dataset.get(), mem, mem_space.get(), file_space.get(), H5P_DEFAULT, buf);

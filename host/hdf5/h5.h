@@ -144,9 +144,16 @@ void write_double_attribute(hid_t obj, const std::string& name, double value,
 // Reads a rank-1 string dataset, variable or fixed length, any charset.
 std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
                                              const std::string& context);
-// Reads the first `count` strings of one (InputError when it holds fewer).
-std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& name, hsize_t count,
-                                                  const std::string& context);
+// Reads strings [first, first + count) of one (InputError when it holds
+// fewer), or the first `count`: a part of a dataset too large to hold whole.
+std::vector<std::string> read_string_dataset_slice(hid_t loc, const std::string& name, hsize_t first,
+                                                   hsize_t count, const std::string& context);
+inline std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& name, hsize_t count,
+                                                         const std::string& context) {
+  return read_string_dataset_slice(loc, name, 0, count, context);
+}
+// The length of a rank-1 dataset (InputError when it is missing or not rank 1).
+hsize_t rank1_dataset_size(hid_t loc, const std::string& name, const std::string& context);
 // The memory type that reads strings stored as `file_type` without
 // conversion: same length kind and charset (HDF5 refuses to convert between
 // charsets).

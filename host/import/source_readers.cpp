@@ -2,6 +2,7 @@
 
 #include "engine/base/error.h"
 #include "engine/import/humanml3d_features.h"
+#include "engine/import/motion_file_extensions.h"
 #include "engine/io/npy.h"
 #include "engine/motion/skeleton.h"
 #include "host/import/npz_arrays.h"
@@ -30,7 +31,7 @@ std::vector<std::string> source_extensions(ImportFormat format) {
     case ImportFormat::npy: return {".npy", ".npz"};
     case ImportFormat::automatic: break;
   }
-  return {".bvh", ".npy", ".npz"};
+  return {kMotionFileExtensions.begin(), kMotionFileExtensions.end()};
 }
 
 SourceReader::SourceReader(const ImportOptions& options) : options_(options) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "engine/base/closest_names.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "host/extract/extractor_factory.h"
@@ -20,6 +21,18 @@ struct Selection {
   int64_t first = 0, count = 0;
 };
 
+// "FILE: no sequence 'NAME'; did you mean 'A' or 'B'? (`kpe info --names
+// FILE` lists its N names)".
+std::string no_such_sequence(const std::string& input, const std::vector<std::string>& names,
+                             const std::string& name) {
+  const std::vector<std::string> near = closest_names(names, name);
+  std::string message = input + ": no sequence " + shown_text(name);
+  for (size_t k = 0; k < near.size(); ++k)
+    message += (k == 0 ? "; did you mean " : k + 1 == near.size() ? " or " : ", ") + shown_text(near[k]);
+  if (!near.empty()) message += "?";
+  return message + " (`kpe info --names " + input + "` lists its " + std::to_string(names.size()) + " names)";
+}
+
 Selection selected(const DescribeRequest& r, const std::vector<std::string>& names) {
   const std::string& name = r.name;
   Selection s;
@@ -27,7 +40,7 @@ Selection selected(const DescribeRequest& r, const std::vector<std::string>& nam
     s = {0, static_cast<int64_t>(names.size())};
   } else {
     const auto it = name.empty() ? names.end() : std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw InputError(r.input + ": no sequence " + shown_text(name));
+    if (it == names.end()) throw InputError(no_such_sequence(r.input, names, name));
     s = {it - names.begin(), 1};
   }
   if (r.timeline && s.count != 1)

@@ -57,7 +57,8 @@ using DescribedMotionSink = std::function<void(const DescribeResult& header, Des
 
 // Memory: the batches of --memory plus one sequence's description (at most
 // max_runs runs, and the timeline's cells) at a time.
-// Errors: no sequence named `name` ("FILE: no sequence 'NAME'"), a timeline
+// Errors: no sequence named `name` ("FILE: no sequence 'NAME'; did you mean
+// 'PREFIX/NAME'? (...)", closest_names.h), a timeline
 // asked of more than one sequence, a file that is neither a KP file nor a
 // motion corpus, --min-run below 1; all before the first motion is handed over.
 void describe_each(const DescribeRequest& request, const DescribedMotionSink& sink);

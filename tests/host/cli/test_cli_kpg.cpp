@@ -313,5 +313,24 @@ TEST(CliKpg, DescribeSvgIsTheOneOutputUnlessBothAreAsked) {
   EXPECT_NE(both.err.find("--text"), std::string::npos) << both.err;
 }
 
+// A name given without its dataset prefix, or with a typo, is refused with
+// the names meant (at most three, escaped) and the command that lists them.
+TEST(CliKpg, DescribeSuggestsTheNamesMeant) {
+  TempDir dir;
+  CorpusData data = corpus_data_of(synthetic_corpus({5, 30, 40, 2}));
+  data.names = {"bandai-namco/dataset-1_kick_normal_001", "bandai-namco/dataset-1_walk_normal_001",
+                "evil\x1b[2J_kick_normal_001", "b/kick_normal_001", "c/kick_normal_001"};
+  const std::string corpus = dir.file("bandai.h5");
+  write_corpus(corpus, data, false);
+  const std::string info = "(`kpe info --names " + corpus + "` lists its 5 names)";
+  expect_clean_failure(dir, "describe " + corpus + " --name kick_normal_001 --device cpu",
+                       {corpus + ": no sequence 'kick_normal_001'; did you mean 'bandai-namco/dataset-1_kick_normal_001', "
+                                 "'evil\\x1b[2J_kick_normal_001' or 'b/kick_normal_001'? " + info});
+  expect_clean_failure(dir, "describe " + corpus + " --name bandai-namco/dataset-1_walk_nromal_001 --device cpu",
+                       {"; did you mean 'bandai-namco/dataset-1_walk_normal_001'? " + info});
+  expect_clean_failure(dir, "describe " + corpus + " --name somebody --device cpu",
+                       {corpus + ": no sequence 'somebody' " + info});
+}
+
 }  // namespace
 }  // namespace kpe

@@ -1,0 +1,22 @@
+// The names a user probably meant when the one given is not there
+// (`describe --name kick_normal_001` for "bandai-namco/dataset-1_kick_normal_001"):
+// for an error line's "did you mean ...?".
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace kpe {
+
+// At most `at_most` of `names`, best first: those ending in `wanted`, then
+// those holding it, in file order; when none does, the nearest within a
+// typo's edit distance of it (at most max(2, |wanted| / 4) insertions,
+// deletions and substitutions), ties in file order. Time: linear in the
+// names' bytes, and a
+// Levenshtein table only for names whose length is within that distance.
+std::vector<std::string> closest_names(const std::vector<std::string>& names, std::string_view wanted,
+                                       size_t at_most = 3);
+
+}  // namespace kpe
