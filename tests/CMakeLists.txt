@@ -113,7 +113,8 @@ add_dependencies(test_kpg_split kpe)
 gtest_discover_tests(test_kpg_split TEST_PREFIX "kpg_split." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # The kpe command line, run as a user would.
-add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp host/cli/test_cli_hostile_input.cpp
+add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp host/cli/test_cli_guidance.cpp
+  host/cli/test_cli_hostile_input.cpp
   host/cli/test_cli_hostile_pickles.cpp)
 target_link_libraries(test_cli PRIVATE kpe_host PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")

@@ -240,7 +240,7 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
   return H5Handle(id);
 }
 
-H5Handle open_hdf5_file(const std::string& path) {
+H5Handle open_hdf5_file(const std::string& path, bool keep_strings) {
   check_regular_file(path);
   if (access(path.c_str(), R_OK) != 0)
     throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
@@ -255,7 +255,7 @@ H5Handle open_hdf5_file(const std::string& path) {
   forget_probed_strings();
   struct stat before;
   if (::stat(path.c_str(), &before) != 0) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
-  ProbedStrings strings = probe_hdf5_metadata(path);
+  ProbedStrings strings = probe_hdf5_metadata(path, {}, keep_strings);
   H5Handle file = checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
                              "cannot open the HDF5 file, it is truncated or damaged", ErrorCategory::input);
   keep_probed_strings(file.get(), before, std::move(strings));

@@ -96,7 +96,9 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
 // reads that follow, see probed_strings.h). Errors (InputError) say whether
 // the path is missing, a folder or another non-regular file, unreadable, not
 // HDF5, damaged, or HDF5 that cannot be opened (truncated or damaged).
-H5Handle open_hdf5_file(const std::string& path);
+// Without `keep_strings` the probe keeps none: for a reader of slices, which
+// whole strings would only burden (a /names of millions).
+H5Handle open_hdf5_file(const std::string& path, bool keep_strings = true);
 // Creates a new file at `path`, failing if it exists, with a user block of
 // `user_block_bytes` (0, or a power of 2 from 512) that HDF5 leaves alone.
 H5Handle create_hdf5_file(const std::string& path, const std::string& context, hsize_t user_block_bytes = 0);

@@ -189,10 +189,10 @@ ProbedStrings probed_strings_of(std::string_view message, const std::string& pat
 
 }  // namespace
 
-ProbedStrings probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits) {
+ProbedStrings probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits, bool keep_strings) {
   const std::string sent = run_contained(path, "its metadata", limits, [&](int out_fd) {
     // The rest of the memory limit is for reading the items, one at a time.
-    Walk walk{out_fd, limits.extra_bytes / 8, {}};
+    Walk walk{out_fd, keep_strings ? limits.extra_bytes / 8 : 0, {}};
     const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
     if (!file) return after_failure(walk);
     if (H5Lvisit(file.get(), H5_INDEX_NAME, H5_ITER_INC, check_link, &walk) < 0) after_failure(walk);

@@ -19,7 +19,8 @@ namespace kpe {
 // reads every attribute and every string or variable-length dataset whole,
 // walks every chunk index, and checks dataset layouts. Returns the
 // variable-length strings it read, as far as they fit in an eighth of the
-// memory limit (kept for the reads that follow, see probed_strings.h).
+// memory limit (kept for the reads that follow, see probed_strings.h), or
+// none without `keep_strings` (for a reader that reads its strings in slices).
 // Throws InputError:
 //   "PATH: damaged HDF5 file (the HDF5 library crashed reading its metadata: Segmentation fault)"
 //   "PATH: damaged HDF5 file (reading its metadata took over 10 s)"
@@ -28,6 +29,7 @@ namespace kpe {
 //   "PATH: dataset '/joints' is a virtual dataset; ..." (and external storage, external links)
 // Errors HDF5 reports without crashing are left to the in-process open,
 // whose messages name the item. The caller holds the HDF5 lock.
-ProbedStrings probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits = {});
+ProbedStrings probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits = {},
+                                  bool keep_strings = true);
 
 }  // namespace kpe

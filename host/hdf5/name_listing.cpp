@@ -4,16 +4,13 @@
 
 #include "engine/base/error.h"
 #include "host/hdf5/h5.h"
-#include "host/hdf5/probed_strings.h"
 
 namespace kpe {
 
 void for_each_sequence_name(const std::string& path, const std::function<void(const std::string&)>& each) {
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
-  // The probe may have kept every name for a whole read; a slice read takes
-  // none of them, so they go now rather than sit beside the slices.
-  forget_probed_strings();
+  // Read in slices, which take none of the strings a probe keeps.
+  const H5Handle file = open_hdf5_file(path, /*keep_strings=*/false);
   if (!has_link(file.get(), "joints") && !has_link(file.get(), "kp"))
     throw InputError(path + ": neither a motion corpus nor a KP file (no /joints or /kp), so no sequence names");
   const hsize_t count = rank1_dataset_size(file.get(), "names", path);
