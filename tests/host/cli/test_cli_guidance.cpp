@@ -1,7 +1,8 @@
 // The commands a newcomer's mistakes lead to: a motion file given where a
-// corpus belongs says that `kpe import` makes one; `kpe info --names` lists
-// a file's sequence names (what describe --name takes), in file order,
-// escaped, across slices, for corpora and KP files alike.
+// corpus belongs says that `kpe import` makes one; `sample -q` is taken as
+// every bulk command takes it; `kpe info --names` lists a file's sequence
+// names (what describe --name takes), in file order, escaped, across slices,
+// for corpora and KP files alike.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/error_message.h"
+#include "tests/support/terminal_run.h"
 #include "tests/support/test_hdf5_support.h"
 
 namespace {
@@ -62,6 +64,20 @@ TEST(CliGuidance, AMotionFileWhereACorpusBelongsPointsToImport) {
   const CliRun run = kpe(dir, "extract " + text + " -o " + dir.file("kp.h5") + " -q");
   EXPECT_EQ(run.status, 1);
   EXPECT_EQ(run.err, "kpe: " + text + ": not an HDF5 file\n");
+}
+
+// sample has a bar on a terminal like the other bulk commands, and -q,
+// which the docs' habit of passing it to every command leads to.
+TEST(CliGuidance, SampleDrawsABarAndTakesQuiet) {
+  TempDir dir;
+  const CliRun bar = kpe_test::run_kpe_on_terminal(dir, "sample -o " + dir.file("a.h5") + " --sequences 3 --seed 2");
+  ASSERT_EQ(bar.status, 0) << bar.err;
+  EXPECT_TRUE(has(bar.err, "\rsample [")) << bar.err;
+  const int64_t frames = kpe::synthetic_corpus_frames({3, 30, 300, 2});
+  EXPECT_TRUE(has(bar.err, std::to_string(frames) + "/" + std::to_string(frames) + " frames")) << bar.err;
+  const CliRun quiet = kpe_test::run_kpe_on_terminal(dir, "sample -o " + dir.file("b.h5") + " --sequences 3 --seed 2 -q");
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
 }
 
 // Every name, one a line, escaped as in error lines; a corpus and its KP
