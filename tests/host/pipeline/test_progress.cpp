@@ -90,35 +90,23 @@ TEST(Progress, AnUnfinishedBarStillEndsItsLine) {
   EXPECT_EQ(text.back(), '\n');
 }
 
-// An import counts files: the bar names its unit, and a rate of files is a
-// whole number, not millions.
+// An import counts files, kpg eval motions: the bar names its unit, and a
+// rate of them is a whole number, not millions.
 TEST(Progress, NamesItsUnit) {
-  const Capture capture;
-  {
-    Progress progress("import", 40, capture.file(), true, "files");
-    wait_for_next_draw();
-    progress.advance(12);
-    progress.finish();
+  for (const std::string unit : {"files", "motions"}) {
+    const Capture capture;
+    {
+      Progress progress("import", 40, capture.file(), true, unit);
+      wait_for_next_draw();
+      progress.advance(12);
+      progress.finish();
+    }
+    const std::string text = capture.text();
+    EXPECT_NE(text.find("12/40 " + unit), std::string::npos) << text;
+    EXPECT_NE(text.find(" " + unit + "/s"), std::string::npos) << text;
+    EXPECT_EQ(text.find("M " + unit + "/s"), std::string::npos) << text;
+    EXPECT_EQ(text.find("frames"), std::string::npos) << text;
   }
-  const std::string text = capture.text();
-  EXPECT_NE(text.find("12/40 files"), std::string::npos) << text;
-  EXPECT_NE(text.find(" files/s"), std::string::npos) << text;
-  EXPECT_EQ(text.find("M files/s"), std::string::npos) << text;
-  EXPECT_EQ(text.find("frames"), std::string::npos) << text;
-}
-
-// kpg eval counts motions, one per prompt: its bar says so.
-TEST(Progress, KpgEvalCountsMotions) {
-  const Capture capture;
-  {
-    Progress progress("kpg eval", 7776, capture.file(), true, "motions");
-    wait_for_next_draw();
-    progress.advance(100);
-    progress.finish();
-  }
-  const std::string text = capture.text();
-  EXPECT_NE(text.find("100/7776 motions"), std::string::npos) << text;
-  EXPECT_EQ(text.find("frames"), std::string::npos) << text;
 }
 
 // While the total is known and not reached, a draw shows the time left at
