@@ -248,19 +248,20 @@ TEST(CliKpg, EvalBadInput) {
   expect_clean_failure(dir, "kpg eval --motions " + bad_path + " --min-run 0", {"min-run"});
 }
 
-// Two sampled walkers, walk_0 and walk_1, at `corpus` and their KP file with
-// indicators at `kp`.
-void write_walkers_and_kp(const TempDir& dir, const std::string& corpus, const std::string& kp) {
-  ASSERT_EQ(kpe(dir, "sample -o " + corpus + " --sequences 2 --seed 3").status, 0);
-  ASSERT_EQ(kpe(dir, "extract " + corpus + " -o " + kp + " --device cpu --indicators --quiet").status, 0);
-}
+// Two sampled walkers, walk_0 and walk_1, and their KP file with indicators.
+class CliDescribe : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(kpe(dir, "sample -o " + corpus + " --sequences 2 --seed 3").status, 0);
+    ASSERT_EQ(kpe(dir, "extract " + corpus + " -o " + kp + " --device cpu --indicators --quiet").status, 0);
+  }
+  TempDir dir;
+  const std::string corpus = dir.file("walk.h5"), kp = dir.file("kp.h5"), svg = dir.file("walk.svg");
+};
 
 // A corpus described directly equals its KP file (extracted with indicators)
 // described; the SVG is written for one sequence only; --memory is checked.
-TEST(CliKpg, Describe) {
-  TempDir dir;
-  const std::string corpus = dir.file("walk.h5"), kp = dir.file("kp.h5"), svg = dir.file("walk.svg");
-  ASSERT_NO_FATAL_FAILURE(write_walkers_and_kp(dir, corpus, kp));
+TEST_F(CliDescribe, CorpusAndKpFile) {
   const CliRun from_corpus = kpe(dir, "describe " + corpus + " --name walk_1 --json --device cpu --svg " + svg);
   ASSERT_EQ(from_corpus.status, 0) << from_corpus.err;
   const CliRun from_kp = kpe(dir, "describe " + kp + " --name walk_1 --json");
@@ -296,10 +297,7 @@ TEST(CliKpg, Describe) {
 
 // --svg alone writes the SVG and nothing on stdout; with --text or --json it
 // writes both; --text and --json exclude each other.
-TEST(CliKpg, DescribeSvgIsTheOneOutputUnlessBothAreAsked) {
-  TempDir dir;
-  const std::string corpus = dir.file("walk.h5"), kp = dir.file("kp.h5"), svg = dir.file("walk.svg");
-  ASSERT_NO_FATAL_FAILURE(write_walkers_and_kp(dir, corpus, kp));
+TEST_F(CliDescribe, SvgIsTheOneOutputUnlessBothAreAsked) {
   const CliRun alone = kpe(dir, "describe " + kp + " --name walk_1 --svg " + svg);
   ASSERT_EQ(alone.status, 0) << alone.err;
   EXPECT_EQ(alone.out, "");
