@@ -30,8 +30,11 @@ constexpr int64_t kFixedOverheadBytes = int64_t{64} << 20;
 // A kp17 corpus of one sequence of `frames` frames that stores none of them:
 // /joints is chunked and unwritten, so every coordinate reads as the fill
 // value 0 (a still, degenerate pose: class 0 throughout). A few KB on disk.
-// With `text`, the sequence has it as its /texts entry.
-inline void write_unwritten_corpus(const std::string& path, int64_t frames, const std::string& text = "") {
+// With `text`, the sequence has it as its /texts entry. With `names`, the
+// frames are split evenly among that many sequences (then the names are most
+// of the file).
+inline void write_unwritten_corpus(const std::string& path, int64_t frames, const std::string& text = "",
+                                   const std::vector<std::string>& names = {"long"}) {
   using namespace kpe;
   Hdf5Lock lock;
   const H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
@@ -42,10 +45,11 @@ inline void write_unwritten_corpus(const std::string& path, int64_t frames, cons
   H5Pset_chunk(dcpl.get(), 3, chunk);
   const H5Handle joints(H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
                                    H5P_DEFAULT));
-  const std::vector<int64_t> offsets{0, frames};
+  std::vector<int64_t> offsets(names.size() + 1);
+  for (size_t n = 0; n < offsets.size(); ++n) offsets[n] = frames * static_cast<int64_t>(n) / static_cast<int64_t>(names.size());
   write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), path);
-  write_string_dataset(file.get(), "names", std::vector<std::string>{"long"}, path);
-  if (!text.empty()) write_string_dataset(file.get(), "texts", std::vector<std::string>{text}, path);
+  write_string_dataset(file.get(), "names", names, path);
+  if (!text.empty()) write_string_dataset(file.get(), "texts", std::vector<std::string>(names.size(), text), path);
   write_string_attribute(file.get(), "skeleton", "kp17", path);
   write_double_attribute(file.get(), "fps", 30.0, path);
 }

@@ -20,6 +20,7 @@
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/error_message.h"
+#include "tests/support/peak_memory_support.h"
 #include "tests/support/terminal_run.h"
 #include "tests/support/test_hdf5_support.h"
 
@@ -111,35 +112,40 @@ TEST(CliGuidance, InfoNamesListsEveryNameOfACorpusAndAKpFile) {
   EXPECT_TRUE(has(refused.err, other + ": neither a motion corpus nor a KP file")) << refused.err;
 }
 
+// A corpus of `names`, 2 frames each, that stores no frame: its names are
+// most of the file.
+void write_corpus_of_names(const std::string& corpus, const std::vector<std::string>& names) {
+  kpe_test::write_unwritten_corpus(corpus, 2 * static_cast<int64_t>(names.size()), "", names);
+}
+
 // More names than one slice holds come out whole and in order.
 TEST(CliGuidance, InfoNamesReadsSliceAfterSlice) {
   TempDir dir;
-  const int64_t count = kpe::kNamesPerSlice * 2 + 17;
   std::vector<std::string> names;
-  for (int64_t n = 0; n < count; ++n) names.push_back("seq/" + std::to_string(n));
+  for (int64_t n = 0; n < kpe::kNamesPerSlice * 2 + 17; ++n) names.push_back("seq/" + std::to_string(n));
   const std::string corpus = dir.file("many.h5");
-  {
-    // /joints unwritten (chunked, the fill value): a few KB for 2 frames a sequence.
-    kpe::Hdf5Lock lock;
-    const kpe::H5Handle file(H5Fcreate(corpus.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
-    const hsize_t dims[3] = {static_cast<hsize_t>(2 * count), kpe::kNumJoints, 3};
-    const hsize_t chunk[3] = {4096, kpe::kNumJoints, 3};
-    const kpe::H5Handle space(H5Screate_simple(3, dims, nullptr));
-    const kpe::H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-    H5Pset_chunk(dcpl.get(), 3, chunk);
-    const kpe::H5Handle joints(H5Dcreate2(file.get(), "joints", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
-                                          dcpl.get(), H5P_DEFAULT));
-    std::vector<int64_t> offsets(static_cast<size_t>(count) + 1);
-    for (size_t n = 0; n < offsets.size(); ++n) offsets[n] = static_cast<int64_t>(2 * n);
-    kpe::write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(),
-                              offsets.size(), corpus);
-    kpe::write_string_dataset(file.get(), "names", names, corpus);
-    kpe::write_string_attribute(file.get(), "skeleton", "kp17", corpus);
-    kpe::write_double_attribute(file.get(), "fps", 30.0, corpus);
-  }
+  write_corpus_of_names(corpus, names);
   const CliRun listed = kpe(dir, "info --names " + corpus);
   ASSERT_EQ(listed.status, 0) << listed.err;
   EXPECT_EQ(lines_of(listed.out), names);
+}
+
+// The names are streamed: 200,000 names of 100 bytes (20 MB of them, more
+// held as strings) cost `info --names` under two thirds of what `info`, which
+// reads them whole, costs (measured: 38 MiB against 79, and 62 when the
+// probe kept the names for it; with 2 M names, 24 MiB in kpe itself
+// against 292).
+TEST(CliGuidance, InfoNamesHoldsASliceNotEveryName) {
+  TempDir dir;
+  std::vector<std::string> names;
+  for (int n = 0; n < 200000; ++n) names.push_back("dataset/" + std::to_string(100000000 + n) + std::string(83, 'x'));
+  const std::string corpus = dir.file("long.h5");
+  write_corpus_of_names(corpus, names);
+  names = {};
+  const int64_t listing = kpe_test::peak_rss_of_kpe({"info", "--names", corpus});
+  const int64_t whole = kpe_test::peak_rss_of_kpe({"info", corpus});
+  EXPECT_LT(listing * 3, whole * 2)
+      << "info --names " << (listing >> 20) << " MiB, info " << (whole >> 20) << " MiB";
 }
 
 }  // namespace
