@@ -96,7 +96,9 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
 // reads that follow, see probed_strings.h). Errors (InputError) say whether
 // the path is missing, a folder or another non-regular file, unreadable, not
 // HDF5, damaged, or HDF5 that cannot be opened (truncated or damaged).
-H5Handle open_hdf5_file(const std::string& path);
+// Without `keep_strings` the probe keeps none: for a reader of slices, which
+// whole strings would only burden (a /names of millions).
+H5Handle open_hdf5_file(const std::string& path, bool keep_strings = true);
 // Creates a new file at `path`, failing if it exists, with a user block of
 // `user_block_bytes` (0, or a power of 2 from 512) that HDF5 leaves alone.
 H5Handle create_hdf5_file(const std::string& path, const std::string& context, hsize_t user_block_bytes = 0);
@@ -144,9 +146,16 @@ void write_double_attribute(hid_t obj, const std::string& name, double value,
 // Reads a rank-1 string dataset, variable or fixed length, any charset.
 std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
                                              const std::string& context);
-// Reads the first `count` strings of one (InputError when it holds fewer).
-std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& name, hsize_t count,
-                                                  const std::string& context);
+// Reads strings [first, first + count) of one (InputError when it holds
+// fewer), or the first `count`: a part of a dataset too large to hold whole.
+std::vector<std::string> read_string_dataset_slice(hid_t loc, const std::string& name, hsize_t first,
+                                                   hsize_t count, const std::string& context);
+inline std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& name, hsize_t count,
+                                                         const std::string& context) {
+  return read_string_dataset_slice(loc, name, 0, count, context);
+}
+// The length of a rank-1 dataset (InputError when it is missing or not rank 1).
+hsize_t rank1_dataset_size(hid_t loc, const std::string& name, const std::string& context);
 // The memory type that reads strings stored as `file_type` without
 // conversion: same length kind and charset (HDF5 refuses to convert between
 // charsets).

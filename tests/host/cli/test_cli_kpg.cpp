@@ -9,11 +9,14 @@
 #include <sstream>
 
 #include "engine/kpg/prompt_generation.h"
+#include "engine/motion/skeleton.h"
 #include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/kpg/kpg_eval_run.h"
 #include "tests/support/engine_test_support.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/numpy_python.h"
+#include "tests/support/terminal_run.h"
 #include "tests/support/test_hdf5_support.h"
 
 namespace kpe {
@@ -139,6 +142,87 @@ TEST(CliKpg, EvalReports) {
   EXPECT_EQ(split_lines(slurp(md)).size(), 3u);
 }
 
+// Walkers written as an smpl corpus (no eyes, so a prompt naming one is not
+// evaluated), the last one standing still (so a motion prompt misses), named
+// with the characters CSV must quote.
+CorpusData csv_corpus() {
+  const CorpusData walkers = corpus_data_of(synthetic_corpus({4, 30, 60, 7}));
+  const Skeleton& smpl = skeleton_by_name("smpl");
+  CorpusData data;
+  data.skeleton = "smpl";
+  data.num_joints = 24;
+  data.names = {"plain", "a,b", "say \"hi\"", "two\nlines"};
+  data.texts = {"left wrist is above left knee", "left elbow is at the left of left eye",
+                "left wrist moves upwards", "left wrist moves upwards"};
+  for (size_t n = 0; n < 4; ++n) {
+    const int64_t first = walkers.offsets[n], frames = walkers.offsets[n + 1] - first;
+    for (int64_t f = 0; f < frames; ++f) {
+      const int64_t source = n == 3 ? first : first + f;  // the last: its first frame throughout
+      std::vector<float> frame(24 * 3, 0.0f);
+      for (int j = 0; j < kNumJoints; ++j)
+        for (int k = 0; k < 3 && smpl.kp_index[j] >= 0; ++k) frame[smpl.kp_index[j] * 3 + k] = walkers.joints[(source * kNumJoints + j) * 3 + k];
+      data.joints.insert(data.joints.end(), frame.begin(), frame.end());
+    }
+    data.offsets.push_back(data.offsets.back() + frames);
+  }
+  return data;
+}
+
+// --csv read back by Python's csv module: every row has the header's six
+// fields (a miss and a prompt not evaluated too), and each row's fields are
+// the JSON report's sample, names with commas, quotes and newlines included.
+TEST(CliKpg, EvalCsvParses) {
+  if (!kpe_test::has_numpy_python()) GTEST_SKIP() << kpe_test::kNumpyPython << " missing";
+  TempDir dir;
+  const std::string corpus = dir.file("gen.h5"), json = dir.file("r.json"), csv = dir.file("s.csv");
+  write_corpus(corpus, csv_corpus(), false);
+  const CliRun run = kpe(dir, "kpg eval --motions " + corpus + " -o " + json + " --csv " + csv + " --device cpu");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json samples = nlohmann::json::parse(slurp(json))["samples"];
+  ASSERT_EQ(samples.size(), 4u);
+  // The corpus gives every kind of row.
+  EXPECT_EQ(samples[0]["hit"], true);
+  EXPECT_TRUE(samples[1]["hit"].is_null());
+  EXPECT_EQ(samples[3]["hit"], false);
+  kpe_test::run_numpy_script(dir.path(), R"(
+import csv, json, sys
+with open(sys.argv[1], newline="") as f:
+    rows = list(csv.reader(f))
+for n, row in enumerate(rows):
+    if len(row) != len(rows[0]):
+        sys.exit("row %d has %d fields, the header %d: %r" % (n, len(row), len(rows[0]), row))
+json.dump(rows, open(sys.argv[2], "w"))
+)", "'" + csv + "' '" + dir.file("rows.json") + "'");
+  ASSERT_FALSE(HasFatalFailure());
+  const nlohmann::json rows = nlohmann::json::parse(slurp(dir.file("rows.json")));
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0], nlohmann::json::array({"name", "prompt", "category", "hit", "first_frame", "last_frame"}));
+  for (size_t n = 0; n < 4; ++n) {
+    const nlohmann::json& s = samples[n];
+    const nlohmann::json& row = rows[n + 1];
+    EXPECT_EQ(row[0], s["name"]);
+    EXPECT_EQ(row[1], s["prompt"]);
+    EXPECT_EQ(row[2], s["category"]);
+    EXPECT_EQ(row[3], s["hit"].is_null() ? "" : s["hit"].get<bool>() ? "1" : "0") << n;
+    const bool framed = !s["frames"].is_null();
+    EXPECT_EQ(row[4], framed ? std::to_string(s["frames"][0].get<int64_t>()) : "") << n;
+    EXPECT_EQ(row[5], framed ? std::to_string(s["frames"][1].get<int64_t>()) : "") << n;
+  }
+}
+
+// On a terminal kpg eval draws its bar, which counts motions (one per
+// prompt), not frames.
+TEST(CliKpg, EvalBarCountsMotions) {
+  TempDir dir;
+  const std::string corpus = dir.file("gen.h5");
+  write_corpus(corpus, prompted_corpus(40), false);
+  const CliRun run = kpe_test::run_kpe_on_terminal(dir, "kpg eval --motions " + corpus + " --device cpu");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("\rkpg eval ["), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("40/40 motions"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("frames"), std::string::npos) << run.err;
+}
+
 void expect_clean_failure(const TempDir& dir, const std::string& args, std::initializer_list<std::string> mentions) {
   const auto before = dir.entries();
   const CliRun run = kpe(dir, args);
@@ -164,13 +248,20 @@ TEST(CliKpg, EvalBadInput) {
   expect_clean_failure(dir, "kpg eval --motions " + bad_path + " --min-run 0", {"min-run"});
 }
 
-// A corpus described directly equals its KP file (extracted with indicators)
-// described; the SVG is written for one sequence only; --memory is checked.
-TEST(CliKpg, Describe) {
+// Two sampled walkers, walk_0 and walk_1, and their KP file with indicators.
+class CliDescribe : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(kpe(dir, "sample -o " + corpus + " --sequences 2 --seed 3").status, 0);
+    ASSERT_EQ(kpe(dir, "extract " + corpus + " -o " + kp + " --device cpu --indicators --quiet").status, 0);
+  }
   TempDir dir;
   const std::string corpus = dir.file("walk.h5"), kp = dir.file("kp.h5"), svg = dir.file("walk.svg");
-  ASSERT_EQ(kpe(dir, "sample -o " + corpus + " --sequences 2 --seed 3").status, 0);
-  ASSERT_EQ(kpe(dir, "extract " + corpus + " -o " + kp + " --device cpu --indicators --quiet").status, 0);
+};
+
+// A corpus described directly equals its KP file (extracted with indicators)
+// described; the SVG is written for one sequence only; --memory is checked.
+TEST_F(CliDescribe, CorpusAndKpFile) {
   const CliRun from_corpus = kpe(dir, "describe " + corpus + " --name walk_1 --json --device cpu --svg " + svg);
   ASSERT_EQ(from_corpus.status, 0) << from_corpus.err;
   const CliRun from_kp = kpe(dir, "describe " + kp + " --name walk_1 --json");
@@ -202,6 +293,46 @@ TEST(CliKpg, Describe) {
   EXPECT_NE(too_little.status, 0);
   EXPECT_NE(too_little.err.find("--memory: must be an integer from 16 to 1048576, not 8"), std::string::npos)
       << too_little.err;
+}
+
+// --svg alone writes the SVG and nothing on stdout; with --text or --json it
+// writes both; --text and --json exclude each other.
+TEST_F(CliDescribe, SvgIsTheOneOutputUnlessBothAreAsked) {
+  const CliRun alone = kpe(dir, "describe " + kp + " --name walk_1 --svg " + svg);
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  EXPECT_EQ(alone.out, "");
+  EXPECT_NE(slurp(svg).find("</svg>"), std::string::npos);
+  const CliRun text = kpe(dir, "describe " + kp + " --name walk_1 --text --force --svg " + svg);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(text.out, kpe(dir, "describe " + kp + " --name walk_1").out);
+  EXPECT_EQ(text.out.rfind("walk_1 (", 0), 0u) << text.out;
+  std::filesystem::remove(svg);
+  const CliRun json = kpe(dir, "describe " + kp + " --name walk_1 --json --svg " + svg);
+  ASSERT_EQ(json.status, 0) << json.err;
+  EXPECT_EQ(nlohmann::json::parse(json.out)[0]["name"], "walk_1");
+  EXPECT_NE(slurp(svg).find("</svg>"), std::string::npos);
+  const CliRun both = kpe(dir, "describe " + kp + " --json --text");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.err.find("--text"), std::string::npos) << both.err;
+}
+
+// A name given without its dataset prefix, or with a typo, is refused with
+// the names meant (at most three, escaped) and the command that lists them.
+TEST(CliKpg, DescribeSuggestsTheNamesMeant) {
+  TempDir dir;
+  CorpusData data = corpus_data_of(synthetic_corpus({5, 30, 40, 2}));
+  data.names = {"bandai-namco/dataset-1_kick_normal_001", "bandai-namco/dataset-1_walk_normal_001",
+                "evil\x1b[2J_kick_normal_001", "b/kick_normal_001", "c/kick_normal_001"};
+  const std::string corpus = dir.file("bandai.h5");
+  write_corpus(corpus, data, false);
+  const std::string info = "(`kpe info --names " + corpus + "` lists its 5 names)";
+  expect_clean_failure(dir, "describe " + corpus + " --name kick_normal_001 --device cpu",
+                       {corpus + ": no sequence 'kick_normal_001'; did you mean 'bandai-namco/dataset-1_kick_normal_001', "
+                                 "'evil\\x1b[2J_kick_normal_001' or 'b/kick_normal_001'? " + info});
+  expect_clean_failure(dir, "describe " + corpus + " --name bandai-namco/dataset-1_walk_nromal_001 --device cpu",
+                       {"; did you mean 'bandai-namco/dataset-1_walk_normal_001'? " + info});
+  expect_clean_failure(dir, "describe " + corpus + " --name somebody --device cpu",
+                       {corpus + ": no sequence 'somebody' " + info});
 }
 
 }  // namespace
