@@ -4,7 +4,8 @@
 #   io/      file formats read without their home tools: .npy through a
 #            ByteReader (kpe_engine); restricted pickles (the opcode machine and
 #            the NumPy reconstruction apart), zip (kpe_import)
-#   motion/  joints, skeletons, conformance to KP form, procedural sample motion
+#   motion/  joints, skeletons, conformance to KP form, procedural sample motion,
+#            whether imported joints can be a body (plausibility), unit guesses
 #   kp/      the phrase catalog and its texts, the CPU extractor, comparisons
 #   kpg/     KPG prompts (generation, parsing), their evaluation rules, the
 #            activity measure and the score: kpe_kpg
@@ -35,8 +36,10 @@ add_library(kpe_engine STATIC
   motion/conform_batch.cpp
   motion/joints.cpp
   motion/motion.cpp
+  motion/motion_plausibility.cpp
   motion/skeleton.cpp
   motion/synthetic_motion.cpp
+  motion/unit_guess.cpp
 )
 target_link_libraries(kpe_engine PUBLIC kpe_base Eigen3::Eigen Threads::Threads)
 # errno is never read; without this, every std::sqrt keeps its errno path and

@@ -39,6 +39,7 @@ void add_import_command(CLI::App& app) {
   auto units = std::make_shared<std::string>();
   auto scale = std::make_shared<double>(0.0);
   auto fps = std::make_shared<double>(0.0);
+  auto no_sanity = std::make_shared<bool>(false);
   ImportOptions& o = request->options;
   CLI::App* sub = app.add_subcommand("import", "Import motion files (BVH, HumanML3D, AMASS/SMPL-X, MDM, .npy) into a motion corpus (HDF5)");
   sub->add_option("sources", request->sources, "motion files and folders (walked recursively, in sorted order)")
@@ -69,6 +70,9 @@ void add_import_command(CLI::App& app) {
   sub->add_option("--mean", o.mean, "Mean.npy [263]: undo HumanML3D feature normalisation (with --std)")->check(input_file());
   sub->add_option("--std", o.std, "Std.npy [263]: undo HumanML3D feature normalisation (with --mean)")->check(input_file());
   sub->add_flag("--strict", request->strict, "the first bad file fails the import (exit 1, no output)");
+  sub->add_flag("--no-sanity", *no_sanity,
+                "import sequences that fail the plausibility checks (head above the pelvis in most "
+                "frames, a standing height of 0.5-2.5 m, joints under 20 m/s) instead of skipping them");
   sub->add_option("--threads", request->threads, "threads reading files (default 0: all cores)")->check(non_negative());
   sub->add_flag("--resume", request->resume,
                 "continue an interrupted import of the same sources and options from OUTPUT.partial (or start one): "
@@ -78,7 +82,8 @@ void add_import_command(CLI::App& app) {
       ->check(positive());
   sub->add_flag("-f,--force", request->force, "overwrite an existing output; without --resume also remove OUTPUT.partial");
   sub->add_flag("-q,--quiet", request->quiet, "no progress bar");
-  sub->callback([request, format, up_axis, units, scale, fps] {
+  sub->callback([request, format, up_axis, units, scale, fps, no_sanity] {
+    request->check_plausibility = !*no_sanity;
     ImportOptions& options = request->options;
     options.format = import_format_from_id(*format);
     if (*fps > 0) options.fps = *fps;

@@ -28,6 +28,9 @@ std::vector<ImportedMotion> read_bvh_source(const SourceFile& file, const Import
                   guess.metres_per_unit);
     notes.push_back(note);
   }
+  // Frame Time gives the rate; nothing in a BVH file gives its up axis.
+  if (const std::string facts = assumed_facts(format, {.up = true}, options); !facts.empty())
+    notes.push_back("BVH files taken as " + facts);
   const int joints = static_cast<int>(selection.source_index.size());
   std::vector<ImportedMotion> out;
   out.push_back(imported_motion(file.name, selection.skeleton->name, joints, std::move(kp),

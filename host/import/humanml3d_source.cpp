@@ -23,6 +23,9 @@ std::vector<ImportedMotion> read_humanml3d_vecs_source(const SourceFile& file, c
   std::vector<ImportedMotion> out;
   out.push_back(imported_motion(file.name, kMdmSkeleton, kHumanml3dJoints, std::move(joints),
                                 with_overrides(kMdmFormat, options), where));
+  // Recovery gives y-up metres; the rate is HumanML3D's, which the file does not say.
+  const std::string facts = assumed_facts(kMdmFormat, {.fps = true}, options);
+  if (!facts.empty()) out.back().notes.push_back("HumanML3D features taken as " + facts);
   return out;
 }
 

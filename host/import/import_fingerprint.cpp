@@ -69,6 +69,7 @@ std::vector<std::string> import_fingerprint(const ImportRequest& request, std::s
       "mean " + file_line(o.mean),
       "std " + file_line(o.std),
       std::string("bad files ") + (request.strict ? "fail the import" : "skipped"),
+      std::string("sequences ") + (request.check_plausibility ? "checked for plausibility" : "unchecked"),
   };
   for (const SourceFile& file : files) {
     lines.push_back("source '" + file.name + "': " + file_line(file.path));

@@ -29,4 +29,15 @@ struct ImportOptions {
 // A file's own rate, axes and units with the options that override them.
 SourceFormat with_overrides(SourceFormat from_file, const ImportOptions& options);
 
+// Which of a format's rate, up axis and unit a reader takes without the
+// file saying them (HumanML3D's 20 fps, BVH's y up, ...).
+struct AssumedFacts {
+  bool fps = false, up = false, units = false;
+};
+
+// What a reader takes `format` to be where the file does not say it and the
+// options do not set it, for the note that says so: "20 fps, y up, metres
+// (--fps, --up-axis, --units set them)"; empty when the options set all of it.
+std::string assumed_facts(const SourceFormat& format, AssumedFacts assumed, const ImportOptions& options);
+
 }  // namespace kpe

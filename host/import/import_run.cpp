@@ -22,9 +22,11 @@
 namespace kpe {
 namespace {
 
-// What reading one file gave: its motions, or why it could not be read.
+// What reading one file gave: its motions and, for each, why it cannot be
+// a person's motion (when checked); or why the file could not be read.
 struct FileResult {
   std::vector<ImportedMotion> motions;
+  std::vector<std::optional<std::string>> implausible;
   std::optional<std::string> error;
 };
 
@@ -237,8 +239,12 @@ ImportSummary run_import(const ImportRequest& request) {
         const SourceFile& file = files[first + i];
         try {
           results[i].motions = reader.read(file);
-          for (ImportedMotion& m : results[i].motions)
+          const bool several = results[i].motions.size() > 1;
+          for (ImportedMotion& m : results[i].motions) {
             if (m.captions.empty()) m.captions = captions.captions(m.name, file.path);
+            results[i].implausible.push_back(
+                request.check_plausibility ? implausible_motion(m, file.path.string(), several) : std::nullopt);
+          }
         } catch (const InputError& e) {
           results[i].error = e.what();
         }
@@ -249,7 +255,11 @@ ImportSummary run_import(const ImportRequest& request) {
       if (results[i].error)
         corpus.fail(file.name, *results[i].error);
       else
-        for (ImportedMotion& m : results[i].motions) corpus.add(file, m);
+        for (size_t k = 0; k < results[i].motions.size(); ++k)
+          if (results[i].implausible[k])
+            corpus.fail(results[i].motions[k].name, *results[i].implausible[k]);
+          else
+            corpus.add(file, results[i].motions[k]);
     }
     progress.advance(count);
     const int64_t done = first + count;

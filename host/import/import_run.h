@@ -1,8 +1,8 @@
 // `kpe import`: motion files of many formats -> one motion corpus, streamed
 // through the corpus writer with bounded memory. Files are read on the
 // thread pool, a window at a time, and appended in the walk's order; a bad
-// file is listed (and stored in /import_errors) and the import goes on,
-// unless `strict`.
+// file, or a sequence that cannot be a person's motion, is listed (and
+// stored in /import_errors) and the import goes on, unless `strict`.
 //
 // A resumable import (`resume`) writes OUTPUT.partial, a valid corpus at
 // every checkpoint (every `checkpoint_files` files, or every 2 seconds)
@@ -38,6 +38,9 @@ struct ImportRequest {
   ImportOptions options;
   std::string texts;  // --texts DIR|FILE; empty: a .txt beside each motion
   bool strict = false;
+  // Each sequence must pass the plausibility checks (motion_plausibility.h)
+  // or is a bad file; --no-sanity imports them unchecked.
+  bool check_plausibility = true;
   bool force = false;    // replace OUTPUT; without `resume` also remove OUTPUT.partial
   bool resume = false;   // continue OUTPUT.partial, or start one
   int64_t checkpoint_files = 10000;  // files between checkpoints at most (also every 2 s)

@@ -2,6 +2,7 @@
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
+#include "engine/motion/motion_plausibility.h"
 #include "engine/motion/skeleton.h"
 #include "host/hdf5/corpus_checks.h"
 
@@ -25,7 +26,17 @@ ImportedMotion imported_motion(std::string name, const std::string& skeleton, in
   m.num_joints = num_joints;
   m.joints = std::move(joints);
   m.fps = format.fps;
+  m.read_as = format;
   return m;
+}
+
+std::optional<std::string> implausible_motion(const ImportedMotion& motion, const std::string& source,
+                                              bool one_of_several) {
+  const BodyMeasures measures = measure_body(skeleton_by_name(motion.skeleton), motion.joints.data(),
+                                             motion.frames(), motion.num_joints, motion.fps);
+  const std::optional<std::string> problem = implausibility(measures, motion.read_as);
+  if (!problem) return std::nullopt;
+  return source + ": " + (one_of_several ? "motion " + shown_text(motion.name) + ": " : "") + *problem;
 }
 
 }  // namespace kpe

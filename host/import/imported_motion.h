@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct ImportedMotion {
   int num_joints = 0;         // J
   std::vector<float> joints;  // [T, J, 3], metres, z up
   double fps = 0;
+  SourceFormat read_as;       // the rate, axes and units the source was read with
   std::vector<std::string> captions;  // the first is the corpus text
   // Decisions the reader took that the user should see (a BVH unit guessed
   // from the skeleton's height, ...): printed once each and stored.
@@ -32,5 +34,12 @@ struct ImportedMotion {
 ImportedMotion imported_motion(std::string name, const std::string& skeleton, int num_joints,
                                std::vector<float> joints, const SourceFormat& format,
                                const std::string& source);
+
+// Why `motion`, read from `source`, cannot be one person's motion (the
+// plausibility checks of motion_plausibility.h, with the likely fix), as an
+// error line naming `source` and, when the file holds several, the motion;
+// nothing when it can be.
+std::optional<std::string> implausible_motion(const ImportedMotion& motion, const std::string& source,
+                                              bool one_of_several);
 
 }  // namespace kpe

@@ -9,11 +9,14 @@ namespace kpe {
 std::vector<ImportedMotion> read_mdm_source(const SourceFile& file, const ImportOptions& options) {
   const std::string where = file.path.string();
   const SourceFormat format = with_overrides(kMdmFormat, options);
+  // results.npy says neither the rate nor the axes of its HumanML3D joints.
+  const std::string facts = assumed_facts(kMdmFormat, {.fps = true, .up = true, .units = true}, options);
   std::vector<ImportedMotion> out;
   for (MdmSample& s : read_mdm_results(where)) {
     out.push_back(imported_motion(file.from_folder ? file.name + "/" + s.name : s.name, kMdmSkeleton,
                                   kHumanml3dJoints, std::move(s.joints), format, where));
     if (!s.text.empty()) out.back().captions.push_back(std::move(s.text));
+    if (!facts.empty()) out.back().notes.push_back("MDM samples taken as HumanML3D joints: " + facts);
   }
   return out;
 }

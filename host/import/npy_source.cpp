@@ -35,12 +35,22 @@ ImportedMotion motion_of(std::string name, const std::vector<int64_t>& shape, st
     throw InputError(where + ": joints of shape " + shape_text(shape) + " (expected [T, J, 3] or [1, T, J, 3])");
   const std::optional<int> joints = checked_int(shape[shape.size() - 2]);
   if (!joints) throw InputError(where + ": joints of shape " + shape_text(shape) + ": more joints than kpe indexes");
+  const bool from_count = options.skeleton.empty() && skeleton.empty();
   const std::string chosen = !options.skeleton.empty() ? options.skeleton
                              : !skeleton.empty()       ? skeleton
                                                        : skeleton_of(*joints, where);
   const SourceFormat format = chosen == kMdmSkeleton ? kMdmFormat : SourceFormat{kKpFps, UpAxis::z, 1.0};
-  return imported_motion(std::move(name), chosen, *joints, std::move(data),
-                         with_overrides(format, options), where);
+  ImportedMotion motion = imported_motion(std::move(name), chosen, *joints, std::move(data),
+                                          with_overrides(format, options), where);
+  // An array says none of its skeleton, rate, axes or unit.
+  const std::string skeleton_note = "arrays of " + std::to_string(*joints) + " joints taken as skeleton " + chosen +
+                                    " (--skeleton sets it)";
+  const std::string facts = assumed_facts(format, {.fps = true, .up = true, .units = true}, options);
+  if (!facts.empty())
+    motion.notes.push_back((from_count ? skeleton_note + ", " : chosen + " arrays taken as ") + facts);
+  else if (from_count)
+    motion.notes.push_back(skeleton_note);
+  return motion;
 }
 
 }  // namespace

@@ -19,11 +19,18 @@ std::vector<ImportedMotion> read_smpl_source(const SourceFile& file, const Impor
     NpyArray<double> a = read_npy_file<double>(where);
     arrays["smplx_322"] = Array{std::move(a.shape), std::move(a.data)};
   }
-  PosedSequence posed = pose_smpl_sequence(*model, read_smpl_sequence(arrays, where));
+  const SmplSequence sequence = read_smpl_sequence(arrays, where);
+  PosedSequence posed = pose_smpl_sequence(*model, sequence);
+  const SourceFormat format{posed.fps, posed.up, 1.0};
   std::vector<ImportedMotion> out;
   out.push_back(imported_motion(file.name, posed.skeleton, posed.num_joints, std::move(posed.joints),
-                                with_overrides({posed.fps, posed.up, 1.0}, options), where));
+                                with_overrides(format, options), where));
   out.back().notes = std::move(posed.notes);
+  // The body model gives metres; AMASS files give their rate, Motion-X's
+  // smplx_322 not; neither gives its up axis.
+  const bool motionx = sequence.layout == SmplSequenceLayout::motionx_smplx322;
+  if (const std::string facts = assumed_facts(format, {.fps = motionx, .up = true}, options); !facts.empty())
+    out.back().notes.push_back(std::string(motionx ? "Motion-X" : "AMASS") + " parameters taken as " + facts);
   return out;
 }
 

@@ -54,7 +54,8 @@ std::vector<ImportedMotion> read_humanml3d_vecs_source(const SourceFile& file, c
 // Joints [T, J, 3] or [1, T, J, 3] in a .npy, or every such member of a
 // .npz (named NAME/MEMBER). The skeleton is options.skeleton, else
 // `skeleton`, else the one J says; humanml3d joints are 20 fps and y up,
-// others 30 fps and z up, unless the options say otherwise.
+// others 30 fps and z up, unless the options say otherwise. What the
+// options do not set is a note (ImportedMotion::notes), as in every reader.
 std::vector<ImportedMotion> read_npy_source(const SourceFile& file, const ImportOptions& options,
                                             const std::string& skeleton);
 std::vector<ImportedMotion> read_mdm_source(const SourceFile& file, const ImportOptions& options);
