@@ -43,9 +43,11 @@ int64_t declared_bvh_frames(const fs::path& folder, int64_t& files) {
   return frames;
 }
 
-// Joint j of frame t of file k: (k / 1000 + t / 100, j / 10 + 1, t / 50), y up.
+// Joint j of frame t of file k: (k / 1000 + t / 100, j / 20 + 1, t / 50), y up:
+// a body to the plausibility checks (the head 0.75 m above the pelvis, a
+// standing height of 1.25 m, 0.45 m/s), which every import runs.
 float npy_value(int64_t k, int64_t t, int j, int c) {
-  return c == 0 ? 0.001f * k + 0.01f * t : c == 1 ? 0.1f * j + 1.0f : 0.02f * t;
+  return c == 0 ? 0.001f * k + 0.01f * t : c == 1 ? 0.05f * j + 1.0f : 0.02f * t;
 }
 
 void write_npy_folder(const fs::path& folder, int64_t files) {

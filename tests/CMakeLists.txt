@@ -19,6 +19,7 @@ add_executable(test_engine
   engine/kp/test_extract_oracle.cpp
   engine/kp/test_kp_compare.cpp
   engine/motion/test_conform.cpp
+  engine/motion/test_motion_plausibility.cpp
 )
 target_link_libraries(test_engine PRIVATE kpe_engine GTest::gtest_main)
 target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
@@ -121,6 +122,9 @@ add_dependencies(test_cli kpe)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 # Crafted counts, depths and sizes: BVH Frames, nesting and End Sites, .npz bombs.
 target_sources(test_cli PRIVATE host/cli/test_cli_hostile_sizes.cpp)
+# What import assumes (noted once, stored) and the plausibility checks: a
+# z-up array, a clip in centimetres, a teleporting body.
+target_sources(test_cli PRIVATE host/cli/test_cli_import_sanity.cpp)
 
 # kpe import --resume against concurrent runs, kills at every write of its
 # partial file (kill_at_write.c, preloaded), edited captions and damaged
@@ -203,8 +207,8 @@ gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
 # in C and Fortran order, AMASS .npz with a synthetic body model, HumanML3D
 # joints and features, MDM pickles written by NumPy), names, captions, rates,
 # bad files, resumes (damaged partial files through the kpe binary); the real
-# recordings of ../shared/motion-samples.
-add_executable(test_import_run host/import/test_import_run.cpp)
+# recordings of ../shared/motion-samples, and the plausibility checks on them.
+add_executable(test_import_run host/import/test_import_run.cpp host/import/test_import_plausibility.cpp)
 target_link_libraries(test_import_run PRIVATE kpe_import_run PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_run PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_import_run PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")

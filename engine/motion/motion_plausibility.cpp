@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/base/number_text.h"
 #include "engine/motion/unit_guess.h"
 
 namespace kpe {
@@ -32,6 +33,9 @@ int main_direction(const Point& v) {
   return -1;
 }
 
+// Where no option of kpe's gives a body, the one that imports it anyway.
+constexpr const char* kNoFix = " (--no-sanity imports it as it is)";
+
 // Three significant digits: measures, not data ("157", "0.0157").
 std::string short_number(double value) {
   char text[32];
@@ -54,8 +58,8 @@ std::string height_problem(const BodyMeasures& m, const SourceFormat& read_as) {
                         short_number(kMinStandingHeight) + " to " + short_number(kMaxStandingHeight) + " m)";
   const UnitGuess guess = guess_units(m.standing_height / read_as.metres_per_unit);
   if (!(m.standing_height > 0) || guess.metres_per_unit == read_as.metres_per_unit)
-    return problem + ": no unit makes it a body";
-  const std::string option = guess.unit == "cmu" ? "--scale " + short_number(guess.metres_per_unit)
+    return problem + ": no unit makes it a body" + kNoFix;
+  const std::string option = guess.unit == "cmu" ? "--scale " + number_text(guess.metres_per_unit)
                                                  : "--units " + std::string(guess.unit);
   return problem + ": " + std::string(unit_words(guess.unit)) + "? try " + option;
 }
@@ -77,8 +81,8 @@ std::string upright_problem(const BodyMeasures& m, const SourceFormat& read_as) 
   if (m.trunk_along[other.direction] > 0.5)
     return problem + ", along the source's " + other.option + " axis in " +
            percent(m.trunk_along[other.direction]) + ": " + other.option + " up? try --up-axis " + other.option;
-  if (m.trunk_along[5] > 0.5) return problem + ", below it in " + percent(m.trunk_along[5]) + ": upside down";
-  return problem + ": not a standing body along any axis";
+  if (m.trunk_along[5] > 0.5) return problem + ", below it in " + percent(m.trunk_along[5]) + ": upside down" + kNoFix;
+  return problem + ": not a standing body along any axis" + kNoFix;
 }
 
 std::string speed_problem(const BodyMeasures& m, const SourceFormat& read_as) {

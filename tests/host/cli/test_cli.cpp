@@ -229,8 +229,8 @@ TEST(Cli, ImportHelpNamesEveryOption) {
     EXPECT_NE(help.out.find(option), std::string::npos) << option << " not in:\n" << help.out;
 }
 
-// Bad files are listed on stderr after the run (the guessed unit noted
-// once), the summary goes to stdout, and the corpus is one `kpe info` and
+// Bad files are listed on stderr after the run (the guessed unit and the
+// assumed up axis noted once each), the summary goes to stdout, and the corpus is one `kpe info` and
 // `kpe extract` read; --strict turns the first bad file into a clean failure.
 TEST(Cli, ImportSkipsBadFilesUnlessStrict) {
   TempDir dir;
@@ -244,8 +244,10 @@ TEST(Cli, ImportSkipsBadFilesUnlessStrict) {
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("3 files, 2 sequences, 4 frames"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("files/s"), std::string::npos) << run.out;
-  EXPECT_EQ(lines(run.err), 2) << run.err;
+  EXPECT_EQ(lines(run.err), 3) << run.err;
   EXPECT_NE(run.err.find("BVH units guessed as cm"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("kpe import: note: BVH files taken as y up (--up-axis sets it)\n"), std::string::npos)
+      << run.err;
   EXPECT_NE(run.err.find("skipped " + (src / "c_truncated.bvh").string()), std::string::npos) << run.err;
   expect_clean_failure(dir, "import " + src.string() + " -o " + corpus, {corpus, "--force"});
   EXPECT_EQ(kpe(dir, "info " + corpus).status, 0);
@@ -305,7 +307,8 @@ assert aa == ba, (aa, ba)
 
 // A real interruption: `kpe import --resume` killed with SIGKILL once its
 // partial file records a checkpoint (every 2 s), then resumed by a second
-// run whose corpus equals that of one uninterrupted import.
+// run whose corpus equals that of one uninterrupted import. The files are
+// ramps, not bodies: imported --no-sanity.
 TEST(Cli, ImportResumesAfterAKill) {
   if (!kpe_test::has_numpy_python()) GTEST_SKIP() << "no " << kpe_test::kNumpyPython << " with NumPy";
   TempDir dir;
@@ -324,7 +327,7 @@ TEST(Cli, ImportResumesAfterAKill) {
     std::freopen("/dev/null", "w", stdout);
     std::freopen("/dev/null", "w", stderr);
     execl(KPE_BINARY, KPE_BINARY, "import", src.c_str(), "-o", corpus.c_str(), "--resume", "--checkpoint-files", "50",
-          "--threads", "1", "--quiet", static_cast<char*>(nullptr));
+          "--threads", "1", "--quiet", "--no-sanity", static_cast<char*>(nullptr));
     _exit(127);
   }
   // HDF5 1.10 refuses to open a file another process has open for writing
@@ -363,14 +366,14 @@ TEST(Cli, ImportResumesAfterAKill) {
   // is rewritten); the resume cuts them back.
   EXPECT_GE(CorpusReader::open(partial_path(corpus)).sequences(), record->done);
 
-  const CliRun resumed = kpe(dir, "import " + src + " -o " + corpus + " --resume --quiet");
+  const CliRun resumed = kpe(dir, "import " + src + " -o " + corpus + " --resume --quiet --no-sanity");
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("resumed after " + std::to_string(record->done) + " files done"), std::string::npos)
       << resumed.err;
   EXPECT_NE(resumed.out.find(std::to_string(kFiles) + " files, " + std::to_string(kFiles) + " sequences"),
             std::string::npos) << resumed.out;
   EXPECT_FALSE(std::filesystem::exists(partial_path(corpus)));
-  const CliRun whole = kpe(dir, "import " + src + " -o " + dir.file("whole.h5") + " --quiet");
+  const CliRun whole = kpe(dir, "import " + src + " -o " + dir.file("whole.h5") + " --quiet --no-sanity");
   ASSERT_EQ(whole.status, 0) << whole.err;
   kpe_test::run_numpy_script(dir.path(), kSameHdf5Script, corpus + " " + dir.file("whole.h5"));
 }

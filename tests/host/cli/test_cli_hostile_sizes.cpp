@@ -223,14 +223,15 @@ TEST(CliHostileSizes, NpzMemberThatInflatesPastTheBoundIsRefused) {
                       "--format npy", 64 * kMiB);
 }
 
-// Under the bound a compressed member still imports, inflating as it is read.
+// Under the bound a compressed member still imports, inflating as it is
+// read (zeros, no body: --no-sanity).
 TEST(CliHostileSizes, NpzMemberUnderTheBoundImports) {
   TempDir dir;
   const std::filesystem::path file = dir.path() / "zeros.npz";
   kpe_test::write_file(file, zip_bomb("joints.npy", uint64_t{32} << 20));
   const std::string corpus = dir.file("c.h5");
   const MeasuredRun run =
-      kpe_test::measured_kpe_run({"import", file.string(), "-o", corpus, "-q", "--format", "npy"});
+      kpe_test::measured_kpe_run({"import", file.string(), "-o", corpus, "-q", "--format", "npy", "--no-sanity"});
   EXPECT_EQ(run.status, 0) << run.err;
   EXPECT_EQ(read_corpus(corpus).joints.size(), (uint64_t{32} << 20) / (4 * 66) * 66);
 }

@@ -40,7 +40,8 @@ using kpe_test::TempDir;
 constexpr const char* kCpuBound = "ulimit -t 60";
 
 // Eight motion files with captions beside them, one file that is not a
-// motion (a row of /import_errors), in a source folder.
+// motion (a row of /import_errors), in a source folder. The motions are
+// ramps of distinct values, not bodies: every import of them is --no-sanity.
 struct Sources {
   TempDir dir;
   std::string src = dir.file("src"), out = dir.file("c.h5");
@@ -58,7 +59,7 @@ struct Sources {
 
   // A checkpoint after every window of 4 files: several in one small import.
   std::string resume_args() const {
-    return "import " + src + " -o " + out + " --resume --checkpoint-files 1 --threads 1 --quiet";
+    return "import " + src + " -o " + out + " --resume --checkpoint-files 1 --threads 1 --quiet --no-sanity";
   }
 };
 
@@ -140,7 +141,7 @@ void import_killed_at(const Sources& s, int64_t write, bool torn = false) {
 // with nothing left beside it.
 TEST(CliResume, KilledAtEveryWriteResumesToTheUninterruptedCorpus) {
   Sources s;
-  ASSERT_EQ(kpe_test::run_kpe(s.dir, "import " + s.src + " -o " + s.dir.file("whole.h5") + " --quiet").status, 0);
+  ASSERT_EQ(kpe_test::run_kpe(s.dir, "import " + s.src + " -o " + s.dir.file("whole.h5") + " --quiet --no-sanity").status, 0);
   const Held whole = held(s.dir.file("whole.h5"));
   ASSERT_EQ(whole.records[0].size(), 1u);  // bad.npy
   const int64_t writes = partial_writes(s);
@@ -167,7 +168,7 @@ TEST(CliResume, KilledAtEveryWriteResumesToTheUninterruptedCorpus) {
 // finishes the corpus, which holds no resume record.
 TEST(CliResume, ASecondRunOfALiveImportIsRefused) {
   Sources s;
-  ASSERT_EQ(kpe_test::run_kpe(s.dir, "import " + s.src + " -o " + s.dir.file("whole.h5") + " --quiet").status, 0);
+  ASSERT_EQ(kpe_test::run_kpe(s.dir, "import " + s.src + " -o " + s.dir.file("whole.h5") + " --quiet --no-sanity").status, 0);
   const int64_t writes = partial_writes(s);
   const pid_t first = fork();
   ASSERT_GE(first, 0);
@@ -194,7 +195,7 @@ TEST(CliResume, ASecondRunOfALiveImportIsRefused) {
     EXPECT_EQ(s.dir.entries(), entries);
   }
   // Without --resume, --force would remove the live import's partial file.
-  expect_one_line(kpe_test::run_kpe(s.dir, "import " + s.src + " -o " + s.out + " --force --quiet", kCpuBound),
+  expect_one_line(kpe_test::run_kpe(s.dir, "import " + s.src + " -o " + s.out + " --force --quiet --no-sanity", kCpuBound),
                   {partial + ": another import is writing it"});
   EXPECT_EQ(kpe_test::slurp(partial), bytes);
   kill(first, SIGCONT);

@@ -90,17 +90,27 @@ void expect_point(const float* got, std::array<double, 3> want, double tol = 1e-
   EXPECT_NEAR(got[2], want[2], tol);
 }
 
+constexpr const char* kBvhUpNote = "BVH files taken as y up (--up-axis sets it)";
+constexpr const char* kHumanml3dArraysNote =
+    "arrays of 22 joints taken as skeleton humanml3d (--skeleton sets it), 20 fps, y up, metres (--fps, "
+    "--up-axis, --units set them)";
+
 // A y-up point in `scale` units to metres, z up: (x, y, z) -> (x, -z, y).
 std::array<double, 3> z_up(const std::vector<double>& p, double scale = 1.0) {
   return {p[0] * scale, -p[2] * scale, p[1] * scale};
 }
 
+// Without the plausibility checks (--no-sanity): the files here are ramps
+// of distinct values and hand-made poses that check conversion, not bodies.
+// The checks are tested on bodies below (ImportPlausibility) and on the
+// real recordings.
 ImportRequest request_for(std::vector<std::string> sources, const std::string& output) {
   ImportRequest r;
   r.sources = std::move(sources);
   r.output = output;
   r.quiet = true;
   r.threads = 2;
+  r.check_plausibility = false;
   return r;
 }
 
@@ -132,8 +142,9 @@ TEST(ImportRun, BvhJointsInMetresZUpWithTheGuessedUnitNoted) {
     // Frame 1: turned 90 degrees about y around the hips, hips moved +5 z.
     expect_point(w.at(0, 1, j), z_up({p[2], p[1], -p[0] + 5}, 0.01));
   }
-  ASSERT_EQ(w.notes.size(), 1u);
+  ASSERT_EQ(w.notes.size(), 2u);
   kpe_test::expect_mentions(w.notes[0], {"BVH units guessed as cm", "0.01 m per unit"});
+  EXPECT_EQ(w.notes[1], kBvhUpNote);
   EXPECT_EQ(s.notes, w.notes);
 }
 
@@ -142,10 +153,14 @@ TEST(ImportRun, ScaleOverridesTheUnitGuess) {
   write_file(dir.path() / "walk.bvh", kpe_test::synthetic_bvh());
   ImportRequest r = request_for({dir.file("walk.bvh")}, dir.file("c.h5"));
   r.options.metres_per_unit = 0.056444;
-  EXPECT_TRUE(run_import(r).notes.empty());
+  EXPECT_EQ(run_import(r).notes, std::vector<std::string>{kBvhUpNote});
   const Written w = read_written(dir.file("c.h5"));
   expect_point(w.at(0, 0, 10), z_up(kpe_test::kBvhRestKp15[10], 0.056444));
-  EXPECT_TRUE(w.notes.empty());
+  EXPECT_EQ(w.notes, std::vector<std::string>{kBvhUpNote});
+  // With the up axis given too, nothing is assumed.
+  r.options.up_axis = UpAxis::y;
+  r.force = true;
+  EXPECT_TRUE(run_import(r).notes.empty());
 }
 
 TEST(ImportRun, HumanMl3dJointsInCAndFortranOrderWithTheirTexts) {
@@ -343,10 +358,12 @@ TEST(ImportRun, MotionXSequencesAreYUpAndNoteTheirTruncatedBetas) {
     // Ry(90) of the offset (0.01 j, 0, 0.02 j) from the root: (0.02 j, 0, -0.01 j).
     expect_point(w.at(1, 1, j), z_up({0.02 * j, 0, 1.1 - 0.01 * j + 1}));
   }
-  // The model has one shape direction: the same note for both files, once.
-  ASSERT_EQ(w.notes.size(), 1u);
+  // The model has one shape direction: the same note for both files, once;
+  // then what Motion-X files do not say.
+  ASSERT_EQ(w.notes.size(), 2u);
   kpe_test::expect_mentions(w.notes[0], {"10 betas"});
   EXPECT_EQ(w.notes[0].find("a.npy"), std::string::npos) << w.notes[0];
+  EXPECT_EQ(w.notes[1], "Motion-X parameters taken as 30 fps, y up (--fps, --up-axis set them)");
 
   // An SMPL+H model for SMPL-X parameters: a bad file naming both.
   r.options.body_model = dir.file("smplh.npz");
@@ -717,7 +734,8 @@ TEST(ImportResume, ADamagedPartialFileFailsInOneLine) {
   import_killed_after(src.request("c.h5"), 24);
   const std::string partial = partial_path(src.dir.file("c.h5"));
   const std::string sound = kpe_test::read_file_bytes(partial);
-  const std::string resume = "import " + src.dir.file("src") + " -o " + src.dir.file("c.h5") + " --resume --quiet";
+  const std::string resume =
+      "import " + src.dir.file("src") + " -o " + src.dir.file("c.h5") + " --resume --quiet --no-sanity";
   const std::vector<std::pair<void (*)(const std::string&, const std::string&), std::string>> damages = {
       {damage_heap_reference, partial + ": damaged HDF5 file (the HDF5 library crashed reading"},
       {damage_string_bytes, partial + ": dataset '/names' entry 1 is not valid UTF-8"}};
@@ -788,8 +806,9 @@ TEST(ImportRecordings, AllBvhSamplesInOneCorpusAtTheirOwnRates) {
   const fs::path bvh = kpe_test::shared_dir() / "motion-samples" / "bvh";
   if (!fs::exists(bvh / "bandai-namco")) GTEST_SKIP() << "no " << bvh;
   TempDir dir;
-  const ImportSummary s =
-      run_import(request_for({(bvh / "bandai-namco").string(), (bvh / "cmu").string()}, dir.file("c.h5")));
+  ImportRequest r = request_for({(bvh / "bandai-namco").string(), (bvh / "cmu").string()}, dir.file("c.h5"));
+  r.check_plausibility = true;  // real bodies: every one passes
+  const ImportSummary s = run_import(r);
   EXPECT_TRUE(s.failures.empty()) << s.failures.front().reason;
   EXPECT_EQ(s.sequences, 177);
   const Written w = read_written(dir.file("c.h5"));
@@ -799,9 +818,11 @@ TEST(ImportRecordings, AllBvhSamplesInOneCorpusAtTheirOwnRates) {
   EXPECT_EQ(w.names[174], "01_01");
   for (size_t n = 0; n < 174; ++n) EXPECT_EQ(w.fps[n], 30.0) << w.names[n];
   for (size_t n = 174; n < 177; ++n) EXPECT_EQ(w.fps[n], 120.0) << w.names[n];
-  ASSERT_EQ(w.notes.size(), 2u);  // one per distinct guess: centimetres, CMU units
+  // One per distinct guess (centimetres, CMU units) and the up axis, once.
+  ASSERT_EQ(w.notes.size(), 3u);
   kpe_test::expect_mentions(w.notes[0], {"as cm"});
-  kpe_test::expect_mentions(w.notes[1], {"as cmu", "0.056444"});
+  EXPECT_EQ(w.notes[1], kBvhUpNote);
+  kpe_test::expect_mentions(w.notes[2], {"as cmu", "0.056444"});
   // People are 1.4-2 m tall: in the first frame of every clip, dashes and
   // crouches included, the head is 1-2.1 m above the lower foot (a wrong
   // unit is off by 5.6 times or more).
@@ -817,9 +838,12 @@ TEST(ImportRecordings, HumanMl3dClipsWithTheirCaptions) {
   const fs::path clips = kpe_test::shared_dir() / "motion-samples" / "humanml3d";
   if (!fs::exists(clips)) GTEST_SKIP() << "no " << clips;
   TempDir dir;
-  run_import(request_for({clips.string()}, dir.file("c.h5")));
+  ImportRequest r = request_for({clips.string()}, dir.file("c.h5"));
+  r.check_plausibility = true;
+  EXPECT_TRUE(run_import(r).failures.empty());
   const Written w = read_written(dir.file("c.h5"));
   ASSERT_EQ(w.names, (std::vector<std::string>{"000000", "012314"}));
+  EXPECT_EQ(w.notes, std::vector<std::string>{kHumanml3dArraysNote});
   EXPECT_EQ(w.skeleton, "humanml3d");
   EXPECT_EQ(w.fps, (std::vector<double>{20.0, 20.0}));
   const std::vector<std::string> lines = kpe_test::read_lines(clips / "000000.txt");

@@ -48,10 +48,13 @@ def header_mutant(rng):
 
 
 class ArrayKind(Kind):
-    """Imported with --format npy: each accepted file's corpus must extract."""
+    """Imported with --format npy: each accepted file's corpus must extract.
+    The joints are random normals, not bodies: --no-sanity lets the readers'
+    accepted path be fuzzed too."""
 
     def commands(self, kpe, path, out_dir, seed):
-        return [[kpe, "import", path, "-o", os.path.join(out_dir, "out.h5"), "--format", "npy", "--strict", "-q"]]
+        return [[kpe, "import", path, "-o", os.path.join(out_dir, "out.h5"), "--format", "npy", "--strict", "-q",
+                 "--no-sanity"]]
 
     def check_accepted(self, kpe, run, out_dir, rerun):
         corpus_must_extract(kpe, run, out_dir, rerun)

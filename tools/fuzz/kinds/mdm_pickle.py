@@ -58,7 +58,9 @@ class MdmPickle(Kind):
         return [path]
 
     def commands(self, kpe, path, out_dir, seed):
-        return [[kpe, "import", path, "-o", os.path.join(out_dir, "out.h5"), "--format", "mdm", "--strict", "-q"]]
+        # The motions are random normals, not bodies: --no-sanity.
+        return [[kpe, "import", path, "-o", os.path.join(out_dir, "out.h5"), "--format", "mdm", "--strict", "-q",
+                 "--no-sanity"]]
 
     def check_accepted(self, kpe, run, out_dir, rerun):
         corpus_must_extract(kpe, run, out_dir, rerun)

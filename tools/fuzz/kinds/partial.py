@@ -51,7 +51,8 @@ def killed_import(kpe, src, corpus):
 
 
 def import_command(kpe, src, corpus):
-    return [kpe, "import", src, "-o", corpus, "--resume", "--threads", "1", "-q"]
+    # The sources are random normals, not bodies: --no-sanity imports them.
+    return [kpe, "import", src, "-o", corpus, "--resume", "--threads", "1", "-q", "--no-sanity"]
 
 
 class Partial(Kind):
