@@ -98,6 +98,8 @@ BodyMeasures measure_body(const Skeleton& skeleton, const float* joints, int64_t
   BodyMeasures m;
   m.frames = frames;
   if (frames <= 0) return m;
+  // Only the eyes may be absent from a skeleton (skeleton.h): every joint
+  // read here but in the speed loop, which skips absent ones, is there.
   const auto point = [&](int64_t frame, int kp_joint) {
     const float* p = joints + (frame * num_joints + skeleton.kp_index[kp_joint]) * 3;
     return Point{p[0], p[1], p[2]};

@@ -12,7 +12,7 @@
 //   height    the standing height, the median over frames of the bone chain
 //             head-neck-pelvis-hip-knee-foot (the mean of both legs; a bone
 //             length is the same lying or standing), is 0.5 to 2.5 m. Real
-//             clips: 1.35 to 1.61 m; a unit off gives 15 m (cm read as m) or
+//             clips: 1.34 to 1.61 m; a unit off gives 150 m (cm read as m) or
 //             0.015 m (m read as cm).
 //   speed     no KP joint moves faster than 20 m/s for more than 0.1 s in all
 //             (3 frames at 30 fps; speeds over steps of at least 1/30 s).
