@@ -77,6 +77,7 @@ target_link_libraries(kpe_pipeline PUBLIC Threads::Threads)
 # format over the engine's decoders, the streamed corpus build.
 add_library(kpe_import_run STATIC
   import/bvh_source.cpp
+  import/body_model_file.cpp
   import/captions.cpp
   import/humanml3d_source.cpp
   import/import_options.cpp

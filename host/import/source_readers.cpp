@@ -4,7 +4,7 @@
 #include "engine/import/humanml3d_features.h"
 #include "engine/io/npy.h"
 #include "engine/motion/skeleton.h"
-#include "host/import/npz_arrays.h"
+#include "host/import/body_model_file.h"
 
 namespace kpe {
 namespace {
@@ -36,7 +36,7 @@ std::vector<std::string> source_extensions(ImportFormat format) {
 SourceReader::SourceReader(const ImportOptions& options) : options_(options) {
   if (!options.skeleton.empty()) skeleton_by_name(options.skeleton);
   if (!options.map_file.empty()) map_ = read_joint_map(options.map_file);
-  if (!options.body_model.empty()) body_model_.emplace(read_npz_arrays(options.body_model), options.body_model);
+  if (!options.body_model.empty()) body_model_.emplace(read_body_model_file(options.body_model));
   if (options.mean.empty() != options.std.empty()) throw Error("import: --mean and --std go together");
   if (!options.mean.empty()) {
     mean_ = feature_statistics(options.mean);

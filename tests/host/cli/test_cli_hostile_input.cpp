@@ -101,6 +101,25 @@ TEST(CliHostileInput, BulkImportListsHostileFileNamesOnOneLine) {
   EXPECT_EQ(read_string_dataset(file.get(), kImportErrorReasons, corpus), reasons);
 }
 
+// An SMPL-X model as the .pkl its download also ships (a pickle: PROTO 2,
+// an empty dict, STOP) is refused in one line that says the .npz form is
+// read and where it comes from, before any motion is read.
+TEST(CliHostileInput, PickleBodyModelSaysTheNpzFormIsNeeded) {
+  TempDir dir;
+  kpe_test::write_file(dir.path() / "walk.bvh", kpe_test::synthetic_bvh());
+  const std::string model = dir.file("SMPLX_NEUTRAL.pkl");
+  kpe_test::write_file(model, "\x80\x02}q\x00."s);
+  const auto before = dir.entries();
+  const CliRun run = kpe_test::run_kpe(
+      dir, "import " + dir.file("walk.bvh") + " -o " + dir.file("c.h5") + " --body-model " + model + " -q");
+  EXPECT_GT(run.status, 0);
+  expect_one_clean_line(run.err);
+  EXPECT_NE(run.err.find(model + ": a .pkl body model; kpe reads the .npz form (SMPLX_NEUTRAL.npz"), std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("np.savez"), std::string::npos) << run.err;
+  EXPECT_EQ(dir.entries().size(), before.size()) << "output left behind";
+}
+
 // An argument is input too: CLI11's refusal of a path keeps its first line
 // (the error; its second is CLI11's pointer to --help) one line.
 TEST(CliHostileInput, RefusedArgumentIsShownOnOneLine) {
