@@ -42,6 +42,9 @@ target_link_libraries(kpe_engine PUBLIC kpe_base Eigen3::Eigen Threads::Threads)
 # errno is never read; without this, every std::sqrt keeps its errno path and
 # the extraction loops cannot vectorise.
 target_compile_options(kpe_engine PRIVATE -fno-math-errno)
+# The official profile's float32 arithmetic rounds as the released code's
+# only uncontracted (engine/kp/release_float32.h).
+set_source_files_properties(kp/extract_cpu.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
 
 # libzip reads .npz containers. GLOBAL: the tests write zips with it too.

@@ -17,6 +17,7 @@ add_executable(test_engine
   engine/kp/test_catalog.cpp
   engine/kp/test_extract_closed_form.cpp
   engine/kp/test_extract_oracle.cpp
+  engine/kp/test_extract_release_float32.cpp
   engine/kp/test_kp_compare.cpp
   engine/motion/test_conform.cpp
 )

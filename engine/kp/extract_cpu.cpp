@@ -8,6 +8,7 @@
 
 #include "engine/base/error.h"
 #include "engine/kp/phrase_plan.h"
+#include "engine/kp/release_float32.h"
 
 namespace kpe {
 namespace {
@@ -37,6 +38,28 @@ struct BlockState {
 struct BlockValues {
   double v[kNumPhrases][kBlock] = {};  // unavailable columns stay 0
 };
+
+// The official profile's pair projection of joints a and b (coordinate
+// offsets) at state frame t, in the release's float32 (release_float32.h):
+// s.x holds the float32 input exactly.
+double release_pair_projection(const BlockState& s, int a, int b, int t) {
+  auto d = [&](int c) { return static_cast<float>(s.x[a + c][t]) - static_cast<float>(s.x[b + c][t]); };
+  return release::diagonal_projection(d(0), d(1), d(2));
+}
+
+// The official profile's limb angle of the state frames 0 .. n-1, likewise.
+void release_limb_angles(const BlockState& s, const LimbVectors& limb, int n, double* out) {
+  const int h1 = 3 * index(limb.v1_head), t1 = 3 * index(limb.v1_tail);
+  const int h2 = 3 * index(limb.v2_head), t2 = 3 * index(limb.v2_tail);
+  for (int t = 0; t < n; ++t) {
+    float v[3], a[3];
+    for (int c = 0; c < 3; ++c) {
+      v[c] = static_cast<float>(s.x[h1 + c][t]) - static_cast<float>(s.x[t1 + c][t]);
+      a[c] = static_cast<float>(s.x[h2 + c][t]) - static_cast<float>(s.x[t2 + c][t]);
+    }
+    out[t] = release::limb_angle(v, a);
+  }
+}
 
 #if defined(__x86_64__) && defined(__GNUC__)
 // Built for AVX2 as well as baseline x86-64; the loader picks what the CPU has.
@@ -71,15 +94,18 @@ void evaluate_state(const float* joints, int n, const PhrasePlan& plan,
       for (int a = 0; a < 3; ++a)
         s.projected[3 * j + a][t] = qx * s.axis[a][0][t] + qy * s.axis[a][1][t] + qz * s.axis[a][2][t];
     }
-  const double diagonal = 1 / std::sqrt(3.0);
   for (size_t e = 0; e < plan.pdp.size(); ++e) {
     const int a = 3 * plan.pdp[e].a, b = 3 * plan.pdp[e].b;
     for (int t = 0; t < n; ++t) {
       const double dx = s.x[a][t] - s.x[b][t], dy = s.x[a + 1][t] - s.x[b + 1][t], dz = s.x[a + 2][t] - s.x[b + 2][t];
-      s.pdp[e][t] = profile == Profile::paper ? std::sqrt(dx * dx + dy * dy + dz * dz) : (dx + dy + dz) * diagonal;
+      s.pdp[e][t] = profile == Profile::paper ? std::sqrt(dx * dx + dy * dy + dz * dz) : release_pair_projection(s, a, b, t);
     }
   }
   for (size_t e = 0; e < limbs.size(); ++e) {
+    if (profile == Profile::official) {
+      release_limb_angles(s, limbs[e], n, s.lap[e].data());
+      continue;
+    }
     const int h1 = 3 * index(limbs[e].v1_head), t1 = 3 * index(limbs[e].v1_tail);
     const int h2 = 3 * index(limbs[e].v2_head), t2 = 3 * index(limbs[e].v2_tail);
     double sine[kSpan], cosine[kSpan];  // |v1 x v2| and v1 . v2, in a loop that vectorises
@@ -148,6 +174,14 @@ void evaluate_columns(const BlockFrames& b, const PhrasePlan& plan, const BlockS
   }
 }
 
+// The release differences its float32 pair projections and limb angles in
+// float32: the exact difference of two floats rounded once.
+void round_release_changes(const PhrasePlan& plan, int m, BlockValues& out) {
+  for (const auto* entries : {&plan.pdp, &plan.lap})
+    for (const PlanEntry& e : *entries)
+      for (int k = 0; k < m; ++k) out.v[e.column][k] = static_cast<float>(out.v[e.column][k]);
+}
+
 // Classes (and indicators) of the block's rows. Classes are taken column by
 // column, branch-free (signs of real motion are unpredictable) and
 // vectorised, then transposed into rows as bytes.
@@ -197,6 +231,7 @@ class ItemExtractor {
       const int64_t s1 = std::min(item.end - 1, std::max(f0 + m, s0 + 1));
       evaluate_state(joints + s0 * kCoords, static_cast<int>(s1 - s0 + 1), plan_, limbs_, settings_.profile, state_);
       evaluate_columns({f0, m, s0, item.begin, item.end}, plan_, state_, values_);
+      if (settings_.profile == Profile::official) round_release_changes(plan_, static_cast<int>(m), values_);
       write_rows(values_, static_cast<int>(m), settings_.threshold, out.kp + f0 * kNumPhrases,
                  out.indicators ? out.indicators + f0 * kNumPhrases : nullptr);
     }

@@ -74,6 +74,70 @@ float angle_change(vec3 a1, vec3 a2, vec3 b1, vec3 b2) {
   return atan(b.x * a.y - b.y * a.x, b.y * a.y + b.x * a.x);
 }
 
+// The official profile's pair projection and limb angle in the released
+// code's float32 arithmetic, operation for operation as
+// engine/kp/release_float32.h spells it for the CPU path. Drivers need not
+// fuse fma() (lavapipe does not) nor divide with one rounding, and near a
+// straight limb arccos turns the cosine's last bit into ~3e-4 of angle, so
+// the fused multiply-add and the quotient are built from exact products
+// (Dekker's split; `precise` keeps the compiler from contracting them).
+
+// a * b = hi + lo exactly.
+vec2 exact_product(float a, float b) {
+  precise float ca = 4097.0 * a, cb = 4097.0 * b;
+  precise float ah = ca - (ca - a), bh = cb - (cb - b);
+  precise float al = a - ah, bl = b - bh;
+  precise float hi = a * b;
+  precise float lo = ((ah * bh - hi) + ah * bl + al * bh) + al * bl;
+  return vec2(hi, lo);
+}
+
+// a * b + c rounded (nearly always) once, as a fused multiply-add.
+float fused_multiply_add(float a, float b, float c) {
+  const vec2 p = exact_product(a, b);
+  precise float s = p.x + c;
+  precise float bb = s - p.x;
+  precise float e = (p.x - (s - bb)) + (c - bb);
+  precise float r = s + (e + p.y);
+  return r;
+}
+
+// a / b rounded (nearly always) once: the driver's quotient corrected by
+// its exact residual.
+float release_quotient(float a, float b) {
+  precise float q = a / b;
+  const vec2 p = exact_product(q, b);
+  precise float residual = (a - p.x) - p.y;
+  precise float r = q + residual / b;
+  return r;
+}
+
+float release_norm(vec3 v) {
+  return sqrt(fused_multiply_add(v.z, v.z, fused_multiply_add(v.y, v.y, v.x * v.x)));
+}
+
+// <d, normalize(1, 1, 1)>, the unit diagonal as float32 rounds it.
+float release_diagonal_projection(vec3 d) {
+  const float n = 0.577350259;
+  precise float p = d.x * n + d.y * n + d.z * n;
+  return p;
+}
+
+// arccos(<v, a / |a|> / (|v| + 1e-8)); a zero `a` gives a cosine of 0. The
+// arccos is atan(sqrt((1 - c)(1 + c)), c): the factor that vanishes at a
+// straight or folded limb is exact there, so the angle keeps a few ulp where
+// acos's allowed error would not.
+float release_limb_angle(vec3 v, vec3 a) {
+  const float an = release_norm(a);
+  precise float den = release_norm(v) + 1e-8;
+  precise float c = 0.0;
+  if (an > 0.0)
+    c = release_quotient(v.x * release_quotient(a.x, an), den) + release_quotient(v.y * release_quotient(a.y, an), den) +
+        release_quotient(v.z * release_quotient(a.z, an), den);
+  c = clamp(c, -1.0, 1.0);
+  return atan(sqrt((1.0 - c) * (1.0 + c)), c);
+}
+
 int classify(float v) { return int(v >= params.threshold) - int(v <= -params.threshold); }
 
 uint pack_classes(float v0, float v1, float v2, float v3) {

@@ -35,7 +35,7 @@ std::string column_expression(const Phrase& p, kpe::Profile profile) {
       const std::string da = "a" + j(p.a) + " - a" + j(p.b);
       const std::string db = "b" + j(p.a) + " - b" + j(p.b);
       if (profile == kpe::Profile::paper) return "distance_change(" + da + ", " + db + ")";
-      return "dot((" + db + ") - (" + da + "), vec3(0.57735026918962576))";
+      return "release_diagonal_projection(" + db + ") - release_diagonal_projection(" + da + ")";
     }
     case PhraseType::prpp:
     case PhraseType::lop:
@@ -45,6 +45,10 @@ std::string column_expression(const Phrase& p, kpe::Profile profile) {
       auto vec = [&](const char* f, kpe::Joint head, kpe::Joint tail) {
         return std::string(f) + j(head) + " - " + f + j(tail);
       };
+      if (profile == kpe::Profile::official)
+        return "release_limb_angle(" + vec("b", v.v1_head, v.v1_tail) + ", " + vec("b", v.v2_head, v.v2_tail) +
+               ") - release_limb_angle(" + vec("a", v.v1_head, v.v1_tail) + ", " + vec("a", v.v2_head, v.v2_tail) +
+               ")";
       return "angle_change(" + vec("a", v.v1_head, v.v1_tail) + ", " + vec("a", v.v2_head, v.v2_tail) +
              ", " + vec("b", v.v1_head, v.v1_tail) + ", " + vec("b", v.v2_head, v.v2_tail) + ")";
     }

@@ -92,13 +92,16 @@ TEST(ClosedForm, JointRisingAtConstantSpeed) {
     }
     expect_quiet(r, T, catalog, PhraseType::pp, {ud});
     expect_quiet(r, T, catalog, PhraseType::gvp);
-    // The straight left arm bends: angle = pi - atan(dz / 0.25).
+    // The straight left arm bends: angle = pi - atan(dz / 0.25). The
+    // official angle is the release's float32 arccos, which near pi (a
+    // cosine ~ -1) is good to ~1e-6 only.
     const int arm = column(catalog, "lap:left_arm");
+    const double arm_tol = profile == Profile::official ? 1e-5 : kTol;
     for (int f = 0; f < T; ++f) {
       const int i = std::max(f, 1);
       const double s = -(std::atan(v * i / 0.25) - std::atan(v * (i - 1) / 0.25));
       EXPECT_EQ(r.cls(f, arm), -1) << f;
-      EXPECT_NEAR(r.ind(f, arm), s, kTol) << f;
+      EXPECT_NEAR(r.ind(f, arm), s, arm_tol) << f;
     }
     expect_quiet(r, T, catalog, PhraseType::lap, {arm});
     // Distances to joints well below the wrist grow; the official

@@ -3,7 +3,8 @@
 // engine's evaluation code), on synthetic walks, uniform random joints, poses
 // hovering around the threshold and, when present, real HumanML3D clips.
 // Classes must agree wherever the oracle is farther than 1e-6 from the
-// threshold; indicators within 1e-5.
+// threshold; indicators within 1e-5 (the official limb angle, float32 as the
+// released code computes it, also within its float32 error).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -104,11 +105,29 @@ class Oracle {
         const LimbDef l = limb_def(p.limb);
         const D3 v1 = sub(at(i, l.v1a), at(i, l.v1b));
         const D3 v2 = sub(at(i, l.v2a), at(i, l.v2b));
-        const double c = dot(v1, v2) / (length(v1) * length(v2));
+        // official: the released arccos(<v1, v2 / |v2|> / (|v1| + 1e-8)).
+        const double c = profile_ == Profile::paper ? dot(v1, v2) / (length(v1) * length(v2))
+                                                    : dot(v1, unit(v2)) / (length(v1) + 1e-8);
         return std::acos(std::max(-1.0, std::min(1.0, c)));
       }
       default: return 0.0;
     }
+  }
+
+  // How far the official profile's float32 limb angle (the release's
+  // arithmetic) may be from this float64 one: its cosine carries a few
+  // float32 roundings (~5e-7 at most), which arccos magnifies by 1 / sin of
+  // the angle, up to sqrt(2 * 5e-7) at a straight or folded limb. 0 for
+  // every other cell.
+  double float32_slack(const Phrase& p, int64_t i) const {
+    if (profile_ != Profile::official || p.type != PhraseType::lap) return 0.0;
+    const int64_t k = i == 0 ? 1 : i;
+    const double cosine_error = 5e-7;
+    auto angle_error = [&](int64_t frame) {
+      const double sine = std::sin(level(p, frame));
+      return std::min(cosine_error / std::max(sine, 1e-30), std::sqrt(2 * cosine_error)) + 3e-7;
+    };
+    return angle_error(k) + angle_error(k - 1);
   }
 
   double value(const Phrase& p, int64_t i) const {
@@ -136,15 +155,24 @@ class Oracle {
   Profile profile_;
 };
 
-std::vector<double> oracle_batch(const kpe::MotionBatch& batch, Profile profile) {
+// Indicators [frames, 392] and each one's float32 slack (Oracle::float32_slack).
+struct OracleValues {
+  std::vector<double> value, slack;
+};
+
+OracleValues oracle_batch(const kpe::MotionBatch& batch, Profile profile) {
   const Catalog& catalog = Catalog::get(profile);
-  std::vector<double> out(static_cast<size_t>(batch.frames()) * kNumPhrases);
+  OracleValues out;
+  out.value.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);
+  out.slack.resize(out.value.size());
   for (int64_t n = 0; n < batch.sequences(); ++n) {
     const int64_t begin = batch.offsets[n], frames = batch.offsets[n + 1] - begin;
     const Oracle oracle(batch.joints.data() + begin * kNumJoints * 3, frames, profile);
     for (int64_t i = 0; i < frames; ++i)
-      for (int c = 0; c < kNumPhrases; ++c)
-        out[(begin + i) * kNumPhrases + c] = oracle.value(catalog[c], i);
+      for (int c = 0; c < kNumPhrases; ++c) {
+        out.value[(begin + i) * kNumPhrases + c] = oracle.value(catalog[c], i);
+        out.slack[(begin + i) * kNumPhrases + c] = oracle.float32_slack(catalog[c], i);
+      }
   }
   return out;
 }
@@ -159,7 +187,7 @@ struct Tally {
 Tally compare(const kpe::MotionBatch& batch, Profile profile, double threshold,
               const std::vector<uint8_t>& available = {}) {
   const Catalog& catalog = Catalog::get(profile);
-  const std::vector<double> expected = oracle_batch(batch, profile);
+  const OracleValues expected = oracle_batch(batch, profile);
   const KpResult r = run_cpu(batch, profile, threshold, available, 2);
   Tally tally;
   int failures = 0;
@@ -172,13 +200,13 @@ Tally compare(const kpe::MotionBatch& batch, Profile profile, double threshold,
         }
         continue;
       }
-      const double o = expected[f * kNumPhrases + c];
-      if (!(std::fabs(r.ind(f, c) - o) <= kIndicatorTol)) {
+      const double o = expected.value[f * kNumPhrases + c], slack = expected.slack[f * kNumPhrases + c];
+      if (!(std::fabs(r.ind(f, c) - o) <= kIndicatorTol + slack)) {
         ADD_FAILURE() << catalog[c].id() << " row " << f << ": indicator " << r.ind(f, c)
                       << " oracle " << o;
         ++failures;
       }
-      if (std::fabs(std::fabs(o) - threshold) <= kClassMargin) {
+      if (std::fabs(std::fabs(o) - threshold) <= kClassMargin + slack) {
         ++tally.near_threshold;
         continue;
       }
