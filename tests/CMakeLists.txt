@@ -193,6 +193,7 @@ gtest_discover_tests(test_import_hml3d TEST_PREFIX "import_hml3d.")
 # when /usr/bin/python3 has NumPy.
 add_executable(test_import_smpl
   engine/import/test_body_model.cpp
+  engine/import/test_body_model_expression.cpp
   engine/import/test_hostile_shapes.cpp
   engine/io/test_zip_archive.cpp
 )

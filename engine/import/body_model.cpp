@@ -170,13 +170,22 @@ BodyModel::BodyModel(const NamedArrays& arrays, std::string source) : source_(st
   if (v_template.shape[0] == 0) throw InputError(source_ + ": array 'v_template' has no vertices");
   num_vertices_ = extent_as_int(v_template, 0, "v_template", source_);
   const Array& shapedirs = require_shape(arrays, "shapedirs", {num_vertices_, 3, -1}, source_);
-  num_betas_ = extent_as_int(shapedirs, 2, "shapedirs", source_);
+  num_directions_ = extent_as_int(shapedirs, 2, "shapedirs", source_);
+  num_betas_ = num_directions_;
   const Array& regressor = require_array(arrays, "J_regressor", source_);
   if (regressor.shape.size() != 2)
     throw InputError(source_ + ": array 'J_regressor' has shape " + shape_text(regressor.shape) +
                      ", expected [J, V] (dense)");
   num_joints_ = extent_as_int(regressor, 0, "J_regressor", source_);
   kind_ = kind_from_joints(num_joints_, source_);
+  if (kind_ == BodyModelKind::smplx) {
+    // smplx's SMPLX: shapedirs holds the shape space (300 wide in the 2020
+    // models, 10 in the older ones) and then the expression space (100, 10).
+    const bool full = num_directions_ >= 400;
+    expression_start_ = full ? 300 : 10;
+    num_betas_ = std::min(num_directions_, expression_start_);
+    num_expression_ = std::clamp(num_directions_ - expression_start_, 0, full ? 100 : 10);
+  }
   if (regressor.shape[1] != num_vertices_)
     throw InputError(source_ + ": array 'J_regressor' has " + std::to_string(regressor.shape[1]) +
                      " columns, but 'v_template' has " + std::to_string(num_vertices_) + " vertices");
@@ -202,7 +211,7 @@ BodyModel::BodyModel(const NamedArrays& arrays, std::string source) : source_(st
     has_children_[parents_[k]] = 1;
   }
 
-  const int64_t B = num_betas_;
+  const int64_t B = num_directions_;
   template_joints_.assign(static_cast<size_t>(num_joints_) * 3, 0.0);
   joint_shapedirs_.assign(static_cast<size_t>(num_joints_) * 3 * B, 0.0);
   for (int j = 0; j < num_joints_; ++j)
@@ -218,12 +227,14 @@ BodyModel::BodyModel(const NamedArrays& arrays, std::string source) : source_(st
     }
 }
 
-std::vector<double> BodyModel::rest_joints(std::span<const double> betas) const {
-  const size_t used = std::min(betas.size(), static_cast<size_t>(num_betas_));
+std::vector<double> BodyModel::rest_joints(std::span<const double> betas, std::span<const double> expression) const {
+  const size_t shape = std::min(betas.size(), static_cast<size_t>(num_betas_));
+  const size_t expressed = std::min(expression.size(), static_cast<size_t>(num_expression_));
   std::vector<double> joints = template_joints_;
   for (size_t i = 0; i < joints.size(); ++i) {
-    const double* dirs = &joint_shapedirs_[i * num_betas_];
-    for (size_t b = 0; b < used; ++b) joints[i] += dirs[b] * betas[b];
+    const double* dirs = &joint_shapedirs_[i * num_directions_];
+    for (size_t b = 0; b < shape; ++b) joints[i] += dirs[b] * betas[b];
+    for (size_t e = 0; e < expressed; ++e) joints[i] += dirs[expression_start_ + e] * expression[e];
   }
   return joints;
 }

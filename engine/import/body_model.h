@@ -30,7 +30,10 @@ std::array<double, 9> rodrigues(const double* w);
 
 class BodyModel {
  public:
-  // From the arrays of a model file: v_template [V, 3], shapedirs [V, 3, B],
+  // From the arrays of a model file: v_template [V, 3], shapedirs [V, 3, B]
+  // (for SMPL-X, shape then expression directions, split as smplx does: with
+  // B >= 400, 300 shape and up to 100 expression from column 300; else 10
+  // shape and up to 10 expression from column 10),
   // J_regressor [J, V] (dense), kintree_table [2, J] (row 0 the parents;
   // the root's is -1 or 4294967295, every other parent precedes its child).
   // `source` names the model file in errors.
@@ -39,12 +42,14 @@ class BodyModel {
   const std::string& source() const { return source_; }
   BodyModelKind kind() const { return kind_; }
   int num_joints() const { return num_joints_; }
-  int num_shape_directions() const { return num_betas_; }  // B
+  int num_shape_directions() const { return num_betas_; }
+  int num_expression_directions() const { return num_expression_; }  // 0 but for SMPL-X
   const std::vector<int>& parents() const { return parents_; }  // parents()[0] == -1
 
-  // Rest joints [J, 3] = J_regressor @ (v_template + shapedirs . betas).
-  // Betas shorter than B are zero-padded, longer ones truncated to B.
-  std::vector<double> rest_joints(std::span<const double> betas) const;
+  // Rest joints [J, 3] = J_regressor @ (v_template + shape directions .
+  // betas + expression directions . expression), smplx's shaped template.
+  // Coefficients fewer than the directions are zero-padded, more truncated.
+  std::vector<double> rest_joints(std::span<const double> betas, std::span<const double> expression = {}) const;
 
   // One frame: pose [J * 3] axis-angle per joint, trans [3]; writes the
   // posed joints [J, 3] to `out`.
@@ -65,6 +70,7 @@ class BodyModel {
   std::string source_;
   BodyModelKind kind_ = BodyModelKind::smpl;
   int num_vertices_ = 0, num_joints_ = 0, num_betas_ = 0;
+  int num_directions_ = 0, expression_start_ = 0, num_expression_ = 0;  // of shapedirs' B columns
   std::vector<int> parents_;
   // A joint's own rotation moves only its descendants: leaves skip it.
   std::vector<uint8_t> has_children_;

@@ -1,6 +1,7 @@
 #include "engine/import/smpl_sequences.h"
 
 #include <algorithm>
+#include <span>
 
 #include "engine/base/error.h"
 #include "engine/base/number_text.h"
@@ -54,6 +55,16 @@ SmplSequence read_smplx_stageii(const NamedArrays& arrays, const std::string& so
   copy_columns(require_shape(arrays, "pose_hand", {T, 90}, source), 0, 90, seq, 75);
   seq.trans = require_shape(arrays, "trans", {T, 3}, source).data;
   seq.betas = betas_of(arrays, source);
+  if (arrays.contains("expression")) {
+    const Array& expression = require_shape(arrays, "expression", {T, -1}, source);
+    // SMPL-X models have at most 100 expression directions; past them
+    // coefficients are ignored, so a width beyond any model is a bad file.
+    if (expression.shape[1] > 4096)
+      throw InputError(source + ": array 'expression' has " + std::to_string(expression.shape[1]) +
+                       " coefficients per frame (an SMPL-X model has at most 100)");
+    seq.expression = expression.data;
+    seq.expression_width = static_cast<int>(expression.shape[1]);
+  }
   seq.fps = require_scalar(arrays, "mocap_frame_rate", source);
   return seq;
 }
@@ -68,6 +79,9 @@ SmplSequence read_motionx_smplx322(const NamedArrays& arrays, const std::string&
   copy_columns(m, 66, 90, seq, 75);   // hands
   seq.trans.resize(static_cast<size_t>(T) * 3);
   for (int64_t f = 0; f < T; ++f) std::copy_n(&m.data[f * 322 + 309], 3, &seq.trans[f * 3]);
+  seq.expression_width = 50;
+  seq.expression.resize(static_cast<size_t>(T) * 50);
+  for (int64_t f = 0; f < T; ++f) std::copy_n(&m.data[f * 322 + 159], 50, &seq.expression[f * 50]);
   // One body per motion: the betas are stored on every frame.
   seq.betas.assign(m.data.begin() + 312, m.data.begin() + 322);
   for (int64_t f = 1; f < T; ++f)
@@ -123,8 +137,29 @@ PosedSequence pose_smpl_sequence(const BodyModel& model, const SmplSequence& seq
     out.notes.push_back(sequence.source + ": " + std::to_string(sequence.betas.size()) + " betas, but " +
                         model.source() + " has " + std::to_string(model.num_shape_directions()) +
                         " shape directions: the rest are ignored");
-  const std::vector<double> rest = model.rest_joints(sequence.betas);
-  out.joints = model.pose_frames(rest, sequence.poses, sequence.trans, sequence.frames, model.num_joints() * 3);
+  const int E = sequence.expression_width;
+  const bool expressed = E > 0 && std::any_of(sequence.expression.begin(), sequence.expression.end(),
+                                              [](double e) { return e != 0.0; });
+  if (expressed && model.num_expression_directions() == 0)
+    out.notes.push_back(sequence.source + ": an expression, but " + model.source() +
+                        " has no expression directions: it is ignored");
+  if (!expressed || model.num_expression_directions() == 0) {
+    const std::vector<double> rest = model.rest_joints(sequence.betas);
+    out.joints = model.pose_frames(rest, sequence.poses, sequence.trans, sequence.frames, model.num_joints() * 3);
+    return out;
+  }
+  // The rest joints follow the expression: one per run of frames that share it.
+  const int J3 = model.num_joints() * 3;
+  out.joints.resize(static_cast<size_t>(sequence.frames) * J3);
+  for (int64_t f = 0, g; f < sequence.frames; f = g) {
+    const double* row = &sequence.expression[f * E];
+    for (g = f + 1; g < sequence.frames && std::equal(row, row + E, &sequence.expression[g * E]); ++g) {
+    }
+    const std::vector<double> rest = model.rest_joints(sequence.betas, std::span<const double>(row, E));
+    model.pose_frames_into(rest, std::span<const double>(&sequence.poses[f * J3], (g - f) * J3),
+                           std::span<const double>(&sequence.trans[f * 3], (g - f) * 3), g - f, J3,
+                           &out.joints[f * J3]);
+  }
   return out;
 }
 

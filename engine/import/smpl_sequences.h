@@ -5,12 +5,15 @@
 //                     trans [T, 3], betas [B], mocap_framerate; z up
 //   smplx-stageii     AMASS SMPL-X *_stageii.npz: root_orient [T, 3],
 //                     pose_body [T, 63], pose_hand [T, 90], pose_jaw [T, 3],
-//                     optional pose_eye [T, 6], trans, betas,
-//                     mocap_frame_rate; z up
+//                     optional pose_eye [T, 6], optional expression [T, E],
+//                     trans, betas, mocap_frame_rate; z up
 //   motionx-smplx322  Motion-X smplx_322 [T, 322]: root_orient 0:3,
-//                     pose_body 3:66, pose_hand 66:156, jaw 156:159, face
-//                     159:309 (expression: moves no joint), trans 309:312,
-//                     betas 312:322; 30 fps, y up
+//                     pose_body 3:66, pose_hand 66:156, jaw 156:159,
+//                     face_expr 159:209 (the expression), face_shape
+//                     209:309 (read by no smplx model: unused), trans
+//                     309:312, betas 312:322; 30 fps, y up
+// An SMPL-X expression enters the shaped template as the betas do, so it
+// moves the joints regressed from the face (jaw, eyes, head) as in smplx.
 // The `gender` string of a file is not read here: choosing the model file
 // for it is the caller's job.
 #pragma once
@@ -39,6 +42,8 @@ struct SmplSequence {
   std::vector<double> poses;         // [T, J * 3]; joints the file lacks (eyes) are 0
   std::vector<double> trans;         // [T, 3]
   std::vector<double> betas;         // as stored (the first frame's for Motion-X)
+  std::vector<double> expression;    // [T, expression_width]; empty when none
+  int expression_width = 0;
   double fps = 30.0;
   UpAxis up = UpAxis::z;
   std::vector<std::string> notes;    // what was read differently from what is stored
