@@ -15,16 +15,15 @@ definitions and threshold).
 """
 import argparse
 import os
-import pickle
 import statistics
 import sys
 import threading
 import time
-import types
 
 import numpy as np
 
 import kpe
+from released_kp import load_released
 
 SMPLX_JOINTS = 25  # the released JOI2KP indexes the first 25 SMPL-X joints
 
@@ -49,26 +48,6 @@ def best_of(repeats, f):
 def fail(message):
     print(f"bench_python_extract: {message}")
     sys.exit(1)
-
-
-def load_released(folder):
-    """JOI2KP from the released kp.py. Its module imports smplx and joblib,
-    which only its demo and meta-data loading use: smplx is stubbed and
-    joblib.load reads the plain pickle it names, relative to the checkout."""
-    if not os.path.exists(os.path.join(folder, "kp.py")):
-        return None, f"{folder}: no kp.py (released code absent)"
-    try:
-        import torch
-    except ImportError:
-        return None, "torch is not installed (python3-torch)"
-    joblib = types.ModuleType("joblib")
-    joblib.load = lambda path: pickle.load(open(os.path.join(folder, path), "rb"))
-    sys.modules.setdefault("joblib", joblib)
-    sys.modules.setdefault("smplx", types.ModuleType("smplx"))
-    sys.path.insert(0, folder)
-    import kp as released  # noqa: E402
-    model = released.JOI2KP()
-    return (torch, model), None
 
 
 def main():
