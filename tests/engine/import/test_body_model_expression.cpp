@@ -153,4 +153,28 @@ TEST_F(BodyModelExpression, MotionXFaceExpressionMovesJoints) {
   EXPECT_GT(moved, 0.01);
 }
 
+// A model with only the 10 shape directions cannot show an expression: the
+// joints are the neutral face's, and a note says the expression was ignored.
+TEST(BodyModelExpressionless, ExpressionIgnoredWithANote) {
+  NamedArrays a;
+  a["v_template"] = {{2, 3}, {0, 0, 0, 0, 0, 1}};
+  a["shapedirs"] = {{2, 3, 10}, std::vector<double>(60, 0.1)};
+  a["J_regressor"] = {{kJoints, 2}, std::vector<double>(kJoints * 2, 0.5)};
+  Array& kt = a["kintree_table"];
+  kt.shape = {2, kJoints};
+  for (int j = 0; j < kJoints; ++j) kt.data.push_back(j == 0 ? -1 : j - 1);
+  for (int j = 0; j < kJoints; ++j) kt.data.push_back(j);
+  const BodyModel model(a, "SMPLX_SHAPE_ONLY.npz");
+  EXPECT_EQ(model.num_expression_directions(), 0);
+  NamedArrays m;
+  m["smplx_322"] = {{1, 322}, std::vector<double>(322, 0.0)};
+  m["smplx_322"].data[159] = 1.0;
+  const kpe::PosedSequence s = kpe::pose_smpl_sequence(model, kpe::read_smpl_sequence(m, "clip.npz"));
+  ASSERT_EQ(s.notes.size(), 1u);
+  EXPECT_NE(s.notes[0].find("clip.npz: an expression, but SMPLX_SHAPE_ONLY.npz has no expression directions"),
+            std::string::npos)
+      << s.notes[0];
+  for (int j = 0; j < kJoints; ++j) EXPECT_FLOAT_EQ(s.joints[j * 3 + 2], 0.5f) << j;
+}
+
 }  // namespace
