@@ -18,6 +18,7 @@ add_executable(test_engine
   engine/kp/test_catalog.cpp
   engine/kp/test_extract_closed_form.cpp
   engine/kp/test_extract_oracle.cpp
+  engine/kp/test_extract_release_float32.cpp
   engine/kp/test_kp_compare.cpp
   engine/motion/test_conform.cpp
   engine/motion/test_motion_plausibility.cpp
@@ -198,6 +199,7 @@ gtest_discover_tests(test_import_hml3d TEST_PREFIX "import_hml3d.")
 # when /usr/bin/python3 has NumPy.
 add_executable(test_import_smpl
   engine/import/test_body_model.cpp
+  engine/import/test_body_model_expression.cpp
   engine/import/test_hostile_shapes.cpp
   engine/io/test_zip_archive.cpp
 )
