@@ -247,15 +247,15 @@ H5Handle open_hdf5_file(const std::string& path, bool keep_strings) {
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 < 0) throw InputError(path + ": cannot read (" + hdf5_error_detail() + ")");
   // A motion file where a corpus belongs is a newcomer's first step, not damage.
-  if (is_hdf5 == 0)
-    throw InputError(path + ": not an HDF5 file" +
-                     (has_motion_file_extension(path) ? " but a motion file: `kpe import " + path +
-                                                            " -o CORPUS.h5` makes a motion corpus of it"
-                                                      : ""));
+  const std::string import_hint = " but a motion file: `kpe import " + path + " -o CORPUS.h5` makes a motion corpus of it";
+  if (is_hdf5 == 0) throw InputError(path + ": not an HDF5 file" + (has_motion_file_extension(path) ? import_hint : ""));
   forget_probed_strings();
   struct stat before;
   if (::stat(path.c_str(), &before) != 0) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
-  ProbedStrings strings = probe_hdf5_metadata(path, {}, keep_strings);
+  // Metadata needs grow with the file (its strings, chunk indexes): a damaged one is stopped near that scale.
+  const ContainmentLimits limits{.extra_bytes = std::min(ContainmentLimits{}.extra_bytes,
+                                                         (size_t{128} << 20) + 16 * static_cast<size_t>(before.st_size))};
+  ProbedStrings strings = probe_hdf5_metadata(path, limits, keep_strings);
   H5Handle file = checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
                              "cannot open the HDF5 file, it is truncated or damaged", ErrorCategory::input);
   keep_probed_strings(file.get(), before, std::move(strings));

@@ -40,7 +40,8 @@ class KpFile(Kind):
     # ---- structure ----
 
     def gen_fps(self, rng, path, seed):
-        return self.edited_copy(seed, path, absurd_root_fps, rng)
+        # `info` shows a KP file whatever it holds; `describe` must refuse it.
+        return self.edited_copy(seed, path, absurd_root_fps, rng, ("describe",))
 
     def gen_kp_values(self, rng, path, seed):
         """/kp values outside -1..1 (read as signs today)."""
@@ -48,10 +49,12 @@ class KpFile(Kind):
         with h5py.File(path, "r+") as f:
             kp = f["kp"][()]
             value = rng.choice((2, -2, 127, -128, 5))
+            # In the first sequence, which `describe --name` reads too.
+            first = int(f["offsets"][1])
             for _ in range(rng.randint(1, 20)):
-                kp[rng.randrange(kp.shape[0]), rng.randrange(kp.shape[1])] = value
+                kp[rng.randrange(first), rng.randrange(kp.shape[1])] = value
             f["kp"][...] = kp
-        return Invalid("kp value %d" % value)
+        return Invalid("kp value %d" % value, ("describe",))
 
     def gen_names(self, rng, path, seed):
         return self.edited_copy(seed, path, h5edit.damage_names, rng)
