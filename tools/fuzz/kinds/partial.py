@@ -10,38 +10,43 @@ import time
 import h5py
 import numpy as np
 
-from fuzz import h5edit, text
+from fuzz import h5edit
 from fuzz.kinds import Kind
 
 SOURCES = 1000
 
 
+# The resume record lives in the partial file's 4 KiB HDF5 user block, two
+# slots written in turn (host/hdf5/resume_record_slots.h): all zero until
+# the first checkpoint.
+USER_BLOCK = 4096
+SLOT = USER_BLOCK // 2
+
+
+def has_checkpoint(partial):
+    try:
+        with open(partial, "rb") as f:
+            return any(f.read(USER_BLOCK))
+    except OSError:
+        return False
+
+
 def killed_import(kpe, src, corpus):
-    """Runs `kpe import SRC -o CORPUS --resume` and SIGKILLs it once its
-    partial file records a checkpoint (every 2 s): as tests/host/cli's
-    ImportResumesAfterAKill does, the child runs in short slices and is
-    stopped while the file is read, and waits stopped once until a
-    checkpoint is due."""
-    os.environ["HDF5_USE_FILE_LOCKING"] = "FALSE"  # read the file kpe holds open
-    child = subprocess.Popen(import_command(kpe, src, corpus), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    partial, waited = corpus + ".partial", False
+    """Runs `kpe import SRC -o CORPUS --resume --checkpoint-files 50` and
+    SIGKILLs it once its partial file holds a checkpoint's record: as
+    tests/host/cli's ImportResumesAfterAKill does, the child runs in short
+    slices and is stopped while the file is read."""
+    child = subprocess.Popen(import_command(kpe, src, corpus) + ["--checkpoint-files", "50"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    partial = corpus + ".partial"
     try:
         while child.poll() is None:
             time.sleep(0.0005)
             child.send_signal(signal.SIGSTOP)
-            done = 0
-            try:
-                with h5py.File(partial, "r") as f:
-                    done = int(f["resume/counts"][0]) if "resume/counts" in f else 0
-            except Exception:  # noqa: BLE001: h5py raises several kinds on a file being written
-                pass  # not there yet, or stopped inside a checkpoint
-            if done > 0:
+            if has_checkpoint(partial):
                 child.kill()
                 child.wait()
                 return partial
-            if not waited and os.path.exists(partial):
-                time.sleep(2.1)
-                waited = True
             child.send_signal(signal.SIGCONT)
     finally:
         if child.poll() is None:
@@ -117,32 +122,35 @@ class Partial(Kind):
         return h5edit.declare_huge(path, name, rng)
 
     def gen_record(self, rng, path, seed):
-        """The resume record's counts, dataset list or fingerprint at and past their limits."""
-        h5edit.copy(seed, path)
-        with h5py.File(path, "r+") as f:
-            how = rng.choice(("counts", "counts", "datasets", "fingerprint", "missing"))
-            if how == "counts":
-                counts = f["resume/counts"][()].astype(np.int64)
-                counts[rng.randrange(len(counts))] = rng.choice(h5edit.ABSURD_INTEGERS)
-                h5edit.replace(f, "resume/counts", counts)
-                return "counts %s" % counts.tolist()
-            if how == "datasets":
-                names = list(f["resume/datasets"][()])
-                names.append(rng.choice((text.hostile_string(rng), b"joints", b"resume/counts", b"../x", b"")))
-                h5edit.replace(f, "resume/datasets", h5edit.string_array(names))
-                return "datasets %r" % names[-3:]
-            if how == "fingerprint":
-                lines = list(f["resume/fingerprint"][()])
-                lines[rng.randrange(len(lines))] = text.hostile_string(rng)
-                h5edit.replace(f, "resume/fingerprint", h5edit.string_array(lines))
-                return "a fingerprint line hostile"
-            item = rng.choice(("resume/counts", "resume/datasets", "resume/fingerprint", "offsets", "names"))
-            del f[item]
-            return "no /%s" % item
+        """The resume record's slots damaged: zeroed, torn, swapped, one copied
+        over the other, bytes flipped, or set to all ones."""
+        with open(seed, "rb") as f:
+            data = bytearray(f.read())
+        slots = [data[:SLOT], data[SLOT:USER_BLOCK]]
+        how = rng.choice(("zero", "torn", "swap", "copy", "flip", "ones"))
+        k = rng.randrange(2)
+        if how == "zero":
+            slots[k] = bytearray(SLOT)
+        elif how == "torn":
+            cut = rng.randrange(1, 64)
+            slots[k] = slots[k][:cut] + bytearray(SLOT - cut)
+        elif how == "swap":
+            slots.reverse()
+        elif how == "copy":
+            slots[1 - k] = bytearray(slots[k])
+        elif how == "flip":
+            for _ in range(rng.randint(1, 8)):
+                slots[k][rng.randrange(64)] ^= 1 << rng.randrange(8)
+        else:
+            slots[k] = bytearray(b"\xff" * SLOT)
+        data[:USER_BLOCK] = slots[0] + slots[1]
+        with open(path, "wb") as f:
+            f.write(data)
+        return "record slot %d %s" % (k, how)
 
     def gen_huge_record(self, rng, path, seed):
-        name = rng.choice(("resume/counts", "resume/datasets", "resume/fingerprint"))
-        return self.edited_copy(seed, path, h5edit.declare_huge, name, rng)
+        """The fingerprint the record points at, declaring a huge extent."""
+        return self.edited_copy(seed, path, h5edit.declare_huge, "resume/fingerprint", rng)
 
     def gen_cut(self, rng, path, seed):
         """The file cut where a kill inside a checkpoint could leave it: in its last quarter."""
