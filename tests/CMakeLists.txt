@@ -281,5 +281,10 @@ if(TARGET kpe_python)
   endif()
 endif()
 
+# The command synopsis of docs/commands.md (and README.md's short one) against every
+# `kpe SUBCOMMAND --help`, both ways; every relative link of README.md and docs/ resolves.
+add_test(NAME docs.synopsis
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_synopsis.py $<TARGET_FILE:kpe> ${PROJECT_SOURCE_DIR})
+
 # Installing kpe as a user does: cmake --install, pip install into a venv.
 add_subdirectory(install)

@@ -1,4 +1,4 @@
-"""The README's PyTorch DataLoader recipe, run as written on a corpus of mixed
+"""The PyTorch DataLoader recipe of docs/python.md, run as written on a corpus of mixed
 rates: each item is its sequence conformed at its own rate, the KP of
 `kpe extract` on the same corpus."""
 import pathlib
@@ -10,14 +10,14 @@ import pytest
 import kpe
 from conftest import smooth_motion
 
-README = pathlib.Path(__file__).resolve().parents[2] / "README.md"
+README = pathlib.Path(__file__).resolve().parents[2] / "docs" / "python.md"
 
 
 def recipe_code():
-    """The README's python block that builds a torch DataLoader."""
+    """docs/python.md's python block that builds a torch DataLoader."""
     blocks = re.findall(r"^```python\n(.*?)^```$", README.read_text(), flags=re.S | re.M)
     loaders = [b for b in blocks if "torch.utils.data.DataLoader" in b]
-    assert len(loaders) == 1, "README.md has one DataLoader recipe"
+    assert len(loaders) == 1, "docs/python.md has one DataLoader recipe"
     return loaders[0]
 
 
