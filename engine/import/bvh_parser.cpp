@@ -10,6 +10,7 @@
 #include "engine/base/number_text.h"
 #include "engine/base/shown_text.h"
 #include "engine/io/whole_file.h"
+#include "engine/motion/readable_rates.h"
 
 namespace kpe {
 namespace {
@@ -335,9 +336,9 @@ BvhMotion parse_bvh(std::string_view text, std::string_view file) {
   if (!(frame_time > 0.0)) tokens.fail("Frame Time: " + written + " is not positive");
   motion.frame_time = frame_time;
   motion.fps = fps_from_frame_time(frame_time);
-  if (!(motion.fps >= kMinBvhFps && motion.fps <= kMaxBvhFps))
+  if (!is_readable_fps(motion.fps))
     tokens.fail("Frame Time: " + written + " s is " + number_text(motion.fps) +
-                " frames per second, outside the " + number_text(kMinBvhFps) + " to " + number_text(kMaxBvhFps) +
+                " frames per second, outside the " + number_text(kMinReadableFps) + " to " + number_text(kMaxReadableFps) +
                 " kpe reads");
   tokens.next_line();
   parse_frames(tokens, motion, file, frames_line);

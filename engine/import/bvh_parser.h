@@ -38,11 +38,6 @@ struct BvhMotion {
   std::vector<std::string> joint_names() const;
 };
 
-// The frame rates a BVH may declare (Frame Time 0.1 ms to 1000 s): beyond
-// them a Frame Time is a damaged or crafted file (1e-320 s is an infinite rate).
-inline constexpr double kMinBvhFps = 1e-3;
-inline constexpr double kMaxBvhFps = 1e4;
-
 // 1 / frame_time, taken as the whole number when within 0.01% of one (files
 // write 1/30 s as 0.0333333).
 double fps_from_frame_time(double frame_time);

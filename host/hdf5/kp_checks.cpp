@@ -1,25 +1,17 @@
 #include "host/hdf5/kp_checks.h"
 
 #include <algorithm>
-#include <cstdio>
 
 #include "engine/base/error.h"
+#include "engine/base/number_text.h"
+#include "engine/motion/readable_rates.h"
 
 namespace kpe {
-namespace {
-
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
-
-}  // namespace
 
 void check_kp_fps(const std::string& path, double fps) {
-  if (!(fps >= kMinKpFps && fps <= kMaxKpFps))  // NaN fails too
+  if (!is_readable_fps(fps))  // NaN fails too
     throw InputError(path + ": attribute 'fps' is " + number_text(fps) + "; a KP file's rate must be from " +
-                     number_text(kMinKpFps) + " to " + number_text(kMaxKpFps) + " fps");
+                     number_text(kMinReadableFps) + " to " + number_text(kMaxReadableFps) + " fps");
 }
 
 void check_kp_classes(const std::string& path, std::span<const int8_t> rows, int64_t first_row, int width) {

@@ -11,14 +11,8 @@
 
 namespace kpe {
 
-// The rates a KP file may have, in frames per second. kpe writes 30; the
-// range leaves room for any other tool's rate while keeping every time shown
-// finite and every axis short.
-inline constexpr double kMinKpFps = 1e-3;
-inline constexpr double kMaxKpFps = 1e4;
-
 // "PATH: attribute 'fps' is nan; a KP file's rate must be from 0.001 to
-// 10000 fps".
+// 10000 fps" (engine/motion/readable_rates.h).
 void check_kp_fps(const std::string& path, double fps);
 
 // `rows` ([N, width], row-major) are rows from `first_row` on of '/kp': each

@@ -1,7 +1,10 @@
 #include "host/hdf5/stored_values.h"
 
+#include <algorithm>
+#include <optional>
 #include <vector>
 
+#include "engine/base/checked_size.h"
 #include "engine/base/error.h"
 #include "host/hdf5/h5.h"
 
@@ -46,12 +49,10 @@ int64_t values_stored(hid_t dataset, int64_t declared) {
 }  // namespace
 
 int64_t checked_value_count(std::span<const hsize_t> dims, uint64_t bytes_per_value) {
-  uint64_t count = 1;
-  for (hsize_t d : dims)
-    if (__builtin_mul_overflow(count, d, &count) || count > static_cast<uint64_t>(INT64_MAX)) return -1;
-  uint64_t bytes = 0;
-  if (__builtin_mul_overflow(count, bytes_per_value, &bytes) || bytes > static_cast<uint64_t>(INT64_MAX)) return -1;
-  return static_cast<int64_t>(count);
+  std::vector<uint64_t> factors(dims.begin(), dims.end());
+  factors.push_back(std::max<uint64_t>(bytes_per_value, 1));
+  const std::optional<uint64_t> bytes = checked_product(factors, static_cast<uint64_t>(INT64_MAX));
+  return bytes ? static_cast<int64_t>(*bytes / factors.back()) : -1;
 }
 
 int64_t stored_value_count(hid_t dataset, uint64_t bytes_per_value, const std::string& context,

@@ -1,6 +1,7 @@
 // kpe.describe: one KP sequence as phrase runs and text, as `kpe describe`
 // words it.
 #include "engine/base/error.h"
+#include "engine/base/number_text.h"
 #include "engine/motion/skeleton.h"
 #include "host/kpg/describe_run.h"
 #include "host/python/bindings.h"
@@ -37,7 +38,7 @@ void check_kp_values(const py::object& kp_object, const py::array_t<int8_t, py::
 py::tuple describe(const py::object& kp_object, double fps, int min_run, const py::object& indicators_object,
                    const std::string& skeleton, const std::string& profile) {
   if (min_run < 1) throw Error(std::string(kContext) + ": min_run " + std::to_string(min_run) + " must be at least 1");
-  if (!(fps > 0)) throw Error(std::string(kContext) + ": fps " + std::to_string(fps) + " is not a positive number");
+  if (!(fps > 0)) throw Error(std::string(kContext) + ": fps " + number_text(fps) + " is not a positive number");
   const auto kp = as_array<int8_t>(kp_object, kContext, "kp");
   if (kp.ndim() != 2 || kp.shape(1) != kNumPhrases)
     throw InputError(std::string(kContext) + ": kp must have shape [frames, " + std::to_string(kNumPhrases) + "]");
