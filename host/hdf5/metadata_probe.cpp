@@ -162,8 +162,16 @@ herr_t visit_object(hid_t file, const char* name, const H5O_info_t* info, void* 
   const std::string item = std::string(info->type == H5O_TYPE_GROUP ? "group " : "dataset ") +
                            shown_text("/" + std::string(std::strcmp(name, ".") == 0 ? "" : name));
   walk.object = info->addr;
-  if (H5Aiterate2(object.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, read_attribute, &walk) < 0)
-    after_failure(walk);
+  // read_attribute never fails the walk, so a failed walk is the library
+  // unable to decode the object's attribute table. Every later walk of it
+  // (info's listing, a decoder's attributes) would fail too, and the library
+  // frees the half-built table on the way out, which crashes or not
+  // depending on what memory held: refuse the file here, the same way on
+  // every machine.
+  if (H5Aiterate2(object.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, read_attribute, &walk) < 0) {
+    end_if_out_of_memory(walk.out_fd);
+    refuse(walk, "damaged HDF5 file (the attributes of " + item + " cannot be listed)");
+  }
   if (info->type == H5O_TYPE_DATASET) check_dataset(walk, object.get(), item);
   return 0;
 }

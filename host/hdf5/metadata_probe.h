@@ -26,6 +26,7 @@ namespace kpe {
 //   "PATH: damaged HDF5 file (reading its metadata took over 10 s)"
 //   "PATH: damaged HDF5 file (reading its metadata needed over 1 GiB)"
 //   "PATH: damaged HDF5 file (dataset '/x' needs 1.7 GiB for its shape but the file stores 392 bytes)"
+//   "PATH: damaged HDF5 file (the attributes of group '/' cannot be listed)"
 //   "PATH: dataset '/joints' is a virtual dataset; ..." (and external storage, external links)
 // Errors HDF5 reports without crashing are left to the in-process open,
 // whose messages name the item. The caller holds the HDF5 lock.

@@ -281,9 +281,11 @@ TEST(CliHostileOutputs, InfoEscapesFileContentOnStdout) {
 }
 
 // A 13 KB corpus, a byte flip of a small one found by tools/fuzz_inputs.py
-// (kind corpus, seed 1): its metadata passes the probe and `extract` reads
-// it, but walking its attributes with H5Aiterate2 crashed libhdf5 inside
-// `kpe info` (SIGSEGV). The listing now runs contained: one line, exit 1.
+// (kind corpus, seed 1): its attributes open by name, but walking them with
+// H5Aiterate2 fails and then frees a half-built table, which crashed
+// libhdf5 inside `kpe info` on one machine and listed no attributes on
+// another. The probe now refuses a file whose attribute walk fails, and the
+// listing runs contained: one line, exit 1, on every machine.
 TEST(CliHostileOutputs, InfoOfAFileWhoseAttributeWalkCrashesTheLibraryIsOneLine) {
   TempDir dir;
   const std::string path = std::string(KPE_HDF5_FIXTURES) + "/attribute-walk-crash.h5";
