@@ -40,6 +40,16 @@ void layer_norm(const float* x, int64_t rows, int64_t width, const float* gamma,
 void self_attention(const float* qkv, std::span<const int64_t> offsets, int64_t width, int heads, float* out,
                     ThreadPool& pool);
 
+// Multi-head cross-attention of every row to its sequence's memory, as
+// torch.nn.MultiheadAttention after its in-projection and before its
+// out-projection: q [rows, width] holds the query of each row (packed by
+// `offsets`), kv [sequences * memory_tokens, 2 * width] the key | value of
+// each memory token (sequence s owns rows s * memory_tokens ..); out[rows,
+// width] is, per head, softmax(q k^T / sqrt(head_dim)) v over the
+// memory_tokens keys of the row's sequence, the maximum subtracted first.
+void cross_attention(const float* q, std::span<const int64_t> offsets, const float* kv, int64_t memory_tokens,
+                     int64_t width, int heads, float* out, ThreadPool& pool);
+
 // y[m, :] = x[m, :] + row[s, :] for every frame m of sequence s: adds a
 // per-sequence vector (the cross-attention result of a one-token memory) to
 // every frame of its sequence. y may alias x.

@@ -220,4 +220,65 @@ TEST(DecodeOpsCpu, AddSequenceRowsAddsEachSequencesRowToItsFrames) {
       EXPECT_EQ(y[m * width + c], x[m * width + c] + rows[sequence_of_frame[m] * width + c]);
 }
 
+
+std::vector<double> naive_cross_attention(const std::vector<float>& q, const std::vector<int64_t>& offsets,
+                                          const std::vector<float>& kv, int64_t memory, int64_t width, int heads) {
+  const int64_t hd = width / heads;
+  std::vector<double> out(offsets.back() * width);
+  for (size_t s = 0; s + 1 < offsets.size(); ++s)
+    for (int64_t i = offsets[s]; i < offsets[s + 1]; ++i)
+      for (int h = 0; h < heads; ++h) {
+        std::vector<double> logits;
+        for (int64_t j = 0; j < memory; ++j) {
+          double dot = 0;
+          for (int64_t c = 0; c < hd; ++c)
+            dot += static_cast<double>(q[i * width + h * hd + c]) * kv[(s * memory + j) * 2 * width + h * hd + c];
+          logits.push_back(dot / std::sqrt(static_cast<double>(hd)));
+        }
+        const double top = *std::max_element(logits.begin(), logits.end());
+        double sum = 0;
+        for (double& l : logits) sum += l = std::exp(l - top);
+        for (int64_t j = 0; j < memory; ++j)
+          for (int64_t c = 0; c < hd; ++c)
+            out[i * width + h * hd + c] += logits[j] / sum * kv[(s * memory + j) * 2 * width + width + h * hd + c];
+      }
+  return out;
+}
+
+TEST(DecodeOpsCpu, CrossAttentionMatchesNaiveOverMemorySizesAndHeads) {
+  kpe::ThreadPool pool(2);
+  for (int64_t memory : {1, 2, 3, 7})
+    for (int64_t width : {32, 48})
+      for (int heads : {1, 4, 3}) {
+        if (width % heads) continue;
+        const auto lengths = kpe_test::mixed_lengths();
+        const auto offsets = kpe_test::packed_offsets(lengths);
+        const int64_t sequences = static_cast<int64_t>(lengths.size());
+        const auto q = uniform(offsets.back() * width, -2, 2, static_cast<uint32_t>(memory * 100 + width + heads));
+        const auto kv = uniform(sequences * memory * 2 * width, -2, 2, static_cast<uint32_t>(memory + width * heads));
+        std::vector<float> out(offsets.back() * width);
+        kpe::decode::cross_attention(q.data(), offsets, kv.data(), memory, width, heads, out.data(), pool);
+        expect_close<float, double>(out, naive_cross_attention(q, offsets, kv, memory, width, heads), kTol,
+                                    "cross attention memory " + std::to_string(memory) + " width " +
+                                        std::to_string(width) + " heads " + std::to_string(heads));
+      }
+}
+
+TEST(DecodeOpsCpu, CrossAttentionToOneTokenIsItsValueAndLargeLogitsStayFinite) {
+  kpe::ThreadPool pool(2);
+  const int64_t width = 16;
+  const std::vector<int64_t> offsets{0, 3, 4};
+  auto q = uniform(4 * width, -1, 1, 5);
+  for (float& v : q) v *= 400;  // logits of thousands: exp overflows float without the max shift
+  const auto kv = uniform(2 * 2 * width, -1, 1, 6);
+  std::vector<float> out(4 * width);
+  kpe::decode::cross_attention(q.data(), offsets, kv.data(), 1, width, 2, out.data(), pool);
+  for (int64_t r = 0; r < 4; ++r)
+    for (int64_t c = 0; c < width; ++c) EXPECT_EQ(out[r * width + c], kv[(r < 3 ? 0 : 1) * 2 * width + width + c]);
+  const auto kv2 = uniform(2 * 2 * 2 * width, -1, 1, 7);
+  kpe::decode::cross_attention(q.data(), offsets, kv2.data(), 2, width, 2, out.data(), pool);
+  for (float v : out) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_THROW(kpe::decode::cross_attention(q.data(), offsets, kv.data(), 0, width, 2, out.data(), pool), kpe::Error);
+}
+
 }  // namespace
