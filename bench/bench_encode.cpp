@@ -1,0 +1,143 @@
+// Encoding throughput of the CPU encoder on the encoder size (TEMOS's
+// ActorAgnosticEncoder: d_model 256, 4 heads, ff 1024, 4 layers, gelu, 263
+// input columns, 120 frames per sequence) for several batch sizes:
+// sequences/s and GFLOP/s. It first checks the encoder against a PyTorch
+// fixture of tests/data/encode and exits 1 if it differs. The PyTorch figure
+// on the same machine: tools/bench_encoder_torch.py.
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/bench_check.h"
+#include "engine/encode/cpu_encoder.h"
+#include "tests/engine/decode/decoder_fixtures.h"
+#include "tests/engine/encode/encoder_fixtures.h"
+
+namespace {
+
+using namespace kpe;
+using namespace kpe::encode;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kName = "bench_encode";
+constexpr const char* kUsage =
+    "usage: bench_encode [--batches 1,16,256] [--frames 120] [--threads 2] [--seconds 1] [--chunk-frames N]\n"
+    "  Encodes batches of random sequences with a random TEMOS encoder of the issue's size (d_model 256,\n"
+    "  4 heads, ff 1024, 4 layers, gelu, input 263) on the CPU and prints sequences/s and GFLOP/s per\n"
+    "  batch size (each batch repeated for at least --seconds). Checks the encoder against the PyTorch\n"
+    "  fixture " KPE_ENCODE_FIXTURES "/temos_d256_h8_l1_ff64_relu_post_hml3d.h5 first (exit 1 if it differs).\n"
+    "  The PyTorch figure on the same machine: tools/bench_encoder_torch.py.\n";
+
+EncoderWeights random_encoder(const EncoderConfig& config) {
+  EncoderWeights w;
+  w.config = config;
+  std::mt19937 rng(7);
+  for (const auto& [name, shape] : required_tensors(config)) {
+    const double scale = shape.size() == 2 ? 1.0 / std::sqrt(double(shape[1])) : 0.1;
+    std::normal_distribution<float> normal(0.0f, static_cast<float>(scale));
+    int64_t n = 1;
+    for (int64_t s : shape) n *= s;
+    Tensor t{shape, std::vector<float>(n)};
+    for (float& v : t.values) v = normal(rng);
+    if (name.find("norm") != std::string::npos && name.ends_with("weight")) std::fill(t.values.begin(), t.values.end(), 1.0f);
+    w.tensors[name] = std::move(t);
+  }
+  check_weights(w, "bench encoder");
+  return w;
+}
+
+// Multiply-adds x 2 of what the encoder computes per sequence of `frames`
+// (t tokens: the frames and the two distribution tokens).
+double flops_per_sequence(const EncoderConfig& c, int64_t frames) {
+  const double f = double(frames), t = f + distribution_tokens(c), d = c.d_model, ff = c.dim_feedforward;
+  const double layer = 2 * t * d * 3 * d + 2 * 2 * t * t * d + 2 * t * d * d + 2 * 2 * t * d * ff;
+  return 2 * f * c.input_dim * d + c.num_layers * layer;
+}
+
+void check_against_pytorch(ThreadPool& pool) {
+  const test::EncoderFixture f =
+      test::load_encoder_fixture(std::string(KPE_ENCODE_FIXTURES) + "/temos_d256_h8_l1_ff64_relu_post_hml3d.h5");
+  CpuEncoder encoder(f.weights, pool);
+  std::vector<float> mu(f.expected_mu.size()), logvar(f.expected_logvar.size());
+  encoder.encode(f.batch(), mu.data(), logvar.data());
+  for (const auto& [actual, expected, what] : {std::tuple{&mu, &f.expected_mu, "mu"},
+                                               {&logvar, &f.expected_logvar, "logvar"}})
+    if (const int64_t bad = test::first_mismatch(*actual, *expected); bad >= 0)
+      kpe_bench::fail_check(kName, f.path + ": " + what + " value " + std::to_string(bad) + " is " +
+                                       std::to_string((*actual)[bad]) + ", PyTorch " +
+                                       std::to_string((*expected)[bad]));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int64_t> batches;
+  int64_t frames = 120, chunk_frames = CpuEncoder::kDefaultChunkFrames;
+  int threads = 2;
+  double min_seconds = 1.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--batches" && has_value) {
+      std::stringstream list(argv[++i]);
+      for (std::string item; std::getline(list, item, ',');) batches.push_back(std::stoll(item));
+    } else if (a == "--frames" && has_value) {
+      frames = std::stoll(argv[++i]);
+    } else if (a == "--threads" && has_value) {
+      threads = std::stoi(argv[++i]);
+    } else if (a == "--chunk-frames" && has_value) {
+      chunk_frames = std::stoll(argv[++i]);
+    } else if (a == "--seconds" && has_value) {
+      min_seconds = std::stod(argv[++i]);
+    } else {
+      std::fputs(kUsage, stderr);
+      return 2;
+    }
+  }
+  if (batches.empty()) batches = {1, 16, 256};
+  ThreadPool pool(threads);
+  check_against_pytorch(pool);
+
+  EncoderConfig config;
+  config.d_model = 256;
+  config.nhead = 4;
+  config.num_layers = 4;
+  config.dim_feedforward = 1024;
+  config.input_dim = 263;
+  config.input = InputKind::humanml3d;
+  const EncoderWeights weights = random_encoder(config);
+  CpuEncoder encoder(weights, pool, chunk_frames);
+  std::printf("CPU encoder (temos), d_model 256, 4 heads, ff 1024, 4 layers, input 263, %lld frames, %d threads, "
+              "chunks of %lld token rows\n",
+              static_cast<long long>(frames), pool.threads(), static_cast<long long>(chunk_frames));
+  std::printf("%8s %12s %10s %10s\n", "batch", "sequences/s", "GFLOP/s", "ms/batch");
+  std::mt19937 rng(3);
+  std::normal_distribution<float> normal;
+  for (int64_t n : batches) {
+    std::vector<float> x(n * frames * config.input_dim);
+    for (float& v : x) v = normal(rng);
+    std::vector<int64_t> offsets(n + 1);
+    for (int64_t s = 0; s <= n; ++s) offsets[s] = s * frames;
+    std::vector<float> mu(n * config.d_model), logvar(n * config.d_model);
+    const EncodeBatch batch{x, offsets, {}};
+    encoder.encode(batch, mu.data(), logvar.data());  // warm-up: buffers, caches
+    int64_t runs = 0;
+    double elapsed = 0;
+    const auto t0 = Clock::now();
+    do {
+      encoder.encode(batch, mu.data(), logvar.data());
+      ++runs;
+      elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    } while (elapsed < min_seconds);
+    const double per_second = runs * n / elapsed;
+    std::printf("%8lld %12.1f %10.1f %10.2f\n", static_cast<long long>(n), per_second,
+                per_second * flops_per_sequence(config, frames) / 1e9, 1e3 * elapsed / runs);
+  }
+  return 0;
+}
