@@ -48,6 +48,13 @@ void CpuExecutor::run(const ModelBatch& batch, std::span<float* const> outputs) 
     throw Error("cpu executor: " + std::to_string(outputs.size()) + " outputs for a graph of " +
                 std::to_string(graph_.outputs.size()));
   const int64_t n = batch.count();
+  if (!batch.labels.empty() && static_cast<int64_t>(batch.labels.size()) != n)
+    throw Error("cpu executor: " + std::to_string(batch.labels.size()) + " labels for " + std::to_string(n) +
+                " sequences");
+  for (int64_t s = 0; s < n; ++s)
+    if (batch.lengths[s] < 1)
+      throw Error("cpu executor: sequence " + std::to_string(s) + " has " + std::to_string(batch.lengths[s]) +
+                  " frames");
   std::array<int64_t, kLayouts> first{};
   int64_t begin = 0;
   while (begin < n) {
