@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_batches.h"
 #include "bench/bench_check.h"
 #include "engine/base/error.h"
 #include "engine/decode/cpu_decoder.h"
@@ -48,17 +49,7 @@ constexpr const char* kUsage =
 using DecoderMaker = std::function<std::unique_ptr<Decoder>(const DecoderWeights&)>;
 
 DecoderWeights random_decoder(const DecoderConfig& config) {
-  DecoderWeights w;
-  w.config = config;
-  std::mt19937 rng(7);
-  for (const auto& [name, shape] : required_tensors(config)) {
-    const double scale = shape.size() == 2 ? 1.0 / std::sqrt(double(shape[1])) : 0.1;
-    std::normal_distribution<float> normal(0.0f, static_cast<float>(scale));
-    Tensor t{shape, std::vector<float>(shape.size() == 2 ? shape[0] * shape[1] : shape[0])};
-    for (float& v : t.values) v = normal(rng);
-    if (name.find("norm") != std::string::npos && name.ends_with("weight")) std::fill(t.values.begin(), t.values.end(), 1.0f);
-    w.tensors[name] = std::move(t);
-  }
+  DecoderWeights w{config, kpe_bench::random_tensors(required_tensors(config))};
   check_weights(w, "bench decoder");
   return w;
 }
@@ -87,11 +78,9 @@ void check_against_pytorch(const DecoderMaker& make) {
 
 int main(int argc, char** argv) {
   std::string device = "cpu";
-  std::vector<int64_t> batches;
-  int64_t frames = 120, submission_frames = 0;
-  int threads = 2;
-  double min_seconds = 1.0;
-  int64_t chunk_frames = CpuDecoder::kDefaultChunkFrames;
+  int64_t submission_frames = 0;
+  kpe_bench::BatchOptions options;
+  options.chunk_frames = CpuDecoder::kDefaultChunkFrames;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -102,22 +91,15 @@ int main(int argc, char** argv) {
       device = argv[++i];
     } else if (a == "--submission-frames" && has_value) {
       submission_frames = std::stoll(argv[++i]);
-    } else if (a == "--batches" && has_value) {
-      std::stringstream list(argv[++i]);
-      for (std::string item; std::getline(list, item, ',');) batches.push_back(std::stoll(item));
-    } else if (a == "--frames" && has_value) {
-      frames = std::stoll(argv[++i]);
-    } else if (a == "--threads" && has_value) {
-      threads = std::stoi(argv[++i]);
-    } else if (a == "--chunk-frames" && has_value) {
-      chunk_frames = std::stoll(argv[++i]);
-    } else if (a == "--seconds" && has_value) {
-      min_seconds = std::stod(argv[++i]);
-    } else {
+    } else if (!kpe_bench::read_batch_option(argc, argv, i, options)) {
       std::fputs(kUsage, stderr);
       return 2;
     }
   }
+  std::vector<int64_t>& batches = options.batches;
+  const int64_t frames = options.frames, chunk_frames = options.chunk_frames;
+  const int threads = options.threads;
+  const double min_seconds = options.min_seconds;
   const bool vulkan = device != "cpu";
   if (batches.empty()) batches = vulkan ? std::vector<int64_t>{1, 16, 256} : std::vector<int64_t>{1, 16, 256, 1024};
   ThreadPool pool(threads);

@@ -4,13 +4,12 @@
 // sequences/s and GFLOP/s. It first checks the encoder against a PyTorch
 // fixture of tests/data/encode and exits 1 if it differs. The PyTorch figure
 // on the same machine: tools/bench_encoder_torch.py.
-#include <chrono>
 #include <cstdio>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench/bench_batches.h"
 #include "bench/bench_check.h"
 #include "engine/encode/cpu_encoder.h"
 #include "tests/engine/decode/decoder_fixtures.h"
@@ -20,7 +19,6 @@ namespace {
 
 using namespace kpe;
 using namespace kpe::encode;
-using Clock = std::chrono::steady_clock;
 
 constexpr const char* kName = "bench_encode";
 constexpr const char* kUsage =
@@ -32,19 +30,7 @@ constexpr const char* kUsage =
     "  The PyTorch figure on the same machine: tools/bench_encoder_torch.py.\n";
 
 EncoderWeights random_encoder(const EncoderConfig& config) {
-  EncoderWeights w;
-  w.config = config;
-  std::mt19937 rng(7);
-  for (const auto& [name, shape] : required_tensors(config)) {
-    const double scale = shape.size() == 2 ? 1.0 / std::sqrt(double(shape[1])) : 0.1;
-    std::normal_distribution<float> normal(0.0f, static_cast<float>(scale));
-    int64_t n = 1;
-    for (int64_t s : shape) n *= s;
-    Tensor t{shape, std::vector<float>(n)};
-    for (float& v : t.values) v = normal(rng);
-    if (name.find("norm") != std::string::npos && name.ends_with("weight")) std::fill(t.values.begin(), t.values.end(), 1.0f);
-    w.tensors[name] = std::move(t);
-  }
+  EncoderWeights w{config, kpe_bench::random_tensors(required_tensors(config))};
   check_weights(w, "bench encoder");
   return w;
 }
@@ -74,34 +60,21 @@ void check_against_pytorch(ThreadPool& pool) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int64_t> batches;
-  int64_t frames = 120, chunk_frames = CpuEncoder::kDefaultChunkFrames;
-  int threads = 2;
-  double min_seconds = 1.0;
+  kpe_bench::BatchOptions options;
+  options.chunk_frames = CpuEncoder::kDefaultChunkFrames;
   for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--help" || a == "-h") {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
-    } else if (a == "--batches" && has_value) {
-      std::stringstream list(argv[++i]);
-      for (std::string item; std::getline(list, item, ',');) batches.push_back(std::stoll(item));
-    } else if (a == "--frames" && has_value) {
-      frames = std::stoll(argv[++i]);
-    } else if (a == "--threads" && has_value) {
-      threads = std::stoi(argv[++i]);
-    } else if (a == "--chunk-frames" && has_value) {
-      chunk_frames = std::stoll(argv[++i]);
-    } else if (a == "--seconds" && has_value) {
-      min_seconds = std::stod(argv[++i]);
-    } else {
+    } else if (!kpe_bench::read_batch_option(argc, argv, i, options)) {
       std::fputs(kUsage, stderr);
       return 2;
     }
   }
+  std::vector<int64_t>& batches = options.batches;
+  const int64_t frames = options.frames, chunk_frames = options.chunk_frames;
+  ThreadPool pool(options.threads);
   if (batches.empty()) batches = {1, 16, 256};
-  ThreadPool pool(threads);
   check_against_pytorch(pool);
 
   EncoderConfig config;
@@ -126,15 +99,8 @@ int main(int argc, char** argv) {
     for (int64_t s = 0; s <= n; ++s) offsets[s] = s * frames;
     std::vector<float> mu(n * config.d_model), logvar(n * config.d_model);
     const EncodeBatch batch{x, offsets, {}};
-    encoder.encode(batch, mu.data(), logvar.data());  // warm-up: buffers, caches
-    int64_t runs = 0;
-    double elapsed = 0;
-    const auto t0 = Clock::now();
-    do {
-      encoder.encode(batch, mu.data(), logvar.data());
-      ++runs;
-      elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    } while (elapsed < min_seconds);
+    const auto [runs, elapsed] = kpe_bench::timed_runs(options.min_seconds,
+                                                       [&] { encoder.encode(batch, mu.data(), logvar.data()); });
     const double per_second = runs * n / elapsed;
     std::printf("%8lld %12.1f %10.1f %10.2f\n", static_cast<long long>(n), per_second,
                 per_second * flops_per_sequence(config, frames) / 1e9, 1e3 * elapsed / runs);

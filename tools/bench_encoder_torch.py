@@ -11,14 +11,17 @@ OPENBLAS_* overrides):
   env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE /usr/bin/python3 tools/bench_encoder_torch.py [--threads 2] [--batches 1,16,256]
 """
 
-import argparse
-import math
-import time
+import os
+import sys
 
 import torch
 import torch.nn as nn
 
-D, HEADS, FF, LAYERS, IN = 256, 4, 1024, 4, 263
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# The same transformer size, positional table and timing as the decoder's.
+from bench_decoder_torch import D, FF, HEADS, LAYERS, bench_arguments, positional_encoding, print_timed_batch  # noqa: E402,E501
+
+IN = 263
 
 
 def flops_per_sequence(frames):
@@ -27,24 +30,8 @@ def flops_per_sequence(frames):
     return 2 * frames * IN * D + LAYERS * layer
 
 
-def positional_encoding(tokens):
-    position = torch.arange(tokens, dtype=torch.float).unsqueeze(1)
-    div_term = torch.exp(torch.arange(0, D, 2).float() * (-math.log(10000.0) / D))
-    pe = torch.zeros(tokens, D)
-    pe[:, 0::2] = torch.sin(position * div_term)
-    pe[:, 1::2] = torch.cos(position * div_term)
-    return pe[:, None, :]
-
-
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--threads", type=int, default=2)
-    parser.add_argument("--batches", default="1,16,256")
-    parser.add_argument("--frames", type=int, default=120)
-    parser.add_argument("--seconds", type=float, default=2.0)
-    args = parser.parse_args()
-    torch.set_num_threads(args.threads)
-    torch.manual_seed(0)
+    args = bench_arguments(__doc__)
     embedding = nn.Linear(IN, D).eval()
     mu_token, logvar_token = torch.randn(D), torch.randn(D)
     layer = nn.TransformerEncoderLayer(D, HEADS, FF, dropout=0.0, activation="gelu")
@@ -66,17 +53,7 @@ def main():
                 final = encoder(xseq, src_key_padding_mask=mask)
                 return final[0], final[1]
 
-            run()
-            runs, t0 = 0, time.perf_counter()
-            while True:
-                run()
-                runs += 1
-                elapsed = time.perf_counter() - t0
-                if elapsed >= args.seconds:
-                    break
-            rate = runs * n / elapsed
-            print(f"{n:>8} {rate:>12.1f} {rate * flops_per_sequence(args.frames) / 1e9:>10.1f} "
-                  f"{1e3 * elapsed / runs:>10.2f}")
+            print_timed_batch(n, run, args.seconds, flops_per_sequence(args.frames))
 
 
 if __name__ == "__main__":
