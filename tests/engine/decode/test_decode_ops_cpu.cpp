@@ -137,6 +137,32 @@ TEST(DecodeOpsCpu, LinearResidualMayAliasOutput) {
   expect_close<float, double>(y, expected, kTol, "linear in place");
 }
 
+// linear_sequences: linear's values (against float64) over mixed lengths,
+// one of them past a block, and each sequence's rows bit-identical when it
+// is computed alone, with the residual aliasing the output.
+TEST(DecodeOpsCpu, LinearSequencesMatchesNaiveAndEachSequenceAlone) {
+  kpe::ThreadPool pool(2);
+  const std::vector<int64_t> lengths = kpe_test::mixed_lengths();
+  const std::vector<int64_t> offsets = kpe_test::packed_offsets(lengths);
+  const int64_t rows = offsets.back(), in = 48, out = 263;
+  const auto x = uniform(rows * in, -2, 2, 11), w = kpe_test::weights(out, in, 12);
+  const auto bias = uniform(out, -0.5f, 0.5f, 13);
+  auto y = uniform(rows * out, -1, 1, 14);
+  const std::vector<float> residual = y;
+  const auto expected = naive_linear(x, rows, in, w, bias.data(), out, Activation::gelu, residual.data());
+  kpe::decode::linear_sequences(x.data(), offsets, in, w.data(), bias.data(), out, Activation::gelu, y.data(),
+                                y.data(), pool);
+  expect_close<float, double>(y, expected, kTol, "linear_sequences");
+  for (size_t s = 0; s < lengths.size(); ++s) {
+    const int64_t first = offsets[s], n = lengths[s];
+    std::vector<float> alone(residual.begin() + first * out, residual.begin() + (first + n) * out);
+    const std::vector<int64_t> one{0, n};
+    kpe::decode::linear_sequences(x.data() + first * in, one, in, w.data(), bias.data(), out, Activation::gelu,
+                                  alone.data(), alone.data(), pool);
+    EXPECT_TRUE(std::equal(alone.begin(), alone.end(), y.begin() + first * out)) << "sequence " << s;
+  }
+}
+
 TEST(DecodeOpsCpu, SelfAttentionMatchesNaiveOverMixedLengthsAndHeads) {
   kpe::ThreadPool pool(2);
   for (int64_t width : {32, 48, 256})
