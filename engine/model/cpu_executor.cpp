@@ -47,6 +47,8 @@ void CpuExecutor::run(const ModelBatch& batch, std::span<float* const> outputs) 
   if (outputs.size() != graph_.outputs.size())
     throw Error("cpu executor: " + std::to_string(outputs.size()) + " outputs for a graph of " +
                 std::to_string(graph_.outputs.size()));
+  for (float* out : outputs)
+    if (out == nullptr) throw Error("cpu executor: an output has no memory");
   const int64_t n = batch.count();
   if (!batch.labels.empty() && static_cast<int64_t>(batch.labels.size()) != n)
     throw Error("cpu executor: " + std::to_string(batch.labels.size()) + " labels for " + std::to_string(n) +
