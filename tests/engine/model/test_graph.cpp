@@ -4,6 +4,7 @@
 // the op.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <numeric>
 
 #include "engine/base/error.h"
@@ -159,6 +160,46 @@ TEST(CheckGraph, RefusesForbiddenAliasingAndUnwrittenOutputs) {
   SmallGraph unwritten;
   unwritten.g.outputs.push_back(unwritten.g.add_value("never", Layout::frames, 3));
   expect_graph_error(unwritten.g, unwritten.weights, "graph: output never is never written");
+}
+
+// The rules of the ops a two-linear graph does not have, each broken once in
+// a builder's graph.
+TEST(CheckGraph, RefusesEachOpsOwnRule) {
+  encode::EncoderWeights w = test::tiny_encoder(encode::Architecture::temos);
+  auto broken = [&](const std::function<void(Graph&)>& change, const std::string& fragment) {
+    Graph g = build_encoder_graph(w.config);
+    change(g);
+    expect_graph_error(g, w.tensors, fragment);
+  };
+  auto first = [](Graph& g, OpKind kind) -> Op& {
+    for (Op& op : g.ops)
+      if (op.kind == kind) return op;
+    throw Error("no such op");
+  };
+  broken([&](Graph& g) { first(g, OpKind::take_row).index = 3; }, "(take_row -> mu): row 3 is not a row of every sequence");
+  broken([&](Graph& g) { first(g, OpKind::prefix_rows).tables.pop_back(); },
+         "(prefix_rows -> distribution_tokens): has 1 tables and 2 labelled flags for 2 prefix tokens");
+  broken([&](Graph& g) { std::swap(first(g, OpKind::prepend).x, first(g, OpKind::prepend).b); },
+         "(prepend -> x): embedded [frames, 4] is not in the prefix layout");
+  broken([&](Graph& g) { first(g, OpKind::self_attention).heads = 3; }, "3 heads do not divide its width 4");
+  broken([&](Graph& g) { first(g, OpKind::layer_norm).bias = builders::whole("skel_embedding.weight"); },
+         "bias skel_embedding.weight is [4, 5], expected [1, 4]");
+
+  decode::DecoderConfig c = tiny_decoder(decode::Architecture::actor);
+  const auto weights = tensors_of(decode::required_tensors(c));
+  Graph cross = build_decoder_graph(c, 2);
+  for (Op& op : cross.ops)
+    if (op.kind == OpKind::cross_attention) std::swap(op.x, op.b);
+  expect_graph_error(cross, weights, "(cross_attention -> attended): memory_kv [memory, 16] is not in the tokens layout");
+  Graph rows = build_decoder_graph(c, 2);
+  for (Op& op : rows.ops)
+    if (op.kind == OpKind::cross_attention) {
+      op.kind = OpKind::add_sequence_rows;  // a memory of 2 tokens is not one row per sequence
+      op.x = rows.values[op.y].layout == Layout::tokens ? op.y : op.x;
+      op.b = rows.memory_input;
+      break;
+    }
+  expect_graph_error(rows, weights, "memory [memory, 8] does not hold one row per sequence");
 }
 
 TEST(CheckGraph, NamesTheOpOfABuilderBugInALargeGraph) {
