@@ -35,9 +35,8 @@ def positional_encoding(frames):
     return pe[:, None, :]
 
 
-def bench_arguments(doc):
-    """--threads, --batches, --frames, --seconds; sets torch's threads and seed."""
-    parser = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--batches", default="1,16,256")
     parser.add_argument("--frames", type=int, default=120)
@@ -45,11 +44,6 @@ def bench_arguments(doc):
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
-    return args
-
-
-def main():
-    args = bench_arguments(__doc__)
     layer = nn.TransformerDecoderLayer(D, HEADS, FF, dropout=0.0, activation="gelu")
     decoder = nn.TransformerDecoder(layer, LAYERS).eval()
     final = nn.Linear(D, OUT).eval()
@@ -63,21 +57,17 @@ def main():
             mask = torch.zeros(n, args.frames, dtype=torch.bool)  # no padding: all sequences full length
             queries = pe.expand(args.frames, n, D)
             run = lambda: final(decoder(tgt=queries, memory=z, tgt_key_padding_mask=mask))  # noqa: E731
-            print_timed_batch(n, run, args.seconds, flops_per_sequence(args.frames))
-
-
-def print_timed_batch(n, run, seconds, flops):
-    """Runs `run` (a batch of n) once to warm up, then for at least `seconds`; prints the table row."""
-    run()
-    runs, t0 = 0, time.perf_counter()
-    while True:
-        run()
-        runs += 1
-        elapsed = time.perf_counter() - t0
-        if elapsed >= seconds:
-            break
-    rate = runs * n / elapsed
-    print(f"{n:>8} {rate:>12.1f} {rate * flops / 1e9:>10.1f} {1e3 * elapsed / runs:>10.2f}")
+            run()
+            runs, t0 = 0, time.perf_counter()
+            while True:
+                run()
+                runs += 1
+                elapsed = time.perf_counter() - t0
+                if elapsed >= args.seconds:
+                    break
+            rate = runs * n / elapsed
+            print(f"{n:>8} {rate:>12.1f} {rate * flops_per_sequence(args.frames) / 1e9:>10.1f} "
+                  f"{1e3 * elapsed / runs:>10.2f}")
 
 
 if __name__ == "__main__":
