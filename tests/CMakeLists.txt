@@ -233,7 +233,7 @@ target_link_libraries(test_decode PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_decode PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_decode TEST_PREFIX "decode.")
 
-# Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
+# Decoder files and `kpe decode` end to end; tools/export_model.py on a
 # module it builds (skipped, 77, without torch and h5py).
 add_executable(test_decode_run host/decode/test_decode_run.cpp host/decode/test_decode_hostile.cpp)
 target_link_libraries(test_decode_run PRIVATE kpe_host_decode GTest::gtest_main)
@@ -241,13 +241,13 @@ target_compile_definitions(test_decode_run PRIVATE KPE_DECODE_FIXTURES="${KPE_DE
   KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_decode_run kpe)
 gtest_discover_tests(test_decode_run TEST_PREFIX "decode_run.")
-add_test(NAME decode_run.export_decoder_self_test
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/export_decoder.py --self-test)
-set_tests_properties(decode_run.export_decoder_self_test PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME decode_run.export_model_self_test
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/export_model.py --self-test)
+set_tests_properties(decode_run.export_model_self_test PROPERTIES SKIP_RETURN_CODE 77)
 # The exporter on hostile checkpoints and outputs (pytest; 77 without torch, h5py or pytest).
-add_test(NAME decode_run.export_decoder_hostile_checkpoints
-  COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_decoder_hostile.py)
-set_tests_properties(decode_run.export_decoder_hostile_checkpoints PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME decode_run.export_model_hostile_checkpoints
+  COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_model_hostile.py)
+set_tests_properties(decode_run.export_model_hostile_checkpoints PROPERTIES SKIP_RETURN_CODE 77)
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp)

@@ -8,7 +8,7 @@ with lengths mixed in one batch, and PyTorch's output.
 Regenerate (Debian's python3-torch and python3-h5py):
   /usr/bin/python3 tools/make_decoder_fixtures.py tests/data/decode
 
-Each file is at once a weights file (/decoder, as tools/export_decoder.py
+Each file is at once a weights file (/decoder, as tools/export_model.py
 writes it), a latents file (/z, /lengths, /y when class-conditional) and the
 reference: /expected float32 [sum of lengths, output_dim], the valid frames
 of each sequence in order. The weights are rounded to 1/16 of a power of two
@@ -28,7 +28,8 @@ import numpy as np
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from export_decoder import ActorStyleDecoder, hyperparameters, write_decoder_group  # noqa: E402
+from export_self_test import ActorStyleDecoder  # noqa: E402
+from model_sources import hyperparameters, write_decoder_group  # noqa: E402
 
 MAX_LEN = 5000  # ACTOR's and TMR's PositionalEncoding table
 

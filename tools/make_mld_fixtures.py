@@ -10,7 +10,7 @@ Regenerate (Debian's python3-torch and python3-h5py; MLD's checkout is not
 committed, any clone of ChenFengYe/motion-latent-diffusion will do):
   /usr/bin/python3 tools/make_mld_fixtures.py /path/to/motion-latent-diffusion tests/data/decode/mld
 
-The decoder part of the VAE's state_dict goes through export_decoder.py's
+The decoder part of the VAE's state_dict goes through export_model.py's
 mld source, as a Lightning checkpoint's "vae." keys would. Each file is a
 weights file, a latents file (/z, /lengths, /names) and the reference
 /expected float32 [sum of lengths, output_dim], as make_decoder_fixtures.py
@@ -25,7 +25,7 @@ import numpy as np
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from export_decoder import canonical_tensors, hyperparameters  # noqa: E402
+from model_sources import canonical_tensors, hyperparameters  # noqa: E402
 from make_decoder_fixtures import randomize, save_fixture  # noqa: E402
 
 # Weights rounded to 1/2 of a power of two near their scale: MLD's decoders

@@ -1,4 +1,4 @@
-"""tools/export_decoder.py on checkpoints built to attack it: a pickle that
+"""tools/export_model.py on checkpoints built to attack it: a pickle that
 would run a command, a module saved whole, storages declaring more than
 they hold, damaged and foreign files; and on outputs it must not write
 (an existing file without --force, the checkpoint itself, also through a
@@ -18,7 +18,7 @@ torch = pytest.importorskip("torch")
 h5py = pytest.importorskip("h5py")
 
 EXPORTER = os.environ.get("KPE_EXPORTER",
-                          os.path.join(os.path.dirname(__file__), "..", "..", "tools", "export_decoder.py"))
+                          os.path.join(os.path.dirname(__file__), "..", "..", "tools", "export_model.py"))
 # Peak RSS of one export of these tiny files: torch's import is most of it.
 MEMORY_BUDGET_KIB = 1 << 20
 
@@ -42,7 +42,7 @@ def build_decoder():
     torch.manual_seed(0)
     sys.path.insert(0, os.path.dirname(EXPORTER))
     try:
-        from export_decoder import ActorStyleDecoder
+        from export_self_test import ActorStyleDecoder
     finally:
         sys.path.pop(0)
     return ActorStyleDecoder.build(8, 2, 1, 16, 5, "gelu", False, 1e-5, 0)
@@ -61,7 +61,7 @@ def leftovers(directory):
 
 def expect_refused(directory, args, named, *words):
     """Runs the exporter in `directory`: exit 1, nothing on stdout, one line
-    "export_decoder.py: NAMED: ..." holding each of `words`, peak RSS under
+    "export_model.py: NAMED: ..." holding each of `words`, peak RSS under
     the budget, and no file left that was not there before (a --module's
     __pycache__ aside)."""
     before = set(os.listdir(directory))
@@ -70,7 +70,7 @@ def expect_refused(directory, args, named, *words):
     assert out == ""
     lines = err.splitlines()
     assert len(lines) == 1 and err.endswith("\n"), err
-    assert lines[0].startswith(f"export_decoder.py: {named}: "), lines[0]
+    assert lines[0].startswith(f"export_model.py: {named}: "), lines[0]
     for word in words:
         assert word in lines[0], lines[0]
     assert rss < MEMORY_BUDGET_KIB
@@ -121,7 +121,7 @@ def test_a_module_built_by_a_named_factory_is_exported(work):
     (work / "my_model.py").write_text(
         "import sys\n"
         f"sys.path.insert(0, {os.path.dirname(os.path.abspath(EXPORTER))!r})\n"
-        "from export_decoder import ActorStyleDecoder\n"
+        "from export_self_test import ActorStyleDecoder\n"
         "import torch\n"
         "def build():\n"
         "    torch.manual_seed(0)\n"
@@ -278,7 +278,7 @@ def test_an_output_that_cannot_be_written_leaves_nothing(work):
 def test_bad_arguments_are_one_line(work, args):
     status, out, err, _ = run_exporter(*args, cwd=work)
     assert status == 2 and out == ""
-    assert len(err.splitlines()) == 1 and err.startswith("export_decoder.py: ") and "(--help)" in err
+    assert len(err.splitlines()) == 1 and err.startswith("export_model.py: ") and "(--help)" in err
     assert leftovers(work) == ["good.pt"]
 
 
