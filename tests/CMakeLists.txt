@@ -248,6 +248,12 @@ set_tests_properties(decode_run.export_model_self_test PROPERTIES SKIP_RETURN_CO
 add_test(NAME decode_run.export_model_hostile_checkpoints
   COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_model_hostile.py)
 set_tests_properties(decode_run.export_model_hostile_checkpoints PROPERTIES SKIP_RETURN_CODE 77)
+# The encoder fixtures (tests/data/encode) against a float64 numpy evaluation
+# of their /encoder group, and their /decoder through `kpe decode` (pytest;
+# 77 without h5py, numpy or pytest).
+add_test(NAME encode_fixtures.reference
+  COMMAND sh -c "/usr/bin/python3 -c 'import h5py, numpy, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_encoder_fixtures.py)
+set_tests_properties(encode_fixtures.reference PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT KPE_BINARY=$<TARGET_FILE:kpe>)
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
