@@ -248,6 +248,12 @@ set_tests_properties(decode_run.export_model_self_test PROPERTIES SKIP_RETURN_CO
 add_test(NAME decode_run.export_model_hostile_checkpoints
   COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_model_hostile.py)
 set_tests_properties(decode_run.export_model_hostile_checkpoints PROPERTIES SKIP_RETURN_CODE 77)
+# The exporter on every source (the encoder fixtures in each project's names),
+# a module's hyperparameters, --check against this kpe (pytest; 77 without
+# torch, h5py or pytest; the encoder --check cases skip while kpe has no encode).
+add_test(NAME decode_run.export_model_sources
+  COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -rs -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_model_sources.py)
+set_tests_properties(decode_run.export_model_sources PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT KPE_BINARY=$<TARGET_FILE:kpe>)
 # The encoder fixtures (tests/data/encode) against a float64 numpy evaluation
 # of their /encoder group, and their /decoder through `kpe decode` (pytest;
 # 77 without h5py, numpy or pytest).

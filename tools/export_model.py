@@ -80,7 +80,7 @@ import sys
 from dataclasses import dataclass
 from typing import Optional
 
-from checkpoint_reader import SAVE_STATE_DICT, CheckpointError, first_line, load_tensors, shown, state_dict_of
+from checkpoint_reader import CheckpointError, first_line, load_tensors, shown, state_dict_of
 from export_output import OutputError, check_output, write_output
 from model_sources import SOURCES, decoder_tensors, encoder_hyperparameters, encoder_tensors, hyperparameters
 
@@ -118,8 +118,9 @@ def settings(options, part):
             resolved[key] = default if given is None else given
             continue
         if given is not None and given != found[key]:
-            raise CheckpointError(f"{FLAGS[key]} {given} contradicts the module's {found[key]} ({WHERE[key]}); "
-                                  f"leave {FLAGS[key]} out")
+            option = FLAGS[key] if key == "norm_first" else f"{FLAGS[key]} {given}"
+            theirs = "post-norm layers" if key == "norm_first" else found[key]
+            raise CheckpointError(f"{option} contradicts the module's {theirs} ({WHERE[key]}); leave {FLAGS[key]} out")
         resolved[key] = found[key]
     if resolved["activation"] not in ("gelu", "relu"):
         raise CheckpointError(f"the module's activation {shown(str(resolved['activation']))} is not supported "
@@ -141,9 +142,10 @@ def loaded_module(spec):
     except Exception as e:
         if unpickling_failed(e):
             raise CheckpointError(f"{attribute}() loads a module saved whole (torch.save(model)) whose class cannot "
-                                  f"be imported here ({type(e).__name__}: {first_line(e)}); {SAVE_STATE_DICT} "
-                                  "where the class is defined and export that, or put the class's module on "
-                                  "PYTHONPATH") from None
+                                  f"be imported here ({type(e).__name__}: {first_line(e)}): save its state_dict() "
+                                  "where the class is defined (torch.save(model.state_dict(), PATH)) and export "
+                                  "that file, or make the class importable here (its module on PYTHONPATH; a class "
+                                  "defined in a script's __main__ must move to a module)") from None
         raise CheckpointError(f"{type(e).__name__}: {first_line(e)}") from None
     finally:
         sys.path.remove(os.getcwd())
@@ -203,13 +205,13 @@ def export(paths, source, output_path, options, force=False, module=None, check_
         state = merged_state(paths)
     name = module or paths[0]
     try:
-        groups = model_groups(state, source, options, model)
         if check_with and model is None:
             raise CheckpointError("--check runs the model's own forward pass: give the model with --module "
                                   "PKG.MOD:FACTORY (an nn.Module)")
         if check_with and source == "module":
             raise CheckpointError("--check calls the project's forward pass: name it with --source temos, tmr, "
                                   "actor or mld")
+        groups = model_groups(state, source, options, model)
     except CheckpointError as e:
         raise InputError(name, e) from None
     check = None
