@@ -1,6 +1,6 @@
 // What a transformer motion/KP decoder is: its architecture and
 // hyperparameters, as the attributes of a weights file's /decoder group
-// carry them (tools/export_decoder.py writes them from PyTorch).
+// carry them (tools/export_model.py writes them from PyTorch).
 #pragma once
 
 #include <cstdint>

@@ -13,7 +13,7 @@ void add_decode_command(CLI::App& app) {
   auto request = std::make_shared<DecodeRequest>();
   auto threshold = std::make_shared<double>(0.0);
   CLI::App* sub = app.add_subcommand("decode", "Decode latents with a transformer motion/KP decoder (HDF5 weights)");
-  sub->add_option("--weights", request->weights, "decoder weights .h5 (/decoder, tools/export_decoder.py)")->required();
+  sub->add_option("--weights", request->weights, "decoder weights .h5 (/decoder, tools/export_model.py)")->required();
   sub->add_option("--latents", request->latents, "latents .h5 (/z, /lengths, optional /names, /y)")->required();
   sub->add_option("-o,--output", request->output, "output .h5 (/out, /offsets, /names, /kp), or a corpus with --to-corpus")
       ->required()->check(output_path());

@@ -1,4 +1,4 @@
-// Decoder weights files (HDF5), as tools/export_decoder.py writes them:
+// Decoder weights files (HDF5), as tools/export_model.py writes them:
 //   /decoder                 group
 //     <canonical name>       float32 dataset per tensor (any number type is read)
 //     attributes: d_model, nhead, num_layers, dim_feedforward, output_dim

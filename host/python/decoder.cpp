@@ -103,7 +103,7 @@ class PyDecoder {
 void bind_decoder(py::module_& m) {
   using namespace py::literals;
   py::class_<PyDecoder>(m, "Decoder", R"doc(A transformer motion/KP decoder loaded from a weights file (as
-tools/export_decoder.py writes it), kept loaded (and on the device) between
+tools/export_model.py writes it), kept loaded (and on the device) between
 calls. device: "cpu", "vulkan", "vulkan:N" or "auto" (default); threads:
 CPU threads (None: the module's pool of every core).)doc")
       .def(py::init<const std::filesystem::path&, const std::string&, std::optional<int>>(), "weights_path"_a,
