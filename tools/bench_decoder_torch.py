@@ -35,6 +35,18 @@ def positional_encoding(frames):
     return pe[:, None, :]
 
 
+def timed(run, seconds):
+    """(calls, seconds they took) of run() called for at least `seconds` after one warm-up call."""
+    run()
+    runs, t0 = 0, time.perf_counter()
+    while True:
+        run()
+        runs += 1
+        elapsed = time.perf_counter() - t0
+        if elapsed >= seconds:
+            return runs, elapsed
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--threads", type=int, default=2)
@@ -57,14 +69,7 @@ def main():
             mask = torch.zeros(n, args.frames, dtype=torch.bool)  # no padding: all sequences full length
             queries = pe.expand(args.frames, n, D)
             run = lambda: final(decoder(tgt=queries, memory=z, tgt_key_padding_mask=mask))  # noqa: E731
-            run()
-            runs, t0 = 0, time.perf_counter()
-            while True:
-                run()
-                runs += 1
-                elapsed = time.perf_counter() - t0
-                if elapsed >= args.seconds:
-                    break
+            runs, elapsed = timed(run, args.seconds)
             rate = runs * n / elapsed
             print(f"{n:>8} {rate:>12.1f} {rate * flops_per_sequence(args.frames) / 1e9:>10.1f} "
                   f"{1e3 * elapsed / runs:>10.2f}")

@@ -17,28 +17,19 @@ OPENBLAS_* overrides):
 
 import argparse
 import json
-import math
-import time
 
 import torch
 import torch.nn as nn
 
-D, HEADS, FF, LAYERS, INPUT = 256, 4, 1024, 4, 263
+from bench_decoder_torch import D, FF, HEADS, LAYERS, positional_encoding, timed  # the decoder bench's model sizes
+
+INPUT = 263
 
 
 def flops_per_sequence(frames):
     t = frames + 2
     layer = 2 * t * D * 3 * D + 2 * 2 * t * t * D + 2 * t * D * D + 2 * 2 * t * D * FF
     return 2 * frames * INPUT * D + LAYERS * layer
-
-
-def positional_encoding(rows):
-    position = torch.arange(rows, dtype=torch.float).unsqueeze(1)
-    div_term = torch.exp(torch.arange(0, D, 2).float() * (-math.log(10000.0) / D))
-    pe = torch.zeros(rows, D)
-    pe[:, 0::2] = torch.sin(position * div_term)
-    pe[:, 1::2] = torch.cos(position * div_term)
-    return pe
 
 
 def main():
@@ -56,7 +47,7 @@ def main():
     layer = nn.TransformerEncoderLayer(D, HEADS, FF, dropout=0.1, activation="gelu", batch_first=args.batch_first)
     encoder = nn.TransformerEncoder(layer, LAYERS).eval()
     n, frames = args.batch, args.frames
-    pe = positional_encoding(frames + 2)
+    pe = positional_encoding(frames + 2)[:, 0]  # [tokens + frames, D]
     x = torch.randn(n, frames, INPUT)
     mask = torch.zeros(n, frames + 2, dtype=torch.bool)  # True would be padding: every sequence is full length
 
@@ -68,14 +59,7 @@ def main():
         return encoder(sequence.transpose(0, 1), src_key_padding_mask=mask)[:2]
 
     with torch.no_grad():
-        run()
-        runs, t0 = 0, time.perf_counter()
-        while True:
-            run()
-            runs += 1
-            elapsed = time.perf_counter() - t0
-            if elapsed >= args.seconds:
-                break
+        runs, elapsed = timed(run, args.seconds)
     rate = runs * n / elapsed
     print(json.dumps({
         "bench": "encoder_torch", "torch": torch.__version__, "layout": "batch_first" if args.batch_first else "temos",
