@@ -43,7 +43,8 @@ def table_rows(tensors, name, default=5000):
 
 
 def compare_with_kpe(model, source, weights, groups, kpe):
-    """CheckError unless kpe's outputs from `weights` match `model`'s within TOLERANCE."""
+    """(largest difference, where) of kpe's outputs from `weights` and
+    `model`'s; CheckError unless within TOLERANCE."""
     import h5py
     import numpy as np
     import torch
@@ -93,6 +94,7 @@ def compare_with_kpe(model, source, weights, groups, kpe):
     if not worst[0] <= TOLERANCE:
         raise CheckError(f"kpe on the CPU differs from the module by up to {worst[0]:.3g} ({worst[1]}), "
                          f"more than {TOLERANCE:g}")
+    return worst
 
 
 def difference(h5file, name, expected):

@@ -187,7 +187,8 @@ def export(paths, source, output_path, options, force=False, module=None, check_
     """Exports the checkpoints at `paths` (a path or a list; or, with
     `module`, what its factory builds) to `output_path`; with `check_with`
     (the kpe binary), compares kpe with the module's forward pass first.
-    Returns {"encoder" / "decoder": (tensors, attributes)}. InputError names
+    Returns ({"encoder" / "decoder": (tensors, attributes)}, --check's
+    (largest difference, where) or None). InputError names
     a problem of an input, OutputError one of the output."""
     import torch
     paths = [paths] if isinstance(paths, str) else list(paths or [])
@@ -214,17 +215,17 @@ def export(paths, source, output_path, options, force=False, module=None, check_
         groups = model_groups(state, source, options, model)
     except CheckpointError as e:
         raise InputError(name, e) from None
-    check = None
+    check, checked = None, []
     if check_with:
         from export_check import CheckError, compare_with_kpe
 
         def check(path):
             try:
-                compare_with_kpe(model, source, path, groups, check_with)
+                checked.append(compare_with_kpe(model, source, path, groups, check_with))
             except CheckError as e:
                 raise InputError(name, f"--check: {e}") from None
     write_output(output_path, groups, force, check)
-    return groups
+    return groups, (checked[0] if checked else None)
 
 
 def model_groups(state, source, options, model):
@@ -302,7 +303,7 @@ def main(argv=None):
                       args.input_kind)
     named = args.module or (args.checkpoint[0] if args.checkpoint else "")
     try:
-        groups = export(args.checkpoint, args.source, args.output, options, args.force, args.module,
+        groups, checked = export(args.checkpoint, args.source, args.output, options, args.force, args.module,
                         args.kpe if args.check else None)
     except InputError as e:
         print(f"{PROGRAM}: {shown(e.name)}: {e}", file=sys.stderr)
@@ -324,8 +325,9 @@ def main(argv=None):
     for group, (tensors, attrs) in groups.items():
         print(f"{shown(args.output)}: /{group}: {len(tensors)} tensors, "
               + ", ".join(f"{k}={v}" for k, v in attrs.items()))
-    if args.check:
-        print(f"{shown(args.output)}: --check: kpe on the CPU agrees with the module within 1e-4")
+    if checked:
+        print(f"{shown(args.output)}: --check: kpe on the CPU agrees with the module within 1e-4 "
+              f"(largest difference {checked[0]:.2g}, {checked[1]})")
     return 0
 
 
