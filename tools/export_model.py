@@ -162,7 +162,7 @@ def unpickling_failed(error):
 
 
 def merged_state(paths):
-    """The state_dicts of the checkpoints at `paths` as one; (path, CheckpointError) on the file at fault."""
+    """The state_dicts of the checkpoints at `paths` as one; InputError naming the file at fault."""
     state, origin = {}, {}
     for path in paths:
         try:
