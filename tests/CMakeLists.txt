@@ -250,7 +250,7 @@ add_test(NAME decode_run.export_decoder_hostile_checkpoints
 set_tests_properties(decode_run.export_decoder_hostile_checkpoints PROPERTIES SKIP_RETURN_CODE 77)
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
-add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
+add_executable(test_decode_ops host/decode/test_decode_ops.cpp host/decode/test_decode_ops_rows.cpp)
 target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
 gtest_discover_tests(test_decode_ops TEST_PREFIX "decode_ops." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
