@@ -116,7 +116,7 @@ add_library(kpe_host_decode STATIC
   decode/latents_file.cpp
   decode/vulkan_decoder.cpp
 )
-target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_decode_vulkan kpe_import kpe_host_hdf5 kpe_pipeline)
+target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_host_model kpe_import kpe_host_hdf5 kpe_pipeline)
 
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
@@ -168,6 +168,15 @@ add_library(kpe_decode_vulkan STATIC
   decode/ops/self_attention_op.cpp
 )
 target_link_libraries(kpe_decode_vulkan PUBLIC kpe_decode kpe_vulkan kpe_decode_shaders)
+
+# A model graph (engine/model/graph.h) on a Vulkan device, on the decoder's ops.
+add_library(kpe_host_model STATIC
+  model/device_weights.cpp
+  model/submission_rows.cpp
+  model/value_buffers.cpp
+  model/vulkan_executor.cpp
+)
+target_link_libraries(kpe_host_model PUBLIC kpe_model kpe_decode_vulkan kpe_pipeline)
 
 # The Python module kpe over these libraries.
 add_subdirectory(python)
