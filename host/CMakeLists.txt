@@ -116,7 +116,7 @@ add_library(kpe_host_decode STATIC
   decode/latents_file.cpp
   decode/vulkan_decoder.cpp
 )
-target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_host_model kpe_import kpe_host_hdf5 kpe_pipeline)
+target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_model kpe_host_model kpe_import kpe_host_hdf5 kpe_pipeline)
 
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
