@@ -322,3 +322,10 @@ target_link_libraries(test_vulkan_encoder PRIVATE kpe_vulkan_encoder kpe_host_de
 target_compile_definitions(test_vulkan_encoder PRIVATE KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode"
   KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_vulkan_encoder TEST_PREFIX "vulkan_encoder." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# The Vulkan executor against the CPU executor: decoder graphs over several
+# memory tokens, labels, split submissions; refused batches.
+add_executable(test_vulkan_executor host/model/test_vulkan_executor.cpp)
+target_link_libraries(test_vulkan_executor PRIVATE kpe_host_model kpe_host_decode GTest::gtest_main)
+target_compile_definitions(test_vulkan_executor PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
+gtest_discover_tests(test_vulkan_executor TEST_PREFIX "vulkan_executor." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
