@@ -147,14 +147,17 @@ void VulkanExecutor::grow_position_tables(int64_t positions) {
   // Doubling, so that a stream of growing sequences replaces the tables (and
   // re-records) a few times only; a row does not depend on the table's length.
   const int64_t rows = std::max(positions, 2 * sinusoid_rows_);
+  std::map<int64_t, vk::Buffer> tables;
   for (const Op& op : graph_.ops) {
-    if (op.kind != OpKind::add_positions || !op.positions.sinusoidal) continue;
     const int64_t width = graph_.values[op.y].width;
+    if (op.kind != OpKind::add_positions || !op.positions.sinusoidal || tables.count(width)) continue;
     const std::vector<float> table = decode::sinusoidal_encoding(rows, static_cast<int>(width));
-    vk::Buffer& buffer = sinusoids_[width];
+    vk::Buffer& buffer = tables[width];
     buffer = context_.create_buffer(table.size() * sizeof(float));
     context_.upload(buffer, table.data(), table.size() * sizeof(float));
   }
+  if (tables.empty()) return;  // a graph of learned tables only
+  sinusoids_ = std::move(tables);
   sinusoid_rows_ = rows;
   ++tables_version_;
 }
