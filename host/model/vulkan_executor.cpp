@@ -122,10 +122,12 @@ void VulkanExecutor::run(const ModelBatch& batch, std::span<float* const> output
   }
   if (batch.count() == 0) return;
   const int64_t positions = graph_.prefix_tokens + longest;
-  for (size_t i = 0; i < graph_.ops.size(); ++i)
-    if (learned_rows_[i] > 0 && rows_per_sequence(graph_, graph_.values[graph_.ops[i].y].layout, longest) > learned_rows_[i])
+  for (size_t i = 0; i < graph_.ops.size(); ++i) {
+    const int64_t needed = rows_per_sequence(graph_, graph_.values[graph_.ops[i].y].layout, longest);
+    if (learned_rows_[i] > 0 && needed > learned_rows_[i])
       throw Error("graph op " + std::to_string(i) + ": a sequence of " + std::to_string(longest) +
                   " frames needs more positions than the table's " + std::to_string(learned_rows_[i]));
+  }
   grow_position_tables(positions);
 
   // Whole sequences per submission, each costing the rows of its widest layout.

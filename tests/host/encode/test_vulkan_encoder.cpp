@@ -124,8 +124,8 @@ TEST_F(VulkanEncoderTest, MatchesTheCpuEncoderOnRandomWeights) {
   for (Architecture architecture : {Architecture::temos, Architecture::tmr, Architecture::actor, Architecture::mld})
     for (bool norm_first : {false, true}) {
       const bool has_logvar = !(architecture == Architecture::tmr && norm_first);  // a TMR without logvar too
-      const EncoderWeights w =
-          random_encoder(architecture, norm_first, has_logvar, norm_first ? Activation::relu : Activation::gelu, seed++);
+      const Activation activation = norm_first ? Activation::relu : Activation::gelu;
+      const EncoderWeights w = random_encoder(architecture, norm_first, has_logvar, activation, seed++);
       const RandomBatch b = random_batch(w.config, seed++);
       VulkanEncoder gpu(context(), w);
       kpe::encode::CpuEncoder cpu(w, pool);

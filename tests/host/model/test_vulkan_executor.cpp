@@ -81,12 +81,14 @@ TEST_F(VulkanExecutorTest, DecoderGraphsOverSeveralMemoryTokensMatchTheCpuExecut
 }
 
 TEST_F(VulkanExecutorTest, RefusesBatchesItCannotRun) {
-  const auto f = kpe::test::load_decoder_fixture(std::string(KPE_DECODE_FIXTURES) + "/d128_h4_l2_relu_pre_classes.h5");
-  const auto mld = kpe::test::load_decoder_fixture(std::string(KPE_DECODE_FIXTURES) + "/mld/mld_d32_h2_l3_ff64_relu_post.h5");
+  const std::string folder = KPE_DECODE_FIXTURES;
+  const auto f = kpe::test::load_decoder_fixture(folder + "/d128_h4_l2_relu_pre_classes.h5");
+  const auto mld = kpe::test::load_decoder_fixture(folder + "/mld/mld_d32_h2_l3_ff64_relu_post.h5");
   kpe::model::VulkanExecutor actor(context(), kpe::model::build_decoder_graph(f.weights.config), f.weights.tensors);
   kpe::model::VulkanExecutor skips(context(), kpe::model::build_decoder_graph(mld.weights.config), mld.weights.tensors);
-  const std::vector<float> memory(2 * 128), out(10 * 20 * 2);
-  float* const outputs[] = {const_cast<float*>(out.data())};
+  const std::vector<float> memory(2 * 128);
+  std::vector<float> out(10 * 20 * 2);
+  float* const outputs[] = {out.data()};
   const std::vector<int64_t> two{3, 2}, empty_sequence{3, 0}, bad_label{1, 99};
   // A label outside actionBiases, a sequence without frames, no memory.
   EXPECT_THROW(actor.run({two, bad_label, nullptr, memory.data()}, outputs), kpe::Error);
