@@ -1,7 +1,8 @@
 // The Vulkan encoder (host/encode/vulkan_encoder.h) against the projects'
 // own classes (tests/data/encode, within 1e-4), against the CPU encoder on
-// random weights of every architecture, and against itself: a batch split
-// over many submissions gives exactly what each sequence gives alone.
+// random weights of every architecture, through the VAE fixtures' decoders
+// (the reconstruction of mu), and against itself: a batch split over many
+// submissions gives exactly what each sequence gives alone.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,8 @@
 #include "engine/base/thread_pool.h"
 #include "engine/encode/cpu_encoder.h"
 #include "engine/encode/encoder_weights.h"
+#include "host/decode/decoder_file.h"
+#include "host/decode/vulkan_decoder.h"
 #include "host/encode/vulkan_encoder.h"
 #include "tests/engine/decode/decoder_fixtures.h"
 #include "tests/engine/encode/encoder_fixtures.h"
@@ -61,6 +64,33 @@ INSTANTIATE_TEST_SUITE_P(EncoderFixtures, PyTorchEncoderFixture,
                          ::testing::ValuesIn(kpe::test::encoder_fixture_paths()), fixture_name);
 
 using VulkanEncoderTest = vk::testing::VulkanTest;
+
+// The VAE fixtures (a /decoder beside the /encoder): encoding, then
+// decoding mu, both on the device, gives the PyTorch VAE's reconstruction.
+TEST_F(VulkanEncoderTest, EncodeThenDecodeEqualsTheVaeReconstruction) {
+  int vaes = 0;
+  for (const std::string& path : kpe::test::encoder_fixture_paths()) {
+    std::vector<float> expected;
+    {
+      kpe::Hdf5Lock lock;
+      const kpe::H5Handle file = kpe::open_hdf5_file(path);
+      if (!kpe::has_link(file.get(), "decoder")) continue;
+      expected = kpe::read_float_array(file.get(), "expected_reconstruction", path).values;
+    }
+    ++vaes;
+    const kpe::test::EncoderFixture f = load_encoder_fixture(path);
+    const kpe::decode::DecoderWeights decoder_weights = kpe::read_decoder_weights(path);
+    VulkanEncoder encoder(context(), f.weights);
+    const Encoded e = encode_with(encoder, f.batch());
+    std::vector<int64_t> lengths;
+    for (int64_t s = 0; s < f.count(); ++s) lengths.push_back(f.offsets[s + 1] - f.offsets[s]);
+    kpe::decode::VulkanDecoder decoder(context(), decoder_weights);
+    std::vector<float> out(expected.size());
+    decoder.decode({e.mu, lengths, f.labels}, out.data());
+    EXPECT_EQ(first_mismatch(out, expected), -1) << path;
+  }
+  EXPECT_GE(vaes, 2);
+}
 
 // An encoder of `architecture` with odd sizes and random weights off their
 // initialisation: matrices on PyTorch's 1/sqrt(in) scale, biases and tokens
