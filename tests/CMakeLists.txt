@@ -325,7 +325,7 @@ gtest_discover_tests(test_vulkan_encoder TEST_PREFIX "vulkan_encoder." PROPERTIE
 
 # The Vulkan executor against the CPU executor: decoder graphs over several
 # memory tokens, labels, split submissions; refused batches.
-add_executable(test_vulkan_executor host/model/test_vulkan_executor.cpp)
+add_executable(test_vulkan_executor host/model/test_vulkan_executor.cpp host/model/test_value_buffers.cpp)
 target_link_libraries(test_vulkan_executor PRIVATE kpe_host_model kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_vulkan_executor PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_vulkan_executor TEST_PREFIX "vulkan_executor." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
