@@ -116,7 +116,7 @@ add_library(kpe_host_decode STATIC
   decode/latents_file.cpp
   decode/vulkan_decoder.cpp
 )
-target_link_libraries(kpe_host_decode PUBLIC kpe_model kpe_decode_vulkan kpe_import kpe_host_hdf5 kpe_pipeline)
+target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_model kpe_host_model kpe_import kpe_host_hdf5 kpe_pipeline)
 
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
@@ -160,12 +160,29 @@ install(FILES ${KPE_HELP_TEXT} DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # shaders/decode/, each recording into a caller's command sequence.
 add_library(kpe_decode_vulkan STATIC
   decode/ops/add_sequence_rows_op.cpp
+  decode/ops/cross_attention_op.cpp
+  decode/ops/indexed_rows_op.cpp
   decode/ops/layer_norm_op.cpp
   decode/ops/linear_op.cpp
   decode/ops/op_support.cpp
   decode/ops/self_attention_op.cpp
 )
 target_link_libraries(kpe_decode_vulkan PUBLIC kpe_decode kpe_vulkan kpe_decode_shaders)
+
+# A model graph (engine/model/graph.h) on a Vulkan device, on the decoder's ops.
+add_library(kpe_host_model STATIC
+  model/device_weights.cpp
+  model/submission_rows.cpp
+  model/value_buffers.cpp
+  model/vulkan_executor.cpp
+)
+target_link_libraries(kpe_host_model PUBLIC kpe_model kpe_decode_vulkan kpe_pipeline)
+
+# The encoders on a Vulkan device: their graphs on the Vulkan executor.
+add_library(kpe_vulkan_encoder STATIC
+  encode/vulkan_encoder.cpp
+)
+target_link_libraries(kpe_vulkan_encoder PUBLIC kpe_host_model kpe_encoder)
 
 # The Python module kpe over these libraries.
 add_subdirectory(python)

@@ -288,7 +288,7 @@ add_test(NAME encode_fixtures.reference
 set_tests_properties(encode_fixtures.reference PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT KPE_BINARY=$<TARGET_FILE:kpe>)
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
-add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
+add_executable(test_decode_ops host/decode/test_decode_ops.cpp host/decode/test_decode_ops_rows.cpp)
 target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
 gtest_discover_tests(test_decode_ops TEST_PREFIX "decode_ops." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
@@ -326,3 +326,18 @@ add_test(NAME docs.synopsis
 
 # Installing kpe as a user does: cmake --install, pip install into a venv.
 add_subdirectory(install)
+
+# The Vulkan encoder against the PyTorch fixtures of tests/data/encode, the
+# CPU encoder, and itself over split batches.
+add_executable(test_vulkan_encoder host/encode/test_vulkan_encoder.cpp)
+target_link_libraries(test_vulkan_encoder PRIVATE kpe_vulkan_encoder kpe_host_decode GTest::gtest_main)
+target_compile_definitions(test_vulkan_encoder PRIVATE KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode"
+  KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
+gtest_discover_tests(test_vulkan_encoder TEST_PREFIX "vulkan_encoder." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# The Vulkan executor against the CPU executor: decoder graphs over several
+# memory tokens, labels, split submissions; refused batches.
+add_executable(test_vulkan_executor host/model/test_vulkan_executor.cpp host/model/test_value_buffers.cpp)
+target_link_libraries(test_vulkan_executor PRIVATE kpe_host_model kpe_host_decode GTest::gtest_main)
+target_compile_definitions(test_vulkan_executor PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
+gtest_discover_tests(test_vulkan_executor TEST_PREFIX "vulkan_executor." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
