@@ -102,7 +102,8 @@ target_link_libraries(kpe_decode PUBLIC kpe_engine kpe_base Eigen3::Eigen)
 target_compile_options(kpe_decode PRIVATE -O3 -fno-math-errno -fno-trapping-math)
 
 # The transformer decoder on those ops: configs, weights and latents as the
-# engine checks them, the positional table, the CPU decoder.
+# engine checks them (with the checks every transformer shares,
+# model/weight_checks), the positional table, the CPU decoder.
 add_library(kpe_decoder STATIC
   decode/cpu_decoder.cpp
   decode/decoder.cpp
@@ -110,8 +111,18 @@ add_library(kpe_decoder STATIC
   decode/decoder_weights.cpp
   decode/latents.cpp
   decode/positional_encoding.cpp
+  model/weight_checks.cpp
 )
 target_link_libraries(kpe_decoder PUBLIC kpe_decode kpe_engine)
+
+# The transformer encoders: configs, weights and inputs as the engine checks
+# them (the checks shared with the decoder are model/weight_checks).
+add_library(kpe_encoder STATIC
+  encode/encoder.cpp
+  encode/encoder_config.cpp
+  encode/encoder_weights.cpp
+)
+target_link_libraries(kpe_encoder PUBLIC kpe_decoder)
 
 # The Kinematic Prompt Generation benchmark, device-independent: prompt texts
 # from the catalog, parsing, the evaluation rules on KP sequences, scoring.

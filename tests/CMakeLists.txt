@@ -233,6 +233,11 @@ target_link_libraries(test_decode PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_decode PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_decode TEST_PREFIX "decode.")
 
+# The encoder's checks of its config, weights and inputs.
+add_executable(test_encode_checks engine/encode/test_encoder_checks.cpp)
+target_link_libraries(test_encode_checks PRIVATE kpe_encoder GTest::gtest_main)
+gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
+
 # Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
 # module it builds (skipped, 77, without torch and h5py).
 add_executable(test_decode_run host/decode/test_decode_run.cpp host/decode/test_decode_hostile.cpp)
