@@ -112,11 +112,22 @@ add_library(kpe_host_decode STATIC
   decode/decode_run.cpp
   decode/decoder_factory.cpp
   decode/decoder_file.cpp
+  decode/device_choice.cpp
   decode/h5_arrays.cpp
   decode/latents_file.cpp
   decode/vulkan_decoder.cpp
+  decode/weights_group.cpp
 )
 target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_decode_vulkan kpe_import kpe_host_hdf5 kpe_pipeline)
+
+# Encoding runtime: encoder weights, features and output files, the encoder
+# choice, the encode pipeline.
+add_library(kpe_host_encode STATIC
+  encode/encode_output.cpp
+  encode/encoder_file.cpp
+  encode/features_file.cpp
+)
+target_link_libraries(kpe_host_encode PUBLIC kpe_encoder kpe_host_decode)
 
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.

@@ -238,6 +238,12 @@ add_executable(test_encode_checks engine/encode/test_encoder_checks.cpp)
 target_link_libraries(test_encode_checks PRIVATE kpe_encoder GTest::gtest_main)
 gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
 
+# The files of `kpe encode`: encoder weights, features in every layout, the
+# output as `kpe decode` reads it.
+add_executable(test_encode_files host/encode/test_encode_files.cpp)
+target_link_libraries(test_encode_files PRIVATE kpe_host_encode GTest::gtest_main)
+gtest_discover_tests(test_encode_files TEST_PREFIX "encode_files.")
+
 # Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
 # module it builds (skipped, 77, without torch and h5py).
 add_executable(test_decode_run host/decode/test_decode_run.cpp host/decode/test_decode_hostile.cpp)

@@ -39,5 +39,10 @@ class Encoder {
 // max_frames(config) per sequence, and labels are given (0 .. num_classes-1,
 // one per sequence) exactly when the encoder is class-conditional.
 void check_inputs(const EncodeBatch& batch, const EncoderConfig& config, const std::string& context);
+// The part of check_inputs that needs no rows: offsets and labels alone, so
+// that a reader of a large file checks every sequence before it reads (and
+// encodes) any.
+void check_sequences(std::span<const int64_t> offsets, std::span<const int64_t> labels, const EncoderConfig& config,
+                     const std::string& context);
 
 }  // namespace kpe::encode

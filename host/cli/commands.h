@@ -14,6 +14,7 @@ void add_verify_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_sample_command(CLI::App& app);
 void add_decode_command(CLI::App& app);
+void add_encode_command(CLI::App& app);
 void add_kpg_command(CLI::App& app);
 void add_describe_command(CLI::App& app);
 

@@ -1,6 +1,7 @@
-// Picks the decoding path for a --device value: "cpu", "vulkan", "vulkan:N"
-// or "auto" (the Vulkan decoder on a real GPU when one exists, otherwise the
-// CPU decoder: a CPU driver such as lavapipe shares the CPU path's cores).
+// Picks the decoding path for a --device value (device_choice.h): "cpu",
+// "vulkan", "vulkan:N" or "auto" (the Vulkan decoder on a real GPU when one
+// exists, otherwise the CPU decoder: a CPU driver such as lavapipe shares the
+// CPU path's cores).
 #pragma once
 
 #include <memory>

@@ -64,4 +64,45 @@ void write_float_array(hid_t loc, const std::string& name, const std::vector<int
            "cannot write dataset '" + name + "'");
 }
 
+namespace {
+
+// The hyperslab of rows first_row .. first_row + rows - 1 of `dataset` and a
+// memory space of their size.
+std::pair<H5Handle, H5Handle> row_block(hid_t dataset, int64_t first_row, int64_t rows, int64_t columns,
+                                        const std::string& context, ErrorCategory category) {
+  H5Handle file_space = checked_h5(H5Dget_space(dataset), context, "cannot get a dataspace", category);
+  const hsize_t start[2] = {static_cast<hsize_t>(first_row), 0};
+  const hsize_t size[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(columns)};
+  check_h5(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr), context,
+           "cannot select rows", category);
+  H5Handle mem_space = checked_h5(H5Screate_simple(2, size, nullptr), context, "cannot create a dataspace", category);
+  return {std::move(file_space), std::move(mem_space)};
+}
+
+}  // namespace
+
+H5Handle create_matrix_dataset(hid_t loc, const char* name, hid_t file_type, int64_t rows, int64_t columns,
+                               const std::string& context) {
+  const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(columns)};
+  const H5Handle space = checked_h5(H5Screate_simple(2, dims, nullptr), context, "cannot create a dataspace");
+  return checked_h5(H5Dcreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), context,
+                    std::string("cannot create /") + name);
+}
+
+void write_matrix_rows(hid_t dataset, hid_t mem_type, int64_t first_row, int64_t rows, int64_t columns,
+                       const void* data, const std::string& context) {
+  if (rows == 0) return;
+  const auto [file_space, mem_space] = row_block(dataset, first_row, rows, columns, context, ErrorCategory::output);
+  check_h5(H5Dwrite(dataset, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, data), context,
+           "cannot write rows");
+}
+
+void read_matrix_rows(hid_t dataset, hid_t mem_type, int64_t first_row, int64_t rows, int64_t columns, void* data,
+                      const std::string& context, const std::string& item) {
+  if (rows == 0) return;
+  const auto [file_space, mem_space] = row_block(dataset, first_row, rows, columns, context, ErrorCategory::input);
+  check_h5(H5Dread(dataset, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, data), context,
+           "cannot read rows of " + item, ErrorCategory::input);
+}
+
 }  // namespace kpe

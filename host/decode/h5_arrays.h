@@ -1,5 +1,6 @@
-// HDF5 pieces the decoder files need beyond host/hdf5/h5.h: float32 arrays of
-// any rank. The caller holds the HDF5 lock.
+// HDF5 pieces the model files (weights, latents, features, outputs) need
+// beyond host/hdf5/h5.h: float32 arrays of any rank, row blocks of matrices.
+// The caller holds the HDF5 lock.
 #pragma once
 
 #include <hdf5.h>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "engine/decode/decoder_weights.h"
+#include "host/hdf5/h5.h"
 
 namespace kpe {
 
@@ -30,5 +32,15 @@ decode::Tensor read_float_array(hid_t loc, const std::string& name, const std::s
 // A contiguous float32 dataset of `shape` (OutputError on failure).
 void write_float_array(hid_t loc, const std::string& name, const std::vector<int64_t>& shape, const float* data,
                        const std::string& context);
+
+// Row blocks of a two-dimensional dataset [rows, columns] (outputs written
+// batch by batch, inputs read batch by batch). Errors name `context`:
+// OutputError for the writers, InputError for the reader.
+H5Handle create_matrix_dataset(hid_t loc, const char* name, hid_t file_type, int64_t rows, int64_t columns,
+                               const std::string& context);
+void write_matrix_rows(hid_t dataset, hid_t mem_type, int64_t first_row, int64_t rows, int64_t columns,
+                       const void* data, const std::string& context);
+void read_matrix_rows(hid_t dataset, hid_t mem_type, int64_t first_row, int64_t rows, int64_t columns, void* data,
+                      const std::string& context, const std::string& item);
 
 }  // namespace kpe

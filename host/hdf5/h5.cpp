@@ -303,6 +303,23 @@ int64_t chunk_row_bytes(hid_t dataset) {
   return bytes;
 }
 
+H5Handle open_row_dataset(hid_t file, const char* name, const std::string& context, int64_t& cache_bytes) {
+  // Hash slots of the cache: a prime well above the chunks of one row of them.
+  constexpr size_t kReadCacheSlots = 1021;
+  const auto open = [&](hid_t dapl) {
+    return checked_h5(H5Dopen2(file, name, dapl), context, std::string("cannot open dataset '/") + name + "'",
+                      ErrorCategory::input);
+  };
+  {
+    // Closed before the second open: a dataset opened twice shares one cache.
+    const H5Handle probe = open(H5P_DEFAULT);
+    cache_bytes = chunk_row_bytes(probe.get());
+  }
+  const H5Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
+  H5Pset_chunk_cache(dapl.get(), kReadCacheSlots, static_cast<size_t>(cache_bytes), 1.0);
+  return open(dapl.get());
+}
+
 std::vector<std::string> dataset_filters(hid_t dataset) {
   const H5Handle dcpl(H5Dget_create_plist(dataset));
   std::vector<std::string> names;

@@ -118,6 +118,11 @@ std::vector<hsize_t> dataset_shape(hid_t dataset);
 // decode each chunk once (the chunk a range ends in is where the next
 // starts). 0 for a dataset that is not chunked.
 int64_t chunk_row_bytes(hid_t dataset);
+// Opens /NAME of `file` for reads of consecutive row ranges, with a chunk
+// cache of one row of its chunks (chunk_row_bytes): enough to decode each
+// chunk once, and no more; `cache_bytes` tells how much (0 when it is not
+// chunked). InputError when it cannot be opened.
+H5Handle open_row_dataset(hid_t file, const char* name, const std::string& context, int64_t& cache_bytes);
 // Filter names of a chunked dataset's pipeline, in order: "scaleoffset",
 // "deflate", "shuffle", "fletcher32", "nbit", "szip" or "filter ID".
 std::vector<std::string> dataset_filters(hid_t dataset);

@@ -24,10 +24,6 @@ namespace {
 constexpr int kGzipLevel = 1;
 constexpr int8_t kKpFill = 0;
 constexpr float kIndicatorFill = 0.0f;
-// Hash slots of a reader's chunk caches: a prime well above the chunks they
-// hold (one row of chunks each, see open_row_dataset).
-constexpr size_t kReadCacheSlots = 1021;
-
 bool uses_gzip(KpCompression c) {
   return c == KpCompression::gzip || c == KpCompression::scaleoffset_gzip;
 }
@@ -126,24 +122,6 @@ void check_batch(const std::string& context, bool want_indicators, const float* 
 }
 
 // --- Reading ---
-
-// With a chunk cache of one row of its chunks (chunk_row_bytes): enough for
-// consecutive row ranges to decode each chunk once, and no more, since a
-// reader's ranges are consecutive; `cache_bytes` tells how much.
-H5Handle open_row_dataset(hid_t file, const char* name, const std::string& context, int64_t& cache_bytes) {
-  const auto open = [&](hid_t dapl) {
-    return checked_h5(H5Dopen2(file, name, dapl), context, std::string("cannot open dataset '/") + name + "'",
-                      ErrorCategory::input);
-  };
-  {
-    // Closed before the second open: a dataset opened twice shares one cache.
-    const H5Handle probe = open(H5P_DEFAULT);
-    cache_bytes = chunk_row_bytes(probe.get());
-  }
-  const H5Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
-  H5Pset_chunk_cache(dapl.get(), kReadCacheSlots, static_cast<size_t>(cache_bytes), 1.0);
-  return open(dapl.get());
-}
 
 // Checks that `dataset` holds [frames, width] values of `cls` and `bytes`.
 std::vector<hsize_t> check_row_dataset(hid_t dataset, const char* name, H5T_class_t cls,
