@@ -242,6 +242,8 @@ gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
 # output as `kpe decode` reads it.
 add_executable(test_encode_files host/encode/test_encode_files.cpp)
 target_link_libraries(test_encode_files PRIVATE kpe_host_encode GTest::gtest_main)
+set(KPE_ENCODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/encode")
+target_compile_definitions(test_encode_files PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
 gtest_discover_tests(test_encode_files TEST_PREFIX "encode_files.")
 
 # Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
