@@ -124,6 +124,21 @@ add_library(kpe_encoder STATIC
 )
 target_link_libraries(kpe_encoder PUBLIC kpe_decoder)
 
+# One model graph for every transformer (model/graph.h): the graph and its
+# checks, the weight blocks it reads, and the builders of each architecture's
+# graph (model/builders/).
+add_library(kpe_model STATIC
+  model/builders/decoder_graph.cpp
+  model/builders/decoder_layer.cpp
+  model/builders/encoder_graph.cpp
+  model/builders/encoder_layer.cpp
+  model/builders/graph_steps.cpp
+  model/builders/skip_stack.cpp
+  model/graph.cpp
+  model/weight_block.cpp
+)
+target_link_libraries(kpe_model PUBLIC kpe_encoder)
+
 # The Kinematic Prompt Generation benchmark, device-independent: prompt texts
 # from the catalog, parsing, the evaluation rules on KP sequences, scoring.
 add_library(kpe_kpg STATIC

@@ -233,6 +233,11 @@ target_link_libraries(test_decode PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_decode PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_decode TEST_PREFIX "decode.")
 
+# The model graph's checks and every builder's graph against them.
+add_executable(test_model_graph engine/model/test_graph.cpp)
+target_link_libraries(test_model_graph PRIVATE kpe_model GTest::gtest_main)
+gtest_discover_tests(test_model_graph TEST_PREFIX "model_graph.")
+
 # The encoder's checks of its config, weights and inputs.
 add_executable(test_encode_checks engine/encode/test_encoder_checks.cpp)
 target_link_libraries(test_encode_checks PRIVATE kpe_encoder GTest::gtest_main)

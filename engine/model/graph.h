@@ -79,8 +79,10 @@ enum class OpKind {
   // [tokens, width]) over the memory_tokens rows of its sequence in kv
   // (memory layout, k | v [.., 2 * width]).
   cross_attention,
-  // y = x + rows[s] for every row of sequence s (rows: sequences layout):
-  // decode::add_sequence_rows. y may be x.
+  // y = x + rows[s] for every row of sequence s (rows: sequences layout, or
+  // a memory of one token, whose rows are one per sequence too: today's
+  // decoders add out_proj(W_v m + b_v) this way): decode::add_sequence_rows.
+  // y may be x.
   add_sequence_rows,
   // y = x + table[label of s] for every row of sequence s, when the batch has
   // labels; y = x (the same value) otherwise. ACTOR's actionBiases.
@@ -132,6 +134,10 @@ struct Graph {
 
 // Rows of `layout` for a sequence of `length` frames.
 int64_t rows_per_sequence(const Graph& graph, Layout layout, int64_t length);
+
+// "linear", "tokens": for messages.
+const char* op_name(OpKind kind);
+const char* layout_name(Layout layout);
 
 // Checks a graph against itself and its weights: every value an op reads is
 // an input or written before, layouts and widths agree with each op's rule,
