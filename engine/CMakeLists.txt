@@ -103,9 +103,8 @@ target_compile_options(kpe_decode PRIVATE -O3 -fno-math-errno -fno-trapping-math
 
 # The transformer decoder on those ops: configs, weights and latents as the
 # engine checks them (with the checks every transformer shares,
-# model/weight_checks), the positional table, the CPU decoder.
+# model/weight_checks), the positional table (the CPU decoder is kpe_model's).
 add_library(kpe_decoder STATIC
-  decode/cpu_decoder.cpp
   decode/decoder.cpp
   decode/decoder_config.cpp
   decode/decoder_weights.cpp
@@ -125,15 +124,17 @@ add_library(kpe_encoder STATIC
 target_link_libraries(kpe_encoder PUBLIC kpe_decoder)
 
 # One model graph for every transformer (model/graph.h): the graph and its
-# checks, the weight blocks it reads, and the builders of each architecture's
-# graph (model/builders/).
+# checks, the weight blocks it reads, the builders of each architecture's
+# graph (model/builders/), the CPU executor and the CPU decoder on it.
 add_library(kpe_model STATIC
+  decode/cpu_decoder.cpp
   model/builders/decoder_graph.cpp
   model/builders/decoder_layer.cpp
   model/builders/encoder_graph.cpp
   model/builders/encoder_layer.cpp
   model/builders/graph_steps.cpp
   model/builders/skip_stack.cpp
+  model/cpu_executor.cpp
   model/graph.cpp
   model/weight_block.cpp
 )

@@ -118,7 +118,7 @@ add_library(kpe_host_decode STATIC
   decode/vulkan_decoder.cpp
   decode/weights_group.cpp
 )
-target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_decode_vulkan kpe_import kpe_host_hdf5 kpe_pipeline)
+target_link_libraries(kpe_host_decode PUBLIC kpe_model kpe_decode_vulkan kpe_import kpe_host_hdf5 kpe_pipeline)
 
 # Encoding runtime: encoder weights, features and output files, the encoder
 # choice, the encode pipeline.

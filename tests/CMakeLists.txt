@@ -238,6 +238,13 @@ add_executable(test_model_graph engine/model/test_graph.cpp)
 target_link_libraries(test_model_graph PRIVATE kpe_model GTest::gtest_main)
 gtest_discover_tests(test_model_graph TEST_PREFIX "model_graph.")
 
+# The CPU executor beyond today's decoders: cross-attention over several
+# memory tokens, against closed forms on the decoder fixtures.
+add_executable(test_cpu_executor engine/model/test_cpu_executor.cpp)
+target_link_libraries(test_cpu_executor PRIVATE kpe_host_decode GTest::gtest_main)
+target_compile_definitions(test_cpu_executor PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
+gtest_discover_tests(test_cpu_executor TEST_PREFIX "cpu_executor.")
+
 # The encoder's checks of its config, weights and inputs.
 add_executable(test_encode_checks engine/encode/test_encoder_checks.cpp)
 target_link_libraries(test_encode_checks PRIVATE kpe_encoder GTest::gtest_main)

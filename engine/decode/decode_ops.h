@@ -24,6 +24,15 @@ enum class Activation { none, relu, gelu };  // gelu: the erf form, as torch.nn.
 void linear(const float* x, int64_t rows, int64_t in, const float* w, const float* bias, int64_t out,
             Activation act, const float* residual, float* y, ThreadPool& pool);
 
+// linear over packed sequences (offsets as below), each sequence's rows in
+// products of their own, blocked from its first row: a row's value depends on
+// its sequence alone, bit for bit, whatever else the batch holds (linear's
+// products block the batch's rows by their count, and a product's rounding
+// depends on its shape). The encoders promise this; the twin is linear's.
+void linear_sequences(const float* x, std::span<const int64_t> offsets, int64_t in, const float* w,
+                      const float* bias, int64_t out, Activation act, const float* residual, float* y,
+                      ThreadPool& pool);
+
 // y[m, :] = (x[m, :] - mean) / sqrt(var + eps) * gamma + beta, the biased
 // variance over the row of `width`, as torch.nn.LayerNorm. y may alias x.
 void layer_norm(const float* x, int64_t rows, int64_t width, const float* gamma, const float* beta,
