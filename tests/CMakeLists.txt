@@ -250,14 +250,6 @@ add_executable(test_encode_checks engine/encode/test_encoder_checks.cpp)
 target_link_libraries(test_encode_checks PRIVATE kpe_encoder GTest::gtest_main)
 gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
 
-# The files of `kpe encode`: encoder weights, features in every layout, the
-# output as `kpe decode` reads it.
-add_executable(test_encode_files host/encode/test_encode_files.cpp)
-target_link_libraries(test_encode_files PRIVATE kpe_host_encode GTest::gtest_main)
-set(KPE_ENCODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/encode")
-target_compile_definitions(test_encode_files PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
-gtest_discover_tests(test_encode_files TEST_PREFIX "encode_files.")
-
 # Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
 # module it builds (skipped, 77, without torch and h5py).
 add_executable(test_decode_run host/decode/test_decode_run.cpp host/decode/test_decode_hostile.cpp)
@@ -273,6 +265,14 @@ set_tests_properties(decode_run.export_decoder_self_test PROPERTIES SKIP_RETURN_
 add_test(NAME decode_run.export_decoder_hostile_checkpoints
   COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_decoder_hostile.py)
 set_tests_properties(decode_run.export_decoder_hostile_checkpoints PROPERTIES SKIP_RETURN_CODE 77)
+
+# The files of `kpe encode`: encoder weights, features in every layout, the
+# output as `kpe decode` reads it.
+add_executable(test_encode_files host/encode/test_encode_files.cpp)
+target_link_libraries(test_encode_files PRIVATE kpe_host_encode GTest::gtest_main)
+set(KPE_ENCODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/encode")
+target_compile_definitions(test_encode_files PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
+gtest_discover_tests(test_encode_files TEST_PREFIX "encode_files.")
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
