@@ -125,9 +125,10 @@ target_link_libraries(kpe_encoder PUBLIC kpe_decoder)
 
 # One model graph for every transformer (model/graph.h): the graph and its
 # checks, the weight blocks it reads, the builders of each architecture's
-# graph (model/builders/), the CPU executor and the CPU decoder on it.
+# graph (model/builders/), the CPU executor and the CPU decoder and encoder on it.
 add_library(kpe_model STATIC
   decode/cpu_decoder.cpp
+  encode/cpu_encoder.cpp
   model/builders/decoder_graph.cpp
   model/builders/decoder_layer.cpp
   model/builders/encoder_graph.cpp

@@ -250,6 +250,15 @@ add_executable(test_encode_checks engine/encode/test_encoder_checks.cpp)
 target_link_libraries(test_encode_checks PRIVATE kpe_encoder GTest::gtest_main)
 gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
 
+# The CPU encoder against PyTorch's own classes (the fixtures of
+# tests/data/encode, tools/make_encoder_fixtures.py), the exact batch
+# independence of mu, closed forms.
+add_executable(test_cpu_encoder engine/encode/test_cpu_encoder.cpp engine/encode/test_encoder_closed_forms.cpp)
+target_link_libraries(test_cpu_encoder PRIVATE kpe_host_decode GTest::gtest_main)
+target_compile_definitions(test_cpu_encoder PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}"
+  KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode")
+gtest_discover_tests(test_cpu_encoder TEST_PREFIX "cpu_encoder.")
+
 # Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
 # module it builds (skipped, 77, without torch and h5py).
 add_executable(test_decode_run host/decode/test_decode_run.cpp host/decode/test_decode_hostile.cpp)
