@@ -91,6 +91,7 @@ add_library(kpe_decode STATIC
   decode/ops/packed_offsets.cpp
   decode/ops/self_attention.cpp
   decode/ops/cross_attention.cpp
+  decode/ops/indexed_rows.cpp
 )
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_sources(kpe_decode PRIVATE decode/ops/cpu_kernels_avx2.cpp)

@@ -171,6 +171,8 @@ install(FILES ${KPE_HELP_TEXT} DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # shaders/decode/, each recording into a caller's command sequence.
 add_library(kpe_decode_vulkan STATIC
   decode/ops/add_sequence_rows_op.cpp
+  decode/ops/cross_attention_op.cpp
+  decode/ops/indexed_rows_op.cpp
   decode/ops/layer_norm_op.cpp
   decode/ops/linear_op.cpp
   decode/ops/op_support.cpp

@@ -284,7 +284,7 @@ target_compile_definitions(test_encode_files PRIVATE KPE_ENCODE_FIXTURES="${KPE_
 gtest_discover_tests(test_encode_files TEST_PREFIX "encode_files.")
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
-add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
+add_executable(test_decode_ops host/decode/test_decode_ops.cpp host/decode/test_decode_ops_rows.cpp)
 target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
 gtest_discover_tests(test_decode_ops TEST_PREFIX "decode_ops." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 

@@ -65,5 +65,15 @@ void cross_attention(const float* q, std::span<const int64_t> offsets, const flo
 void add_sequence_rows(const float* x, std::span<const int64_t> offsets, int64_t width, const float* rows,
                        float* y);
 
+// Rows moved by an index (a model graph's token layouts: prefix tokens
+// before the frames, positional rows, a class's row, one row of each
+// sequence). gather_rows: y[r, :] = src[index[r], :] for every r of the
+// index, plus add[r, :] when `add` is not null (y may alias add), for src
+// [src_rows, width]. scatter_rows: y[index[r], :] = src[r, :] for y
+// [y_rows, width]. An index out of range is a kpe::Error.
+void gather_rows(const float* src, int64_t src_rows, std::span<const uint32_t> index, int64_t width,
+                 const float* add, float* y);
+void scatter_rows(const float* src, std::span<const uint32_t> index, int64_t width, float* y, int64_t y_rows);
+
 }  // namespace decode
 }  // namespace kpe

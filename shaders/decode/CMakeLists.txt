@@ -23,8 +23,14 @@ kpe_add_spirv_library(kpe_decode_layer_norm_shaders NAMESPACE decode
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
 kpe_add_spirv_library(kpe_decode_shaders NAMESPACE decode
-                      SOURCES add_sequence_rows.comp
+                      SOURCES add_sequence_rows.comp cross_attention.comp
+                      INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                      DEPENDS ${decode_includes})
+# indexed_rows (a model graph's token layouts) comes as gather and scatter.
+kpe_add_spirv_library(kpe_decode_indexed_rows_shaders NAMESPACE decode
+                      SOURCES indexed_rows.comp
+                      VARIANTS "gather" "scatter INDEXED_ROWS_SCATTER"
                       INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                       DEPENDS ${decode_includes})
 target_link_libraries(kpe_decode_shaders PUBLIC kpe_decode_linear_shaders kpe_decode_attention_shaders
-                                                 kpe_decode_layer_norm_shaders)
+                                                 kpe_decode_layer_norm_shaders kpe_decode_indexed_rows_shaders)

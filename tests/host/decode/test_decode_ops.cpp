@@ -17,7 +17,7 @@
 #include "host/decode/ops/self_attention_op.h"
 #include "host/vulkan/command_sequence.h"
 #include "tests/engine/decode/decode_ops_test_data.h"
-#include "tests/support/vulkan_test_support.h"
+#include "tests/host/decode/decode_ops_device.h"
 
 namespace {
 
@@ -28,52 +28,13 @@ namespace vk = kpe::vk;
 
 constexpr double kTol = 1e-5;
 
-// A device buffer holding one tensor, and its view.
-struct DeviceTensor {
-  vk::Buffer buffer;
-  vk::TensorView view;
-};
-
-template <typename T>
-DeviceTensor to_device(vk::Context& context, const std::vector<T>& values, std::vector<int64_t> shape,
-                       vk::ElementType type = vk::ElementType::float32) {
-  DeviceTensor t{context.create_buffer(std::max<size_t>(values.size() * sizeof(T), 4)), {}};
-  t.view = {&t.buffer, 0, std::move(shape), type};
-  if (!values.empty()) context.upload(t.buffer, values.data(), values.size() * sizeof(T));
-  return t;
-}
-
-DeviceTensor zeros(vk::Context& context, std::vector<int64_t> shape) {
-  int64_t n = 1;
-  for (int64_t d : shape) n *= d;
-  return to_device(context, std::vector<float>(n), std::move(shape));
-}
-
-std::vector<float> from_device(vk::Context& context, const DeviceTensor& t) {
-  std::vector<float> values(t.view.elements());
-  context.download(t.buffer, values.data(), values.size() * sizeof(float));
-  return values;
-}
-
-DeviceTensor offsets_to_device(vk::Context& context, const std::vector<int64_t>& offsets) {
-  const std::vector<uint32_t> words(offsets.begin(), offsets.end());
-  return to_device(context, words, {static_cast<int64_t>(words.size())}, vk::ElementType::uint32);
-}
-
-// Records what `record` records into one sequence, runs it and waits.
-template <typename Record>
-void run(vk::Context& context, Record&& record) {
-  vk::CommandSequence seq(context);
-  seq.begin();
-  record(seq);
-  seq.submit();
-  seq.wait();
-}
-
-class DecodeOps : public vk::testing::VulkanTest {
- protected:
-  kpe::ThreadPool pool_{2};
-};
+using kpe_test::DecodeOps;
+using kpe_test::DeviceTensor;
+using kpe_test::from_device;
+using kpe_test::offsets_to_device;
+using kpe_test::run;
+using kpe_test::to_device;
+using kpe_test::zeros;
 
 TEST_F(DecodeOps, LinearMatchesCpuOverOddShapes) {
   vk::Context& ctx = context();
