@@ -49,4 +49,12 @@ inline Features three_sequences() {
   return f;
 }
 
+// A dataset of a file (a fixture's /expected_mu), or an empty tensor when it has none.
+inline decode::Tensor file_array(const std::string& path, const std::string& name) {
+  Hdf5Lock lock;
+  const H5Handle file = open_hdf5_file(path);
+  if (!has_link(file.get(), name)) return {};
+  return read_float_array(file.get(), name, path);
+}
+
 }  // namespace kpe::test

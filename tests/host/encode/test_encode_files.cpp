@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "engine/decode/decoder_config.h"
 #include "host/decode/decode_output.h"
@@ -14,7 +15,6 @@
 #include "host/encode/encoder_file.h"
 #include "host/encode/features_file.h"
 #include "tests/engine/encode/tiny_encoders.h"
-#include "tests/host/encode/encoder_fixtures.h"
 #include "tests/host/encode/features_support.h"
 #include "tests/support/error_message.h"
 #include "tests/support/test_hdf5_support.h"
@@ -373,21 +373,24 @@ TEST(FeaturesFile, ReadsAKpFileForAKpEncoder) {
 // class fixes: actor's classes from mu_token, no logvar for the TMR that is
 // not a VAE, mld's table rows.
 TEST(EncoderFile, EveryFixtureReads) {
-  const std::vector<std::string> paths = test::encoder_fixture_paths();
-  ASSERT_GE(paths.size(), 9u);
-  for (const std::string& path : paths) {
+  int fixtures = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(KPE_ENCODE_FIXTURES)) {
+    if (entry.path().extension() != ".h5") continue;
+    ++fixtures;
+    const std::string path = entry.path().string();
     const EncoderWeights w = read_encoder_weights(path);
     const encode::EncoderConfig& c = w.config;
     const FeaturesFile features(path, c);
-    const decode::Tensor mu = test::fixture_array(path, "expected_mu");
-    const decode::Tensor logvar = test::fixture_array(path, "expected_logvar");
+    const decode::Tensor mu = test::file_array(path, "expected_mu");
+    const decode::Tensor logvar = test::file_array(path, "expected_logvar");
     EXPECT_EQ(mu.shape, (std::vector<int64_t>{features.count(), c.d_model})) << path;
     EXPECT_EQ(!logvar.shape.empty(), c.has_logvar) << path;
     EXPECT_EQ(c.num_classes > 0, c.architecture == Architecture::actor) << path;
     EXPECT_EQ(features.has_labels(), c.architecture == Architecture::actor) << path;
     if (c.architecture == Architecture::mld) EXPECT_GT(c.max_length, 300) << path;
-    EXPECT_EQ(features.read_sequences(0, features.count()), test::fixture_array(path, "x").values) << path;
+    EXPECT_EQ(features.read_sequences(0, features.count()), test::file_array(path, "x").values) << path;
   }
+  EXPECT_GE(fixtures, 9);
 }
 
 // --- Output ---
