@@ -1,5 +1,7 @@
 #include "engine/model/builders/decoder_layer.h"
 
+#include "engine/model/builders/encoder_layer.h"
+
 namespace kpe::model::builders {
 namespace {
 
@@ -52,24 +54,18 @@ CrossScratch add_cross_scratch(Graph& graph, const TransformerShape& shape, Valu
 
 void add_decoder_layer(Graph& graph, const TransformerShape& shape, const LayerScratch& scratch,
                        const CrossScratch& cross, const std::string& prefix, ValueId in, ValueId out) {
-  const std::string attention = prefix + "self_attn.", memory_attention = prefix + "multihead_attn.";
+  const std::string memory_attention = prefix + "multihead_attn.";
   project_memory(graph, shape, cross, memory_attention);
-  if (shape.norm_first) {
-    add_layer_norm(graph, scratch.normed, in, prefix + "norm1.", shape.eps);
-    add_self_attention_block(graph, shape, scratch, attention, scratch.normed, in, out);
-    // One memory token: the query does not matter, so norm2 is not computed.
-    if (!one_memory_token(graph)) add_layer_norm(graph, scratch.normed, out, prefix + "norm2.", shape.eps);
-    add_cross_attention(graph, shape, scratch, cross, memory_attention, scratch.normed, out);
-    add_layer_norm(graph, scratch.normed, out, prefix + "norm3.", shape.eps);
-    add_feed_forward_block(graph, shape, scratch, prefix, scratch.normed, out, out);
-  } else {
-    add_self_attention_block(graph, shape, scratch, attention, in, in, out);
-    add_layer_norm(graph, out, out, prefix + "norm1.", shape.eps);
-    add_cross_attention(graph, shape, scratch, cross, memory_attention, out, out);
-    add_layer_norm(graph, out, out, prefix + "norm2.", shape.eps);
-    add_feed_forward_block(graph, shape, scratch, prefix, out, out, out);
-    add_layer_norm(graph, out, out, prefix + "norm3.", shape.eps);
-  }
+  add_layer_with_middle_block(graph, shape, scratch, prefix, in, out, [&](ValueId x) {
+    if (shape.norm_first) {
+      // One memory token: the query does not matter, so norm2 is not computed.
+      if (!one_memory_token(graph)) add_layer_norm(graph, scratch.normed, x, prefix + "norm2.", shape.eps);
+      add_cross_attention(graph, shape, scratch, cross, memory_attention, scratch.normed, x);
+    } else {
+      add_cross_attention(graph, shape, scratch, cross, memory_attention, x, x);
+      add_layer_norm(graph, x, x, prefix + "norm2.", shape.eps);
+    }
+  });
 }
 
 }  // namespace kpe::model::builders
