@@ -118,7 +118,7 @@ add_library(kpe_host_decode STATIC
   decode/vulkan_decoder.cpp
   decode/weights_group.cpp
 )
-target_link_libraries(kpe_host_decode PUBLIC kpe_model kpe_decode_vulkan kpe_import kpe_host_hdf5 kpe_pipeline)
+target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_model kpe_host_model kpe_import kpe_host_hdf5 kpe_pipeline)
 
 # Encoding runtime: encoder weights, features and output files, the encoder
 # choice, the encode pipeline.
@@ -179,6 +179,15 @@ add_library(kpe_decode_vulkan STATIC
   decode/ops/self_attention_op.cpp
 )
 target_link_libraries(kpe_decode_vulkan PUBLIC kpe_decode kpe_vulkan kpe_decode_shaders)
+
+# A model graph (engine/model/graph.h) on a Vulkan device, on the decoder's ops.
+add_library(kpe_host_model STATIC
+  model/device_weights.cpp
+  model/submission_rows.cpp
+  model/value_buffers.cpp
+  model/vulkan_executor.cpp
+)
+target_link_libraries(kpe_host_model PUBLIC kpe_model kpe_decode_vulkan kpe_pipeline)
 
 # The Python module kpe over these libraries.
 add_subdirectory(python)
