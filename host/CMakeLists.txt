@@ -189,5 +189,11 @@ add_library(kpe_host_model STATIC
 )
 target_link_libraries(kpe_host_model PUBLIC kpe_model kpe_decode_vulkan kpe_pipeline)
 
+# The encoders on a Vulkan device: their graphs on the Vulkan executor.
+add_library(kpe_vulkan_encoder STATIC
+  encode/vulkan_encoder.cpp
+)
+target_link_libraries(kpe_vulkan_encoder PUBLIC kpe_host_model kpe_encoder)
+
 # The Python module kpe over these libraries.
 add_subdirectory(python)
