@@ -124,10 +124,12 @@ target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_model kpe_host_mode
 # choice, the encode pipeline.
 add_library(kpe_host_encode STATIC
   encode/encode_output.cpp
+  encode/encode_run.cpp
+  encode/encoder_factory.cpp
   encode/encoder_file.cpp
   encode/features_file.cpp
 )
-target_link_libraries(kpe_host_encode PUBLIC kpe_encoder kpe_host_decode)
+target_link_libraries(kpe_host_encode PUBLIC kpe_model kpe_vulkan_encoder kpe_host_decode)
 
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
@@ -147,6 +149,7 @@ add_executable(kpe
   cli/resource_errors.cpp
   cli/decode_command.cpp
   cli/describe_command.cpp
+  cli/encode_command.cpp
   cli/extract_command.cpp
   cli/import_command.cpp
   cli/info_command.cpp
@@ -154,7 +157,7 @@ add_executable(kpe
   cli/sample_command.cpp
   cli/verify_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_kpg CLI11::CLI11)
+target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_encode kpe_host_kpg CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Installed as bin/kpe, with its --help text (every subcommand's) as the
 # documentation in share/doc/kpe/kpe-help.txt.

@@ -228,6 +228,7 @@ gtest_discover_tests(test_decode_ops_cpu TEST_PREFIX "decode_ops_cpu.")
 # tests/data/decode, tools/make_decoder_fixtures.py), batch independence,
 # the positional table, weight and latent checks.
 set(KPE_DECODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/decode")
+set(KPE_ENCODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/encode")
 add_executable(test_decode engine/decode/test_cpu_decoder.cpp)
 target_link_libraries(test_decode PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_decode PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
@@ -256,7 +257,7 @@ gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
 add_executable(test_cpu_encoder engine/encode/test_cpu_encoder.cpp engine/encode/test_encoder_closed_forms.cpp)
 target_link_libraries(test_cpu_encoder PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_cpu_encoder PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}"
-  KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode")
+  KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
 gtest_discover_tests(test_cpu_encoder TEST_PREFIX "cpu_encoder.")
 
 # Decoder files and `kpe decode` end to end; tools/export_decoder.py on a
@@ -279,9 +280,18 @@ set_tests_properties(decode_run.export_decoder_hostile_checkpoints PROPERTIES SK
 # output as `kpe decode` reads it.
 add_executable(test_encode_files host/encode/test_encode_files.cpp)
 target_link_libraries(test_encode_files PRIVATE kpe_host_encode GTest::gtest_main)
-set(KPE_ENCODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/encode")
 target_compile_definitions(test_encode_files PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
 gtest_discover_tests(test_encode_files TEST_PREFIX "encode_files.")
+
+# `kpe encode` end to end: every PyTorch fixture on the CPU and on Vulkan,
+# encode then decode against the VAE's reconstruction, a decoded file
+# re-encoded; hostile inputs and outputs.
+add_executable(test_encode_run host/encode/test_encode_run.cpp host/encode/test_encode_hostile.cpp)
+target_link_libraries(test_encode_run PRIVATE kpe_host_encode GTest::gtest_main)
+target_compile_definitions(test_encode_run PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}"
+  KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}" KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_encode_run kpe)
+gtest_discover_tests(test_encode_run TEST_PREFIX "encode_run." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp host/decode/test_decode_ops_rows.cpp)
@@ -325,7 +335,6 @@ add_subdirectory(install)
 
 # The Vulkan encoder against the PyTorch fixtures of tests/data/encode and
 # against itself over split batches.
-set(KPE_ENCODE_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/data/encode)
 add_executable(test_vulkan_encoder host/encode/test_vulkan_encoder.cpp)
 target_link_libraries(test_vulkan_encoder PRIVATE kpe_vulkan_encoder kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_vulkan_encoder PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}"

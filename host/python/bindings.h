@@ -23,6 +23,7 @@ void bind_catalog(py::module_& m);
 void bind_describe(py::module_& m);
 void bind_kpg(py::module_& kpg);
 void bind_decoder(py::module_& m);
+void bind_encoder(py::module_& m);
 void bind_corpus(py::module_& m);
 void bind_devices(py::module_& m);
 

@@ -44,6 +44,7 @@ PYBIND11_MODULE(_kpe, m) {
   py::module_ kpg = m.def_submodule("kpg", "KPG prompts and evaluation");
   bind_kpg(kpg);
   bind_decoder(m);
+  bind_encoder(m);
   bind_corpus(m);
   bind_devices(m);
 }

@@ -1,5 +1,5 @@
 """Kinematic Phrases engine in-process: extraction, descriptions, KPG
-evaluation and decoding over NumPy arrays (no files in between).
+evaluation, encoding and decoding over NumPy arrays (no files in between).
 
 Errors raised by the engine are kpe.Error subclasses carrying its one-line
 message: kpe.InputError and kpe.UsageError are also ValueErrors,
@@ -10,6 +10,7 @@ import json as _json
 from kpe._kpe import (  # noqa: F401  (the public API)
     Decoder,
     DeviceError,
+    Encoder,
     Error,
     InputError,
     OutputError,
@@ -26,7 +27,7 @@ from kpe._kpe import _describe
 from kpe import kpg  # noqa: F401
 
 __all__ = [
-    "Decoder", "DeviceError", "Error", "InputError", "OutputError", "UsageError", "available", "catalog",
+    "Decoder", "DeviceError", "Encoder", "Error", "InputError", "OutputError", "UsageError", "available", "catalog",
     "describe", "devices", "extract", "kpg", "read_corpus", "write_corpus",
 ]
 

@@ -66,6 +66,19 @@ def write_corpus(
     force: bool = False,
 ) -> None: ...
 
+class Encoder:
+    def __init__(self, weights_path: str, *, device: str = "auto", threads: Optional[int] = None) -> None: ...
+    @property
+    def device(self) -> str: ...
+    @property
+    def architecture(self) -> str: ...
+    def encode(
+        self,
+        x: npt.ArrayLike,
+        offsets: npt.ArrayLike,
+        labels: Optional[npt.ArrayLike] = None,
+    ) -> dict[str, npt.NDArray[np.float32]]: ...
+
 class Decoder:
     def __init__(self, weights_path: str, *, device: str = "auto", threads: Optional[int] = None) -> None: ...
     @property
