@@ -315,12 +315,12 @@ if(TARGET kpe_python)
   if(KPE_NO_PYTEST)
     message(STATUS "Python module tests not registered: ${KPE_PYTHON_EXECUTABLE} lacks pytest or numpy (python3-pytest python3-numpy)")
   else()
-    foreach(area catalog_corpus dataloader_recipe decoder describe errors extract hostile_arrays kpg)
+    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays kpg)
       add_test(NAME python.${area}
         COMMAND ${KPE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
       set_tests_properties(python.${area} PROPERTIES ENVIRONMENT
-        "PYTHONPATH=${KPE_PYTHON_DIR};KPE_CLI=$<TARGET_FILE:kpe>;KPE_SHARED_DIR=${KPE_SHARED_DIR};KPE_DECODE_FIXTURES=${KPE_DECODE_FIXTURES};LP_NUM_THREADS=2")
+        "PYTHONPATH=${KPE_PYTHON_DIR};KPE_CLI=$<TARGET_FILE:kpe>;KPE_SHARED_DIR=${KPE_SHARED_DIR};KPE_DECODE_FIXTURES=${KPE_DECODE_FIXTURES};KPE_ENCODE_FIXTURES=${KPE_ENCODE_FIXTURES};LP_NUM_THREADS=2")
     endforeach()
   endif()
 endif()

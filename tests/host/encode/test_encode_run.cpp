@@ -15,6 +15,7 @@
 #include "tests/host/encode/features_support.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/error_message.h"
+#include "tests/support/terminal_run.h"
 #include "tests/support/test_hdf5_support.h"
 #include "tests/support/vulkan_test_support.h"
 
@@ -136,6 +137,22 @@ TEST(EncodeThenDecode, ADecodedFileReencodes) {
             0);
   EXPECT_EQ(file_array(again, "mu").values, file_array(from_x, "mu").values);
   EXPECT_EQ(string_array(again, "names"), rows.names);
+}
+
+// A progress bar on a terminal, counting frames; none with --quiet or off one.
+TEST(EncodeProgress, DrawnOnATerminalOnly) {
+  TempDir dir;
+  const std::string fixture = kFixtures + "/temos_d32_h1_l2_ff48_gelu_pre.h5";
+  const std::string frames = std::to_string(int64_array(fixture, "offsets").back());
+  const std::string args = "encode --weights " + fixture + " --features " + fixture + " --device cpu -o ";
+  const kpe_test::CliRun bar = kpe_test::run_kpe_on_terminal(dir, args + dir.file("a.h5"));
+  ASSERT_EQ(bar.status, 0) << bar.err;
+  EXPECT_NE(bar.err.find("\rencode ["), std::string::npos) << bar.err;
+  EXPECT_NE(bar.err.find(frames + "/" + frames + " frames"), std::string::npos) << bar.err;
+  const kpe_test::CliRun quiet = kpe_test::run_kpe_on_terminal(dir, args + dir.file("b.h5") + " --quiet");
+  EXPECT_EQ(quiet.err, "");
+  const kpe_test::CliRun piped = kpe_test::run_kpe(dir, args + dir.file("c.h5"));
+  EXPECT_EQ(piped.err, "");
 }
 
 }  // namespace
