@@ -6,6 +6,11 @@
 
 namespace kpe::encode {
 
+void batch_offsets(std::span<const int64_t> offsets, int64_t first, int64_t count, std::vector<int64_t>& out) {
+  out.assign(offsets.begin() + first, offsets.begin() + first + count + 1);
+  for (int64_t& o : out) o -= offsets[first];
+}
+
 void check_inputs(const EncodeBatch& b, const EncoderConfig& c, const std::string& context) {
   check_sequences(b.offsets, b.labels, c, context);
   const int64_t width = c.input_dim;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "engine/encode/encoder_config.h"
 
@@ -33,6 +34,10 @@ class Encoder {
   // rows do not depend on the other sequences of the batch.
   virtual void encode(const EncodeBatch& batch, float* mu, float* logvar) = 0;
 };
+
+// The offsets of sequences first .. first + count - 1 of `offsets`, from 0
+// (a batch of them), into `out`.
+void batch_offsets(std::span<const int64_t> offsets, int64_t first, int64_t count, std::vector<int64_t>& out);
 
 // Throws InputError "CONTEXT: ..." unless x holds offsets.back() rows of
 // input_dim finite values, offsets start at 0 and grow by 1 to

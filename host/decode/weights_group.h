@@ -67,6 +67,21 @@ class WeightsGroupReader {
   H5Handle file_, group_;
 };
 
+// The weights (DecoderWeights, EncoderWeights) of group /PART of `path`:
+// `read_config(group)` gives their config from the attributes, then the
+// tensors are read and checked by the check_tensor_shapes and check_weights
+// of the weights' own namespace.
+template <class Weights, class ReadConfig>
+Weights read_weights_group(const std::string& path, const char* part, std::initializer_list<const char*> attributes,
+                           const ReadConfig& read_config) {
+  const WeightsGroupReader group(path, part, attributes);
+  Weights weights;
+  weights.config = read_config(group);
+  group.read_tensors(weights.tensors, [&] { check_tensor_shapes(weights, path); });
+  check_weights(weights, path);
+  return weights;
+}
+
 class WeightsGroupWriter {
  public:
   // Creates `path` (replacing it) with a group /PART, or, with `append`,
@@ -75,6 +90,14 @@ class WeightsGroupWriter {
   ~WeightsGroupWriter();
 
   void tensors(const std::map<std::string, decode::Tensor>& tensors);
+  // The tensors, `architecture` and the transformer attributes of
+  // DecoderWeights or EncoderWeights; the caller adds the part's own.
+  template <class Weights>
+  void write_transformer(const Weights& w, const char* architecture) {
+    tensors(w.tensors);
+    text("architecture", architecture);
+    write_transformer_attributes(w.config);
+  }
   void number(const char* name, double value);
   void text(const char* name, const std::string& value);
   template <class Config>

@@ -50,22 +50,21 @@ EncodeSummary run_encode(const EncodeRequest& request) {
   Progress progress("encode", summary.frames, request.quiet, "frames");
   const size_t d = static_cast<size_t>(config.d_model);
   std::vector<float> mu, logvar;
-  std::vector<int64_t> batch_offsets;
+  std::vector<int64_t> offsets_in_batch;
   for (int64_t first = 0; first < features.count(); first += request.batch) {
     const int64_t count = std::min(request.batch, features.count() - first);
     const std::vector<float> x = features.read_sequences(first, count);
-    batch_offsets.assign(offsets.begin() + first, offsets.begin() + first + count + 1);
-    for (int64_t& o : batch_offsets) o -= offsets[first];
+    encode::batch_offsets(offsets, first, count, offsets_in_batch);
     const std::span<const int64_t> labels =
         labelled ? std::span<const int64_t>(features.labels()).subspan(first, count) : std::span<const int64_t>();
     mu.resize(count * d);
     logvar.resize(config.has_logvar ? count * d : 0);
     const auto t = Clock::now();
-    encoder->encode({x, batch_offsets, labels}, mu.data(), config.has_logvar ? logvar.data() : nullptr);
+    encoder->encode({x, offsets_in_batch, labels}, mu.data(), config.has_logvar ? logvar.data() : nullptr);
     summary.encode_seconds += seconds_since(t);
     ++summary.batches;
     file->write_rows(first, count, mu, logvar);
-    progress.advance(batch_offsets.back());
+    progress.advance(offsets_in_batch.back());
   }
   std::vector<int64_t> lengths(features.count());
   for (int64_t s = 0; s < features.count(); ++s) lengths[s] = offsets[s + 1] - offsets[s];

@@ -4,42 +4,26 @@
 #include "host/decode/weights_group.h"
 
 namespace kpe {
-namespace {
-
-using encode::EncoderConfig;
-
-constexpr const char* kPart = "encoder";
-
-EncoderConfig read_config(const WeightsGroupReader& group, const std::string& context) {
-  EncoderConfig c;
-  c.architecture = encode::architecture_from_name(group.optional_text("architecture").value_or("temos"), context);
-  group.read_transformer_attributes(c);
-  c.input_dim = group.integer("input_dim");
-  c.input = model::row_kind_from_name(group.optional_text("input_kind").value_or("raw"),
-                                      "encoder attribute input_kind", context);
-  return c;
-}
-
-}  // namespace
 
 encode::EncoderWeights read_encoder_weights(const std::string& path) {
-  const WeightsGroupReader group(path, kPart,
-                                 {"architecture", "input_dim", "input_kind"});
-  encode::EncoderWeights weights;
-  weights.config = read_config(group, path);
-  group.read_tensors(weights.tensors, [&] { encode::check_tensor_shapes(weights, path); });
-  encode::check_weights(weights, path);
-  return weights;
+  return read_weights_group<encode::EncoderWeights>(
+      path, "encoder", {"architecture", "input_dim", "input_kind"}, [&](const WeightsGroupReader& group) {
+        encode::EncoderConfig c;
+        c.architecture =
+            encode::architecture_from_name(group.optional_text("architecture").value_or("temos"), path);
+        group.read_transformer_attributes(c);
+        c.input_dim = group.integer("input_dim");
+        c.input = model::row_kind_from_name(group.optional_text("input_kind").value_or("raw"),
+                                            "encoder attribute input_kind", path);
+        return c;
+      });
 }
 
 void write_encoder_weights(const std::string& path, const encode::EncoderWeights& weights, bool append) {
-  WeightsGroupWriter group(path, kPart, append);
-  group.tensors(weights.tensors);
-  const EncoderConfig& c = weights.config;
-  group.text("architecture", encode::architecture_name(c.architecture));
-  group.write_transformer_attributes(c);
-  group.number("input_dim", c.input_dim);
-  group.text("input_kind", decode::output_kind_name(c.input));
+  WeightsGroupWriter group(path, "encoder", append);
+  group.write_transformer(weights, encode::architecture_name(weights.config.architecture));
+  group.number("input_dim", weights.config.input_dim);
+  group.text("input_kind", decode::output_kind_name(weights.config.input));
 }
 
 }  // namespace kpe

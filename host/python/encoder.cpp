@@ -58,8 +58,7 @@ class PyEncoder {
       std::vector<int64_t> batch_offsets;
       for (int64_t first = 0; first < count; first += kBatch) {
         const int64_t n = std::min(kBatch, count - first);
-        batch_offsets.assign(o.begin() + first, o.begin() + first + n + 1);
-        for (int64_t& b : batch_offsets) b -= o[first];
+        encode::batch_offsets(o, first, n, batch_offsets);
         const float* rows = x.data() + o[first] * config.input_dim;
         encoder_->encode({{rows, static_cast<size_t>(batch_offsets.back() * config.input_dim)},
                           batch_offsets,

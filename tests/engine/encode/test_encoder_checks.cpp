@@ -9,19 +9,17 @@
 #include "engine/encode/encoder.h"
 #include "engine/encode/encoder_weights.h"
 #include "tests/engine/encode/tiny_encoders.h"
+#include "tests/support/error_message.h"
 
 namespace kpe::encode {
 namespace {
 
 using test::tiny_encoder;
 
+// The InputError `f` throws holds `fragment`.
 void expect_input_error(const std::function<void()>& f, const std::string& fragment) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one mentioning '" << fragment << "'";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  const std::string message = kpe_test::message_of<InputError>(f);
+  EXPECT_NE(message.find(fragment), std::string::npos) << message;
 }
 
 constexpr Architecture kAll[] = {Architecture::temos, Architecture::tmr, Architecture::actor, Architecture::mld};

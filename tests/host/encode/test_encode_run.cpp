@@ -11,7 +11,7 @@
 #include "host/decode/decode_output.h"
 #include "host/hdf5/h5.h"
 #include "tests/engine/decode/decoder_fixtures.h"
-#include "tests/host/encode/encoder_fixtures.h"
+#include "tests/engine/encode/encoder_fixtures.h"
 #include "tests/host/encode/features_support.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/error_message.h"
