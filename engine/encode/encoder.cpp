@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 
 namespace kpe::encode {
 
@@ -24,7 +25,7 @@ void check_inputs(const EncodeBatch& b, const EncoderConfig& c, const std::strin
 }
 
 void check_sequences(std::span<const int64_t> offsets, std::span<const int64_t> labels, const EncoderConfig& c,
-                     const std::string& context) {
+                     const std::string& context, std::span<const std::string> names) {
   if (offsets.empty() || offsets[0] != 0)
     throw InputError(context + ": /offsets must start at 0 (N + 1 entries for N sequences)");
   const int64_t n = static_cast<int64_t>(offsets.size()) - 1;
@@ -32,7 +33,9 @@ void check_sequences(std::span<const int64_t> offsets, std::span<const int64_t> 
     // offsets[s] is 0 or was checked to grow: the difference cannot overflow.
     const int64_t frames = offsets[s + 1] > offsets[s] ? offsets[s + 1] - offsets[s] : 0;
     if (frames < 1 || frames > max_frames(c))
-      throw InputError(context + ": sequence " + std::to_string(s) + " has " + std::to_string(frames) +
+      throw InputError(context + ": sequence " +
+                       (static_cast<int64_t>(names.size()) > s ? shown_text(names[s]) : std::to_string(s)) + " has " +
+                       std::to_string(frames) +
                        " frames (/offsets[" + std::to_string(s) + "] " + std::to_string(offsets[s]) + " to " +
                        std::to_string(offsets[s + 1]) + "), outside 1.." + std::to_string(max_frames(c)) +
                        " (the positional table less the distribution tokens)");

@@ -46,8 +46,9 @@ void batch_offsets(std::span<const int64_t> offsets, int64_t first, int64_t coun
 void check_inputs(const EncodeBatch& batch, const EncoderConfig& config, const std::string& context);
 // The part of check_inputs that needs no rows: offsets and labels alone, so
 // that a reader of a large file checks every sequence before it reads (and
-// encodes) any.
+// encodes) any. With `names` (one per sequence) messages name a sequence by
+// its name, else by its index.
 void check_sequences(std::span<const int64_t> offsets, std::span<const int64_t> labels, const EncoderConfig& config,
-                     const std::string& context);
+                     const std::string& context, std::span<const std::string> names = {});
 
 }  // namespace kpe::encode

@@ -109,7 +109,7 @@ FeaturesFile::FeaturesFile(const std::string& path, const encode::EncoderConfig&
   // Labels reach the encoder only when it is class-conditional; otherwise
   // they only pass to the output (/y, for a class-conditional decoder).
   encode::check_sequences(f.offsets, config.num_classes > 0 ? std::span<const int64_t>(f.labels) : std::span<const int64_t>(),
-                          config, path);
+                          config, path, f.names);
 }
 
 FeaturesFile::~FeaturesFile() {

@@ -239,6 +239,16 @@ TEST(CheckInputs, LengthsStopAtThePositionalTable) {
   expect_input_error([&] { check_inputs(huge.batch(), temos.config, "x.h5"); }, "outside 1..4998");
 }
 
+TEST(CheckInputs, SequencesAreNamedWhenNamesAreGiven) {
+  EncoderWeights w = tiny_encoder(Architecture::mld, 0, 6);
+  check_weights(w, "w.h5");
+  const std::vector<int64_t> offsets{0, 4, 9};
+  const std::vector<std::string> names{"walk", "run\n"};
+  expect_input_error([&] { check_sequences(offsets, {}, w.config, "x.h5", names); },
+                     "x.h5: sequence 'run\\n' has 5 frames (/offsets[1] 4 to 9), outside 1..4");
+  expect_input_error([&] { check_sequences(offsets, {}, w.config, "x.h5"); }, "x.h5: sequence 1 has 5 frames");
+}
+
 TEST(CheckInputs, ActorNeedsALabelPerSequenceInRange) {
   EncoderWeights w = tiny_encoder(Architecture::actor, 3);
   check_weights(w, "w.h5");

@@ -264,7 +264,7 @@ TEST(FeaturesFile, RefusesBadOffsetsWidthsAndLabels) {
   f.names = {"a", "b"};
   write_features(path, f);
   EXPECT_EQ(features_refusal(path, checked_config(Architecture::mld, 0, 5)),
-            path + ": sequence 1 has 4 frames (/offsets[1] 2 to 6), outside 1..3 (the positional table less the "
+            path + ": sequence 'b' has 4 frames (/offsets[1] 2 to 6), outside 1..3 (the positional table less the "
                    "distribution tokens)");
 
   write_features(path, test::three_sequences(), "joints");

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "tests/host/encode/features_support.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/error_message.h"
+#include "tests/support/peak_memory_support.h"
 
 namespace kpe {
 namespace {
@@ -84,7 +86,43 @@ TEST(EncodeHostile, BadRows) {
     f.offsets = {0, 4999};
     f.names = {"long"};
   });
-  expect_refused(dir, args(kWeights, x, out), {x + ": sequence 0 has 4999 frames", "outside 1..4998"});
+  expect_refused(dir, args(kWeights, x, out), {x + ": sequence 'long' has 4999 frames", "outside 1..4998"});
+}
+
+// Features whose datasets declare a billion values in a few KB: refused in
+// one line before anything is read, within what the fixture-sized run costs.
+TEST(EncodeHostile, FeaturesDeclaringABillionValuesAreNotRead) {
+  TempDir dir;
+  constexpr int64_t kPeakBudget = int64_t{200} << 20;
+  const auto unwritten = [](const std::string& path, const char* name, std::vector<hsize_t> dims, hid_t type) {
+    Hdf5Lock lock;
+    const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    H5Ldelete(file.get(), name, H5P_DEFAULT);
+    std::vector<hsize_t> chunk(dims);
+    chunk[0] = 4096;
+    const H5Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
+    const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_deflate(dcpl.get(), 6);
+    H5Handle(H5Dcreate2(file.get(), name, type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+  };
+  const std::string out = dir.file("z.h5");
+  for (const auto& [name, dims, type, shown] :
+       {std::tuple<const char*, std::vector<hsize_t>, hid_t, std::string>{"x", {200000000, 5}, H5T_IEEE_F32LE,
+                                                                          "dataset '/x' declares 1000000000 values"},
+        {"offsets", {1000000000}, H5T_STD_I64LE, "dataset '/offsets' declares 1000000000 values"}}) {
+    const std::string x = features_with(dir, [](test::Features&) {});
+    unwritten(x, name, dims, type);
+    ASSERT_LT(std::filesystem::file_size(x), 100000u);
+    const auto before = dir.entries();
+    const kpe_test::MeasuredRun run = kpe_test::measured_kpe_run(
+        {"encode", "--weights", kWeights, "--features", x, "-o", out, "--device", "cpu", "--quiet"}, int64_t{3} << 30);
+    EXPECT_EQ(run.status, 1) << run.err;
+    kpe_test::expect_one_clean_line(run.err);
+    EXPECT_NE(run.err.find(x + ": " + shown), std::string::npos) << run.err;
+    EXPECT_LT(run.peak_rss, kPeakBudget) << run.err;
+    EXPECT_EQ(dir.entries(), before) << "output left behind";
+  }
 }
 
 TEST(EncodeHostile, LabelsForTheClassConditionalEncoder) {
