@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "host/hdf5/h5.h"
+#include "host/encode/encoder_file.h"
+#include "tests/engine/encode/tiny_encoders.h"
 #include "tests/host/encode/features_support.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/error_message.h"
@@ -123,6 +125,47 @@ TEST(EncodeHostile, FeaturesDeclaringABillionValuesAreNotRead) {
     EXPECT_LT(run.peak_rss, kPeakBudget) << run.err;
     EXPECT_EQ(dir.entries(), before) << "output left behind";
   }
+}
+
+// Rows that the file stores compressed (gzip chunks of zeros: 526 MB of
+// float32 in about a megabyte) are read a batch at a time: the run's memory
+// follows --batch, not what the rows inflate to.
+TEST(EncodeHostile, MemoryFollowsTheBatchNotTheFile) {
+  TempDir dir;
+  constexpr hsize_t kFrames = 500000, kWidth = 263, kChunk = 4096;
+  encode::EncoderWeights w = test::tiny_encoder(encode::Architecture::temos);
+  w.config.input_dim = kWidth;
+  w.tensors["skel_embedding.weight"] = {{4, kWidth}, std::vector<float>(4 * kWidth, 0.01f)};
+  const std::string weights = dir.file("w.h5"), x = dir.file("x.h5");
+  write_encoder_weights(weights, w);
+  {
+    Hdf5Lock lock;
+    const H5Handle file(H5Fcreate(x.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    const hsize_t dims[2] = {kFrames, kWidth}, chunk[2] = {kChunk, kWidth};
+    const H5Handle space(H5Screate_simple(2, dims, nullptr));
+    const H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), 2, chunk);
+    H5Pset_deflate(dcpl.get(), 6);
+    const H5Handle rows(H5Dcreate2(file.get(), "x", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+    const std::vector<float> zeros(kChunk * kWidth, 0.0f);
+    for (hsize_t first = 0; first < kFrames; first += kChunk) {
+      const hsize_t count[2] = {std::min(kChunk, kFrames - first), kWidth}, start[2] = {first, 0};
+      const H5Handle file_space(H5Dget_space(rows.get()));
+      H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+      const H5Handle memory(H5Screate_simple(2, count, nullptr));
+      ASSERT_GE(H5Dwrite(rows.get(), H5T_NATIVE_FLOAT, memory.get(), file_space.get(), H5P_DEFAULT, zeros.data()), 0);
+    }
+    std::vector<int64_t> offsets;
+    for (int64_t o = 0; o <= static_cast<int64_t>(kFrames); o += 100) offsets.push_back(o);
+    write_vector_dataset(file.get(), "offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, offsets.data(), offsets.size(), x);
+  }
+  ASSERT_LT(std::filesystem::file_size(x), 8000000u);
+  const kpe_test::MeasuredRun run = kpe_test::measured_kpe_run(
+      {"encode", "--weights", weights, "--features", x, "-o", dir.file("z.h5"), "--device", "cpu", "--batch", "64",
+       "--threads", "2", "--quiet"});
+  ASSERT_EQ(run.status, 0) << run.err;
+  // 39 MB measured; a run holding the rows whole would pass 526 MB.
+  EXPECT_LT(run.peak_rss, int64_t{160} << 20);
 }
 
 TEST(EncodeHostile, LabelsForTheClassConditionalEncoder) {
