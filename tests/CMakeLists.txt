@@ -278,7 +278,7 @@ set_tests_properties(decode_run.export_decoder_hostile_checkpoints PROPERTIES SK
 
 # The files of `kpe encode`: encoder weights, features in every layout, the
 # output as `kpe decode` reads it.
-add_executable(test_encode_files host/encode/test_encode_files.cpp)
+add_executable(test_encode_files host/encode/test_encoder_file.cpp host/encode/test_features_file.cpp)
 target_link_libraries(test_encode_files PRIVATE kpe_host_encode GTest::gtest_main)
 target_compile_definitions(test_encode_files PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
 gtest_discover_tests(test_encode_files TEST_PREFIX "encode_files.")
