@@ -335,8 +335,9 @@ add_subdirectory(install)
 
 # The Vulkan encoder against the PyTorch fixtures of tests/data/encode and
 # against itself over split batches.
+set(KPE_ENCODE_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/data/encode)
 add_executable(test_vulkan_encoder host/encode/test_vulkan_encoder.cpp)
-target_link_libraries(test_vulkan_encoder PRIVATE kpe_host_encode GTest::gtest_main)
+target_link_libraries(test_vulkan_encoder PRIVATE kpe_vulkan_encoder kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_vulkan_encoder PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}"
   KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_vulkan_encoder TEST_PREFIX "vulkan_encoder." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)

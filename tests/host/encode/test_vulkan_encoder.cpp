@@ -10,7 +10,7 @@
 #include "engine/encode/encoder_weights.h"
 #include "host/encode/vulkan_encoder.h"
 #include "tests/engine/decode/decoder_fixtures.h"
-#include "tests/engine/encode/encoder_fixtures.h"
+#include "tests/host/encode/encoder_fixtures.h"
 #include "tests/support/vulkan_test_support.h"
 
 namespace {
