@@ -333,11 +333,10 @@ add_test(NAME docs.synopsis
 # Installing kpe as a user does: cmake --install, pip install into a venv.
 add_subdirectory(install)
 
-# The Vulkan encoder against the PyTorch fixtures of tests/data/encode and
-# against itself over split batches.
-set(KPE_ENCODE_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/data/encode)
+# The Vulkan encoder against the PyTorch fixtures of tests/data/encode, the
+# CPU encoder, and itself over split batches.
 add_executable(test_vulkan_encoder host/encode/test_vulkan_encoder.cpp)
 target_link_libraries(test_vulkan_encoder PRIVATE kpe_vulkan_encoder kpe_host_decode GTest::gtest_main)
-target_compile_definitions(test_vulkan_encoder PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}"
+target_compile_definitions(test_vulkan_encoder PRIVATE KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode"
   KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_vulkan_encoder TEST_PREFIX "vulkan_encoder." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)

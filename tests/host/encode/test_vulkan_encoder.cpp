@@ -1,16 +1,20 @@
 // The Vulkan encoder (host/encode/vulkan_encoder.h) against the projects'
-// own classes (tests/data/encode, within 1e-4), and against itself: a batch
-// split over many submissions gives exactly what each sequence gives alone.
+// own classes (tests/data/encode, within 1e-4), against the CPU encoder on
+// random weights of every architecture, and against itself: a batch split
+// over many submissions gives exactly what each sequence gives alone.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "engine/base/thread_pool.h"
+#include "engine/encode/cpu_encoder.h"
 #include "engine/encode/encoder_weights.h"
 #include "host/encode/vulkan_encoder.h"
 #include "tests/engine/decode/decoder_fixtures.h"
-#include "tests/host/encode/encoder_fixtures.h"
+#include "tests/engine/encode/encoder_fixtures.h"
 #include "tests/support/vulkan_test_support.h"
 
 namespace {
@@ -57,6 +61,83 @@ INSTANTIATE_TEST_SUITE_P(EncoderFixtures, PyTorchEncoderFixture,
                          ::testing::ValuesIn(kpe::test::encoder_fixture_paths()), fixture_name);
 
 using VulkanEncoderTest = vk::testing::VulkanTest;
+
+// An encoder of `architecture` with odd sizes and random weights off their
+// initialisation: matrices on PyTorch's 1/sqrt(in) scale, biases and tokens
+// in +-0.5, LayerNorm gains in 0.5..1.5.
+EncoderWeights random_encoder(kpe::encode::Architecture architecture, bool norm_first, bool has_logvar,
+                              kpe::decode::Activation activation, uint32_t seed) {
+  EncoderWeights w;
+  kpe::encode::EncoderConfig& c = w.config;
+  c.architecture = architecture;
+  c.d_model = 48;
+  c.nhead = 3;
+  c.num_layers = architecture == kpe::encode::Architecture::mld ? 3 : 2;
+  c.dim_feedforward = 70;
+  c.input_dim = 11;
+  c.activation = activation;
+  c.norm_first = norm_first;
+  c.has_logvar = has_logvar;
+  c.num_classes = architecture == kpe::encode::Architecture::actor ? 4 : 0;
+  if (architecture == kpe::encode::Architecture::mld) c.max_length = 310;
+  std::mt19937 rng(seed);
+  for (const auto& [name, shape] : kpe::encode::required_tensors(c)) {
+    kpe::encode::Tensor& t = w.tensors[name];
+    t.shape = shape;
+    int64_t count = 1;
+    for (int64_t s : shape) count *= s;
+    const bool gain = name.find("norm") != std::string::npos && name.find("weight") != std::string::npos;
+    const float bound = shape.size() == 2 && name.find("weight") != std::string::npos
+                            ? 1.0f / std::sqrt(static_cast<float>(shape[1]))
+                            : 0.5f;
+    std::uniform_real_distribution<float> values(gain ? 0.5f : -bound, gain ? 1.5f : bound);
+    for (int64_t i = 0; i < count; ++i) t.values.push_back(values(rng));
+  }
+  kpe::encode::check_weights(w, "random " + std::string(kpe::encode::architecture_name(architecture)));
+  return w;
+}
+
+// Lengths 1..300 mixed, features in +-1.
+struct RandomBatch {
+  std::vector<float> x;
+  std::vector<int64_t> offsets{0}, labels;
+  EncodeBatch batch() const { return {x, offsets, labels}; }
+};
+
+RandomBatch random_batch(const kpe::encode::EncoderConfig& c, uint32_t seed) {
+  RandomBatch b;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> value(-1, 1);
+  for (int64_t length : {1, 300, 7, 2, 121, 1, 45, 299, 13, 64}) {
+    b.offsets.push_back(b.offsets.back() + length);
+    for (int64_t i = 0; i < length * c.input_dim; ++i) b.x.push_back(value(rng));
+    if (c.num_classes > 0) b.labels.push_back(static_cast<int64_t>(rng() % c.num_classes));
+  }
+  return b;
+}
+
+TEST_F(VulkanEncoderTest, MatchesTheCpuEncoderOnRandomWeights) {
+  using kpe::decode::Activation;
+  using kpe::encode::Architecture;
+  kpe::ThreadPool pool(2);
+  uint32_t seed = 1;
+  for (Architecture architecture : {Architecture::temos, Architecture::tmr, Architecture::actor, Architecture::mld})
+    for (bool norm_first : {false, true}) {
+      const bool has_logvar = !(architecture == Architecture::tmr && norm_first);  // a TMR without logvar too
+      const EncoderWeights w =
+          random_encoder(architecture, norm_first, has_logvar, norm_first ? Activation::relu : Activation::gelu, seed++);
+      const RandomBatch b = random_batch(w.config, seed++);
+      VulkanEncoder gpu(context(), w);
+      kpe::encode::CpuEncoder cpu(w, pool);
+      const Encoded device = encode_with(gpu, b.batch()), host = encode_with(cpu, b.batch());
+      const std::string what = std::string(kpe::encode::architecture_name(architecture)) +
+                               (norm_first ? " pre-norm" : " post-norm");
+      // Float rounding: the kernels sum in other orders than Eigen.
+      EXPECT_EQ(first_mismatch(device.mu, host.mu, 2e-5), -1) << what;
+      EXPECT_EQ(first_mismatch(device.logvar, host.logvar, 2e-5), -1) << what;
+      EXPECT_EQ(device.logvar.empty(), !has_logvar) << what;
+    }
+}
 
 // Every fixture's sequences in one batch split over submissions of at most
 // 40 rows (a sequence longer than that alone in its own), three times over,
