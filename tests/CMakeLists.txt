@@ -255,7 +255,7 @@ gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
 # tests/data/encode, tools/make_encoder_fixtures.py), the exact batch
 # independence of mu, closed forms.
 add_executable(test_cpu_encoder engine/encode/test_cpu_encoder.cpp engine/encode/test_encoder_closed_forms.cpp)
-target_link_libraries(test_cpu_encoder PRIVATE kpe_host_encode GTest::gtest_main)
+target_link_libraries(test_cpu_encoder PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_cpu_encoder PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}"
   KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
 gtest_discover_tests(test_cpu_encoder TEST_PREFIX "cpu_encoder.")
@@ -336,7 +336,7 @@ add_subdirectory(install)
 # The Vulkan encoder against the PyTorch fixtures of tests/data/encode, the
 # CPU encoder, and itself over split batches.
 add_executable(test_vulkan_encoder host/encode/test_vulkan_encoder.cpp)
-target_link_libraries(test_vulkan_encoder PRIVATE kpe_vulkan_encoder kpe_host_encode GTest::gtest_main)
+target_link_libraries(test_vulkan_encoder PRIVATE kpe_vulkan_encoder kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_vulkan_encoder PRIVATE KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode"
   KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_vulkan_encoder TEST_PREFIX "vulkan_encoder." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)

@@ -1,9 +1,9 @@
 // The PyTorch reference fixtures of tests/data/encode
 // (tools/make_encoder_fixtures.py, from TEMOS's, TMR's, ACTOR's and MLD's
 // own classes): each file is a weights file (/encoder), a features file and
-// the reference mu and logvar at once. The weights are read by the weights
-// file reader (tested on its own in tests/host/encode/test_encode_files),
-// the rest with the HDF5 helpers.
+// the reference mu and logvar at once. Read here with the HDF5 helpers
+// directly, so that the tests of the encoder do not depend on the reader
+// of weights files they check nothing of.
 #pragma once
 
 #include <algorithm>
@@ -11,10 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/encode/encoder.h"
 #include "engine/encode/encoder_weights.h"
+#include "engine/model/weight_checks.h"
 #include "host/decode/h5_arrays.h"
-#include "host/encode/encoder_file.h"
 #include "host/hdf5/h5.h"
 
 namespace kpe::test {
@@ -39,9 +38,25 @@ inline std::vector<std::string> encoder_fixture_paths() {
 }
 
 inline EncoderFixture load_encoder_fixture(const std::string& path) {
-  EncoderFixture f{path, read_encoder_weights(path), {}, {}, {}, {}, {}};
+  EncoderFixture f{path, {}, {}, {}, {}, {}, {}};
   Hdf5Lock lock;
   const H5Handle file = open_hdf5_file(path);
+  const H5Handle group = checked_h5(H5Gopen2(file.get(), "encoder", H5P_DEFAULT), path, "cannot open /encoder");
+  encode::EncoderConfig& c = f.weights.config;
+  auto number = [&](const char* name) { return read_number_attribute(group.get(), name, path); };
+  c.architecture = encode::architecture_from_name(read_string_attribute(group.get(), "architecture", path), path);
+  c.d_model = static_cast<int>(number("d_model"));
+  c.nhead = static_cast<int>(number("nhead"));
+  c.num_layers = static_cast<int>(number("num_layers"));
+  c.dim_feedforward = static_cast<int>(number("dim_feedforward"));
+  c.input_dim = static_cast<int>(number("input_dim"));
+  c.norm_first = number("norm_first") != 0;
+  c.layer_norm_eps = static_cast<float>(number("layer_norm_eps"));
+  c.activation = model::activation_from_name(read_string_attribute(group.get(), "activation", path), "encoder", path);
+  c.input = model::row_kind_from_name(read_string_attribute(group.get(), "input_kind", path), "input_kind", path);
+  for (const std::string& name : member_names(group.get()))
+    f.weights.tensors[name] = read_float_array(group.get(), name, path);
+  encode::check_weights(f.weights, path);
   f.x = read_float_array(file.get(), "x", path).values;
   f.offsets = read_int64_dataset(file.get(), "offsets", path);
   if (has_link(file.get(), "labels")) f.labels = read_int64_dataset(file.get(), "labels", path);
