@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/encode/encoder.h"
 #include "host/decode/decode_output.h"
 #include "host/hdf5/h5.h"
 #include "tests/engine/decode/decoder_fixtures.h"
