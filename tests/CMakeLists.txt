@@ -228,6 +228,7 @@ gtest_discover_tests(test_decode_ops_cpu TEST_PREFIX "decode_ops_cpu.")
 # tests/data/decode, tools/make_decoder_fixtures.py), batch independence,
 # the positional table, weight and latent checks.
 set(KPE_DECODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/decode")
+set(KPE_ENCODE_FIXTURES "${PROJECT_SOURCE_DIR}/tests/data/encode")
 add_executable(test_decode engine/decode/test_cpu_decoder.cpp)
 target_link_libraries(test_decode PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_decode PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
@@ -256,7 +257,7 @@ gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
 add_executable(test_cpu_encoder engine/encode/test_cpu_encoder.cpp engine/encode/test_encoder_closed_forms.cpp)
 target_link_libraries(test_cpu_encoder PRIVATE kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_cpu_encoder PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}"
-  KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode")
+  KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
 gtest_discover_tests(test_cpu_encoder TEST_PREFIX "cpu_encoder.")
 
 # Decoder files and `kpe decode` end to end; tools/export_model.py on a
@@ -287,6 +288,23 @@ add_test(NAME encode_fixtures.reference
   COMMAND sh -c "/usr/bin/python3 -c 'import h5py, numpy, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_encoder_fixtures.py)
 set_tests_properties(encode_fixtures.reference PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT KPE_BINARY=$<TARGET_FILE:kpe>)
 
+# The files of `kpe encode`: encoder weights, features in every layout, the
+# output as `kpe decode` reads it.
+add_executable(test_encode_files host/encode/test_encoder_file.cpp host/encode/test_features_file.cpp)
+target_link_libraries(test_encode_files PRIVATE kpe_host_encode GTest::gtest_main)
+target_compile_definitions(test_encode_files PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}")
+gtest_discover_tests(test_encode_files TEST_PREFIX "encode_files.")
+
+# `kpe encode` end to end: every PyTorch fixture on the CPU and on Vulkan,
+# encode then decode against the VAE's reconstruction, a decoded file
+# re-encoded; hostile inputs and outputs.
+add_executable(test_encode_run host/encode/test_encode_run.cpp host/encode/test_encode_hostile.cpp)
+target_link_libraries(test_encode_run PRIVATE kpe_host_encode GTest::gtest_main)
+target_compile_definitions(test_encode_run PRIVATE KPE_ENCODE_FIXTURES="${KPE_ENCODE_FIXTURES}"
+  KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}" KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_encode_run kpe)
+gtest_discover_tests(test_encode_run TEST_PREFIX "encode_run." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp host/decode/test_decode_ops_rows.cpp)
 target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
@@ -309,12 +327,12 @@ if(TARGET kpe_python)
   if(KPE_NO_PYTEST)
     message(STATUS "Python module tests not registered: ${KPE_PYTHON_EXECUTABLE} lacks pytest or numpy (python3-pytest python3-numpy)")
   else()
-    foreach(area catalog_corpus dataloader_recipe decoder describe errors extract hostile_arrays kpg)
+    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays kpg)
       add_test(NAME python.${area}
         COMMAND ${KPE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
       set_tests_properties(python.${area} PROPERTIES ENVIRONMENT
-        "PYTHONPATH=${KPE_PYTHON_DIR};KPE_CLI=$<TARGET_FILE:kpe>;KPE_SHARED_DIR=${KPE_SHARED_DIR};KPE_DECODE_FIXTURES=${KPE_DECODE_FIXTURES};LP_NUM_THREADS=2")
+        "PYTHONPATH=${KPE_PYTHON_DIR};KPE_CLI=$<TARGET_FILE:kpe>;KPE_SHARED_DIR=${KPE_SHARED_DIR};KPE_DECODE_FIXTURES=${KPE_DECODE_FIXTURES};KPE_ENCODE_FIXTURES=${KPE_ENCODE_FIXTURES};LP_NUM_THREADS=2")
     endforeach()
   endif()
 endif()

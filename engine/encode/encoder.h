@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "engine/encode/encoder_config.h"
 
@@ -34,10 +35,20 @@ class Encoder {
   virtual void encode(const EncodeBatch& batch, float* mu, float* logvar) = 0;
 };
 
+// The offsets of sequences first .. first + count - 1 of `offsets`, from 0
+// (a batch of them), into `out`.
+void batch_offsets(std::span<const int64_t> offsets, int64_t first, int64_t count, std::vector<int64_t>& out);
+
 // Throws InputError "CONTEXT: ..." unless x holds offsets.back() rows of
 // input_dim finite values, offsets start at 0 and grow by 1 to
 // max_frames(config) per sequence, and labels are given (0 .. num_classes-1,
 // one per sequence) exactly when the encoder is class-conditional.
 void check_inputs(const EncodeBatch& batch, const EncoderConfig& config, const std::string& context);
+// The part of check_inputs that needs no rows: offsets and labels alone, so
+// that a reader of a large file checks every sequence before it reads (and
+// encodes) any. With `names` (one per sequence) messages name a sequence by
+// its name, else by its index.
+void check_sequences(std::span<const int64_t> offsets, std::span<const int64_t> labels, const EncoderConfig& config,
+                     const std::string& context, std::span<const std::string> names = {});
 
 }  // namespace kpe::encode

@@ -9,19 +9,17 @@
 #include "engine/encode/encoder.h"
 #include "engine/encode/encoder_weights.h"
 #include "tests/engine/encode/tiny_encoders.h"
+#include "tests/support/error_message.h"
 
 namespace kpe::encode {
 namespace {
 
 using test::tiny_encoder;
 
+// The InputError `f` throws holds `fragment`.
 void expect_input_error(const std::function<void()>& f, const std::string& fragment) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one mentioning '" << fragment << "'";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  const std::string message = kpe_test::message_of<InputError>(f);
+  EXPECT_NE(message.find(fragment), std::string::npos) << message;
 }
 
 constexpr Architecture kAll[] = {Architecture::temos, Architecture::tmr, Architecture::actor, Architecture::mld};
@@ -239,6 +237,16 @@ TEST(CheckInputs, LengthsStopAtThePositionalTable) {
   Inputs huge;
   huge.offsets = {0, 4999};
   expect_input_error([&] { check_inputs(huge.batch(), temos.config, "x.h5"); }, "outside 1..4998");
+}
+
+TEST(CheckInputs, SequencesAreNamedWhenNamesAreGiven) {
+  EncoderWeights w = tiny_encoder(Architecture::mld, 0, 6);
+  check_weights(w, "w.h5");
+  const std::vector<int64_t> offsets{0, 4, 9};
+  const std::vector<std::string> names{"walk", "run\n"};
+  expect_input_error([&] { check_sequences(offsets, {}, w.config, "x.h5", names); },
+                     "x.h5: sequence 'run\\n' has 5 frames (/offsets[1] 4 to 9), outside 1..4");
+  expect_input_error([&] { check_sequences(offsets, {}, w.config, "x.h5"); }, "x.h5: sequence 1 has 5 frames");
 }
 
 TEST(CheckInputs, ActorNeedsALabelPerSequenceInRange) {
