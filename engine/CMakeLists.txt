@@ -11,6 +11,7 @@
 #            activity measure and the score: kpe_kpg
 #   describe/ KP sequences as text and as an SVG timeline: kpe_describe
 #   import/  readers of real motion formats into source-form joints: kpe_import
+#   joint/   the joint space's motion representation: kpe_joint
 add_library(kpe_base STATIC
   base/closest_names.cpp
   base/corpus_text.cpp
@@ -50,6 +51,11 @@ target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 # only uncontracted (engine/kp/release_float32.h).
 set_source_files_properties(kp/extract_cpu.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
+
+# The motion-KP joint space's motion representation (15 fps, canonicalised
+# clips, and back to world joints): kpe_joint.
+add_library(kpe_joint STATIC joint/motion_representation.cpp)
+target_link_libraries(kpe_joint PUBLIC kpe_base)
 
 # libzip reads .npz containers. GLOBAL: the tests write zips with it too.
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)

@@ -27,6 +27,12 @@ target_link_libraries(test_engine PRIVATE kpe_engine GTest::gtest_main)
 target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_engine)
 
+# The joint space's motion representation: round trips, canonicalisation on
+# hand-built clips, one-line errors.
+add_executable(test_joint engine/joint/test_motion_representation.cpp)
+target_link_libraries(test_joint PRIVATE kpe_joint GTest::gtest_main)
+gtest_discover_tests(test_joint TEST_PREFIX "joint.")
+
 # KPG: prompt texts, generation against the released kpg.txt, parsing, the
 # evaluation rules on hand-built KP sequences, activity and scores; motion
 # descriptions and the SVG timeline.
@@ -271,7 +277,7 @@ if(TARGET kpe_python)
   if(KPE_NO_PYTEST)
     message(STATUS "Python module tests not registered: ${KPE_PYTHON_EXECUTABLE} lacks pytest or numpy (python3-pytest python3-numpy)")
   else()
-    foreach(area catalog_corpus dataloader_recipe decoder describe errors extract hostile_arrays kpg)
+    foreach(area catalog_corpus dataloader_recipe decoder describe errors extract hostile_arrays joint_space kpg)
       add_test(NAME python.${area}
         COMMAND ${KPE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)

@@ -46,4 +46,5 @@ PYBIND11_MODULE(_kpe, m) {
   bind_decoder(m);
   bind_corpus(m);
   bind_devices(m);
+  bind_joint_space(m);
 }

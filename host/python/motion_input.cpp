@@ -218,25 +218,30 @@ ExtractSettings extract_settings(const Skeleton& skeleton, const std::string& pr
   return settings;
 }
 
-std::string extract_input(const MotionInput& input, const ExtractSettings& settings, const std::string& device,
-                   ThreadPool& pool, int8_t* kp, float* indicators, const std::string& context) {
+void conform_input(const MotionInput& input, ThreadPool& pool, float* out, const std::string& context) {
   const auto check = [&](int64_t n, int64_t frame, std::span<const float> values) {
     check_coordinate_frames(context, input.names[n], frame, input.num_joints, input.format.metres_per_unit, values);
   };
   const SourceBatch source{.joints = input.joints.data(), .num_joints = input.num_joints,
                            .offsets = input.offsets, .format = input.format, .fps = input.fps};
+  conform_batch(*input.skeleton, source, input.kp_offsets, out, pool, check);
+}
+
+std::string extract_input(const MotionInput& input, const ExtractSettings& settings, const std::string& device,
+                   ThreadPool& pool, int8_t* kp, float* indicators, const std::string& context) {
   // KP-form input is extracted where it lies; only its values are checked.
   std::vector<float> conformed;
   const float* kp_joints = input.joints.data();
   if (in_kp_form(input)) {
     pool.parallel_for(input.sequences(), 1, [&](int64_t begin, int64_t end) {
       for (int64_t n = begin; n < end; ++n)
-        check(n, 0, {kp_joints + input.offsets[n] * kNumJoints * 3,
-                     static_cast<size_t>(input.offsets[n + 1] - input.offsets[n]) * kNumJoints * 3});
+        check_coordinate_frames(context, input.names[n], 0, input.num_joints, input.format.metres_per_unit,
+                                {kp_joints + input.offsets[n] * kNumJoints * 3,
+                                 static_cast<size_t>(input.offsets[n + 1] - input.offsets[n]) * kNumJoints * 3});
     });
   } else {
     conformed.resize(static_cast<size_t>(input.kp_frames()) * kNumJoints * 3);
-    conform_batch(*input.skeleton, source, input.kp_offsets, conformed.data(), pool, check);
+    conform_input(input, pool, conformed.data(), context);
     kp_joints = conformed.data();
   }
   const MotionView view{kp_joints, input.kp_offsets};

@@ -49,6 +49,10 @@ MotionInput motion_input(const py::handle& joints, const py::handle& offsets, co
 // The settings of an extraction of `skeleton` motion.
 ExtractSettings extract_settings(const Skeleton& skeleton, const std::string& profile, std::optional<double> threshold);
 
+// Checks and conforms `input` into `out` ([kp_frames, 17, 3]: KP form, the
+// joints its skeleton lacks 0). Call without the GIL.
+void conform_input(const MotionInput& input, ThreadPool& pool, float* out, const std::string& context);
+
 // Conforms (or, for input already in KP form, only checks) and extracts
 // `input` on `device` into kp [kp_frames, 392] and, when not null,
 // indicators; returns the name of the device that extracted. Call without the GIL. A Vulkan extractor is kept for the next

@@ -17,8 +17,11 @@ from kpe._kpe import (  # noqa: F401  (the public API)
     __version__,
     available,
     catalog,
+    conform,
     devices,
     extract,
+    joints_from_representation,
+    motion_representation,
     read_corpus,
     write_corpus,
 )
@@ -27,7 +30,7 @@ from kpe import kpg  # noqa: F401
 
 __all__ = [
     "Decoder", "DeviceError", "Error", "InputError", "OutputError", "UsageError", "available", "catalog",
-    "describe", "devices", "extract", "kpg", "read_corpus", "write_corpus",
+    "conform", "describe", "devices", "extract", "joints_from_representation", "motion_representation", "kpg", "read_corpus", "write_corpus",
 ]
 
 

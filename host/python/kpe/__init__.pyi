@@ -38,6 +38,33 @@ def extract(
     tuple[npt.NDArray[np.int8], npt.NDArray[np.int64]],  # return_offsets=True
     tuple[npt.NDArray[np.int8], npt.NDArray[np.float32], npt.NDArray[np.int64]],  # both
 ]: ...
+def conform(
+    joints: Joints,  # as for extract
+    *,
+    skeleton: Optional[str] = None,
+    fps: Rates = 30.0,
+    up_axis: str = "z",
+    units: str = "m",
+    offsets: Optional[npt.ArrayLike] = None,
+    lengths: Optional[npt.ArrayLike] = None,
+    names: Optional[Sequence[str]] = None,
+    threads: Optional[int] = None,
+) -> dict[str, Any]: ...  # "joints" float32 [F30, 17, 3], "offsets" int64 [N + 1], "skeleton"
+def motion_representation(
+    joints: npt.ArrayLike,  # KP form [F30, 17, 3] at 30 fps
+    offsets: Optional[npt.ArrayLike] = None,
+    *,
+    skeleton: str = "kp17",
+    names: Optional[Sequence[str]] = None,
+) -> dict[str, Any]: ...  # "features" float32 [F15, 51], "offsets" [N + 1], "rotation" [N], "translation" [N, 3]
+def joints_from_representation(
+    features: npt.ArrayLike,  # [F15, 51]
+    offsets: npt.ArrayLike,
+    rotation: npt.ArrayLike,  # [N]
+    translation: npt.ArrayLike,  # [N, 3]
+    *,
+    skeleton: str = "kp17",
+) -> npt.NDArray[np.float32]: ...  # world joints [F15, 17, 3]
 def catalog(*, profile: str = "paper") -> list[dict[str, Any]]: ...
 def available(skeleton: str, *, profile: str = "paper") -> npt.NDArray[np.bool_]: ...
 def describe(
