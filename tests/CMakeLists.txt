@@ -255,6 +255,14 @@ add_test(NAME decode_run.export_decoder_hostile_checkpoints
   COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_decoder_hostile.py)
 set_tests_properties(decode_run.export_decoder_hostile_checkpoints PROPERTIES SKIP_RETURN_CODE 77)
 
+# tools/train_joint_space.py: 3 steps of a tiny configuration on a tiny corpus, the export's
+# names, shapes and attributes (pytest; 77 without torch, h5py, pytest or the module).
+if(TARGET kpe_python)
+  add_test(NAME tools.train_joint_space
+    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_train_joint_space.py)
+  set_tests_properties(tools.train_joint_space PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
+endif()
+
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp)
 target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)

@@ -140,11 +140,12 @@ def hyperparameters(tensors, nhead, activation, norm_first, layer_norm_eps, outp
     }
 
 
-def write_decoder_group(h5file, tensors, attrs, compress=False):
-    """Writes /decoder into an open h5py File. `compress`: shuffle + gzip
-    (the small committed fixtures use it; readers decode it transparently)."""
+def write_decoder_group(h5file, tensors, attrs, compress=False, name="decoder"):
+    """Writes /decoder (or the group `name`: any network's tensors and
+    attributes) into an open h5py File. `compress`: shuffle + gzip (the small
+    committed fixtures use it; readers decode it transparently)."""
     import numpy as np
-    group = h5file.create_group("decoder")
+    group = h5file.create_group(name)
     for name, value in sorted(tensors.items()):
         options = {"compression": "gzip", "compression_opts": 9, "shuffle": True} if compress and value.size > 64 else {}
         group.create_dataset(name, data=np.ascontiguousarray(value, dtype=np.float32), **options)
