@@ -2,7 +2,10 @@
 configuration, finite losses in its JSON log, a checkpoint it resumes from,
 and an export whose four networks carry kpe's canonical names (the rules of
 engine/encode/encoder_weights.h and engine/decode/decoder_weights.h, written
-out here), shapes and attributes. (CTest: skipped, 77, without torch, h5py
+out here), shapes and attributes; its motion and KP decoders, read by
+kpe.Decoder, equal the PyTorch decoders from [z] within 1e-4 (the training
+decodes from two memory tokens with the absent one masked: the same
+result). (CTest: skipped, 77, without torch, h5py
 or pytest; PYTHONPATH names the built module.)"""
 import json
 import math
@@ -74,18 +77,28 @@ def run(*args):
     return [json.loads(line) for line in done.stdout.splitlines()]
 
 
-def test_three_steps_then_export(tmp_path):
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    """3 steps of a tiny configuration: (run folder, export, JSON log)."""
+    tmp_path = tmp_path_factory.mktemp("train")
     corpus, run_dir, model = tmp_path / "c.h5", tmp_path / "run", tmp_path / "m.h5"
     tiny_corpus(corpus)
     tiny = ["--d-model", D, "--nhead", 2, "--layers", LAYERS, "--ff", FF, "--batch", 4, "--min-frames", 5,
             "--max-frames", 12, "--stats-windows", 20, "--threads", 1, "--device", "cpu", "--log-every", 1]
     log = run("--corpus", corpus, "--out", run_dir, "--steps", 3, *tiny, "--export", model)
-    steps = [entry for entry in log if "step" in entry and "loss" in entry]
+    return run_dir, model, log
+
+
+def test_losses_are_finite_every_step(trained):
+    steps = [entry for entry in trained[2] if "loss" in entry]
     assert [s["step"] for s in steps] == [1, 2, 3]
     for entry in steps:
         for key in ("loss", "motion", "kp", "joints", "kl", "distribution", "embedding"):
             assert math.isfinite(entry[key]), (key, entry)
-    with h5py.File(model, "r") as f:
+
+
+def test_export_has_the_canonical_names_shapes_and_attributes(trained):
+    with h5py.File(trained[1], "r") as f:
         for group, expected, kind in (("motion_encoder", expected_encoder(51), "raw"),
                                       ("kp_encoder", expected_encoder(392), "kp")):
             g = f[group]
@@ -106,10 +119,42 @@ def test_three_steps_then_export(tmp_path):
         assert f["mean"].shape == (51,) and f["std"].shape == (51,) and (f["std"][()] > 0).all()
         assert f.attrs["fps"] == 15.0 and f.attrs["frame_step"] == 2 and f.attrs["skeleton"] == "kp17"
         assert f.attrs["feature_dim"] == 51 and f.attrs["steps"] == 3
-        exported = {k: f["motion_encoder"][k][()] for k in f["motion_encoder"]}
-    # A resumed run goes on from the checkpoint's step, with its weights.
+
+
+def test_checkpoint_holds_the_exported_weights_and_resumes(trained):
+    run_dir, model, _ = trained
     checkpoint = torch.load(run_dir / "checkpoint.pt", map_location="cpu")
     assert checkpoint["step"] == 3
-    np.testing.assert_array_equal(checkpoint["model"]["motion_encoder.mu_token"].numpy(), exported["mu_token"])
-    log = run("--resume", run_dir / "checkpoint.pt", "--steps", 4, "--threads", 1, "--device", "cpu", "--log-every", 1)
+    with h5py.File(model, "r") as f:
+        np.testing.assert_array_equal(checkpoint["model"]["motion_encoder.mu_token"].numpy(),
+                                      f["motion_encoder/mu_token"][()])
+    resumed = run_dir.parent / "resumed"  # a copy: the run's own checkpoint stays at step 3
+    resumed.mkdir()
+    (resumed / "checkpoint.pt").write_bytes((run_dir / "checkpoint.pt").read_bytes())
+    log = run("--resume", resumed / "checkpoint.pt", "--steps", 4, "--threads", 1, "--device", "cpu", "--log-every", 1)
     assert [e["step"] for e in log if "loss" in e] == [4]
+
+
+def test_engine_decoders_equal_the_pytorch_decoders(trained, tmp_path):
+    sys.path.insert(0, os.path.join(os.path.dirname(TRAINER)))
+    from joint_space_model import JointSpace
+    run_dir, model, _ = trained
+    checkpoint = torch.load(run_dir / "checkpoint.pt", map_location="cpu")
+    c = checkpoint["config"]
+    net = JointSpace(51, 392, c["d_model"], c["nhead"], c["layers"], c["ff"], c["dropout"])
+    net.load_state_dict(checkpoint["model"])
+    net.eval()
+    z = torch.from_numpy(np.random.default_rng(1).normal(size=(3, D)).astype(np.float32))
+    lengths = np.array([5, 9, 1])
+    for group, decoder in (("motion_decoder", net.motion_decoder), ("kp_decoder", net.kp_decoder)):
+        single = tmp_path / f"{group}.h5"
+        with h5py.File(model, "r") as f, h5py.File(single, "w") as g:
+            f.copy(group, g, name="decoder")  # the /decoder layout kpe decode reads
+        out = kpe.Decoder(str(single), device="cpu").decode(z.numpy(), lengths)
+        with torch.no_grad():
+            for b, length in enumerate(lengths):
+                memory = torch.stack((z[b:b + 1], torch.zeros(1, D)))  # z, then an absent (masked) token
+                given = torch.tensor([[True, False]])
+                expected = decoder(memory, given, torch.ones(1, length, dtype=torch.bool))[0].numpy()
+                got = out["out"][out["offsets"][b]:out["offsets"][b + 1]]
+                np.testing.assert_allclose(got, expected, atol=1e-4, err_msg=f"{group} sequence {b}")
