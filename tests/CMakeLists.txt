@@ -27,6 +27,12 @@ target_link_libraries(test_engine PRIVATE kpe_engine GTest::gtest_main)
 target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_engine)
 
+# The joint space's motion representation: round trips, canonicalisation on
+# hand-built clips, one-line errors.
+add_executable(test_joint engine/joint/test_motion_representation.cpp)
+target_link_libraries(test_joint PRIVATE kpe_joint GTest::gtest_main)
+gtest_discover_tests(test_joint TEST_PREFIX "joint.")
+
 # KPG: prompt texts, generation against the released kpg.txt, parsing, the
 # evaluation rules on hand-built KP sequences, activity and scores; motion
 # descriptions and the SVG timeline.
@@ -305,6 +311,14 @@ target_compile_definitions(test_encode_run PRIVATE KPE_ENCODE_FIXTURES="${KPE_EN
 add_dependencies(test_encode_run kpe)
 gtest_discover_tests(test_encode_run TEST_PREFIX "encode_run." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
+# tools/train_joint_space.py: 3 steps of a tiny configuration on a tiny corpus, the export's
+# names, shapes and attributes (pytest; 77 without torch, h5py, pytest or the module).
+if(TARGET kpe_python)
+  add_test(NAME tools.train_joint_space
+    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_train_joint_space.py)
+  set_tests_properties(tools.train_joint_space PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
+endif()
+
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp host/decode/test_decode_ops_rows.cpp)
 target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
@@ -327,7 +341,7 @@ if(TARGET kpe_python)
   if(KPE_NO_PYTEST)
     message(STATUS "Python module tests not registered: ${KPE_PYTHON_EXECUTABLE} lacks pytest or numpy (python3-pytest python3-numpy)")
   else()
-    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays kpg)
+    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays joint_space kpg)
       add_test(NAME python.${area}
         COMMAND ${KPE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)

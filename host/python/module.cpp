@@ -47,4 +47,5 @@ PYBIND11_MODULE(_kpe, m) {
   bind_encoder(m);
   bind_corpus(m);
   bind_devices(m);
+  bind_joint_space(m);
 }

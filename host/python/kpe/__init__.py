@@ -18,8 +18,11 @@ from kpe._kpe import (  # noqa: F401  (the public API)
     __version__,
     available,
     catalog,
+    conform,
     devices,
     extract,
+    joints_from_representation,
+    motion_representation,
     read_corpus,
     write_corpus,
 )
@@ -28,7 +31,8 @@ from kpe import kpg  # noqa: F401
 
 __all__ = [
     "Decoder", "DeviceError", "Encoder", "Error", "InputError", "OutputError", "UsageError", "available", "catalog",
-    "describe", "devices", "extract", "kpg", "read_corpus", "write_corpus",
+    "conform", "describe", "devices", "extract", "joints_from_representation", "kpg", "motion_representation",
+    "read_corpus", "write_corpus",
 ]
 
 
