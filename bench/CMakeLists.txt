@@ -31,7 +31,7 @@ add_executable(bench_decode bench_decode.cpp)
 target_link_libraries(bench_decode PRIVATE kpe_host_decode)
 target_compile_definitions(bench_decode PRIVATE KPE_DECODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/decode")
 add_executable(bench_encode bench_encode.cpp)
-target_link_libraries(bench_encode PRIVATE kpe_host_decode)
+target_link_libraries(bench_encode PRIVATE kpe_host_decode kpe_vulkan_encoder)
 target_compile_definitions(bench_encode PRIVATE KPE_DECODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/decode"
   KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode")
 add_executable(bench_decode_ops bench_decode_ops.cpp)
@@ -61,6 +61,9 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.decode PROPERTIES LABELS bench)
   add_test(NAME bench.encode COMMAND bench_encode --batches 1,16 --seconds 0.2)
   set_tests_properties(bench.encode PROPERTIES LABELS bench)
+  # Exits 77 without a Vulkan device, 1 when CI is set.
+  add_test(NAME bench.encode_vulkan COMMAND bench_encode --device vulkan --batches 1,16 --seconds 0.2)
+  set_tests_properties(bench.encode_vulkan PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
   # Exits 77 without a Vulkan device, 1 when CI is set.
   add_test(NAME bench.decode_vulkan COMMAND bench_decode --device vulkan --batches 1,16 --seconds 0.2)
   set_tests_properties(bench.decode_vulkan PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)

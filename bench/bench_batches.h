@@ -6,13 +6,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "engine/base/error.h"
 #include "engine/decode/decoder_weights.h"
+#include "host/vulkan/context.h"
 
 namespace kpe_bench {
 
@@ -44,6 +49,24 @@ inline bool read_batch_option(int argc, char** argv, int& i, BatchOptions& o) {
     return false;
   }
   return true;
+}
+
+constexpr int kSkipped = 77;  // CTest's SKIP_RETURN_CODE
+
+// The Vulkan device named by `device` ("vulkan", "vulkan:N"). Without one the
+// benchmark `name` exits 77 (skipped), or 1 when the CI environment variable
+// is set (CI has lavapipe, so a missing device there is a failure).
+inline std::unique_ptr<kpe::vk::Context> open_device_or_exit(const std::string& device, const char* name) {
+  try {
+    return kpe::vk::Context::create(device);
+  } catch (const kpe::Error& e) {
+    if (const char* ci = std::getenv("CI"); ci != nullptr && *ci != '\0') {
+      std::fprintf(stderr, "%s: %s (CI is set, so a missing device is a failure)\n", name, e.what());
+      std::exit(1);
+    }
+    std::printf("%s: skipped: %s (set CI=1 to make this a failure)\n", name, e.what());
+    std::exit(kSkipped);
+  }
 }
 
 // Normal values of a fan-in scale for matrices, 0.1 for vectors and tables,

@@ -31,7 +31,6 @@ using namespace kpe::decode;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kName = "bench_decode";
-constexpr int kSkipped = 77;  // CTest's SKIP_RETURN_CODE
 constexpr const char* kUsage =
     "usage: bench_decode [--device cpu|vulkan|vulkan:N] [--batches 1,16,256,1024] [--frames 120] [--threads 2]\n"
     "                    [--seconds 1] [--chunk-frames N] [--submission-frames N]\n"
@@ -104,18 +103,7 @@ int main(int argc, char** argv) {
   if (batches.empty()) batches = vulkan ? std::vector<int64_t>{1, 16, 256} : std::vector<int64_t>{1, 16, 256, 1024};
   ThreadPool pool(threads);
   std::unique_ptr<vk::Context> context;
-  if (vulkan) {
-    try {
-      context = vk::Context::create(device);
-    } catch (const Error& e) {
-      if (const char* ci = std::getenv("CI"); ci != nullptr && *ci != '\0') {
-        std::fprintf(stderr, "%s: %s (CI is set, so a missing device is a failure)\n", kName, e.what());
-        return 1;
-      }
-      std::printf("%s: skipped: %s (set CI=1 to make this a failure)\n", kName, e.what());
-      return kSkipped;
-    }
-  }
+  if (vulkan) context = kpe_bench::open_device_or_exit(device, kName);
   const DecoderMaker make = [&](const DecoderWeights& w) -> std::unique_ptr<Decoder> {
     if (vulkan) return std::make_unique<VulkanDecoder>(*context, w, submission_frames);
     return std::make_unique<CpuDecoder>(w, pool, chunk_frames);
