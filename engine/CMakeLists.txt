@@ -52,10 +52,21 @@ target_compile_options(kpe_engine PRIVATE -fno-math-errno)
 set_source_files_properties(kp/extract_cpu.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
 
-# The motion-KP joint space's motion representation (15 fps, canonicalised
-# clips, and back to world joints): kpe_joint.
-add_library(kpe_joint STATIC joint/motion_representation.cpp)
-target_link_libraries(kpe_joint PUBLIC kpe_base)
+# The motion-KP joint space: its motion representation (15 fps, canonicalised
+# clips, and back to world joints), its model and the runner of its networks
+# (E_m, E_p, D_m, D_p from [z_m], [z_p], [z_m, z_p]), frame rates, gaps and
+# seams, random masks, KP edits: kpe_joint.
+add_library(kpe_joint STATIC
+  joint/frame_mask.cpp
+  joint/frame_times.cpp
+  joint/gaps.cpp
+  joint/joint_space.cpp
+  joint/joint_space_model.cpp
+  joint/kp_edit.cpp
+  joint/masked_kp.cpp
+  joint/motion_representation.cpp
+)
+target_link_libraries(kpe_joint PUBLIC kpe_engine kpe_encoder kpe_decoder)
 
 # libzip reads .npz containers. GLOBAL: the tests write zips with it too.
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)

@@ -131,6 +131,17 @@ add_library(kpe_host_encode STATIC
 )
 target_link_libraries(kpe_host_encode PUBLIC kpe_model kpe_vulkan_encoder kpe_host_decode)
 
+# The joint space's commands: model files, masks, the network choice, the
+# batch pipeline and the runs of reconstruct, interpolate and modify.
+add_library(kpe_host_joint STATIC
+  joint/joint_batch.cpp
+  joint/joint_run.cpp
+  joint/joint_space_file.cpp
+  joint/mask_file.cpp
+  joint/network_factory.cpp
+)
+target_link_libraries(kpe_host_joint PUBLIC kpe_host kpe_host_encode kpe_joint)
+
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
 add_library(kpe_host_kpg STATIC
@@ -151,13 +162,18 @@ add_executable(kpe
   cli/describe_command.cpp
   cli/encode_command.cpp
   cli/extract_command.cpp
+  cli/interpolate_command.cpp
+  cli/joint_options.cpp
+  cli/modify_command.cpp
+  cli/reconstruct_command.cpp
   cli/import_command.cpp
   cli/info_command.cpp
   cli/kpg_command.cpp
   cli/sample_command.cpp
   cli/verify_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_encode kpe_host_kpg CLI11::CLI11)
+target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_encode kpe_host_joint kpe_host_kpg
+                      CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Installed as bin/kpe, with its --help text (every subcommand's) as the
 # documentation in share/doc/kpe/kpe-help.txt.

@@ -4,8 +4,9 @@
 
 namespace kpe::decode {
 
-CpuDecoder::CpuDecoder(const DecoderWeights& weights, ThreadPool& pool, int64_t chunk_frames)
-    : weights_(weights), executor_(model::build_decoder_graph(weights.config), weights.tensors, pool, chunk_frames) {}
+CpuDecoder::CpuDecoder(const DecoderWeights& weights, ThreadPool& pool, int64_t chunk_frames, int64_t memory_tokens)
+    : weights_(weights),
+      executor_(model::build_decoder_graph(weights.config, memory_tokens), weights.tensors, pool, chunk_frames) {}
 
 void CpuDecoder::decode(const DecodeBatch& batch, float* out) {
   float* const outputs[] = {out};

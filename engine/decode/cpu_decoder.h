@@ -20,8 +20,11 @@ class CpuDecoder final : public Decoder {
   // keeps it in cache; mld adds (num_layers + 1) / 2 frames x d_model arrays
   // (the kept skips and the skip projection's output).
   // `weights` (checked) and `pool` must outlive the decoder.
+  // `memory_tokens`: latents per sequence in DecodeBatch::z (1: z alone;
+  // 2: the joint space's [z_m, z_p], model::build_decoder_graph).
   static constexpr int64_t kDefaultChunkFrames = 1024;
-  CpuDecoder(const DecoderWeights& weights, ThreadPool& pool, int64_t chunk_frames = kDefaultChunkFrames);
+  CpuDecoder(const DecoderWeights& weights, ThreadPool& pool, int64_t chunk_frames = kDefaultChunkFrames,
+             int64_t memory_tokens = 1);
 
   std::string device_name() const override { return "cpu"; }
   const DecoderConfig& config() const override { return weights_.config; }

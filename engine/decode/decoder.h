@@ -12,8 +12,9 @@
 
 namespace kpe::decode {
 
-// A checked batch (see check_latents): z [count, d_model], lengths [count],
-// labels [count] or empty.
+// A checked batch (see check_latents): z [count, d_model] (a decoder built
+// for M memory tokens: [count * M, d_model], sequence s owning rows s M ..
+// s M + M - 1), lengths [count], labels [count] or empty.
 struct DecodeBatch {
   std::span<const float> z;
   std::span<const int64_t> lengths;

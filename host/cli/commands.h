@@ -15,6 +15,9 @@ void add_info_command(CLI::App& app);
 void add_sample_command(CLI::App& app);
 void add_decode_command(CLI::App& app);
 void add_encode_command(CLI::App& app);
+void add_reconstruct_command(CLI::App& app);
+void add_interpolate_command(CLI::App& app);
+void add_modify_command(CLI::App& app);
 void add_kpg_command(CLI::App& app);
 void add_describe_command(CLI::App& app);
 

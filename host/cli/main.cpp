@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   kpe::cli::add_describe_command(app);
   kpe::cli::add_decode_command(app);
   kpe::cli::add_encode_command(app);
+  kpe::cli::add_reconstruct_command(app);
+  kpe::cli::add_interpolate_command(app);
+  kpe::cli::add_modify_command(app);
   // Error lines stay one line whatever the input held (see one_line); CLI11
   // quotes the arguments it refuses, and a path may hold a newline.
   app.failure_message([](const CLI::App* a, const CLI::Error& e) {

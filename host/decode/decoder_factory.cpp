@@ -7,10 +7,10 @@
 namespace kpe {
 
 std::unique_ptr<decode::Decoder> make_decoder(const std::string& device, const decode::DecoderWeights& weights,
-                                              ThreadPool& pool) {
+                                              ThreadPool& pool, int64_t memory_tokens) {
   const DeviceChoice choice = choose_device(device);
-  if (choice.vulkan) return decode::VulkanDecoder::open(choice.spec, weights);
-  return std::make_unique<decode::CpuDecoder>(weights, pool);
+  if (choice.vulkan) return decode::VulkanDecoder::open(choice.spec, weights, memory_tokens);
+  return std::make_unique<decode::CpuDecoder>(weights, pool, decode::CpuDecoder::kDefaultChunkFrames, memory_tokens);
 }
 
 }  // namespace kpe

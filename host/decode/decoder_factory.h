@@ -13,8 +13,9 @@
 
 namespace kpe {
 
-// `weights` and `pool` must outlive the decoder.
+// `weights` and `pool` must outlive the decoder; `memory_tokens` latents per
+// sequence (1: z; 2: the joint space's [z_m, z_p]).
 std::unique_ptr<decode::Decoder> make_decoder(const std::string& device, const decode::DecoderWeights& weights,
-                                              ThreadPool& pool);
+                                              ThreadPool& pool, int64_t memory_tokens = 1);
 
 }  // namespace kpe

@@ -4,9 +4,9 @@
 
 namespace kpe {
 
-decode::DecoderWeights read_decoder_weights(const std::string& path) {
+decode::DecoderWeights read_decoder_weights(const std::string& path, const char* part) {
   return read_weights_group<decode::DecoderWeights>(
-      path, "decoder", {"architecture", "output_dim", "output"}, [&](const WeightsGroupReader& group) {
+      path, part, {"architecture", "output_dim", "output"}, [&](const WeightsGroupReader& group) {
         decode::DecoderConfig c;
         c.architecture = decode::architecture_from_name(group.optional_text("architecture").value_or("actor"), path);
         group.read_transformer_attributes(c);

@@ -15,7 +15,8 @@
 namespace kpe {
 
 // Reads and checks (decode::check_weights) a weights file.
-decode::DecoderWeights read_decoder_weights(const std::string& path);
+// `part`: the group (a joint-space model holds /motion_decoder and /kp_decoder).
+decode::DecoderWeights read_decoder_weights(const std::string& path, const char* part = "decoder");
 
 // Writes `weights` (tensors and config) as a weights file at `path`,
 // replacing it (tests and benchmarks build decoders with it).

@@ -24,9 +24,12 @@ class VulkanDecoder final : public Decoder {
  public:
   // `max_frames_per_submission` <= 0: as many as the device limits allow.
   // `weights` (checked) and `context` must outlive the decoder.
-  VulkanDecoder(vk::Context& context, const DecoderWeights& weights, int64_t max_frames_per_submission = 0);
+  // `memory_tokens`: latents per sequence (as CpuDecoder's).
+  VulkanDecoder(vk::Context& context, const DecoderWeights& weights, int64_t max_frames_per_submission = 0,
+                int64_t memory_tokens = 1);
   // Opens the device named by `device_spec` ("vulkan", "vulkan:N") and owns it.
-  static std::unique_ptr<VulkanDecoder> open(const std::string& device_spec, const DecoderWeights& weights);
+  static std::unique_ptr<VulkanDecoder> open(const std::string& device_spec, const DecoderWeights& weights,
+                                             int64_t memory_tokens = 1);
   ~VulkanDecoder() override;
 
   std::string device_name() const override { return executor_->device_name(); }

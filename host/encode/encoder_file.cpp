@@ -5,9 +5,9 @@
 
 namespace kpe {
 
-encode::EncoderWeights read_encoder_weights(const std::string& path) {
+encode::EncoderWeights read_encoder_weights(const std::string& path, const char* part) {
   return read_weights_group<encode::EncoderWeights>(
-      path, "encoder", {"architecture", "input_dim", "input_kind"}, [&](const WeightsGroupReader& group) {
+      path, part, {"architecture", "input_dim", "input_kind"}, [&](const WeightsGroupReader& group) {
         encode::EncoderConfig c;
         c.architecture =
             encode::architecture_from_name(group.optional_text("architecture").value_or("temos"), path);

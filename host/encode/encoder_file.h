@@ -16,7 +16,8 @@
 namespace kpe {
 
 // Reads and checks (encode::check_weights) the encoder of a weights file.
-encode::EncoderWeights read_encoder_weights(const std::string& path);
+// `part`: the group (a joint-space model holds /motion_encoder and /kp_encoder).
+encode::EncoderWeights read_encoder_weights(const std::string& path, const char* part = "encoder");
 
 // Writes `weights` (tensors and config) as /encoder at `path`, replacing the
 // file, or adding the group to it with `append` (tests and benchmarks build
