@@ -57,6 +57,7 @@ target_compile_definitions(kpe_engine PUBLIC KPE_VERSION="${PROJECT_VERSION}")
 # (E_m, E_p, D_m, D_p from [z_m], [z_p], [z_m, z_p]), frame rates, gaps and
 # seams, random masks, KP edits: kpe_joint.
 add_library(kpe_joint STATIC
+  joint/feature_interpolation.cpp
   joint/frame_mask.cpp
   joint/frame_times.cpp
   joint/gaps.cpp

@@ -18,8 +18,9 @@ int64_t frame_of(const std::string& word, const std::string& context, const char
   return v;
 }
 
-// The column and the sign of its wording (+1 for an identifier).
-std::pair<int, int> phrase_of(const std::string& phrase, const Catalog& catalog, const std::string& context) {
+}  // namespace
+
+NamedPhrase find_phrase(const std::string& phrase, const Catalog& catalog, const std::string& context) {
   for (int c = 0; c < catalog.size(); ++c) {
     if (catalog[c].id() == phrase) return {c, 1};
     if (catalog[c].text(1) == phrase) return {c, 1};
@@ -29,8 +30,6 @@ std::pair<int, int> phrase_of(const std::string& phrase, const Catalog& catalog,
                    " (a catalog identifier such as pp:left_wrist:ud, or a phrase text such as "
                    "'left wrist moves upwards'; docs/phrases.md lists them)");
 }
-
-}  // namespace
 
 KpEdit parse_kp_edit(std::string_view text, const Catalog& catalog) {
   const std::string context = "--edit " + shown_text(std::string(text));
@@ -45,15 +44,15 @@ KpEdit parse_kp_edit(std::string_view text, const Catalog& catalog) {
   for (size_t i = 2; i + 3 < n; ++i) phrase += " " + words[i];
   KpEdit edit;
   edit.sequence = words[0];
-  const auto [column, wording] = phrase_of(phrase, catalog, context);
-  edit.column = column;
+  const NamedPhrase named = find_phrase(phrase, catalog, context);
+  edit.column = named.column;
   const std::string& sign = words[n - 3];
   int value = 0;
   if (sign == "+1" || sign == "1") value = 1;
   else if (sign == "-1") value = -1;
   else if (sign != "0" && sign != "+0" && sign != "-0")
     throw InputError(context + ": sign " + shown_text(sign) + " is not +1, -1 or 0");
-  edit.value = value * wording;
+  edit.value = value * named.wording;
   edit.first = frame_of(words[n - 2], context, "FIRST");
   edit.last = frame_of(words[n - 1], context, "LAST");
   if (edit.first > edit.last)

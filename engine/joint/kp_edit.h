@@ -23,6 +23,15 @@ struct KpEdit {
   int64_t first = 0, last = 0;
 };
 
+// The column a phrase names (identifier or text) and the sign of its
+// wording (+1 for an identifier or the positive text, -1 for the negative
+// text). InputError "CONTEXT: unknown phrase 'X' ..." otherwise.
+struct NamedPhrase {
+  int column = 0;
+  int wording = 1;
+};
+NamedPhrase find_phrase(const std::string& phrase, const Catalog& catalog, const std::string& context);
+
 // Throws InputError "--edit 'TEXT': ..." naming the part that is wrong
 // (word count, phrase, sign, frames, FIRST > LAST).
 KpEdit parse_kp_edit(std::string_view text, const Catalog& catalog);

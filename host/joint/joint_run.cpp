@@ -132,7 +132,8 @@ JointSummary run_joint(const JointRequest& r) {
     kp_writer = std::make_unique<KpWriter>(r.output, kp_header(r, corpus, summary.device), r.force, pool);
   } else {
     writer = std::make_unique<CorpusWriter>(
-        r.output, CorpusHeader{"kp17", kNumJoints, corpus.fps, "z", "m"}, r.force);
+        r.output, CorpusHeader{"kp17", kNumJoints, corpus.fps, "z", "m"}, r.force,
+        CorpusLayout{.total_frames = corpus.offsets.back()});
   }
   Progress progress(command_name(r.command), summary.sequences, r.quiet, "sequences");
   for (int64_t first = 0; first < summary.sequences; first += r.batch) {

@@ -35,11 +35,12 @@ pybind11_add_module(kpe_python MODULE
   errors.cpp
   extract.cpp
   joint_space.cpp
+  joint_space_model.cpp
   kpg.cpp
   module.cpp
   motion_input.cpp
 )
-target_link_libraries(kpe_python PRIVATE kpe_host kpe_host_kpg kpe_host_decode kpe_host_encode kpe_joint)
+target_link_libraries(kpe_python PRIVATE kpe_host kpe_host_kpg kpe_host_decode kpe_host_encode kpe_host_joint kpe_joint)
 set_target_properties(kpe_python PROPERTIES OUTPUT_NAME _kpe LIBRARY_OUTPUT_DIRECTORY ${KPE_PYTHON_DIR}/kpe)
 
 # The pure-Python parts, copied beside the compiled module.

@@ -48,4 +48,5 @@ PYBIND11_MODULE(_kpe, m) {
   bind_corpus(m);
   bind_devices(m);
   bind_joint_space(m);
+  bind_joint_space_model(m);
 }

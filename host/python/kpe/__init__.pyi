@@ -120,3 +120,27 @@ class Decoder:
         *,
         threshold: Optional[float] = None,
     ) -> dict[str, npt.NDArray[Any]]: ...
+
+class JointSpace:
+    def __init__(self, path: str, *, device: str = "auto", threads: Optional[int] = None) -> None: ...
+    @property
+    def device(self) -> str: ...
+    @property
+    def d_model(self) -> int: ...
+    @property
+    def skeleton(self) -> str: ...
+    def encode(
+        self, motion: Optional[npt.ArrayLike] = None, kp: Optional[npt.ArrayLike] = None,
+        offsets: Optional[npt.ArrayLike] = None,
+    ) -> dict[str, npt.NDArray[np.float32]]: ...  # "z_m", "z_p" [N, d] of what is given
+    def decode(
+        self, lengths: npt.ArrayLike, z_m: Optional[npt.ArrayLike] = None, z_p: Optional[npt.ArrayLike] = None,
+        output: str = "motion",
+    ) -> npt.NDArray[np.float32]: ...  # [sum of lengths, 51] or [sum, 392]
+    def interpolate(
+        self, motion: npt.ArrayLike, kp: npt.ArrayLike, known: npt.ArrayLike, offsets: Optional[npt.ArrayLike] = None,
+    ) -> dict[str, npt.NDArray[np.float32]]: ...  # "motion" [F, 51], "kp" [F, 392]
+    def modify(
+        self, motion: npt.ArrayLike, kp: npt.ArrayLike, offsets: Optional[npt.ArrayLike] = None,
+        edits: Sequence[tuple[int, str, int, int, int]] = (),
+    ) -> dict[str, npt.NDArray[np.float32]]: ...
