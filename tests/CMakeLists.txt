@@ -29,7 +29,7 @@ gtest_discover_tests(test_engine)
 
 # The joint space's motion representation: round trips, canonicalisation on
 # hand-built clips, one-line errors.
-add_executable(test_joint engine/joint/test_motion_representation.cpp)
+add_executable(test_joint engine/joint/test_motion_representation.cpp engine/joint/test_joint_steps.cpp)
 target_link_libraries(test_joint PRIVATE kpe_joint GTest::gtest_main)
 gtest_discover_tests(test_joint TEST_PREFIX "joint.")
 
