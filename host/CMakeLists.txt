@@ -162,10 +162,8 @@ add_executable(kpe
   cli/describe_command.cpp
   cli/encode_command.cpp
   cli/extract_command.cpp
-  cli/interpolate_command.cpp
+  cli/joint_commands.cpp
   cli/joint_options.cpp
-  cli/modify_command.cpp
-  cli/reconstruct_command.cpp
   cli/import_command.cpp
   cli/info_command.cpp
   cli/kpg_command.cpp

@@ -1,11 +1,13 @@
 #include "engine/joint/kp_edit.h"
 
+#include <algorithm>
 #include <charconv>
 #include <sstream>
 #include <vector>
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
+#include "engine/joint/motion_representation.h"
 
 namespace kpe::joint {
 namespace {
@@ -58,6 +60,18 @@ KpEdit parse_kp_edit(std::string_view text, const Catalog& catalog) {
   if (edit.first > edit.last)
     throw InputError(context + ": FIRST " + std::to_string(edit.first) + " is after LAST " + std::to_string(edit.last));
   return edit;
+}
+
+std::pair<int64_t, int64_t> edit_model_rows(const KpEdit& edit, double fps, int64_t model_frames) {
+  // 1e-9: a row whose time lands on FIRST or LAST belongs to the span.
+  int64_t first = model_frames, end = 0;
+  for (int64_t j = 0; j < model_frames; ++j) {
+    const double t = j / kModelFps;
+    if (t < edit.first / fps - 1e-9 || t > edit.last / fps + 1e-9) continue;
+    first = std::min(first, j);
+    end = j + 1;
+  }
+  return {first, std::max(first, end)};
 }
 
 }  // namespace kpe::joint

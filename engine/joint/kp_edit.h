@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "engine/kp/catalog.h"
 
@@ -35,5 +36,10 @@ NamedPhrase find_phrase(const std::string& phrase, const Catalog& catalog, const
 // Throws InputError "--edit 'TEXT': ..." naming the part that is wrong
 // (word count, phrase, sign, frames, FIRST > LAST).
 KpEdit parse_kp_edit(std::string_view text, const Catalog& catalog);
+
+// The model's 15 fps rows [first, end) of a sequence of `model_frames` rows
+// whose times lie in the edit's frames FIRST .. LAST of a sequence at `fps`
+// (empty, first == end, when the span falls between two rows).
+std::pair<int64_t, int64_t> edit_model_rows(const KpEdit& edit, double fps, int64_t model_frames);
 
 }  // namespace kpe::joint

@@ -81,19 +81,6 @@ std::vector<T> even_frames(std::span<const T> rows, std::span<const int64_t> off
   return out;
 }
 
-// The model frames [first, end) of sequence s (15 fps) whose times lie in an
-// edit's input frames FIRST .. LAST (at the sequence's rate).
-std::pair<int64_t, int64_t> edit_rows(const joint::KpEdit& edit, double fps, int64_t frames) {
-  int64_t first = frames, end = 0;
-  for (int64_t j = 0; j < frames; ++j) {
-    const double t = j / joint::kModelFps;
-    if (t < edit.first / fps - 1e-9 || t > edit.last / fps + 1e-9) continue;
-    first = std::min(first, j);
-    end = j + 1;
-  }
-  return {first, std::max(first, end)};
-}
-
 // The KP the paper's procedure is given at 15 fps and which cells it keeps
 // (engine/joint/masked_kp.h), with the batch's edits.
 std::vector<uint8_t> prepare_kp(const JointBatchInput& in, const std::vector<int64_t>& offsets15,
@@ -103,7 +90,7 @@ std::vector<uint8_t> prepare_kp(const JointBatchInput& in, const std::vector<int
     const int64_t s = in.edit_sequences[e] - in.first;
     if (s < 0 || s >= in.count) continue;
     const double fps = sequence_format(*in.corpus, in.edit_sequences[e]).fps;
-    const auto [first, end] = edit_rows(in.edits[e], fps, offsets15[s + 1] - offsets15[s]);
+    const auto [first, end] = joint::edit_model_rows(in.edits[e], fps, offsets15[s + 1] - offsets15[s]);
     joint::apply_kp_edit(kp, kept, offsets15[s] + first, offsets15[s] + end, in.edits[e].column, in.edits[e].value);
   }
   return kept;

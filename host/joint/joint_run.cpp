@@ -65,6 +65,11 @@ Edits parse_edits(const JointRequest& r, const CorpusData& c, const joint::Joint
       throw InputError("--edit " + shown_text(text) + ": frames " + std::to_string(e.first) + ".." +
                        std::to_string(e.last) + " are outside sequence " + shown_text(e.sequence) + " of " +
                        r.corpus + " (frames 0.." + std::to_string(frames - 1) + ")");
+    const double fps = sequence_format(c, n).fps;
+    const auto [first, end] = joint::edit_model_rows(e, fps, joint::model_frames(resampled_length(frames, fps)));
+    if (first == end)
+      throw InputError("--edit " + shown_text(text) + ": frames " + std::to_string(e.first) + ".." +
+                       std::to_string(e.last) + " hold no frame of the model's 15 fps (a longer span)");
     std::fill(out.masked.begin() + c.offsets[n] + e.first, out.masked.begin() + c.offsets[n] + e.last + 1, 1);
     out.edits.push_back(std::move(e));
     out.sequences.push_back(n);

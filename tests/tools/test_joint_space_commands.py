@@ -224,6 +224,7 @@ def test_bad_inputs(files, tmp_path):
     refused(files, "modify", None, *m, "--edit", "nobody pp:left_wrist:ud +1 1 5", item="'nobody'")
     refused(files, "modify", None, *m, "--edit", "walk_001 pp:left_wrist:ud +1 30 40", item="outside sequence")
     refused(files, "modify", None, *m, "--edit", "walk_001 pp:left_wrist:ud +2 1 5", item="sign")
+    refused(files, "modify", None, *m, "--edit", "walk_001 pp:left_wrist:ud +1 11 11", item="15 fps")
     for name, mask in (("two", np.full(126, 2, np.int8)), ("short", np.zeros(5, np.int8)),
                        ("all", np.ones(126, np.int8))):
         path = tmp_path / f"mask_{name}.h5"
