@@ -323,6 +323,12 @@ if(TARGET kpe_python)
     COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_commands.py)
   set_tests_properties(tools.joint_space_commands PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};KPE_BINARY=$<TARGET_FILE:kpe>;LP_NUM_THREADS=2")
+  # The reference model (models/joint_space.h5) on both devices against its PyTorch classes
+  # (skipped while the model is absent).
+  add_test(NAME tools.joint_space_reference_model
+    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_reference_model.py)
+  set_tests_properties(tools.joint_space_reference_model PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};LP_NUM_THREADS=2")
   # kpe.JointSpace: encode, decode from each memory, interpolate and modify against PyTorch.
   add_test(NAME tools.joint_space_python
     COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_python.py)
