@@ -37,6 +37,12 @@ std::vector<float> source_rows(const CorpusData& c, const Skeleton& skeleton, in
   return conform_sequence(skeleton, c.joints.data() + begin * c.num_joints * 3, frames, c.num_joints, format);
 }
 
+joint::PresentJoints present_joints(const Skeleton& s) {
+  joint::PresentJoints present{};
+  for (int j = 0; j < kNumJoints; ++j) present[j] = s.has(static_cast<Joint>(j));
+  return present;
+}
+
 Conformed conform_batch(const JointBatchInput& in) {
   Conformed out;
   for (int64_t n = in.first; n < in.first + in.count; ++n) {
@@ -49,17 +55,14 @@ Conformed conform_batch(const JointBatchInput& in) {
       throw InputError(in.path + ": sequence " + shown_text(in.corpus->names[n]) +
                        ": no frame at 30 fps has both source frames around it known");
     joint::fill_gaps(rows, known, kJointWidth);
+    // Checked here so that a clip without a facing is named (motion_representation names batch indices).
+    joint::canonicalisation_of(rows.data(), present_joints(*in.skeleton),
+                               in.path + ": sequence " + shown_text(in.corpus->names[n]));
     out.joints.insert(out.joints.end(), rows.begin(), rows.end());
     out.known.insert(out.known.end(), known.begin(), known.end());
     out.offsets.push_back(out.offsets.back() + frames);
   }
   return out;
-}
-
-joint::PresentJoints present_joints(const Skeleton& s) {
-  joint::PresentJoints present{};
-  for (int j = 0; j < kNumJoints; ++j) present[j] = s.has(static_cast<Joint>(j));
-  return present;
 }
 
 std::vector<int8_t> extract_kp(const Conformed& c, const Skeleton& skeleton, ThreadPool& pool) {

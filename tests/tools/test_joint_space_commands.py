@@ -233,3 +233,9 @@ def test_bad_inputs(files, tmp_path):
         assert str(path) in refused(files, "interpolate", None, *m, "--mask", path, item="mask" if name != "all"
                                     else "every frame masked")
     refused(files, "interpolate", None, *m, item="--mask-ratio")
+    flat = tmp_path / "flat.h5"
+    joints = np.zeros((20, 17, 3), np.float32)
+    joints[..., 2] = 1.0  # every joint at one point: no facing
+    kpe.write_corpus(str(flat), joints, np.array([0, 20]), ["flat one"])
+    refused(files, "reconstruct", flat, *m, item="sequence 'flat one': frame 0")
+    refused(files, "reconstruct", None, *m, "--device", "tpu", item="unknown device")
