@@ -31,7 +31,8 @@ from kpe._kpe import _describe
 from kpe import kpg  # noqa: F401
 
 __all__ = [
-    "Decoder", "DeviceError", "Encoder", "Error", "InputError", "JointSpace", "OutputError", "UsageError", "available", "catalog",
+    "Decoder", "DeviceError", "Encoder", "Error", "InputError", "JointSpace", "OutputError", "UsageError", "available",
+    "catalog",
     "conform", "describe", "devices", "extract", "joints_from_representation", "kpg", "motion_representation",
     "read_corpus", "write_corpus",
 ]
