@@ -29,7 +29,7 @@ gtest_discover_tests(test_engine)
 
 # The joint space's motion representation: round trips, canonicalisation on
 # hand-built clips, one-line errors.
-add_executable(test_joint engine/joint/test_motion_representation.cpp)
+add_executable(test_joint engine/joint/test_motion_representation.cpp engine/joint/test_joint_steps.cpp)
 target_link_libraries(test_joint PRIVATE kpe_joint GTest::gtest_main)
 gtest_discover_tests(test_joint TEST_PREFIX "joint.")
 
@@ -317,6 +317,23 @@ if(TARGET kpe_python)
   add_test(NAME tools.train_joint_space
     COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_train_joint_space.py)
   set_tests_properties(tools.train_joint_space PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
+  # kpe reconstruct, interpolate, modify on a tiny random model against the same pipeline in
+  # PyTorch (the training script's classes), CPU and every Vulkan device; bad inputs.
+  add_test(NAME tools.joint_space_commands
+    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_commands.py)
+  set_tests_properties(tools.joint_space_commands PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};KPE_BINARY=$<TARGET_FILE:kpe>;LP_NUM_THREADS=2")
+  # The reference model (models/joint_space.h5) on both devices against its PyTorch classes
+  # (skipped while the model is absent).
+  add_test(NAME tools.joint_space_reference_model
+    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_reference_model.py)
+  set_tests_properties(tools.joint_space_reference_model PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};LP_NUM_THREADS=2")
+  # kpe.JointSpace: encode, decode from each memory, interpolate and modify against PyTorch.
+  add_test(NAME tools.joint_space_python
+    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_python.py)
+  set_tests_properties(tools.joint_space_python PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};KPE_BINARY=$<TARGET_FILE:kpe>;LP_NUM_THREADS=2")
 endif()
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
