@@ -79,3 +79,13 @@ if(KPE_BUILD_TESTS AND TARGET kpe_python)
     COMMAND ${KPE_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_python_extract.py --quick)
   set_tests_properties(bench.python_extract PROPERTIES LABELS bench ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
 endif()
+
+# The joint space's measurements (bench/joint_space_measurements.py) on a tiny
+# model trained on six ../shared clips; 77 (skipped) without them or torch.
+if(KPE_BUILD_TESTS AND TARGET kpe_python)
+  add_test(NAME bench.joint_space_measurements
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/joint_space_quick.sh ${CMAKE_BINARY_DIR} ${KPE_SHARED_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/joint_space_quick)
+  set_tests_properties(bench.joint_space_measurements PROPERTIES LABELS bench SKIP_RETURN_CODE 77
+    ENVIRONMENT LP_NUM_THREADS=2)
+endif()
