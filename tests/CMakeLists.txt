@@ -317,6 +317,12 @@ if(TARGET kpe_python)
   add_test(NAME tools.train_joint_space
     COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_train_joint_space.py)
   set_tests_properties(tools.train_joint_space PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
+  # bench/joint_space_measurements.py's baselines, seams, masks, edits and input checks
+  # against closed forms (pytest; 77 as above).
+  add_test(NAME tools.joint_space_measurements
+    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_measurements.py)
+  set_tests_properties(tools.joint_space_measurements PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
 endif()
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
