@@ -134,7 +134,7 @@ def repeated_corpus(path, clips_corpus, count):
 def throughput(args, corpus, work, commands_present):
     big = os.path.join(work, "throughput.h5")
     repeated_corpus(big, corpus, args.throughput_clips)
-    result = {"clips": args.throughput_clips}
+    result = {"clips": args.throughput_clips, "load_average_before": round(os.getloadavg()[0], 2)}
     torch_line, torch_wall = torch_command(args, big)
     result["pytorch"] = {"clips_per_s": torch_line["clips_per_second"], "seconds": torch_line["seconds"],
                          "process_seconds": round(torch_wall, 2), "threads": torch_line["threads"]}
@@ -153,7 +153,12 @@ def throughput(args, corpus, work, commands_present):
             raise
         result[device] = {"clips_per_s": round(args.throughput_clips / seconds, 2), "seconds": round(seconds, 2),
                           "x_pytorch": round(torch_line["seconds"] / seconds, 2)}
+    result["load_average_after"] = round(os.getloadavg()[0], 2)
     return result
+
+
+def largest_difference(a, b):
+    return max(float(np.abs(x - y).max()) for x, y in zip(a, b) if x is not None and y is not None)
 
 
 def edit_masks(clips, edits):
@@ -199,6 +204,9 @@ def measure(args, work):
         interpolated["kpe_interpolate"] = commands.interpolate(args.test, clips, masks)
     figures["interpolation"] = {"mask_ratio": args.mask_ratio, "masked_frames": int(np.concatenate(masks).sum()),
                                 **{k: interpolation(clips, masks, v) for k, v in interpolated.items()}}
+    if present:  # a KP class at the threshold may flip between the two: a figure, not a check
+        figures["interpolation"]["kpe_interpolate"]["max_difference_from_pytorch_m"] = largest_difference(
+            interpolated["kpe_interpolate"], interpolated["pytorch_pipeline"])
 
     torch_motion = run(networks, clips, "motion")
     torch_kp = np.concatenate(run(networks, clips, "kp"))
@@ -213,7 +221,7 @@ def measure(args, work):
                 np.broadcast_to(majority(f["kp"][()]), clips.kp.shape), clips)}
     if present:
         kpe_motion = commands.reconstruct_motion(args.test, clips)
-        worst = max(float(np.abs(a - b).max()) for a, b in zip(kpe_motion, torch_motion))
+        worst = largest_difference(kpe_motion, torch_motion)
         if worst > AGREEMENT_M:
             raise inputs.InputProblem(f"kpe reconstruct: {worst:.3g} m from the PyTorch reconstruction "
                                       f"(more than {AGREEMENT_M} m)")
@@ -234,6 +242,9 @@ def measure(args, work):
     for k, v in modified.items():
         held, outside, count = edits_.score(edits, v, clips)
         figures["modification"][k] = {"held_share": round(held, 4), "mpjpe_outside_mm": round(outside, 2)}
+    if present:
+        figures["modification"]["kpe_modify"]["max_difference_from_pytorch_m"] = largest_difference(
+            modified["kpe_modify"], modified["pytorch"])
     figures["throughput"] = throughput(args, corpus, work, present)
     return figures
 
@@ -257,8 +268,9 @@ def table(f):
         if isinstance(v, dict):
             lines.append(f"  {k:<28} {v['held_share']:>10.4f}   {v['mpjpe_outside_mm']:>10.2f}")
     t = f["throughput"]
-    lines.append(f"throughput, kpe interpolate of {t['clips']} clips:   clips/s   x PyTorch")
-    for k in [k for k in t if k != "clips"]:
+    lines.append(f"throughput, kpe interpolate of {t['clips']} clips (load average {t['load_average_before']:.1f} "
+                 f"before, {t['load_average_after']:.1f} after):   clips/s   x PyTorch")
+    for k in [k for k in t if isinstance(t[k], dict) or t[k] is None]:
         v = t[k]
         text = "absent (kpe without the joint-space commands)" if v is None else (
             v.get("skipped") or f"{v['clips_per_s']:>8.2f}   {v.get('x_pytorch', 1.0):.2f}")
