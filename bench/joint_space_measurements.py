@@ -89,11 +89,15 @@ def interpolation(clips, masks, outputs):
 
 
 def reconstruction(clips, outputs):
-    error = [0.0, 0]
-    for n, out in enumerate(outputs):
-        s, c = motion.mpjpe_sums(out, clips.clip(n), np.ones(len(out), bool), clips.present)
-        error = [error[0] + s, error[1] + c]
-    return round(mm(error), 2)
+    """MPJPE (mm) over every frame: world joints, and root-relative (the pose alone)."""
+    figures = {}
+    for key, relative in (("motion_mpjpe_mm", False), ("motion_mpjpe_root_relative_mm", True)):
+        error = [0.0, 0]
+        for n, out in enumerate(outputs):
+            s, c = motion.mpjpe_sums(out, clips.clip(n), np.ones(len(out), bool), clips.present, relative)
+            error = [error[0] + s, error[1] + c]
+        figures[key] = round(mm(error), 2)
+    return figures
 
 
 def kp_accuracy(kp, clips):
@@ -211,8 +215,7 @@ def measure(args, work):
     torch_motion = run(networks, clips, "motion")
     torch_kp = np.concatenate(run(networks, clips, "kp"))
     train_kp = args.train_kp or (args.train and args.train[:-3] + "_kp.h5")
-    rows = {"pytorch": {"motion_mpjpe_mm": reconstruction(clips, torch_motion),
-                        "kp_accuracy": kp_accuracy(torch_kp, clips)},
+    rows = {"pytorch": {**reconstruction(clips, torch_motion), "kp_accuracy": kp_accuracy(torch_kp, clips)},
             "majority_of_test_columns": {"kp_accuracy": kp_accuracy(
                 np.broadcast_to(majority(clips.kp), clips.kp.shape), clips)}}
     if train_kp and os.path.exists(train_kp):
@@ -225,7 +228,7 @@ def measure(args, work):
         if worst > AGREEMENT_M:
             raise inputs.InputProblem(f"kpe reconstruct: {worst:.3g} m from the PyTorch reconstruction "
                                       f"(more than {AGREEMENT_M} m)")
-        rows["kpe_reconstruct"] = {"motion_mpjpe_mm": reconstruction(clips, kpe_motion),
+        rows["kpe_reconstruct"] = {**reconstruction(clips, kpe_motion),
                                    "kp_accuracy": kp_accuracy(commands.reconstruct_kp(args.test, clips), clips),
                                    "max_difference_from_pytorch_m": worst}
     figures["reconstruction"] = rows
@@ -258,10 +261,10 @@ def table(f):
     for k, v in i.items():
         if isinstance(v, dict):
             lines.append(f"  {k:<28} {v['mpjpe_mm']:>10.2f}   {v['kp_cells_equal']:.4f}")
-    lines.append("reconstruction:                  motion MPJPE mm   KP accuracy")
+    lines.append("reconstruction:                  motion MPJPE mm (root-relative)   KP accuracy")
     for k, v in f["reconstruction"].items():
-        m = v.get("motion_mpjpe_mm")
-        lines.append(f"  {k:<28} {'' if m is None else f'{m:>10.2f}':>10}        {v['kp_accuracy']:.4f}")
+        m = f"{v['motion_mpjpe_mm']:>10.2f} ({v['motion_mpjpe_root_relative_mm']:.2f})" if "motion_mpjpe_mm" in v else ""
+        lines.append(f"  {k:<28} {m:<28} {v['kp_accuracy']:.4f}")
     m = f["modification"]
     lines.append(f"modification, {m['edits']} edits (e.g. '{m['example']}'):   held >= 5 frames   MPJPE outside mm")
     for k, v in m.items():

@@ -113,10 +113,15 @@ def to_30fps(model_joints, frames):
     return out
 
 
-def mpjpe_sums(predicted, truth, frames, present):
+def mpjpe_sums(predicted, truth, frames, present, root_relative=False):
     """(sum of joint errors in metres, count) over `frames` (bool [T]) and the
-    present joints: pooled over clips, then divided, so that each frame counts once."""
-    error = np.linalg.norm(predicted[frames][:, present] - truth[frames][:, present], axis=-1)
+    present joints: pooled over clips, then divided, so that each frame counts
+    once. root_relative: each frame's pelvis (joint 0) subtracted first (the
+    pose alone, without the trajectory)."""
+    p, t = predicted[frames], truth[frames]
+    if root_relative:
+        p, t = p - p[:, :1], t - t[:, :1]
+    error = np.linalg.norm(p[:, present] - t[:, present], axis=-1)
     return float(error.sum()), int(error.size)
 
 

@@ -210,3 +210,15 @@ def test_kp_check_counts_the_cells_that_differ(tmp_path):
         f.attrs["profile"], f.attrs["skeleton"] = "paper", corpus["skeleton"]
     with pytest.raises(inputs.InputProblem, match=r"kp\.h5: /kp: 1 cells differ"):
         inputs.check_kp(str(path), "c.h5", clips.names, clips.offsets, corpus["skeleton"], clips.kp)
+
+
+def test_mpjpe_of_a_shifted_motion_is_the_shift_and_root_relative_zero():
+    rng = np.random.default_rng(3)
+    truth = rng.normal(size=(10, 17, 3))
+    present = np.ones(17, bool)
+    present[15:] = False
+    frames = np.arange(10) % 3 == 0
+    total, count = motion.mpjpe_sums(truth + [0.3, 0.4, 0.0], truth, frames, present)
+    assert count == 4 * 15 and abs(total / count - 0.5) < 1e-12
+    total, _ = motion.mpjpe_sums(truth + [0.3, 0.4, 0.0], truth, frames, present, root_relative=True)
+    assert abs(total) < 1e-12
