@@ -26,7 +26,8 @@ attributes), then measures, on the input's 30 fps frames:
   repeated) on the CPU and on Vulkan (lavapipe here) against the PyTorch
   pipeline (bench/joint_space_torch.py, 2 threads, without the OPENBLAS_*
   overrides), clips/s.
-Prints a table and one JSON line. The kpe figures need a kpe with the joint-space
+Prints the figures as markdown tables (--markdown FILE: also into FILE) and one
+JSON line. The kpe figures need a kpe with the joint-space
 commands; without them those rows say so and the rest is measured. Exit 1 with
 one line on a bad input or a failed check (kpe's known frames not the input's,
 kpe's reconstruction not PyTorch's within 1e-3 m); 77 with --quick when the
@@ -69,6 +70,7 @@ def parse(argv):
     p.add_argument("--threads", type=int, default=2, help="CPU threads of kpe and PyTorch")
     p.add_argument("--quick", action="store_true", help="a few clips, no split check (CTest)")
     p.add_argument("--work", help="folder for the outputs (default: a temporary one)")
+    p.add_argument("--markdown", help="also write the figures as markdown tables to this file")
     return p.parse_args(argv)
 
 
@@ -252,33 +254,30 @@ def measure(args, work):
     return figures
 
 
-def table(f):
-    lines = [f"joint space on {f['clips']} clips ({f['frames']} frames at 30 fps), model {f['model']['path']} "
-             f"(d {f['model']['d_model']}, {f['model']['num_layers']} layers, {f['model']['steps']} steps)"]
-    i = f["interpolation"]
-    lines.append(f"interpolation, {i['mask_ratio']:.0%} of model frames masked ({i['masked_frames']} frames):"
-                 "   MPJPE mm   KP cells equal")
-    for k, v in i.items():
-        if isinstance(v, dict):
-            lines.append(f"  {k:<28} {v['mpjpe_mm']:>10.2f}   {v['kp_cells_equal']:.4f}")
-    lines.append("reconstruction:                  motion MPJPE mm (root-relative)   KP accuracy")
-    for k, v in f["reconstruction"].items():
-        m = f"{v['motion_mpjpe_mm']:>10.2f} ({v['motion_mpjpe_root_relative_mm']:.2f})" if "motion_mpjpe_mm" in v else ""
-        lines.append(f"  {k:<28} {m:<28} {v['kp_accuracy']:.4f}")
-    m = f["modification"]
-    lines.append(f"modification, {m['edits']} edits (e.g. '{m['example']}'):   held >= 5 frames   MPJPE outside mm")
-    for k, v in m.items():
-        if isinstance(v, dict):
-            lines.append(f"  {k:<28} {v['held_share']:>10.4f}   {v['mpjpe_outside_mm']:>10.2f}")
-    t = f["throughput"]
-    lines.append(f"throughput, kpe interpolate of {t['clips']} clips (load average {t['load_average_before']:.1f} "
-                 f"before, {t['load_average_after']:.1f} after):   clips/s   x PyTorch")
-    for k in [k for k in t if isinstance(t[k], dict) or t[k] is None]:
+def markdown(f):
+    """The figures as the model card's tables (models/README.md#measurements)."""
+    i, r, m, t = f["interpolation"], f["reconstruction"], f["modification"], f["throughput"]
+    out = [f"Interpolation, {i['mask_ratio']:.0%} of the model frames of every test clip masked at random (seed "
+           f"{f['seed']}; {i['masked_frames']:,} of {f['frames']:,} frames at 30 fps):", "",
+           "| method | MPJPE over the masked frames (mm) | KP cells of the masked frames equal to the truth's |",
+           "|---|---|---|"]
+    out += [f"| {k} | {v['mpjpe_mm']:.2f} | {v['kp_cells_equal']:.4f} |" for k, v in i.items() if isinstance(v, dict)]
+    out += ["", "Reconstruction (every frame):", "",
+            "| through | motion MPJPE (mm) | root-relative (mm) | KP class accuracy |", "|---|---|---|---|"]
+    for k, v in r.items():
+        out.append(f"| {k} | {v.get('motion_mpjpe_mm', '')} | {v.get('motion_mpjpe_root_relative_mm', '')} | "
+                   f"{v['kp_accuracy']:.4f} |")
+    out += ["", f"Modification, {m['edits']} edits (one phrase, one sign, {m['span_frames'][0]}-{m['span_frames'][1]} "
+            f"frames, e.g. `{m['example']}`):", "",
+            "| output | edited class held >= 5 frames in the span | MPJPE outside the span (mm) |", "|---|---|---|"]
+    out += [f"| {k} | {v['held_share']:.4f} | {v['mpjpe_outside_mm']:.2f} |" for k, v in m.items()
+            if isinstance(v, dict)]
+    out += ["", f"Throughput, interpolation of {t['clips']:,} clips (load average {t['load_average_before']:.1f} "
+            f"before, {t['load_average_after']:.1f} after):", "", "| pipeline | clips/s | x PyTorch |", "|---|---|---|"]
+    for k in [k for k in t if isinstance(t[k], dict)]:
         v = t[k]
-        text = "absent (kpe without the joint-space commands)" if v is None else (
-            v.get("skipped") or f"{v['clips_per_s']:>8.2f}   {v.get('x_pytorch', 1.0):.2f}")
-        lines.append(f"  {k:<28} {text}")
-    return "\n".join(lines)
+        out.append(f"| {k} | {v.get('skipped', v.get('clips_per_s'))} | {v.get('x_pytorch', 1.0)} |")
+    return "\n".join(out)
 
 
 def main(argv=None):
@@ -296,8 +295,12 @@ def main(argv=None):
     except (inputs.InputProblem, kpe.Error, ValueError, OSError) as problem:
         print(f"joint_space_measurements.py: {problem}", file=sys.stderr)
         return 1
-    print(table(figures))
+    print(f"joint space on {figures['clips']} clips, model {figures['model']}, kpe commands: {figures['kpe_commands']}")
+    print(markdown(figures))
     print(json.dumps(figures))
+    if args.markdown:
+        with open(args.markdown, "w") as f:
+            f.write(markdown(figures) + "\n")
     return 0
 
 
