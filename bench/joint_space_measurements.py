@@ -295,7 +295,9 @@ def main(argv=None):
     except (inputs.InputProblem, kpe.Error, ValueError, OSError) as problem:
         print(f"joint_space_measurements.py: {problem}", file=sys.stderr)
         return 1
-    print(f"joint space on {figures['clips']} clips, model {figures['model']}, kpe commands: {figures['kpe_commands']}")
+    m = figures["model"]
+    print(f"joint space on {figures['clips']} clips; model {m['path']} (d {m['d_model']}, {m['num_layers']} layers, "
+          f"{m['steps']} steps); kpe's joint-space commands: {'present' if figures['kpe_commands'] else 'absent'}")
     print(markdown(figures))
     print(json.dumps(figures))
     if args.markdown:
