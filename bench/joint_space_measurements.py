@@ -71,7 +71,10 @@ def parse(argv):
     p.add_argument("--quick", action="store_true", help="a few clips, no split check (CTest)")
     p.add_argument("--work", help="folder for the outputs (default: a temporary one)")
     p.add_argument("--markdown", help="also write the figures as markdown tables to this file")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    if not args.quick and not args.train:
+        p.error("--train is required (no test file may be in it); --quick leaves the split unchecked")
+    return args
 
 
 def mm(sums):
@@ -179,16 +182,17 @@ def measure(args, work):
     import torch
     from joint_space_torch import Networks, run
     torch.set_num_threads(args.threads)
+    for path in (args.train, args.test_kp, args.train_kp, args.dataset2):
+        if path and not os.path.exists(path):
+            raise inputs.InputProblem(f"{path}: no such file or folder")
     corpus = kpe.read_corpus(args.test)
-    if not np.all(corpus["rates"] == 30.0):
-        raise inputs.InputProblem(f"{args.test}: /fps: the measurements compare 30 fps frames one to one")
     names = list(corpus["names"])
     if not args.quick:
-        train_names = None
-        if args.train:
-            with h5py.File(args.train, "r") as f:
-                train_names = [n.decode() if isinstance(n, bytes) else n for n in f["names"][()]]
+        with h5py.File(args.train, "r") as f:
+            train_names = [n.decode() if isinstance(n, bytes) else n for n in f["names"][()]]
         inputs.check_split(args.test, names, args.train, train_names, dataset2=args.dataset2)
+    if not np.all(corpus["rates"] == 30.0):
+        raise inputs.InputProblem(f"{args.test}: /fps: the measurements compare 30 fps frames one to one")
     clips = motion.Clips(corpus)
     if args.test_kp:
         inputs.check_kp(args.test_kp, args.test, names, clips.offsets, corpus["skeleton"], clips.kp)
