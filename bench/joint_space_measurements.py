@@ -40,7 +40,9 @@ import sys
 import tempfile
 import time
 
+import h5py
 import numpy as np
+import torch
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -49,6 +51,7 @@ import joint_space_edits as edits_  # noqa: E402
 import joint_space_inputs as inputs  # noqa: E402
 import joint_space_motion as motion  # noqa: E402
 from joint_space_kpe import Commands  # noqa: E402
+from joint_space_torch import Networks, run  # noqa: E402
 
 AGREEMENT_M = 1e-3  # kpe's reconstruction against PyTorch's, per joint
 
@@ -177,10 +180,69 @@ def edit_masks(clips, edits):
     return masks
 
 
+def interpolation_figures(args, clips, networks, commands):
+    masks = motion.random_masks(np.diff(clips.offsets), args.mask_ratio, args.seed)
+    outputs = {
+        "linear": [motion.fill_linear(clips.clip(n), masks[n]) for n in range(len(clips))],
+        "nearest": [motion.fill_nearest(clips.clip(n), masks[n]) for n in range(len(clips))],
+        "motion_vae_alone": run(networks, clips, "alone", masks),
+        "pytorch_pipeline": run(networks, clips, "interpolate", masks),
+    }
+    if commands:
+        outputs["kpe_interpolate"] = commands.interpolate(args.test, clips, masks)
+    figures = {"mask_ratio": args.mask_ratio, "masked_frames": int(np.concatenate(masks).sum()),
+               **{k: interpolation(clips, masks, v) for k, v in outputs.items()}}
+    if commands:  # a KP class at the threshold may flip between the two: a figure, not a check
+        figures["kpe_interpolate"]["max_difference_from_pytorch_m"] = largest_difference(
+            outputs["kpe_interpolate"], outputs["pytorch_pipeline"])
+    return figures
+
+
+def reconstruction_figures(args, clips, networks, commands):
+    torch_motion = run(networks, clips, "motion")
+    rows = {"pytorch": {**reconstruction(clips, torch_motion),
+                        "kp_accuracy": kp_accuracy(np.concatenate(run(networks, clips, "kp")), clips)},
+            "majority_of_test_columns": {"kp_accuracy": kp_accuracy(
+                np.broadcast_to(majority(clips.kp), clips.kp.shape), clips)}}
+    train_kp = args.train_kp or (args.train and args.train[:-3] + "_kp.h5")
+    if train_kp and os.path.exists(train_kp):
+        with h5py.File(train_kp, "r") as f:
+            rows["majority_of_train_columns"] = {"kp_accuracy": kp_accuracy(
+                np.broadcast_to(majority(f["kp"][()]), clips.kp.shape), clips)}
+    if commands:
+        kpe_motion = commands.reconstruct_motion(args.test, clips)
+        worst = largest_difference(kpe_motion, torch_motion)
+        if worst > AGREEMENT_M:
+            raise inputs.InputProblem(f"kpe reconstruct: {worst:.3g} m from the PyTorch reconstruction "
+                                      f"(more than {AGREEMENT_M} m)")
+        rows["kpe_reconstruct"] = {**reconstruction(clips, kpe_motion),
+                                   "kp_accuracy": kp_accuracy(commands.reconstruct_kp(args.test, clips), clips),
+                                   "max_difference_from_pytorch_m": worst}
+    return rows
+
+
+def modification_figures(args, clips, networks, commands):
+    """The edits through PyTorch and kpe modify; beside them the same spans
+    masked without an edit: how often the output holds the class by chance."""
+    edits = edits_.choose(clips, args.edits, args.seed + 1)
+    spans = edit_masks(clips, edits)
+    subset = [e.clip for e in edits]
+    outputs = {"pytorch": run(networks, clips, "interpolate", spans, {e.clip: [e.as_tuple()] for e in edits},
+                              subset=subset),
+               "span_masked_without_edit": run(networks, clips, "interpolate", spans, subset=subset)}
+    if commands:
+        outputs["kpe_modify"] = commands.modify(args.test, clips, edits)
+    figures = {"edits": len(edits), "span_frames": list(edits_.SPAN_FRAMES), "example": edits[0].argument()}
+    for k, v in outputs.items():
+        held, outside, _ = edits_.score(edits, v, clips)
+        figures[k] = {"held_share": round(held, 4), "mpjpe_outside_mm": round(outside, 2)}
+    if commands:
+        figures["kpe_modify"]["max_difference_from_pytorch_m"] = largest_difference(
+            outputs["kpe_modify"], outputs["pytorch"])
+    return figures
+
+
 def measure(args, work):
-    import h5py
-    import torch
-    from joint_space_torch import Networks, run
     torch.set_num_threads(args.threads)
     for path in (args.train, args.test_kp, args.train_kp, args.dataset2):
         if path and not os.path.exists(path):
@@ -203,57 +265,9 @@ def measure(args, work):
     figures = {"model": {**model, "path": args.model}, "clips": len(clips), "frames": int(clips.offsets[-1]),
                "seed": args.seed, "kpe_commands": present}
 
-    masks = motion.random_masks(np.diff(clips.offsets), args.mask_ratio, args.seed)
-    interpolated = {
-        "linear": [motion.fill_linear(clips.clip(n), masks[n]) for n in range(len(clips))],
-        "nearest": [motion.fill_nearest(clips.clip(n), masks[n]) for n in range(len(clips))],
-        "motion_vae_alone": run(networks, clips, "alone", masks),
-        "pytorch_pipeline": run(networks, clips, "interpolate", masks),
-    }
-    if present:
-        interpolated["kpe_interpolate"] = commands.interpolate(args.test, clips, masks)
-    figures["interpolation"] = {"mask_ratio": args.mask_ratio, "masked_frames": int(np.concatenate(masks).sum()),
-                                **{k: interpolation(clips, masks, v) for k, v in interpolated.items()}}
-    if present:  # a KP class at the threshold may flip between the two: a figure, not a check
-        figures["interpolation"]["kpe_interpolate"]["max_difference_from_pytorch_m"] = largest_difference(
-            interpolated["kpe_interpolate"], interpolated["pytorch_pipeline"])
-
-    torch_motion = run(networks, clips, "motion")
-    torch_kp = np.concatenate(run(networks, clips, "kp"))
-    train_kp = args.train_kp or (args.train and args.train[:-3] + "_kp.h5")
-    rows = {"pytorch": {**reconstruction(clips, torch_motion), "kp_accuracy": kp_accuracy(torch_kp, clips)},
-            "majority_of_test_columns": {"kp_accuracy": kp_accuracy(
-                np.broadcast_to(majority(clips.kp), clips.kp.shape), clips)}}
-    if train_kp and os.path.exists(train_kp):
-        with h5py.File(train_kp, "r") as f:
-            rows["majority_of_train_columns"] = {"kp_accuracy": kp_accuracy(
-                np.broadcast_to(majority(f["kp"][()]), clips.kp.shape), clips)}
-    if present:
-        kpe_motion = commands.reconstruct_motion(args.test, clips)
-        worst = largest_difference(kpe_motion, torch_motion)
-        if worst > AGREEMENT_M:
-            raise inputs.InputProblem(f"kpe reconstruct: {worst:.3g} m from the PyTorch reconstruction "
-                                      f"(more than {AGREEMENT_M} m)")
-        rows["kpe_reconstruct"] = {**reconstruction(clips, kpe_motion),
-                                   "kp_accuracy": kp_accuracy(commands.reconstruct_kp(args.test, clips), clips),
-                                   "max_difference_from_pytorch_m": worst}
-    figures["reconstruction"] = rows
-
-    edits = edits_.choose(clips, args.edits, args.seed + 1)
-    spans = edit_masks(clips, edits)
-    subset = [e.clip for e in edits]
-    modified = {"pytorch": run(networks, clips, "interpolate", spans, {e.clip: [e.as_tuple()] for e in edits}, subset=subset),
-                "span_masked_without_edit": run(networks, clips, "interpolate", spans, subset=subset)}
-    if present:
-        modified["kpe_modify"] = commands.modify(args.test, clips, edits)
-    figures["modification"] = {"edits": len(edits), "span_frames": list(edits_.SPAN_FRAMES),
-                               "example": edits[0].argument()}
-    for k, v in modified.items():
-        held, outside, count = edits_.score(edits, v, clips)
-        figures["modification"][k] = {"held_share": round(held, 4), "mpjpe_outside_mm": round(outside, 2)}
-    if present:
-        figures["modification"]["kpe_modify"]["max_difference_from_pytorch_m"] = largest_difference(
-            modified["kpe_modify"], modified["pytorch"])
+    figures["interpolation"] = interpolation_figures(args, clips, networks, commands if present else None)
+    figures["reconstruction"] = reconstruction_figures(args, clips, networks, commands if present else None)
+    figures["modification"] = modification_figures(args, clips, networks, commands if present else None)
     figures["throughput"] = throughput(args, corpus, work, present)
     return figures
 
