@@ -176,6 +176,8 @@ target_link_libraries(kpe_kpg PUBLIC kpe_engine)
 # Motion descriptions: phrase runs as sentences, the KP timeline as SVG.
 add_library(kpe_describe STATIC
   describe/kp_timeline_svg.cpp
+  describe/kp_difference.cpp
   describe/motion_description.cpp
+  describe/timeline_rows.cpp
 )
 target_link_libraries(kpe_describe PUBLIC kpe_kpg)

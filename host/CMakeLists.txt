@@ -152,6 +152,27 @@ add_library(kpe_host_kpg STATIC
 )
 target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg kpe_describe)
 
+# The viewer of `kpe view` and kpe.view: its page sources (view/viewer.html,
+# viewer.css, viewer.js) embedded as strings at build time, the data of the
+# sequences shown, the page.
+set(KPE_VIEWER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.html ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.css
+    ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer_scene.js ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer_timeline.js
+    ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.js)
+set(KPE_VIEWER_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/view/viewer_assets.cpp)
+add_custom_command(OUTPUT ${KPE_VIEWER_ASSETS}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${KPE_VIEWER_ASSETS} -DNAMESPACE=kpe
+          "-DFUNCTIONS=viewer_html=${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.html|viewer_css=${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.css|viewer_scene_js=${CMAKE_CURRENT_SOURCE_DIR}/view/viewer_scene.js|viewer_timeline_js=${CMAKE_CURRENT_SOURCE_DIR}/view/viewer_timeline.js|viewer_js=${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.js"
+          -P ${PROJECT_SOURCE_DIR}/cmake/KpeEmbedText.cmake
+  DEPENDS ${KPE_VIEWER_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/KpeEmbedText.cmake
+  VERBATIM)
+add_library(kpe_host_view STATIC
+  view/view_data.cpp
+  view/view_page.cpp
+  view/viewed_motion.cpp
+  ${KPE_VIEWER_ASSETS}
+)
+target_link_libraries(kpe_host_view PUBLIC kpe_host kpe_host_kpg kpe_describe)
+
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe
   cli/main.cpp
@@ -169,8 +190,10 @@ add_executable(kpe
   cli/kpg_command.cpp
   cli/sample_command.cpp
   cli/verify_command.cpp
+  cli/view_command.cpp
 )
 target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_encode kpe_host_joint kpe_host_kpg
+                      kpe_host_view
                       CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Installed as bin/kpe, with its --help text (every subcommand's) as the

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <utility>
 
+#include "engine/base/shown_text.h"
+
 namespace kpe {
 namespace {
 
@@ -51,6 +53,16 @@ std::vector<std::string> closest_names(const std::vector<std::string>& names, st
   for (size_t k = 0; k < near.size() && k < at_most && near[k].first == near[0].first; ++k)
     out.push_back(names[near[k].second]);
   return out;
+}
+
+std::string no_such_sequence(const std::string& file, const std::vector<std::string>& names,
+                             const std::string& name) {
+  const std::vector<std::string> near = closest_names(names, name);
+  std::string message = file + ": no sequence " + shown_text(name);
+  for (size_t k = 0; k < near.size(); ++k)
+    message += (k == 0 ? "; did you mean " : k + 1 == near.size() ? " or " : ", ") + shown_text(near[k]);
+  if (!near.empty()) message += "?";
+  return message + " (`kpe info --names " + file + "` lists its " + std::to_string(names.size()) + " names)";
 }
 
 }  // namespace kpe

@@ -19,4 +19,9 @@ namespace kpe {
 std::vector<std::string> closest_names(const std::vector<std::string>& names, std::string_view wanted,
                                        size_t at_most = 3);
 
+// The error line for a sequence name `file` lacks: "FILE: no sequence
+// 'NAME'; did you mean 'A' or 'B'? (`kpe info --names FILE` lists its N
+// names)".
+std::string no_such_sequence(const std::string& file, const std::vector<std::string>& names, const std::string& name);
+
 }  // namespace kpe

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/base/utf8.h"
+#include "engine/describe/timeline_rows.h"
 
 namespace kpe {
 namespace {
@@ -48,13 +49,6 @@ std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
-}
-
-bool shown(const KpTimeline& timeline, int column, std::span<const uint8_t> available, int min_run) {
-  if (!available.empty() && !available[column]) return false;
-  if (min_run <= 0) return true;
-  const std::vector<ValueRun>& runs = timeline.columns[column];
-  return std::any_of(runs.begin(), runs.end(), [&](const ValueRun& r) { return r.frames.length() >= min_run; });
 }
 
 }  // namespace
@@ -99,20 +93,16 @@ std::string kp_timeline_svg(const KpTimeline& timeline, const Catalog& catalog, 
   const int64_t frames = timeline.frames;
   const double cell = std::clamp(1200.0 / std::max<int64_t>(frames, 1), 1.0, 8.0);
   const double plot_width = cell * static_cast<double>(frames);
-  std::vector<std::vector<int>> groups(kNumPhraseTypes);
-  for (int c = 0; c < catalog.size(); ++c)
-    if (shown(timeline, c, available, options.min_run)) groups[static_cast<int>(catalog[c].type)].push_back(c);
-
+  const KpTimeline* const drawn[] = {&timeline};
   std::string body;
   double y = kTop;
-  for (int t = 0; t < kNumPhraseTypes; ++t) {
-    if (groups[t].empty()) continue;
-    const std::string type(type_id(static_cast<PhraseType>(t)));
+  for (const TimelineRowGroup& group : timeline_rows(drawn, catalog, available, options.min_run)) {
+    const std::string type(type_id(group.type));
     body += "<g class=\"type\" data-type=\"" + type + "\">\n";
     body += "<text x=\"" + num(kMargin) + "\" y=\"" + num(y + 11) + "\" font-weight=\"bold\" font-size=\"11\">" +
-            type + " (" + std::to_string(groups[t].size()) + ")</text>\n";
+            type + " (" + std::to_string(group.columns.size()) + ")</text>\n";
     y += kGroupGap;
-    for (int c : groups[t]) {
+    for (int c : group.columns) {
       const Phrase& p = catalog[c];
       body += "<g class=\"phrase\" data-phrase=\"" + p.id() + "\">";
       body += "<text x=\"" + num(kLabelWidth - 6) + "\" y=\"" + num(y + kRowHeight - 2.5) +

@@ -21,18 +21,6 @@ struct Selection {
   int64_t first = 0, count = 0;
 };
 
-// "FILE: no sequence 'NAME'; did you mean 'A' or 'B'? (`kpe info --names
-// FILE` lists its N names)".
-std::string no_such_sequence(const std::string& input, const std::vector<std::string>& names,
-                             const std::string& name) {
-  const std::vector<std::string> near = closest_names(names, name);
-  std::string message = input + ": no sequence " + shown_text(name);
-  for (size_t k = 0; k < near.size(); ++k)
-    message += (k == 0 ? "; did you mean " : k + 1 == near.size() ? " or " : ", ") + shown_text(near[k]);
-  if (!near.empty()) message += "?";
-  return message + " (`kpe info --names " + input + "` lists its " + std::to_string(names.size()) + " names)";
-}
-
 Selection selected(const DescribeRequest& r, const std::vector<std::string>& names) {
   const std::string& name = r.name;
   Selection s;

@@ -1,0 +1,35 @@
+// The rows of a KP timeline: which phrases it draws and in what order. The
+// SVG of `kpe describe --svg` and the viewer of `kpe view` draw the same rows.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/describe/kp_timeline_svg.h"
+
+namespace kpe {
+
+// The rows of one phrase type, by column.
+struct TimelineRowGroup {
+  PhraseType type = PhraseType::pp;
+  std::vector<int> columns;
+};
+
+// A phrase is a row when the skeleton has it (`available`: kNumPhrases
+// entries or empty) and one of `timelines` has a run of it of at least
+// `min_run` frames (0: every available phrase), so that a clip's picture
+// shows what happens in it; several timelines (a motion and its decoded
+// form) share their rows. Groups in type order, empty ones left out, rows
+// in catalog order.
+std::vector<TimelineRowGroup> timeline_rows(std::span<const KpTimeline* const> timelines, const Catalog& catalog,
+                                            std::span<const uint8_t> available, int min_run);
+
+// Each group's rows by `key[column]`, largest first; ties keep their order.
+void order_rows(std::vector<TimelineRowGroup>& groups, std::span<const double> key);
+
+// The key of order_rows that puts a row's longest run first: its frames,
+// for each column of `timeline`.
+std::vector<double> longest_run_frames(const KpTimeline& timeline);
+
+}  // namespace kpe
