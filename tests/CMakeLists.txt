@@ -396,3 +396,13 @@ add_executable(test_vulkan_executor host/model/test_vulkan_executor.cpp host/mod
 target_link_libraries(test_vulkan_executor PRIVATE kpe_host_model kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_vulkan_executor PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_vulkan_executor TEST_PREFIX "vulkan_executor." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# `kpe view`: the page's data, escaping, limits and refusals (pytest with
+# h5py), and the page in headless Chromium: no error or fetch, the cursor at
+# the playhead, a timeline click, the skeleton's pixels (skipped without
+# chromium, failed under CI=true).
+foreach(area view_page viewer_chromium)
+  add_test(NAME view.${area}
+    COMMAND sh -c "/usr/bin/python3 -c 'import h5py, numpy, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -rs -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/host/view/test_${area}.py)
+  set_tests_properties(view.${area} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "KPE_CLI=$<TARGET_FILE:kpe>")
+endforeach()
