@@ -364,7 +364,7 @@ if(TARGET kpe_python)
   if(KPE_NO_PYTEST)
     message(STATUS "Python module tests not registered: ${KPE_PYTHON_EXECUTABLE} lacks pytest or numpy (python3-pytest python3-numpy)")
   else()
-    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays joint_space kpg)
+    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays joint_space kpg view)
       add_test(NAME python.${area}
         COMMAND ${KPE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)

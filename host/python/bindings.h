@@ -28,6 +28,7 @@ void bind_corpus(py::module_& m);
 void bind_devices(py::module_& m);
 void bind_joint_space(py::module_& m);
 void bind_joint_space_model(py::module_& m);
+void bind_view(py::module_& m);
 
 // The module's CPU workers (every hardware thread), started on first use
 // and shared by all calls: a call from a loader's thread starts none of its

@@ -49,4 +49,5 @@ PYBIND11_MODULE(_kpe, m) {
   bind_devices(m);
   bind_joint_space(m);
   bind_joint_space_model(m);
+  bind_view(m);
 }

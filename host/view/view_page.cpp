@@ -35,10 +35,12 @@ std::string view_page_of(std::string_view data_json) {
 
 std::string view_page(const ViewRequest& request) { return view_page_of(view_data_json(request)); }
 
-void write_view_page(const ViewRequest& request, const std::string& output, bool force) {
-  std::array<std::string, 2> inputs{request.input, request.compare};
+std::string write_view_page(const ViewRequest& request, const std::string& output, bool force) {
+  const std::array<std::string, 2> inputs{request.input, request.compare};
   check_output_is_not_input(output, std::span(inputs.data(), request.compare.empty() ? 1 : 2));
-  write_text_output(output, view_page(request), force);
+  std::string page = view_page(request);
+  write_text_output(output, page, force);
+  return page;
 }
 
 }  // namespace kpe

@@ -18,7 +18,8 @@ std::string view_page(const ViewRequest& request);
 std::string view_page_of(std::string_view data_json);
 
 // view_page written to `output` atomically, never over an existing file
-// without `force` nor over an input.
-void write_view_page(const ViewRequest& request, const std::string& output, bool force);
+// without `force` nor over an input (checked before the inputs are read);
+// returns the page.
+std::string write_view_page(const ViewRequest& request, const std::string& output, bool force);
 
 }  // namespace kpe

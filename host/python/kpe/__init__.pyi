@@ -1,3 +1,4 @@
+import os
 from typing import Any, Optional, Sequence, Union
 
 import numpy as np
@@ -77,6 +78,30 @@ def describe(
     profile: str = "paper",
 ) -> dict[str, Any]: ...
 def devices() -> list[dict[str, str]]: ...
+
+class View:
+    html: str
+    path: Optional[str]
+    height: int
+    def __init__(self, html: str, path: Optional[str] = None, height: int = 900) -> None: ...
+    def _repr_html_(self) -> str: ...
+
+def view(
+    motion: Union[str, "os.PathLike[str]", Joints],  # a corpus file, or joints [T, J, 3] (or a list of them)
+    output: Optional[Union[str, "os.PathLike[str]"]] = None,
+    *,
+    names: Optional[Sequence[str]] = None,
+    compare: Optional[Union[str, "os.PathLike[str]", Joints]] = None,
+    force: bool = False,
+    skeleton: str = "kp17",
+    fps: float = 30.0,
+    up_axis: str = "z",
+    max_sequences: int = 50,
+    max_frames: int = 18000,
+    min_run: int = 5,
+    profile: str = "paper",
+    threads: Optional[int] = None,
+) -> View: ...
 def read_corpus(path: str) -> dict[str, Any]: ...  # "rates": float64 [N], each sequence's fps
 def write_corpus(
     path: str,
