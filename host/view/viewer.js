@@ -39,6 +39,21 @@ function sceneBounds(m) {
   return unionBounds(m.bounds, { min: m.other.bounds.min.map((v, i) => v + o[i]), max: m.other.bounds.max.map((v, i) => v + o[i]) });
 }
 
+// The camera follows the pelvis (between both pelvises when compared) at
+// a distance that frames a body, so that a long walk stays large; the grid
+// stays where it is, so that the travel shows.
+function cameraTarget(m, b) {
+  const pelvis = (points, f, o) => [points[f * 51] + o[0], points[f * 51 + 1] + o[1]];
+  let p = pelvis(m.points, state.frame, [0, 0, 0]);
+  let width = 0;
+  if (m.other) {
+    const q = pelvis(m.other.points, Math.min(state.frame, m.other.shownFrames - 1), otherOffset(m));
+    width = Math.hypot(q[0] - p[0], q[1] - p[1]);
+    p = [(p[0] + q[0]) / 2, (p[1] + q[1]) / 2];
+  }
+  return { target: [p[0], p[1], (b.min[2] + b.max[2]) / 2], extent: Math.max(2, b.max[2] - b.min[2], width + 1) };
+}
+
 function drawScene() {
   const m = current();
   const ctx = scene.getContext('2d');
@@ -46,9 +61,8 @@ function drawScene() {
   ctx.fillRect(0, 0, scene.width, scene.height);
   if (!m) return [];
   const b = sceneBounds(m);
-  const target = [(b.min[0] + b.max[0]) / 2, (b.min[1] + b.max[1]) / 2, (b.min[2] + b.max[2]) / 2];
-  const extent = Math.max(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2], 1.8);
-  const camera = makeCamera(target, state.yaw, state.pitch, 1.6 * extent / state.zoom, scene.width, scene.height);
+  const view = cameraTarget(m, b);
+  const camera = makeCamera(view.target, state.yaw, state.pitch, 1.8 * view.extent / state.zoom, scene.width, scene.height);
   drawGrid(ctx, camera, b);
   let drawn = [];
   if (m.other) {
@@ -252,7 +266,7 @@ function buildList() {
 }
 
 function sizeScene() {
-  const width = Math.max(320, Math.min(960, Math.floor(scene.clientWidth || 960)));
+  const width = Math.max(320, Math.min(800, Math.floor(scene.clientWidth || 800)));
   scene.width = width;
   scene.height = Math.round(width * 0.5625);
 }
@@ -303,7 +317,7 @@ function bindControls() {
 // (with the errors, refused fetches and resources loaded, and where the
 // joints were drawn) as JSON into #kpe-test, for `chromium --dump-dom`.
 function runTest() {
-  const out = { motions: data.motions.length };
+  const out = { motions: data.motions.length, readyMs: performance.now() };
   const sample = () => ({ frame: state.frame, playing: state.playing, cursor: parseFloat(cursor.style.left) });
   out.start = sample();
   el('play').click();
