@@ -55,14 +55,12 @@ std::vector<std::string> closest_names(const std::vector<std::string>& names, st
   return out;
 }
 
-std::string no_such_sequence(const std::string& file, const std::vector<std::string>& names,
-                             const std::string& name) {
-  const std::vector<std::string> near = closest_names(names, name);
-  std::string message = file + ": no sequence " + shown_text(name);
+std::string did_you_mean(const std::vector<std::string>& near) {
+  std::string out;
   for (size_t k = 0; k < near.size(); ++k)
-    message += (k == 0 ? "; did you mean " : k + 1 == near.size() ? " or " : ", ") + shown_text(near[k]);
-  if (!near.empty()) message += "?";
-  return message + " (`kpe info --names " + file + "` lists its " + std::to_string(names.size()) + " names)";
+    out += (k == 0 ? "; did you mean " : k + 1 == near.size() ? " or " : ", ") + shown_text(near[k]);
+  if (!near.empty()) out += "?";
+  return out;
 }
 
 }  // namespace kpe

@@ -19,9 +19,8 @@ namespace kpe {
 std::vector<std::string> closest_names(const std::vector<std::string>& names, std::string_view wanted,
                                        size_t at_most = 3);
 
-// The error line for a sequence name `file` lacks: "FILE: no sequence
-// 'NAME'; did you mean 'A' or 'B'? (`kpe info --names FILE` lists its N
-// names)".
-std::string no_such_sequence(const std::string& file, const std::vector<std::string>& names, const std::string& name);
+// "; did you mean 'A', 'B' or 'C'?" for an error line, from closest_names
+// (shown_text quotes each); empty when none is near.
+std::string did_you_mean(const std::vector<std::string>& near);
 
 }  // namespace kpe
