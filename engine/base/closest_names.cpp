@@ -27,6 +27,12 @@ size_t edit_distance(std::string_view a, std::string_view b) {
 
 }  // namespace
 
+std::string no_such_sequence(const std::string& file, const std::vector<std::string>& names,
+                             const std::string& name) {
+  return file + ": no sequence " + shown_text(name) + did_you_mean(closest_names(names, name)) + " (`kpe info --names " +
+         file + "` lists its " + std::to_string(names.size()) + " names)";
+}
+
 std::vector<std::string> closest_names(const std::vector<std::string>& names, std::string_view wanted,
                                        size_t at_most) {
   std::vector<std::string> out;

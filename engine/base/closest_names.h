@@ -10,6 +10,11 @@
 
 namespace kpe {
 
+// The error line for a sequence name `file` lacks: "FILE: no sequence
+// 'NAME'; did you mean 'A' or 'B'? (`kpe info --names FILE` lists its N
+// names)".
+std::string no_such_sequence(const std::string& file, const std::vector<std::string>& names, const std::string& name);
+
 // At most `at_most` of `names`, best first: those ending in `wanted`, then
 // those holding it, in file order; when none does, the nearest within a
 // typo's edit distance of it (at most max(2, |wanted| / 4) insertions,

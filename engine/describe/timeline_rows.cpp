@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "engine/kpg/run_amplitude.h"
+
 namespace kpe {
 namespace {
 
@@ -33,10 +35,17 @@ void order_rows(std::vector<TimelineRowGroup>& groups, std::span<const double> k
     std::stable_sort(g.columns.begin(), g.columns.end(), [&](int a, int b) { return key[a] > key[b]; });
 }
 
-std::vector<double> longest_run_frames(const KpTimeline& timeline) {
+std::vector<double> largest_run_amplitudes(const KpSequence& seq, const float* indicators, const Catalog& catalog,
+                                           int min_run) {
   std::vector<double> key(kNumPhrases, 0.0);
-  for (int c = 0; c < kNumPhrases; ++c)
-    for (const ValueRun& r : timeline.columns[c]) key[c] = std::max(key[c], static_cast<double>(r.frames.length()));
+  for (int c = 0; c < catalog.size(); ++c) {
+    AmplitudeRunTracker runs(catalog[c].type, 0.0);
+    const auto keep = [&](const std::optional<AmplitudeRun>& run) {
+      if (run && run->frames.length() >= min_run) key[c] = std::max(key[c], run->amplitude);
+    };
+    for (int64_t f = 0; f < seq.frames; ++f) keep(runs.feed(f, seq.at(f, c), indicators[f * kNumPhrases + c]));
+    keep(runs.finish(seq.frames));
+  }
   return key;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/describe/kp_timeline_svg.h"
+#include "engine/kpg/phrase_runs.h"
 
 namespace kpe {
 
@@ -28,8 +29,13 @@ std::vector<TimelineRowGroup> timeline_rows(std::span<const KpTimeline* const> t
 // Each group's rows by `key[column]`, largest first; ties keep their order.
 void order_rows(std::vector<TimelineRowGroup>& groups, std::span<const double> key);
 
-// The key of order_rows that puts a row's longest run first: its frames,
-// for each column of `timeline`.
-std::vector<double> longest_run_frames(const KpTimeline& timeline);
+// The key of order_rows that puts the largest run first: for each column,
+// the largest amplitude (engine/kpg/run_amplitude.h, margin 0: the runs
+// of the KP classes) of its runs of at least `min_run` frames, 0 without
+// one. Amplitudes of different types differ in unit (metres, radians):
+// they are compared within a type only. `indicators`: [seq.frames,
+// kNumPhrases].
+std::vector<double> largest_run_amplitudes(const KpSequence& seq, const float* indicators, const Catalog& catalog,
+                                           int min_run);
 
 }  // namespace kpe

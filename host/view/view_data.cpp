@@ -124,13 +124,6 @@ std::vector<int> all_columns(const std::vector<TimelineRowGroup>& groups) {
   return columns;
 }
 
-// The order of a motion's rows within a type: the longest run first.
-// ROW ORDER HOOK: the issue asks for the largest run amplitude first once
-// engine/kpg/run_amplitude.h (AmplitudeRunTracker) is implemented; its
-// largest amplitude per column goes here as the key, from the indicators
-// ViewedMotionReader::read extracts.
-std::vector<double> row_order_key(const ViewedMotion& m) { return longest_run_frames(m.timeline); }
-
 void check_limits(const ViewRequest& r) {
   if (r.max_sequences < 1) throw Error("--max-sequences " + std::to_string(r.max_sequences) + ": must be at least 1");
   if (r.max_frames < 2) throw Error("--max-frames " + std::to_string(r.max_frames) + ": must be at least 2");
@@ -173,7 +166,7 @@ std::string view_data_json(const ViewRequest& r) {
     if (other)
       for (int c = 0; c < kNumPhrases; ++c) available[c] |= other->motions.available()[c];
     std::vector<TimelineRowGroup> rows = timeline_rows(timelines, catalog, available, r.min_run);
-    order_rows(rows, row_order_key(m));
+    order_rows(rows, m.largest_amplitude);  // the largest run amplitude first
     const std::vector<int> columns = all_columns(rows);
     for (int c : columns) drawn_columns[c] = 1;
     json entry = motion_json(m, columns);

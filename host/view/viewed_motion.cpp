@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "engine/describe/timeline_rows.h"
 #include "engine/motion/skeleton.h"
 #include "host/extract/extractor_factory.h"
 
@@ -52,6 +53,7 @@ ViewedMotion ViewedMotionReader::read(int64_t n, int64_t max_frames, int64_t max
   PhraseRunCollector runs(catalog_, available_, min_run_, max_cells);
   runs.add(seq, indicators.data(), 0);
   m.description = runs.finish(m.shown_frames, kKpFps);
+  m.largest_amplitude = largest_run_amplitudes(seq, indicators.data(), catalog_, min_run_);
   return m;
 }
 

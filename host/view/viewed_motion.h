@@ -28,6 +28,9 @@ struct ViewedMotion {
   std::vector<int8_t> kp;      // [shown_frames, kNumPhrases]
   KpTimeline timeline;
   MotionDescription description;
+  // [kNumPhrases] largest_run_amplitudes of the frames shown: the order of
+  // the timeline's rows.
+  std::vector<double> largest_amplitude;
 };
 
 // Reads sequences of `reader` and extracts their phrases with the CPU

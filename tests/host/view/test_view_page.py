@@ -20,13 +20,30 @@ def sample(tmp_path_factory):
     return tmp, tmp / "sample.h5"
 
 
-def kp_of(tmp, corpus, name):
+def kp_of(tmp, corpus, name, indicators=False):
     out = tmp / (name + "-kp.h5")
     if not out.exists():
-        run_kpe("extract", corpus, "-o", out, "--device", "cpu", "--quiet")
+        run_kpe("extract", corpus, "-o", out, "--device", "cpu", "--indicators", "--quiet")
     with h5py.File(out) as f:
         offsets, catalog = f["offsets"][()], [p.decode() for p in f["phrases"][()]]
-        return [f["kp"][offsets[n]:offsets[n + 1]] for n in range(len(offsets) - 1)], catalog
+        kp = [f["kp"][offsets[n]:offsets[n + 1]] for n in range(len(offsets) - 1)]
+        if indicators:
+            return kp, catalog, [f["indicators"][offsets[n]:offsets[n + 1]] for n in range(len(offsets) - 1)]
+        return kp, catalog
+
+
+def largest_amplitude(column, indicator, kind, min_run=5):
+    """The largest amplitude of the column's runs of at least min_run frames
+    (engine/kpg/run_amplitude.h): |sum of the indicators| for the differenced
+    types, the smallest |indicator| for the relations."""
+    best, flat = 0.0, runs_of(column)
+    for first, length in zip(flat[0::3], flat[1::3]):
+        if length < min_run:
+            continue
+        values = indicator[first:first + length].astype(np.float64)
+        size = abs(values.sum()) if kind in ("pp", "pdp", "lap", "gvp") else np.abs(values).min()
+        best = max(best, size)
+    return best
 
 
 def runs_of(column):
@@ -40,26 +57,39 @@ def runs_of(column):
     return flat
 
 
+def amplitude_of(kp, indicators, column, kind):
+    return largest_amplitude(kp[:, column], indicators[:, column], kind)
+
+
 def test_joints_runs_and_rows_are_those_of_the_corpus_and_its_kp(sample):
     tmp, corpus = sample
     run_kpe("view", corpus, "-o", tmp / "all.html")
     data = page_data((tmp / "all.html").read_text())
     joints, offsets, names = read_corpus(h5py, corpus)
-    kp, catalog = kp_of(tmp, corpus, "sample")
+    kp, catalog, indicators = kp_of(tmp, corpus, "sample", indicators=True)
     assert [m["name"] for m in data["motions"]] == names
     for n, m in enumerate(data["motions"]):
         # The sample is already in KP form (kp17, 30 fps, metres, z up): its joints, in mm.
         source = joints[offsets[n]:offsets[n + 1]]
         assert m["frames"] == m["shownFrames"] == len(source) == len(kp[n])
         np.testing.assert_allclose(np.array(m["joints"]).reshape(-1, 17, 3) / 1000, source, atol=5.01e-4)
-        # Rows: phrases with a run of at least --min-run frames, by type, longest run first.
+        # Rows: phrases with a run of at least --min-run frames, by type, the
+        # largest run amplitude first (ties in catalog order).
         longest = {c: max([r for r in runs_of(kp[n][:, c])[1::3]], default=0) for c in range(len(catalog))}
         expected = []
         for t in TYPES:
             columns = [c for c in range(len(catalog)) if catalog[c].startswith(t + ":") and longest[c] >= 5]
+            amplitude = {c: largest_amplitude(kp[n][:, c], indicators[n][:, c], t) for c in columns}
             if columns:
-                expected.append({"type": t, "columns": sorted(columns, key=lambda c: (-longest[c], c))})
-        assert m["rows"] == expected
+                expected.append({"type": t, "columns": sorted(columns, key=lambda c: (-amplitude[c], c))})
+        assert [g["type"] for g in m["rows"]] == [g["type"] for g in expected]
+        for got, want in zip(m["rows"], expected):
+            assert sorted(got["columns"]) == sorted(want["columns"])
+            # Equal up to amplitudes within float rounding of each other (the
+            # engine sums in double from float32 indicators, as NumPy does here).
+            got_amplitudes = [amplitude_of(kp[n], indicators[n], c, got["type"]) for c in got["columns"]]
+            assert all(a >= b - 1e-9 for a, b in zip(got_amplitudes, got_amplitudes[1:]))
+            assert got_amplitudes == pytest.approx([amplitude_of(kp[n], indicators[n], c, got["type"]) for c in want["columns"]], abs=1e-9)
         for group in m["rows"]:
             for c in group["columns"]:
                 assert m["runs"][str(c)] == runs_of(kp[n][:, c])
