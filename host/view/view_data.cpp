@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <unordered_map>
@@ -124,6 +125,12 @@ std::vector<int> all_columns(const std::vector<TimelineRowGroup>& groups) {
   return columns;
 }
 
+int64_t timeline_cells(const KpTimeline& timeline) {
+  int64_t cells = 0;
+  for (const std::vector<ValueRun>& column : timeline.columns) cells += static_cast<int64_t>(column.size());
+  return cells;
+}
+
 void check_limits(const ViewRequest& r) {
   if (r.max_sequences < 1) throw Error("--max-sequences " + std::to_string(r.max_sequences) + ": must be at least 1");
   if (r.max_frames < 2) throw Error("--max-frames " + std::to_string(r.max_frames) + ": must be at least 2");
@@ -149,16 +156,17 @@ std::string view_data_json(const ViewRequest& r) {
   json motions = json::array();
   std::vector<uint8_t> drawn_columns(kNumPhrases, 0);
   size_t k = 0;
-  for (; k < shown.size() && frames_left >= 2 && cells_left > 0; ++k) {
-    const ViewedMotion m = input.motions.read(shown[k], frames_left, cells_left);
-    frames_left -= m.shown_frames;
-    cells_left -= static_cast<int64_t>(m.description.runs.size());
+  // Compared, both motions share the budget left: each gets half of it.
+  const int64_t share = other ? 2 : 1;
+  for (; k < shown.size() && frames_left / share >= 2 && cells_left / share > 0; ++k) {
+    const ViewedMotion m = input.motions.read(shown[k], frames_left / share, cells_left / share);
     std::optional<ViewedMotion> o;
-    if (other) {
-      o = other->motions.read(other_index[k], std::max<int64_t>(frames_left, 2), std::max<int64_t>(cells_left, 1));
-      frames_left -= o->shown_frames;
-      cells_left -= static_cast<int64_t>(o->description.runs.size());
-    }
+    if (other) o = other->motions.read(other_index[k], frames_left / share, cells_left / share);
+    for (const ViewedMotion* v : std::array<const ViewedMotion*, 2>{&m, o ? &*o : nullptr})
+      if (v) {
+        frames_left -= v->shown_frames;
+        cells_left -= std::max(timeline_cells(v->timeline), static_cast<int64_t>(v->description.runs.size()));
+      }
     std::vector<const KpTimeline*> timelines{&m.timeline};
     if (o) timelines.push_back(&o->timeline);
     // A phrase is a row when either file's skeleton has it.

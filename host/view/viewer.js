@@ -304,7 +304,9 @@ function bindControls() {
       : hit && hit.row ? hit.row.phrase.id : '';
   });
   document.addEventListener('keydown', (e) => {
-    if (e.target.tagName === 'INPUT' && e.target.type !== 'range') return;
+    // Keys typed into the filter, or handled by a focused control itself
+    // (space clicks a button, arrows move the scrub bar), are theirs.
+    if (['INPUT', 'SELECT', 'BUTTON', 'TEXTAREA'].includes(e.target.tagName)) return;
     if (e.key === ' ') { e.preventDefault(); setPlaying(!state.playing); }
     if (e.key === 'ArrowRight') seek(state.frame + 1);
     if (e.key === 'ArrowLeft') seek(Math.max(0, state.frame - 1));

@@ -12,9 +12,6 @@ const TIMELINE = { label: 300, header: 16, row: 11, compareRow: 15, margin: 10, 
 // height}], with their tops in canvas pixels.
 function timelineLayout(motion, hidden, phrases, compared, availableWidth) {
   const frames = motion.shownFrames;
-  // At most 8 pixels a frame, at least 1 unless the canvas would pass
-  // browsers' size limits (30,000 pixels: then less).
-  const cell = Math.min(8, Math.max(availableWidth / frames, Math.min(1, 30000 / frames)));
   const rowHeight = compared ? TIMELINE.compareRow : TIMELINE.row;
   const entries = [];
   let y = 4;
@@ -28,8 +25,14 @@ function timelineLayout(motion, hidden, phrases, compared, availableWidth) {
       y += rowHeight;
     }
   }
+  // At most 8 pixels a frame, at least 1 (scrolled sideways) unless the
+  // canvas would pass what browsers draw: 30,000 pixels a side, 16 M pixels
+  // in all (64 MB), then less (a long sequence with many rows).
+  const height = y + TIMELINE.axis;
+  const widest = Math.min(30000, 16e6 / height) - TIMELINE.label - TIMELINE.margin;
+  const cell = Math.min(8, Math.max(availableWidth / frames, 1), widest / frames);
   return { cell, entries, rowsBottom: y, width: Math.ceil(TIMELINE.label + cell * frames + TIMELINE.margin),
-    height: Math.ceil(y + TIMELINE.axis), compared };
+    height: Math.ceil(height), compared };
 }
 
 function drawRuns(ctx, layout, flat, top, height) {
