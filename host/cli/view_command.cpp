@@ -1,7 +1,11 @@
 // kpe view: sequences of a motion corpus as one self-contained HTML page:
 // the skeleton in 3D with its phrase timeline and description, optionally
 // beside the same sequences of a second corpus.
+#include <cstdio>
 #include <memory>
+
+#include "engine/base/format_bytes.h"
+#include "engine/base/shown_text.h"
 
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
@@ -44,7 +48,12 @@ void add_view_command(CLI::App& app) {
   sub->add_flag("-f,--force", o->force, "overwrite an existing output");
   sub->callback([o] {
     o->request.profile = profile_from_id(o->profile);
-    write_view_page(o->request, o->output, o->force);
+    const ViewPage page = write_view_page(o->request, o->output, o->force);
+    // The output path is the user's own argument, but it may hold anything:
+    // printed as error lines print it.
+    std::printf("%s: %lld of %lld sequences, %lld frames at 30 fps, %s\n", one_line(o->output).c_str(),
+                static_cast<long long>(page.motions), static_cast<long long>(page.sequences),
+                static_cast<long long>(page.frames), format_bytes(page.html.size()).c_str());
   });
 }
 

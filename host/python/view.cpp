@@ -23,7 +23,7 @@ std::string view_file(const std::filesystem::path& path, const std::vector<std::
   r.profile = profile_from_id(profile);
   r.threads = threads.value_or(0);
   py::gil_scoped_release release;
-  return output ? write_view_page(r, output->string(), force) : view_page(r);
+  return (output ? write_view_page(r, output->string(), force) : view_page(r)).html;
 }
 
 }  // namespace

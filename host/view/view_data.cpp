@@ -139,7 +139,7 @@ void check_limits(const ViewRequest& r) {
 
 }  // namespace
 
-std::string view_data_json(const ViewRequest& r) {
+ViewData view_data(const ViewRequest& r) {
   check_limits(r);
   ThreadPool pool(r.threads);
   const OpenCorpus input(r.input, r, pool);
@@ -212,7 +212,8 @@ std::string view_data_json(const ViewRequest& r) {
                      {"limits", {{"maxSequences", r.max_sequences}, {"maxFrames", r.max_frames}, {"maxCells", r.max_cells}}},
                      {"phrases", std::move(phrases)},
                      {"motions", std::move(motions)}};
-  return script_safe_json(page.dump(-1, ' ', false, json::error_handler_t::replace));
+  return {script_safe_json(page.dump(-1, ' ', false, json::error_handler_t::replace)), input.reader.sequences(),
+          static_cast<int64_t>(k), r.max_frames - frames_left};
 }
 
 std::string script_safe_json(std::string_view json) {

@@ -33,13 +33,16 @@ std::string view_page_of(std::string_view data_json) {
   return page;
 }
 
-std::string view_page(const ViewRequest& request) { return view_page_of(view_data_json(request)); }
+ViewPage view_page(const ViewRequest& request) {
+  const ViewData data = view_data(request);
+  return {view_page_of(data.json), data.sequences, data.motions, data.frames};
+}
 
-std::string write_view_page(const ViewRequest& request, const std::string& output, bool force) {
+ViewPage write_view_page(const ViewRequest& request, const std::string& output, bool force) {
   const std::array<std::string, 2> inputs{request.input, request.compare};
   check_output_is_not_input(output, std::span(inputs.data(), request.compare.empty() ? 1 : 2));
-  std::string page = view_page(request);
-  write_text_output(output, page, force);
+  ViewPage page = view_page(request);
+  write_text_output(output, page.html, force);
   return page;
 }
 

@@ -11,15 +11,20 @@
 
 namespace kpe {
 
-std::string view_page(const ViewRequest& request);
+// The page and what it embeds.
+struct ViewPage {
+  std::string html;
+  int64_t sequences = 0, motions = 0, frames = 0;  // as ViewData's
+};
+ViewPage view_page(const ViewRequest& request);
 
-// The page around `data_json` (script_safe_json of view_data_json's): the
+// The page around `data_json` (view_data's json): the
 // template with the style, the script and the data put in.
 std::string view_page_of(std::string_view data_json);
 
 // view_page written to `output` atomically, never over an existing file
 // without `force` nor over an input (checked before the inputs are read);
 // returns the page.
-std::string write_view_page(const ViewRequest& request, const std::string& output, bool force);
+ViewPage write_view_page(const ViewRequest& request, const std::string& output, bool force);
 
 }  // namespace kpe

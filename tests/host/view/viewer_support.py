@@ -65,7 +65,7 @@ def chromium_run(tmp_path, url, *extra):
     run on it, so the run is the same on a slow machine), with a profile of
     its own."""
     args = [chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
-            "--disable-extensions", "--force-device-scale-factor=1", f"--window-size={WINDOW[0]},{WINDOW[1]}",
+            "--disable-extensions", "--disable-dev-shm-usage", "--force-device-scale-factor=1", f"--window-size={WINDOW[0]},{WINDOW[1]}",
             f"--user-data-dir={tmp_path / 'chromium-profile'}", "--virtual-time-budget=5000", *extra, url]
     return subprocess.run(args, capture_output=True, text=True, timeout=120)
 
