@@ -345,10 +345,17 @@ function runTest() {
       }
       out.cell = layout.cell;
       out.label = TIMELINE.label;
+      // The type filter: the first type's box unticked drops its header and rows.
+      const box = document.querySelector('#types input');
+      const rows = () => state.timeline.entries.filter((e) => e.column !== undefined).map((e) => e.column);
+      const before = rows();
+      box.click();
+      out.filter = { type: box.dataset.type, before, after: rows(), height: timelineCanvas.height };
+      box.click();
       window.scrollTo(0, 0);
-      const box = scene.getBoundingClientRect();
-      out.scene = { left: box.left + window.scrollX, top: box.top + window.scrollY, width: scene.width, height: scene.height,
-        cssWidth: box.width, background: '#fafafa', color: COLORS.first, joints: drawScene() };
+      const place = scene.getBoundingClientRect();
+      out.scene = { left: place.left + window.scrollX, top: place.top + window.scrollY, width: scene.width,
+        height: scene.height, cssWidth: place.width, background: '#fafafa', color: COLORS.first, joints: drawScene() };
       out.frameText = el('frame').textContent;
       out.description = el('description').textContent;
       out.errors = window.kpeErrors;

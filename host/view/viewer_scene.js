@@ -111,5 +111,5 @@ function drawSkeleton(ctx, camera, joints, present, frame, offset, color) {
     ctx.arc(screen[j][0], screen[j][1], j === 10 ? 6 : 4, 0, 2 * Math.PI);
     ctx.fill();
   }
-  return screen.map((s, j) => (s ? { joint: j, x: s[0], y: s[1] } : null)).filter((s) => s);
+  return screen.map((s, j) => (s ? { joint: j, x: s[0], y: s[1], color } : null)).filter((s) => s);
 }

@@ -1,7 +1,8 @@
 """`kpe view`'s page in headless Chromium (Debian's chromium): it loads with no
 error and fetches nothing, playing moves the playhead and the timeline's
 cursor with it, a click on a timeline run jumps to the run's first frame,
-and a screenshot shows the skeleton where the page projected its joints.
+the type filter hides its rows, and a screenshot shows the skeleton (both,
+with --compare) where the page projected its joints.
 
 The page's own test mode (#test) plays, pauses and clicks, and writes what
 it saw into the DOM (chromium --dump-dom); the facts are checked here against
@@ -29,8 +30,14 @@ def viewed(tmp_path_factory):
     run_kpe("view", tmp / "corpus.h5", "-o", tmp / "view.html")
     with h5py.File(tmp / "kp.h5") as f:
         kp = f["kp"][int(f["offsets"][0]):int(f["offsets"][1])]
+    # The same motions beside a form whose left wrist bobs.
+    moved = joints.copy()
+    moved[:, 13, 2] += 0.3 * np.sin(np.arange(len(joints)) / 7.0)
+    write_corpus(h5py, tmp / "moved.h5", moved, offsets, names, fps=FPS)
+    run_kpe("view", tmp / "corpus.h5", "--compare", tmp / "moved.h5", "-o", tmp / "compare.html")
     return {"tmp": tmp, "page": tmp / "view.html", "kp": kp, "source_frames": int(offsets[1] - offsets[0]),
-            "report": page_report(tmp, tmp / "view.html")}
+            "report": page_report(tmp, tmp / "view.html"), "data": page_data((tmp / "view.html").read_text()),
+            "compare_page": tmp / "compare.html"}
 
 
 def test_loads_without_error_or_fetch(viewed):
@@ -68,23 +75,27 @@ def test_timeline_click_jumps_to_the_run(viewed):
     assert r["frameText"].startswith(f"frame {source} / {viewed['source_frames']} at 60 fps")
 
 
-def test_screenshot_shows_the_skeleton(viewed):
-    r, tmp = viewed["report"], viewed["tmp"]
-    shot = tmp / "view.png"
-    done = chromium_run(tmp, viewed["page"].as_uri() + "#test", f"--screenshot={shot}")
+def test_type_filter_hides_its_rows(viewed):
+    r, motion = viewed["report"], viewed["data"]["motions"][0]
+    hidden = next(g for g in motion["rows"] if g["type"] == r["filter"]["type"])
+    assert r["filter"]["before"] == [c for g in motion["rows"] for c in g["columns"]]
+    assert r["filter"]["after"] == [c for g in motion["rows"] if g is not hidden for c in g["columns"]]
+
+
+def screenshot(viewed, page, name):
+    tmp = viewed["tmp"]
+    shot = tmp / name
+    done = chromium_run(tmp, page.as_uri() + "#test", f"--screenshot={shot}")
     assert done.returncode == 0, done.stderr
+    return shot
+
+
+def test_screenshot_shows_the_skeleton(viewed):
+    r = viewed["report"]
+    shot = screenshot(viewed, viewed["page"], "view.png")
     scene = r["scene"]
-    assert scene["top"] + scene["cssWidth"] * scene["height"] / scene["width"] < WINDOW[1]
-    pixels = read_png(shot, rows=int(scene["top"] + scene["height"] + 2))
-    scale = scene["cssWidth"] / scene["width"]
-    color = np.array([int(scene["color"][i:i + 2], 16) for i in (1, 3, 5)])
-    background = np.array([int(scene["background"][i:i + 2], 16) for i in (1, 3, 5)])
-
-    def near(x, y, reference, radius):
-        px, py = int(round(scene["left"] + x * scale)), int(round(scene["top"] + y * scale))
-        patch = pixels[py - radius:py + radius + 1, px - radius:px + radius + 1].reshape(-1, 3)
-        return np.abs(patch - reference).sum(axis=1).min() < 40
-
+    near = pixel_test(shot, scene)
+    color, background = rgb(scene["color"]), rgb(scene["background"])
     assert len(scene["joints"]) == 17
     # Every joint is drawn in the skeleton's colour where the page projected it...
     missing = [j["joint"] for j in scene["joints"] if not near(j["x"], j["y"], color, 2)]
@@ -95,3 +106,35 @@ def test_screenshot_shows_the_skeleton(viewed):
     assert top > scene["height"] / 5
     for x in np.linspace(20, scene["width"] - 20, 9):
         assert near(x, 10, background, 0) and not near(x, 10, color, 3)
+
+
+def test_compare_draws_both_skeletons(viewed):
+    r = page_report(viewed["tmp"], viewed["compare_page"])
+    assert r["errors"] == [] and r["violations"] == [] and r["resources"] == []
+    assert r["click"]["after"] == r["click"]["runFirst"]
+    scene = r["scene"]
+    colors = sorted({j["color"] for j in scene["joints"]})
+    assert len(scene["joints"]) == 34 and len(colors) == 2
+    near = pixel_test(screenshot(viewed, viewed["compare_page"], "compare.png"), scene)
+    # Each skeleton's joints in its own colour: side by side, they do not overlap.
+    missing = [(j["color"], j["joint"]) for j in scene["joints"] if not near(j["x"], j["y"], rgb(j["color"]), 2)]
+    assert missing == []
+
+
+def rgb(color):
+    return np.array([int(color[i:i + 2], 16) for i in (1, 3, 5)])
+
+
+def pixel_test(shot, scene):
+    """near(x, y, color, radius): whether a pixel of `color` (within 40 of it
+    summed over the channels) lies within `radius` pixels of scene point (x, y)."""
+    assert scene["top"] + scene["cssWidth"] * scene["height"] / scene["width"] < WINDOW[1]
+    pixels = read_png(shot, rows=int(scene["top"] + scene["height"] + 2))
+    scale = scene["cssWidth"] / scene["width"]
+
+    def near(x, y, reference, radius):
+        px, py = int(round(scene["left"] + x * scale)), int(round(scene["top"] + y * scale))
+        patch = pixels[py - radius:py + radius + 1, px - radius:px + radius + 1].reshape(-1, 3)
+        return np.abs(patch - reference).sum(axis=1).min() < 40
+
+    return near
