@@ -356,6 +356,14 @@ function runTest() {
       const place = scene.getBoundingClientRect();
       out.scene = { left: place.left + window.scrollX, top: place.top + window.scrollY, width: scene.width,
         height: scene.height, cssWidth: place.width, background: '#fafafa', color: COLORS.first, joints: drawScene() };
+      if (m.other) {  // the compared motion overlaid, then back beside
+        const layoutChoice = el('layout');
+        layoutChoice.value = 'overlay';
+        layoutChoice.dispatchEvent(new Event('change'));
+        out.overlay = drawScene();
+        layoutChoice.value = 'side';
+        layoutChoice.dispatchEvent(new Event('change'));
+      }
       out.frameText = el('frame').textContent;
       out.description = el('description').textContent;
       out.errors = window.kpeErrors;

@@ -119,6 +119,13 @@ def test_compare_draws_both_skeletons(viewed):
     # Each skeleton's joints in its own colour: side by side, they do not overlap.
     missing = [(j["color"], j["joint"]) for j in scene["joints"] if not near(j["x"], j["y"], rgb(j["color"]), 2)]
     assert missing == []
+    # Overlaid, the pelvises (unmoved in the second corpus) coincide; beside, a metre apart.
+    def pelvises(joints):
+        return [(j["x"], j["y"]) for j in joints if j["joint"] == 0]
+    (ax, ay), (bx, by) = pelvises(r["overlay"])
+    assert abs(ax - bx) < 0.01 and abs(ay - by) < 0.01
+    (ax, ay), (bx, by) = pelvises(scene["joints"])
+    assert abs(ax - bx) > 20
 
 
 def rgb(color):
