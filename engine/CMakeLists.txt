@@ -164,18 +164,25 @@ target_link_libraries(kpe_model PUBLIC kpe_encoder)
 # from the catalog, parsing, the evaluation rules on KP sequences, scoring.
 add_library(kpe_kpg STATIC
   kpg/activity.cpp
+  kpg/amplitude_criterion.cpp
+  kpg/amplitude_defaults.cpp
   kpg/kpg_score.cpp
+  kpg/phrase_query.cpp
   kpg/phrase_runs.cpp
   kpg/prompt.cpp
   kpg/prompt_eval.cpp
   kpg/prompt_generation.cpp
   kpg/prompt_parser.cpp
+  kpg/run_amplitude.cpp
+  kpg/run_matching.cpp
 )
 target_link_libraries(kpe_kpg PUBLIC kpe_engine)
 
 # Motion descriptions: phrase runs as sentences, the KP timeline as SVG.
 add_library(kpe_describe STATIC
   describe/kp_timeline_svg.cpp
+  describe/kp_difference.cpp
   describe/motion_description.cpp
+  describe/timeline_rows.cpp
 )
 target_link_libraries(kpe_describe PUBLIC kpe_kpg)

@@ -36,7 +36,9 @@ gtest_discover_tests(test_joint TEST_PREFIX "joint.")
 # KPG: prompt texts, generation against the released kpg.txt, parsing, the
 # evaluation rules on hand-built KP sequences, activity and scores; motion
 # descriptions and the SVG timeline.
-add_executable(test_kpg engine/kpg/test_prompts.cpp engine/kpg/test_prompt_eval.cpp engine/kpg/test_describe.cpp)
+add_executable(test_kpg engine/kpg/test_prompts.cpp engine/kpg/test_prompt_eval.cpp engine/kpg/test_describe.cpp
+  engine/kpg/test_phrase_query.cpp engine/kpg/test_run_amplitude.cpp engine/kpg/test_run_matching.cpp
+  engine/describe/test_timeline_rows.cpp)
 target_link_libraries(test_kpg PRIVATE kpe_kpg kpe_describe GTest::gtest_main)
 target_compile_definitions(test_kpg PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_kpg TEST_PREFIX "kpg.")
@@ -364,7 +366,7 @@ if(TARGET kpe_python)
   if(KPE_NO_PYTEST)
     message(STATUS "Python module tests not registered: ${KPE_PYTHON_EXECUTABLE} lacks pytest or numpy (python3-pytest python3-numpy)")
   else()
-    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays joint_space kpg)
+    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays joint_space kpg view)
       add_test(NAME python.${area}
         COMMAND ${KPE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
@@ -396,3 +398,13 @@ add_executable(test_vulkan_executor host/model/test_vulkan_executor.cpp host/mod
 target_link_libraries(test_vulkan_executor PRIVATE kpe_host_model kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_vulkan_executor PRIVATE KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_vulkan_executor TEST_PREFIX "vulkan_executor." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
+# `kpe view`: the page's data, escaping, limits and refusals (pytest with
+# h5py), and the page in headless Chromium: no error or fetch, the cursor at
+# the playhead, a timeline click, the skeleton's pixels (skipped without
+# chromium, failed under CI=true).
+foreach(area view_page viewer_chromium)
+  add_test(NAME view.${area}
+    COMMAND sh -c "/usr/bin/python3 -c 'import h5py, numpy, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -rs -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/host/view/test_${area}.py)
+  set_tests_properties(view.${area} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "KPE_CLI=$<TARGET_FILE:kpe>")
+endforeach()
