@@ -26,6 +26,7 @@ add_library(kpe_vulkan STATIC
   vulkan/spec_constant.cpp
   vulkan/spirv_reflect.cpp
   vulkan/tensor_view.cpp
+  vulkan/validation_messages.cpp
 )
 target_link_libraries(kpe_vulkan PUBLIC kpe_base Vulkan::Vulkan)
 

@@ -64,6 +64,7 @@ add_executable(test_vulkan_runtime
   host/vulkan/test_kernel_variants.cpp
   host/vulkan/test_spirv_reflect.cpp
   host/vulkan/test_tensor_view.cpp
+  host/vulkan/test_validation_layer.cpp
   host/vulkan/test_vulkan_runtime.cpp
 )
 target_link_libraries(test_vulkan_runtime PRIVATE kpe_vulkan kpe_vulkan_test_shaders kpe_kp_shaders

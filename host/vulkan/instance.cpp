@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "host/vulkan/result.h"
+#include "host/vulkan/validation_messages.h"
 
 namespace kpe::vk {
 namespace {
@@ -48,6 +49,14 @@ Instance Instance::create() {
     extensions.push_back(VK_KHR_PORTABILITY_ENUMERATION_EXTENSION_NAME);
     info.flags |= VK_INSTANCE_CREATE_ENUMERATE_PORTABILITY_BIT_KHR;
   }
+  // Validation layers report through a debug-utils messenger; the loader
+  // offers the extension whether or not a layer is enabled.
+  const VkDebugUtilsMessengerCreateInfoEXT messenger_info = validation_messenger_info();
+  const bool debug_utils = has_instance_extension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  if (debug_utils) {
+    extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    info.pNext = &messenger_info;
+  }
   info.pApplicationInfo = &app;
   info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
   info.ppEnabledExtensionNames = extensions.data();
@@ -57,23 +66,44 @@ Instance Instance::create() {
   // The loader answers INCOMPATIBLE_DRIVER when it finds no driver at all.
   if (result == VK_ERROR_INCOMPATIBLE_DRIVER) fail_no_device();
   check(result, "vkCreateInstance");
-  return Instance(instance);
+  Instance created(instance);
+  if (debug_utils) {
+    auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
+    if (create_messenger != nullptr) {
+      check(create_messenger(instance, &messenger_info, nullptr, &created.messenger_),
+            "vkCreateDebugUtilsMessengerEXT");
+    }
+  }
+  return created;
+}
+
+void Instance::destroy() {
+  if (instance_ == VK_NULL_HANDLE) return;
+  if (messenger_ != VK_NULL_HANDLE) {
+    auto destroy_messenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+    if (destroy_messenger != nullptr) destroy_messenger(instance_, messenger_, nullptr);
+  }
+  vkDestroyInstance(instance_, nullptr);
+  instance_ = VK_NULL_HANDLE;
+  messenger_ = VK_NULL_HANDLE;
 }
 
 Instance::Instance(Instance&& other) noexcept
-    : instance_(std::exchange(other.instance_, VK_NULL_HANDLE)) {}
+    : instance_(std::exchange(other.instance_, VK_NULL_HANDLE)),
+      messenger_(std::exchange(other.messenger_, VK_NULL_HANDLE)) {}
 
 Instance& Instance::operator=(Instance&& other) noexcept {
   if (this != &other) {
-    if (instance_ != VK_NULL_HANDLE) vkDestroyInstance(instance_, nullptr);
+    destroy();
     instance_ = std::exchange(other.instance_, VK_NULL_HANDLE);
+    messenger_ = std::exchange(other.messenger_, VK_NULL_HANDLE);
   }
   return *this;
 }
 
-Instance::~Instance() {
-  if (instance_ != VK_NULL_HANDLE) vkDestroyInstance(instance_, nullptr);
-}
+Instance::~Instance() { destroy(); }
 
 std::vector<VkPhysicalDevice> Instance::physical_devices() const {
   uint32_t count = 0;

@@ -1,5 +1,6 @@
 // The VkInstance: Vulkan 1.1+, with portability enumeration (MoltenVK) when
-// the loader offers it.
+// the loader offers it, and a debug-utils messenger for validation layers
+// (host/vulkan/validation_messages.h).
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -26,7 +27,9 @@ class Instance {
 
  private:
   explicit Instance(VkInstance instance) : instance_(instance) {}
+  void destroy();
   VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
 };
 
 // The message for "no driver or no device", shared by every place that finds it.

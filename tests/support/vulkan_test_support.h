@@ -11,10 +11,16 @@
 //
 //   KPE_REQUIRE_VULKAN();
 //   kpe::vk::Context& ctx = kpe::vk::testing::test_context();
+//
+// Under a validation layer (CI runs the suites with VK_LAYER_KHRONOS_validation
+// and synchronization validation: .ci/run), every validation message fails the
+// test that is running when it arrives; one that arrives outside a test (the
+// shared context destroyed at exit) ends the process with status 1.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -22,8 +28,30 @@
 #include "engine/base/error.h"
 #include "host/vulkan/context.h"
 #include "host/vulkan/device_select.h"
+#include "host/vulkan/validation_messages.h"
 
 namespace kpe::vk::testing {
+
+inline void fail_on_validation_message(const std::string& message) {
+  if (::testing::UnitTest::GetInstance()->current_test_info() != nullptr) {
+    ADD_FAILURE() << "Vulkan validation: " << message;
+    return;
+  }
+  std::fprintf(stderr, "vulkan validation (outside a test): %s\n", message.c_str());
+  std::fflush(stderr);
+  std::_Exit(1);
+}
+
+// Installed before main, so before any instance exists.
+inline const bool kValidationMessagesFailTests =
+    (set_validation_handler(fail_on_validation_message), true);
+
+// Set where the test run enables a validation layer (.ci/run): the test that
+// makes an invalid call on purpose must then see it reported.
+inline bool validation_expected() {
+  const char* expected = std::getenv("KPE_EXPECT_VALIDATION");
+  return expected != nullptr && *expected != '\0' && std::string(expected) != "0";
+}
 
 // Empty when a Vulkan device exists; else why there is none.
 inline const std::string& missing_device_reason() {
