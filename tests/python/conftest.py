@@ -33,8 +33,28 @@ def has_vulkan():
     return any(d["device"].startswith("vulkan") for d in kpe.devices())
 
 
-# cpu always; vulkan where a device (lavapipe counts) exists.
-DEVICES = ["cpu", pytest.param("vulkan", marks=pytest.mark.skipif(not has_vulkan(), reason="no Vulkan device"))]
+def running_in_ci():
+    return bool(os.environ.get("CI"))
+
+
+# cpu always; vulkan needs a device (lavapipe counts). As in the C++ tests
+# (KPE_REQUIRE_VULKAN), a missing device skips the vulkan cases, except where
+# the CI environment variable is set: CI installs lavapipe, so there a
+# missing device is a broken setup and the cases fail.
+DEVICES = ["cpu", pytest.param("vulkan", marks=pytest.mark.needs_vulkan)]
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "needs_vulkan: fails in CI, skips elsewhere, without a Vulkan device")
+
+
+@pytest.fixture(autouse=True)
+def _require_vulkan(request):
+    if request.node.get_closest_marker("needs_vulkan") is None or has_vulkan():
+        return
+    if running_in_ci():
+        pytest.fail("no Vulkan device found (CI is set, so a missing device is a failure)", pytrace=False)
+    pytest.skip("no Vulkan device found (set CI=1 to make this a failure)")
 
 
 def smooth_motion(rng, frames, joints, scale=1.0):
