@@ -20,11 +20,13 @@ add_executable(test_engine
   engine/kp/test_extract_oracle.cpp
   engine/kp/test_extract_release_float32.cpp
   engine/kp/test_kp_compare.cpp
+  engine/kp/test_official_fidelity.cpp
   engine/motion/test_conform.cpp
   engine/motion/test_motion_plausibility.cpp
 )
 target_link_libraries(test_engine PRIVATE kpe_engine GTest::gtest_main)
-target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}"
+  KPE_RELEASED_KP_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/released_kp")
 gtest_discover_tests(test_engine)
 
 # The joint space's motion representation: round trips, canonicalisation on

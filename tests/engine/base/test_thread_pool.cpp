@@ -9,8 +9,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <future>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -51,9 +54,42 @@ TEST(ThreadPool, EveryIndexExactlyOnce) {
   }
 }
 
+// The CPUs the kernel has online, counted from its own list ("0-3,8-11").
+int online_cpus() {
+  std::ifstream in("/sys/devices/system/cpu/online");
+  std::string ranges;
+  if (!std::getline(in, ranges)) return 0;
+  int count = 0;
+  size_t at = 0;
+  while (at < ranges.size()) {
+    const size_t comma = std::min(ranges.find(',', at), ranges.size());
+    const std::string range = ranges.substr(at, comma - at);
+    const size_t dash = range.find('-');
+    count += dash == std::string::npos ? 1 : std::stoi(range.substr(dash + 1)) - std::stoi(range.substr(0, dash)) + 1;
+    at = comma + 1;
+  }
+  return count;
+}
+
+// As many threads as the machine has CPUs online, and that many really run
+// at once: each of `threads` one-index ranges waits until all have started,
+// so no thread can take a second before every one has taken its first.
 TEST(ThreadPool, AllHardwareThreadsByDefault) {
+  const int cpus = online_cpus();
+  if (cpus == 0) GTEST_SKIP() << "no /sys/devices/system/cpu/online";
   ThreadPool pool(0);
-  EXPECT_EQ(pool.threads(), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  EXPECT_EQ(pool.threads(), cpus);
+  std::mutex mutex;
+  std::condition_variable all_started;
+  std::set<std::thread::id> threads;
+  pool.parallel_for(cpus, 1, [&](int64_t, int64_t) {
+    std::unique_lock<std::mutex> lock(mutex);
+    threads.insert(std::this_thread::get_id());
+    all_started.notify_all();
+    // Bounded, so that a pool with fewer threads fails instead of hanging.
+    all_started.wait_for(lock, std::chrono::seconds(30), [&] { return static_cast<int>(threads.size()) == cpus; });
+  });
+  EXPECT_EQ(static_cast<int>(threads.size()), cpus);
 }
 
 TEST(ThreadPool, MoreThanTheCapIsRefused) {

@@ -23,6 +23,7 @@
 #include "tests/support/engine_test_support.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/numpy_python.h"
+#include "tests/support/scoped_environment.h"
 #include "tests/support/test_hdf5_support.h"
 #include "tests/support/vulkan_test_support.h"
 
@@ -306,7 +307,7 @@ assert aa == ba, (aa, ba)
 )";
 
 // A real interruption: `kpe import --resume` killed with SIGKILL once its
-// partial file records a checkpoint (every 2 s), then resumed by a second
+// partial file records a checkpoint (every 50 files here), then resumed by a second
 // run whose corpus equals that of one uninterrupted import. The files are
 // ramps, not bodies: imported --no-sanity.
 TEST(Cli, ImportResumesAfterAKill) {
@@ -330,32 +331,35 @@ TEST(Cli, ImportResumesAfterAKill) {
           "--threads", "1", "--quiet", "--no-sanity", static_cast<char*>(nullptr));
     _exit(127);
   }
-  // HDF5 1.10 refuses to open a file another process has open for writing
-  // unless its file locking is off.
-  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
   // The child runs in short slices and is stopped while its partial file is
   // read, so however busy the machine, it cannot finish between two looks;
   // it checkpoints every 50 files, so a record is written long before the
   // 2,000 are done.
   int64_t seen_done = 0;
   int status = 0;
-  for (;;) {
-    usleep(200);
-    kill(child, SIGSTOP);
-    ASSERT_EQ(waitpid(child, &status, WUNTRACED), child);
-    if (!WIFSTOPPED(status)) break;  // it ended
-    try {
-      const std::optional<ResumeRecord> record = read_resume_record(corpus);
-      seen_done = record ? record->done : 0;
-    } catch (const Error&) {
-      // Stopped while a checkpoint was being written: look again later.
+  {
+    // HDF5 1.10 refuses to open a file another process has open for writing
+    // unless its file locking is off: off for these looks only, not for the
+    // later tests of this binary.
+    const kpe_test::ScopedEnvironment no_file_locking("HDF5_USE_FILE_LOCKING", "FALSE");
+    for (;;) {
+      usleep(200);
+      kill(child, SIGSTOP);
+      ASSERT_EQ(waitpid(child, &status, WUNTRACED), child);
+      if (!WIFSTOPPED(status)) break;  // it ended
+      try {
+        const std::optional<ResumeRecord> record = read_resume_record(corpus);
+        seen_done = record ? record->done : 0;
+      } catch (const Error&) {
+        // Stopped while a checkpoint was being written: look again later.
+      }
+      if (seen_done > 0) {
+        kill(child, SIGKILL);
+        ASSERT_EQ(waitpid(child, &status, 0), child);
+        break;
+      }
+      kill(child, SIGCONT);
     }
-    if (seen_done > 0) {
-      kill(child, SIGKILL);
-      ASSERT_EQ(waitpid(child, &status, 0), child);
-      break;
-    }
-    kill(child, SIGCONT);
   }
   const std::optional<ResumeRecord> record = read_resume_record(corpus);
   ASSERT_TRUE(record);

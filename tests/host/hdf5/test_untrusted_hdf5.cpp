@@ -48,10 +48,22 @@ TEST_F(UntrustedHdf5, SymlinkToACorpusOpens) {
   EXPECT_EQ(kpe::CorpusReader::open(dir.file("link.h5")).sequences(), 2);
 }
 
+// The probe of a sound corpus returns the strings it holds, as written: the
+// /names dataset's two names and the skeleton attribute; without
+// keep_strings, none.
 TEST_F(UntrustedHdf5, ProbeOfASoundFilePasses) {
   kpe::write_corpus(path, kp17_corpus({3, 4}), false);
   kpe::Hdf5Lock lock;
-  kpe::probe_hdf5_metadata(path);
+  const kpe::ProbedStrings strings = kpe::probe_hdf5_metadata(path);
+  const std::vector<std::string> names{"sequence 0", "sequence 1"};
+  int names_seen = 0, skeletons_seen = 0;
+  for (const auto& [item, values] : strings) {
+    names_seen += !item.attribute && values == names;
+    skeletons_seen += item.attribute && values == std::vector<std::string>{"kp17"};
+  }
+  EXPECT_EQ(names_seen, 1) << strings.size() << " items probed";
+  EXPECT_EQ(skeletons_seen, 1) << strings.size() << " items probed";
+  EXPECT_TRUE(kpe::probe_hdf5_metadata(path, {}, false).empty());
 }
 
 // A real crash: a /names string whose global-heap object index is out of
