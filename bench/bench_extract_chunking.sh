@@ -7,8 +7,11 @@
 # with DeflateChunkReader (rows of chunks inflated on the pool, one row
 # ahead); the last column is h5py reading the whole /joints in one call,
 # HDF5's own serial inflate, for comparison.
-# Prints seconds per layout and the ratio to contiguous. Needs Debian's
-# /usr/bin/python3 with h5py (exits 77, skipped, without it).
+# Prints seconds per layout and the ratio to contiguous. Every layout's KP
+# file must equal the contiguous one's (tools/compare_h5.py: every dataset,
+# every root attribute but the source file's name); a difference is printed
+# and the script exits 1 after the table. Needs Debian's /usr/bin/python3
+# with h5py (exits 77, skipped, without it).
 set -euo pipefail
 name=bench_extract_chunking
 usage() { echo "usage: bench/bench_extract_chunking.sh [BUILD_DIR (default build)] [SEQUENCES (default 6000, ~1 M frames)] [MEMORY_MB (default 16)]"; }
@@ -51,12 +54,21 @@ frames=$("$python" -c "import h5py,sys; print(h5py.File(sys.argv[1])['joints'].s
 echo "$frames frames, $sequences sequences, --memory $memory, --device cpu"
 
 base=""
+differing=0
 for layout in contiguous gzip4096 gzip200000 gzip-h5py shuffle200000; do
   start=$(date +%s.%N)
-  "$kpe" extract "$work/$layout.h5" -o "$work/kp.h5" --device cpu --memory "$memory" --force --quiet >/dev/null
+  "$kpe" extract "$work/$layout.h5" -o "$work/kp-$layout.h5" --device cpu --memory "$memory" --force --quiet >/dev/null
   seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
   [ -z "$base" ] && base=$seconds
   floor=$("$python" -c "import h5py, sys, time; f = h5py.File(sys.argv[1]); t = time.time(); f['joints'][()]; print(time.time() - t)" "$work/$layout.h5")
   awk -v l="$layout" -v s="$seconds" -v b="$base" -v f="$floor" \
     'BEGIN { printf "  %-14s %7.2f s  %5.2fx contiguous   (h5py whole read %.2f s)\n", l, s, s / b, f }'
+  if [ "$layout" != contiguous ] &&
+    ! "$python" "$(dirname "$0")/../tools/compare_h5.py" "$work/kp-contiguous.h5" "$work/kp-$layout.h5" \
+      --ignore-attr source >"$work/differences" 2>&1; then
+    echo "$name: the KP file of $layout differs from the contiguous one's:" >&2
+    cat "$work/differences" >&2
+    differing=1
+  fi
 done
+exit $differing
