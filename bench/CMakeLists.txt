@@ -52,6 +52,12 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME bench.metadata_probe COMMAND bench_metadata_probe ${CMAKE_CURRENT_BINARY_DIR} 16,1000 3)
   set_tests_properties(bench.metadata_probe PROPERTIES LABELS bench)
+  add_test(NAME bench.body_model COMMAND bench_body_model 2000 1)
+  set_tests_properties(bench.body_model PROPERTIES LABELS bench)
+  # The five /joints layouts must give the same KP file; 77 without h5py.
+  add_test(NAME bench.extract_chunking
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_extract_chunking.sh ${CMAKE_BINARY_DIR} 30 16)
+  set_tests_properties(bench.extract_chunking PROPERTIES LABELS bench SKIP_RETURN_CODE 77)
   add_test(NAME bench.import_bvh COMMAND bench_import_bvh 1)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
   add_test(NAME bench.import COMMAND bench_import ${CMAKE_CURRENT_BINARY_DIR}/import_work 200 1)
