@@ -151,8 +151,9 @@ void bench_linear(kpe::ThreadPool& pool, Device* device, int64_t sequences, doub
                  dy = device->context.create_buffer(y.size() * sizeof(float));
       const vk::TensorView vx{&dx, 0, {rows, s.in}}, vw{&dw, 0, {s.out, s.in}}, vb{&db, 0, {s.out}},
           vy{&dy, 0, {rows, s.out}};
-      // The kernel the decoder runs, then the storage-buffer kernel it replaces.
-      for (auto loads : {kpe::decode::Loads::best, kpe::decode::Loads::storage_buffers}) {
+      // Both load forms: texel (the decoder's on a CPU driver), vec4 storage
+      // buffers (its choice on GPUs: host/vulkan/device_kind.h).
+      for (auto loads : {kpe::decode::Loads::texel_buffers, kpe::decode::Loads::storage_buffers}) {
         kpe::decode::LinearOp op(device->context, loads);
         auto record = [&](vk::CommandSequence& seq) { op.record(seq, vx, vw, &vb, s.act, nullptr, vy); };
         device->run(record);  // builds the pipeline

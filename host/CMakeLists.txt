@@ -14,6 +14,7 @@ add_library(kpe_vulkan STATIC
   vulkan/device.cpp
   vulkan/device_features.cpp
   vulkan/device_info.cpp
+  vulkan/device_kind.cpp
   vulkan/device_select.cpp
   vulkan/dispatch_limits.cpp
   vulkan/free_list.cpp

@@ -61,6 +61,7 @@ kpe_add_spirv_library(kpe_vulkan_test_shaders NAMESPACE vulkan_test
   INCLUDE_DIRS host/vulkan/shaders)
 add_executable(test_vulkan_runtime
   host/vulkan/test_buffer_growth.cpp
+  host/vulkan/test_device_kind.cpp
   host/vulkan/test_dispatch_limits.cpp
   host/vulkan/test_host_access.cpp
   host/vulkan/test_kernel_variants.cpp

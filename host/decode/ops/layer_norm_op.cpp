@@ -27,7 +27,7 @@ LayerNormOp::LayerNormOp(vk::Context& context, Loads loads)
 const vk::Kernel& LayerNormOp::kernel_for(const vk::TensorView& x, const vk::TensorView& gamma,
                                           const vk::TensorView& beta) const {
   const vk::DeviceInfo& device = context_.info();
-  const bool quads = loads_ == Loads::best && x.shape.size() == 2 && x.shape[1] % 4 == 0 &&
+  const bool quads = loads_ != Loads::storage_buffers && x.shape.size() == 2 && x.shape[1] % 4 == 0 &&
                      fits_quad_texels(x, device) && fits_quad_texels(gamma, device) && fits_quad_texels(beta, device);
   return quads ? quads_ : plain_;
 }

@@ -5,6 +5,7 @@
 
 #include "host/decode/ops/op_support.h"
 #include "host/vulkan/device_info.h"
+#include "host/vulkan/device_kind.h"
 #include "kpe_decode_linear_shaders.h"
 
 namespace kpe::decode {
@@ -32,7 +33,10 @@ const vk::Kernel& LinearOp::kernel_for(const vk::TensorView& x, const vk::Tensor
   const bool vec4 = x.shape.size() == 2 && x.shape[1] % 4 == 0 && x.offset % 16 == 0 && w.offset % 16 == 0;
   if (!vec4) return scalar_;
   const vk::DeviceInfo& device = context_.info();
-  return loads_ == Loads::best && fits_quad_texels(x, device) && fits_quad_texels(w, device) ? texel_ : vec4_;
+  // Texel loads pay on the CPU driver only (host/vulkan/device_kind.h).
+  const bool texel_loads = loads_ == Loads::texel_buffers ||
+                           (loads_ == Loads::best && vk::device_kind(device) == vk::DeviceKind::cpu_driver);
+  return texel_loads && fits_quad_texels(x, device) && fits_quad_texels(w, device) ? texel_ : vec4_;
 }
 
 void LinearOp::record(vk::CommandSequence& seq, const vk::TensorView& x, const vk::TensorView& w,

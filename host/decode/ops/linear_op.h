@@ -24,9 +24,10 @@ class LinearOp {
               const vk::TensorView& y);
 
   // The kernel record() runs for these views. Where k is a multiple of 4
-  // and x and w start 16-byte aligned: texel, when `loads` allow it and x
-  // and w fit the device's texel-buffer limits (fits_quad_texels), else
-  // vec4. Else scalar.
+  // and x and w start 16-byte aligned: texel, when `loads` allow it, the
+  // device is a CPU driver (vk::device_kind: on GPUs the vec4 storage loads)
+  // and x and w fit the device's texel-buffer limits (fits_quad_texels),
+  // else vec4. Else scalar.
   const vk::Kernel& kernel_for(const vk::TensorView& x, const vk::TensorView& w) const;
 
  private:

@@ -19,9 +19,12 @@ namespace kpe::decode {
 // How an op's kernel reads its large inputs: `best` as storage texel
 // buffers where the views allow it (the fast form on lavapipe, which loads
 // a storage buffer one lane at a time at any address its compiler cannot
-// prove uniform), `storage_buffers` always as storage buffers (tests force
-// it to check that kernel on a device that runs both).
-enum class Loads { best, storage_buffers };
+// prove uniform; the linear layer only on a CPU driver, see
+// host/vulkan/device_kind.h), `storage_buffers` always as storage buffers
+// (tests force it to check that kernel on a device that runs both),
+// `texel_buffers` as texel buffers wherever the views allow it, whatever the
+// device (so that tests and benchmarks run the texel kernels on a GPU too).
+enum class Loads { best, storage_buffers, texel_buffers };
 
 // Whether `view` can be bound as an rgba32f storage texel buffer on `device`:
 // its offset aligned to minTexelBufferOffsetAlignment, its size whole

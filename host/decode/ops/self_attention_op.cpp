@@ -34,7 +34,7 @@ SelfAttentionOp::SelfAttentionOp(vk::Context& context, Loads loads)
 
 const vk::Kernel& SelfAttentionOp::kernel_for(const vk::TensorView& qkv, int heads) const {
   const int64_t width = qkv.shape.size() == 2 ? qkv.shape[1] / 3 : 0;
-  const bool quads = loads_ == Loads::best && heads > 0 && width % 4 == 0 && (width / heads) % 4 == 0 &&
+  const bool quads = loads_ != Loads::storage_buffers && heads > 0 && width % 4 == 0 && (width / heads) % 4 == 0 &&
                      fits_quad_texels(qkv, context_.info());
   return quads ? quads_ : plain_;
 }

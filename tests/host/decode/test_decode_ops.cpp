@@ -40,11 +40,14 @@ TEST_F(DecodeOps, LinearMatchesCpuOverOddShapes) {
   vk::Context& ctx = context();
   using kpe::decode::Loads;
   // Rows not a multiple of the 16-row tile; widths not a multiple of 4 (the
-  // scalar kernel) beside multiples (the texel kernel, or vec4 when storage
-  // buffers are forced); 263 outputs.
-  for (Loads loads : {Loads::best, Loads::storage_buffers}) {
+  // scalar kernel) beside multiples (the texel kernel when forced, and by
+  // default on a CPU driver such as lavapipe; vec4 storage loads when forced,
+  // and by default on a GPU); 263 outputs.
+  const bool cpu_driver = ctx.info().type == vk::DeviceType::Cpu;
+  for (Loads loads : {Loads::best, Loads::storage_buffers, Loads::texel_buffers}) {
     kpe::decode::LinearOp op(ctx, loads);
-    const std::string wide = loads == Loads::best ? "decode_linear_texel" : "decode_linear_vec4";
+    const bool texel = loads == Loads::texel_buffers || (loads == Loads::best && cpu_driver);
+    const std::string wide = texel ? "decode_linear_texel" : "decode_linear_vec4";
     for (int64_t rows : {1, 7, 121, 1000})
       for (int64_t in : {32, 48, 256, 30, 7})
         for (int64_t out : {32, 48, 256, 263})
@@ -110,7 +113,7 @@ TEST_F(DecodeOps, LayerNormMatchesCpuOverOddShapes) {
   using kpe::decode::Loads;
   // Widths that are multiples of 4 take the quads kernel unless storage
   // buffers are forced; 263 takes plain.
-  for (Loads loads : {Loads::best, Loads::storage_buffers}) {
+  for (Loads loads : {Loads::best, Loads::storage_buffers, Loads::texel_buffers}) {
     kpe::decode::LayerNormOp op(ctx, loads);
     for (int64_t rows : {1, 7, 121, 1000})
       for (int64_t width : {32, 48, 256, 263})
@@ -123,7 +126,7 @@ TEST_F(DecodeOps, LayerNormMatchesCpuOverOddShapes) {
           const DeviceTensor dx = to_device(ctx, x, {rows, width}), dg = to_device(ctx, gamma, {width}),
                              db = to_device(ctx, beta, {width});
           const std::string kernel = op.kernel_for(dx.view, dg.view, db.view).name();
-          EXPECT_EQ(kernel, loads == Loads::best && width % 4 == 0 ? "decode_layer_norm_quads" : "decode_layer_norm_plain");
+          EXPECT_EQ(kernel, loads != Loads::storage_buffers && width % 4 == 0 ? "decode_layer_norm_quads" : "decode_layer_norm_plain");
           // In place, as a post-norm layer normalises its residual stream.
           run(ctx, [&](vk::CommandSequence& seq) { op.record(seq, dx.view, dg.view, db.view, 1e-5f, dx.view); });
           // Around a mean of 100 float sums leave ~1e-5 of the centred values.
@@ -147,7 +150,7 @@ void expect_attention_matches(vk::Context& ctx, kpe::ThreadPool& pool, const std
   kpe::decode::self_attention(qkv.data(), offsets, width, heads, expected.data(), pool);
   const DeviceTensor dqkv = to_device(ctx, qkv, {rows, 3 * width}), doff = offsets_to_device(ctx, offsets),
                      dout = zeros(ctx, {rows, width});
-  const bool quads = loads == kpe::decode::Loads::best && width % 4 == 0 && (width / heads) % 4 == 0;
+  const bool quads = loads != kpe::decode::Loads::storage_buffers && width % 4 == 0 && (width / heads) % 4 == 0;
   EXPECT_EQ(op.kernel_for(dqkv.view, heads).name(),
             quads ? "decode_self_attention_quads" : "decode_self_attention_plain")
       << what;
