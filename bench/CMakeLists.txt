@@ -77,6 +77,10 @@ if(KPE_BUILD_TESTS)
   add_test(NAME bench.decode_ops COMMAND bench_decode_ops --quick)
   set_tests_properties(bench.decode_ops PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
 
+  # The lent-GPU script itself, at its small sizes; 77 without a device.
+  add_test(NAME bench.device_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device_check.sh --quick ${CMAKE_BINARY_DIR})
+  set_tests_properties(bench.device_check PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
+
   add_test(NAME bench.kpg_eval COMMAND bench_kpg_eval --motions 400 --repeats 1 --dir ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench.kpg_eval PROPERTIES LABELS bench)
 endif()
