@@ -160,14 +160,21 @@ TEST(ThreadPool, ExceptionReachesTheCallerAndThePoolStaysUsable) {
 }
 
 TEST(ThreadPool, TheLowestFailingRangeIsReported) {
-  // Ranges 300, 500 and 900 fail, 300 last of all (it sleeps first): the
-  // caller still sees 300.
+  // Ranges 300, 500 and 900 fail; with several threads 300 fails after 500
+  // (it waits until 500 has thrown, for 10 s at most): the caller still sees
+  // 300.
   for (int threads : {1, 2, 4})
     for (int repeat = 0; repeat < 5; ++repeat) {
       ThreadPool pool(threads);
+      std::atomic<bool> threw_500{false};
       try {
-        pool.parallel_for(1000, 1, [](int64_t begin, int64_t) {
-          if (begin == 300) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        pool.parallel_for(1000, 1, [&](int64_t begin, int64_t) {
+          if (begin == 300 && threads > 1) {
+            const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+            while (!threw_500 && std::chrono::steady_clock::now() < give_up)
+              std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          }
+          if (begin == 500) threw_500 = true;
           if (begin == 300 || begin == 500 || begin == 900) throw std::runtime_error(std::to_string(begin));
         });
         ADD_FAILURE() << "no throw";

@@ -2,12 +2,16 @@
 // producer, order is kept, close() releases both sides and lets the consumer
 // drain, and many threads on each side move every item exactly once.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -16,22 +20,59 @@
 namespace kpe {
 namespace {
 
-// Long enough for a thread that is not blocked to finish its call. A wait
-// only makes a blocked-thread check meaningful: a slow machine can make the
-// check pass vacuously, never fail wrongly.
-void let_threads_run() { std::this_thread::sleep_for(std::chrono::milliseconds(50)); }
+// The kernel's state of thread `tid` of this process ('R' running, 'S'
+// sleeping in a wait, ...); 0 once it has ended.
+char thread_state(pid_t tid) {
+  std::ifstream in("/proc/self/task/" + std::to_string(tid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return 0;
+  const size_t name_end = stat.rfind(')');  // the name may hold spaces
+  return name_end != std::string::npos && name_end + 2 < stat.size() ? stat[name_end + 2] : 0;
+}
+
+// `call` on a thread of its own, whose state the test can wait for instead
+// of sleeping and hoping it got that far.
+class WatchedThread {
+ public:
+  explicit WatchedThread(std::function<void()> call)
+      : thread_([this, call = std::move(call)] {
+          tid_ = gettid();
+          call();
+          returned_ = true;
+        }) {}
+  ~WatchedThread() {
+    if (thread_.joinable()) thread_.join();
+  }
+  // Waits until the call either sleeps in the kernel (true: blocked, since
+  // the only wait in a queue call is the queue's own, and nothing else
+  // contends for its mutex) or has returned (false).
+  bool blocks() const {
+    for (;;) {
+      if (returned_) return false;
+      const pid_t tid = tid_;
+      if (tid != 0 && thread_state(tid) == 'S') return !returned_;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  void join() { thread_.join(); }
+
+ private:
+  std::atomic<pid_t> tid_{0};
+  std::atomic<bool> returned_{false};
+  std::thread thread_;
+};
 
 TEST(BoundedQueue, AFullQueueBlocksItsProducerUntilAPop) {
   BoundedQueue<int> queue(2);
   ASSERT_TRUE(queue.push(1));
   ASSERT_TRUE(queue.push(2));
   std::atomic<bool> pushed{false};
-  std::thread producer([&] {
+  WatchedThread producer([&] {
     EXPECT_TRUE(queue.push(3));
     pushed = true;
   });
-  let_threads_run();
-  EXPECT_FALSE(pushed) << "push into a full queue returned";
+  EXPECT_TRUE(producer.blocks()) << "push into a full queue returned";
+  EXPECT_FALSE(pushed);
   EXPECT_EQ(queue.pop(), 1);
   producer.join();
   EXPECT_TRUE(pushed);
@@ -53,9 +94,9 @@ TEST(BoundedQueue, CloseWakesABlockedProducer) {
   BoundedQueue<int> queue(1);
   ASSERT_TRUE(queue.push(1));
   std::atomic<int> result{-1};
-  std::thread producer([&] { result = queue.push(2) ? 1 : 0; });
-  let_threads_run();
-  EXPECT_EQ(result, -1) << "push into a full queue returned";
+  WatchedThread producer([&] { result = queue.push(2) ? 1 : 0; });
+  EXPECT_TRUE(producer.blocks()) << "push into a full queue returned";
+  EXPECT_EQ(result, -1);
   queue.close();
   producer.join();
   EXPECT_EQ(result, 0);  // refused: the consumer gave up
@@ -67,12 +108,12 @@ TEST(BoundedQueue, CloseWakesABlockedConsumer) {
   BoundedQueue<int> queue(1);
   std::atomic<bool> returned{false};
   std::optional<int> item = 7;
-  std::thread consumer([&] {
+  WatchedThread consumer([&] {
     item = queue.pop();
     returned = true;
   });
-  let_threads_run();
-  EXPECT_FALSE(returned) << "pop from an empty queue returned";
+  EXPECT_TRUE(consumer.blocks()) << "pop from an empty queue returned";
+  EXPECT_FALSE(returned);
   queue.close();
   consumer.join();
   EXPECT_EQ(item, std::nullopt);
