@@ -1,6 +1,7 @@
 // CpuExtractor against a naive float64 oracle written straight from the
 // Kinematic Phrase formulas (plain doubles, one phrase at a time, none of the
-// engine's evaluation code), on synthetic walks, uniform random joints, poses
+// engine's evaluation code, and limb vectors from the released code's own
+// named segments, not the engine's limb table), on synthetic walks, uniform random joints, poses
 // hovering around the threshold and, when present, real HumanML3D clips.
 // Classes must agree wherever the oracle is farther than 1e-6 from the
 // threshold; indicators within 1e-5 (the official limb angle, float32 as the
