@@ -250,8 +250,13 @@ std::string extract_input(const MotionInput& input, const ExtractSettings& setti
   // Whether `device` takes the CPU path ("auto" without a GPU) is found
   // once per key, as make_extractor decides it: the entry then holds no
   // extractor and each call builds its own on `pool`.
+  // Never destroyed, like the module's pool: the map is built before the
+  // first extractor loads the Vulkan driver and layers, so at exit its
+  // destructor would run after theirs and destroy command buffers inside
+  // libraries already torn down (a crash under the validation layer). The
+  // process's end releases the devices.
   static std::mutex kept_mutex;
-  static std::map<std::string, std::unique_ptr<KeptExtractor>> kept;
+  static auto& kept = *new std::map<std::string, std::unique_ptr<KeptExtractor>>;
   const std::string key = settings_key(device, settings);
   KeptExtractor* entry = nullptr;
   {

@@ -3,6 +3,7 @@ motion they compare on, the devices there are. CTest sets PYTHONPATH to
 build/python and passes the paths by environment."""
 import os
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ def cli():
     def run(*args):
         done = subprocess.run([path, *map(str, args)], capture_output=True, text=True)
         assert done.returncode == 0, f"kpe {' '.join(map(str, args))}: {done.stderr}"
+        assert "vulkan validation:" not in done.stderr, done.stderr
         return done.stdout
 
     return run
@@ -55,6 +57,19 @@ def _require_vulkan(request):
     if running_in_ci():
         pytest.fail("no Vulkan device found (CI is set, so a missing device is a failure)", pytrace=False)
     pytest.skip("no Vulkan device found (set CI=1 to make this a failure)")
+
+
+@pytest.fixture(autouse=True)
+def _no_validation_messages(capfd):
+    """Under a Vulkan validation layer (.ci/run), the module prints each
+    message as a "vulkan validation:" line on stderr (host/vulkan/
+    validation_messages.h): any such line fails the test that caused it."""
+    yield
+    out, err = capfd.readouterr()
+    sys.stdout.write(out)
+    sys.stderr.write(err)
+    messages = [line for line in err.splitlines() if line.startswith("vulkan validation:")]
+    assert not messages, "\n".join(messages)
 
 
 def smooth_motion(rng, frames, joints, scale=1.0):

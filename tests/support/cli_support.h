@@ -1,7 +1,9 @@
 // Running the `kpe` binary (KPE_BINARY, set by the test target) as a user
-// would, with stdout and stderr captured.
+// would, with stdout and stderr captured; a validation message on its stderr
+// fails the test.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -34,6 +36,9 @@ inline CliRun run_kpe(const TempDir& dir, const std::string& args, const std::st
   CliRun run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
   std::remove(out.c_str());
   std::remove(err.c_str());
+  // Under a validation layer (.ci/run) kpe prints each message as such a
+  // line (host/vulkan/validation_messages.h): any fails the running test.
+  EXPECT_EQ(run.err.find("vulkan validation:"), std::string::npos) << "kpe " << args << ":\n" << run.err;
   return run;
 }
 
