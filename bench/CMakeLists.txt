@@ -52,6 +52,12 @@ if(KPE_BUILD_TESTS)
   set_tests_properties(bench.extract_vulkan PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME bench.metadata_probe COMMAND bench_metadata_probe ${CMAKE_CURRENT_BINARY_DIR} 16,1000 3)
   set_tests_properties(bench.metadata_probe PROPERTIES LABELS bench)
+  add_test(NAME bench.body_model COMMAND bench_body_model 2000 1)
+  set_tests_properties(bench.body_model PROPERTIES LABELS bench)
+  # The five /joints layouts must give the same KP file; 77 without h5py.
+  add_test(NAME bench.extract_chunking
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_extract_chunking.sh ${CMAKE_BINARY_DIR} 30 16)
+  set_tests_properties(bench.extract_chunking PROPERTIES LABELS bench SKIP_RETURN_CODE 77)
   add_test(NAME bench.import_bvh COMMAND bench_import_bvh 1)
   set_tests_properties(bench.import_bvh PROPERTIES LABELS bench)
   add_test(NAME bench.import COMMAND bench_import ${CMAKE_CURRENT_BINARY_DIR}/import_work 200 1)
@@ -70,6 +76,10 @@ if(KPE_BUILD_TESTS)
   # Exits 77 without a Vulkan device (after the CPU figures), 1 when CI is set.
   add_test(NAME bench.decode_ops COMMAND bench_decode_ops --quick)
   set_tests_properties(bench.decode_ops PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
+
+  # The lent-GPU script itself, at its small sizes; 77 without a device.
+  add_test(NAME bench.device_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device_check.sh --quick ${CMAKE_BINARY_DIR})
+  set_tests_properties(bench.device_check PROPERTIES LABELS bench ENVIRONMENT LP_NUM_THREADS=2 SKIP_RETURN_CODE 77)
 
   add_test(NAME bench.kpg_eval COMMAND bench_kpg_eval --motions 400 --repeats 1 --dir ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench.kpg_eval PROPERTIES LABELS bench)

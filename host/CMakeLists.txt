@@ -14,6 +14,7 @@ add_library(kpe_vulkan STATIC
   vulkan/device.cpp
   vulkan/device_features.cpp
   vulkan/device_info.cpp
+  vulkan/device_kind.cpp
   vulkan/device_select.cpp
   vulkan/dispatch_limits.cpp
   vulkan/free_list.cpp
@@ -26,6 +27,7 @@ add_library(kpe_vulkan STATIC
   vulkan/spec_constant.cpp
   vulkan/spirv_reflect.cpp
   vulkan/tensor_view.cpp
+  vulkan/validation_messages.cpp
 )
 target_link_libraries(kpe_vulkan PUBLIC kpe_base Vulkan::Vulkan)
 

@@ -9,8 +9,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <future>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -51,9 +54,42 @@ TEST(ThreadPool, EveryIndexExactlyOnce) {
   }
 }
 
+// The CPUs the kernel has online, counted from its own list ("0-3,8-11").
+int online_cpus() {
+  std::ifstream in("/sys/devices/system/cpu/online");
+  std::string ranges;
+  if (!std::getline(in, ranges)) return 0;
+  int count = 0;
+  size_t at = 0;
+  while (at < ranges.size()) {
+    const size_t comma = std::min(ranges.find(',', at), ranges.size());
+    const std::string range = ranges.substr(at, comma - at);
+    const size_t dash = range.find('-');
+    count += dash == std::string::npos ? 1 : std::stoi(range.substr(dash + 1)) - std::stoi(range.substr(0, dash)) + 1;
+    at = comma + 1;
+  }
+  return count;
+}
+
+// As many threads as the machine has CPUs online, and that many really run
+// at once: each of `threads` one-index ranges waits until all have started,
+// so no thread can take a second before every one has taken its first.
 TEST(ThreadPool, AllHardwareThreadsByDefault) {
+  const int cpus = online_cpus();
+  if (cpus == 0) GTEST_SKIP() << "no /sys/devices/system/cpu/online";
   ThreadPool pool(0);
-  EXPECT_EQ(pool.threads(), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  EXPECT_EQ(pool.threads(), cpus);
+  std::mutex mutex;
+  std::condition_variable all_started;
+  std::set<std::thread::id> threads;
+  pool.parallel_for(cpus, 1, [&](int64_t, int64_t) {
+    std::unique_lock<std::mutex> lock(mutex);
+    threads.insert(std::this_thread::get_id());
+    all_started.notify_all();
+    // Bounded, so that a pool with fewer threads fails instead of hanging.
+    all_started.wait_for(lock, std::chrono::seconds(30), [&] { return static_cast<int>(threads.size()) == cpus; });
+  });
+  EXPECT_EQ(static_cast<int>(threads.size()), cpus);
 }
 
 TEST(ThreadPool, MoreThanTheCapIsRefused) {
@@ -124,14 +160,21 @@ TEST(ThreadPool, ExceptionReachesTheCallerAndThePoolStaysUsable) {
 }
 
 TEST(ThreadPool, TheLowestFailingRangeIsReported) {
-  // Ranges 300, 500 and 900 fail, 300 last of all (it sleeps first): the
-  // caller still sees 300.
+  // Ranges 300, 500 and 900 fail; with several threads 300 fails after 500
+  // (it waits until 500 has thrown, for 10 s at most): the caller still sees
+  // 300.
   for (int threads : {1, 2, 4})
     for (int repeat = 0; repeat < 5; ++repeat) {
       ThreadPool pool(threads);
+      std::atomic<bool> threw_500{false};
       try {
-        pool.parallel_for(1000, 1, [](int64_t begin, int64_t) {
-          if (begin == 300) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        pool.parallel_for(1000, 1, [&](int64_t begin, int64_t) {
+          if (begin == 300 && threads > 1) {
+            const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+            while (!threw_500 && std::chrono::steady_clock::now() < give_up)
+              std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          }
+          if (begin == 500) threw_500 = true;
           if (begin == 300 || begin == 500 || begin == 900) throw std::runtime_error(std::to_string(begin));
         });
         ADD_FAILURE() << "no throw";
