@@ -167,12 +167,14 @@ add_library(kpe_kpg STATIC
   kpg/amplitude_criterion.cpp
   kpg/amplitude_defaults.cpp
   kpg/kpg_score.cpp
+  kpg/phrase_query.cpp
   kpg/phrase_runs.cpp
   kpg/prompt.cpp
   kpg/prompt_eval.cpp
   kpg/prompt_generation.cpp
   kpg/prompt_parser.cpp
   kpg/run_amplitude.cpp
+  kpg/run_matching.cpp
 )
 target_link_libraries(kpe_kpg PUBLIC kpe_engine)
 
