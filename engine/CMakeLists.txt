@@ -165,8 +165,10 @@ target_link_libraries(kpe_model PUBLIC kpe_encoder)
 add_library(kpe_kpg STATIC
   kpg/activity.cpp
   kpg/amplitude_criterion.cpp
+  kpg/amplitude_matcher.cpp
   kpg/amplitude_defaults.cpp
   kpg/kpg_score.cpp
+  kpg/motion_intensity.cpp
   kpg/phrase_query.cpp
   kpg/phrase_runs.cpp
   kpg/prompt.cpp

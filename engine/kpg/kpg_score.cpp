@@ -32,7 +32,8 @@ int replication_of(const std::string& name) {
   return r;
 }
 
-KpgScore score_samples(const std::vector<KpgSample>& samples, const Catalog& catalog) {
+KpgScore score_samples(const std::vector<KpgSample>& samples, const Catalog& catalog,
+                       std::optional<bool> KpgSample::*hit_of) {
   KpgScore score;
   Tally all;
   std::map<std::string, Tally> types, categories;
@@ -40,13 +41,14 @@ KpgScore score_samples(const std::vector<KpgSample>& samples, const Catalog& cat
   double activity = 0.0;
   for (const KpgSample& s : samples) {
     activity += s.activity;
-    if (!s.hit) { ++score.not_evaluated; continue; }
-    all.add(*s.hit);
-    categories[std::string(category_id(s.target.category))].add(*s.hit);
+    const std::optional<bool>& hit = s.*hit_of;
+    if (!hit) { ++score.not_evaluated; continue; }
+    all.add(*hit);
+    categories[std::string(category_id(s.target.category))].add(*hit);
     std::set<std::string> clause_types{std::string(type_id(catalog[s.target.first.column].type))};
     if (s.target.is_pair()) clause_types.insert(std::string(type_id(catalog[s.target.second.column].type)));
-    for (const std::string& t : clause_types) types[t].add(*s.hit);
-    if (s.replication >= 0) replications[s.replication].add(*s.hit);
+    for (const std::string& t : clause_types) types[t].add(*hit);
+    if (s.replication >= 0) replications[s.replication].add(*hit);
   }
   score.accuracy = all.result().accuracy;
   score.evaluated = all.count;

@@ -22,6 +22,10 @@ struct KpgSample {
   std::optional<FrameRange> frames;  // where it holds
   int replication = -1;              // r of a "rep{r}/..." name, else -1
   double activity = 0.0;
+  // `hit` and `frames` follow the chosen criterion; these, when evaluated:
+  std::optional<bool> hit_sign;       // under the paper's sign rule
+  std::optional<bool> hit_amplitude;  // under the amplitude criterion (adaptive when chosen)
+  std::optional<double> amplitude;    // the smallest run amplitude of the match in `frames`
 };
 
 struct AccuracyCount {
@@ -44,7 +48,10 @@ struct KpgScore {
   double activity = 0.0;  // mean over motions
 };
 
-KpgScore score_samples(const std::vector<KpgSample>& samples, const Catalog& catalog);
+// The score of the samples' `hit` (or of another of their hits: hit_sign,
+// hit_amplitude).
+KpgScore score_samples(const std::vector<KpgSample>& samples, const Catalog& catalog,
+                       std::optional<bool> KpgSample::*hit = &KpgSample::hit);
 
 // r from a name "rep{r}/...", -1 for any other name.
 int replication_of(const std::string& name);

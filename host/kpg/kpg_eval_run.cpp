@@ -125,6 +125,16 @@ bool evaluable(const Prompt& p, const std::vector<uint8_t>& available) {
   return available[p.first.column] && (!p.is_pair() || available[p.second.column]);
 }
 
+// The standing height of sequence `n` from its first frames, read alone.
+double head_height(const CorpusReader& reader, int64_t n, ThreadPool& pool) {
+  const int64_t length = reader.kp_lengths()[n];
+  const int64_t frames = std::min(length, kHeightFrames);
+  SequenceRange head{n, 1, frames, false, frames < length, 0, frames};
+  MotionBatch batch;
+  reader.read_into(head, batch, pool);
+  return standing_height(batch.joints.data(), frames);
+}
+
 }  // namespace
 
 void check_replications(const std::string& context, const std::vector<KpgSample>& samples) {
@@ -138,14 +148,22 @@ void check_replications(const std::string& context, const std::vector<KpgSample>
 }
 
 MotionScorer::MotionScorer(const Prompt& target, const Catalog& catalog, const std::vector<uint8_t>& available,
-                           int min_run)
-    : target_(target), activity_(catalog, available, min_run) {
-  if (evaluable(target, available)) matcher_.emplace(target, min_run);
+                           const SampleScoring& scoring, double height)
+    : target_(target), criterion_(scoring.criteria.criterion),
+      activity_(catalog, available, scoring.criteria.min_run) {
+  if (!evaluable(target, available)) return;
+  matcher_.emplace(target, scoring.criteria.min_run);
+  // The amplitude criterion is reported under every criterion: adaptive
+  // when chosen, amplitude otherwise.
+  CriterionSettings amplitude = scoring.criteria;
+  if (amplitude.criterion == Criterion::sign) amplitude.criterion = Criterion::amplitude;
+  amplitude_matcher_.emplace(target, catalog, available, amplitude, scoring.threshold, height);
 }
 
-void MotionScorer::add(const KpSequence& piece, int64_t first_frame) {
+void MotionScorer::add(const KpSequence& piece, const float* indicators, int64_t first_frame) {
   activity_.add(piece, first_frame);
   if (matcher_) matcher_->add(piece, first_frame);
+  if (amplitude_matcher_) amplitude_matcher_->add(piece, indicators, first_frame);
 }
 
 KpgSample MotionScorer::finish(const std::string& name, const std::string& prompt, int64_t frames) {
@@ -156,17 +174,37 @@ KpgSample MotionScorer::finish(const std::string& name, const std::string& promp
   s.replication = replication_of(name);
   s.activity = activity_.finish(frames);
   if (!matcher_) return s;
-  s.frames = matcher_->finish(frames);
-  s.hit = s.frames.has_value();
+  // The sign rule's frames are PromptMatcher's, as before amplitudes; the
+  // query over the sign runs finds the same match (run_matching.h) and
+  // gives its amplitude.
+  const std::optional<FrameRange> sign_frames = matcher_->finish(frames);
+  const AmplitudeMatches m = amplitude_matcher_->finish(frames);
+  s.hit_sign = sign_frames.has_value();
+  s.hit_amplitude = m.amplitude.has_value();
+  const bool by_sign = criterion_ == Criterion::sign;
+  s.hit = by_sign ? s.hit_sign : s.hit_amplitude;
+  if (by_sign) {
+    s.frames = sign_frames;
+    if (m.sign) s.amplitude = m.sign->amplitude;
+  } else if (m.amplitude) {
+    s.frames = m.amplitude->frames;
+    s.amplitude = m.amplitude->amplitude;
+  }
   return s;
 }
 
 KpgSample score_motion(const std::string& name, const std::string& prompt, const Prompt& target,
-                       const KpSequence& seq, const Catalog& catalog, const std::vector<uint8_t>& available,
-                       int min_run) {
-  MotionScorer scorer(target, catalog, available, min_run);
-  scorer.add(seq, 0);
+                       const KpSequence& seq, const float* indicators, double height, const Catalog& catalog,
+                       const std::vector<uint8_t>& available, const SampleScoring& scoring) {
+  MotionScorer scorer(target, catalog, available, scoring, height);
+  scorer.add(seq, indicators, 0);
   return scorer.finish(name, prompt, seq.frames);
+}
+
+void score_result(KpgEvalResult& result, const Catalog& catalog) {
+  result.score = score_samples(result.samples, catalog);
+  result.sign_score = score_samples(result.samples, catalog, &KpgSample::hit_sign);
+  result.amplitude_score = score_samples(result.samples, catalog, &KpgSample::hit_amplitude);
 }
 
 KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
@@ -185,31 +223,51 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
   // longer than a batch are split, as in extract; the scorer of the one
   // that goes on in the next batch is carried there.
   const int64_t memory = batch_memory(request.memory_budget, reader.chunk_cache_bytes());
-  const int64_t budget = frames_per_batch(static_cast<double>(memory), reader.read_bytes_per_kp_frame() + kNumPhrases,
-                                          reader.kp_lengths());
+  const int64_t budget =
+      frames_per_batch(static_cast<double>(memory),
+                       reader.read_bytes_per_kp_frame() + kNumPhrases * (1 + static_cast<int64_t>(sizeof(float))),
+                       reader.kp_lengths());
+  SampleScoring scoring{{request.criterion, request.min_run, request.min_amplitude}, settings.threshold};
 
   KpgEvalResult result;
   result.device = extractor->device_name();
   result.min_run = request.min_run;
+  result.criterion = request.criterion;
   result.samples.resize(reader.sequences());
   MotionBatch batch;
   std::vector<int8_t> kp;
+  std::vector<float> indicators;
   std::optional<MotionScorer> carried;
   Progress progress("kpg eval", reader.sequences(), request.quiet, "motions");
   for (const SequenceRange& range : plan_split_batches(reader.kp_lengths(), budget)) {
     reader.read_into(range, batch, pool);
     kp.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);
-    extractor->extract(view_of(batch), {kp.data(), nullptr});
+    indicators.resize(kp.size());
+    extractor->extract(view_of(batch), {kp.data(), indicators.data()});
     const std::vector<SequencePiece> pieces = sequence_pieces(range, reader.kp_lengths());
+    // A sequence that starts at the end of this batch with fewer frames than
+    // its height is measured on: its first frames read alone, so that its
+    // height does not depend on where the batch ends.
+    std::optional<double> last_height;
+    if (const SequencePiece& p = pieces.back(); p.first_frame == 0 && !p.last && p.frames < kHeightFrames)
+      last_height = head_height(reader, p.sequence, pool);
     std::vector<std::optional<MotionScorer>> scorers(pieces.size());
     if (range.split_before) scorers.front() = std::move(carried);
     const int8_t* own = kp.data() + range.halo_before() * kNumPhrases;
+    const float* own_indicators = indicators.data() + range.halo_before() * kNumPhrases;
+    const float* own_joints = batch.joints.data() + range.halo_before() * kNumJoints * 3;
     pool.parallel_for(static_cast<int64_t>(pieces.size()), 64, [&](int64_t begin, int64_t end) {
       for (int64_t i = begin; i < end; ++i) {
         const SequencePiece& p = pieces[i];
         std::optional<MotionScorer>& scorer = scorers[i];
-        if (!scorer) scorer.emplace(prompts.targets[p.sequence], catalog, settings.available, request.min_run);
-        scorer->add({own + p.row * kNumPhrases, p.frames}, p.first_frame);
+        // A scorer starts on its sequence's first piece, which holds the
+        // frames its height is measured on.
+        if (!scorer) {
+          const bool alone = last_height && i + 1 == static_cast<int64_t>(pieces.size());
+          scorer.emplace(prompts.targets[p.sequence], catalog, settings.available, scoring,
+                         alone ? *last_height : standing_height(own_joints + p.row * kNumJoints * 3, p.frames));
+        }
+        scorer->add({own + p.row * kNumPhrases, p.frames}, own_indicators + p.row * kNumPhrases, p.first_frame);
         if (p.last)
           result.samples[p.sequence] = scorer->finish(reader.names()[p.sequence], prompts.texts[p.sequence],
                                                       reader.kp_lengths()[p.sequence]);
@@ -221,7 +279,7 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
   }
   progress.finish();
   check_replications(reader.path(), result.samples);
-  result.score = score_samples(result.samples, catalog);
+  score_result(result, catalog);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

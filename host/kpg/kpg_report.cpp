@@ -12,11 +12,21 @@ namespace {
 
 using nlohmann::ordered_json;
 
-ordered_json accuracy_map(const std::map<std::string, AccuracyCount>& m) {
+// Each key's accuracy and count, with the amplitude criterion's accuracy
+// of the same prompts.
+ordered_json accuracy_map(const std::map<std::string, AccuracyCount>& m,
+                          const std::map<std::string, AccuracyCount>& amplitude) {
   ordered_json out = ordered_json::object();
-  for (const auto& [key, a] : m) out[key] = {{"accuracy", a.accuracy}, {"count", a.count}};
+  for (const auto& [key, a] : m) {
+    const auto found = amplitude.find(key);
+    out[key] = {{"accuracy", a.accuracy},
+                {"accuracy_amplitude", found == amplitude.end() ? 0.0 : found->second.accuracy},
+                {"count", a.count}};
+  }
   return out;
 }
+
+ordered_json optional_json(const std::optional<bool>& v) { return v ? ordered_json(*v) : ordered_json(nullptr); }
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -36,11 +46,16 @@ std::string format(const char* fmt, double a, double b = 0) {
 std::string kpg_report_json(const KpgEvalResult& r) {
   const KpgScore& s = r.score;
   ordered_json j;
-  j["accuracy"] = s.accuracy;
+  const KpgScore& a = r.amplitude_score;
+  // accuracy is always the paper's sign rule, accuracy_amplitude always the
+  // amplitude criterion; the rest follows the chosen criterion.
+  j["accuracy"] = r.sign_score.accuracy;
+  j["accuracy_amplitude"] = a.accuracy;
+  j["criterion"] = criterion_id(r.criterion);
   j["evaluated"] = s.evaluated;
   j["not_evaluated"] = s.not_evaluated;
-  j["per_type"] = accuracy_map(s.per_type);
-  j["per_category"] = accuracy_map(s.per_category);
+  j["per_type"] = accuracy_map(s.per_type, a.per_type);
+  j["per_category"] = accuracy_map(s.per_category, a.per_category);
   if (s.replications)
     j["replications"] = {{"mean", s.replications->mean}, {"conf_interval", s.replications->conf_interval},
                          {"count", s.replications->count}};
@@ -53,8 +68,11 @@ std::string kpg_report_json(const KpgEvalResult& r) {
     e["name"] = x.name;
     e["prompt"] = x.prompt;
     e["category"] = category_id(x.target.category);
-    e["hit"] = x.hit ? ordered_json(*x.hit) : ordered_json(nullptr);
+    e["hit"] = optional_json(x.hit);
+    e["hit_amplitude"] = optional_json(x.hit_amplitude);
+    if (r.criterion != Criterion::sign) e["hit_sign"] = optional_json(x.hit_sign);
     e["frames"] = x.frames ? ordered_json::array({x.frames->first, x.frames->last}) : ordered_json(nullptr);
+    e["amplitude"] = x.amplitude ? ordered_json(*x.amplitude) : ordered_json(nullptr);
     samples.push_back(std::move(e));
   }
   j["samples"] = std::move(samples);
@@ -64,13 +82,16 @@ std::string kpg_report_json(const KpgEvalResult& r) {
 }
 
 std::string kpg_samples_csv(const KpgEvalResult& r) {
-  std::string out = "name,prompt,category,hit,first_frame,last_frame\n";
+  std::string out = "name,prompt,category,hit,first_frame,last_frame,hit_amplitude,amplitude\n";
   for (const KpgSample& x : r.samples) {
     out += csv_field(x.name) + "," + csv_field(x.prompt) + "," + std::string(category_id(x.target.category)) + ",";
     out += x.hit ? (*x.hit ? "1" : "0") : "";
     // Six fields on every row: a miss or a prompt not evaluated has no frames,
     // two empty fields (",," after hit), not one.
     out += x.frames ? "," + std::to_string(x.frames->first) + "," + std::to_string(x.frames->last) : std::string(",,");
+    out += ",";
+    out += x.hit_amplitude ? (*x.hit_amplitude ? "1" : "0") : "";
+    out += "," + (x.amplitude ? format("%.9g", *x.amplitude) : std::string());
     out += "\n";
   }
   return out;
@@ -80,8 +101,9 @@ std::string kpg_markdown_row(const KpgEvalResult& r) {
   const KpgScore& s = r.score;
   const std::string interval =
       s.replications ? format("%.2f +- %.2f", 100 * s.replications->mean, 100 * s.replications->conf_interval) : "-";
-  return "| KPG accuracy (%) | 95% interval | activity (%) | evaluated | not evaluated |\n"
-         "|---|---|---|---|---|\n| " + format("%.2f", 100 * s.accuracy) + " | " + interval + " | " +
+  return "| KPG accuracy (%) | amplitude accuracy (%) | 95% interval | activity (%) | evaluated | not evaluated |\n"
+         "|---|---|---|---|---|---|\n| " + format("%.2f", 100 * r.sign_score.accuracy) + " | " +
+         format("%.2f", 100 * r.amplitude_score.accuracy) + " | " + interval + " | " +
          format("%.2f", 100 * s.activity) + " | " + std::to_string(s.evaluated) + " | " +
          std::to_string(s.not_evaluated) + " |\n";
 }
@@ -95,8 +117,13 @@ std::string kpg_table(const KpgEvalResult& r) {
                   static_cast<long long>(a.count));
     out += buf;
   };
-  out += "KPG accuracy " + format("%.2f%%", 100 * s.accuracy) + " over " + std::to_string(s.evaluated) +
+  out += "KPG accuracy " + format("%.2f%%", 100 * r.sign_score.accuracy) + " over " + std::to_string(s.evaluated) +
          " prompts (" + std::to_string(s.not_evaluated) + " not evaluated: phrase unavailable for the skeleton)\n";
+  out += "amplitude accuracy " + format("%.2f%%", 100 * r.amplitude_score.accuracy) + " (" +
+         std::string(r.criterion == Criterion::adaptive ? "adaptive" : "amplitude") +
+         " criterion: runs with a size)\n";
+  if (r.criterion != Criterion::sign)
+    out += "criterion " + std::string(criterion_id(r.criterion)) + ": the replications, categories and types below\n";
   if (s.replications)
     out += "replications: " + std::to_string(s.replications->count) + ", mean " +
            format("%.2f%% +- %.2f%% (95%%)", 100 * s.replications->mean, 100 * s.replications->conf_interval) + "\n";

@@ -10,7 +10,7 @@ namespace kpe {
 
 std::string kpg_report_json(const KpgEvalResult& result);  // pretty-printed, newline-terminated
 std::string kpg_samples_csv(const KpgEvalResult& result);
-// "| accuracy | 95% interval | activity | evaluated | not evaluated |" with
+// "| accuracy | amplitude accuracy | 95% interval | activity | evaluated | not evaluated |" with
 // its header lines.
 std::string kpg_markdown_row(const KpgEvalResult& result);
 std::string kpg_table(const KpgEvalResult& result);

@@ -1,11 +1,13 @@
 // kpe.kpg: the KPG prompts and the evaluation of in-memory motions, with
 // the rules and report of `kpe kpg eval`.
+#include <algorithm>
 #include <chrono>
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "engine/kpg/prompt_generation.h"
 #include "engine/kpg/prompt_parser.h"
+#include "engine/motion/motion_plausibility.h"
 #include "host/kpg/kpg_eval_run.h"
 #include "host/kpg/kpg_report.h"
 #include "host/python/bindings.h"
@@ -74,19 +76,30 @@ std::string evaluate(const py::object& motions, const std::vector<std::string>& 
     }
   }
   std::vector<int8_t> kp(static_cast<size_t>(input.kp_frames()) * kNumPhrases);
+  std::vector<float> indicators(kp.size());
   KpgEvalResult result;
-  result.device = extract_input(input, settings, device, pool, kp.data(), nullptr, kEvaluate);
+  result.device = extract_input(input, settings, device, pool, kp.data(), indicators.data(), kEvaluate);
+  const SampleScoring scoring{{Criterion::sign, min_run, {}}, settings.threshold};
   result.min_run = min_run;
   result.frames = input.kp_frames();
   result.samples.resize(input.sequences());
   pool.parallel_for(input.sequences(), 64, [&](int64_t begin, int64_t end) {
     for (int64_t n = begin; n < end; ++n) {
       const KpSequence seq{kp.data() + input.kp_offsets[n] * kNumPhrases, input.kp_offsets[n + 1] - input.kp_offsets[n]};
-      result.samples[n] = score_motion(input.names[n], prompt_texts[n], targets[n], seq, catalog, settings.available, min_run);
+      // The height from the source joints' first frames (a bone length is
+      // the same in any axes; only the unit scales it).
+      const int64_t frames = input.offsets[n + 1] - input.offsets[n];
+      const double height =
+          input.format.metres_per_unit *
+          median_chain_height(input.joints.data() + input.offsets[n] * input.num_joints * 3,
+                              std::min(frames, kHeightFrames), input.num_joints, input.skeleton->kp_index);
+      result.samples[n] = score_motion(input.names[n], prompt_texts[n], targets[n], seq,
+                                       indicators.data() + input.kp_offsets[n] * kNumPhrases, height, catalog,
+                                       settings.available, scoring);
     }
   });
   check_replications(kEvaluate, result.samples);
-  result.score = score_samples(result.samples, catalog);
+  score_result(result, catalog);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return kpg_report_json(result);
 }

@@ -207,7 +207,7 @@ TEST(KpgEval, PiecesGiveTheAnswersOfTheWholeAndOfTheRules) {
 TEST(KpgEval, Score) {
   const Catalog& c = Catalog::get(Profile::paper);
   auto sample = [](const std::string& name, Prompt p, std::optional<bool> hit, double activity) {
-    return KpgSample{name, "", p, hit, std::nullopt, replication_of(name), activity};
+    return KpgSample{name, "", p, hit, std::nullopt, replication_of(name), activity, {}, {}, {}};
   };
   const Prompt single_pp{PromptCategory::single, {kA, 1}, {}, 1};
   const Prompt seq_pp_gvp{PromptCategory::sequence, {kA, 1}, {kB, 1}, 1};

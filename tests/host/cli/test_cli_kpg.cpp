@@ -119,7 +119,9 @@ TEST(CliKpg, EvalReports) {
   ASSERT_EQ(report["samples"].size(), 40u);
   const std::vector<std::string> rows = split_lines(slurp(csv));
   ASSERT_EQ(rows.size(), 41u);
-  EXPECT_EQ(rows[0], "name,prompt,category,hit,first_frame,last_frame");
+  EXPECT_EQ(rows[0], "name,prompt,category,hit,first_frame,last_frame,hit_amplitude,amplitude");
+  EXPECT_DOUBLE_EQ(report["accuracy_amplitude"].get<double>(), expected.amplitude_score.accuracy);
+  EXPECT_EQ(report["criterion"], "sign");
   int hits = 0;
   for (size_t n = 0; n < 40; ++n) {
     const auto& s = report["samples"][n];
@@ -128,6 +130,9 @@ TEST(CliKpg, EvalReports) {
     EXPECT_EQ(s["prompt"], e.prompt);
     EXPECT_EQ(s["category"], category_id(e.target.category));
     EXPECT_EQ(s["hit"].get<bool>(), *e.hit);
+    EXPECT_EQ(s["hit_amplitude"].get<bool>(), *e.hit_amplitude);
+    EXPECT_EQ(s["amplitude"].is_null(), !e.amplitude);
+    if (e.amplitude) EXPECT_DOUBLE_EQ(s["amplitude"].get<double>(), *e.amplitude);
     hits += *e.hit;
     if (e.frames) {
       EXPECT_EQ(s["frames"], nlohmann::json::array({e.frames->first, e.frames->last}));
@@ -168,7 +173,7 @@ CorpusData csv_corpus() {
   return data;
 }
 
-// --csv read back by Python's csv module: every row has the header's six
+// --csv read back by Python's csv module: every row has the header's eight
 // fields (a miss and a prompt not evaluated too), and each row's fields are
 // the JSON report's sample, names with commas, quotes and newlines included.
 TEST(CliKpg, EvalCsvParses) {
@@ -196,7 +201,8 @@ json.dump(rows, open(sys.argv[2], "w"))
   ASSERT_FALSE(HasFatalFailure());
   const nlohmann::json rows = nlohmann::json::parse(slurp(dir.file("rows.json")));
   ASSERT_EQ(rows.size(), 5u);
-  EXPECT_EQ(rows[0], nlohmann::json::array({"name", "prompt", "category", "hit", "first_frame", "last_frame"}));
+  EXPECT_EQ(rows[0], nlohmann::json::array({"name", "prompt", "category", "hit", "first_frame", "last_frame",
+                                            "hit_amplitude", "amplitude"}));
   for (size_t n = 0; n < 4; ++n) {
     const nlohmann::json& s = samples[n];
     const nlohmann::json& row = rows[n + 1];
@@ -207,6 +213,58 @@ json.dump(rows, open(sys.argv[2], "w"))
     const bool framed = !s["frames"].is_null();
     EXPECT_EQ(row[4], framed ? std::to_string(s["frames"][0].get<int64_t>()) : "") << n;
     EXPECT_EQ(row[5], framed ? std::to_string(s["frames"][1].get<int64_t>()) : "") << n;
+    EXPECT_EQ(row[6], s["hit_amplitude"].is_null() ? "" : s["hit_amplitude"].get<bool>() ? "1" : "0") << n;
+    EXPECT_EQ(row[7].get<std::string>().empty(), s["amplitude"].is_null()) << n;
+    if (!s["amplitude"].is_null()) EXPECT_NEAR(std::stod(row[7].get<std::string>()), s["amplitude"].get<double>(), 1e-8);
+  }
+}
+
+// --criterion: the primary fields follow it, accuracy stays the sign rule's;
+// with every minimum 0 the amplitude criterion is the sign rule, sample by
+// sample; bad values are refused with one line.
+TEST(CliKpg, EvalCriteria) {
+  TempDir dir;
+  const std::string corpus = dir.file("gen.h5");
+  write_corpus(corpus, prompted_corpus(40), false);
+  const auto report = [&](const std::string& options) {
+    const std::string json = dir.file("r.json");
+    const CliRun run = kpe(dir, "kpg eval --motions " + corpus + " -o " + json + " --force --device cpu " + options);
+    EXPECT_EQ(run.status, 0) << run.err;
+    return nlohmann::json::parse(slurp(json));
+  };
+  const nlohmann::json sign = report(""), amplitude = report("--criterion amplitude");
+  EXPECT_EQ(amplitude["criterion"], "amplitude");
+  EXPECT_EQ(amplitude["accuracy"], sign["accuracy"]);
+  EXPECT_EQ(amplitude["accuracy_amplitude"], sign["accuracy_amplitude"]);
+  int64_t hits = 0;
+  for (size_t n = 0; n < 40; ++n) {
+    EXPECT_EQ(amplitude["samples"][n]["hit"], sign["samples"][n]["hit_amplitude"]);
+    EXPECT_EQ(amplitude["samples"][n]["hit_sign"], sign["samples"][n]["hit"]);
+    hits += amplitude["samples"][n]["hit"].get<bool>();
+  }
+  EXPECT_DOUBLE_EQ(amplitude["replications"]["mean"].get<double>(), hits / 40.0);  // two of 20, each its share
+
+  const nlohmann::json zero =
+      report("--criterion amplitude --min-amplitude pp=0 --min-amplitude pdp=0 --min-amplitude prpp=0 "
+             "--min-amplitude lop=0 --min-amplitude lap=0 --min-amplitude gvp=0");
+  EXPECT_EQ(zero["accuracy_amplitude"], zero["accuracy"]);
+  for (size_t n = 0; n < 40; ++n) {
+    EXPECT_EQ(zero["samples"][n]["hit"], sign["samples"][n]["hit"]) << n;
+    EXPECT_EQ(zero["samples"][n]["frames"], sign["samples"][n]["frames"]) << n;
+  }
+  const nlohmann::json adaptive = report("--criterion adaptive");
+  EXPECT_EQ(adaptive["criterion"], "adaptive");
+  EXPECT_EQ(adaptive["accuracy"], sign["accuracy"]);
+
+  const CliRun unknown = kpe(dir, "kpg eval --motions " + corpus + " --device cpu --criterion size");
+  EXPECT_NE(unknown.status, 0);
+  EXPECT_EQ(split_lines(unknown.err).front(), "--criterion: size not in {sign,amplitude,adaptive}");
+  for (const char* bad : {"pp", "xx=1", "pp=-1"}) {
+    const CliRun run = kpe(dir, "kpg eval --motions " + corpus + " --device cpu --min-amplitude " + bad);
+    EXPECT_NE(run.status, 0) << bad;
+    ASSERT_EQ(split_lines(run.err).size(), 1u) << bad << ": " << run.err;
+    EXPECT_EQ(run.err.rfind(std::string("kpe: --min-amplitude '") + bad + "'", 0), 0u) << run.err;
+    EXPECT_TRUE(run.out.empty()) << bad;
   }
 }
 

@@ -103,11 +103,15 @@ void expect_same_samples(const std::vector<KpgSample>& a, const std::vector<KpgS
     EXPECT_EQ(a[n].hit, b[n].hit);
     EXPECT_EQ(a[n].frames, b[n].frames);
     EXPECT_EQ(a[n].activity, b[n].activity);  // exactly
+    EXPECT_EQ(a[n].hit_sign, b[n].hit_sign);
+    EXPECT_EQ(a[n].hit_amplitude, b[n].hit_amplitude);
+    EXPECT_EQ(a[n].amplitude, b[n].amplitude);  // exactly: the same sums in the same order
   }
 }
 
-KpgEvalResult eval_at(const std::string& corpus, int64_t memory) {
+KpgEvalResult eval_at(const std::string& corpus, int64_t memory, Criterion criterion = Criterion::sign) {
   KpgEvalRequest r;
+  r.criterion = criterion;
   r.motions = corpus;
   r.device = "cpu";
   r.threads = 2;
@@ -123,6 +127,9 @@ TEST(KpgSplit, SamplesAreTheSameAtAnyBudget) {
   const KpgEvalResult whole = eval_at(corpus, kWholeBudget);
   const KpgEvalResult split = eval_at(corpus, kTinyBudget);
   expect_same_samples(split.samples, whole.samples);
+  // The adaptive criterion's intensity and the heights, on split sequences.
+  expect_same_samples(eval_at(corpus, kTinyBudget, Criterion::adaptive).samples,
+                      eval_at(corpus, kWholeBudget, Criterion::adaptive).samples);
   EXPECT_EQ(split.frames, whole.frames);
   EXPECT_EQ(split.score.accuracy, whole.score.accuracy);
   int hits = 0, misses = 0;
@@ -139,12 +146,16 @@ TEST(KpgSplit, SamplesAreTheSameAtAnyBudget) {
   CpuExtractor cpu({Profile::paper, default_threshold(Profile::paper), available}, pool);
   const MotionBatch batch = reader.read(0, reader.sequences(), pool);
   std::vector<int8_t> kp(batch.frames() * kNumPhrases);
-  cpu.extract(view_of(batch), {kp.data(), nullptr});
+  std::vector<float> indicators(kp.size());
+  cpu.extract(view_of(batch), {kp.data(), indicators.data()});
+  const SampleScoring scoring{{Criterion::sign, 5, {}}, default_threshold(Profile::paper)};
   std::vector<KpgSample> reference;
   for (int64_t n = 0; n < reader.sequences(); ++n) {
     const KpSequence seq{kp.data() + batch.offsets[n] * kNumPhrases, batch.offsets[n + 1] - batch.offsets[n]};
-    reference.push_back(score_motion(reader.names()[n], reader.texts()[n], split.samples[n].target, seq, catalog,
-                                     available, 5));
+    const float* joints = batch.joints.data() + batch.offsets[n] * kNumJoints * 3;
+    reference.push_back(score_motion(reader.names()[n], reader.texts()[n], split.samples[n].target, seq,
+                                     indicators.data() + batch.offsets[n] * kNumPhrases,
+                                     standing_height(joints, seq.frames), catalog, available, scoring));
   }
   expect_same_samples(split.samples, reference);
 }
