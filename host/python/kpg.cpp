@@ -1,13 +1,11 @@
 // kpe.kpg: the KPG prompts and the evaluation of in-memory motions, with
 // the rules and report of `kpe kpg eval`.
-#include <algorithm>
 #include <chrono>
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "engine/kpg/prompt_generation.h"
 #include "engine/kpg/prompt_parser.h"
-#include "engine/motion/motion_plausibility.h"
 #include "host/kpg/kpg_eval_run.h"
 #include "host/kpg/kpg_report.h"
 #include "host/python/bindings.h"
@@ -54,9 +52,18 @@ py::dict parse(const std::string& line, const std::string& profile) {
 std::string evaluate(const py::object& motions, const std::vector<std::string>& prompt_texts, const py::object& offsets,
                      const py::object& names, const std::string& skeleton, const py::object& fps, const std::string& up_axis,
                      const std::string& units, const std::string& profile, std::optional<double> threshold,
-                     const std::string& device, int min_run, std::optional<int> threads) {
+                     const std::string& device, int min_run, std::optional<int> threads, const std::string& criterion,
+                     const std::vector<std::string>& min_amplitude) {
   const auto t0 = std::chrono::steady_clock::now();
   if (min_run < 1) throw Error(std::string(kEvaluate) + ": min_run " + std::to_string(min_run) + " must be at least 1");
+  CriterionSettings criteria;
+  try {
+    criteria.criterion = criterion_from_id(criterion);
+    for (const std::string& m : min_amplitude) parse_min_amplitude(m, criteria);
+  } catch (const InputError& e) {
+    throw Error(std::string(kEvaluate) + ": " + e.what());
+  }
+  criteria.min_run = min_run;
   const MotionInput input = motion_input(motions, offsets, py::none(), names, {skeleton, fps, up_axis, units}, kEvaluate);
   if (static_cast<int64_t>(prompt_texts.size()) != input.sequences())
     throw InputError(std::string(kEvaluate) + ": " + std::to_string(prompt_texts.size()) + " prompts for " +
@@ -78,23 +85,23 @@ std::string evaluate(const py::object& motions, const std::vector<std::string>& 
   std::vector<int8_t> kp(static_cast<size_t>(input.kp_frames()) * kNumPhrases);
   std::vector<float> indicators(kp.size());
   KpgEvalResult result;
-  result.device = extract_input(input, settings, device, pool, kp.data(), indicators.data(), kEvaluate);
-  const SampleScoring scoring{{Criterion::sign, min_run, {}}, settings.threshold};
+  // Each body's standing height from its first KP-form frames, as kpg eval measures it.
+  std::vector<double> heights(static_cast<size_t>(input.sequences()));
+  const auto measure = [&](const MotionView& view) {
+    for (int64_t n = 0; n < input.sequences(); ++n)
+      heights[n] = standing_height(view.joints + view.offsets[n] * kNumJoints * 3, view.offsets[n + 1] - view.offsets[n]);
+  };
+  result.device = extract_input(input, settings, device, pool, kp.data(), indicators.data(), kEvaluate, measure);
+  const SampleScoring scoring{criteria, settings.threshold};
   result.min_run = min_run;
+  result.criterion = criteria.criterion;
   result.frames = input.kp_frames();
   result.samples.resize(input.sequences());
   pool.parallel_for(input.sequences(), 64, [&](int64_t begin, int64_t end) {
     for (int64_t n = begin; n < end; ++n) {
       const KpSequence seq{kp.data() + input.kp_offsets[n] * kNumPhrases, input.kp_offsets[n + 1] - input.kp_offsets[n]};
-      // The height from the source joints' first frames (a bone length is
-      // the same in any axes; only the unit scales it).
-      const int64_t frames = input.offsets[n + 1] - input.offsets[n];
-      const double height =
-          input.format.metres_per_unit *
-          median_chain_height(input.joints.data() + input.offsets[n] * input.num_joints * 3,
-                              std::min(frames, kHeightFrames), input.num_joints, input.skeleton->kp_index);
       result.samples[n] = score_motion(input.names[n], prompt_texts[n], targets[n], seq,
-                                       indicators.data() + input.kp_offsets[n] * kNumPhrases, height, catalog,
+                                       indicators.data() + input.kp_offsets[n] * kNumPhrases, heights[n], catalog,
                                        settings.available, scoring);
     }
   });
@@ -118,7 +125,7 @@ pair block (None: 391 sequence and 390 simultaneous, as released), wording
 simultaneous), first and second (None unless a pair) clauses {column, sign,
 phrase, text}, repetitions. kpe.InputError for a line that is no prompt.)doc");
   kpg.def("_evaluate", &evaluate, "motions"_a, "prompts"_a, "offsets"_a, "names"_a, "skeleton"_a, "fps"_a,
-          "up_axis"_a, "units"_a, "profile"_a, "threshold"_a, "device"_a, "min_run"_a, "threads"_a);
+          "up_axis"_a, "units"_a, "profile"_a, "threshold"_a, "device"_a, "min_run"_a, "threads"_a, "criterion"_a, "min_amplitude"_a);
 }
 
 }  // namespace kpe::python

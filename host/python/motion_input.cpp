@@ -228,7 +228,8 @@ void conform_input(const MotionInput& input, ThreadPool& pool, float* out, const
 }
 
 std::string extract_input(const MotionInput& input, const ExtractSettings& settings, const std::string& device,
-                   ThreadPool& pool, int8_t* kp, float* indicators, const std::string& context) {
+                   ThreadPool& pool, int8_t* kp, float* indicators, const std::string& context,
+                   const std::function<void(const MotionView&)>& kp_form) {
   // KP-form input is extracted where it lies; only its values are checked.
   std::vector<float> conformed;
   const float* kp_joints = input.joints.data();
@@ -245,6 +246,7 @@ std::string extract_input(const MotionInput& input, const ExtractSettings& setti
     kp_joints = conformed.data();
   }
   const MotionView view{kp_joints, input.kp_offsets};
+  if (kp_form) kp_form(view);
   if (view.frames() == 0) return device;
 
   // Whether `device` takes the CPU path ("auto" without a GPU) is found

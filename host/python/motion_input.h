@@ -5,6 +5,8 @@
 // what kpe.extract and kpe.kpg.evaluate share.
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -59,7 +61,9 @@ void conform_input(const MotionInput& input, ThreadPool& pool, float* out, const
 // call with the same device and settings (opening one costs far more than a
 // small extraction), one call at a time on each; CPU extraction runs on
 // `pool`, calls in parallel.
+// `kp_form`, when set, sees the KP-form joints before they are extracted.
 std::string extract_input(const MotionInput& input, const ExtractSettings& settings, const std::string& device,
-                   ThreadPool& pool, int8_t* kp, float* indicators, const std::string& context);
+                   ThreadPool& pool, int8_t* kp, float* indicators, const std::string& context,
+                   const std::function<void(const MotionView&)>& kp_form = {});
 
 }  // namespace kpe::python

@@ -46,6 +46,13 @@ def test_evaluate_equals_cli(cli, tmp_path, device):
     # A list of arrays is the same motions.
     motions = [corpus["joints"][a:b] for a, b in zip(corpus["offsets"][:-1], corpus["offsets"][1:])]
     assert kpe.kpg.evaluate(motions, prompts, names=names, device=device) == expected
+    # The criteria as `kpe kpg eval --criterion ... --min-amplitude ...`.
+    cli("kpg", "eval", "--motions", tmp_path / "motions.h5", "-o", tmp_path / "adaptive.json", "--device", device,
+        "--quiet", "--criterion", "adaptive", "--min-amplitude", "pp=0.05", "--min-amplitude", "lap=0.2")
+    expected = json.loads((tmp_path / "adaptive.json").read_text())
+    assert expected["criterion"] == "adaptive"
+    assert kpe.kpg.evaluate(motions, prompts, names=names, device=device, criterion="adaptive",
+                            min_amplitude={"pp": 0.05, "lap": 0.2}) == expected
 
 
 def test_evaluate_refuses_a_prompt_per_motion_mismatch_and_bad_prompts():
@@ -54,6 +61,10 @@ def test_evaluate_refuses_a_prompt_per_motion_mismatch_and_bad_prompts():
         kpe.kpg.evaluate([motion, motion], ["left wrist moves upwards"])
     with pytest.raises(kpe.InputError, match=r"^kpe\.kpg\.evaluate: sequence '0': not a KPG prompt: 'dance'$"):
         kpe.kpg.evaluate([motion], ["dance"])
+    with pytest.raises(kpe.Error, match=r"^kpe\.kpg\.evaluate: --criterion 'size': not a criterion"):
+        kpe.kpg.evaluate([motion], ["left wrist moves upwards"], criterion="size")
+    with pytest.raises(kpe.Error, match=r"^kpe\.kpg\.evaluate: --min-amplitude 'xx=1': 'xx' is not a phrase type"):
+        kpe.kpg.evaluate([motion], ["left wrist moves upwards"], min_amplitude={"xx": 1})
 
 
 def test_evaluate_takes_a_rate_per_motion(cli, tmp_path):
