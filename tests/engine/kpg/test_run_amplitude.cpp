@@ -31,19 +31,31 @@ std::vector<AmplitudeRun> runs_of(PhraseType type, double margin, const std::vec
 }
 
 TEST(RunAmplitude, DifferencedRunsSumTheirChanges) {
-  // classes + + + 0 - - and changes 0.1 0.2 0.3 0 -0.05 -0.05
-  const std::vector<int8_t> kp{1, 1, 1, 0, -1, -1};
-  const std::vector<float> ind{0.1f, 0.2f, 0.3f, 0.0f, -0.05f, -0.05f};
+  // classes 0 + + + 0 - - 0 and changes 0 0.1 0.2 0.3 0 -0.05 -0.05 0
+  const std::vector<int8_t> kp{0, 1, 1, 1, 0, -1, -1, 0};
+  const std::vector<float> ind{0.0f, 0.1f, 0.2f, 0.3f, 0.0f, -0.05f, -0.05f, 0.0f};
   for (PhraseType t : {PhraseType::pp, PhraseType::pdp, PhraseType::lap, PhraseType::gvp}) {
     const auto runs = runs_of(t, 1e-4, kp, ind);
     ASSERT_EQ(runs.size(), 2u);
     EXPECT_EQ(runs[0].sign, 1);
-    EXPECT_EQ(runs[0].frames, (FrameRange{0, 2}));
+    EXPECT_EQ(runs[0].frames, (FrameRange{1, 3}));
     EXPECT_NEAR(runs[0].amplitude, 0.6, 1e-6);
     EXPECT_EQ(runs[1].sign, -1);
-    EXPECT_EQ(runs[1].frames, (FrameRange{4, 5}));
+    EXPECT_EQ(runs[1].frames, (FrameRange{5, 6}));
     EXPECT_NEAR(runs[1].amplitude, 0.1, 1e-6);
   }
+}
+
+TEST(RunAmplitude, TheExtractionsCopiedChangesAreLeftOut) {
+  // Frame 0 of pp, pdp and lap holds frame 1's change; the last frame of
+  // gvp the velocity of the one before: a run over the whole sequence
+  // spans the changes of frames 1..3 (0.6), or the velocities 0..2 (0.6).
+  for (PhraseType t : {PhraseType::pp, PhraseType::pdp, PhraseType::lap})
+    EXPECT_NEAR(runs_of(t, 1e-4, {1, 1, 1, 1}, {0.1f, 0.1f, 0.2f, 0.3f})[0].amplitude, 0.6, 1e-6);
+  EXPECT_NEAR(runs_of(PhraseType::gvp, 1e-4, {1, 1, 1, 1}, {0.1f, 0.2f, 0.3f, 0.3f})[0].amplitude, 0.6, 1e-6);
+  // gvp's first frame and pp's last are their own.
+  EXPECT_NEAR(runs_of(PhraseType::gvp, 1e-4, {1, 1, 0}, {0.1f, 0.2f, 0.0f})[0].amplitude, 0.3, 1e-6);
+  EXPECT_NEAR(runs_of(PhraseType::pp, 1e-4, {0, 1, 1}, {0.0f, 0.1f, 0.2f})[0].amplitude, 0.3, 1e-6);
 }
 
 TEST(RunAmplitude, DifferencedRunsFollowTheClassesNotTheIndicator) {
@@ -92,7 +104,7 @@ TEST(RunAmplitude, RunsTileTheSignedFramesWithTheirSums) {
     double sum = 0;
     for (int64_t f = r.frames.first; f <= r.frames.last; ++f) {
       EXPECT_EQ(kp[f], r.sign);
-      sum += ind[f];
+      if (f > 0) sum += ind[f];  // frame 0's change is frame 1's copy
     }
     EXPECT_NEAR(r.amplitude, std::fabs(sum), 1e-9);
     if (r.frames.last + 1 < static_cast<int64_t>(kp.size())) {
