@@ -9,7 +9,8 @@
 //              units (metres, radians), for every body
 //   adaptive   the amplitude minimum of the dynamic types raised to a share
 //              of the sequence's own intensity, the largest amplitude of
-//              any run of that type in it, so a busy motion is described by
+//              any run of at least min_run frames of that type in it
+//              (motion_intensity.h), so a busy motion is described by
 //              what moved most; never below a third of the amplitude minimum
 //              (a statue stays still); relations as under amplitude
 #pragma once

@@ -2,12 +2,9 @@
 // frames: KP's sign says that something moved, the amplitude says how far.
 //   pp, pdp, lap  the total change over the run, |sum of the per-frame
 //                 changes| (metres; radians for lap): the change from the
-//                 frame before the run to its last frame (from frame 0 for a
-//                 run that starts the sequence: frame 0's change is frame
-//                 1's copy, left out)
+//                 frame before the run to its last frame
 //   gvp           the distance travelled along the axis, |sum of the
-//                 per-frame velocities| (metres; the sequence's last frame's
-//                 velocity is the copy of the one before, left out)
+//                 per-frame velocities| (metres)
 //   prpp, lop     the margin: the smallest |indicator| over the run (metres)
 // A relation's run under the amplitude criteria is a stretch on which the
 // relation holds by at least its minimum margin (the indicator's sign taken
@@ -55,13 +52,11 @@ class AmplitudeRunTracker {
   int8_t sign_of(int8_t kp, float indicator) const;
 
   bool differenced_;
-  bool velocity_;  // gvp: a forward difference
   double margin_;
   int8_t sign_ = 0;
   int64_t start_ = 0;
   double sum_ = 0.0;  // differenced: sum of the run's indicators
   double least_ = 0.0;  // relation: smallest |indicator| of the run
-  double last_ = 0.0;   // the indicator of the run's last frame so far
 };
 
 }  // namespace kpe

@@ -97,9 +97,9 @@ TEST(AmplitudeMatcher, MinimumsZeroAndTheSignRuleAreEvaluatePrompt) {
 }
 
 TEST(AmplitudeMatcher, RunsBelowTheMinimumDoNotCount) {
-  // pp:left_wrist:ud rises 1 cm a frame for 10 frames (9 cm, frame 0 a
-  // copy), then 0.5 cm a frame for 10 (5 cm); the minimum 0.04 x 1.6 m =
-  // 6.4 cm keeps the first run only.
+  // pp:left_wrist:ud rises 1 cm a frame for 10 frames (10 cm), then 0.5
+  // cm a frame for 10 (5 cm); the minimum 0.04 x 1.6 m = 6.4 cm keeps the
+  // first run only.
   RandomKp r{30, std::vector<int8_t>(30 * kNumPhrases, 0), std::vector<float>(30 * kNumPhrases, 0)};
   for (int64_t f = 0; f < 21; ++f) {
     if (f == 10) continue;  // a still frame between the runs
@@ -112,13 +112,13 @@ TEST(AmplitudeMatcher, RunsBelowTheMinimumDoNotCount) {
   const AmplitudeMatches t = match_in_pieces(twice, r, amplitude, rng);
   ASSERT_TRUE(t.sign);
   EXPECT_EQ(t.sign->frames, (FrameRange{0, 20}));
-  EXPECT_NEAR(t.sign->amplitude, 0.05, 1e-6);  // the smaller of 0.09 and 0.05
+  EXPECT_NEAR(t.sign->amplitude, 0.05, 1e-6);  // the smaller of 0.1 and 0.05
   EXPECT_FALSE(t.amplitude);
   const AmplitudeMatches o = match_in_pieces(once, r, amplitude, rng);
   ASSERT_TRUE(o.amplitude);
   EXPECT_EQ(o.amplitude->frames, (FrameRange{0, 9}));
-  EXPECT_NEAR(o.amplitude->amplitude, 0.09, 1e-6);
-  // Adaptive: the intensity is 0.09, a quarter of it 0.0225, above the
+  EXPECT_NEAR(o.amplitude->amplitude, 0.1, 1e-6);
+  // Adaptive: the intensity is 0.1, a quarter of it 0.025, above the
   // floor (6.4 cm / 3): both runs count.
   const AmplitudeMatches a = match_in_pieces(twice, r, {Criterion::adaptive, m, {}}, rng);
   ASSERT_TRUE(a.amplitude);
