@@ -137,6 +137,46 @@ TEST(KpgRun, ConstructedMotionsKp17) {
   EXPECT_EQ(r.frames, 24 * kFrames);
 }
 
+// The moving motion's wrist rises 1 cm a frame over frames 0..9 (frame 0
+// takes frame 1's change: 10 cm summed) and falls 1 cm a frame over
+// 10..19; on the still motion it stays 0.5 m above the knee.
+TEST(KpgRun, AmplitudesOfConstructedMotions) {
+  TempDir dir;
+  write_corpus(dir.file("gen.h5"), constructed_corpus("kp17", kNumJoints), true);
+  KpgEvalRequest r;
+  r.motions = dir.file("gen.h5");
+  r.device = "cpu";
+  r.threads = 2;
+  const size_t n = expectations().size();
+  const KpgEvalResult sign = run_kpg_eval(r);
+  for (size_t k : {0, 1, 2}) {  // up, down, up then down
+    SCOPED_TRACE(sign.samples[k].prompt);
+    ASSERT_TRUE(sign.samples[k].amplitude);
+    EXPECT_NEAR(*sign.samples[k].amplitude, 0.10, 1e-5);
+    EXPECT_EQ(sign.samples[k].hit_amplitude, true);  // above 0.04 x 1.66 m
+  }
+  ASSERT_TRUE(sign.samples[n + 10].amplitude);  // "left wrist is above left knee", still
+  EXPECT_NEAR(*sign.samples[n + 10].amplitude, 0.5, 1e-5);
+  EXPECT_FALSE(sign.samples[n].amplitude);  // a miss has none
+  EXPECT_EQ(sign.samples[n].hit_amplitude, false);
+
+  // Minimums on either side of the 10 cm.
+  r.criterion = Criterion::amplitude;
+  r.min_amplitude[static_cast<int>(PhraseType::pp)] = 0.12;
+  const KpgEvalResult high = run_kpg_eval(r);
+  EXPECT_EQ(high.samples[0].hit, false);
+  EXPECT_EQ(high.samples[0].hit_sign, true);
+  EXPECT_FALSE(high.samples[0].frames);
+  EXPECT_DOUBLE_EQ(high.sign_score.accuracy, sign.score.accuracy);  // accuracy stays the sign rule's
+  r.min_amplitude[static_cast<int>(PhraseType::pp)] = 0.09;
+  const KpgEvalResult low = run_kpg_eval(r);
+  EXPECT_EQ(low.samples[0].hit, true);
+  EXPECT_EQ(low.samples[0].frames, (FrameRange{0, 9}));
+  // A margin above the wrist's 0.5 m over the knee: the relation no longer holds.
+  r.min_amplitude[static_cast<int>(PhraseType::prpp)] = 0.6;
+  EXPECT_EQ(run_kpg_eval(r).samples[n + 10].hit, false);
+}
+
 TEST(KpgRun, PhrasesTheSkeletonLacksAreNotEvaluated) {
   TempDir dir;
   const KpgEvalResult r = eval(dir, constructed_corpus("smpl", 24));  // no eyes
@@ -209,6 +249,13 @@ TEST(KpgRun, VulkanScoresAsCpu) {
   }
   expect_known_answers(vulkan, true);
   EXPECT_DOUBLE_EQ(vulkan.score.accuracy, cpu.score.accuracy);
+  // The amplitudes from the device's float indicators.
+  EXPECT_DOUBLE_EQ(vulkan.amplitude_score.accuracy, cpu.amplitude_score.accuracy);
+  for (size_t k = 0; k < cpu.samples.size(); ++k) {
+    EXPECT_EQ(vulkan.samples[k].hit_amplitude, cpu.samples[k].hit_amplitude) << k;
+    ASSERT_EQ(vulkan.samples[k].amplitude.has_value(), cpu.samples[k].amplitude.has_value()) << k;
+    if (cpu.samples[k].amplitude) EXPECT_NEAR(*vulkan.samples[k].amplitude, *cpu.samples[k].amplitude, 1e-5) << k;
+  }
 }
 
 void expect_input_error(const TempDir& dir, const CorpusData& data, const std::string& message,
