@@ -165,8 +165,10 @@ target_link_libraries(kpe_model PUBLIC kpe_encoder)
 add_library(kpe_kpg STATIC
   kpg/activity.cpp
   kpg/amplitude_criterion.cpp
+  kpg/amplitude_matcher.cpp
   kpg/amplitude_defaults.cpp
   kpg/kpg_score.cpp
+  kpg/motion_intensity.cpp
   kpg/phrase_query.cpp
   kpg/phrase_runs.cpp
   kpg/prompt.cpp
@@ -181,8 +183,6 @@ target_link_libraries(kpe_kpg PUBLIC kpe_engine)
 # Motion descriptions: phrase runs as sentences, the KP timeline as SVG.
 add_library(kpe_describe STATIC
   describe/kp_timeline_svg.cpp
-  describe/kp_difference.cpp
   describe/motion_description.cpp
-  describe/timeline_rows.cpp
 )
 target_link_libraries(kpe_describe PUBLIC kpe_kpg)

@@ -39,7 +39,8 @@ gtest_discover_tests(test_joint TEST_PREFIX "joint.")
 # evaluation rules on hand-built KP sequences, activity and scores; motion
 # descriptions and the SVG timeline.
 add_executable(test_kpg engine/kpg/test_prompts.cpp engine/kpg/test_prompt_eval.cpp engine/kpg/test_describe.cpp
-  engine/kpg/test_phrase_query.cpp engine/kpg/test_run_amplitude.cpp engine/kpg/test_run_matching.cpp
+  engine/kpg/test_amplitude_matcher.cpp engine/kpg/test_phrase_query.cpp engine/kpg/test_run_amplitude.cpp
+  engine/kpg/test_run_matching.cpp
   engine/describe/test_timeline_rows.cpp)
 target_link_libraries(test_kpg PRIVATE kpe_kpg kpe_describe GTest::gtest_main)
 target_compile_definitions(test_kpg PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
@@ -117,6 +118,11 @@ gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5." PROPERTIES TIMEOUT 120)
 add_executable(test_kpg_run host/kpg/test_kpg_run.cpp)
 target_link_libraries(test_kpg_run PRIVATE kpe_host_kpg GTest::gtest_main)
 gtest_discover_tests(test_kpg_run TEST_PREFIX "kpg_run." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+# Run amplitudes of constructed motions with known answers, from the
+# indicators of the CPU and the Vulkan extractor.
+add_executable(test_amplitude_devices host/kpg/test_amplitude_devices.cpp)
+target_link_libraries(test_amplitude_devices PRIVATE kpe_host_kpg GTest::gtest_main)
+gtest_discover_tests(test_amplitude_devices TEST_PREFIX "amplitude_devices." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 # Sequences split across batches in kpg eval and describe: the same samples,
 # descriptions and timelines at any budget; their peak memory on a sequence
 # of millions of frames.

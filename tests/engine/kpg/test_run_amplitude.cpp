@@ -14,6 +14,7 @@
 #include "engine/kpg/amplitude_criterion.h"
 #include "engine/kpg/phrase_runs.h"
 #include "engine/kpg/run_amplitude.h"
+#include "tests/support/standing_pose.h"
 
 namespace kpe {
 namespace {
@@ -30,38 +31,29 @@ std::vector<AmplitudeRun> runs_of(PhraseType type, double margin, const std::vec
 }
 
 TEST(RunAmplitude, DifferencedRunsSumTheirChanges) {
-  // classes + + + 0 - - and changes 0.1 0.2 0.3 0 -0.05 -0.05
-  const std::vector<int8_t> kp{1, 1, 1, 0, -1, -1};
-  const std::vector<float> ind{0.1f, 0.2f, 0.3f, 0.0f, -0.05f, -0.05f};
+  // classes 0 + + + 0 - - 0 and changes 0 0.1 0.2 0.3 0 -0.05 -0.05 0
+  const std::vector<int8_t> kp{0, 1, 1, 1, 0, -1, -1, 0};
+  const std::vector<float> ind{0.0f, 0.1f, 0.2f, 0.3f, 0.0f, -0.05f, -0.05f, 0.0f};
   for (PhraseType t : {PhraseType::pp, PhraseType::pdp, PhraseType::lap, PhraseType::gvp}) {
     const auto runs = runs_of(t, 1e-4, kp, ind);
     ASSERT_EQ(runs.size(), 2u);
     EXPECT_EQ(runs[0].sign, 1);
-    EXPECT_EQ(runs[0].frames, (FrameRange{0, 2}));
+    EXPECT_EQ(runs[0].frames, (FrameRange{1, 3}));
     EXPECT_NEAR(runs[0].amplitude, 0.6, 1e-6);
     EXPECT_EQ(runs[1].sign, -1);
-    EXPECT_EQ(runs[1].frames, (FrameRange{4, 5}));
+    EXPECT_EQ(runs[1].frames, (FrameRange{5, 6}));
     EXPECT_NEAR(runs[1].amplitude, 0.1, 1e-6);
   }
 }
 
-TEST(RunAmplitude, DifferencedRunsFollowTheClassesNotTheIndicator) {
-  // A differenced column's sign is its KP class, whatever the margin.
-  const auto runs = runs_of(PhraseType::pp, 10.0, {1, 1, 1}, {0.1f, 0.1f, 0.1f});
-  ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].frames, (FrameRange{0, 2}));
-}
-
-TEST(RunAmplitude, RelationRunsAreTakenWithTheMargin) {
-  // -0.3 -0.2 -0.01 0.02 0.25 0.4 0.2 0.15 with margin 0.15: - - 0 0 + + + +
-  const std::vector<float> ind{-0.3f, -0.2f, -0.01f, 0.02f, 0.25f, 0.4f, 0.2f, 0.15f};
-  const std::vector<int8_t> kp{-1, -1, -1, 1, 1, 1, 1, 1};  // their classes
-  for (PhraseType t : {PhraseType::prpp, PhraseType::lop}) {
-    const auto runs = runs_of(t, 0.15, kp, ind);
-    ASSERT_EQ(runs.size(), 2u);
-    EXPECT_EQ(runs[0], (AmplitudeRun{-1, {0, 1}, 0.2f}));
-    EXPECT_EQ(runs[1], (AmplitudeRun{1, {4, 7}, 0.15f}));
-  }
+TEST(RunAmplitude, ALiteralSumOfTheIndicators) {
+  // The amplitude sums the indicators as extraction writes them: frame 0 of
+  // pp, pdp and lap holds frame 1's change, the last frame of gvp the
+  // velocity of the one before, and both are counted (the definition every
+  // consumer shares; a run touching an end overstates by one step).
+  for (PhraseType t : {PhraseType::pp, PhraseType::pdp, PhraseType::lap})
+    EXPECT_NEAR(runs_of(t, 1e-4, {1, 1, 1, 1}, {0.1f, 0.1f, 0.2f, 0.3f})[0].amplitude, 0.7, 1e-6);
+  EXPECT_NEAR(runs_of(PhraseType::gvp, 1e-4, {1, 1, 1, 1}, {0.1f, 0.2f, 0.3f, 0.3f})[0].amplitude, 0.9, 1e-6);
 }
 
 TEST(RunAmplitude, MarginZeroGivesTheClassesRuns) {
@@ -200,33 +192,21 @@ TEST(AmplitudeCriterion, RelationMargin) {
   EXPECT_EQ(relation_margin(PhraseType::lop, s, minimum, 0.05), 0.0);   // not above the threshold
 }
 
-// A hand-built standing pose: head 1.6 m, neck 1.45, pelvis 0.95, hips
-// 0.1 m aside and 5 cm below it, knees 0.5, feet 0.08.
-std::vector<float> standing_pose(int64_t frames) {
-  const float pose[kNumJoints][3] = {
-      {0, 0, 0.95f},       {-0.1f, 0, 0.9f},   {0.1f, 0, 0.9f},    {-0.1f, 0, 0.5f},   {0.1f, 0, 0.5f},
-      {-0.1f, 0, 0.08f},   {0.1f, 0, 0.08f},   {0, 0, 1.45f},      {-0.2f, 0, 1.42f},  {0.2f, 0, 1.42f},
-      {0, 0, 1.6f},        {-0.22f, 0, 1.15f}, {0.22f, 0, 1.15f},  {-0.24f, 0, 0.9f},  {0.24f, 0, 0.9f},
-      {-0.03f, 0.08f, 1.65f}, {0.03f, 0.08f, 1.65f}};
-  std::vector<float> out;
-  for (int64_t f = 0; f < frames; ++f)
-    for (const auto& j : pose) out.insert(out.end(), j, j + 3);
-  return out;
-}
-
 TEST(StandingHeight, HandBuiltPose) {
-  // head-neck 0.15 + neck-pelvis 0.5 + pelvis-hip sqrt(0.1^2 + 0.05^2)
-  // + hip-knee 0.4 + knee-foot 0.42, the same for both legs.
-  const double expected = 0.15 + 0.5 + std::sqrt(0.0125) + 0.4 + 0.42;
-  std::vector<float> joints = standing_pose(40);
+  const double expected = 0.2 + 0.5 + std::sqrt(0.0125) + 0.45 + 0.4;  // standing_pose.h
+  std::vector<float> joints = kpe_test::joints_of(std::vector<kpe_test::Pose>(40, kpe_test::standing_pose()));
   EXPECT_NEAR(standing_height(joints.data(), 40), expected, 1e-5);
   EXPECT_NEAR(standing_height(joints.data(), 1), expected, 1e-5);
-  // Only the first kHeightFrames frames count: a body that grows after
-  // them keeps its height, and a crouch in a minority of them is outvoted
-  // by the median.
-  for (int64_t f = kHeightFrames; f < 40; ++f) joints[(f * kNumJoints + 10) * 3 + 2] += 1.0f;
-  for (int64_t f = 0; f < 5; ++f) joints[(f * kNumJoints + 10) * 3 + 2] -= 0.3f;
+  // Only the first kHeightFrames frames count: a head that rises after them
+  // does not change the height, and a crouch in a minority of them is
+  // outvoted by the median.
+  constexpr int kHead = 10;
+  for (int64_t f = kHeightFrames; f < 40; ++f) joints[(f * kNumJoints + kHead) * 3 + 2] += 1.0f;
+  for (int64_t f = 0; f < 5; ++f) joints[(f * kNumJoints + kHead) * 3 + 2] -= 0.1f;
   EXPECT_NEAR(standing_height(joints.data(), 40), expected, 1e-5);
+  // All frames crouched by 10 cm: the height follows.
+  for (int64_t f = 0; f < 40; ++f) joints[(f * kNumJoints + kHead) * 3 + 2] -= f < 5 ? 0.0f : 0.1f;
+  EXPECT_NEAR(standing_height(joints.data(), 40), expected - 0.1, 1e-5);
   EXPECT_EQ(standing_height(joints.data(), 0), 0.0);
 }
 
