@@ -165,11 +165,13 @@ target_link_libraries(kpe_model PUBLIC kpe_encoder)
 add_library(kpe_kpg STATIC
   kpg/activity.cpp
   kpg/kpg_score.cpp
+  kpg/phrase_query.cpp
   kpg/phrase_runs.cpp
   kpg/prompt.cpp
   kpg/prompt_eval.cpp
   kpg/prompt_generation.cpp
   kpg/prompt_parser.cpp
+  kpg/run_matching.cpp
 )
 target_link_libraries(kpe_kpg PUBLIC kpe_engine)
 

@@ -19,4 +19,8 @@ namespace kpe {
 std::vector<std::string> closest_names(const std::vector<std::string>& names, std::string_view wanted,
                                        size_t at_most = 3);
 
+// "; did you mean 'A', 'B' or 'C'?" for an error line, from closest_names
+// (shown_text quotes each); empty when none is near.
+std::string did_you_mean(const std::vector<std::string>& near);
+
 }  // namespace kpe
