@@ -164,6 +164,8 @@ target_link_libraries(kpe_model PUBLIC kpe_encoder)
 # from the catalog, parsing, the evaluation rules on KP sequences, scoring.
 add_library(kpe_kpg STATIC
   kpg/activity.cpp
+  kpg/amplitude_criterion.cpp
+  kpg/amplitude_defaults.cpp
   kpg/kpg_score.cpp
   kpg/phrase_query.cpp
   kpg/phrase_runs.cpp
@@ -171,6 +173,7 @@ add_library(kpe_kpg STATIC
   kpg/prompt_eval.cpp
   kpg/prompt_generation.cpp
   kpg/prompt_parser.cpp
+  kpg/run_amplitude.cpp
   kpg/run_matching.cpp
 )
 target_link_libraries(kpe_kpg PUBLIC kpe_engine)
