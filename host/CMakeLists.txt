@@ -145,6 +145,10 @@ target_link_libraries(kpe_host_joint PUBLIC kpe_host kpe_host_encode kpe_joint)
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
 add_library(kpe_host_kpg STATIC
+  find/column_runs.cpp
+  find/find_input.cpp
+  find/find_run.cpp
+  find/run_index.cpp
   kpg/describe_json.cpp
   kpg/describe_run.cpp
   kpg/kpg_eval_run.cpp
@@ -162,6 +166,7 @@ add_executable(kpe
   cli/describe_command.cpp
   cli/encode_command.cpp
   cli/extract_command.cpp
+  cli/find_command.cpp
   cli/joint_commands.cpp
   cli/joint_options.cpp
   cli/import_command.cpp
