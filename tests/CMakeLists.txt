@@ -108,6 +108,11 @@ add_executable(test_hdf5
 target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
 gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5." PROPERTIES TIMEOUT 120)
 
+# kpe find against a frame-level scan of the same query, from its run index
+# and by a scan; the index reused, rebuilt when stale or damaged.
+add_executable(test_find host/find/test_find.cpp)
+target_link_libraries(test_find PRIVATE kpe_host_kpg GTest::gtest_main)
+gtest_discover_tests(test_find TEST_PREFIX "find." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 # KPG evaluation over corpora of constructed motions with known answers.
 add_executable(test_kpg_run host/kpg/test_kpg_run.cpp)
 target_link_libraries(test_kpg_run PRIVATE kpe_host_kpg GTest::gtest_main)

@@ -35,7 +35,8 @@ void ColumnRunCollector::start(const FindPiece& piece) {
   facts_ = {piece.height, {}};
 }
 
-void ColumnRunCollector::ended(size_t list, int64_t sequence, const AmplitudeRun& run) {
+void ColumnRunCollector::ended(size_t list, int64_t sequence, AmplitudeRun run) {
+  if (!header_.with_indicators) run.amplitude = 0.0;  // its sign alone is known
   if (!lists_[list].at_margin && is_differenced(types_[list])) {
     double& most = facts_.intensity[static_cast<int>(types_[list])];
     most = std::max(most, run.amplitude);
@@ -45,7 +46,9 @@ void ColumnRunCollector::ended(size_t list, int64_t sequence, const AmplitudeRun
 
 void ColumnRunCollector::add(const FindPiece& p) {
   if (p.first_frame == 0) start(p);
-  const float threshold = static_cast<float>(header_.threshold);
+  // The threshold as a float no smaller than it (1e-4 rounds down).
+  float threshold = static_cast<float>(header_.threshold);
+  if (threshold < header_.threshold) threshold = std::nextafter(threshold, 1.0f);
   for (int64_t i = 0; i < p.frames; ++i) {
     const int8_t* kp = p.kp + i * kNumPhrases;
     const float* ind = p.indicators ? p.indicators + i * kNumPhrases : nullptr;

@@ -45,7 +45,7 @@ class ColumnRunCollector {
 
  private:
   void start(const FindPiece& piece);
-  void ended(size_t list, int64_t sequence, const AmplitudeRun& run);
+  void ended(size_t list, int64_t sequence, AmplitudeRun run);
 
   std::vector<RunListKey> lists_;
   std::vector<PhraseType> types_;

@@ -49,6 +49,20 @@ FindInput::FindInput(FindInputOptions options) : options_(std::move(options)), r
 FindInput::~FindInput() = default;
 FindInput::FindInput(FindInput&&) noexcept = default;
 
+// A sequence's standing height from its first kHeightFrames frames, read
+// again when its first piece is shorter (a long sequence starts in what is
+// left of a batch), so that it does not depend on the batches.
+double FindInput::corpus_height(int64_t n, const SequencePiece& first, const float* joints) const {
+  const int64_t wanted = std::min(header_.lengths[n], kHeightFrames);
+  if (first.frames >= wanted) return standing_height(joints, first.frames);
+  const int64_t length = header_.lengths[n];
+  SequenceRange head{n, 1, wanted, false, wanted < length, 0, wanted};
+  MotionBatch batch;
+  ThreadPool pool(1);
+  readers_->corpus->read_into(head, batch, pool);
+  return standing_height(batch.joints.data(), wanted);
+}
+
 void FindInput::read(const std::function<void(const FindPiece&)>& piece) const {
   const FindInputHeader& h = header_;
   std::vector<int8_t> kp;
@@ -57,9 +71,8 @@ void FindInput::read(const std::function<void(const FindPiece&)>& piece) const {
   const auto pieces = [&](const SequenceRange& range, const int8_t* rows, const float* ind, const float* joints,
                           std::vector<double>& heights) {
     for (const SequencePiece& p : sequence_pieces(range, h.lengths)) {
-      const int64_t n = range.first + p.sequence;
-      if (p.first_frame == 0)
-        heights[n] = joints ? standing_height(joints + p.row * kNumJoints * 3, p.frames) : kReferenceHeight;
+      const int64_t n = p.sequence;
+      if (p.first_frame == 0) heights[n] = joints ? corpus_height(n, p, joints + p.row * kNumJoints * 3) : kReferenceHeight;
       piece({n, p.first_frame, p.frames, p.last, rows + p.row * kNumPhrases,
              ind ? ind + p.row * kNumPhrases : nullptr, heights[n]});
     }

@@ -15,6 +15,8 @@
 
 namespace kpe {
 
+struct SequencePiece;  // batch_plan.h
+
 struct FindInputOptions {
   std::string input;  // KP file or motion corpus .h5
   // Corpus input only: how its KP is extracted (a KP file holds its own).
@@ -63,6 +65,7 @@ class FindInput {
 
  private:
   struct Readers;
+  double corpus_height(int64_t n, const SequencePiece& first, const float* joints) const;
   FindInputOptions options_;
   FindInputHeader header_;
   std::unique_ptr<Readers> readers_;

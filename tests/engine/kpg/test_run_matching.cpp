@@ -14,6 +14,7 @@
 #include "engine/kpg/prompt_parser.h"
 #include "engine/kpg/run_matching.h"
 #include "tests/support/engine_test_support.h"
+#include "tests/support/query_scan.h"
 
 namespace kpe {
 namespace {
@@ -56,100 +57,22 @@ std::vector<AmplitudeRun> counting_runs(const RandomKp& kp, int column, int min_
   return out;
 }
 
-// The frame-level scan: frame f counts for a clause when the clause's sign
-// is there and the maximal run through f, found by walking out from f, is
-// at least min_run long with a summed weight of at least `cut`.
-struct Scan {
-  const RandomKp& kp;
-  int m;
-  double cut;
-  FrameRange run_at(int64_t f, int c) const {
+// The frame-level oracle: the maximal run through f, found by walking out
+// from f, counts when it has the clause's sign, at least min_run frames and
+// a summed weight of at least `cut`.
+kpe_test::QueryScan frame_scan(const RandomKp& kp, int m, double cut) {
+  return kpe_test::QueryScan(kp.frames, m, [&kp, m, cut](int64_t f, const Clause& k) -> std::optional<kpe_test::CountingRun> {
+    const int c = k.column;
+    if (kp.at(f, c) != k.sign) return std::nullopt;
     int64_t a = f, b = f;
     while (a > 0 && kp.at(a - 1, c) == kp.at(f, c)) --a;
     while (b + 1 < kp.frames && kp.at(b + 1, c) == kp.at(f, c)) ++b;
-    return {a, b};
-  }
-  double amplitude_at(int64_t f, int c) const {
-    const FrameRange r = run_at(f, c);
     double sum = 0;
-    for (int64_t g = r.first; g <= r.last; ++g) sum += kp.weight[g * kNumPhrases + c];
-    return sum;
-  }
-  bool counts(int64_t f, const Clause& k) const {
-    if (f < 0 || f >= kp.frames || kp.at(f, k.column) != k.sign) return false;
-    return run_at(f, k.column).length() >= m && amplitude_at(f, k.column) >= cut;
-  }
-  bool starts(int64_t f, const Clause& k) const { return counts(f, k) && !counts(f - 1, k); }
-  int64_t end_of(int64_t f, const Clause& k) const {
-    while (counts(f + 1, k)) ++f;
-    return f;
-  }
-
-  std::vector<QueryMatch> matches(const PhraseQuery& q) const {
-    std::vector<QueryMatch> out;
-    const Clause& a = q.clauses[0];
-    switch (q.category) {
-      case PromptCategory::single:
-      case PromptCategory::repeat: {
-        std::vector<int64_t> starts_of_a;
-        for (int64_t f = 0; f < kp.frames; ++f)
-          if (starts(f, a)) starts_of_a.push_back(f);
-        const size_t n = q.repetitions;
-        for (size_t i = 0; i + n <= starts_of_a.size(); i += n) {
-          double amp = 1e300;
-          for (size_t k = i; k < i + n; ++k) amp = std::min(amp, amplitude_at(starts_of_a[k], a.column));
-          out.push_back({{starts_of_a[i], end_of(starts_of_a[i + n - 1], a)}, amp});
-        }
-        return out;
-      }
-      case PromptCategory::flip: {
-        const Clause back{a.column, -a.sign};
-        for (int64_t i = 0; i + 2 * m <= kp.frames; ++i) {
-          bool ok = true;
-          for (int64_t f = i; f < i + m; ++f) ok = ok && counts(f, a) && counts(f + m, back);
-          if (ok && !counts(i + m, a) && !counts(i + m - 1, back))
-            out.push_back({{i, i + 2 * m - 1},
-                           std::min(amplitude_at(i, a.column), amplitude_at(i + m, a.column))});
-        }
-        return out;
-      }
-      case PromptCategory::sequence: {
-        const Clause& b = q.clauses[1];
-        for (int64_t after = -1;;) {
-          int64_t f = after + 1;
-          while (f < kp.frames && !starts(f, a)) ++f;
-          if (f >= kp.frames) return out;
-          int64_t g = end_of(f, a) + 1;
-          while (g < kp.frames && !starts(g, b)) ++g;
-          if (g >= kp.frames) return out;
-          out.push_back({{f, end_of(g, b)}, std::min(amplitude_at(f, a.column), amplitude_at(g, b.column))});
-          after = end_of(g, b);
-        }
-      }
-      case PromptCategory::simultaneous: {
-        const auto all = [&](int64_t f) {
-          return std::all_of(q.clauses.begin(), q.clauses.end(), [&](const Clause& k) { return counts(f, k); });
-        };
-        for (int64_t f = 0; f < kp.frames;) {
-          if (!all(f)) {
-            ++f;
-            continue;
-          }
-          int64_t e = f;
-          while (e + 1 < kp.frames && all(e + 1)) ++e;
-          if (e - f + 1 >= m) {
-            double amp = 1e300;
-            for (const Clause& k : q.clauses) amp = std::min(amp, amplitude_at(f, k.column));
-            out.push_back({{f, e}, amp});
-          }
-          f = e + 1;
-        }
-        return out;
-      }
-    }
-    return out;
-  }
-};
+    for (int64_t g = a; g <= b; ++g) sum += kp.weight[g * kNumPhrases + c];
+    if (b - a + 1 < m || sum < cut) return std::nullopt;
+    return kpe_test::CountingRun{{a, b}, sum};
+  });
+}
 
 std::vector<QueryMatch> matched(const PhraseQuery& q, const RandomKp& kp, int m, double cut, int64_t limit = INT64_MAX) {
   std::vector<std::vector<AmplitudeRun>> runs;
@@ -183,7 +106,7 @@ TEST(RunMatching, AgainstAFrameScan) {
     const double cut = trial % 3 == 0 ? 0.0 : 0.4 * m;  // none, or about a run of m's
     for (int k = 0; k < 6; ++k) {
       const PhraseQuery q = random_query(rng);
-      const std::vector<QueryMatch> expected = Scan{kp, m, cut}.matches(q);
+      const std::vector<QueryMatch> expected = frame_scan(kp, m, cut).matches(q);
       ASSERT_EQ(matched(q, kp, m, cut), expected) << "trial " << trial << " category " << category_id(q.category);
       if (!expected.empty()) ++with_matches[q.category];
       const int64_t limit = 1 + trial % 3;

@@ -1,0 +1,398 @@
+// kpe find (host/find/) against a frame-level scan of the same query
+// (tests/support/query_scan.h) over the same frames, on a KP file with
+// random-ish classes and indicators and on a small corpus extracted here,
+// under each criterion, from the run index and by a scan; the index reused,
+// rebuilt when the input changes or the index is damaged; a KP file
+// without indicators falls back to sign.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "engine/kp/extract_cpu.h"
+#include "engine/kpg/amplitude_criterion.h"
+#include "engine/kpg/phrase_query.h"
+#include "engine/kpg/prompt.h"
+#include "engine/motion/motion.h"
+#include "engine/motion/synthetic_motion.h"
+#include "host/find/find_run.h"
+#include "host/find/run_index.h"
+#include "host/hdf5/corpus_file.h"
+#include "host/hdf5/kp_file.h"
+#include "tests/support/query_scan.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/test_hdf5_support.h"
+
+namespace kpe {
+namespace {
+
+using kpe_test::TempDir;
+
+const Catalog& paper() { return Catalog::get(Profile::paper); }
+constexpr double kThreshold = 1e-4;
+
+// The frames of an input: per sequence, classes and indicators
+// [frames, 392], and the standing height the finder must use.
+struct Frames {
+  std::vector<std::string> names;
+  std::vector<std::vector<int8_t>> kp;
+  std::vector<std::vector<float>> indicators;
+  std::vector<double> heights;
+};
+
+// Indicators that hold a sign for a while, sized around the default
+// minimums (some runs pass, some do not), the classes taken from them at
+// the threshold as extraction does.
+Frames random_frames(const std::vector<int64_t>& lengths, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Frames out;
+  for (size_t n = 0; n < lengths.size(); ++n) {
+    const int64_t T = lengths[n];
+    std::vector<float> ind(T * kNumPhrases);
+    std::vector<int8_t> kp(T * kNumPhrases);
+    for (int c = 0; c < kNumPhrases; ++c) {
+      const bool diff = is_differenced(paper()[c].type);
+      int sign = 0;
+      double level = 0.0;
+      for (int64_t f = 0; f < T; ++f) {
+        if (u(rng) < 0.12) sign = static_cast<int>(rng() % 3) - 1;
+        if (u(rng) < 0.3) level = u(rng);
+        // differenced: up to 3 cm (or 0.12 rad) a frame; relations: up to 8 cm.
+        const double size = diff ? (paper()[c].type == PhraseType::lap ? 0.12 : 0.03) * level : 0.08 * level;
+        const float v = sign == 0 ? static_cast<float>((u(rng) - 0.5) * 1e-4) : static_cast<float>(sign * size);
+        ind[f * kNumPhrases + c] = v;
+        kp[f * kNumPhrases + c] = static_cast<int8_t>((v >= kThreshold) - (v <= -kThreshold));
+      }
+    }
+    out.names.push_back("seq " + std::to_string(n));
+    out.kp.push_back(std::move(kp));
+    out.indicators.push_back(std::move(ind));
+    out.heights.push_back(kReferenceHeight);
+  }
+  return out;
+}
+
+void write_kp_file(const std::string& path, const Frames& frames, bool with_indicators) {
+  KpFileHeader header = kpe_test::kp_header(KpCompression::scaleoffset, with_indicators);
+  header.available.assign(kNumPhrases, 1);
+  KpWriter writer(path, header, true, kpe_test::test_pool());
+  for (size_t n = 0; n < frames.names.size(); ++n) {
+    const int64_t T = static_cast<int64_t>(frames.kp[n].size() / kNumPhrases);
+    writer.append(frames.kp[n].data(), with_indicators ? frames.indicators[n].data() : nullptr, T,
+                  std::vector<int64_t>{0, T}, std::vector<std::string>{frames.names[n]});
+  }
+  writer.commit();
+}
+
+// The brute force: the value a frame has for a clause under the criterion
+// (its class, or a relation's indicator sign at the margin), the maximal
+// run of it through the frame by walking out, its amplitude summed or
+// minimised over those frames, judged by hand-written rules.
+class BruteForce {
+ public:
+  BruteForce(const Frames& frames, size_t n, const CriterionSettings& s) : fr_(frames), n_(n), s_(s) {
+    T_ = static_cast<int64_t>(frames.kp[n].size() / kNumPhrases);
+    const double h = frames.heights[n];
+    for (int t = 0; t < kNumPhraseTypes; ++t)
+      minimum_[t] = s.min_amplitude[t].value_or(default_min_amplitude_per_height()[t] * (t == int(PhraseType::lap) ? 1.0 : h));
+    // Adaptive's intensity: the largest |sum| over every class run of the type.
+    for (int c = 0; c < kNumPhrases; ++c) {
+      const PhraseType type = paper()[c].type;
+      if (!is_differenced(type)) continue;
+      for (int64_t f = 0; f < T_;) {
+        int64_t e = f;
+        double sum = 0;
+        while (e < T_ && kp(e, c) == kp(f, c)) sum += ind(e++, c);
+        if (kp(f, c) != 0) intensity_[int(type)] = std::max(intensity_[int(type)], std::fabs(sum));
+        f = e;
+      }
+    }
+  }
+  int64_t frames() const { return T_; }
+
+  std::optional<kpe_test::CountingRun> run_at(int64_t f, const Clause& k) const {
+    const int c = k.column;
+    const PhraseType type = paper()[c].type;
+    const int t = static_cast<int>(type);
+    const bool relation_margin = s_.criterion != Criterion::sign && !is_differenced(type);
+    const double margin = std::max(kThreshold, minimum_[t]);
+    const auto value = [&](int64_t g) {
+      if (!relation_margin) return static_cast<int>(kp(g, c));
+      return int(ind(g, c) >= margin) - int(ind(g, c) <= -margin);
+    };
+    if (value(f) != k.sign) return std::nullopt;
+    int64_t a = f, b = f;
+    while (a > 0 && value(a - 1) == k.sign) --a;
+    while (b + 1 < T_ && value(b + 1) == k.sign) ++b;
+    double sum = 0, least = 1e300;
+    for (int64_t g = a; g <= b; ++g) {
+      sum += ind(g, c);
+      least = std::min(least, std::fabs(static_cast<double>(ind(g, c))));
+    }
+    const double amplitude = is_differenced(type) ? std::fabs(sum) : least;
+    if (b - a + 1 < s_.min_run) return std::nullopt;
+    if (s_.criterion == Criterion::amplitude && is_differenced(type) && amplitude < minimum_[t]) return std::nullopt;
+    if (s_.criterion == Criterion::adaptive && is_differenced(type) &&
+        amplitude < std::max(minimum_[t] / 3, 0.25 * intensity_[t]))
+      return std::nullopt;
+    return kpe_test::CountingRun{{a, b}, amplitude};
+  }
+
+ private:
+  int8_t kp(int64_t f, int c) const { return fr_.kp[n_][f * kNumPhrases + c]; }
+  float ind(int64_t f, int c) const { return fr_.indicators[n_][f * kNumPhrases + c]; }
+  const Frames& fr_;
+  size_t n_;
+  CriterionSettings s_;
+  int64_t T_ = 0;
+  PerType minimum_{}, intensity_{};
+};
+
+std::vector<FindMatch> brute_force(const Frames& frames, const PhraseQuery& q, const CriterionSettings& s,
+                                   int64_t limit = INT64_MAX) {
+  std::vector<FindMatch> out;
+  for (size_t n = 0; n < frames.names.size(); ++n) {
+    const BruteForce bf(frames, n, s);
+    const kpe_test::QueryScan scan(bf.frames(), s.min_run,
+                                   [&](int64_t f, const Clause& k) { return bf.run_at(f, k); });
+    for (const QueryMatch& m : scan.matches(q))
+      if (static_cast<int64_t>(out.size()) < limit)
+        out.push_back({frames.names[n], m.frames, m.frames.first / 30.0, (m.frames.last + 1) / 30.0, m.amplitude});
+  }
+  return out;
+}
+
+void expect_same(const std::vector<FindMatch>& found, const std::vector<FindMatch>& expected, const std::string& what) {
+  const auto listed = [](const std::vector<FindMatch>& ms) {
+    std::string out;
+    for (const FindMatch& m : ms)
+      out += " " + m.name + ":" + std::to_string(m.frames.first) + "-" + std::to_string(m.frames.last);
+    return out;
+  };
+  ASSERT_EQ(found.size(), expected.size()) << what << "\nfound:" << listed(found) << "\nexpected:" << listed(expected);
+  for (size_t i = 0; i < found.size(); ++i) {
+    EXPECT_EQ(found[i].name, expected[i].name) << what << " match " << i;
+    EXPECT_EQ(found[i].frames, expected[i].frames) << what << " match " << i;
+    EXPECT_DOUBLE_EQ(found[i].start_seconds, expected[i].start_seconds);
+    EXPECT_DOUBLE_EQ(found[i].end_seconds, expected[i].end_seconds);
+    // The index stores amplitudes as float.
+    EXPECT_NEAR(found[i].amplitude, expected[i].amplitude, 1e-6 * (1 + expected[i].amplitude)) << what;
+  }
+}
+
+// Query texts of every form over columns of every type, with the queries
+// they mean: KPG prompts, and conjunctions of three phrase names.
+std::vector<std::pair<std::string, PhraseQuery>> queries(uint32_t seed, int count) {
+  std::mt19937 rng(seed);
+  const auto clause = [&] { return Clause{static_cast<int>(rng() % kNumPhrases), rng() % 2 ? 1 : -1}; };
+  std::vector<std::pair<std::string, PhraseQuery>> out;
+  for (int i = 0; i < count; ++i) {
+    const int form = i % 6;
+    if (form == 5) {
+      const Clause a = clause(), b = clause(), c{a.column, a.sign};  // a third sharing a's column
+      const std::string text = clause_name(a, paper()) + " & " + clause_name(b, paper()) + " & " + clause_name(c, paper());
+      out.push_back({text, {PromptCategory::simultaneous, {a, b, c}, 1}});
+      continue;
+    }
+    const Prompt p{static_cast<PromptCategory>(form), clause(), clause(), form == 1 ? 2 + i % 2 : 1};
+    out.push_back({prompt_text(p, paper()), query_of(p)});
+  }
+  return out;
+}
+
+FindResult find(const std::string& input, const std::string& query, const CriterionSettings& s, bool index,
+                int64_t limit = INT64_MAX) {
+  FindRequest r;
+  r.input.input = input;
+  r.input.device = "cpu";
+  r.input.memory_budget = 64 << 10;  // pieces of a few dozen frames: runs cross them
+  r.query = query;
+  r.settings = s;
+  r.use_index = index;
+  r.limit = limit;
+  return run_find(r);
+}
+
+CriterionSettings settings(Criterion c, int min_run = 5) {
+  CriterionSettings s;
+  s.criterion = c;
+  s.min_run = min_run;
+  return s;
+}
+
+TEST(Find, KpFileAgainstAFrameScan) {
+  const TempDir dir;
+  const std::string path = dir.file("kp.h5");
+  const Frames frames = random_frames({200, 7, 500, 90}, 3);
+  write_kp_file(path, frames, true);
+  int matched = 0;
+  for (Criterion c : {Criterion::sign, Criterion::amplitude, Criterion::adaptive})
+    for (int min_run : {5, 2})
+      for (const auto& [text, q] : queries(static_cast<uint32_t>(min_run) * 10 + static_cast<int>(c), 18)) {
+        const CriterionSettings s = settings(c, min_run);
+        const std::vector<FindMatch> expected = brute_force(frames, q, s);
+        const std::string what = std::string(criterion_id(c)) + " m=" + std::to_string(min_run) + " '" + text + "'";
+        expect_same(find(path, text, s, true).matches, expected, what + " (index)");
+        expect_same(find(path, text, s, false).matches, expected, what + " (scan)");
+        matched += !expected.empty();
+      }
+  EXPECT_GT(matched, 40);  // most queries hold somewhere: the comparison has content
+  // A relation's margin set by --min-amplitude: answered by a scan.
+  CriterionSettings s = settings(Criterion::amplitude);
+  parse_min_amplitude("prpp=0.05", s);
+  parse_min_amplitude("pp=0.02", s);
+  for (const auto& [text, q] : queries(99, 12)) expect_same(find(path, text, s, true).matches, brute_force(frames, q, s), text);
+}
+
+TEST(Find, Limit) {
+  const TempDir dir;
+  const std::string path = dir.file("kp.h5");
+  const Frames frames = random_frames({400, 400}, 5);
+  write_kp_file(path, frames, true);
+  const std::string text = "gvp:ud+";
+  const PhraseQuery q = parse_query(text, PromptParser(paper()));
+  const CriterionSettings s = settings(Criterion::sign);
+  const std::vector<FindMatch> all = brute_force(frames, q, s);
+  ASSERT_GT(all.size(), 4u);
+  for (int64_t limit : {1, 3})
+    for (bool index : {true, false}) expect_same(find(path, text, s, index, limit).matches, brute_force(frames, q, s, limit), text);
+}
+
+TEST(Find, TheIndexIsReusedAndRebuiltWhenTheInputChanges) {
+  const TempDir dir;
+  const std::string path = dir.file("kp.h5");
+  const std::string query = "left wrist moves upwards";
+  const PhraseQuery q = parse_query(query, PromptParser(paper()));
+  const CriterionSettings s = settings(Criterion::amplitude);
+  write_kp_file(path, random_frames({500}, 1), true);
+  const FindResult first = find(path, query, s, true);
+  EXPECT_TRUE(first.index_built);
+  EXPECT_EQ(first.index_path, path + ".kpindex");
+  EXPECT_TRUE(std::filesystem::exists(path + ".kpindex"));
+  EXPECT_FALSE(find(path, query, s, true).index_built);
+  // Other content under the same name: the index is stale.
+  const Frames other = random_frames({200, 300}, 2);
+  write_kp_file(path, other, true);
+  const FindResult again = find(path, query, s, true);
+  EXPECT_TRUE(again.index_built);
+  expect_same(again.matches, brute_force(other, q, s), "after the change");
+  // A damaged index is rebuilt: a byte changed inside the records of the
+  // list a query reads (column 0's, the first records), or in the footer.
+  const std::string first_column = clause_name({0, 1}, paper());
+  const CriterionSettings sign = settings(Criterion::sign);
+  const PhraseQuery q0 = parse_query(first_column, PromptParser(paper()));
+  ASSERT_FALSE(brute_force(other, q0, settings(Criterion::sign, kIndexMinRun)).empty());
+  const auto damage = [&](std::streamoff at) {
+    std::fstream f(path + ".kpindex", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(at, at < 0 ? std::ios::end : std::ios::beg);
+    f.write("\x7f\x7f\x7f\x7f", 4);
+  };
+  EXPECT_FALSE(find(path, first_column, sign, true).index_built);
+  damage(180);
+  const FindResult repaired = find(path, first_column, sign, true);
+  EXPECT_TRUE(repaired.index_built);
+  expect_same(repaired.matches, brute_force(other, q0, sign), "after the damage");
+  damage(-20);
+  EXPECT_TRUE(find(path, query, s, true).index_built);
+  // A truncated one too.
+  std::filesystem::resize_file(path + ".kpindex", 100);
+  EXPECT_TRUE(find(path, query, s, true).index_built);
+  EXPECT_FALSE(find(path, query, s, true).index_built);
+}
+
+TEST(Find, AnUnwritableFolderPutsTheIndexInTheCache) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes into any folder";
+  const TempDir dir;
+  std::filesystem::create_directory(dir.file("ro"));
+  const std::string path = dir.file("ro/kp.h5");
+  write_kp_file(path, random_frames({100}, 4), true);
+  std::filesystem::permissions(dir.file("ro"), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  ::setenv("XDG_CACHE_HOME", dir.file("cache").c_str(), 1);
+  const FindResult r = find(path, "gvp:ud+", settings(Criterion::sign), true);
+  std::filesystem::permissions(dir.file("ro"), std::filesystem::perms::owner_all);
+  EXPECT_EQ(r.index_path.rfind(dir.file("cache/kpe/"), 0), 0u) << r.index_path;
+  ::unsetenv("XDG_CACHE_HOME");
+}
+
+TEST(Find, WithoutIndicatorsTheSignJudges) {
+  const TempDir dir;
+  const std::string path = dir.file("kp.h5");
+  const Frames frames = random_frames({300}, 8);
+  write_kp_file(path, frames, false);
+  for (const auto& [text, q] : queries(17, 12)) {
+    const FindResult r = find(path, text, settings(Criterion::amplitude), true);
+    EXPECT_EQ(r.criterion, Criterion::sign);
+    EXPECT_NE(r.note.find("has no /indicators"), std::string::npos) << r.note;
+    std::vector<FindMatch> expected = brute_force(frames, q, settings(Criterion::sign));
+    for (FindMatch& m : expected) m.amplitude = 0.0;  // no indicators, no amplitude
+    expect_same(r.matches, expected, text);
+  }
+}
+
+// A corpus: extracted here on the CPU, heights from its joints.
+TEST(Find, CorpusAgainstAFrameScan) {
+  const TempDir dir;
+  const std::string path = dir.file("corpus.h5");
+  CorpusData data;
+  data.skeleton = "kp17";
+  data.num_joints = kNumJoints;
+  Frames frames;
+  ThreadPool pool(2);
+  CpuExtractor extractor({Profile::paper, kThreshold, {}}, pool);
+  for (int64_t T : {200, 60, 333}) {
+    std::vector<float> walk = synthetic_walk(T, static_cast<uint64_t>(T));
+    // A smaller body for one, so that its minimums differ.
+    if (T == 60)
+      for (float& x : walk) x *= 0.6f;
+    data.joints.insert(data.joints.end(), walk.begin(), walk.end());
+    data.offsets.push_back(data.offsets.back() + T);
+    data.names.push_back("walk " + std::to_string(T));
+    MotionBatch one;
+    one.append(data.names.back(), walk);
+    frames.names.push_back(data.names.back());
+    frames.kp.emplace_back(T * kNumPhrases);
+    frames.indicators.emplace_back(T * kNumPhrases);
+    extractor.extract(view_of(one), {frames.kp.back().data(), frames.indicators.back().data()});
+    frames.heights.push_back(standing_height(walk.data(), T));
+  }
+  write_corpus(path, data, false);
+  ASSERT_LT(frames.heights[1], 0.7 * frames.heights[0]);
+  int matched = 0;
+  for (Criterion c : {Criterion::sign, Criterion::amplitude, Criterion::adaptive})
+    for (const auto& [text, q] : queries(40 + static_cast<int>(c), 18)) {
+      const std::vector<FindMatch> expected = brute_force(frames, q, settings(c));
+      const std::string what = std::string(criterion_id(c)) + " '" + text + "'";
+      expect_same(find(path, text, settings(c), true).matches, expected, what + " (index)");
+      expect_same(find(path, text, settings(c), false).matches, expected, what + " (scan)");
+      matched += !expected.empty();
+    }
+  // Walkers swing their limbs: some of the random queries hold.
+  EXPECT_GT(matched, 3);
+  // Queries the walk surely answers.
+  EXPECT_FALSE(find(path, "the person moves forwards", settings(Criterion::amplitude), true).matches.empty());
+}
+
+TEST(Find, Refusals) {
+  const TempDir dir;
+  const std::string path = dir.file("kp.h5");
+  write_kp_file(path, random_frames({50}, 1), true);
+  const auto refusal = [&](const std::string& input, const std::string& query, CriterionSettings s) {
+    return kpe_test::error_of([&] { find(input, query, s, true); });
+  };
+  EXPECT_EQ(refusal(path, "left wrist flies", settings(Criterion::sign)),
+            "not a query: 'left wrist flies' (a KPG prompt, or phrase names such as pp:left_wrist:ud+ joined by '&')");
+  EXPECT_EQ(refusal(path, "gvp:ud+", settings(Criterion::sign, 0)), "--min-run 0: must be at least 1");
+  const std::string corpus = dir.file("c.h5");
+  write_corpus(corpus, kpe_test::kp17_corpus({10}), false);
+  EXPECT_NE(refusal(dir.file("none.h5"), "gvp:ud+", settings(Criterion::sign)).find("none.h5"), std::string::npos);
+  // Nothing written for refused queries.
+  EXPECT_FALSE(std::filesystem::exists(dir.file("none.h5.kpindex")));
+}
+
+}  // namespace
+}  // namespace kpe
