@@ -40,6 +40,10 @@ target_link_libraries(bench_decode_ops PRIVATE kpe_decode_vulkan)
 add_executable(bench_kpg_eval bench_kpg_eval.cpp)
 target_link_libraries(bench_kpg_eval PRIVATE kpe_host_kpg)
 
+# kpe find over 10 M frames: the first query (the run index built), later ones.
+add_executable(bench_find bench_find.cpp)
+target_link_libraries(bench_find PRIVATE kpe_host_kpg)
+
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)
   # Exits 77 without a Vulkan device (skipped), 1 when CI is set.
@@ -73,6 +77,8 @@ if(KPE_BUILD_TESTS)
 
   add_test(NAME bench.kpg_eval COMMAND bench_kpg_eval --motions 400 --repeats 1 --dir ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench.kpg_eval PROPERTIES LABELS bench)
+  add_test(NAME bench.find COMMAND bench_find --frames 30000 --indicators --dir ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench.find PROPERTIES LABELS bench)
 endif()
 
 # kpe.extract from Python (the module must be built); the released PyTorch

@@ -141,6 +141,13 @@ target_sources(test_cli PRIVATE host/cli/test_cli_hostile_sizes.cpp)
 # z-up array, a clip in centimetres, a teleporting body.
 target_sources(test_cli PRIVATE host/cli/test_cli_import_sanity.cpp)
 
+# kpe find as a user runs it: text, --json, --limit, the index, refusals.
+add_executable(test_cli_find host/cli/test_cli_find.cpp)
+target_link_libraries(test_cli_find PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
+target_compile_definitions(test_cli_find PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
+add_dependencies(test_cli_find kpe)
+gtest_discover_tests(test_cli_find TEST_PREFIX "cli_find." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+
 # kpe import --resume against concurrent runs, kills at every write of its
 # partial file (kill_at_write.c, preloaded), edited captions and damaged
 # partial files.
@@ -370,7 +377,7 @@ if(TARGET kpe_python)
   if(KPE_NO_PYTEST)
     message(STATUS "Python module tests not registered: ${KPE_PYTHON_EXECUTABLE} lacks pytest or numpy (python3-pytest python3-numpy)")
   else()
-    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract hostile_arrays joint_space kpg)
+    foreach(area catalog_corpus dataloader_recipe decoder describe encoder errors extract find hostile_arrays joint_space kpg)
       add_test(NAME python.${area}
         COMMAND ${KPE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)

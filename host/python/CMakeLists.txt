@@ -32,6 +32,7 @@ pybind11_add_module(kpe_python MODULE
   describe.cpp
   encoder.cpp
   devices.cpp
+  find.cpp
   errors.cpp
   extract.cpp
   joint_space.cpp

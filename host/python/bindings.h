@@ -21,6 +21,7 @@ void bind_errors(py::module_& m);
 void bind_extract(py::module_& m);
 void bind_catalog(py::module_& m);
 void bind_describe(py::module_& m);
+void bind_find(py::module_& m);
 void bind_kpg(py::module_& kpg);
 void bind_decoder(py::module_& m);
 void bind_encoder(py::module_& m);

@@ -41,6 +41,7 @@ PYBIND11_MODULE(_kpe, m) {
   bind_extract(m);
   bind_catalog(m);
   bind_describe(m);
+  bind_find(m);
   py::module_ kpg = m.def_submodule("kpg", "KPG prompts and evaluation");
   bind_kpg(kpg);
   bind_decoder(m);

@@ -27,13 +27,13 @@ from kpe._kpe import (  # noqa: F401  (the public API)
     read_corpus,
     write_corpus,
 )
-from kpe._kpe import _describe
+from kpe._kpe import _describe, _find
 from kpe import kpg  # noqa: F401
 
 __all__ = [
     "Decoder", "DeviceError", "Encoder", "Error", "InputError", "JointSpace", "OutputError", "UsageError", "available",
     "catalog",
-    "conform", "describe", "devices", "extract", "joints_from_representation", "kpg", "motion_representation",
+    "conform", "describe", "devices", "extract", "find", "joints_from_representation", "kpg", "motion_representation",
     "read_corpus", "write_corpus",
 ]
 
@@ -58,3 +58,25 @@ def describe(kp, fps=30.0, min_run=5, *, indicators=None, skeleton="kp17", profi
     del motion["name"]
     motion["text"] = text
     return motion
+
+
+
+def find(path, query, *, criterion="amplitude", min_amplitude=None, min_run=5, limit=None, device="auto",
+         profile="paper", threshold=None, index=True):
+    """Where `query` holds in a KP file or a motion corpus, as `kpe find --json` lists it.
+
+    query: a KPG prompt ("left wrist moves upwards twice", "A then B",
+    "A. Simultaneously, B") or phrase names with a sign joined by '&'
+    ("pp:left_wrist:ud+ & lap:left_arm-"); criterion: "sign", "amplitude"
+    or "adaptive" (a KP file without /indicators is judged by sign);
+    min_amplitude: {"pp": 0.05, ...}, metres (radians for lap); limit: at
+    most that many matches, the first; device, profile, threshold: how a
+    corpus is extracted; index: False scans the input without reading or
+    writing its run index (PATH.kpindex, docs/find.md).
+
+    Returns [{"name", "first", "last", "seconds": [start, end],
+    "amplitude"}], one per match, in file order then time order.
+    """
+    settings = [f"{t}={v!r}" for t, v in (min_amplitude or {}).items()]
+    return _json.loads(_find(str(path), query, criterion, settings, min_run, -1 if limit is None else limit, device,
+                             profile, threshold, index))

@@ -76,6 +76,19 @@ def describe(
     skeleton: str = "kp17",
     profile: str = "paper",
 ) -> dict[str, Any]: ...
+def find(
+    path: str,
+    query: str,
+    *,
+    criterion: str = "amplitude",
+    min_amplitude: Optional[dict[str, float]] = None,
+    min_run: int = 5,
+    limit: Optional[int] = None,
+    device: str = "auto",
+    profile: str = "paper",
+    threshold: Optional[float] = None,
+    index: bool = True,
+) -> list[dict[str, Any]]: ...  # {"name", "first", "last", "seconds": [start, end], "amplitude"}
 def devices() -> list[dict[str, str]]: ...
 def read_corpus(path: str) -> dict[str, Any]: ...  # "rates": float64 [N], each sequence's fps
 def write_corpus(
