@@ -39,7 +39,8 @@ void add_find_command(CLI::App& app) {
   sub->add_option("--criterion", o->criterion, "which runs count: sign, amplitude (default) or adaptive")
       ->check(CLI::IsMember({"sign", "amplitude", "adaptive"}));
   sub->add_option("--min-amplitude", o->min_amplitude,
-                  "TYPE=VALUE: a type's minimum amplitude in metres (radians for lap), for every body; repeatable");
+                  "TYPE=VALUE: a type's minimum amplitude in metres (radians for lap), for every body; repeatable")
+      ->allow_extra_args(false);
   sub->add_option("--min-run", o->request.settings.min_run, "frames a run must last to count (default 5)");
   sub->add_flag("--json", o->json, "a JSON list of {name, first, last, seconds: [start, end], amplitude}");
   sub->add_option("--limit", o->limit, "at most N matches, the first ones (default: all)")->check(between(1, INT64_MAX));

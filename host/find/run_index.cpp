@@ -109,6 +109,7 @@ uint64_t footer_hash(const FooterTables& t) {
 }  // namespace
 
 static_assert(sizeof(SequenceRunFacts) == 7 * sizeof(double));
+static_assert(sizeof(RunIndexHeader) == 152);  // docs/file-layouts.md
 
 AmplitudeRun IndexedRun::run() const {
   const int64_t length = length_sign >> 1;

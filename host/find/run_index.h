@@ -18,10 +18,10 @@
 //   footer   per sequence: height, intensity[6] (f64 x 7); per list: its
 //            column and whether at_margin (u32 x 2); per flush and list:
 //            the slice's first record, its count and hash (u64 x 3)
-// Size: 16 bytes per run of at least kIndexMinRun frames (about 0.05 runs
-// per frame and column on real motion at threshold 1e-4: some 30 bytes per
-// frame for the class lists, about as much as the input's compressed /kp),
-// plus 56 bytes per sequence.
+// Size: 16 bytes per run of at least kIndexMinRun frames and 56 bytes per
+// sequence. On real motion at threshold 1e-4 (the training split's KP):
+// 278 bytes a frame for the class lists, 353 with indicators (the relations
+// at their margin too), against 99 bytes a frame of compressed /kp.
 #pragma once
 
 #include <cstdint>
