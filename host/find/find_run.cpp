@@ -10,6 +10,7 @@
 #include "engine/kpg/run_matching.h"
 #include "host/find/column_runs.h"
 #include "host/find/run_index.h"
+#include "host/pipeline/progress.h"
 
 namespace kpe {
 namespace {
@@ -91,9 +92,20 @@ void scan(const FindInput& input, const std::vector<RunListKey>& keys, const Fin
         matcher.match(n, current, facts);
         for (auto& runs : current) runs.clear();
       });
-  input.read([&](const FindPiece& piece) {
-    if (!matcher.full()) collector.add(piece);
-  });
+  // Thrown to stop reading once --limit matches are found.
+  struct Enough {};
+  int64_t total = 0;
+  for (int64_t n : h.lengths) total += n;
+  Progress progress("scanning", total, /*quiet=*/false, "frames");
+  try {
+    input.read([&](const FindPiece& piece) {
+      if (matcher.full()) throw Enough{};
+      collector.add(piece);
+      progress.advance(piece.frames);
+    });
+  } catch (const Enough&) {
+  }
+  progress.finish();
 }
 
 // The query's lists from the index, sequence by sequence; false when a

@@ -305,6 +305,20 @@ TEST(Find, TheIndexIsReusedAndRebuiltWhenTheInputChanges) {
   EXPECT_FALSE(find(path, query, s, true).index_built);
 }
 
+// A folder that cannot be written (here one that does not exist, as root
+// writes into any folder that does): the cache, named by the input's path.
+TEST(Find, TheCacheNamesTheIndexByThePath) {
+  const TempDir dir;
+  ::setenv("XDG_CACHE_HOME", dir.file("cache").c_str(), 1);
+  const std::string a = run_index_path("/no-such-folder/one/kp.h5"), b = run_index_path("/no-such-folder/two/kp.h5");
+  ::unsetenv("XDG_CACHE_HOME");
+  EXPECT_EQ(a.rfind(dir.file("cache/kpe/"), 0), 0u) << a;
+  EXPECT_TRUE(a.ends_with("-kp.h5.kpindex")) << a;
+  EXPECT_NE(a, b);
+  EXPECT_TRUE(std::filesystem::is_directory(dir.file("cache/kpe")));
+  EXPECT_EQ(run_index_path(dir.file("kp.h5")), dir.file("kp.h5") + ".kpindex");
+}
+
 TEST(Find, AnUnwritableFolderPutsTheIndexInTheCache) {
   if (::geteuid() == 0) GTEST_SKIP() << "root writes into any folder";
   const TempDir dir;
