@@ -164,12 +164,15 @@ target_link_libraries(kpe_model PUBLIC kpe_encoder)
 # from the catalog, parsing, the evaluation rules on KP sequences, scoring.
 add_library(kpe_kpg STATIC
   kpg/activity.cpp
+  kpg/amplitude_criterion.cpp
+  kpg/amplitude_defaults.cpp
   kpg/kpg_score.cpp
   kpg/phrase_runs.cpp
   kpg/prompt.cpp
   kpg/prompt_eval.cpp
   kpg/prompt_generation.cpp
   kpg/prompt_parser.cpp
+  kpg/run_amplitude.cpp
 )
 target_link_libraries(kpe_kpg PUBLIC kpe_engine)
 

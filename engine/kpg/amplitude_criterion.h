@@ -73,7 +73,8 @@ bool run_counts(const AmplitudeRun& run, PhraseType type, const CriterionSetting
                 const PerType& minimum, const PerType& intensity);
 
 // The per-frame threshold a relation's runs are taken with: the extraction
-// threshold under sign, the type's minimum margin otherwise.
+// threshold under sign, the type's minimum margin otherwise, never below the
+// extraction threshold (so that with minimums 0 the runs are KP's).
 double relation_margin(PhraseType type, const CriterionSettings& settings, const PerType& minimum,
                        double extraction_threshold);
 

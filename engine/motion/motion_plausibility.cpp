@@ -93,6 +93,28 @@ std::string speed_problem(const BodyMeasures& m, const SourceFormat& read_as) {
 
 }  // namespace
 
+double median_chain_height(const float* joints, int64_t frames, int num_joints,
+                           const std::array<int, kNumJoints>& kp_index) {
+  if (frames <= 0) return 0.0;
+  const auto at = [&](int64_t frame, Joint j) {
+    const float* p = joints + (frame * num_joints + kp_index[index(j)]) * 3;
+    return Point{p[0], p[1], p[2]};
+  };
+  std::vector<double> heights(static_cast<size_t>(frames));
+  for (int64_t f = 0; f < frames; ++f) {
+    const Point pelvis = at(f, Joint::pelvis);
+    const auto leg = [&](Joint hip, Joint knee, Joint foot) {
+      return distance(pelvis, at(f, hip)) + distance(at(f, hip), at(f, knee)) + distance(at(f, knee), at(f, foot));
+    };
+    heights[f] = distance(at(f, Joint::head), at(f, Joint::neck)) + distance(at(f, Joint::neck), pelvis) +
+                 0.5 * (leg(Joint::left_hip, Joint::left_knee, Joint::left_foot) +
+                        leg(Joint::right_hip, Joint::right_knee, Joint::right_foot));
+  }
+  const auto middle = heights.begin() + frames / 2;
+  std::nth_element(heights.begin(), middle, heights.end());
+  return *middle;
+}
+
 BodyMeasures measure_body(const Skeleton& skeleton, const float* joints, int64_t frames, int num_joints,
                           double fps) {
   BodyMeasures m;
@@ -106,22 +128,13 @@ BodyMeasures measure_body(const Skeleton& skeleton, const float* joints, int64_t
   };
   const auto at = [&](int64_t frame, Joint j) { return point(frame, index(j)); };
   std::array<int64_t, 6> along{};
-  std::vector<double> heights(static_cast<size_t>(frames));
   for (int64_t f = 0; f < frames; ++f) {
     const Point pelvis = at(f, Joint::pelvis), head = at(f, Joint::head);
     const int direction = main_direction({head.x - pelvis.x, head.y - pelvis.y, head.z - pelvis.z});
     if (direction >= 0) ++along[direction];
-    const auto leg = [&](Joint hip, Joint knee, Joint foot) {
-      return distance(pelvis, at(f, hip)) + distance(at(f, hip), at(f, knee)) + distance(at(f, knee), at(f, foot));
-    };
-    heights[f] = distance(head, at(f, Joint::neck)) + distance(at(f, Joint::neck), pelvis) +
-                 0.5 * (leg(Joint::left_hip, Joint::left_knee, Joint::left_foot) +
-                        leg(Joint::right_hip, Joint::right_knee, Joint::right_foot));
   }
   for (int d = 0; d < 6; ++d) m.trunk_along[d] = static_cast<double>(along[d]) / static_cast<double>(frames);
-  const auto middle = heights.begin() + frames / 2;
-  std::nth_element(heights.begin(), middle, heights.end());
-  m.standing_height = *middle;
+  m.standing_height = median_chain_height(joints, frames, num_joints, skeleton.kp_index);
 
   // Steps of at least 1/30 s: at 120 fps a frame-to-frame step would read
   // a millimetre of capture noise as speed.

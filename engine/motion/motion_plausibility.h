@@ -50,6 +50,13 @@ struct BodyMeasures {
   double upright_share() const { return trunk_along[4]; }
 };
 
+// The standing height of `frames` frames of `num_joints` joints ([T, J, 3],
+// metres): the median over frames of the bone chain
+// head-neck-pelvis-hip-knee-foot (the mean of both legs), reading KP joint j
+// at source index kp_index[j] (every one but the eyes present). 0 for no frames.
+double median_chain_height(const float* joints, int64_t frames, int num_joints,
+                           const std::array<int, kNumJoints>& kp_index);
+
 // The measures of `frames` frames of `num_joints` joints ([T, J, 3], metres,
 // z up, at `fps`) of `skeleton`, read through its KP joints. Holds one
 // number per frame at most.
