@@ -91,8 +91,9 @@ bool run_counts(const AmplitudeRun& run, PhraseType type, const CriterionSetting
 
 double relation_margin(PhraseType type, const CriterionSettings& settings, const PerType& minimum,
                        double extraction_threshold) {
-  if (settings.criterion == Criterion::sign) return extraction_threshold;
-  return std::max(extraction_threshold, minimum[static_cast<int>(type)]);
+  if (settings.criterion == Criterion::sign) return 0.0;
+  const double m = minimum[static_cast<int>(type)];
+  return m > extraction_threshold ? m : 0.0;
 }
 
 }  // namespace kpe

@@ -72,9 +72,9 @@ PerType min_amplitudes(const CriterionSettings& settings, double height);
 bool run_counts(const AmplitudeRun& run, PhraseType type, const CriterionSettings& settings,
                 const PerType& minimum, const PerType& intensity);
 
-// The per-frame threshold a relation's runs are taken with: the extraction
-// threshold under sign, the type's minimum margin otherwise, never below the
-// extraction threshold (so that with minimums 0 the runs are KP's).
+// The margin a relation's runs are taken with (AmplitudeRunTracker): 0
+// (the KP classes themselves) under sign and where the type's minimum does
+// not exceed the extraction threshold, the type's minimum otherwise.
 double relation_margin(PhraseType type, const CriterionSettings& settings, const PerType& minimum,
                        double extraction_threshold);
 

@@ -13,8 +13,8 @@ AmplitudeRunTracker::AmplitudeRunTracker(PhraseType type, double margin)
     : differenced_(is_differenced(type)), margin_(margin) {}
 
 int8_t AmplitudeRunTracker::sign_of(int8_t kp, float indicator) const {
-  if (differenced_) return kp;
-  return static_cast<int8_t>((indicator >= margin_) - (indicator <= -margin_));
+  if (differenced_ || margin_ <= 0) return kp;
+  return std::fabs(static_cast<double>(indicator)) >= margin_ ? kp : 0;
 }
 
 std::optional<AmplitudeRun> AmplitudeRunTracker::feed(int64_t frame, int8_t kp, float indicator) {

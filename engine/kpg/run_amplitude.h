@@ -34,8 +34,10 @@ bool is_differenced(PhraseType type);
 // The runs of one column with their amplitudes, fed one frame at a time in
 // order (a sequence may come in pieces, as RunTracker). For a differenced
 // column the run's sign is the frame's KP class; for a relation it is the
-// indicator's sign with `margin` as threshold (|indicator| >= margin), so
-// that `margin` = the extraction threshold gives the KP classes' runs.
+// KP class where |indicator| >= `margin`, 0 elsewhere, so that margin 0
+// gives exactly the KP classes' runs (an indicator compared in float with
+// the extraction threshold would not: the class is taken in double, the
+// indicator stored in float, and 1.00000001e-4 rounds below 1e-4).
 // Runs of sign 0 are never returned.
 class AmplitudeRunTracker {
  public:

@@ -55,13 +55,23 @@ TEST(RunAmplitude, DifferencedRunsFollowTheClassesNotTheIndicator) {
 TEST(RunAmplitude, RelationRunsAreTakenWithTheMargin) {
   // -0.3 -0.2 -0.01 0.02 0.25 0.4 0.2 0.15 with margin 0.15: - - 0 0 + + + +
   const std::vector<float> ind{-0.3f, -0.2f, -0.01f, 0.02f, 0.25f, 0.4f, 0.2f, 0.15f};
-  const std::vector<int8_t> kp(ind.size(), 1);  // ignored by relations
+  const std::vector<int8_t> kp{-1, -1, -1, 1, 1, 1, 1, 1};  // their classes
   for (PhraseType t : {PhraseType::prpp, PhraseType::lop}) {
     const auto runs = runs_of(t, 0.15, kp, ind);
     ASSERT_EQ(runs.size(), 2u);
     EXPECT_EQ(runs[0], (AmplitudeRun{-1, {0, 1}, 0.2f}));
     EXPECT_EQ(runs[1], (AmplitudeRun{1, {4, 7}, 0.15f}));
   }
+}
+
+TEST(RunAmplitude, MarginZeroGivesTheClassesRuns) {
+  // A class taken in double from 1.00000001e-4 whose float indicator is
+  // below 1e-4: the run is KP's.
+  const float below = static_cast<float>(1.00000001e-4);
+  ASSERT_LT(static_cast<double>(below), 1e-4);
+  const auto runs = runs_of(PhraseType::prpp, 0.0, {1, 1, 1, 0}, {0.5f, below, 0.2f, 0.0f});
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0], (AmplitudeRun{1, {0, 2}, below}));
 }
 
 TEST(RunAmplitude, RunsTileTheSignedFramesWithTheirSums) {
@@ -183,10 +193,11 @@ TEST(AmplitudeCriterion, RelationMargin) {
   CriterionSettings s{Criterion::sign, 5, {}};
   PerType minimum{};
   minimum[static_cast<int>(PhraseType::lop)] = 0.03;
-  EXPECT_EQ(relation_margin(PhraseType::lop, s, minimum, 1e-4), 1e-4);
+  EXPECT_EQ(relation_margin(PhraseType::lop, s, minimum, 1e-4), 0.0);  // the classes
   s.criterion = Criterion::amplitude;
   EXPECT_EQ(relation_margin(PhraseType::lop, s, minimum, 1e-4), 0.03);
-  EXPECT_EQ(relation_margin(PhraseType::prpp, s, minimum, 1e-4), 1e-4);  // minimum 0: never below KP's
+  EXPECT_EQ(relation_margin(PhraseType::prpp, s, minimum, 1e-4), 0.0);  // minimum 0: KP's runs
+  EXPECT_EQ(relation_margin(PhraseType::lop, s, minimum, 0.05), 0.0);   // not above the threshold
 }
 
 // A hand-built standing pose: head 1.6 m, neck 1.45, pelvis 0.95, hips
