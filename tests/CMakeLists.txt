@@ -112,6 +112,11 @@ gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5." PROPERTIES TIMEOUT 120)
 add_executable(test_kpg_run host/kpg/test_kpg_run.cpp)
 target_link_libraries(test_kpg_run PRIVATE kpe_host_kpg GTest::gtest_main)
 gtest_discover_tests(test_kpg_run TEST_PREFIX "kpg_run." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
+# Run amplitudes of constructed motions with known answers, from the
+# indicators of the CPU and the Vulkan extractor.
+add_executable(test_amplitude_devices host/kpg/test_amplitude_devices.cpp)
+target_link_libraries(test_amplitude_devices PRIVATE kpe_host_kpg GTest::gtest_main)
+gtest_discover_tests(test_amplitude_devices TEST_PREFIX "amplitude_devices." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 # Sequences split across batches in kpg eval and describe: the same samples,
 # descriptions and timelines at any budget; their peak memory on a sequence
 # of millions of frames.

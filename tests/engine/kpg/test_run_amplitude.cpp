@@ -14,6 +14,7 @@
 #include "engine/kpg/amplitude_criterion.h"
 #include "engine/kpg/phrase_runs.h"
 #include "engine/kpg/run_amplitude.h"
+#include "tests/support/standing_pose.h"
 
 namespace kpe {
 namespace {
@@ -200,33 +201,21 @@ TEST(AmplitudeCriterion, RelationMargin) {
   EXPECT_EQ(relation_margin(PhraseType::lop, s, minimum, 0.05), 0.0);   // not above the threshold
 }
 
-// A hand-built standing pose: head 1.6 m, neck 1.45, pelvis 0.95, hips
-// 0.1 m aside and 5 cm below it, knees 0.5, feet 0.08.
-std::vector<float> standing_pose(int64_t frames) {
-  const float pose[kNumJoints][3] = {
-      {0, 0, 0.95f},       {-0.1f, 0, 0.9f},   {0.1f, 0, 0.9f},    {-0.1f, 0, 0.5f},   {0.1f, 0, 0.5f},
-      {-0.1f, 0, 0.08f},   {0.1f, 0, 0.08f},   {0, 0, 1.45f},      {-0.2f, 0, 1.42f},  {0.2f, 0, 1.42f},
-      {0, 0, 1.6f},        {-0.22f, 0, 1.15f}, {0.22f, 0, 1.15f},  {-0.24f, 0, 0.9f},  {0.24f, 0, 0.9f},
-      {-0.03f, 0.08f, 1.65f}, {0.03f, 0.08f, 1.65f}};
-  std::vector<float> out;
-  for (int64_t f = 0; f < frames; ++f)
-    for (const auto& j : pose) out.insert(out.end(), j, j + 3);
-  return out;
-}
-
 TEST(StandingHeight, HandBuiltPose) {
-  // head-neck 0.15 + neck-pelvis 0.5 + pelvis-hip sqrt(0.1^2 + 0.05^2)
-  // + hip-knee 0.4 + knee-foot 0.42, the same for both legs.
-  const double expected = 0.15 + 0.5 + std::sqrt(0.0125) + 0.4 + 0.42;
-  std::vector<float> joints = standing_pose(40);
+  const double expected = 0.2 + 0.5 + std::sqrt(0.0125) + 0.45 + 0.4;  // standing_pose.h
+  std::vector<float> joints = kpe_test::joints_of(std::vector<kpe_test::Pose>(40, kpe_test::standing_pose()));
   EXPECT_NEAR(standing_height(joints.data(), 40), expected, 1e-5);
   EXPECT_NEAR(standing_height(joints.data(), 1), expected, 1e-5);
-  // Only the first kHeightFrames frames count: a body that grows after
-  // them keeps its height, and a crouch in a minority of them is outvoted
-  // by the median.
-  for (int64_t f = kHeightFrames; f < 40; ++f) joints[(f * kNumJoints + 10) * 3 + 2] += 1.0f;
-  for (int64_t f = 0; f < 5; ++f) joints[(f * kNumJoints + 10) * 3 + 2] -= 0.3f;
+  // Only the first kHeightFrames frames count: a head that rises after them
+  // does not change the height, and a crouch in a minority of them is
+  // outvoted by the median.
+  constexpr int kHead = 10;
+  for (int64_t f = kHeightFrames; f < 40; ++f) joints[(f * kNumJoints + kHead) * 3 + 2] += 1.0f;
+  for (int64_t f = 0; f < 5; ++f) joints[(f * kNumJoints + kHead) * 3 + 2] -= 0.1f;
   EXPECT_NEAR(standing_height(joints.data(), 40), expected, 1e-5);
+  // All frames crouched by 10 cm: the height follows.
+  for (int64_t f = 0; f < 40; ++f) joints[(f * kNumJoints + kHead) * 3 + 2] -= f < 5 ? 0.0f : 0.1f;
+  EXPECT_NEAR(standing_height(joints.data(), 40), expected - 0.1, 1e-5);
   EXPECT_EQ(standing_height(joints.data(), 0), 0.0);
 }
 

@@ -12,37 +12,15 @@
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
 #include "host/kpg/kpg_eval_run.h"
+#include "tests/support/standing_pose.h"
 #include "tests/support/test_hdf5_support.h"
 
 namespace kpe {
 namespace {
 
+using kpe_test::standing_pose;
 using kpe_test::TempDir;
 constexpr int kFrames = 20;
-
-// Metres, z up; right hip at +x, so forward is +y.
-std::array<std::array<float, 3>, kNumJoints> standing_pose() {
-  std::array<std::array<float, 3>, kNumJoints> p{};
-  auto set = [&p](Joint j, float x, float y, float z) { p[index(j)] = {x, y, z}; };
-  set(Joint::pelvis, 0, 0, 1.0f);
-  set(Joint::left_hip, -0.1f, 0, 0.95f);
-  set(Joint::right_hip, 0.1f, 0, 0.95f);
-  set(Joint::left_knee, -0.1f, 0, 0.5f);
-  set(Joint::right_knee, 0.1f, 0, 0.5f);
-  set(Joint::left_foot, -0.1f, 0, 0.1f);
-  set(Joint::right_foot, 0.1f, 0, 0.1f);
-  set(Joint::neck, 0, 0, 1.5f);
-  set(Joint::left_shoulder, -0.2f, 0, 1.45f);
-  set(Joint::right_shoulder, 0.2f, 0, 1.45f);
-  set(Joint::head, 0, 0, 1.7f);
-  set(Joint::left_elbow, -0.25f, 0, 1.2f);
-  set(Joint::right_elbow, 0.25f, 0, 1.2f);
-  set(Joint::left_wrist, -0.25f, 0, 1.0f);
-  set(Joint::right_wrist, 0.25f, 0, 1.0f);
-  set(Joint::left_eye, -0.03f, 0.08f, 1.72f);
-  set(Joint::right_eye, 0.03f, 0.08f, 1.72f);
-  return p;
-}
 
 // The left wrist rises 1 cm a frame over frames 1..9 and falls 1 cm a frame
 // over 10..19 (`moving`), or stays still. Joints are written at the
