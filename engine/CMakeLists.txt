@@ -180,5 +180,6 @@ target_link_libraries(kpe_kpg PUBLIC kpe_engine)
 add_library(kpe_describe STATIC
   describe/kp_timeline_svg.cpp
   describe/motion_description.cpp
+  describe/timeline_rows.cpp
 )
 target_link_libraries(kpe_describe PUBLIC kpe_kpg)

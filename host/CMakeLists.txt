@@ -156,6 +156,7 @@ target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg kpe_describe)
 add_executable(kpe
   cli/main.cpp
   cli/common_options.cpp
+  cli/criterion_options.cpp
   cli/fatal_signals.cpp
   cli/resource_errors.cpp
   cli/decode_command.cpp

@@ -185,9 +185,10 @@ gtest_discover_tests(test_cli_hostile_outputs TEST_PREFIX "cli_hostile_outputs."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2 TIMEOUT 120)
 
 # kpe kpg as a user runs it.
-add_executable(test_cli_kpg host/cli/test_cli_kpg.cpp)
+add_executable(test_cli_kpg host/cli/test_cli_kpg.cpp host/cli/test_cli_describe.cpp)
 target_link_libraries(test_cli_kpg PRIVATE kpe_host_kpg GTest::gtest_main)
-target_compile_definitions(test_cli_kpg PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>" KPE_SHARED_DIR="${KPE_SHARED_DIR}")
+target_compile_definitions(test_cli_kpg PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>" KPE_SHARED_DIR="${KPE_SHARED_DIR}"
+  KPE_DESCRIBE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/describe")
 add_dependencies(test_cli_kpg kpe)
 gtest_discover_tests(test_cli_kpg TEST_PREFIX "cli_kpg." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 

@@ -11,7 +11,8 @@
 namespace kpe {
 namespace {
 
-constexpr double kLabelWidth = 330, kRowHeight = 11, kGroupGap = 16, kTop = 52, kMargin = 12;
+// kTop: where the top axis's labels stand; the rows start kAxisGap below.
+constexpr double kLabelWidth = 330, kRowHeight = 11, kGroupGap = 16, kTop = 52, kAxisGap = 22, kMargin = 12;
 constexpr double kMaxTicks = 500;
 constexpr const char* kPositive = "#1f6fb4";  // +1
 constexpr const char* kNegative = "#e8762b";  // -1
@@ -100,11 +101,16 @@ std::string kp_timeline_svg(const KpTimeline& timeline, const Catalog& catalog, 
   const double cell = std::clamp(1200.0 / std::max<int64_t>(frames, 1), 1.0, 8.0);
   const double plot_width = cell * static_cast<double>(frames);
   std::vector<std::vector<int>> groups(kNumPhraseTypes);
-  for (int c = 0; c < catalog.size(); ++c)
-    if (shown(timeline, c, available, options.min_run)) groups[static_cast<int>(catalog[c].type)].push_back(c);
+  if (options.rows) {
+    for (int c : *options.rows) groups[static_cast<int>(catalog[c].type)].push_back(c);
+  } else {
+    for (int c = 0; c < catalog.size(); ++c)
+      if (shown(timeline, c, available, options.min_run)) groups[static_cast<int>(catalog[c].type)].push_back(c);
+  }
 
   std::string body;
-  double y = kTop;
+  const double rows_top = kTop + kAxisGap;
+  double y = rows_top;
   for (int t = 0; t < kNumPhraseTypes; ++t) {
     if (groups[t].empty()) continue;
     const std::string type(type_id(static_cast<PhraseType>(t)));
@@ -132,21 +138,30 @@ std::string kp_timeline_svg(const KpTimeline& timeline, const Catalog& catalog, 
     body += "</g>\n";
   }
 
-  // Time axis under the rows: a tick each second (each 5 s past 20 s, and
-  // ten times sparser for each tenfold past kMaxTicks ticks, so that the
-  // axis stays short at any length and rate).
+  // Time axis under the rows and above them (a picture of hundreds of rows
+  // is read from its top): a tick each second (each 5 s past 20 s, and ten
+  // times sparser for each tenfold past kMaxTicks ticks, so that the axis
+  // stays short at any length and rate).
   const double seconds = static_cast<double>(frames) / options.fps;
   int64_t step = seconds > 20 ? 5 : 1;
   while (seconds / static_cast<double>(step) > kMaxTicks) step *= 10;
-  std::string axis = "<g class=\"axis\" font-size=\"10\">\n<line x1=\"" + num(kLabelWidth) + "\" y1=\"" + num(y + 4) +
-                     "\" x2=\"" + num(kLabelWidth + plot_width) + "\" y2=\"" + num(y + 4) + "\" stroke=\"#333\"/>\n";
+  const auto axis_line = [&](double at) {
+    return "<line x1=\"" + num(kLabelWidth) + "\" y1=\"" + num(at) + "\" x2=\"" + num(kLabelWidth + plot_width) +
+           "\" y2=\"" + num(at) + "\" stroke=\"#333\"/>\n";
+  };
+  const auto label = [&](double x, double at, int64_t s) {
+    return "<text x=\"" + num(x) + "\" y=\"" + num(at) + "\" text-anchor=\"middle\">" + std::to_string(s) + " s</text>\n";
+  };
+  std::string axis = "<g class=\"axis\" font-size=\"10\">\n" + axis_line(y + 4);
+  std::string top_axis = "<g class=\"axis-top\" font-size=\"10\">\n" + axis_line(rows_top - 4);
   for (int64_t s = 0; static_cast<double>(s) <= seconds; s += step) {
     const double x = kLabelWidth + cell * static_cast<double>(s) * options.fps;
-    axis += "<line x1=\"" + num(x) + "\" y1=\"" + num(kTop) + "\" x2=\"" + num(x) + "\" y2=\"" + num(y + 8) +
-            "\" stroke=\"#999\" stroke-width=\"0.5\"/><text x=\"" + num(x) + "\" y=\"" + num(y + 19) +
-            "\" text-anchor=\"middle\">" + std::to_string(s) + " s</text>\n";
+    axis += "<line x1=\"" + num(x) + "\" y1=\"" + num(rows_top - 8) + "\" x2=\"" + num(x) + "\" y2=\"" + num(y + 8) +
+            "\" stroke=\"#999\" stroke-width=\"0.5\"/>" + label(x, y + 19, s);
+    top_axis += label(x, kTop + 8, s);
   }
   axis += "</g>\n";
+  top_axis += "</g>\n";
 
   const double width = kLabelWidth + plot_width + 2 * kMargin, height = y + 30;
   std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
@@ -161,7 +176,7 @@ std::string kp_timeline_svg(const KpTimeline& timeline, const Catalog& catalog, 
                                                ": at most " + std::to_string(timeline.max_cells) + " cells are kept."
                                          : std::string()) +
          "</text>\n";
-  return svg + body + axis + "</svg>\n";
+  return svg + top_axis + body + axis + "</svg>\n";
 }
 
 }  // namespace kpe

@@ -1,6 +1,7 @@
 // The KP timeline as an SVG picture, as the paper's figures draw it: phrases
 // as rows grouped by type, frames as columns, +1 and -1 in two colours, 0
-// blank, a time axis in seconds, row labels from the text forms.
+// blank, a time axis in seconds above and below the rows, row labels from
+// the text forms.
 #pragma once
 
 #include <cstdint>
@@ -57,6 +58,9 @@ struct TimelineOptions {
   // Rows only for phrases with a run of at least min_run frames (0: every
   // available phrase), so a clip's picture shows what happens in it.
   int min_run = 5;
+  // Or exactly these columns (timeline_rows.h), grouped by type, in this
+  // order within a type.
+  std::optional<std::vector<int>> rows;
 };
 
 // A standalone SVG document. Each phrase row is a <g class="phrase"

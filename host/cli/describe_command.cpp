@@ -5,10 +5,12 @@
 #include <memory>
 
 #include "engine/describe/kp_timeline_svg.h"
+#include "engine/describe/timeline_rows.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
+#include "host/cli/criterion_options.h"
 #include "host/hdf5/same_file.h"
 #include "host/kpg/describe_json.h"
 #include "host/kpg/describe_run.h"
@@ -25,8 +27,20 @@ struct DescribeOptions {
   int max_phrases = 8;
   int64_t memory_mb = 256;
   std::string svg;
+  std::vector<std::string> types;  // --types
+  int top = 0;
+  CriterionOptions criterion;
+  int min_run = 5;
   bool force = false;
 };
+
+std::vector<PhraseType> phrase_types(const std::vector<std::string>& ids) {
+  std::vector<PhraseType> out;
+  for (const std::string& id : ids)
+    for (int t = 0; t < kNumPhraseTypes; ++t)
+      if (type_id(static_cast<PhraseType>(t)) == id) out.push_back(static_cast<PhraseType>(t));
+  return out;
+}
 
 }  // namespace
 
@@ -39,12 +53,18 @@ void add_describe_command(CLI::App& app) {
   sub->add_flag("--text", o->text, "the text on stdout: the default, but for --svg alone")->excludes(json);
   sub->add_option("--max-phrases", o->max_phrases, "text form: phrases per time span, most salient first (default 8; 0: all)")
       ->check(non_negative());
-  sub->add_option("--min-run", o->request.min_run, "frames a phrase's sign must last to count (default 5)");
+  sub->add_option("--min-run", o->min_run, "frames a phrase's sign must last to count (default 5)");
+  add_criterion_options(sub, o->criterion, Criterion::amplitude);
   add_memory_option(sub, o->memory_mb);
   sub->add_option("--svg", o->svg,
                   "write the KP timeline of the sequence as SVG, and nothing on stdout unless --text or --json is "
                   "given (needs --name unless the file has one sequence)")
       ->check(output_path());
+  sub->add_option("--types", o->types, "SVG: rows of these phrase types only, e.g. pp,lap (default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"pp", "pdp", "prpp", "lop", "lap", "gvp"}));
+  sub->add_option("--top", o->top, "SVG: the N rows of largest amplitude (over their type's minimum; default 0: all)")
+      ->check(non_negative());
   // Corpus input only: how its KP is extracted (a KP file holds its own).
   sub->add_option("--device", o->device, "corpus input: cpu, vulkan, vulkan:N or auto (default)");
   sub->add_option("--profile", o->profile, "corpus input: paper (default) or official phrase definitions")
@@ -54,6 +74,8 @@ void add_describe_command(CLI::App& app) {
   sub->add_flag("-f,--force", o->force, "overwrite an existing SVG");
   sub->callback([o] {
     DescribeRequest& r = o->request;
+    r.criterion = criterion_settings(o->criterion, o->min_run);
+    r.note = [](const std::string& note) { std::fprintf(stderr, "kpe describe: note: %s\n", one_line(note).c_str()); };
     r.device = o->device;
     r.profile = profile_from_id(o->profile);
     r.memory_budget = o->memory_mb << 20;
@@ -67,12 +89,19 @@ void add_describe_command(CLI::App& app) {
     // Written as each motion is described, so that one is held at a time.
     const auto write = [](std::string_view text) { std::fwrite(text.data(), 1, text.size(), stdout); };
     DescribeJsonWriter json(write);
+    const std::vector<PhraseType> types = phrase_types(o->types);
     describe_each(r, [&](const DescribeResult& header, DescribedMotion&& m) {
-      if (!o->svg.empty())
+      if (!o->svg.empty()) {
+        const Catalog& catalog = Catalog::get(header.profile);
+        // Rows: the phrases described; under sign in column order, as
+        // before amplitudes, else the largest first.
+        const bool by_salience = m.description.criterion != Criterion::sign;
         write_text_output(o->svg,
-                          kp_timeline_svg(*m.timeline, Catalog::get(header.profile), header.available,
-                                          {m.name, m.description.fps, r.min_run}),
+                          kp_timeline_svg(*m.timeline, catalog, header.available,
+                                          {m.name, m.kp_fps, o->min_run,
+                                           timeline_rows(m.description, types, o->top, by_salience, catalog)}),
                           o->force);
+      }
       if (o->json) {
         json.add(Catalog::get(header.profile), m);
       } else if (text) {

@@ -58,15 +58,25 @@ void DescribeJsonWriter::add(const Catalog& catalog, const DescribedMotion& m) {
   head["name"] = m.name;
   head["frames"] = d.frames;
   head["fps"] = d.fps;
+  head["criterion"] = criterion_id(d.criterion);
+  if (d.criterion != Criterion::sign) {
+    head["height"] = d.height;
+    ordered_json minimum;
+    for (int t = 0; t < kNumPhraseTypes; ++t) minimum[std::string(type_id(static_cast<PhraseType>(t)))] = d.min_amplitude[t];
+    head["min_amplitude"] = minimum;
+  }
   if (d.cut()) {
     head["described_frames"] = d.described_frames;
     head["max_runs"] = d.max_runs;
   }
-  for (const auto& [key, value] : head.items()) write_("    " + dumped(ordered_json(key)) + ": " + dumped(value) + ",\n");
+  // A value of several lines (min_amplitude) goes on at the key's depth.
+  for (const auto& [key, value] : head.items())
+    write_("    " + dumped(ordered_json(key)) + ": " + indented(dumped(value), 4).substr(4) + ",\n");
   write_array(write_, "runs", d.runs, [&](const PhraseRun& r) {
     return ordered_json{{"phrase", catalog[r.column].id()}, {"column", r.column}, {"sign", r.sign},
                         {"text", catalog[r.column].text(r.sign)}, {"frames", {r.frames.first, r.frames.last}},
-                        {"seconds", seconds_of(r.frames, d.fps)}, {"magnitude", r.magnitude}};
+                        {"seconds", seconds_of(r.frames, d.fps)}, {"magnitude", r.magnitude},
+                        {"amplitude", d.with_amplitudes ? ordered_json(r.amplitude) : ordered_json(nullptr)}};
   });
   write_(",\n");
   write_array(write_, "sentences", d.spans, [&](const DescriptionSpan& s) {

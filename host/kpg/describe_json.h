@@ -15,10 +15,13 @@ namespace kpe {
 
 struct DescribedMotion;
 
-// Per motion: {"name", "frames", "fps", ["described_frames", "max_runs"]
-// when the run limit cut it, "runs": [{"phrase", "column", "sign", "text",
-// "frames": [first, last], "seconds": [start, end], "magnitude"}],
-// "sentences": [{"frames", "seconds", "phrases"}]}, in a JSON array.
+// Per motion: {"name", "frames", "fps" (of the sequence: frames are in its
+// rate), "criterion", ["height", "min_amplitude": {TYPE: metres or
+// radians}] but under sign, ["described_frames", "max_runs"] when the run
+// limit cut it, "runs": [{"phrase", "column", "sign", "text", "frames":
+// [first, last], "seconds": [start, end], "magnitude", "amplitude" (null
+// without indicators)}], "sentences": [{"frames", "seconds", "phrases"}]},
+// in a JSON array.
 class DescribeJsonWriter {
  public:
   // `write` takes each piece of the text in order.

@@ -49,40 +49,65 @@ Selection selected(const DescribeRequest& r, const std::vector<std::string>& nam
   return s;
 }
 
+// A batch's own rows (halos aside): classes, and when the input has them,
+// indicators and KP-form joints ([frames, 17, 3]: a corpus's).
+struct BatchRows {
+  const int8_t* kp = nullptr;
+  const float* indicators = nullptr;
+  const float* joints = nullptr;
+};
+
+// The rate of each sequence and its frames in that rate, where the
+// description's frames are reported: a corpus's own, or none (the KP rate).
+struct SourceRates {
+  std::function<double(int64_t)> fps;      // of the file's sequence n
+  std::function<int64_t(int64_t)> frames;  // of the file's sequence n
+};
+
 // The selected sequences, fed to the describers piece by piece as batches
 // of at most `frame_budget` KP frames arrive (plan_split_batches over
 // them): `read(first, range)` reads batch `range`, whose first sequence is
-// the file's `first`, and returns its own rows (halos aside) of classes and,
-// when the input has them, indicators. One sequence is in progress at a
-// time, its runs (and timeline) carried from batch to batch.
+// the file's `first`, and returns its BatchRows. One sequence is in progress
+// at a time, its runs (and timeline) carried from batch to batch; its
+// standing height is measured from its first piece's joints (the reference
+// height without them).
 class Describer {
  public:
-  Describer(const DescribeRequest& request, const Catalog& catalog, const DescribeResult& header, double fps)
-      : request_(request), catalog_(catalog), header_(header), fps_(fps) {}
+  Describer(const DescribeRequest& request, const Catalog& catalog, const DescribeResult& header, double fps,
+            CriterionSettings criterion, double threshold, SourceRates rates = {})
+      : request_(request),
+        catalog_(catalog),
+        header_(header),
+        fps_(fps),
+        criterion_(criterion),
+        threshold_(threshold),
+        rates_(std::move(rates)) {}
 
   template <typename Read>
   void run(const std::vector<std::string>& names, const std::vector<int64_t>& kp_lengths, Selection s,
            int64_t frame_budget, const DescribedMotionSink& sink, Read&& read) {
     const std::span<const int64_t> lengths(kp_lengths.data() + s.first, static_cast<size_t>(s.count));
     for (SequenceRange range : plan_split_batches(lengths, frame_budget)) {
-      const auto [kp, indicators] = read(range.first + s.first, range);
+      const BatchRows rows = read(range.first + s.first, range);
       for (const SequencePiece& p : sequence_pieces(range, lengths)) {
-        if (p.first_frame == 0) start();
-        const KpSequence piece{kp + p.row * kNumPhrases, p.frames};
-        runs_->add(piece, indicators ? indicators + p.row * kNumPhrases : nullptr, p.first_frame);
+        if (p.first_frame == 0)
+          start(rows.joints ? standing_height(rows.joints + p.row * kNumJoints * 3, p.frames) : kReferenceHeight);
+        const KpSequence piece{rows.kp + p.row * kNumPhrases, p.frames};
+        runs_->add(piece, rows.indicators ? rows.indicators + p.row * kNumPhrases : nullptr, p.first_frame);
         if (timeline_) timeline_->add(piece, p.first_frame);
-        if (p.last) sink(header_, finish(names[s.first + p.sequence], lengths[p.sequence]));
+        if (p.last) sink(header_, finish(s.first + p.sequence, names[s.first + p.sequence], lengths[p.sequence]));
       }
     }
   }
 
  private:
-  void start() {
-    runs_.emplace(catalog_, header_.available, request_.min_run, request_.max_runs);
+  void start(double height) {
+    runs_.emplace(catalog_, header_.available, criterion_, height, threshold_, request_.max_runs);
     if (request_.timeline) timeline_.emplace(request_.max_runs);
   }
-  DescribedMotion finish(const std::string& name, int64_t frames) {
-    DescribedMotion m{name, runs_->finish(frames, fps_), {}};
+  DescribedMotion finish(int64_t sequence, const std::string& name, int64_t frames) {
+    DescribedMotion m{name, runs_->finish(frames, fps_), {}, fps_};
+    if (rates_.fps) to_source_rate(m.description, fps_, rates_.fps(sequence), rates_.frames(sequence));
     if (timeline_) m.timeline = timeline_->finish(frames);
     return m;
   }
@@ -91,6 +116,9 @@ class Describer {
   const Catalog& catalog_;
   const DescribeResult& header_;
   double fps_;
+  CriterionSettings criterion_;
+  double threshold_;
+  SourceRates rates_;
   std::optional<PhraseRunCollector> runs_;      // of the sequence in progress
   std::optional<KpTimelineBuilder> timeline_;
 };
@@ -111,7 +139,14 @@ void describe_kp_file(const DescribeRequest& r, const DescribedMotionSink& sink)
   const int64_t memory = batch_memory(r.memory_budget, reader.chunk_cache_bytes());
   std::vector<int8_t> kp;
   std::vector<float> indicators;
-  Describer describer(r, Catalog::get(header.profile), header, reader.fps());
+  CriterionSettings criterion = r.criterion;
+  if (criterion.criterion != Criterion::sign && !with_indicators) {
+    if (r.note)
+      r.note(r.input + " has no /indicators: described under --criterion sign (extract with --indicators for "
+                       "amplitudes)");
+    criterion.criterion = Criterion::sign;
+  }
+  Describer describer(r, Catalog::get(header.profile), header, reader.fps(), criterion, reader.header().threshold);
   describer.run(
       reader.names(), lengths, s, frames_per_batch(static_cast<double>(memory), bytes_per_frame, lengths), sink,
       [&](int64_t first, const SequenceRange& range) {
@@ -125,7 +160,7 @@ void describe_kp_file(const DescribeRequest& r, const DescribedMotionSink& sink)
           indicators = std::vector<float>();
           indicators = reader.read_indicators(row, range.frames);
         }
-        return std::pair<const int8_t*, const float*>{kp.data(), with_indicators ? indicators.data() : nullptr};
+        return BatchRows{kp.data(), with_indicators ? indicators.data() : nullptr, nullptr};
       });
 }
 
@@ -146,7 +181,11 @@ void describe_corpus(const DescribeRequest& r, const DescribedMotionSink& sink) 
   MotionBatch batch;
   std::vector<int8_t> kp;
   std::vector<float> indicators;
-  Describer describer(r, catalog, header, kKpFps);
+  const double threshold = r.threshold.value_or(default_threshold(r.profile));
+  const std::vector<int64_t>& source = reader.source_offsets();
+  Describer describer(r, catalog, header, kKpFps, r.criterion, threshold,
+                      {[&](int64_t n) { return reader.sequence_format(n).fps; },
+                       [&](int64_t n) { return source[n + 1] - source[n]; }});
   describer.run(
       reader.names(), reader.kp_lengths(), s,
       frames_per_batch(static_cast<double>(memory), bytes_per_frame, reader.kp_lengths()), sink,
@@ -156,15 +195,17 @@ void describe_corpus(const DescribeRequest& r, const DescribedMotionSink& sink) 
         kp.resize(static_cast<size_t>(batch.frames()) * kNumPhrases);
         indicators.resize(kp.size());
         extractor->extract(view_of(batch), {kp.data(), indicators.data()});
-        const size_t skip = static_cast<size_t>(range.halo_before()) * kNumPhrases;
-        return std::pair<const int8_t*, const float*>{kp.data() + skip, indicators.data() + skip};
+        const size_t skip = static_cast<size_t>(range.halo_before());
+        return BatchRows{kp.data() + skip * kNumPhrases, indicators.data() + skip * kNumPhrases,
+                         batch.joints.data() + skip * kNumJoints * 3};
       });
 }
 
 }  // namespace
 
 void describe_each(const DescribeRequest& request, const DescribedMotionSink& sink) {
-  if (request.min_run < 1) throw Error("--min-run " + std::to_string(request.min_run) + ": must be at least 1");
+  if (request.criterion.min_run < 1)
+    throw Error("--min-run " + std::to_string(request.criterion.min_run) + ": must be at least 1");
   const std::string kind = describe_h5(request.input).value("kind", "");
   if (kind == "kp") return describe_kp_file(request, sink);
   if (kind == "corpus") return describe_corpus(request, sink);

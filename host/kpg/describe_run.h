@@ -11,13 +11,18 @@
 #include "engine/describe/kp_timeline_svg.h"
 #include "engine/describe/motion_description.h"
 #include "engine/kp/catalog.h"
+#include "engine/kpg/amplitude_criterion.h"
 
 namespace kpe {
 
 struct DescribeRequest {
   std::string input;  // KP file or motion corpus .h5
   std::string name;   // one sequence; empty: every sequence
-  int min_run = 5;
+  // Which runs are described (min_run: frames a sign must last). The
+  // amplitude criteria need indicators: a KP file without them is described
+  // under sign, and `note` told so once.
+  CriterionSettings criterion{Criterion::sign, 5, {}};
+  std::function<void(const std::string&)> note;
   std::string device = "auto";  // corpus input only
   Profile profile = Profile::paper;
   std::optional<double> threshold;
@@ -39,10 +44,13 @@ struct DescribeRequest {
 // of the SVG timeline with its markup.
 inline constexpr int64_t kDescribedRunBytes = 384;
 
+// A motion's description has its frames in the sequence's own rate (a
+// corpus's /fps; a KP file's 30 fps), its timeline in KP frames (kp_fps).
 struct DescribedMotion {
   std::string name;
   MotionDescription description;
   std::optional<KpTimeline> timeline;  // with DescribeRequest::timeline
+  double kp_fps = 30.0;
 };
 
 struct DescribeResult {

@@ -260,11 +260,13 @@ class CliDescribe : public ::testing::Test {
 };
 
 // A corpus described directly equals its KP file (extracted with indicators)
-// described; the SVG is written for one sequence only; --memory is checked.
+// described (under sign: a KP file holds no heights to scale the amplitude
+// minimums by); the SVG is written for one sequence only; --memory is checked.
 TEST_F(CliDescribe, CorpusAndKpFile) {
-  const CliRun from_corpus = kpe(dir, "describe " + corpus + " --name walk_1 --json --device cpu --svg " + svg);
+  const CliRun from_corpus =
+      kpe(dir, "describe " + corpus + " --name walk_1 --json --criterion sign --device cpu --svg " + svg);
   ASSERT_EQ(from_corpus.status, 0) << from_corpus.err;
-  const CliRun from_kp = kpe(dir, "describe " + kp + " --name walk_1 --json");
+  const CliRun from_kp = kpe(dir, "describe " + kp + " --name walk_1 --json --criterion sign");
   ASSERT_EQ(from_kp.status, 0) << from_kp.err;
   EXPECT_EQ(from_corpus.out, from_kp.out);
   const nlohmann::json j = nlohmann::json::parse(from_kp.out);
@@ -286,7 +288,7 @@ TEST_F(CliDescribe, CorpusAndKpFile) {
   expect_clean_failure(dir, "describe " + kp + " --name nobody", {kp, "'nobody'"});
   expect_clean_failure(dir, "describe " + kp + " --svg " + dir.file("two.svg"), {kp, "--name"});
   // --memory as extract takes it.
-  const CliRun bounded = kpe(dir, "describe " + kp + " --name walk_1 --json --memory 16");
+  const CliRun bounded = kpe(dir, "describe " + kp + " --name walk_1 --json --criterion sign --memory 16");
   ASSERT_EQ(bounded.status, 0) << bounded.err;
   EXPECT_EQ(bounded.out, from_kp.out);
   const CliRun too_little = kpe(dir, "describe " + kp + " --memory 8");

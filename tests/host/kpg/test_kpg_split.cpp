@@ -172,7 +172,7 @@ void expect_same_text(const std::string& a, const std::string& b) {
 std::string svg_of(const DescribeResult& result) {
   const DescribedMotion& m = result.motions.at(0);
   return kp_timeline_svg(m.timeline.value(), Catalog::get(result.profile), result.available,
-                         {m.name, m.description.fps, 5});
+                         {m.name, m.kp_fps, 5});
 }
 
 // A corpus and its KP file (with indicators, for the magnitudes), every
@@ -180,7 +180,8 @@ std::string svg_of(const DescribeResult& result) {
 TEST(DescribeSplit, DescriptionsAndTimelinesAreTheSameAtAnyBudget) {
   TempDir dir;
   const std::string corpus = dir.file("walks.h5");
-  write_corpus(corpus, walking_corpus(8), false);
+  const CorpusData data = walking_corpus(8);
+  write_corpus(corpus, data, false);
   ExtractRequest extract;
   extract.corpus = corpus;
   extract.output = dir.file("walks.kp.h5");
@@ -201,9 +202,12 @@ TEST(DescribeSplit, DescriptionsAndTimelinesAreTheSameAtAnyBudget) {
     expect_same_text(describe_json(one_split), describe_json(one));
     expect_same_text(svg_of(one_split), svg_of(one));
   }
-  // The corpus described directly is its KP file described.
-  expect_same_text(describe_json(describe_at(corpus, kTinyBudget)),
-                   describe_json(describe_at(extract.output, kTinyBudget)));
+  // The corpus described directly is its KP file described, its frames in
+  // each sequence's own rate.
+  DescribeResult from_kp = describe_at(extract.output, kTinyBudget);
+  for (size_t n = 0; n < from_kp.motions.size(); ++n)
+    to_source_rate(from_kp.motions[n].description, 30.0, data.sequence_fps[n], data.offsets[n + 1] - data.offsets[n]);
+  expect_same_text(describe_json(describe_at(corpus, kTinyBudget)), describe_json(from_kp));
 }
 
 }  // namespace
