@@ -37,6 +37,7 @@ gtest_discover_tests(test_joint TEST_PREFIX "joint.")
 # evaluation rules on hand-built KP sequences, activity and scores; motion
 # descriptions and the SVG timeline.
 add_executable(test_kpg engine/kpg/test_prompts.cpp engine/kpg/test_prompt_eval.cpp engine/kpg/test_describe.cpp
+  engine/kpg/test_describe_criterion.cpp
   engine/kpg/test_run_amplitude.cpp)
 target_link_libraries(test_kpg PRIVATE kpe_kpg kpe_describe GTest::gtest_main)
 target_compile_definitions(test_kpg PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
