@@ -1,7 +1,10 @@
 // kpe.describe: one KP sequence as phrase runs and text, as `kpe describe`
 // words it.
+#include <cmath>
+
 #include "engine/base/error.h"
 #include "engine/base/number_text.h"
+#include "engine/kpg/amplitude_criterion.h"
 #include "engine/motion/skeleton.h"
 #include "host/kpg/describe_run.h"
 #include "host/python/bindings.h"
@@ -34,10 +37,19 @@ void check_kp_values(const py::object& kp_object, const py::array_t<int8_t, py::
 }
 
 // The JSON of `kpe describe --json` for this one sequence, and its text;
-// the package parses the JSON into dicts.
+// the package parses the JSON into dicts. `min_amplitude`: "TYPE=VALUE"
+// each, as the command takes them; no `height`: the reference height.
+// Without indicators the amplitude criteria fall back to sign, as the
+// command's does for a KP file without them (the package warns).
 py::tuple describe(const py::object& kp_object, double fps, int min_run, const py::object& indicators_object,
-                   const std::string& skeleton, const std::string& profile) {
+                   const std::string& skeleton, const std::string& profile, const std::string& criterion,
+                   const std::vector<std::string>& min_amplitude, const std::optional<double>& height) {
   if (min_run < 1) throw Error(std::string(kContext) + ": min_run " + std::to_string(min_run) + " must be at least 1");
+  CriterionSettings settings{criterion_from_id(criterion), min_run, {}};
+  for (const std::string& m : min_amplitude) parse_min_amplitude(m, settings);
+  if (indicators_object.is_none()) settings.criterion = Criterion::sign;
+  if (height && !(std::isfinite(*height) && *height > 0))
+    throw Error(std::string(kContext) + ": height " + number_text(*height) + " is not a positive number (metres)");
   if (!(fps > 0)) throw Error(std::string(kContext) + ": fps " + number_text(fps) + " is not a positive number");
   const auto kp = as_array<int8_t>(kp_object, kContext, "kp");
   if (kp.ndim() != 2 || kp.shape(1) != kNumPhrases)
@@ -57,7 +69,8 @@ py::tuple describe(const py::object& kp_object, double fps, int min_run, const p
   {
     py::gil_scoped_release release;
     motion.description = describe_motion({kp.data(), kp.shape(0)}, Catalog::get(result.profile), result.available,
-                                         indicators_object.is_none() ? nullptr : indicators.data(), min_run, fps);
+                                         indicators_object.is_none() ? nullptr : indicators.data(), settings,
+                                         height.value_or(kReferenceHeight), default_threshold(result.profile), fps);
     text = description_text(motion.description);
     json = describe_json(result);
   }
@@ -68,7 +81,8 @@ py::tuple describe(const py::object& kp_object, double fps, int min_run, const p
 
 void bind_describe(py::module_& m) {
   using namespace py::literals;
-  m.def("_describe", &describe, "kp"_a, "fps"_a, "min_run"_a, "indicators"_a, "skeleton"_a, "profile"_a);
+  m.def("_describe", &describe, "kp"_a, "fps"_a, "min_run"_a, "indicators"_a, "skeleton"_a, "profile"_a,
+        "criterion"_a, "min_amplitude"_a, "height"_a);
 }
 
 }  // namespace kpe::python

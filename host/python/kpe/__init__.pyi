@@ -75,6 +75,9 @@ def describe(
     indicators: Optional[npt.ArrayLike] = None,
     skeleton: str = "kp17",
     profile: str = "paper",
+    criterion: str = "amplitude",  # "sign", "amplitude" or "adaptive"
+    min_amplitude: Optional[dict[str, float]] = None,  # {type: metres, radians for lap}
+    height: Optional[float] = None,  # metres; None: 1.6
 ) -> dict[str, Any]: ...
 def devices() -> list[dict[str, str]]: ...
 def read_corpus(path: str) -> dict[str, Any]: ...  # "rates": float64 [N], each sequence's fps
