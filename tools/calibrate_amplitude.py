@@ -7,6 +7,12 @@ Usage (docs/kpg.md, "Calibration of the amplitude minimums"):
     PYTHONPATH=build/python /usr/bin/python3 tools/calibrate_amplitude.py \
         --corpus /work/data/train.h5 --kp /tmp/train_kp.h5 [--markdown table.md] [--json out.json]
 
+and, to check the engine against it (exit 1 on any clip where they differ):
+
+    kpe describe /work/data/train.h5 --json [--criterion adaptive] > /tmp/described.json
+    PYTHONPATH=build/python /usr/bin/python3 tools/calibrate_amplitude.py \
+        --corpus /work/data/train.h5 --kp /tmp/train_kp.h5 --check-describe /tmp/described.json [--criterion adaptive]
+
 The corpus is the joint-space training split (Bandai-Namco dataset-1 and the dataset-2
 files whose trailing number is not a multiple of 10; CMU clips and anything of the test
 split are skipped). Each clip's name carries its content ("dataset-2_raise-up-left-hand_
@@ -387,6 +393,46 @@ def report(clips, chosen, threshold, min_clips):
     return "\n".join(out) + "\n"
 
 
+def described_runs(path):
+    """Per sequence of a `kpe describe --json` output: its height and the (phrase, sign) of its runs.
+
+    Read line by line in the layout kpe writes (an 800 MB file is not parsed whole)."""
+    out, name, phrase = {}, None, None
+    with open(path) as f:
+        for line in f:
+            s = line.strip()
+            if line.startswith('    "name": '):
+                name = json.loads(s[len('"name": '):].rstrip(","))
+                out[name] = [None, set()]
+            elif line.startswith('    "height": '):
+                out[name][0] = float(s.split(": ")[1].rstrip(","))
+            elif s.startswith('"phrase": '):
+                phrase = json.loads(s[len('"phrase": '):].rstrip(","))
+            elif s.startswith('"sign": ') and phrase is not None:
+                out[name][1].add((phrase, int(s.split(": ")[1].rstrip(","))))
+                phrase = None
+    return out
+
+
+def check_described(clips, path, criterion, defaults, threshold):
+    """Whether the engine (kpe describe --json under `criterion` with the committed defaults) finds
+    the phrases holding in the clips where this script does, and measures the same heights."""
+    described = described_runs(path)
+    agree, differ = 0, []
+    for _, _, phrase, cs in rows(clips):
+        for c in cs:
+            mine = holds(c, phrase, criterion, defaults, threshold)
+            theirs = any(alt in described[c["name"]][1] for alt in map(parse_phrase, phrase.split("|")))
+            if mine == theirs:
+                agree += 1
+            else:
+                differ.append((c["name"], phrase, mine, theirs))
+    height = max(abs(described[c["name"]][0] - c["height"]) for c in clips)
+    print(f"{path}: {criterion}: {agree} clip-phrase pairs agree, {len(differ)} differ {differ[:5]}; "
+          f"heights differ by at most {height:.3g} m", file=sys.stderr)
+    return not differ
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--corpus", required=True, help="the training split's motion corpus (kpe import)")
@@ -396,12 +442,23 @@ def main():
                         help="contents with fewer clips are reported but not calibrated on (default 10)")
     parser.add_argument("--markdown", help="write the report's tables here")
     parser.add_argument("--json", help="write the chosen defaults and every clip's critical values here")
+    parser.add_argument("--check-describe", metavar="JSON",
+                        help="`kpe describe CORPUS --json [--criterion C]` of the same corpus: check that the engine "
+                             "agrees under the engine's defaults, given as --defaults")
+    parser.add_argument("--criterion", default="amplitude", choices=["amplitude", "adaptive"],
+                        help="the criterion of --check-describe's file (default amplitude)")
+    parser.add_argument("--defaults", default="0.08,0.12,0.08,0.064,0.43,0.15",
+                        help="--check-describe: the engine's minimums in type order pp,pdp,prpp,lop,lap,gvp "
+                             "(engine/kpg/amplitude_defaults.cpp)")
     args = parser.parse_args()
 
     kp_file = KpFile(args.kp)
     wanted = {n for n in kp_file.names if content_of(n) in CONTENTS}
     heights = heights_of(args.corpus, wanted)
     clips = measure(kp_file, heights, args.min_run)
+    if args.check_describe:
+        defaults = dict(zip(TYPES, map(float, args.defaults.split(","))))
+        sys.exit(0 if check_described(clips, args.check_describe, args.criterion, defaults, kp_file.threshold) else 1)
     chosen = choose(clips, kp_file.threshold, args.min_clips)
     text = report(clips, chosen, kp_file.threshold, args.min_clips)
     sys.stdout.write(text)
