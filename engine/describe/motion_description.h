@@ -26,6 +26,7 @@ struct PhraseRun {
   // (adaptive: the raised minimum), so that types of different units
   // compare: 2 is twice what would count. 0 without indicators.
   double salience = 0.0;
+  bool operator==(const PhraseRun&) const = default;
 };
 
 // One clause of a sentence: a run, or two runs forming a sign change.

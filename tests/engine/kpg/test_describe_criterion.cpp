@@ -139,13 +139,8 @@ TEST(DescribeCriterion, PiecesGiveTheWhole) {
       const MotionDescription split = collector.finish(m.frames, 30.0);
       const MotionDescription whole =
           describe_motion(m.seq(), paper(), {}, m.indicators.data(), settings(c), kHeight, 1e-4);
-      ASSERT_EQ(split.runs.size(), whole.runs.size());
       EXPECT_GT(whole.runs.size(), 3u);
-      for (size_t i = 0; i < whole.runs.size(); ++i) {
-        EXPECT_EQ(split.runs[i].frames, whole.runs[i].frames);
-        EXPECT_EQ(split.runs[i].amplitude, whole.runs[i].amplitude);
-        EXPECT_EQ(split.runs[i].magnitude, whole.runs[i].magnitude);
-      }
+      EXPECT_TRUE(split.runs == whole.runs) << "criterion " << criterion_id(c) << " trial " << trial;
       EXPECT_EQ(description_text(split), description_text(whole));
     }
   }
