@@ -61,7 +61,7 @@ def test_non_finite_coordinate_names_sequence_frame_and_joint():
      "unknown device 'tpu' (expected cpu, vulkan, vulkan:N or auto)"),
     (lambda j: kpe.extract("not motion"), kpe.InputError, None),
     (lambda j: kpe.kpg.parse("the person flies"), kpe.InputError, "not a KPG prompt: 'the person flies'"),
-    (lambda j: kpe.describe(np.zeros((5, 3), np.int8)), kpe.InputError, None),
+    (lambda j: kpe.describe(np.zeros((5, 3), np.int8), criterion="sign"), kpe.InputError, None),
     (lambda j: kpe.read_corpus("/nonexistent/corpus.h5"), kpe.InputError, None),
 ])
 def test_each_bad_input_raises_its_class(call, cls, message):

@@ -167,16 +167,16 @@ def test_describe_refuses_values_outside_minus_one_to_one(dtype, value, shown):
     kp = np.zeros((40, 392), dtype)
     kp[3, 5] = value
     with pytest.raises(kpe.InputError) as e:
-        kpe.describe(kp)
+        kpe.describe(kp, criterion="sign")
     assert str(e.value) == f"kpe.describe: kp frame 3 column 5: {shown} is not a KP value (-1, 0 or 1)"
 
 
 def test_describe_reads_signs_of_any_dtype_that_holds_them_exactly():
     kp = np.zeros((40, 392), np.int8)
     kp[10:20, 0], kp[5:30, 3] = 1, -1
-    expected = kpe.describe(kp)
-    assert kpe.describe(kp.astype(np.float64)) == expected
-    assert kpe.describe(kp.astype(np.int64).tolist()) == expected
+    expected = kpe.describe(kp, criterion="sign")
+    assert kpe.describe(kp.astype(np.float64), criterion="sign") == expected
+    assert kpe.describe(kp.astype(np.int64).tolist(), criterion="sign") == expected
 
 
 def test_decoder_lengths_and_labels_that_are_not_integers_are_refused():
