@@ -62,6 +62,7 @@ void add_describe_command(CLI::App& app) {
       ->check(output_path());
   sub->add_option("--types", o->types, "SVG: rows of these phrase types only, e.g. pp,lap (default: all)")
       ->delimiter(',')
+      ->allow_extra_args(false)  // the list is one argument: the input may follow
       ->check(CLI::IsMember({"pp", "pdp", "prpp", "lop", "lap", "gvp"}));
   sub->add_option("--top", o->top, "SVG: the N rows of largest amplitude (over their type's minimum; default 0: all)")
       ->check(non_negative());

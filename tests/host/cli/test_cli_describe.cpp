@@ -140,7 +140,8 @@ TEST_F(CliDescribeCriterion, SvgRowsByTypeAndAmplitude) {
   const CliRun all = kpe(dir, "describe " + corpus + " --json --device cpu --name walk_1");
   ASSERT_EQ(all.status, 0) << all.err;
   const nlohmann::json runs = nlohmann::json::parse(all.out)[0]["runs"];
-  ASSERT_EQ(kpe(dir, "describe " + corpus + " --device cpu --name walk_1 --types pp,lap --top 3 --svg " + svg).status,
+  // (--types before the input: the list is one argument.)
+  ASSERT_EQ(kpe(dir, "describe --types pp,lap " + corpus + " --device cpu --name walk_1 --top 3 --svg " + svg).status,
             0);
   const std::string picture = slurp(svg);
   std::vector<std::string> rows;
