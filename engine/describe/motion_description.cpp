@@ -14,12 +14,22 @@ bool dynamic(PhraseType t) { return t != PhraseType::prpp && t != PhraseType::lo
 std::vector<DescribedPhrase> phrases_of(const std::vector<PhraseRun>& runs, const Catalog& catalog) {
   std::vector<DescribedPhrase> out;
   std::vector<bool> used(runs.size(), false);
+  // The next run of the same column (runs are in start order and a column's
+  // never overlap): the only one that can follow a run without a gap. A scan
+  // of the runs starting before a run's end instead costs the square of
+  // their number where relations hold all along.
+  std::vector<size_t> successor(runs.size(), runs.size());
+  std::vector<size_t> latest(kNumPhrases, runs.size());
+  for (size_t i = 0; i < runs.size(); ++i) {
+    size_t& last = latest[static_cast<size_t>(runs[i].column)];
+    if (last < runs.size()) successor[last] = i;
+    last = i;
+  }
   for (size_t i = 0; i < runs.size(); ++i) {
     if (used[i]) continue;
     const PhraseRun& r = runs[i];
-    size_t next = runs.size();
-    for (size_t j = i + 1; j < runs.size() && runs[j].frames.first <= r.frames.last + 1; ++j)
-      if (!used[j] && runs[j].column == r.column && runs[j].frames.first == r.frames.last + 1) next = j;
+    size_t next = successor[i];
+    if (next < runs.size() && (used[next] || runs[next].frames.first != r.frames.last + 1)) next = runs.size();
     if (next < runs.size()) {
       used[next] = true;
       const PhraseRun& s = runs[next];
@@ -98,10 +108,16 @@ void PhraseRunCollector::add(const KpSequence& piece, const float* indicators, i
     const int64_t frame = first_frame + i;
     for (Column& c : columns_) {
       const float indicator = indicators ? indicators[i * kNumPhrases + c.column] : 0.0f;
-      ended(c, c.runs.feed(frame, piece.at(i, c.column), indicator));
-      // A run that starts here sums its |indicator| from here (the tracker
-      // returns no runs of sign 0, so the start is read from the open run).
-      if (const auto open = c.runs.finish(frame + 1); !open || open->frames.first == frame) c.magnitude_sum = 0.0;
+      const std::optional<AmplitudeRun> run = c.runs.feed(frame, piece.at(i, c.column), indicator);
+      ended(c, run);
+      // A run that starts here sums its |indicator| from here. The tracker
+      // returns no runs of sign 0, so a start is read from the open run, and
+      // only where one can be: after a run ended or while none was open.
+      if (run || !c.open) {
+        const std::optional<AmplitudeRun> open = c.runs.finish(frame + 1);
+        c.open = open.has_value();
+        if (!open || open->frames.first == frame) c.magnitude_sum = 0.0;
+      }
       if (indicators) c.magnitude_sum += std::fabs(indicator);
     }
     if (static_cast<int64_t>(runs_.size()) >= max_runs_) {

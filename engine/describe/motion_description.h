@@ -105,6 +105,7 @@ class PhraseRunCollector {
     PhraseType type;
     AmplitudeRunTracker runs;
     double magnitude_sum = 0.0;  // of the open run
+    bool open = false;           // a run was open after the last frame fed
   };
   void ended(const Column& c, const std::optional<AmplitudeRun>& run);
   // Ends every open run at `frames`.
