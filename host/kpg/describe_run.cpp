@@ -140,12 +140,8 @@ void describe_kp_file(const DescribeRequest& r, const DescribedMotionSink& sink)
   std::vector<int8_t> kp;
   std::vector<float> indicators;
   CriterionSettings criterion = r.criterion;
-  if (criterion.criterion != Criterion::sign && !with_indicators) {
-    if (r.note)
-      r.note(r.input + " has no /indicators: described under --criterion sign (extract with --indicators for "
-                       "amplitudes)");
-    criterion.criterion = Criterion::sign;
-  }
+  const bool fell_back = criterion.criterion != Criterion::sign && !with_indicators;
+  if (fell_back) criterion.criterion = Criterion::sign;
   Describer describer(r, Catalog::get(header.profile), header, reader.fps(), criterion, reader.header().threshold);
   describer.run(
       reader.names(), lengths, s, frames_per_batch(static_cast<double>(memory), bytes_per_frame, lengths), sink,
@@ -162,6 +158,11 @@ void describe_kp_file(const DescribeRequest& r, const DescribedMotionSink& sink)
         }
         return BatchRows{kp.data(), with_indicators ? indicators.data() : nullptr, nullptr};
       });
+  // Once all went well: a file that fails is one error line, not a note and
+  // the error.
+  if (fell_back && r.note)
+    r.note(r.input + " has no /indicators: described under --criterion sign (extract with --indicators for "
+                     "amplitudes)");
 }
 
 void describe_corpus(const DescribeRequest& r, const DescribedMotionSink& sink) {

@@ -20,7 +20,7 @@ struct DescribeRequest {
   std::string name;   // one sequence; empty: every sequence
   // Which runs are described (min_run: frames a sign must last). The
   // amplitude criteria need indicators: a KP file without them is described
-  // under sign, and `note` told so once.
+  // under sign, and `note` told so once, after the last sequence.
   CriterionSettings criterion{Criterion::sign, 5, {}};
   std::function<void(const std::string&)> note;
   std::string device = "auto";  // corpus input only

@@ -199,12 +199,12 @@ class FlickeringKpFile : public ::testing::Test {
 };
 
 TEST_F(FlickeringKpFile, DescribeJsonKeepsWhatMemoryAllows) {
-  const auto [run, err] = measured_with_errors({"describe", path, "--json", "--memory", "16"});
+  const auto [run, err] = measured_with_errors({"describe", path, "--json", "--criterion", "sign", "--memory", "16"});
   ASSERT_EQ(run.status, 0) << err;
   EXPECT_EQ(err, "");
   EXPECT_LT(run.peak_rss, budget()) << "peak " << (run.peak_rss >> 20) << " MiB";
   // The output itself, from a second run (a measured run's stdout is discarded).
-  const CliRun json = kpe_test::run_kpe(dir, "describe " + path + " --json --memory 16", kAddressSpaceUlimit);
+  const CliRun json = kpe_test::run_kpe(dir, "describe " + path + " --json --criterion sign --memory 16", kAddressSpaceUlimit);
   ASSERT_EQ(json.status, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
   ASSERT_EQ(j.size(), 1u);
@@ -221,7 +221,7 @@ TEST_F(FlickeringKpFile, DescribeJsonKeepsWhatMemoryAllows) {
 
 TEST_F(FlickeringKpFile, SvgTimelineKeepsWhatMemoryAllows) {
   const std::string svg = dir.file("t.svg");
-  const auto [run, err] = measured_with_errors({"describe", path, "--svg", svg, "--memory", "16"});
+  const auto [run, err] = measured_with_errors({"describe", path, "--svg", svg, "--criterion", "sign", "--memory", "16"});
   ASSERT_EQ(run.status, 0) << err;
   EXPECT_LT(run.peak_rss, budget()) << "peak " << (run.peak_rss >> 20) << " MiB";
   const std::string text = kpe_test::read_file_bytes(svg);
@@ -230,10 +230,10 @@ TEST_F(FlickeringKpFile, SvgTimelineKeepsWhatMemoryAllows) {
 }
 
 TEST_F(FlickeringKpFile, DescribeTextSaysWhereItStops) {
-  const auto [run, err] = measured_with_errors({"describe", path, "--memory", "16"});
+  const auto [run, err] = measured_with_errors({"describe", path, "--criterion", "sign", "--memory", "16"});
   ASSERT_EQ(run.status, 0) << err;
   EXPECT_LT(run.peak_rss, budget()) << "peak " << (run.peak_rss >> 20) << " MiB";
-  const CliRun described = kpe_test::run_kpe(dir, "describe " + path + " --memory 16", kAddressSpaceUlimit);
+  const CliRun described = kpe_test::run_kpe(dir, "describe " + path + " --criterion sign --memory 16", kAddressSpaceUlimit);
   ASSERT_EQ(described.status, 0) << described.err;
   const std::string& text = described.out;
   const size_t last = text.rfind('\n', text.size() - 2);
