@@ -183,6 +183,7 @@ target_link_libraries(kpe_host_view PUBLIC kpe_host kpe_host_kpg kpe_describe)
 add_executable(kpe
   cli/main.cpp
   cli/common_options.cpp
+  cli/criterion_options.cpp
   cli/fatal_signals.cpp
   cli/resource_errors.cpp
   cli/decode_command.cpp

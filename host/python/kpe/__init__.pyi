@@ -76,6 +76,9 @@ def describe(
     indicators: Optional[npt.ArrayLike] = None,
     skeleton: str = "kp17",
     profile: str = "paper",
+    criterion: str = "amplitude",  # "sign", "amplitude" or "adaptive"
+    min_amplitude: Optional[dict[str, float]] = None,  # {type: metres, radians for lap}
+    height: Optional[float] = None,  # metres; None: 1.6
 ) -> dict[str, Any]: ...
 def find(
     path: str,
