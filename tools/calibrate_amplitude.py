@@ -55,7 +55,7 @@ DIFFERENCED = {"pp", "pdp", "lap", "gvp"}
 METRE_TYPES = {"pp", "pdp", "prpp", "lop", "gvp"}  # minimums per metre of height
 HEIGHT_FRAMES = 30  # kHeightFrames
 ADAPTIVE_SHARE = 0.25  # kAdaptiveShareOfIntensity
-ADAPTIVE_FLOOR = 1.0 / 3.0  # kAdaptiveFloorShare
+ADAPTIVE_FLOOR = 1.0  # kAdaptiveFloorShare
 IMPLIED_TARGET = 0.95
 RULED_OUT_TARGET = 0.10
 
@@ -251,14 +251,13 @@ class KpFile:
 
 
 def intensities(kp, ind, types, min_run):
-    """Per differenced type, the largest amplitude of any run of min_run frames or more."""
+    """Per differenced type, the largest amplitude of any run (of any length: min_run unused)."""
     out = {t: 0.0 for t in DIFFERENCED}
     for col, t in enumerate(types):
         if t in DIFFERENCED:
             starts, ends, _, amplitudes = differenced_runs(kp[:, col], ind[:, col])
-            ok = ends - starts >= min_run
-            if ok.any():
-                out[t] = max(out[t], float(amplitudes[ok].max()))
+            if len(amplitudes):
+                out[t] = max(out[t], float(amplitudes.max()))
     return out
 
 

@@ -89,9 +89,10 @@ PhraseRunCollector::PhraseRunCollector(const Catalog& catalog, std::span<const u
 // runs above its floor (run_counts with no intensity) until finish() knows
 // the intensity.
 void PhraseRunCollector::ended(const Column& c, const std::optional<AmplitudeRun>& run) {
-  if (!run || run->frames.length() < criterion_.min_run) return;
+  if (!run) return;
   const int t = static_cast<int>(c.type);
-  intensity_[t] = std::max(intensity_[t], run->amplitude);
+  intensity_[t] = std::max(intensity_[t], run->amplitude);  // of runs of any length (motion_intensity.h)
+  if (run->frames.length() < criterion_.min_run) return;
   if (!run_counts(*run, c.type, criterion_, minimum_, PerType{})) return;
   const double magnitude = with_indicators_ ? c.magnitude_sum / static_cast<double>(run->frames.length()) : 0.0;
   runs_.push_back({c.column, run->sign, run->frames, magnitude, with_indicators_ ? run->amplitude : 0.0});

@@ -9,10 +9,11 @@
 //              units (metres, radians), for every body
 //   adaptive   the amplitude minimum of the dynamic types raised to a share
 //              of the sequence's own intensity, the largest amplitude of
-//              any run of at least min_run frames of that type in it
-//              (motion_intensity.h), so a busy motion is described by
-//              what moved most; never below a third of the amplitude minimum
-//              (a statue stays still); relations as under amplitude
+//              any run of that type in it (motion_intensity.h), so a busy
+//              motion is described by what moved most; never lowered (a
+//              floor below it let still motions travel: a bow "moved
+//              backwards" in every clip of the calibration); relations as
+//              under amplitude
 #pragma once
 
 #include <array>
@@ -36,9 +37,9 @@ using PerType = std::array<double, kNumPhraseTypes>;  // indexed by PhraseType
 const PerType& default_min_amplitude_per_height();
 
 // Adaptive: the share of the type's intensity a run must reach, and the
-// floor as a share of the amplitude minimum.
+// floor as a share of the amplitude minimum (1: adaptive only raises it).
 inline constexpr double kAdaptiveShareOfIntensity = 0.25;
-inline constexpr double kAdaptiveFloorShare = 1.0 / 3.0;
+inline constexpr double kAdaptiveFloorShare = 1.0;
 
 struct CriterionSettings {
   Criterion criterion = Criterion::sign;

@@ -10,7 +10,7 @@ AmplitudeMatcher::AmplitudeMatcher(const Prompt& target, const Catalog& catalog,
     clauses_.push_back({c.column, type, AmplitudeRunTracker(type, 0.0),
                         AmplitudeRunTracker(type, relation_margin(type, settings, minimum_, threshold)), {}, {}});
   }
-  if (settings.criterion == Criterion::adaptive) intensity_.emplace(catalog, available, settings.min_run);
+  if (settings.criterion == Criterion::adaptive) intensity_.emplace(catalog, available);
 }
 
 void AmplitudeMatcher::keep(std::vector<AmplitudeRun>& kept, const std::optional<AmplitudeRun>& run) const {

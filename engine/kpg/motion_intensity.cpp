@@ -4,8 +4,7 @@
 
 namespace kpe {
 
-IntensityTracker::IntensityTracker(const Catalog& catalog, std::span<const uint8_t> available, int min_run)
-    : min_run_(min_run) {
+IntensityTracker::IntensityTracker(const Catalog& catalog, std::span<const uint8_t> available) {
   for (int c = 0; c < catalog.size(); ++c) {
     const PhraseType type = catalog[c].type;
     if (is_differenced(type) && (available.empty() || available[c]))
@@ -14,7 +13,7 @@ IntensityTracker::IntensityTracker(const Catalog& catalog, std::span<const uint8
 }
 
 void IntensityTracker::ended(const Column& c, const std::optional<AmplitudeRun>& run) {
-  if (run && run->frames.length() >= min_run_) intensity_[c.type] = std::max(intensity_[c.type], run->amplitude);
+  if (run) intensity_[c.type] = std::max(intensity_[c.type], run->amplitude);
 }
 
 void IntensityTracker::add(const KpSequence& piece, const float* indicators, int64_t first_frame) {

@@ -1,7 +1,8 @@
 // A sequence's own motion intensity, what the adaptive criterion
 // (amplitude_criterion.h) measures runs against: per dynamic type (pp,
-// pdp, lap, gvp), the largest amplitude of any run of at least min_run
-// frames in any available column of that type. Relations have none (0).
+// pdp, lap, gvp), the largest amplitude of any run, of any length, in any
+// available column of that type (so that it does not depend on --min-run
+// and the run index of `kpe find` can hold it). Relations have none (0).
 #pragma once
 
 #include <cstdint>
@@ -18,7 +19,7 @@ namespace kpe {
 class IntensityTracker {
  public:
   // `available` has kNumPhrases entries (all available when empty).
-  IntensityTracker(const Catalog& catalog, std::span<const uint8_t> available, int min_run);
+  IntensityTracker(const Catalog& catalog, std::span<const uint8_t> available);
   // The frames of the sequence from `first_frame` on, with their indicators
   // ([piece.frames, kNumPhrases]).
   void add(const KpSequence& piece, const float* indicators, int64_t first_frame);
@@ -33,7 +34,6 @@ class IntensityTracker {
   };
   void ended(const Column& c, const std::optional<AmplitudeRun>& run);
 
-  int min_run_;
   std::vector<Column> columns_;  // the available dynamic ones
   PerType intensity_{};
 };
