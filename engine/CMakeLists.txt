@@ -11,6 +11,7 @@
 #            activity measure and the score: kpe_kpg
 #   describe/ KP sequences as text and as an SVG timeline: kpe_describe
 #   import/  readers of real motion formats into source-form joints: kpe_import
+#   export/  BVH of joint positions (hierarchy, solved rotations, text): kpe_export
 #   joint/   the joint space's motion representation: kpe_joint
 add_library(kpe_base STATIC
   base/closest_names.cpp
@@ -27,6 +28,7 @@ target_link_libraries(kpe_base PUBLIC Threads::Threads)
 add_library(kpe_engine STATIC
   io/byte_reader.cpp
   io/npy.cpp
+  io/npy_writer.cpp
   io/regular_file.cpp
   io/whole_file.cpp
   kp/catalog.cpp
@@ -37,6 +39,7 @@ add_library(kpe_engine STATIC
   motion/conform.cpp
   motion/conform_batch.cpp
   motion/joints.cpp
+  motion/kinematic_tree.cpp
   motion/motion.cpp
   motion/motion_plausibility.cpp
   motion/skeleton.cpp
@@ -95,6 +98,17 @@ target_link_libraries(kpe_import PUBLIC kpe_engine PRIVATE PkgConfig::LIBZIP)
 # -fno-trapping-math GCC will not if-convert the selects of the lane loops in
 # body_model.cpp; either way they stay scalar.
 target_compile_options(kpe_import PRIVATE -fno-math-errno -fno-trapping-math)
+
+# Writers of motion for other tools (the engine half of `kpe export`): a
+# skeleton's BVH hierarchy, rotations solved from joint positions, BVH text.
+add_library(kpe_export STATIC
+  export/bvh_export.cpp
+  export/bvh_writer.cpp
+  export/euler_zxy.cpp
+  export/export_hierarchy.cpp
+  export/pose_solver.cpp
+)
+target_link_libraries(kpe_export PUBLIC kpe_import kpe_engine)
 
 # The batched transformer decoder's ops in their CPU form (decode/ops/): each
 # inner loop built for AVX2+FMA and for baseline x86-64, chosen when the

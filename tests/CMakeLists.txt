@@ -49,6 +49,13 @@ target_link_libraries(test_import_bvh PRIVATE kpe_import GTest::gtest_main)
 target_compile_definitions(test_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_bvh TEST_PREFIX "import_bvh.")
 
+# BVH export: the kinematic trees against the import's namings, forward
+# kinematics of exported motion against its source positions, the twist of a
+# bent arm in closed form, odd input, the text writer against the parser.
+add_executable(test_export engine/export/test_bvh_export.cpp engine/io/test_npy_writer.cpp)
+target_link_libraries(test_export PRIVATE kpe_export GTest::gtest_main)
+gtest_discover_tests(test_export TEST_PREFIX "export.")
+
 # Vulkan compute runtime: device choice, memory, transfers, pipelines, command
 # sequences, and the kernel layer (reflection, variants, tensor views,
 # dispatch limits, buffer growth, host access), on test-only embedded shaders

@@ -1,4 +1,4 @@
-// The kpe command line: import, extract, verify, info, sample, kpg, describe, decode, encode.
+// The kpe command line: import, extract, verify, info, sample, kpg, describe, export, decode, encode.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   kpe::cli::add_sample_command(app);
   kpe::cli::add_kpg_command(app);
   kpe::cli::add_describe_command(app);
+  kpe::cli::add_export_command(app);
   kpe::cli::add_decode_command(app);
   kpe::cli::add_encode_command(app);
   kpe::cli::add_reconstruct_command(app);

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <atomic>
 
 #include "engine/base/error.h"
@@ -139,6 +140,17 @@ void AtomicOutput::commit() {
   committed_ = true;
   live_.reset();
   sync_to_disk(folder_of(final_path_).string(), final_path_);
+}
+
+void write_text_output(const std::string& path, const std::string& text, bool force) {
+  AtomicOutput output(path, force);
+  {
+    std::ofstream out(output.temp_path(), std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw OutputError(path + ": cannot write");
+  }
+  output.commit();
 }
 
 }  // namespace kpe

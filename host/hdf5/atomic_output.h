@@ -68,4 +68,8 @@ class AtomicOutput {
   std::optional<LiveTempFile> live_;  // none for a resumable output: it is meant to outlive the run
 };
 
+// Writes `text` (any bytes) to `path` through an AtomicOutput: whole or not
+// at all, never over an existing file unless `force`.
+void write_text_output(const std::string& path, const std::string& text, bool force);
+
 }  // namespace kpe

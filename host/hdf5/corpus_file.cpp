@@ -266,6 +266,14 @@ void CorpusReader::read_into(const SequenceRange& range, MotionBatch& batch, Thr
                   });
 }
 
+std::vector<float> CorpusReader::read_source(int64_t n) const {
+  const Impl& c = *impl_;
+  c.check_range(n, 1);
+  c.read_frames(c.offsets[n], c.offsets[n + 1] - c.offsets[n]);
+  check_coordinate_frames(c.path, c.names[n], 0, c.num_joints, c.format.metres_per_unit, c.source);
+  return c.source;
+}
+
 CorpusData read_corpus(const std::string& path) {
   const CorpusReader reader = CorpusReader::open(path);
   const auto& c = *reader.impl_;

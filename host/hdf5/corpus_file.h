@@ -88,6 +88,10 @@ class CorpusReader {
   // Only the source frames those KP frames interpolate between are read,
   // so a batch costs the same memory whatever the length of its sequences.
   void read_into(const SequenceRange& range, MotionBatch& batch, ThreadPool& pool) const;
+  // Sequence n as the file stores it ([frames, J, 3] float32 in its own
+  // units, axes and rate, every coordinate checked as read() checks it):
+  // what an exporter writes out, one sequence in memory at a time.
+  std::vector<float> read_source(int64_t n) const;
 
   // Bytes of the chunk cache of a chunked /joints: one row of chunks (every
   // chunk across the joints and coordinates of a range of frames). HDF5

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <memory>
 
-#include "engine/base/closest_names.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"
 #include "host/hdf5/kp_file.h"
+#include "host/hdf5/sequence_names.h"
 #include "host/kpg/describe_json.h"
 #include "host/pipeline/batch_plan.h"
 
@@ -20,18 +20,6 @@ namespace {
 struct Selection {
   int64_t first = 0, count = 0;
 };
-
-// "FILE: no sequence 'NAME'; did you mean 'A' or 'B'? (`kpe info --names
-// FILE` lists its N names)".
-std::string no_such_sequence(const std::string& input, const std::vector<std::string>& names,
-                             const std::string& name) {
-  const std::vector<std::string> near = closest_names(names, name);
-  std::string message = input + ": no sequence " + shown_text(name);
-  for (size_t k = 0; k < near.size(); ++k)
-    message += (k == 0 ? "; did you mean " : k + 1 == near.size() ? " or " : ", ") + shown_text(near[k]);
-  if (!near.empty()) message += "?";
-  return message + " (`kpe info --names " + input + "` lists its " + std::to_string(names.size()) + " names)";
-}
 
 Selection selected(const DescribeRequest& r, const std::vector<std::string>& names) {
   const std::string& name = r.name;

@@ -1,7 +1,6 @@
 #include "host/kpg/kpg_report.h"
 
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "engine/base/error.h"
@@ -109,17 +108,6 @@ std::string kpg_table(const KpgEvalResult& r) {
   out += "min run " + std::to_string(r.min_run) + " frames, KP on " + r.device + ", " + std::to_string(r.frames) +
          " frames in " + format("%.2f s", r.seconds) + "\n";
   return out;
-}
-
-void write_text_output(const std::string& path, const std::string& text, bool force) {
-  AtomicOutput output(path, force);
-  {
-    std::ofstream out(output.temp_path(), std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw OutputError(path + ": cannot write");
-  }
-  output.commit();
 }
 
 }  // namespace kpe

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "host/hdf5/atomic_output.h"  // write_text_output, for the reports
 #include "host/kpg/kpg_eval_run.h"
 
 namespace kpe {
@@ -14,8 +15,5 @@ std::string kpg_samples_csv(const KpgEvalResult& result);
 // its header lines.
 std::string kpg_markdown_row(const KpgEvalResult& result);
 std::string kpg_table(const KpgEvalResult& result);
-
-// Writes `text` to `path` atomically (host/hdf5/atomic_output.h).
-void write_text_output(const std::string& path, const std::string& text, bool force);
 
 }  // namespace kpe
