@@ -383,6 +383,14 @@ endif()
 
 # The command synopsis of docs/commands.md (and README.md's short one) against every
 # `kpe SUBCOMMAND --help`, both ways; every relative link of README.md and docs/ resolves.
+# kpe export end to end: BVH through kpe import and an independent NumPy BVH reader, the
+# shared samples' round trip and its error, npy and json, hostile input (pytest; 77
+# without h5py, numpy or pytest).
+add_test(NAME export.cli
+  COMMAND sh -c "/usr/bin/python3 -c 'import h5py, numpy, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -rs -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/host/export/test_export_cli.py)
+set_tests_properties(export.cli PROPERTIES SKIP_RETURN_CODE 77
+  ENVIRONMENT "KPE_BINARY=$<TARGET_FILE:kpe>;KPE_SHARED_DIR=${KPE_SHARED_DIR}")
+
 add_test(NAME docs.synopsis
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_synopsis.py $<TARGET_FILE:kpe> ${PROJECT_SOURCE_DIR})
 
