@@ -72,6 +72,24 @@ const KinematicTree& tree_of(const CorpusReader& reader) {
   }
 }
 
+// KP form writes the joints its source lacked as rows of 0 (the eyes of
+// kp15 input in the output of reconstruct, interpolate and modify,
+// engine/joint/motion_representation.h): a kp17 sequence whose eyes are 0
+// in every frame is kp15, exported without them rather than with two bones
+// to the origin.
+const KinematicTree& tree_of_sequence(const KinematicTree& tree, std::vector<float>& joints) {
+  if (tree.skeleton != "kp17") return tree;
+  const size_t J = kNumJoints, eyes = index(Joint::left_eye);
+  for (size_t i = 0; i < joints.size(); i += 3 * J)
+    for (size_t k = 3 * eyes; k < 3 * J; ++k)
+      if (joints[i + k] != 0.0f) return tree;
+  std::vector<float> kept;
+  kept.reserve(joints.size() / J * eyes);
+  for (size_t i = 0; i < joints.size(); i += 3 * J) kept.insert(kept.end(), &joints[i], &joints[i] + 3 * eyes);
+  joints = std::move(kept);
+  return kinematic_tree(skeleton_by_name("kp15"), static_cast<int>(eyes));
+}
+
 std::string file_bytes(const ExportRequest& r, const KinematicTree& tree, const std::string& name,
                        const std::vector<float>& joints, int64_t frames, double fps, const std::string& units) {
   switch (r.format) {
@@ -118,9 +136,10 @@ ExportSummary run_export(const ExportRequest& r) {
     const int64_t n = chosen[k];
     std::vector<float> joints = reader.read_source(n);
     const SourceFormat format = reader.sequence_format(n);
-    const int64_t frames = static_cast<int64_t>(joints.size()) / (3 * tree.size());
+    const KinematicTree& present = tree_of_sequence(tree, joints);
+    const int64_t frames = static_cast<int64_t>(joints.size()) / (3 * present.size());
     to_export_axes(joints, format, r.up, metres);
-    const std::string bytes = file_bytes(r, tree, names[n], joints, frames, format.fps, units);
+    const std::string bytes = file_bytes(r, present, names[n], joints, frames, format.fps, units);
     make_export_folders(dir, paths[k]);
     write_text_output(paths[k].string(), bytes, r.force);
     ++summary.files;

@@ -362,3 +362,17 @@ def test_one_frame_sequences_and_treeless_skeletons_are_one_line(tmp_path):
     line = one_line_failure(kpe("export", tmp_path / "x.h5", "-o", tmp_path / "out", ok=False))
     assert "x.h5: skeleton 'smplx' of 127 joints has no kinematic tree" in line
     assert not (tmp_path / "out").exists()
+
+
+def test_kp17_with_eyes_of_zero_exports_as_kp15(tmp_path):
+    """reconstruct, interpolate and modify write the eyes kp15 input lacks as rows of 0."""
+    x = constant_length_motion(KP17_PARENTS, 12, 9)
+    x[:, 15:] = 0
+    write_corpus(tmp_path / "c.h5", {"rec": x}, "kp17")
+    kpe("export", tmp_path / "c.h5", "-o", tmp_path / "out", "-q")
+    names, _, p, _ = read_bvh(tmp_path / "out" / "rec.bvh")
+    assert "left_eye" not in names and "head" in names
+    kpe("import", tmp_path / "out", "-o", tmp_path / "back.h5", "--units", "cm", "-q")
+    back, attrs, _ = read_corpus(tmp_path / "back.h5")
+    assert attrs["skeleton"] == "kp15"
+    np.testing.assert_allclose(back["rec"], x[:, :15], atol=1e-3)
