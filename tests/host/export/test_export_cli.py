@@ -73,7 +73,8 @@ def mean_length_projection(x, parents):
 
 
 def constant_length_motion(parents, frames, seed):
-    """Bones of fixed lengths (5 to 40 cm) in smoothly wandering directions, metres, z up."""
+    """Bones of fixed lengths (5 to 40 cm) in smoothly wandering directions, metres, z up
+    (no standing body: imports of it pass --no-sanity)."""
     rng = np.random.default_rng(seed)
     J = len(parents)
     lengths = rng.uniform(0.05, 0.4, J)
@@ -187,7 +188,7 @@ def test_constant_bone_lengths_come_back_within_a_millimetre(tmp_path, rest, up,
     out = tmp_path / "bvh"
     kpe("export", tmp_path / "c.h5", "-o", out, "--skeleton-from", rest, "--up-axis", up, "--units", units, "-q")
     assert (out / "set-2" / "run.bvh").is_file()
-    kpe("import", out, "-o", tmp_path / "back.h5", "--up-axis", up, "--units", units, "-q")
+    kpe("import", out, "-o", tmp_path / "back.h5", "--up-axis", up, "--units", units, "--no-sanity", "-q")
     back, attrs, rates = read_corpus(tmp_path / "back.h5")
     assert attrs["skeleton"] == "kp17" and sorted(back) == ["set-2/run", "walk"]
     for name, x in seqs.items():
@@ -212,7 +213,7 @@ def test_humanml3d_joints_of_constant_lengths_keep_every_joint(tmp_path):
             "right_ankle", "spine3", "left_foot", "right_foot", "neck", "left_collar", "right_collar", "head",
             "left_shoulder", "right_shoulder", "left_elbow", "right_elbow", "left_wrist", "right_wrist"]
     np.testing.assert_allclose(p[:, [names.index(n) for n in smpl]] / 100, y_up, atol=1e-3)
-    kpe("import", tmp_path / "out", "-o", tmp_path / "back.h5", "--units", "cm", "-q")
+    kpe("import", tmp_path / "out", "-o", tmp_path / "back.h5", "--units", "cm", "--no-sanity", "-q")
     back, attrs, _ = read_corpus(tmp_path / "back.h5")
     assert attrs["skeleton"] == "kp15"  # HumanML3D has no eyes
     np.testing.assert_allclose(back["000001"], x[:, SMPL_KP], atol=1e-3)
@@ -265,7 +266,7 @@ def test_npy_round_trip(tmp_path):
     assert a.dtype == np.float32 and a.shape == (30, 22, 3)
     # As T2M-GPT and MoMask write them: metres, y up.
     np.testing.assert_allclose(a, np.stack([x[..., 0], x[..., 2], -x[..., 1]], -1), atol=1e-6)
-    kpe("import", tmp_path / "npy", "-o", tmp_path / "back.h5", "-q")  # 22 joints: HumanML3D, 20 fps, y up
+    kpe("import", tmp_path / "npy", "-o", tmp_path / "back.h5", "--no-sanity", "-q")  # 22 joints: HumanML3D, 20 fps, y up
     back, attrs, _ = read_corpus(tmp_path / "back.h5")
     assert attrs["skeleton"] == "humanml3d" and attrs["fps"] == 20.0
     np.testing.assert_allclose(back["gen/0"], x, atol=1e-6)
@@ -372,7 +373,7 @@ def test_kp17_with_eyes_of_zero_exports_as_kp15(tmp_path):
     kpe("export", tmp_path / "c.h5", "-o", tmp_path / "out", "-q")
     names, _, p, _ = read_bvh(tmp_path / "out" / "rec.bvh")
     assert "left_eye" not in names and "head" in names
-    kpe("import", tmp_path / "out", "-o", tmp_path / "back.h5", "--units", "cm", "-q")
+    kpe("import", tmp_path / "out", "-o", tmp_path / "back.h5", "--units", "cm", "--no-sanity", "-q")
     back, attrs, _ = read_corpus(tmp_path / "back.h5")
     assert attrs["skeleton"] == "kp15"
     np.testing.assert_allclose(back["rec"], x[:, :15], atol=1e-3)
