@@ -7,18 +7,23 @@
 
 namespace kpe {
 
-std::string npy_float32_bytes(std::span<const int64_t> shape, std::span<const float> values) {
-  int64_t count = 1;
-  std::string shape_text = "(";
+namespace {
+
+// "(1, 2, 3)", "(6,)", "()": a Python tuple, as NumPy writes shapes.
+std::string shape_tuple(std::span<const int64_t> shape) {
+  std::string text = "(";
   for (size_t k = 0; k < shape.size(); ++k) {
-    count *= shape[k];
-    shape_text += std::to_string(shape[k]) + (shape.size() == 1 || k + 1 < shape.size() ? "," : "");
-    if (k + 1 < shape.size()) shape_text += ' ';
+    if (k) text += ", ";
+    text += std::to_string(shape[k]);
   }
-  shape_text += ")";
-  if (count != static_cast<int64_t>(values.size()))
-    throw Error("npy: shape " + shape_text + " does not hold " + std::to_string(values.size()) + " values");
-  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': " + shape_text + ", }";
+  return text + (shape.size() == 1 ? ",)" : ")");
+}
+
+}  // namespace
+
+std::string npy_header_bytes(std::string_view descr, std::span<const int64_t> shape) {
+  std::string header = "{'descr': '" + std::string(descr) + "', 'fortran_order': False, 'shape': " +
+                       shape_tuple(shape) + ", }";
   // magic (6) + version (2) + header length (2) + header + '\n': a multiple of 64.
   const size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
@@ -28,7 +33,15 @@ std::string npy_float32_bytes(std::span<const int64_t> shape, std::span<const fl
   out += '\x00';
   out += static_cast<char>(header.size() & 0xff);
   out += static_cast<char>(header.size() >> 8);
-  out += header;
+  return out + header;
+}
+
+std::string npy_float32_bytes(std::span<const int64_t> shape, std::span<const float> values) {
+  int64_t count = 1;
+  for (int64_t n : shape) count *= n;
+  if (count != static_cast<int64_t>(values.size()))
+    throw Error("npy: shape " + shape_tuple(shape) + " does not hold " + std::to_string(values.size()) + " values");
+  std::string out = npy_header_bytes("<f4", shape);
   const size_t data_at = out.size();
   out.resize(data_at + values.size() * sizeof(float));
   std::memcpy(out.data() + data_at, values.data(), values.size() * sizeof(float));

@@ -36,7 +36,13 @@ class TreeBuilder {
     tree_.right_child.push_back(-1);
     return tree_.size() - 1;
   }
-  void hinge(int joint, BodyVector normal) { tree_.hinge_normal[joint] = normal; }
+  // The hinges of both legs and arms.
+  void limbs(int left_knee, int right_knee, int left_elbow, int right_elbow) {
+    tree_.hinge_normal[left_knee] = kKneeHinge;
+    tree_.hinge_normal[right_knee] = kKneeHinge;
+    tree_.hinge_normal[left_elbow] = kLeftElbowHinge;
+    tree_.hinge_normal[right_elbow] = kRightElbowHinge;
+  }
   void oriented_by(int joint, int left, int right) {
     tree_.left_child[joint] = left;
     tree_.right_child[joint] = right;
@@ -63,10 +69,7 @@ KinematicTree kp_tree(bool eyes) {
   const int lelbow = b.add("left_elbow", lsh, kLeft), relbow = b.add("right_elbow", rsh, kRight);
   b.add("left_wrist", lelbow, kLeft);
   b.add("right_wrist", relbow, kRight);
-  b.hinge(lknee, kKneeHinge);
-  b.hinge(rknee, kKneeHinge);
-  b.hinge(lelbow, kLeftElbowHinge);
-  b.hinge(relbow, kRightElbowHinge);
+  b.limbs(lknee, rknee, lelbow, relbow);
   b.oriented_by(pelvis, lhip, rhip);
   b.root_up(neck);
   b.oriented_by(neck, lsh, rsh);
@@ -111,10 +114,7 @@ KinematicTree smpl_tree(const std::string& name, SmplExtras extras) {
   const int lsh = b.add("left_shoulder", lcollar, kLeft), rsh = b.add("right_shoulder", rcollar, kRight);
   const int lelbow = b.add("left_elbow", lsh, kLeft), relbow = b.add("right_elbow", rsh, kRight);
   const int lwrist = b.add("left_wrist", lelbow, kLeft), rwrist = b.add("right_wrist", relbow, kRight);
-  b.hinge(lknee, kKneeHinge);
-  b.hinge(rknee, kKneeHinge);
-  b.hinge(lelbow, kLeftElbowHinge);
-  b.hinge(relbow, kRightElbowHinge);
+  b.limbs(lknee, rknee, lelbow, relbow);
   b.oriented_by(pelvis, lhip, rhip);
   b.root_up(spine1);
   b.oriented_by(spine3, lcollar, rcollar);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "engine/base/shown_text.h"
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
 #include "host/export/export_run.h"
@@ -46,9 +47,9 @@ void add_export_command(CLI::App& app) {
     r.rest = rest_pose_from_id(o->rest);
     r.up = up_axis_from_id(o->up);
     const ExportSummary s = run_export(r);
-    if (!r.quiet)
-      std::fprintf(stderr, "kpe export: %lld files, %lld frames in %s\n", static_cast<long long>(s.files),
-                   static_cast<long long>(s.frames), r.output_dir.c_str());
+    std::printf("%s: %lld files, %lld frames (%s, %s, %s up)\n", one_line(r.output_dir).c_str(),
+                static_cast<long long>(s.files), static_cast<long long>(s.frames), o->format.c_str(),
+                (r.units.empty() ? default_export_units(r.format) : r.units).c_str(), o->up.c_str());
   });
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/npy_writer.h"
+
 namespace kpe_test {
 
 struct PickleBytes {
@@ -114,15 +116,7 @@ struct MdmPickle {
 
 // A .npy 1.0 file of dtype object holding `pickle`, as np.save writes one.
 inline std::string object_npy(const std::string& pickle) {
-  std::string header = "{'descr': '|O', 'fortran_order': False, 'shape': (), }";
-  while ((10 + header.size() + 1) % 64) header += ' ';
-  header += '\n';
-  std::string out = "\x93NUMPY";
-  out += '\x01';
-  out += '\x00';
-  out += static_cast<char>(header.size() & 0xff);
-  out += static_cast<char>(header.size() >> 8);
-  return out + header + pickle;
+  return kpe::npy_header_bytes("|O", {}) + pickle;
 }
 
 inline void write_object_npy(const std::string& path, const std::string& pickle) {

@@ -377,3 +377,29 @@ def test_kp17_with_eyes_of_zero_exports_as_kp15(tmp_path):
     back, attrs, _ = read_corpus(tmp_path / "back.h5")
     assert attrs["skeleton"] == "kp15"
     np.testing.assert_allclose(back["rec"], x[:, :15], atol=1e-3)
+
+
+MODEL = pathlib.Path(__file__).parents[3] / "models" / "joint_space.h5"
+
+
+@pytest.mark.skipif(not (SAMPLES.is_dir() and MODEL.is_file()), reason="no ../shared/motion-samples or model")
+def test_generated_motion_comes_back_as_its_mean_length_bones(tmp_path):
+    """kpe reconstruct's output (the joint space's decoder): bone lengths vary from frame to
+    frame, and the export gives each bone its mean length; the round trip equals that
+    skeleton within 1 mm, and the error against the decoded joints is printed."""
+    kpe("import", SAMPLES / "bvh" / "cmu", "-o", tmp_path / "src.h5", "-q")
+    kpe("reconstruct", tmp_path / "src.h5", "-o", tmp_path / "rec.h5", "--model", MODEL, "--device", "cpu", "-q")
+    rec, attrs, _ = read_corpus(tmp_path / "rec.h5")
+    assert attrs["skeleton"] == "kp17"
+    kpe("export", tmp_path / "rec.h5", "-o", tmp_path / "bvh", "-q")
+    kpe("import", tmp_path / "bvh", "-o", tmp_path / "back.h5", "--units", "cm", "--no-sanity", "-q")
+    back, back_attrs, _ = read_corpus(tmp_path / "back.h5")
+    assert back_attrs["skeleton"] == "kp15"  # the eyes kp15 input lacks are rows of 0
+    errors = []
+    for name, x in rec.items():
+        x = x[:, :15]
+        projected = mean_length_projection(x, KP17_PARENTS[:15])
+        assert np.linalg.norm(back[name] - projected, axis=-1).max() < 1e-3
+        errors.append(np.linalg.norm(back[name] - x, axis=-1).ravel())
+    e = np.concatenate(errors) * 1000
+    print(f"reconstructed CMU: against the decoded joints mean {e.mean():.2f} mm, max {e.max():.1f} mm")
