@@ -51,7 +51,7 @@ PoseSolver::PoseSolver(const KinematicTree& tree, const std::vector<ExportNode>&
     Eigen::Vector3d normal = rest_body * vec(tree.hinge_normal[hinge_joint]);
     if (d1.norm() > eps_ && d2.norm() > eps_) {
       const Eigen::Vector3d bent = d1.normalized().cross(d2.normalized());
-      if (bent.norm() >= kFullBend) normal = bent.normalized();
+      if (bent.norm() >= kNoBend) normal = bent.normalized();
     }
     const Eigen::Vector3d u = rest.direction[c];
     normal -= normal.dot(u) * u;
@@ -80,23 +80,44 @@ Eigen::Matrix3d PoseSolver::pair_frame(const std::vector<Eigen::Vector3d>& p, in
 }
 
 Eigen::Matrix3d PoseSolver::bone_rotation(const std::vector<Eigen::Vector3d>& p, size_t n,
-                                          const Eigen::Matrix3d& parent) const {
+                                          const Eigen::Matrix3d& parent) {
   const ExportNode& node = nodes_[n];
   const Eigen::Vector3d carried = parent * rest_.direction[node.bone_child];
   const Eigen::Vector3d bone = p[node.bone_child] - p[node.joint];
   if (bone.norm() <= eps_ || carried.norm() == 0) return parent;  // no direction: no swing
   const Eigen::Vector3d d = bone.normalized();
-  Eigen::Matrix3d world = Eigen::Quaterniond::FromTwoVectors(carried, d).toRotationMatrix() * parent;
-  const Hinge& h = hinges_[n];
+  const Eigen::Matrix3d world = Eigen::Quaterniond::FromTwoVectors(carried, d).toRotationMatrix() * parent;
+  Hinge& h = hinges_[n];
   if (h.a < 0) return world;
+  // The hinge axis this frame starts from: the last frame's as it sat in
+  // the parent's frame, turned with the parent and onto the bone (a straight
+  // limb holds its twist relative to the body), or at first the rest one.
+  const Eigen::Vector3d carried_normal = world * h.rest_normal;
+  Eigen::Vector3d held = carried_normal;
+  if (h.last_normal.norm() > 0) {
+    const Eigen::Vector3d turned = parent * h.last_normal;
+    const Eigen::Vector3d last = turned - turned.dot(d) * d;
+    if (last.norm() > 1e-6) held = last.normalized();
+  }
+  Eigen::Vector3d reference = held;
   const Eigen::Vector3d d1 = p[h.b] - p[h.a], d2 = p[h.c] - p[h.b];
-  if (d1.norm() <= eps_ || d2.norm() <= eps_) return world;
-  const Eigen::Vector3d bent = d1.normalized().cross(d2.normalized());
-  const double weight = bend_weight(bent.norm());
-  if (weight == 0) return world;
-  const Eigen::Vector3d target = bent.normalized(), carried_normal = world * h.rest_normal;
-  const double angle = std::atan2(d.dot(carried_normal.cross(target)), carried_normal.dot(target));
-  return Eigen::AngleAxisd(weight * angle, d).toRotationMatrix() * world;
+  if (d1.norm() > eps_ && d2.norm() > eps_) {
+    const Eigen::Vector3d bent = d1.normalized().cross(d2.normalized());
+    const double weight = bend_weight(bent.norm());
+    if (weight > 0) {
+      // After the first frame the plane gives the axis's line; its sense
+      // stays the held one's, so that a limb bending past straight (an
+      // elbow's hyperextension) turns its hinge the other way instead of
+      // flipping the bone half a turn.
+      Eigen::Vector3d plane = bent.normalized();
+      if (h.last_normal.norm() > 0 && plane.dot(held) < 0) plane = -plane;
+      const Eigen::Vector3d mixed = weight * plane + (1 - weight) * held;
+      if (mixed.norm() > 1e-6) reference = mixed.normalized();
+    }
+  }
+  h.last_normal = parent.transpose() * reference;
+  const double angle = std::atan2(d.dot(carried_normal.cross(reference)), carried_normal.dot(reference));
+  return Eigen::AngleAxisd(angle, d).toRotationMatrix() * world;
 }
 
 const std::vector<Eigen::Matrix3d>& PoseSolver::solve(const float* frame) {

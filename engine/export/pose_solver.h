@@ -12,8 +12,11 @@
 //   z = x cross y; its bones then swing from it;
 // - the bones next to a hinge (thigh and shin, upper arm and forearm) turn
 //   about themselves so that the rest bending plane's normal lands on the
-//   frame's bending plane normal, fully once the limb bends by 17 degrees,
-//   not at all below 6 degrees (where the plane is noise), smoothly between;
+//   hinge axis of the frame: the bending plane's normal once the limb bends
+//   by 17 degrees, the last frame's axis carried with the bone below 6
+//   degrees (where the plane is noise: a straight limb holds its twist),
+//   blended between; after the first frame the axis keeps its sense, so a
+//   limb bending past straight turns its hinge backwards;
 // - every other bone keeps its parent's twist (no rotation about itself
 //   beyond the swing).
 // A degenerate reference (a left/right pair at one point, a zero-length
@@ -40,9 +43,10 @@ class PoseSolver {
   struct Hinge {
     int a = -1, b = -1, c = -1;  // the plane of bones a -> b -> c
     Eigen::Vector3d rest_normal = Eigen::Vector3d::Zero();  // unit, perpendicular to the node's rest bone
+    Eigen::Vector3d last_normal = Eigen::Vector3d::Zero();  // the last frame's hinge axis in its parent's frame; zero before
   };
   Eigen::Matrix3d pair_frame(const std::vector<Eigen::Vector3d>& p, int joint, bool& ok) const;
-  Eigen::Matrix3d bone_rotation(const std::vector<Eigen::Vector3d>& p, size_t n, const Eigen::Matrix3d& parent) const;
+  Eigen::Matrix3d bone_rotation(const std::vector<Eigen::Vector3d>& p, size_t n, const Eigen::Matrix3d& parent);
 
   const KinematicTree& tree_;
   const std::vector<ExportNode>& nodes_;
