@@ -225,6 +225,40 @@ TEST(BvhExport, TheBendingPlaneOfTheElbowGivesTheUpperArmItsTwist) {
   EXPECT_LT((local_rotation(m, "left_elbow", 2) - elbow_bend).norm(), 1e-5);
 }
 
+TEST(BvhExport, AStraightLegHoldsItsTwistWhileTheBodyTurns) {
+  // A body spinning 10 degrees a frame about the vertical whose left knee
+  // bends backwards by max(0, 50 cos) degrees: straight half the time. In
+  // the body's frame only the knee moves, so the thigh's rotation relative
+  // to the pelvis stays the identity and the knee's is the bend about its
+  // hinge axis (+x), whether or not the leg was straight just before.
+  const kpe::KinematicTree& tree = tree_of({"kp15", 15});
+  const auto index = [&](const char* name) {
+    return static_cast<int>(std::find(tree.names.begin(), tree.names.end(), name) - tree.names.begin());
+  };
+  const int knee = index("left_knee"), foot = index("left_foot");
+  std::vector<std::vector<Vector3d>> frames;
+  std::vector<double> bends;
+  for (int t = 0; t < 60; ++t) {
+    std::vector<Vector3d> p = tpose_positions(tree);
+    const double bend = std::max(0.0, 50 * std::cos(2 * kPi * t / 24)) * kPi / 180;
+    bends.push_back(bend);
+    p[foot] = p[knee] + Eigen::AngleAxisd(bend, Vector3d::UnitX()) * (p[foot] - p[knee]);
+    const Eigen::AngleAxisd yaw(10.0 * t * kPi / 180, Vector3d::UnitY());
+    for (Vector3d& v : p) v = yaw * v;
+    frames.push_back(p);
+  }
+  const std::vector<float> joints = flat(frames);
+  const kpe::BvhMotion m = kpe::export_bvh(tree, joints.data(), 60, 30.0, kpe::RestPose::tpose, kpe::UpAxis::y);
+  EXPECT_LT(max_difference(joint_positions(m, tree), joints), 1e-3);
+  for (int t = 0; t < 60; ++t) {
+    EXPECT_LT((local_rotation(m, "left_hip", t) - Matrix3d::Identity()).norm(), 1e-4) << t;
+    EXPECT_LT((local_rotation(m, "left_knee", t) - Eigen::AngleAxisd(bends[t], Vector3d::UnitX()).toRotationMatrix())
+                  .norm(),
+              1e-4)
+        << t;
+  }
+}
+
 TEST(BvhExport, ZeroLengthBonesAndASingleFrame) {
   const kpe::KinematicTree& tree = tree_of({"kp17", 17});
   std::vector<float> joints = constant_length_motion(tree, 5, 5);
