@@ -43,19 +43,19 @@ void make_export_folders(const fs::path& dir, const fs::path& file) {
     std::error_code ec;
     const fs::file_status status = fs::symlink_status(folder, ec);
     if (fs::is_symlink(status) && folder != folder.root_path())
-      throw OutputError(shown_text(folder.string()) + ": a symbolic link on the way to an output (refused: it "
+      throw OutputError(one_line(folder.string()) + ": a symbolic link on the way to an output (refused: it "
                         "could lead outside the output folder)");
     if (fs::exists(status)) {
-      if (!fs::is_directory(status)) throw OutputError(shown_text(folder.string()) + ": exists and is not a folder");
+      if (!fs::is_directory(status)) throw OutputError(one_line(folder.string()) + ": exists and is not a folder");
       return;
     }
     if (!fs::create_directory(folder, ec) && ec)
-      throw OutputError(shown_text(folder.string()) + ": cannot create the folder (" + ec.message() + ")");
+      throw OutputError(one_line(folder.string()) + ": cannot create the folder (" + ec.message() + ")");
   };
   std::error_code ec;
   if (!fs::exists(dir) && !fs::create_directories(dir, ec) && ec)
-    throw OutputError(shown_text(dir.string()) + ": cannot create the output folder (" + ec.message() + ")");
-  if (!fs::is_directory(dir)) throw OutputError(shown_text(dir.string()) + ": exists and is not a folder");
+    throw OutputError(one_line(dir.string()) + ": cannot create the output folder (" + ec.message() + ")");
+  if (!fs::is_directory(dir)) throw OutputError(one_line(dir.string()) + ": exists and is not a folder");
   at = dir;
   for (const fs::path& part : relative) {
     if (part == ".") continue;
