@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <utility>
 
+#include "engine/base/shown_text.h"
+
 namespace kpe {
 namespace {
 
@@ -24,6 +26,12 @@ size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 }  // namespace
+
+std::string no_such_sequence(const std::string& file, const std::vector<std::string>& names,
+                             const std::string& name) {
+  return file + ": no sequence " + shown_text(name) + did_you_mean(closest_names(names, name)) + " (`kpe info --names " +
+         file + "` lists its " + std::to_string(names.size()) + " names)";
+}
 
 std::vector<std::string> closest_names(const std::vector<std::string>& names, std::string_view wanted,
                                        size_t at_most) {
@@ -50,6 +58,14 @@ std::vector<std::string> closest_names(const std::vector<std::string>& names, st
   std::stable_sort(near.begin(), near.end());
   for (size_t k = 0; k < near.size() && k < at_most && near[k].first == near[0].first; ++k)
     out.push_back(names[near[k].second]);
+  return out;
+}
+
+std::string did_you_mean(const std::vector<std::string>& near) {
+  std::string out;
+  for (size_t k = 0; k < near.size(); ++k)
+    out += (k == 0 ? "; did you mean " : k + 1 == near.size() ? " or " : ", ") + shown_text(near[k]);
+  if (!near.empty()) out += "?";
   return out;
 }
 

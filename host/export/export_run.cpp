@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "engine/base/closest_names.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "engine/export/bvh_export.h"
@@ -12,7 +13,6 @@
 #include "host/export/motion_json.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/corpus_file.h"
-#include "host/hdf5/sequence_names.h"
 #include "host/pipeline/progress.h"
 
 namespace kpe {

@@ -3,7 +3,6 @@
 #include <string_view>
 #include <unordered_map>
 
-#include "engine/base/closest_names.h"
 #include "engine/base/corpus_text.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
@@ -22,16 +21,6 @@ void check_sequence_names(const std::string& context, std::span<const std::strin
       throw InputError(context + ": sequence " + shown_text(names[i]) + " is there twice (entries " +
                        std::to_string(it->second) + " and " + std::to_string(i) + ")");
   }
-}
-
-std::string no_such_sequence(const std::string& input, const std::vector<std::string>& names,
-                             const std::string& name) {
-  const std::vector<std::string> near = closest_names(names, name);
-  std::string message = input + ": no sequence " + shown_text(name);
-  for (size_t k = 0; k < near.size(); ++k)
-    message += (k == 0 ? "; did you mean " : k + 1 == near.size() ? " or " : ", ") + shown_text(near[k]);
-  if (!near.empty()) message += "?";
-  return message + " (`kpe info --names " + input + "` lists its " + std::to_string(names.size()) + " names)";
 }
 
 }  // namespace kpe

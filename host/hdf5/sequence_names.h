@@ -6,7 +6,6 @@
 
 #include <span>
 #include <string>
-#include <vector>
 
 namespace kpe {
 
@@ -14,11 +13,5 @@ namespace kpe {
 // J)" for the first name given twice, or "CONTEXT: the name of sequence I
 // ('a\x00b') holds a NUL byte".
 void check_sequence_names(const std::string& context, std::span<const std::string> names);
-
-// The message for a name a user asked for that `names` lacks: "FILE: no
-// sequence 'NAME'; did you mean 'A' or 'B'? (`kpe info --names FILE` lists
-// its N names)" (describe --name, export --name).
-std::string no_such_sequence(const std::string& input, const std::vector<std::string>& names,
-                             const std::string& name);
 
 }  // namespace kpe

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <memory>
 
+#include "engine/base/closest_names.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"
 #include "host/hdf5/kp_file.h"
-#include "host/hdf5/sequence_names.h"
 #include "host/kpg/describe_json.h"
 #include "host/pipeline/batch_plan.h"
 
