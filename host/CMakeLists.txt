@@ -142,6 +142,14 @@ add_library(kpe_host_joint STATIC
 )
 target_link_libraries(kpe_host_joint PUBLIC kpe_host kpe_host_encode kpe_joint)
 
+# `kpe export`: a corpus's sequences as BVH, .npy or JSON files, a file each.
+add_library(kpe_host_export STATIC
+  export/export_paths.cpp
+  export/export_run.cpp
+  export/motion_json.cpp
+)
+target_link_libraries(kpe_host_export PUBLIC kpe_export kpe_host_hdf5 kpe_pipeline nlohmann_json::nlohmann_json)
+
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
 add_library(kpe_host_kpg STATIC
@@ -151,14 +159,6 @@ add_library(kpe_host_kpg STATIC
   kpg/kpg_report.cpp
 )
 target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg kpe_describe)
-
-# `kpe export`: a corpus's sequences as BVH, .npy or JSON files, a file each.
-add_library(kpe_host_export STATIC
-  export/export_paths.cpp
-  export/export_run.cpp
-  export/motion_json.cpp
-)
-target_link_libraries(kpe_host_export PUBLIC kpe_export kpe_host_hdf5 kpe_pipeline nlohmann_json::nlohmann_json)
 
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe
@@ -179,9 +179,10 @@ add_executable(kpe
   cli/sample_command.cpp
   cli/verify_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host kpe_host_export kpe_import_run kpe_host_decode kpe_host_encode kpe_host_joint kpe_host_kpg
+target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_encode kpe_host_joint kpe_host_kpg
                       CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(kpe PRIVATE kpe_host_export)
 # Installed as bin/kpe, with its --help text (every subcommand's) as the
 # documentation in share/doc/kpe/kpe-help.txt.
 set(KPE_HELP_TEXT ${CMAKE_BINARY_DIR}/doc/kpe-help.txt)

@@ -18,9 +18,9 @@ void add_encode_command(CLI::App& app);
 void add_reconstruct_command(CLI::App& app);
 void add_interpolate_command(CLI::App& app);
 void add_modify_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 void add_kpg_command(CLI::App& app);
 void add_describe_command(CLI::App& app);
-void add_export_command(CLI::App& app);
 
 // The status the run ends with (verify sets 1 when the paths disagree).
 int exit_status();

@@ -1,4 +1,4 @@
-// The kpe command line: import, extract, verify, info, sample, kpg, describe, export, decode, encode.
+// The kpe command line: import, extract, verify, info, sample, kpg, describe, decode, encode.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
@@ -25,12 +25,12 @@ int main(int argc, char** argv) {
   kpe::cli::add_sample_command(app);
   kpe::cli::add_kpg_command(app);
   kpe::cli::add_describe_command(app);
-  kpe::cli::add_export_command(app);
   kpe::cli::add_decode_command(app);
   kpe::cli::add_encode_command(app);
   kpe::cli::add_reconstruct_command(app);
   kpe::cli::add_interpolate_command(app);
   kpe::cli::add_modify_command(app);
+  kpe::cli::add_export_command(app);
   // Error lines stay one line whatever the input held (see one_line); CLI11
   // quotes the arguments it refuses, and a path may hold a newline.
   app.failure_message([](const CLI::App* a, const CLI::Error& e) {
