@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
@@ -32,7 +33,7 @@ void add_export_command(CLI::App& app) {
       ->required();
   sub->add_option("--format", o->format, "bvh (default), npy or json")->check(CLI::IsMember({"bvh", "npy", "json"}));
   sub->add_option("--name", o->request.names, "a sequence to export (repeatable; default: every sequence)");
-  sub->add_option("--skeleton-from", o->rest,
+  CLI::Option* rest = sub->add_option("--skeleton-from", o->rest,
                   "BVH rest pose: first-frame (default: each bone's direction in frame 0) or tpose")
       ->check(CLI::IsMember({"first-frame", "tpose"}));
   sub->add_option("--units", o->request.units, "m or cm (default: cm for bvh, m for npy and json)")
@@ -41,9 +42,12 @@ void add_export_command(CLI::App& app) {
       ->check(CLI::IsMember({"y", "z"}));
   sub->add_flag("-f,--force", o->request.force, "overwrite existing files");
   sub->add_flag("-q,--quiet", o->request.quiet, "no progress bar");
-  sub->callback([o] {
+  sub->callback([o, rest] {
     ExportRequest& r = o->request;
     r.format = export_format_from_id(o->format);
+    // A rest pose belongs to a hierarchy: npy and json hold positions only.
+    if (rest->count() > 0 && r.format != ExportFormat::bvh)
+      throw Error("--skeleton-from applies to --format bvh only (npy and json hold the positions as they are)");
     r.rest = rest_pose_from_id(o->rest);
     r.up = up_axis_from_id(o->up);
     const ExportSummary s = run_export(r);

@@ -340,6 +340,10 @@ def test_names_select_and_unknown_names_suggest(tmp_path):
     assert [p.name for p in (tmp_path / "out").iterdir()] == ["run_01.bvh"]
     line = one_line_failure(kpe("export", tmp_path / "c.h5", "-o", tmp_path / "o2", "--name", "walk", ok=False))
     assert "no sequence 'walk'; did you mean 'walk_01'?" in line
+    line = one_line_failure(kpe("export", tmp_path / "c.h5", "-o", tmp_path / "o3", "--format", "npy",
+                                "--skeleton-from", "tpose", ok=False))
+    assert "--skeleton-from applies to --format bvh only" in line
+    assert not (tmp_path / "o2").exists() and not (tmp_path / "o3").exists()
 
 
 def test_zero_length_bones_export_and_come_back(tmp_path):
