@@ -18,6 +18,7 @@ void add_encode_command(CLI::App& app);
 void add_reconstruct_command(CLI::App& app);
 void add_interpolate_command(CLI::App& app);
 void add_modify_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 void add_kpg_command(CLI::App& app);
 void add_describe_command(CLI::App& app);
 void add_view_command(CLI::App& app);
