@@ -2,11 +2,11 @@
 
 namespace kpe::cli {
 
-void add_criterion_options(CLI::App* sub, CriterionOptions& o, Criterion fallback) {
+void add_criterion_options(CLI::App* sub, CriterionOptions& o, Criterion fallback, const std::string& effect) {
   o.criterion = std::string(criterion_id(fallback));
   sub->add_option("--criterion", o.criterion,
                   "which runs count: sign (the paper's), amplitude (also a size) or adaptive (a size relative to "
-                  "the motion's own; default " + o.criterion + ")")
+                  "the motion's own; default " + o.criterion + ")" + (effect.empty() ? "" : ": " + effect))
       ->check(CLI::IsMember({"sign", "amplitude", "adaptive"}));
   sub->add_option("--min-amplitude", o.min_amplitude,
                   "TYPE=VALUE: the minimum amplitude of a phrase type in metres (radians for lap) for every body, "

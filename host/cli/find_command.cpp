@@ -16,8 +16,7 @@ struct FindOptions {
   FindRequest request;
   std::string device = "auto";
   std::string profile = "paper";
-  std::string criterion = "amplitude";
-  std::vector<std::string> min_amplitude;
+  CriterionOptions criterion;
   int64_t memory_mb = 256;
   int64_t limit = 0;
   bool json = false;
@@ -36,11 +35,7 @@ void add_find_command(CLI::App& app) {
                   "a KPG prompt (\"left wrist moves upwards twice\", \"A then B\", \"A. Simultaneously, B\") or "
                   "phrase names with a sign joined by '&' (\"pp:left_wrist:ud+ & lap:left_arm-\")")
       ->required();
-  sub->add_option("--criterion", o->criterion, "which runs count: sign, amplitude (default) or adaptive")
-      ->check(CLI::IsMember({"sign", "amplitude", "adaptive"}));
-  sub->add_option("--min-amplitude", o->min_amplitude,
-                  "TYPE=VALUE: a type's minimum amplitude in metres (radians for lap), for every body; repeatable")
-      ->allow_extra_args(false);
+  add_criterion_options(sub, o->criterion, Criterion::amplitude);
   sub->add_option("--min-run", o->request.settings.min_run, "frames a run must last to count (default 5)");
   sub->add_flag("--json", o->json, "a JSON list of {name, first, last, seconds: [start, end], amplitude}");
   sub->add_option("--limit", o->limit, "at most N matches, the first ones (default: all)")->check(between(1, INT64_MAX));
@@ -56,8 +51,7 @@ void add_find_command(CLI::App& app) {
     r.input.device = o->device;
     r.input.profile = profile_from_id(o->profile);
     r.input.memory_budget = o->memory_mb << 20;
-    r.settings.criterion = criterion_from_id(o->criterion);
-    for (const std::string& text : o->min_amplitude) parse_min_amplitude(text, r.settings);
+    r.settings = criterion_settings(o->criterion, r.settings.min_run);
     if (o->limit > 0) r.limit = o->limit;
     r.use_index = !o->no_index;
     const FindResult result = run_find(r);

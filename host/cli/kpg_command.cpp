@@ -48,8 +48,7 @@ void add_prompts_command(CLI::App* kpg) {
 struct EvalOptions {
   KpgEvalRequest request;
   CommonOptions common;
-  std::string criterion = "sign";
-  std::vector<std::string> min_amplitude;
+  CriterionOptions criterion;
   std::string json, csv, markdown;
   bool force = false;
 };
@@ -67,13 +66,9 @@ void add_eval_command(CLI::App* kpg) {
   sub->add_option("--csv", o->csv, "CSV of the samples")->check(output_path());
   sub->add_option("--markdown", o->markdown, "Markdown table row of the headline numbers")->check(output_path());
   sub->add_option("--min-run", o->request.min_run, "frames a phrase's sign must last to count (default 5, the paper's)");
-  sub->add_option("--criterion", o->criterion,
-                  "sign (default: the paper's rule), amplitude or adaptive: the criterion of hit, per_type, "
-                  "per_category and replications (accuracy is always sign's, accuracy_amplitude amplitude's)")
-      ->check(CLI::IsMember({"sign", "amplitude", "adaptive"}));
-  sub->add_option("--min-amplitude", o->min_amplitude,
-                  "TYPE=VALUE: the minimum amplitude of a phrase type in metres (radians for lap), for every body "
-                  "(default: calibrated, scaled by the body's height; repeatable)");
+  add_criterion_options(sub, o->criterion, Criterion::sign,
+                        "the criterion of hit, per_type, per_category and replications (accuracy is always sign's, "
+                        "accuracy_amplitude amplitude's)");
   sub->add_option("--device", o->common.device, "cpu, vulkan, vulkan:N or auto (default)");
   add_common_options(sub, o->common);
   sub->add_option("--threads", o->request.threads, "threads (default 0: all cores)")->check(non_negative());
@@ -85,9 +80,7 @@ void add_eval_command(CLI::App* kpg) {
     r.threshold = o->common.threshold;
     r.memory_budget = o->common.memory_mb << 20;
     r.quiet = o->common.quiet;
-    CriterionSettings criteria;
-    criteria.criterion = criterion_from_id(o->criterion);
-    for (const std::string& m : o->min_amplitude) parse_min_amplitude(m, criteria);
+    const CriterionSettings criteria = criterion_settings(o->criterion, r.min_run);
     r.criterion = criteria.criterion;
     r.min_amplitude = criteria.min_amplitude;
     // Outputs are checked before the run so that a refused one costs nothing.
