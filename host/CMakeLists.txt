@@ -47,14 +47,17 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/deflate_chunk_reader.cpp
   hdf5/growing_dataset.cpp
   hdf5/file_info.cpp
+  hdf5/hdf5_input.cpp
+  hdf5/hdf5_inventory.cpp
   hdf5/h5.cpp
   hdf5/kp_checks.cpp
+  hdf5/kp_reader.cpp
+  hdf5/kp_writer.cpp
   hdf5/kp_file.cpp
   hdf5/live_temp_files.cpp
   hdf5/metadata_probe.cpp
   hdf5/name_listing.cpp
   hdf5/partial_file_lock.cpp
-  hdf5/probed_strings.cpp
   hdf5/same_file.cpp
   hdf5/scaleoffset_int8.cpp
   hdf5/stored_values.cpp

@@ -101,7 +101,7 @@ add_executable(test_hdf5
   host/hdf5/test_hdf5_info.cpp
   host/hdf5/test_hdf5_kp.cpp
   host/hdf5/test_hdf5_scaleoffset.cpp
-  host/hdf5/test_probed_strings.cpp
+  host/hdf5/test_hdf5_inventory.cpp
   host/hdf5/test_untrusted_hdf5.cpp
 )
 target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)

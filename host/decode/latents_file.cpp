@@ -2,6 +2,7 @@
 
 #include "host/decode/h5_arrays.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 
 namespace kpe {
 namespace {
@@ -27,14 +28,15 @@ void check_shapes(hid_t file, const std::string& path, const decode::DecoderConf
 
 decode::Latents read_latents(const std::string& path, const decode::DecoderConfig& config) {
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  Hdf5Input input = open_hdf5_file(path);
+  const H5Handle& file = input.file;
   check_shapes(file.get(), path, config);
   decode::Latents latents;
   decode::Tensor z = read_float_array(file.get(), "z", path);
   latents.width = static_cast<int>(z.shape[1]);
   latents.z = std::move(z.values);
   latents.lengths = read_int64_dataset(file.get(), "lengths", path);
-  if (has_link(file.get(), "names")) latents.names = read_string_dataset(file.get(), "names", path);
+  if (has_link(file.get(), "names")) latents.names = read_string_dataset(file.get(), "names", path, &input.inventory);
   if (has_link(file.get(), "y")) latents.labels = read_int64_dataset(file.get(), "y", path);
   decode::check_latents(latents, config, path);
   if (latents.names.empty())

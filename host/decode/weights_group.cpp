@@ -11,9 +11,9 @@ namespace kpe {
 
 WeightsGroupReader::WeightsGroupReader(const std::string& path, const char* part,
                                        std::initializer_list<const char*> attributes)
-    : path_(path), part_(part), file_(open_hdf5_file(path)) {
-  if (!has_link(file_.get(), part_)) throw InputError(path + ": missing group /" + part_ + " (not a weights file)");
-  group_ = checked_h5(H5Gopen2(file_.get(), part, H5P_DEFAULT), path, "cannot open /" + part_, ErrorCategory::input);
+    : path_(path), part_(part), input_(open_hdf5_file(path)) {
+  if (!has_link(input_.file.get(), part_)) throw InputError(path + ": missing group /" + part_ + " (not a weights file)");
+  group_ = checked_h5(H5Gopen2(input_.file.get(), part, H5P_DEFAULT), path, "cannot open /" + part_, ErrorCategory::input);
   auto is = [](const std::string& name) { return [&name](const char* a) { return name == a; }; };
   for (const std::string& name : attribute_names(group_.get()))
     if (std::none_of(attributes.begin(), attributes.end(), is(name)) &&
@@ -47,11 +47,11 @@ double WeightsGroupReader::number(const char* name) const {
 
 std::string WeightsGroupReader::text(const char* name) const {
   require(name);
-  return read_string_attribute(group_.get(), name, path_);
+  return read_string_attribute(group_.get(), name, path_, &input_.inventory);
 }
 
 std::optional<std::string> WeightsGroupReader::optional_text(const char* name) const {
-  return read_optional_string_attribute(group_.get(), name, path_);
+  return read_optional_string_attribute(group_.get(), name, path_, &input_.inventory);
 }
 
 void WeightsGroupReader::read_tensors(std::map<std::string, decode::Tensor>& tensors,

@@ -20,6 +20,7 @@
 #include "engine/decode/decoder_weights.h"
 #include "engine/model/weight_checks.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 
 namespace kpe {
 
@@ -64,7 +65,9 @@ class WeightsGroupReader {
   void require(const char* name) const;
   Hdf5Lock lock_;
   std::string path_, part_;
-  H5Handle file_, group_;
+  // Mutable: the strings the probe read are taken out as they are read.
+  mutable Hdf5Input input_;
+  H5Handle group_;
 };
 
 // The weights (DecoderWeights, EncoderWeights) of group /PART of `path`:

@@ -10,6 +10,7 @@
 #include "engine/encode/encoder.h"
 #include "host/decode/h5_arrays.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "host/hdf5/kp_checks.h"
 #include "host/hdf5/kp_file.h"
 #include "host/hdf5/sequence_offsets.h"
@@ -79,7 +80,8 @@ FeaturesFile::FeaturesFile(const std::string& path, const encode::EncoderConfig&
   Hdf5Lock lock;
   f.path = path;
   f.width = config.input_dim;
-  f.file = open_hdf5_file(path);
+  Hdf5Input input = open_hdf5_file(path);
+  f.file = std::move(input.file);
   f.item = rows_item_of(f.file.get(), path, config);
   f.classes = f.item == "/kp";
   int64_t frames = 0;
@@ -93,7 +95,7 @@ FeaturesFile::FeaturesFile(const std::string& path, const encode::EncoderConfig&
     frames = f.open_rows(config);
     f.offsets = read_int64_dataset(f.file.get(), "offsets", path);
     if (has_link(f.file.get(), "names")) {
-      f.names = read_string_dataset(f.file.get(), "names", path);
+      f.names = read_string_dataset(f.file.get(), "names", path, &input.inventory);
     } else {
       for (size_t s = 0; s + 1 < f.offsets.size(); ++s) f.names.push_back(std::to_string(s));
     }

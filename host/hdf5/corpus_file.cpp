@@ -8,6 +8,7 @@
 #include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/deflate_chunk_reader.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "host/hdf5/sequence_offsets.h"
 #include "host/hdf5/stored_values.h"
 
@@ -42,13 +43,13 @@ H5Handle open_joints(hid_t file, const std::string& context, const Skeleton& ske
   return joints;
 }
 
-SourceFormat read_format(hid_t file, const std::string& context) {
+SourceFormat read_format(hid_t file, const std::string& context, Hdf5Inventory& inventory) {
   SourceFormat format;
   format.fps = read_number_attribute(file, "fps", context);
   check_fps(context, format.fps);
-  if (const auto up = read_optional_string_attribute(file, "up_axis", context))
+  if (const auto up = read_optional_string_attribute(file, "up_axis", context, &inventory))
     format.up = naming_item(context, "attribute 'up_axis'", [&] { return up_axis_from_id(*up); });
-  if (const auto units = read_optional_string_attribute(file, "units", context))
+  if (const auto units = read_optional_string_attribute(file, "units", context, &inventory))
     format.metres_per_unit =
         naming_item(context, "attribute 'units'", [&] { return metres_per_unit(*units); });
   return format;
@@ -180,15 +181,16 @@ CorpusReader CorpusReader::open(const std::string& path) {
   auto c = std::make_unique<Impl>();
   c->path = path;
   Hdf5Lock lock;
-  c->file = open_hdf5_file(path);
+  Hdf5Input input = open_hdf5_file(path);
+  c->file = std::move(input.file);
   const hid_t file = c->file.get();
-  const std::string skeleton = read_string_attribute(file, "skeleton", path);
+  const std::string skeleton = read_string_attribute(file, "skeleton", path, &input.inventory);
   c->skeleton = &naming_item(path, "attribute 'skeleton'",
                              [&]() -> const Skeleton& { return skeleton_by_name(skeleton); });
-  c->format = read_format(file, path);
+  c->format = read_format(file, path, input.inventory);
   c->joints = open_joints(file, path, *c->skeleton, c->num_joints, c->frames);
-  c->names = read_string_dataset(file, "names", path);
-  if (has_link(file, "texts")) c->texts = read_string_dataset(file, "texts", path);
+  c->names = read_string_dataset(file, "names", path, &input.inventory);
+  if (has_link(file, "texts")) c->texts = read_string_dataset(file, "texts", path, &input.inventory);
   if (!c->texts.empty()) check_entry_count(path, "/texts", c->texts.size(), c->names.size());
   c->offsets = read_int64_dataset(file, "offsets", path);
   check_sequence_offsets(path, c->offsets, c->names, c->frames, "/joints", 2);

@@ -11,6 +11,7 @@
 #include "host/hdf5/contained_call.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "host/hdf5/kp_file.h"
 
 namespace kpe {
@@ -30,22 +31,22 @@ json numeric_attribute(hid_t attribute, hid_t type, hssize_t count) {
 }
 
 // A string, a number or a list of numbers; other types by their description.
-json attribute_value(hid_t obj, const std::string& name, const std::string& context) {
+json attribute_value(hid_t obj, const std::string& name, const std::string& context, Hdf5Inventory& inventory) {
   const H5Handle attribute(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
   const H5Handle type(H5Aget_type(attribute.get()));
   const H5Handle space(H5Aget_space(attribute.get()));
   const hssize_t count = H5Sget_simple_extent_npoints(space.get());
   const H5T_class_t cls = H5Tget_class(type.get());
-  if (cls == H5T_STRING && count == 1) return read_string_attribute(obj, name, context);
+  if (cls == H5T_STRING && count == 1) return read_string_attribute(obj, name, context, &inventory);
   if ((cls == H5T_INTEGER || cls == H5T_FLOAT) && count > 0)
     return numeric_attribute(attribute.get(), type.get(), count);
   return type_description(type.get());
 }
 
-json attributes_of(hid_t obj, const std::string& context) {
+json attributes_of(hid_t obj, const std::string& context, Hdf5Inventory& inventory) {
   const std::vector<std::string> names = attribute_names(obj);
   json out = json::object();
-  for (const std::string& name : names) out[name] = attribute_value(obj, name, context);
+  for (const std::string& name : names) out[name] = attribute_value(obj, name, context, inventory);
   return out;
 }
 
@@ -187,7 +188,8 @@ json describe_h5(const std::string& path) {
   json d;
   {
     Hdf5Lock lock;
-    const H5Handle file = open_hdf5_file(path);
+    Hdf5Input input = open_hdf5_file(path);
+    const H5Handle& file = input.file;
     d["path"] = path;
     d["file_bytes"] = std::filesystem::file_size(path);
     // The listing walks every dataset and attribute of a file info may be
@@ -197,7 +199,7 @@ json describe_h5(const std::string& path) {
     const std::string listing = run_contained(path, "its datasets and attributes", {}, [&](int out_fd) {
       json l;
       l["datasets"] = datasets_of(file.get());
-      l["attributes"] = attributes_of(file.get(), path);
+      l["attributes"] = attributes_of(file.get(), path, input.inventory);
       l["kind"] = has_link(file.get(), "kp") ? "kp" : has_link(file.get(), "joints") ? "corpus" : "hdf5";
       const std::string text = l.dump(-1, ' ', false, json::error_handler_t::replace);
       send_to_parent(out_fd, text.data(), text.size());

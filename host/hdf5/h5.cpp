@@ -1,21 +1,14 @@
 #include "host/hdf5/h5.h"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <optional>
 
 #include "engine/base/error.h"
 #include "engine/base/utf8.h"
-#include "engine/import/motion_file_extensions.h"
-#include "engine/io/regular_file.h"
 #include "host/hdf5/contained_call.h"
-#include "host/hdf5/metadata_probe.h"
-#include "host/hdf5/probed_strings.h"
+#include "host/hdf5/hdf5_inventory.h"
 #include "host/hdf5/stored_values.h"
 #include "host/hdf5/variable_strings.h"
 
@@ -82,14 +75,15 @@ std::vector<std::string> read_variable_strings(hid_t mem_type, size_t count, con
 }
 
 // A whole attribute (of `object`) or dataset (`object` itself, no
-// attribute): a read whose strings the probe may have kept.
+// attribute): a read whose strings the probe may have kept in `inventory`.
 struct WholeItem {
   hid_t object;
   std::optional<std::string> attribute;
+  Hdf5Inventory* inventory;
 };
 
 // Reads `count` strings stored as `file_type` through `read`: variable-length
-// ones as the probe kept them for a `whole` item (see probed_strings.h), else
+// ones as the probe kept them for a `whole` item (see hdf5_inventory.h), else
 // in a contained child; refuses any that is not valid UTF-8 (kpe copies names
 // and captions to its outputs, where h5py decodes them as UTF-8).
 std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRead& read, const std::string& context,
@@ -101,7 +95,7 @@ std::vector<std::string> read_strings(hid_t file_type, size_t count, const RawRe
   const H5Handle mem_type = string_memory_type(file_type);
   if (H5Tis_variable_str(file_type) > 0) {
     std::optional<std::vector<std::string>> probed;
-    if (whole) probed = take_probed_strings(whole->object, whole->attribute, count);
+    if (whole && whole->inventory) probed = whole->inventory->take_strings(whole->object, whole->attribute, count);
     out = probed ? std::move(*probed) : read_variable_strings(mem_type.get(), count, read, context, item);
   } else {
     const size_t size = H5Tget_size(file_type);
@@ -240,28 +234,6 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
   return H5Handle(id);
 }
 
-H5Handle open_hdf5_file(const std::string& path, bool keep_strings) {
-  check_regular_file(path);
-  if (access(path.c_str(), R_OK) != 0)
-    throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
-  const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
-  if (is_hdf5 < 0) throw InputError(path + ": cannot read (" + hdf5_error_detail() + ")");
-  // A motion file where a corpus belongs is a newcomer's first step, not damage.
-  const std::string import_hint = " but a motion file: `kpe import " + path + " -o CORPUS.h5` makes a motion corpus of it";
-  if (is_hdf5 == 0) throw InputError(path + ": not an HDF5 file" + (has_motion_file_extension(path) ? import_hint : ""));
-  forget_probed_strings();
-  struct stat before;
-  if (::stat(path.c_str(), &before) != 0) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
-  // Metadata needs grow with the file (its strings, chunk indexes): a damaged one is stopped near that scale.
-  const ContainmentLimits limits{.extra_bytes = std::min(ContainmentLimits{}.extra_bytes,
-                                                         (size_t{128} << 20) + 16 * static_cast<size_t>(before.st_size))};
-  ProbedStrings strings = probe_hdf5_metadata(path, limits, keep_strings);
-  H5Handle file = checked_h5(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
-                             "cannot open the HDF5 file, it is truncated or damaged", ErrorCategory::input);
-  keep_probed_strings(file.get(), before, std::move(strings));
-  return file;
-}
-
 H5Handle create_hdf5_file(const std::string& path, const std::string& context, hsize_t user_block_bytes) {
   const H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
   if (user_block_bytes > 0) H5Pset_userblock(fcpl.get(), user_block_bytes);
@@ -364,18 +336,19 @@ std::string type_description(hid_t type) {
   }
 }
 
-std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context) {
+std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context,
+                                  Hdf5Inventory* inventory) {
   const H5Handle attribute = open_attribute(obj, name, context);
   require_single_value(attribute.get(), name, context);
   const H5Handle type(H5Aget_type(attribute.get()));
   const RawRead read = [&](hid_t mem, void* buf) { return H5Aread(attribute.get(), mem, buf); };
-  return read_strings(type.get(), 1, read, context, "attribute '" + name + "'", WholeItem{obj, name}).front();
+  return read_strings(type.get(), 1, read, context, "attribute '" + name + "'", WholeItem{obj, name, inventory}).front();
 }
 
 std::optional<std::string> read_optional_string_attribute(hid_t obj, const std::string& name,
-                                                          const std::string& context) {
+                                                          const std::string& context, Hdf5Inventory* inventory) {
   if (!has_attribute(obj, name)) return std::nullopt;
-  return read_string_attribute(obj, name, context);
+  return read_string_attribute(obj, name, context, inventory);
 }
 
 double read_number_attribute(hid_t obj, const std::string& name, const std::string& context) {
@@ -414,8 +387,8 @@ void write_double_attribute(hid_t obj, const std::string& name, double value,
            "cannot write attribute '" + name + "'");
 }
 
-std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
-                                             const std::string& context) {
+std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name, const std::string& context,
+                                             Hdf5Inventory* inventory) {
   const H5Handle dataset = open_rank1_dataset(loc, name, context);
   const H5Handle type(H5Dget_type(dataset.get()));
   const RawRead read = [&](hid_t mem, void* buf) {
@@ -424,7 +397,7 @@ std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
   // Each string costs its std::string at least, and a fixed-length one its bytes.
   const size_t count = stored_value_count(dataset.get(), std::max(H5Tget_size(type.get()), sizeof(std::string)),
                                           context, "dataset '/" + name + "'");
-  return read_strings(type.get(), count, read, context, "dataset '/" + name + "'", WholeItem{dataset.get(), {}});
+  return read_strings(type.get(), count, read, context, "dataset '/" + name + "'", WholeItem{dataset.get(), {}, inventory});
 }
 
 hsize_t rank1_dataset_size(hid_t loc, const std::string& name, const std::string& context) {

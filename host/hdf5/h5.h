@@ -22,6 +22,8 @@
 
 namespace kpe {
 
+class Hdf5Inventory;
+
 // Keeps libhdf5 from closing, at process exit, the files still open. A file
 // whose close failed (a full disk) is left half-closed by libhdf5 1.10, and
 // closing it again at exit crashes; every file kpe finishes is closed by its
@@ -87,18 +89,7 @@ H5Handle checked_h5(hid_t id, const std::string& context, const std::string& wha
 
 // --- Files (caller holds the lock) ---
 
-// Opens an untrusted HDF5 input read-only: every HDF5 file kpe reads comes
-// through here. Refuses what is not a regular file (a FIFO would block the
-// library forever), then lets probe_hdf5_metadata() read the metadata in a
-// child process first, so that a file that crashes or hangs libhdf5, or
-// that stores data outside itself, is refused before it is parsed
-// in-process (the variable-length strings the probe read are kept for the
-// reads that follow, see probed_strings.h). Errors (InputError) say whether
-// the path is missing, a folder or another non-regular file, unreadable, not
-// HDF5, damaged, or HDF5 that cannot be opened (truncated or damaged).
-// Without `keep_strings` the probe keeps none: for a reader of slices, which
-// whole strings would only burden (a /names of millions).
-H5Handle open_hdf5_file(const std::string& path, bool keep_strings = true);
+// Inputs are opened by open_hdf5_file (hdf5_input.h), which probes them first.
 // Creates a new file at `path`, failing if it exists, with a user block of
 // `user_block_bytes` (0, or a power of 2 from 512) that HDF5 leaves alone.
 H5Handle create_hdf5_file(const std::string& path, const std::string& context, hsize_t user_block_bytes = 0);
@@ -130,15 +121,20 @@ std::vector<std::string> dataset_filters(hid_t dataset);
 std::string type_description(hid_t type);
 
 // --- Attributes (caller holds the lock; `context` names the file) ---
-// Readers throw InputError, writers OutputError.
+// Readers throw InputError, writers OutputError. The readers of whole string
+// items take `inventory`: what the probe of the input found (hdf5_input.h),
+// whose strings they take instead of reading them in a contained child of
+// their own; nullptr for a file opened without a probe (kpe's own partial
+// outputs), whose variable-length items each have their child.
 
 // Reads a scalar or one-element string attribute, variable or fixed length.
 // String readers refuse text that is not valid UTF-8.
-std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context);
+std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context,
+                                  Hdf5Inventory* inventory);
 // Reads a scalar or one-element integer or floating-point attribute.
 double read_number_attribute(hid_t obj, const std::string& name, const std::string& context);
 std::optional<std::string> read_optional_string_attribute(hid_t obj, const std::string& name,
-                                                          const std::string& context);
+                                                          const std::string& context, Hdf5Inventory* inventory);
 
 // Writes a scalar variable-length UTF-8 string attribute (as h5py does).
 void write_string_attribute(hid_t obj, const std::string& name, const std::string& value,
@@ -149,10 +145,11 @@ void write_double_attribute(hid_t obj, const std::string& name, double value,
 // --- String datasets (caller holds the lock) ---
 
 // Reads a rank-1 string dataset, variable or fixed length, any charset.
-std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name,
-                                             const std::string& context);
+std::vector<std::string> read_string_dataset(hid_t loc, const std::string& name, const std::string& context,
+                                             Hdf5Inventory* inventory);
 // Reads strings [first, first + count) of one (InputError when it holds
-// fewer), or the first `count`: a part of a dataset too large to hold whole.
+// fewer), or the first `count`: a part of a dataset too large to hold whole,
+// each part in a contained child.
 std::vector<std::string> read_string_dataset_slice(hid_t loc, const std::string& name, hsize_t first,
                                                    hsize_t count, const std::string& context);
 inline std::vector<std::string> read_string_dataset_head(hid_t loc, const std::string& name, hsize_t count,

@@ -11,16 +11,18 @@
 #include <string>
 
 #include "host/hdf5/contained_call.h"
-#include "host/hdf5/probed_strings.h"
+#include "host/hdf5/hdf5_inventory.h"
 
 namespace kpe {
 
 // Opens `path` in a contained child, visits every link, group and dataset,
 // reads every attribute and every string or variable-length dataset whole,
-// walks every chunk index, and checks dataset layouts. Returns the
-// variable-length strings it read, as far as they fit in an eighth of the
-// memory limit (kept for the reads that follow, see probed_strings.h), or
-// none without `keep_strings` (for a reader that reads its strings in slices).
+// walks every chunk index, and checks dataset layouts. Returns what it found
+// (hdf5_inventory.h): every link, every object with its layout and chunk
+// count, and the variable-length strings it read, as far as they fit in an
+// eighth of the memory limit, or none without `keep_strings` (for a reader
+// that reads its strings in slices). Unbound: open_hdf5_file (hdf5_input.h)
+// binds it to the open that follows.
 // Throws InputError:
 //   "PATH: damaged HDF5 file (the HDF5 library crashed reading its metadata: Segmentation fault)"
 //   "PATH: damaged HDF5 file (reading its metadata took over 10 s)"
@@ -30,7 +32,7 @@ namespace kpe {
 //   "PATH: dataset '/joints' is a virtual dataset; ..." (and external storage, external links)
 // Errors HDF5 reports without crashing are left to the in-process open,
 // whose messages name the item. The caller holds the HDF5 lock.
-ProbedStrings probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits = {},
+Hdf5Inventory probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits = {},
                                   bool keep_strings = true);
 
 }  // namespace kpe

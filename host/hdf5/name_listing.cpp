@@ -4,13 +4,14 @@
 
 #include "engine/base/error.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 
 namespace kpe {
 
 void for_each_sequence_name(const std::string& path, const std::function<void(const std::string&)>& each) {
   Hdf5Lock lock;
   // Read in slices, which take none of the strings a probe keeps.
-  const H5Handle file = open_hdf5_file(path, /*keep_strings=*/false);
+  const H5Handle file = open_hdf5_file(path, /*keep_strings=*/false).file;
   if (!has_link(file.get(), "joints") && !has_link(file.get(), "kp"))
     throw InputError(path + ": neither a motion corpus nor a KP file (no /joints or /kp), so no sequence names");
   const hsize_t count = rank1_dataset_size(file.get(), "names", path);

@@ -18,8 +18,9 @@
 #include "host/hdf5/contained_call.h"
 #include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/corpus_writer_impl.h"
-#include "host/hdf5/sequence_offsets.h"
+#include "host/hdf5/hdf5_input.h"
 #include "host/hdf5/resume_record_slots.h"
+#include "host/hdf5/sequence_offsets.h"
 
 namespace kpe {
 namespace {
@@ -123,10 +124,10 @@ void check_joints_extent(const std::string& partial, hid_t joints, uint64_t fram
 // reader and the writer that continues it need them.
 std::pair<CorpusHeader, CorpusLayout> partial_header(hid_t f, hid_t joints, const std::string& partial) {
   CorpusHeader header;
-  header.skeleton = read_string_attribute(f, "skeleton", partial);
+  header.skeleton = read_string_attribute(f, "skeleton", partial, nullptr);
   header.fps = read_number_attribute(f, "fps", partial);
-  header.up_axis = read_string_attribute(f, "up_axis", partial);
-  header.units = read_string_attribute(f, "units", partial);
+  header.up_axis = read_string_attribute(f, "up_axis", partial, nullptr);
+  header.units = read_string_attribute(f, "units", partial, nullptr);
   const std::vector<hsize_t> shape = dataset_shape(joints);
   if (shape.size() != 3) throw InputError(partial + ": dataset '/joints' is not [frames, joints, 3]");
   header.num_joints = static_cast<int>(std::min<hsize_t>(shape[1], 1 << 20));
@@ -167,7 +168,7 @@ std::vector<T> read_numbers_head(hid_t f, const std::string& name, uint64_t coun
 
 std::vector<std::string> recorded_fingerprint(hid_t from, const RecordSlot& slot, const std::string& partial) {
   return read_recorded(from, slot.fingerprint_address, kResumeFingerprint, partial,
-                       [&](hid_t loc, const std::string& self) { return read_string_dataset(loc, self, partial); });
+                       [&](hid_t loc, const std::string& self) { return read_string_dataset(loc, self, partial, nullptr); });
 }
 
 void send_string(int out, const std::string& s) {
@@ -406,14 +407,14 @@ CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force)
   w.file = std::move(file);
   w.joints = std::move(joints);
   w.offsets = read_int64_dataset(f, "offsets", partial);
-  w.names = read_string_dataset(f, "names", partial);
+  w.names = read_string_dataset(f, "names", partial, nullptr);
   const size_t n = w.names.size();
   w.any_text = has_link(f, "texts");
-  w.texts = w.any_text ? read_string_dataset(f, "texts", partial) : std::vector<std::string>(n);
+  w.texts = w.any_text ? read_string_dataset(f, "texts", partial, nullptr) : std::vector<std::string>(n);
   w.any_fps = has_link(f, "fps");
   w.fps = w.any_fps ? read_float64_dataset(f, "fps", partial) : std::vector<double>(n, header.fps);
   for (const std::string& name : added_dataset_names(f, kResumeGroupName))
-    w.added.emplace_back(name, read_string_dataset(f, name, partial));
+    w.added.emplace_back(name, read_string_dataset(f, name, partial, nullptr));
   w.written = static_cast<int64_t>(dataset_shape(w.joints.get())[0]);
   check_sequence_offsets(partial, w.offsets, w.names, w.written, "/joints", 2);
   for (const RecordedDataset& d : slot->datasets) {

@@ -4,6 +4,7 @@
 #include "host/decode/h5_arrays.h"
 #include "host/encode/encoder_file.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 
 namespace kpe {
 namespace {
@@ -22,15 +23,16 @@ joint::JointSpaceModel read_joint_space(const std::string& path) {
   // The groups first: a file missing a network is refused by name before any tensor is read.
   {
     Hdf5Lock lock;
-    const H5Handle file = open_hdf5_file(path);
+    Hdf5Input input = open_hdf5_file(path);
+    const H5Handle& file = input.file;
     for (const char* group : {"motion_encoder", "kp_encoder", "motion_decoder", "kp_decoder", "mean", "std"})
       if (!has_link(file.get(), group))
         throw InputError(path + ": missing /" + group + " (a joint-space model has /motion_encoder, /kp_encoder, "
                          "/motion_decoder, /kp_decoder, /mean and /std)");
     m.mean = vector_of(file.get(), "mean", path);
     m.std = vector_of(file.get(), "std", path);
-    m.skeleton = read_string_attribute(file.get(), "skeleton", path);
-    m.kp_profile = read_optional_string_attribute(file.get(), "kp_profile", path).value_or("paper");
+    m.skeleton = read_string_attribute(file.get(), "skeleton", path, &input.inventory);
+    m.kp_profile = read_optional_string_attribute(file.get(), "kp_profile", path, &input.inventory).value_or("paper");
   }
   m.motion_encoder = read_encoder_weights(path, "motion_encoder");
   m.kp_encoder = read_encoder_weights(path, "kp_encoder");

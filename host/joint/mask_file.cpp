@@ -3,6 +3,7 @@
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 
 namespace kpe {
 
@@ -22,7 +23,8 @@ std::vector<uint8_t> read_mask_file(const std::string& path, std::span<const int
   std::vector<int64_t> values;
   {
     Hdf5Lock lock;
-    const H5Handle file = open_hdf5_file(path);
+    Hdf5Input input = open_hdf5_file(path);
+    const H5Handle& file = input.file;
     if (!has_link(file.get(), "mask"))
       throw InputError(path + ": missing dataset '/mask' (1 for each masked frame of the corpus, 0 for a known one)");
     const hsize_t frames = rank1_dataset_size(file.get(), "mask", path);
@@ -31,7 +33,7 @@ std::vector<uint8_t> read_mask_file(const std::string& path, std::span<const int
                        " has " + std::to_string(offsets.back()) + " frames");
     values = read_int64_dataset(file.get(), "mask", path);
     if (has_link(file.get(), "names")) {
-      const std::vector<std::string> mask_names = read_string_dataset(file.get(), "names", path);
+      const std::vector<std::string> mask_names = read_string_dataset(file.get(), "names", path, &input.inventory);
       if (mask_names.size() != names.size())
         throw InputError(path + ": dataset '/names' has " + std::to_string(mask_names.size()) + " names, but " +
                          corpus + " has " + std::to_string(names.size()) + " sequences");

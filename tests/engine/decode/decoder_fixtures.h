@@ -16,6 +16,7 @@
 #include "host/decode/h5_arrays.h"
 #include "host/decode/latents_file.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 
 namespace kpe::test {
 
@@ -42,7 +43,7 @@ inline DecoderFixture load_decoder_fixture(const std::string& path) {
   DecoderFixture f{path, read_decoder_weights(path), {}, {}};
   f.latents = read_latents(path, f.weights.config);
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   f.expected = read_float_array(file.get(), "expected", path).values;
   return f;
 }

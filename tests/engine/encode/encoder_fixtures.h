@@ -15,6 +15,7 @@
 #include "engine/model/weight_checks.h"
 #include "host/decode/h5_arrays.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 
 namespace kpe::test {
 
@@ -40,11 +41,11 @@ inline std::vector<std::string> encoder_fixture_paths() {
 inline EncoderFixture load_encoder_fixture(const std::string& path) {
   EncoderFixture f{path, {}, {}, {}, {}, {}, {}};
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   const H5Handle group = checked_h5(H5Gopen2(file.get(), "encoder", H5P_DEFAULT), path, "cannot open /encoder");
   encode::EncoderConfig& c = f.weights.config;
   auto number = [&](const char* name) { return read_number_attribute(group.get(), name, path); };
-  c.architecture = encode::architecture_from_name(read_string_attribute(group.get(), "architecture", path), path);
+  c.architecture = encode::architecture_from_name(read_string_attribute(group.get(), "architecture", path, nullptr), path);
   c.d_model = static_cast<int>(number("d_model"));
   c.nhead = static_cast<int>(number("nhead"));
   c.num_layers = static_cast<int>(number("num_layers"));
@@ -52,8 +53,8 @@ inline EncoderFixture load_encoder_fixture(const std::string& path) {
   c.input_dim = static_cast<int>(number("input_dim"));
   c.norm_first = number("norm_first") != 0;
   c.layer_norm_eps = static_cast<float>(number("layer_norm_eps"));
-  c.activation = model::activation_from_name(read_string_attribute(group.get(), "activation", path), "encoder", path);
-  c.input = model::row_kind_from_name(read_string_attribute(group.get(), "input_kind", path), "input_kind", path);
+  c.activation = model::activation_from_name(read_string_attribute(group.get(), "activation", path, nullptr), "encoder", path);
+  c.input = model::row_kind_from_name(read_string_attribute(group.get(), "input_kind", path, nullptr), "input_kind", path);
   for (const std::string& name : member_names(group.get()))
     f.weights.tensors[name] = read_float_array(group.get(), name, path);
   encode::check_weights(f.weights, path);

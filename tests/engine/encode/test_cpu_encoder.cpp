@@ -87,7 +87,7 @@ TEST(CpuEncoder, EncodeThenDecodeEqualsThePyTorchReconstruction) {
     std::vector<float> expected;
     {
       Hdf5Lock lock;
-      const H5Handle file = open_hdf5_file(path);
+      const H5Handle file = open_hdf5_file(path).file;
       if (!has_link(file.get(), "decoder")) continue;
       expected = read_float_array(file.get(), "expected_reconstruction", path).values;
     }

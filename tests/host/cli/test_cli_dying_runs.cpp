@@ -17,6 +17,7 @@
 #include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "host/hdf5/kp_file.h"
 #include "host/hdf5/temp_output_name.h"
 #include "tests/support/cli_support.h"
@@ -192,7 +193,7 @@ TEST(CliDyingRuns, HdfErrorsInWorkerThreadsAreOneLine) {
   hsize_t size = 0;
   {
     Hdf5Lock lock;
-    const H5Handle file = open_hdf5_file(corpus);
+    const H5Handle file = open_hdf5_file(corpus).file;
     const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
     const H5Handle space(H5Dget_space(joints.get()));
     hsize_t offset[3];

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "host/import/import_run.h"
 #include "tests/host/cli/hostile_input_support.h"
 #include "tests/host/import/import_fixtures.h"
@@ -95,10 +96,10 @@ TEST(CliHostileInput, BulkImportListsHostileFileNamesOnOneLine) {
     expect_one_clean_line(run.err.substr(at, run.err.find('\n', at) + 1 - at));
   }
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(corpus);
-  EXPECT_EQ(read_string_dataset(file.get(), kImportErrorNames, corpus),
+  const H5Handle file = open_hdf5_file(corpus).file;
+  EXPECT_EQ(read_string_dataset(file.get(), kImportErrorNames, corpus, nullptr),
             (std::vector<std::string>{R"(bad\nname\x1b[2J)", R"(caf\xe9)"}));
-  EXPECT_EQ(read_string_dataset(file.get(), kImportErrorReasons, corpus), reasons);
+  EXPECT_EQ(read_string_dataset(file.get(), kImportErrorReasons, corpus, nullptr), reasons);
 }
 
 // An SMPL-X model as the .pkl its download also ships (a pickle: PROTO 2,

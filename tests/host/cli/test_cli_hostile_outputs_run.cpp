@@ -15,6 +15,7 @@
 #include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/peak_memory_support.h"
 
@@ -74,8 +75,8 @@ TEST(CliHostileOutputs, ALargeMemoryBudgetOnASmallCorpusTakesWhatTheCorpusNeeds)
   // What the corpus needs (a few MB of KP frames), not the budget.
   EXPECT_LT(run.peak_rss, reference.peak_rss + (int64_t{64} << 20));
   Hdf5Lock lock;
-  const H5Handle a = open_hdf5_file(small), b = open_hdf5_file(large);
-  EXPECT_EQ(read_string_dataset(a.get(), "names", small), read_string_dataset(b.get(), "names", large));
+  const H5Handle a = open_hdf5_file(small).file, b = open_hdf5_file(large).file;
+  EXPECT_EQ(read_string_dataset(a.get(), "names", small, nullptr), read_string_dataset(b.get(), "names", large, nullptr));
   EXPECT_EQ(read_int64_dataset(a.get(), "offsets", small), read_int64_dataset(b.get(), "offsets", large));
   const KpReader ra = KpReader::open(small), rb = KpReader::open(large);
   EXPECT_EQ(ra.read_kp(0, ra.frames()), rb.read_kp(0, rb.frames()));

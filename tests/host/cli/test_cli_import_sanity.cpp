@@ -14,6 +14,7 @@
 #include "engine/motion/synthetic_motion.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "host/import/import_run.h"
 #include "tests/host/cli/hostile_input_support.h"
 #include "tests/host/import/import_fixtures.h"
@@ -70,9 +71,9 @@ CliRun import(const TempDir& dir, const std::string& sources, const std::string&
 
 std::vector<std::string> strings_of(const std::string& corpus, const std::string& dataset) {
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(corpus);
+  const H5Handle file = open_hdf5_file(corpus).file;
   if (!has_link(file.get(), dataset.substr(0, dataset.find('/')))) return {};
-  return read_string_dataset(file.get(), dataset, corpus);
+  return read_string_dataset(file.get(), dataset, corpus, nullptr);
 }
 
 size_t count_of(const std::string& text, const std::string& part) {

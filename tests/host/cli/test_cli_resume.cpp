@@ -93,7 +93,7 @@ Held held(const std::string& path) {
   Hdf5Lock lock;
   const H5Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   for (const char* name : {"import_errors/names", "import_errors/reasons", "import_notes", "texts_all"})
-    h.records.push_back(has_link(f.get(), name) ? read_string_dataset(f.get(), name, path) : std::vector<std::string>{});
+    h.records.push_back(has_link(f.get(), name) ? read_string_dataset(f.get(), name, path, nullptr) : std::vector<std::string>{});
   h.has_resume = has_link(f.get(), "resume");
   return h;
 }

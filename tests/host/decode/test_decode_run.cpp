@@ -37,7 +37,7 @@ std::pair<int, std::string> kpe_decode(const TempDir& dir, const std::string& ar
 
 decode::Tensor read_array(const std::string& path, const std::string& name) {
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   return read_float_array(file.get(), name, path);
 }
 
@@ -168,11 +168,11 @@ TEST(KpeDecode, FloatOutputIsPyTorchs) {
     for (int64_t n : f.latents.lengths) offsets.push_back(offsets.back() + n);
     EXPECT_EQ(read_array(out, "offsets").values, offsets);
     Hdf5Lock lock;
-    const H5Handle file = open_hdf5_file(out);
-    EXPECT_EQ(read_string_dataset(file.get(), "names", out), f.latents.names);
+    const H5Handle file = open_hdf5_file(out).file;
+    EXPECT_EQ(read_string_dataset(file.get(), "names", out, nullptr), f.latents.names);
     EXPECT_FALSE(has_link(file.get(), "kp"));
-    EXPECT_EQ(read_string_attribute(file.get(), "device", out), "cpu");
-    EXPECT_EQ(read_string_attribute(file.get(), "architecture", out), fixture == kMldFixture ? "mld" : "actor");
+    EXPECT_EQ(read_string_attribute(file.get(), "device", out, nullptr), "cpu");
+    EXPECT_EQ(read_string_attribute(file.get(), "architecture", out, nullptr), fixture == kMldFixture ? "mld" : "actor");
   }
 }
 
@@ -226,9 +226,9 @@ TEST(KpeDecode, HumanMl3dDecoderWritesACorpusOfRecoveredJoints) {
       row += n;
     }
     Hdf5Lock lock;
-    const H5Handle file = open_hdf5_file(out);
-    EXPECT_EQ(read_string_attribute(file.get(), "skeleton", out), "humanml3d");
-    EXPECT_EQ(read_string_attribute(file.get(), "up_axis", out), "y");
+    const H5Handle file = open_hdf5_file(out).file;
+    EXPECT_EQ(read_string_attribute(file.get(), "skeleton", out, nullptr), "humanml3d");
+    EXPECT_EQ(read_string_attribute(file.get(), "up_axis", out, nullptr), "y");
     EXPECT_EQ(read_number_attribute(file.get(), "fps", out), 20.0);
   }
 }

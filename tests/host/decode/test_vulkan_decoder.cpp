@@ -237,7 +237,7 @@ std::pair<int, std::string> kpe_decode(const kpe_test::TempDir& dir, const std::
 
 std::vector<float> read_out(const std::string& path) {
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   return read_float_array(file.get(), "out", path).values;
 }
 
@@ -261,8 +261,8 @@ TEST_F(VulkanDecoderTest, KpeDecodeOnVulkanEqualsTheCpuPath) {
     EXPECT_EQ(bad, -1) << name << ": " << mismatch_text(vulkan, cpu, bad);
     EXPECT_EQ(first_mismatch(vulkan, load_decoder_fixture(fixture).expected), -1) << name;
     Hdf5Lock lock;
-    const H5Handle file = open_hdf5_file(vulkan_path);
-    EXPECT_EQ(read_string_attribute(file.get(), "device", vulkan_path).rfind("vulkan:", 0), 0u) << name;
+    const H5Handle file = open_hdf5_file(vulkan_path).file;
+    EXPECT_EQ(read_string_attribute(file.get(), "device", vulkan_path, nullptr).rfind("vulkan:", 0), 0u) << name;
     if (options.empty()) continue;
     // The classes are the CPU path's classes of the same values, except where
     // a value lies within the tolerance of the threshold.

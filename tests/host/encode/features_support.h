@@ -8,6 +8,7 @@
 
 #include "host/decode/h5_arrays.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 
 namespace kpe::test {
 
@@ -52,7 +53,7 @@ inline Features three_sequences() {
 // A dataset of a file (a fixture's /expected_mu), or an empty tensor when it has none.
 inline decode::Tensor file_array(const std::string& path, const std::string& name) {
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   if (!has_link(file.get(), name)) return {};
   return read_float_array(file.get(), name, path);
 }

@@ -11,6 +11,7 @@
 #include "engine/encode/encoder.h"
 #include "host/decode/decode_output.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "tests/engine/decode/decoder_fixtures.h"
 #include "tests/engine/encode/encoder_fixtures.h"
 #include "tests/host/encode/features_support.h"
@@ -40,14 +41,14 @@ kpe_test::CliRun encode(const TempDir& dir, const std::string& fixture, const st
 
 std::vector<int64_t> int64_array(const std::string& path, const std::string& name) {
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   return has_link(file.get(), name) ? read_int64_dataset(file.get(), name, path) : std::vector<int64_t>();
 }
 
 std::vector<std::string> string_array(const std::string& path, const std::string& name) {
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
-  return read_string_dataset(file.get(), name, path);
+  const H5Handle file = open_hdf5_file(path).file;
+  return read_string_dataset(file.get(), name, path, nullptr);
 }
 
 void expect_matches_pytorch(const std::string& fixture, const std::string& out) {

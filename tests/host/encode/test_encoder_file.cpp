@@ -226,11 +226,11 @@ TEST(EncodeOutput, IsALatentsFileOfMu) {
   EXPECT_EQ(latents.names, names);
   EXPECT_EQ(latents.labels, labels);
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   EXPECT_EQ(read_float_array(file.get(), "mu", path).values, mu);
   EXPECT_EQ(read_float_array(file.get(), "logvar", path).values, logvar);
-  EXPECT_EQ(read_string_attribute(file.get(), "architecture", path), "temos");
-  EXPECT_EQ(read_string_attribute(file.get(), "features", path), "x.h5");
+  EXPECT_EQ(read_string_attribute(file.get(), "architecture", path, nullptr), "temos");
+  EXPECT_EQ(read_string_attribute(file.get(), "features", path, nullptr), "x.h5");
 }
 
 TEST(EncodeOutput, WithoutLogvarOrLabels) {
@@ -243,7 +243,7 @@ TEST(EncodeOutput, WithoutLogvarOrLabels) {
     out.finish(std::vector<int64_t>{2}, std::vector<std::string>{"a"}, {}, {"cpu", "tmr", "raw", "w.h5", "x.h5"});
   }
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   EXPECT_TRUE(has_link(file.get(), "z"));
   EXPECT_FALSE(has_link(file.get(), "logvar"));
   EXPECT_FALSE(has_link(file.get(), "y"));

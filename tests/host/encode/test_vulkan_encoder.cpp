@@ -73,7 +73,7 @@ TEST_F(VulkanEncoderTest, EncodeThenDecodeEqualsTheVaeReconstruction) {
     std::vector<float> expected;
     {
       kpe::Hdf5Lock lock;
-      const kpe::H5Handle file = kpe::open_hdf5_file(path);
+      const kpe::H5Handle file = kpe::open_hdf5_file(path).file;
       if (!kpe::has_link(file.get(), "decoder")) continue;
       expected = kpe::read_float_array(file.get(), "expected_reconstruction", path).values;
     }

@@ -10,6 +10,7 @@
 #include "engine/base/shown_text.h"
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "tests/support/test_hdf5_support.h"
 
 namespace {
@@ -34,7 +35,7 @@ std::vector<float> sequence_values(int64_t frames, int seed) {
 // The whole /joints dataset, read with HDF5 itself.
 std::vector<float> stored_joints(const std::string& path) {
   kpe::Hdf5Lock lock;
-  const kpe::H5Handle file = kpe::open_hdf5_file(path);
+  const kpe::H5Handle file = kpe::open_hdf5_file(path).file;
   const kpe::H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
   const std::vector<hsize_t> shape = kpe::dataset_shape(joints.get());
   std::vector<float> out(shape[0] * shape[1] * shape[2]);
@@ -50,7 +51,7 @@ struct JointsLayout {
 
 JointsLayout joints_layout(const std::string& path) {
   kpe::Hdf5Lock lock;
-  const kpe::H5Handle file = kpe::open_hdf5_file(path);
+  const kpe::H5Handle file = kpe::open_hdf5_file(path).file;
   const kpe::H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
   const kpe::H5Handle dcpl(H5Dget_create_plist(joints.get()));
   JointsLayout out{H5Pget_layout(dcpl.get()), {}, {}};

@@ -24,6 +24,7 @@
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/growing_dataset.h"
 #include "host/hdf5/h5.h"
+#include "host/hdf5/hdf5_input.h"
 #include "host/hdf5/resume_record_slots.h"
 #include "host/import/import_run.h"
 #include "tests/host/import/import_fixtures.h"
@@ -57,7 +58,7 @@ struct Written {
 };
 
 std::vector<std::string> optional_strings(hid_t file, const std::string& name, const std::string& path) {
-  return has_link(file, name.substr(0, name.find('/'))) ? read_string_dataset(file, name, path)
+  return has_link(file, name.substr(0, name.find('/'))) ? read_string_dataset(file, name, path, nullptr)
                                                          : std::vector<std::string>{};
 }
 
@@ -73,7 +74,7 @@ Written read_written(const std::string& path) {
   EXPECT_EQ(reader.format().up, UpAxis::z);
   EXPECT_EQ(reader.format().metres_per_unit, 1.0);
   Hdf5Lock lock;
-  const H5Handle file = open_hdf5_file(path);
+  const H5Handle file = open_hdf5_file(path).file;
   w.joints.resize(static_cast<size_t>(reader.source_frames()) * w.num_joints * 3);
   const H5Handle joints(H5Dopen2(file.get(), "joints", H5P_DEFAULT));
   EXPECT_GE(H5Dread(joints.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, w.joints.data()), 0);
@@ -638,13 +639,13 @@ TEST(ImportResume, AnInterruptedCheckpointFallsBackToTheRecord) {
     Hdf5Lock lock;
     const H5Handle file(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
     ASSERT_TRUE(file);
-    const std::vector<std::string> names = read_string_dataset(file.get(), "names", partial);
+    const std::vector<std::string> names = read_string_dataset(file.get(), "names", partial, nullptr);
     std::vector<std::string> longer = names;
     longer.push_back("stray");
     grow_string_dataset(file.get(), "names", longer, names.size(), partial);
     // m005's caption is before the record, m021's two after it: /texts is
     // recorded, /texts_all is not.
-    std::vector<std::string> texts = read_string_dataset(file.get(), "texts", partial);
+    std::vector<std::string> texts = read_string_dataset(file.get(), "texts", partial, nullptr);
     texts.push_back("stray caption");
     grow_string_dataset(file.get(), "texts", texts, texts.size() - 1, partial);
     grow_string_dataset(file.get(), kTextsAll, texts, 0, partial);
