@@ -33,8 +33,10 @@ add_library(kpe_engine STATIC
   kp/extract.cpp
   kp/extract_cpu.cpp
   kp/kp_compare.cpp
+  kp/phrase_availability.cpp
   kp/phrase_plan.cpp
   motion/conform.cpp
+  motion/corpus_checks.cpp
   motion/conform_batch.cpp
   motion/joints.cpp
   motion/motion.cpp
@@ -76,14 +78,26 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
 # `kpe import`): source-form joints, fps, axes and units for conformance.
 add_library(kpe_import STATIC
   import/body_model.cpp
+  import/body_model_file.cpp
   import/bvh_fk.cpp
   import/bvh_parser.cpp
+  import/bvh_source.cpp
   import/bvh_units.cpp
+  import/captions.cpp
   import/humanml3d_features.cpp
+  import/humanml3d_source.cpp
+  import/import_options.cpp
+  import/imported_motion.cpp
   import/joint_map.cpp
   import/mdm_results.cpp
+  import/mdm_source.cpp
   import/named_arrays.cpp
+  import/npy_source.cpp
+  import/npz_arrays.cpp
   import/smpl_sequences.cpp
+  import/smpl_source.cpp
+  import/source_files.cpp
+  import/source_readers.cpp
   io/pickle.cpp
   io/pickle_machine.cpp
   io/pickle_numpy.cpp

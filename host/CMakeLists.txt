@@ -39,7 +39,6 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/chunk_filters.cpp
   hdf5/chunk_writer.cpp
   hdf5/contained_call.cpp
-  hdf5/corpus_checks.cpp
   hdf5/corpus_file.cpp
   hdf5/corpus_writer.cpp
   hdf5/resumable_import_record.cpp
@@ -47,13 +46,13 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/deflate_chunk_reader.cpp
   hdf5/growing_dataset.cpp
   hdf5/file_info.cpp
+  hdf5/h5.cpp
   hdf5/hdf5_input.cpp
   hdf5/hdf5_inventory.cpp
-  hdf5/h5.cpp
   hdf5/kp_checks.cpp
+  hdf5/kp_file.cpp
   hdf5/kp_reader.cpp
   hdf5/kp_writer.cpp
-  hdf5/kp_file.cpp
   hdf5/live_temp_files.cpp
   hdf5/metadata_probe.cpp
   hdf5/name_listing.cpp
@@ -77,23 +76,11 @@ add_library(kpe_pipeline STATIC
 )
 target_link_libraries(kpe_pipeline PUBLIC Threads::Threads)
 
-# Import runtime (`kpe import`): source walks, captions, one reader per
-# format over the engine's decoders, the streamed corpus build.
+# Import runtime (`kpe import`): the streamed corpus build over the engine's
+# source readers (engine/import), its fingerprint for --resume.
 add_library(kpe_import_run STATIC
-  import/bvh_source.cpp
-  import/body_model_file.cpp
-  import/captions.cpp
-  import/humanml3d_source.cpp
-  import/import_options.cpp
   import/import_fingerprint.cpp
   import/import_run.cpp
-  import/imported_motion.cpp
-  import/mdm_source.cpp
-  import/npy_source.cpp
-  import/npz_arrays.cpp
-  import/smpl_source.cpp
-  import/source_files.cpp
-  import/source_readers.cpp
 )
 target_link_libraries(kpe_import_run PUBLIC kpe_import kpe_host_hdf5 kpe_pipeline)
 

@@ -17,6 +17,7 @@ add_executable(test_engine
   engine/base/test_utf8.cpp
   engine/kp/test_catalog.cpp
   engine/kp/test_extract_closed_form.cpp
+  engine/kp/test_extract_sequence_rules.cpp
   engine/kp/test_extract_oracle.cpp
   engine/kp/test_extract_release_float32.cpp
   engine/kp/test_kp_compare.cpp
@@ -64,7 +65,9 @@ add_executable(test_vulkan_runtime
   host/vulkan/test_kernel_variants.cpp
   host/vulkan/test_spirv_reflect.cpp
   host/vulkan/test_tensor_view.cpp
+  host/vulkan/test_vulkan_pipelines.cpp
   host/vulkan/test_vulkan_runtime.cpp
+  host/vulkan/test_vulkan_selection.cpp
 )
 target_link_libraries(test_vulkan_runtime PRIVATE kpe_vulkan kpe_vulkan_test_shaders kpe_kp_shaders
   GTest::gtest_main)
@@ -97,6 +100,7 @@ add_executable(test_hdf5
   host/hdf5/test_corpus_writer.cpp
   host/hdf5/test_deflate_chunk_reader.cpp
   host/hdf5/test_hdf5_corpus.cpp
+  host/hdf5/test_hdf5_corpus_bad_input.cpp
   host/hdf5/test_hdf5_h5py.cpp
   host/hdf5/test_hdf5_info.cpp
   host/hdf5/test_hdf5_kp.cpp
@@ -206,6 +210,7 @@ gtest_discover_tests(test_import_hml3d TEST_PREFIX "import_hml3d.")
 add_executable(test_import_smpl
   engine/import/test_body_model.cpp
   engine/import/test_body_model_expression.cpp
+  engine/import/test_smpl_sequences.cpp
   engine/import/test_hostile_shapes.cpp
   engine/io/test_zip_archive.cpp
 )
@@ -218,7 +223,9 @@ gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
 # joints and features, MDM pickles written by NumPy), names, captions, rates,
 # bad files, resumes (damaged partial files through the kpe binary); the real
 # recordings of ../shared/motion-samples, and the plausibility checks on them.
-add_executable(test_import_run host/import/test_import_run.cpp host/import/test_import_plausibility.cpp)
+add_executable(test_import_run host/import/test_import_run.cpp host/import/test_import_resume.cpp
+               host/import/test_import_recordings.cpp
+               host/import/test_import_plausibility.cpp)
 target_link_libraries(test_import_run PRIVATE kpe_import_run PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_run PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_import_run PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")

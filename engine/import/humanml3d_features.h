@@ -12,13 +12,9 @@
 #include <span>
 #include <vector>
 
-namespace kpe {
+#include "engine/motion/humanml3d_layout.h"
 
-inline constexpr int kHumanml3dJoints = 22;
-inline constexpr int kHumanml3dFeatureWidth = 263;
-// Root (4) and ric (21 x 3) columns: all that recovery reads.
-inline constexpr int kHumanml3dRootRicWidth = 4 + (kHumanml3dJoints - 1) * 3;
-inline constexpr double kHumanml3dFps = 20.0;
+namespace kpe {
 
 // Undoes HumanML3D's normalisation in place: d = d * std + mean per column.
 // `mean` and `std` have `width` entries each; throws kpe::InputError otherwise.

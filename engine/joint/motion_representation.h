@@ -69,7 +69,7 @@ struct Representation {
 // kp_offsets[n] .. kp_offsets[n + 1] - 1. InputErrors "CONTEXT: ..." name the
 // sequence: offsets that do not start at 0, leave a sequence without frames
 // or do not end at the joints' frames. The values are the caller's to check
-// (host/hdf5/corpus_checks.h); absent joints are not read.
+// (engine/motion/corpus_checks.h); absent joints are not read.
 Representation motion_representation(std::span<const float> joints, std::span<const int64_t> kp_offsets,
                                      const PresentJoints& present, const std::string& context);
 

@@ -6,7 +6,7 @@
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
-#include "engine/import/humanml3d_features.h"
+#include "engine/motion/humanml3d_layout.h"
 
 namespace kpe::model {
 

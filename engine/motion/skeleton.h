@@ -1,6 +1,7 @@
 // Array skeletons known by name, and where each of the 17 KP joints sits in
 // them. A KP joint a skeleton lacks (eyes in smpl, smplh and humanml3d) is
-// absent: phrases that read it are unavailable, never invented.
+// absent: phrases that read it are unavailable, never invented
+// (engine/kp/phrase_availability.h).
 #pragma once
 
 #include <array>
@@ -9,7 +10,6 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/kp/catalog.h"
 #include "engine/motion/joints.h"
 
 namespace kpe {
@@ -32,8 +32,5 @@ std::vector<std::string> skeleton_names();
 // (`kpe import` of generic arrays, kpe.extract): the one that accepts that
 // count (no two skeletons share one), or nullptr.
 const Skeleton* skeleton_of_joint_count(int64_t num_joints);
-
-// 1 where every joint the phrase reads exists in the skeleton.
-std::vector<uint8_t> phrase_availability(const Skeleton& skeleton, const Catalog& catalog);
 
 }  // namespace kpe

@@ -8,13 +8,14 @@
 
 #include "engine/base/error.h"
 #include "engine/base/thread_pool.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/skeleton.h"
-#include "host/pipeline/batch_plan.h"
-#include "host/pipeline/bounded_queue.h"
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/same_file.h"
 #include "host/hdf5/sequence_names.h"
+#include "host/pipeline/batch_plan.h"
+#include "host/pipeline/bounded_queue.h"
 #include "host/pipeline/progress.h"
 
 namespace kpe {

@@ -3,10 +3,11 @@
 #include <cstdio>
 
 #include "engine/kp/extract_cpu.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/skeleton.h"
-#include "host/pipeline/batch_plan.h"
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
+#include "host/pipeline/batch_plan.h"
 #include "host/pipeline/progress.h"
 
 namespace kpe {

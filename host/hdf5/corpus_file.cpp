@@ -5,7 +5,7 @@
 
 #include "engine/base/error.h"
 #include "engine/motion/conform_batch.h"
-#include "host/hdf5/corpus_checks.h"
+#include "engine/motion/corpus_checks.h"
 #include "host/hdf5/deflate_chunk_reader.h"
 #include "host/hdf5/h5.h"
 #include "host/hdf5/hdf5_input.h"

@@ -15,8 +15,8 @@
 #include <utility>
 
 #include "engine/base/error.h"
+#include "engine/motion/corpus_checks.h"
 #include "host/hdf5/contained_call.h"
-#include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/corpus_writer_impl.h"
 #include "host/hdf5/hdf5_input.h"
 #include "host/hdf5/resume_record_slots.h"

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "host/import/captions.h"
+#include "engine/import/captions.h"
 #include "host/import/import_run.h"
-#include "host/import/source_files.h"
+#include "engine/import/source_files.h"
 
 namespace kpe {
 

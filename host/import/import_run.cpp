@@ -14,9 +14,9 @@
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/partial_file_lock.h"
 #include "host/hdf5/same_file.h"
-#include "host/import/captions.h"
+#include "engine/import/captions.h"
 #include "host/import/import_fingerprint.h"
-#include "host/import/source_readers.h"
+#include "engine/import/source_readers.h"
 #include "host/pipeline/progress.h"
 
 namespace kpe {

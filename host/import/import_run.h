@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "host/import/import_options.h"
+#include "engine/import/import_options.h"
 
 namespace kpe {
 

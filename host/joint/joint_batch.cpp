@@ -9,6 +9,7 @@
 #include "engine/joint/masked_kp.h"
 #include "engine/joint/motion_representation.h"
 #include "engine/kp/extract_cpu.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/conform.h"
 
 namespace kpe {

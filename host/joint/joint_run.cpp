@@ -11,6 +11,7 @@
 #include "engine/joint/frame_mask.h"
 #include "engine/joint/kp_edit.h"
 #include "engine/joint/motion_representation.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/conform.h"
 #include "host/hdf5/corpus_writer.h"
 #include "host/hdf5/kp_file.h"

@@ -6,6 +6,7 @@
 #include "engine/base/closest_names.h"
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
+#include "engine/kp/phrase_availability.h"
 #include "host/extract/extractor_factory.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"

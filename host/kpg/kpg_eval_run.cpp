@@ -8,6 +8,7 @@
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/kpg/activity.h"
 #include "engine/kpg/prompt_eval.h"
 #include "engine/kpg/prompt_parser.h"

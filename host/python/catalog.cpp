@@ -1,5 +1,6 @@
 // kpe.catalog, kpe.available: the phrases behind the KP columns.
 #include "engine/kp/catalog.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/skeleton.h"
 #include "host/python/bindings.h"
 

@@ -2,6 +2,7 @@
 // words it.
 #include "engine/base/error.h"
 #include "engine/base/number_text.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/skeleton.h"
 #include "host/kpg/describe_run.h"
 #include "host/python/bindings.h"

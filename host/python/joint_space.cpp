@@ -5,7 +5,7 @@
 
 #include "engine/base/error.h"
 #include "engine/joint/motion_representation.h"
-#include "host/hdf5/corpus_checks.h"
+#include "engine/motion/corpus_checks.h"
 #include "host/hdf5/sequence_offsets.h"
 #include "host/python/bindings.h"
 #include "host/python/motion_input.h"

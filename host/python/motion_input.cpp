@@ -9,9 +9,10 @@
 
 #include "engine/base/error.h"
 #include "engine/base/number_text.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/conform_batch.h"
+#include "engine/motion/corpus_checks.h"
 #include "host/extract/extractor_factory.h"
-#include "host/hdf5/corpus_checks.h"
 #include "host/hdf5/sequence_offsets.h"
 
 namespace kpe::python {

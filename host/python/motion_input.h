@@ -1,7 +1,7 @@
 // Motion handed over from Python (one [T, J, 3] array, a ragged [F, J, 3]
 // batch with offsets, a list of [T, J, 3] arrays, or a padded [B, T, J, 3]
 // batch with lengths), at one rate or one per sequence, checked as a corpus
-// file is (host/hdf5/corpus_checks.h), and its extraction on a device:
+// file is (engine/motion/corpus_checks.h), and its extraction on a device:
 // what kpe.extract and kpe.kpg.evaluate share.
 #pragma once
 

@@ -139,6 +139,12 @@ inline kpe::CorpusData kp17_corpus(const std::vector<int64_t>& lengths) {
   return data;
 }
 
+// Every sequence of the corpus at `path`, conformed to KP form.
+inline kpe::MotionBatch read_whole_corpus(const std::string& path) {
+  const kpe::CorpusReader reader = kpe::CorpusReader::open(path);
+  return reader.read(0, reader.sequences(), test_pool());
+}
+
 // A KP header of the paper catalog.
 inline kpe::KpFileHeader kp_header(kpe::KpCompression compression, bool with_indicators) {
   kpe::KpFileHeader h;

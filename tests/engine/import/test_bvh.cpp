@@ -16,6 +16,7 @@
 #include "engine/import/bvh_units.h"
 #include "engine/import/joint_map.h"
 #include "engine/kp/catalog.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/conform.h"
 #include "engine/motion/skeleton.h"
 #include "tests/engine/import/bvh_test_files.h"

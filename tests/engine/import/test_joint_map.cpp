@@ -9,6 +9,7 @@
 #include "engine/base/error.h"
 #include "engine/import/joint_map.h"
 #include "engine/kp/catalog.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/conform.h"
 #include "engine/motion/skeleton.h"
 #include "tests/support/engine_test_support.h"

@@ -10,8 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/kp/catalog.h"
 #include "engine/base/error.h"
+#include "engine/kp/catalog.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/joints.h"
 #include "engine/motion/skeleton.h"
 #include "tests/support/engine_test_support.h"

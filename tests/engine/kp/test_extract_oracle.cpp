@@ -15,8 +15,9 @@
 
 #include "engine/io/npy.h"
 #include "engine/kp/catalog.h"
-#include "engine/motion/conform.h"
 #include "engine/kp/extract_cpu.h"
+#include "engine/kp/phrase_availability.h"
+#include "engine/motion/conform.h"
 #include "engine/motion/skeleton.h"
 #include "engine/motion/synthetic_motion.h"
 #include "tests/support/engine_test_support.h"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "host/hdf5/corpus_file.h"
-#include "host/import/npz_arrays.h"
+#include "engine/import/npz_arrays.h"
 #include "tests/host/cli/hostile_input_support.h"
 #include "tests/host/import/import_fixtures.h"
 #include "tests/support/cli_support.h"

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/kp/extract_cpu.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/synthetic_motion.h"
 #include "host/extract/extract_run.h"
 #include "host/extract/verify_run.h"

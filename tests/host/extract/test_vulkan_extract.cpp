@@ -8,6 +8,7 @@
 
 #include "engine/kp/extract_cpu.h"
 #include "engine/kp/kp_compare.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/skeleton.h"
 #include "engine/motion/synthetic_motion.h"
 #include "host/extract/vulkan_extractor.h"

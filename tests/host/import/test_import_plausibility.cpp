@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "engine/motion/motion_plausibility.h"
-#include "host/import/source_readers.h"
+#include "engine/import/source_readers.h"
 #include "tests/support/engine_test_support.h"
 
 namespace kpe {

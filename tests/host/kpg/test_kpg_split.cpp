@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/kp/extract_cpu.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/kpg/prompt_generation.h"
 #include "engine/motion/synthetic_motion.h"
 #include "host/extract/extract_run.h"

@@ -1,4 +1,4 @@
-#include "host/import/npz_arrays.h"
+#include "engine/import/npz_arrays.h"
 
 #include <algorithm>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "host/import/import_options.h"
+#include "engine/import/import_options.h"
 
 #include <vector>
 

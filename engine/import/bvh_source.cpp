@@ -6,7 +6,7 @@
 #include "engine/import/bvh_fk.h"
 #include "engine/import/bvh_parser.h"
 #include "engine/import/bvh_units.h"
-#include "host/import/source_readers.h"
+#include "engine/import/source_readers.h"
 
 namespace kpe {
 

@@ -3,8 +3,8 @@
 #include "engine/base/error.h"
 #include "engine/import/smpl_sequences.h"
 #include "engine/io/npy.h"
-#include "host/import/npz_arrays.h"
-#include "host/import/source_readers.h"
+#include "engine/import/npz_arrays.h"
+#include "engine/import/source_readers.h"
 
 namespace kpe {
 

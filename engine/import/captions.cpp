@@ -1,4 +1,4 @@
-#include "host/import/captions.h"
+#include "engine/import/captions.h"
 
 #include "engine/base/corpus_text.h"
 #include "engine/base/error.h"

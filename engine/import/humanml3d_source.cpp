@@ -6,7 +6,7 @@
 #include "engine/io/npy.h"
 #include "engine/import/mdm_results.h"
 #include "engine/base/error.h"
-#include "host/import/source_readers.h"
+#include "engine/import/source_readers.h"
 
 namespace kpe {
 

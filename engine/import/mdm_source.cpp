@@ -2,7 +2,7 @@
 // sample, cut to its length, with its prompt. Samples are named
 // rep{r}/{i:05d}, below the file's own name when it was found in a folder.
 #include "engine/import/mdm_results.h"
-#include "host/import/source_readers.h"
+#include "engine/import/source_readers.h"
 
 namespace kpe {
 

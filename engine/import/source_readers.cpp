@@ -1,11 +1,11 @@
-#include "host/import/source_readers.h"
+#include "engine/import/source_readers.h"
 
 #include "engine/base/error.h"
 #include "engine/import/humanml3d_features.h"
 #include "engine/import/motion_file_extensions.h"
 #include "engine/io/npy.h"
 #include "engine/motion/skeleton.h"
-#include "host/import/body_model_file.h"
+#include "engine/import/body_model_file.h"
 
 namespace kpe {
 namespace {

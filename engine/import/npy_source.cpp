@@ -9,8 +9,8 @@
 #include "engine/import/mdm_results.h"
 #include "engine/io/npy.h"
 #include "engine/motion/skeleton.h"
-#include "host/import/npz_arrays.h"
-#include "host/import/source_readers.h"
+#include "engine/import/npz_arrays.h"
+#include "engine/import/source_readers.h"
 
 namespace kpe {
 namespace {

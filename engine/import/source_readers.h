@@ -11,9 +11,9 @@
 
 #include "engine/import/body_model.h"
 #include "engine/import/joint_map.h"
-#include "host/import/import_options.h"
-#include "host/import/imported_motion.h"
-#include "host/import/source_files.h"
+#include "engine/import/import_options.h"
+#include "engine/import/imported_motion.h"
+#include "engine/import/source_files.h"
 
 namespace kpe {
 

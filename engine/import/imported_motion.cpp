@@ -1,10 +1,10 @@
-#include "host/import/imported_motion.h"
+#include "engine/import/imported_motion.h"
 
 #include "engine/base/error.h"
 #include "engine/base/shown_text.h"
+#include "engine/motion/corpus_checks.h"
 #include "engine/motion/motion_plausibility.h"
 #include "engine/motion/skeleton.h"
-#include "host/hdf5/corpus_checks.h"
 
 namespace kpe {
 

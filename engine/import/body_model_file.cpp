@@ -1,4 +1,4 @@
-#include "host/import/body_model_file.h"
+#include "engine/import/body_model_file.h"
 
 #include <array>
 #include <cstddef>
@@ -6,7 +6,7 @@
 
 #include "engine/base/error.h"
 #include "engine/io/byte_reader.h"
-#include "host/import/npz_arrays.h"
+#include "engine/import/npz_arrays.h"
 
 namespace kpe {
 namespace {

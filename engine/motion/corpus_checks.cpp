@@ -1,4 +1,4 @@
-#include "host/hdf5/corpus_checks.h"
+#include "engine/motion/corpus_checks.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "host/import/source_files.h"
+#include "engine/import/source_files.h"
 
 #include <algorithm>
 #include <cctype>
