@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "engine/kp/phrase_availability.h"
 #include "engine/base/error.h"
 #include "engine/base/thread_pool.h"
 #include "engine/kpg/amplitude_criterion.h"

@@ -5,6 +5,7 @@
 #include "engine/base/error.h"
 #include "engine/base/number_text.h"
 #include "engine/kpg/amplitude_criterion.h"
+#include "engine/kp/phrase_availability.h"
 #include "engine/motion/skeleton.h"
 #include "host/kpg/describe_run.h"
 #include "host/python/bindings.h"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "engine/kp/phrase_availability.h"
 #include "engine/describe/timeline_rows.h"
 #include "engine/motion/skeleton.h"
 #include "host/extract/extractor_factory.h"

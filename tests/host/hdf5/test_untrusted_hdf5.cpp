@@ -54,7 +54,7 @@ TEST_F(UntrustedHdf5, SymlinkToACorpusOpens) {
 TEST_F(UntrustedHdf5, ProbeOfASoundFilePasses) {
   kpe::write_corpus(path, kp17_corpus({3, 4}), false);
   kpe::Hdf5Lock lock;
-  const kpe::ProbedStrings strings = kpe::probe_hdf5_metadata(path);
+  const auto strings = kpe::probe_hdf5_metadata(path).strings;
   const std::vector<std::string> names{"sequence 0", "sequence 1"};
   int names_seen = 0, skeletons_seen = 0;
   for (const auto& [item, values] : strings) {
@@ -63,7 +63,7 @@ TEST_F(UntrustedHdf5, ProbeOfASoundFilePasses) {
   }
   EXPECT_EQ(names_seen, 1) << strings.size() << " items probed";
   EXPECT_EQ(skeletons_seen, 1) << strings.size() << " items probed";
-  EXPECT_TRUE(kpe::probe_hdf5_metadata(path, {}, false).empty());
+  EXPECT_TRUE(kpe::probe_hdf5_metadata(path, {}, false).strings.empty());
 }
 
 // A real crash: a /names string whose global-heap object index is out of
