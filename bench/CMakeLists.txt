@@ -3,39 +3,39 @@
 # one line). With the tests, the CTest label `bench` runs each briefly on
 # small sizes (ctest -L bench); they belong to the default ctest run too.
 add_executable(bench_extract_cpu bench_extract_cpu.cpp)
-target_link_libraries(bench_extract_cpu PRIVATE kpe_engine)
+target_link_libraries(bench_extract_cpu PRIVATE kpe_engine_motion_kp)
 
 add_executable(bench_extract_vulkan bench_extract_vulkan.cpp)
-target_link_libraries(bench_extract_vulkan PRIVATE kpe_host)
+target_link_libraries(bench_extract_vulkan PRIVATE kpe_host_extract)
 
 add_executable(bench_kp_writer bench_kp_writer.cpp)
-target_link_libraries(bench_kp_writer PRIVATE kpe_host_hdf5 kpe_engine)
+target_link_libraries(bench_kp_writer PRIVATE kpe_host_hdf5 kpe_engine_motion_kp)
 
 # What the metadata probe of untrusted HDF5 inputs costs per file.
 add_executable(bench_metadata_probe bench_metadata_probe.cpp)
-target_link_libraries(bench_metadata_probe PRIVATE kpe_host_hdf5 kpe_engine)
+target_link_libraries(bench_metadata_probe PRIVATE kpe_host_hdf5 kpe_engine_motion_kp)
 
 add_executable(bench_body_model bench_body_model.cpp)
-target_link_libraries(bench_body_model PRIVATE kpe_import)
+target_link_libraries(bench_body_model PRIVATE kpe_engine_import)
 
 add_executable(bench_import_bvh bench_import_bvh.cpp)
-target_link_libraries(bench_import_bvh PRIVATE kpe_import)
+target_link_libraries(bench_import_bvh PRIVATE kpe_engine_import)
 target_compile_definitions(bench_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 
 # `kpe import` end to end: BVH recordings and thousands of small .npy files.
 add_executable(bench_import bench_import.cpp)
-target_link_libraries(bench_import PRIVATE kpe_import_run PkgConfig::LIBZIP)
+target_link_libraries(bench_import PRIVATE kpe_host_import PkgConfig::LIBZIP)
 target_compile_definitions(bench_import PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 
 add_executable(bench_decode bench_decode.cpp)
 target_link_libraries(bench_decode PRIVATE kpe_host_decode)
 target_compile_definitions(bench_decode PRIVATE KPE_DECODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/decode")
 add_executable(bench_encode bench_encode.cpp)
-target_link_libraries(bench_encode PRIVATE kpe_host_decode kpe_vulkan_encoder)
+target_link_libraries(bench_encode PRIVATE kpe_host_decode kpe_host_encode_vulkan)
 target_compile_definitions(bench_encode PRIVATE KPE_DECODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/decode"
   KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode")
 add_executable(bench_decode_ops bench_decode_ops.cpp)
-target_link_libraries(bench_decode_ops PRIVATE kpe_decode_vulkan)
+target_link_libraries(bench_decode_ops PRIVATE kpe_host_decode_ops)
 
 add_executable(bench_kpg_eval bench_kpg_eval.cpp)
 target_link_libraries(bench_kpg_eval PRIVATE kpe_host_kpg)

@@ -4,7 +4,7 @@
 # Vulkan compute runtime: devices, memory, pipelines, command sequences, and
 # the kernel layer on top (SPIR-V reflection, variants, tensor views, dispatch
 # limits).
-add_library(kpe_vulkan STATIC
+add_library(kpe_host_vulkan STATIC
   vulkan/allocator.cpp
   vulkan/buffer.cpp
   vulkan/buffer_growth.cpp
@@ -29,7 +29,7 @@ add_library(kpe_vulkan STATIC
   vulkan/tensor_view.cpp
   vulkan/validation_messages.cpp
 )
-target_link_libraries(kpe_vulkan PUBLIC kpe_base Vulkan::Vulkan)
+target_link_libraries(kpe_host_vulkan PUBLIC kpe_engine_base Vulkan::Vulkan)
 
 # HDF5 I/O: corpus and KP files, atomic outputs, our own parallel chunk
 # encoders (scale-offset, shuffle, deflate) feeding H5Dwrite_chunk, our own
@@ -67,38 +67,38 @@ add_library(kpe_host_hdf5 STATIC
   hdf5/temp_output_name.cpp
   hdf5/variable_strings.cpp
 )
-target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine kpe_pipeline hdf5::hdf5 ZLIB::ZLIB PkgConfig::LIBDEFLATE
+target_link_libraries(kpe_host_hdf5 PUBLIC kpe_engine_motion_kp kpe_host_pipeline hdf5::hdf5 ZLIB::ZLIB PkgConfig::LIBDEFLATE
   nlohmann_json::nlohmann_json Threads::Threads)
 
 # Pipeline pieces every bulk run uses: bounded queues between stages, batch
 # planning, progress on a terminal.
-add_library(kpe_pipeline STATIC
+add_library(kpe_host_pipeline STATIC
   pipeline/batch_plan.cpp
   pipeline/progress.cpp
 )
-target_link_libraries(kpe_pipeline PUBLIC Threads::Threads)
+target_link_libraries(kpe_host_pipeline PUBLIC Threads::Threads)
 
 # Import runtime (`kpe import`): the streamed corpus build over the engine's
 # source readers (engine/import), its fingerprint for --resume.
-add_library(kpe_import_run STATIC
+add_library(kpe_host_import STATIC
   import/import_fingerprint.cpp
   import/import_run.cpp
 )
-target_link_libraries(kpe_import_run PUBLIC kpe_import kpe_host_hdf5 kpe_pipeline)
+target_link_libraries(kpe_host_import PUBLIC kpe_engine_import kpe_host_hdf5 kpe_host_pipeline)
 
 # Extraction runtime: the Vulkan extractor, batch and dispatch planning, the
 # extract/verify pipelines.
-add_library(kpe_host STATIC
+add_library(kpe_host_extract STATIC
   extract/dispatch_plan.cpp
   extract/extract_run.cpp
   extract/extractor_factory.cpp
   extract/verify_run.cpp
   extract/vulkan_extractor.cpp
 )
-target_link_libraries(kpe_host PUBLIC kpe_engine kpe_vulkan kpe_host_hdf5 kpe_pipeline kpe_kp_shaders)
+target_link_libraries(kpe_host_extract PUBLIC kpe_engine_motion_kp kpe_host_vulkan kpe_host_hdf5 kpe_host_pipeline kpe_kp_shaders)
 
 # Decoding runtime: weights, latents and output files, the decoder choice,
-# the Vulkan decoder on the ops of kpe_decode_vulkan, the decode pipeline.
+# the Vulkan decoder on the ops of kpe_host_decode_ops, the decode pipeline.
 add_library(kpe_host_decode STATIC
   decode/decode_output.cpp
   decode/decode_run.cpp
@@ -110,7 +110,7 @@ add_library(kpe_host_decode STATIC
   decode/vulkan_decoder.cpp
   decode/weights_group.cpp
 )
-target_link_libraries(kpe_host_decode PUBLIC kpe_decoder kpe_model kpe_host_model kpe_import kpe_host_hdf5 kpe_pipeline)
+target_link_libraries(kpe_host_decode PUBLIC kpe_engine_decoder kpe_engine_model kpe_host_model kpe_engine_import kpe_host_hdf5 kpe_host_pipeline)
 
 # Encoding runtime: encoder weights, features and output files, the encoder
 # choice, the encode pipeline.
@@ -121,7 +121,7 @@ add_library(kpe_host_encode STATIC
   encode/encoder_file.cpp
   encode/features_file.cpp
 )
-target_link_libraries(kpe_host_encode PUBLIC kpe_model kpe_vulkan_encoder kpe_host_decode)
+target_link_libraries(kpe_host_encode PUBLIC kpe_engine_model kpe_host_encode_vulkan kpe_host_decode)
 
 # The joint space's commands: model files, masks, the network choice, the
 # batch pipeline and the runs of reconstruct, interpolate and modify.
@@ -132,7 +132,7 @@ add_library(kpe_host_joint STATIC
   joint/mask_file.cpp
   joint/network_factory.cpp
 )
-target_link_libraries(kpe_host_joint PUBLIC kpe_host kpe_host_encode kpe_joint)
+target_link_libraries(kpe_host_joint PUBLIC kpe_host_extract kpe_host_encode kpe_engine_joint)
 
 # `kpe export`: a corpus's sequences as BVH, .npy or JSON files, a file each.
 add_library(kpe_host_export STATIC
@@ -140,7 +140,7 @@ add_library(kpe_host_export STATIC
   export/export_run.cpp
   export/motion_json.cpp
 )
-target_link_libraries(kpe_host_export PUBLIC kpe_export kpe_host_hdf5 kpe_pipeline nlohmann_json::nlohmann_json)
+target_link_libraries(kpe_host_export PUBLIC kpe_engine_export kpe_host_hdf5 kpe_host_pipeline nlohmann_json::nlohmann_json)
 
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
@@ -154,7 +154,7 @@ add_library(kpe_host_kpg STATIC
   kpg/kpg_eval_run.cpp
   kpg/kpg_report.cpp
 )
-target_link_libraries(kpe_host_kpg PUBLIC kpe_host kpe_kpg kpe_describe)
+target_link_libraries(kpe_host_kpg PUBLIC kpe_host_extract kpe_engine_kpg kpe_engine_describe)
 
 # The viewer of `kpe view` and kpe.view: its page sources (view/viewer.html,
 # viewer.css, viewer.js) embedded as strings at build time, the data of the
@@ -175,7 +175,7 @@ add_library(kpe_host_view STATIC
   view/viewed_motion.cpp
   ${KPE_VIEWER_ASSETS}
 )
-target_link_libraries(kpe_host_view PUBLIC kpe_host kpe_host_kpg kpe_describe)
+target_link_libraries(kpe_host_view PUBLIC kpe_host_extract kpe_host_kpg kpe_engine_describe)
 
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe
@@ -199,7 +199,7 @@ add_executable(kpe
   cli/verify_command.cpp
   cli/view_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host kpe_import_run kpe_host_decode kpe_host_encode kpe_host_joint kpe_host_kpg
+target_link_libraries(kpe PRIVATE kpe_host_extract kpe_host_import kpe_host_decode kpe_host_encode kpe_host_joint kpe_host_kpg
                       kpe_host_view
                       CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -217,7 +217,7 @@ install(FILES ${KPE_HELP_TEXT} DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The batched decoder's ops on Vulkan, one class per kernel of
 # shaders/decode/, each recording into a caller's command sequence.
-add_library(kpe_decode_vulkan STATIC
+add_library(kpe_host_decode_ops STATIC
   decode/ops/add_sequence_rows_op.cpp
   decode/ops/cross_attention_op.cpp
   decode/ops/indexed_rows_op.cpp
@@ -226,7 +226,7 @@ add_library(kpe_decode_vulkan STATIC
   decode/ops/op_support.cpp
   decode/ops/self_attention_op.cpp
 )
-target_link_libraries(kpe_decode_vulkan PUBLIC kpe_decode kpe_vulkan kpe_decode_shaders)
+target_link_libraries(kpe_host_decode_ops PUBLIC kpe_engine_decode_ops kpe_host_vulkan kpe_decode_shaders)
 
 # A model graph (engine/model/graph.h) on a Vulkan device, on the decoder's ops.
 add_library(kpe_host_model STATIC
@@ -235,13 +235,13 @@ add_library(kpe_host_model STATIC
   model/value_buffers.cpp
   model/vulkan_executor.cpp
 )
-target_link_libraries(kpe_host_model PUBLIC kpe_model kpe_decode_vulkan kpe_pipeline)
+target_link_libraries(kpe_host_model PUBLIC kpe_engine_model kpe_host_decode_ops kpe_host_pipeline)
 
 # The encoders on a Vulkan device: their graphs on the Vulkan executor.
-add_library(kpe_vulkan_encoder STATIC
+add_library(kpe_host_encode_vulkan STATIC
   encode/vulkan_encoder.cpp
 )
-target_link_libraries(kpe_vulkan_encoder PUBLIC kpe_host_model kpe_encoder)
+target_link_libraries(kpe_host_encode_vulkan PUBLIC kpe_host_model kpe_engine_encoder)
 
 # The Python module kpe over these libraries.
 add_subdirectory(python)

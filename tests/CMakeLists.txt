@@ -25,7 +25,7 @@ add_executable(test_engine
   engine/motion/test_conform.cpp
   engine/motion/test_motion_plausibility.cpp
 )
-target_link_libraries(test_engine PRIVATE kpe_engine GTest::gtest_main)
+target_link_libraries(test_engine PRIVATE kpe_engine_motion_kp GTest::gtest_main)
 target_compile_definitions(test_engine PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}"
   KPE_RELEASED_KP_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/released_kp")
 gtest_discover_tests(test_engine)
@@ -33,7 +33,7 @@ gtest_discover_tests(test_engine)
 # The joint space's motion representation: round trips, canonicalisation on
 # hand-built clips, one-line errors.
 add_executable(test_joint engine/joint/test_motion_representation.cpp engine/joint/test_joint_steps.cpp)
-target_link_libraries(test_joint PRIVATE kpe_joint GTest::gtest_main)
+target_link_libraries(test_joint PRIVATE kpe_engine_joint GTest::gtest_main)
 gtest_discover_tests(test_joint TEST_PREFIX "joint.")
 
 # KPG: prompt texts, generation against the released kpg.txt, parsing, the
@@ -43,7 +43,7 @@ add_executable(test_kpg engine/kpg/test_prompts.cpp engine/kpg/test_prompt_eval.
   engine/kpg/test_amplitude_matcher.cpp engine/kpg/test_phrase_query.cpp engine/kpg/test_run_amplitude.cpp
   engine/kpg/test_run_matching.cpp engine/kpg/test_describe_criterion.cpp
   engine/describe/test_timeline_rows.cpp)
-target_link_libraries(test_kpg PRIVATE kpe_kpg kpe_describe GTest::gtest_main)
+target_link_libraries(test_kpg PRIVATE kpe_engine_kpg kpe_engine_describe GTest::gtest_main)
 target_compile_definitions(test_kpg PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_kpg TEST_PREFIX "kpg.")
 
@@ -51,7 +51,7 @@ gtest_discover_tests(test_kpg TEST_PREFIX "kpg.")
 # maps, units, and physical facts of the real recordings in ../shared.
 add_executable(test_import_bvh engine/import/test_bvh.cpp engine/import/test_bvh_hostile.cpp
   engine/import/test_joint_map.cpp)
-target_link_libraries(test_import_bvh PRIVATE kpe_import GTest::gtest_main)
+target_link_libraries(test_import_bvh PRIVATE kpe_engine_import GTest::gtest_main)
 target_compile_definitions(test_import_bvh PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_bvh TEST_PREFIX "import_bvh.")
 
@@ -59,7 +59,7 @@ gtest_discover_tests(test_import_bvh TEST_PREFIX "import_bvh.")
 # kinematics of exported motion against its source positions, the twist of a
 # bent arm in closed form, odd input, the text writer against the parser.
 add_executable(test_export engine/export/test_bvh_export.cpp engine/io/test_npy_writer.cpp)
-target_link_libraries(test_export PRIVATE kpe_export GTest::gtest_main)
+target_link_libraries(test_export PRIVATE kpe_engine_export GTest::gtest_main)
 gtest_discover_tests(test_export TEST_PREFIX "export.")
 
 # Vulkan compute runtime: device choice, memory, transfers, pipelines, command
@@ -83,14 +83,14 @@ add_executable(test_vulkan_runtime
   host/vulkan/test_vulkan_runtime.cpp
   host/vulkan/test_vulkan_selection.cpp
 )
-target_link_libraries(test_vulkan_runtime PRIVATE kpe_vulkan kpe_vulkan_test_shaders kpe_kp_shaders
+target_link_libraries(test_vulkan_runtime PRIVATE kpe_host_vulkan kpe_vulkan_test_shaders kpe_kp_shaders
   GTest::gtest_main)
 gtest_discover_tests(test_vulkan_runtime TEST_PREFIX "vulkan_runtime."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # Extraction on Vulkan against the CPU reference, and dispatch planning.
 add_executable(test_vulkan_extract host/extract/test_vulkan_extract.cpp host/extract/test_dispatch_plan.cpp)
-target_link_libraries(test_vulkan_extract PRIVATE kpe_host GTest::gtest_main)
+target_link_libraries(test_vulkan_extract PRIVATE kpe_host_extract GTest::gtest_main)
 gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
   PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
@@ -99,7 +99,7 @@ gtest_discover_tests(test_vulkan_extract TEST_PREFIX "vulkan_extract."
 # `kpe verify` over a 2-million-frame sequence, chunked gzip /joints read
 # about once.
 add_executable(test_extract_split host/extract/test_extract_split.cpp)
-target_link_libraries(test_extract_split PRIVATE kpe_host GTest::gtest_main)
+target_link_libraries(test_extract_split PRIVATE kpe_host_extract GTest::gtest_main)
 target_compile_definitions(test_extract_split PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_extract_split kpe)
 gtest_discover_tests(test_extract_split TEST_PREFIX "extract_split." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
@@ -122,7 +122,7 @@ add_executable(test_hdf5
   host/hdf5/test_hdf5_inventory.cpp
   host/hdf5/test_untrusted_hdf5.cpp
 )
-target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
+target_link_libraries(test_hdf5 PRIVATE kpe_host_hdf5 kpe_engine_motion_kp GTest::gtest_main)
 gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5." PROPERTIES TIMEOUT 120)
 
 # kpe find against a frame-level scan of the same query, from its run index
@@ -152,7 +152,7 @@ gtest_discover_tests(test_kpg_split TEST_PREFIX "kpg_split." PROPERTIES ENVIRONM
 add_executable(test_cli host/cli/test_cli.cpp host/cli/test_cli_dying_runs.cpp host/cli/test_cli_guidance.cpp
   host/cli/test_cli_hostile_input.cpp
   host/cli/test_cli_hostile_pickles.cpp)
-target_link_libraries(test_cli PRIVATE kpe_host PkgConfig::LIBZIP GTest::gtest_main)
+target_link_libraries(test_cli PRIVATE kpe_host_extract PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_cli PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli kpe)
@@ -165,7 +165,7 @@ target_sources(test_cli PRIVATE host/cli/test_cli_import_sanity.cpp)
 
 # kpe find as a user runs it: text, --json, --limit, the index, refusals.
 add_executable(test_cli_find host/cli/test_cli_find.cpp)
-target_link_libraries(test_cli_find PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
+target_link_libraries(test_cli_find PRIVATE kpe_host_hdf5 kpe_engine_motion_kp GTest::gtest_main)
 target_compile_definitions(test_cli_find PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli_find kpe)
 gtest_discover_tests(test_cli_find TEST_PREFIX "cli_find." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
@@ -176,7 +176,7 @@ gtest_discover_tests(test_cli_find TEST_PREFIX "cli_find." PROPERTIES ENVIRONMEN
 add_library(kpe_kill_at_write MODULE support/kill_at_write.c)
 target_link_libraries(kpe_kill_at_write PRIVATE ${CMAKE_DL_LIBS})
 add_executable(test_cli_resume host/cli/test_cli_resume.cpp)
-target_link_libraries(test_cli_resume PRIVATE kpe_host_hdf5 kpe_engine PkgConfig::LIBZIP GTest::gtest_main)
+target_link_libraries(test_cli_resume PRIVATE kpe_host_hdf5 kpe_engine_motion_kp PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_cli_resume PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>"
                            KPE_KILL_AT_WRITE_LIBRARY="$<TARGET_FILE:kpe_kill_at_write>")
 add_dependencies(test_cli_resume kpe kpe_kill_at_write)
@@ -185,7 +185,7 @@ gtest_discover_tests(test_cli_resume TEST_PREFIX "cli_resume." PROPERTIES ENVIRO
 # kpe on inputs that used to trap it: FIFOs, outputs that are inputs, empty
 # output paths, option ranges. The timeout catches a FIFO that blocks.
 add_executable(test_cli_inputs host/cli/test_cli_inputs.cpp)
-target_link_libraries(test_cli_inputs PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
+target_link_libraries(test_cli_inputs PRIVATE kpe_host_hdf5 kpe_engine_motion_kp GTest::gtest_main)
 target_compile_definitions(test_cli_inputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli_inputs kpe)
 gtest_discover_tests(test_cli_inputs TEST_PREFIX "cli_inputs."
@@ -194,7 +194,7 @@ gtest_discover_tests(test_cli_inputs TEST_PREFIX "cli_inputs."
 # Outputs under attack: --memory as a ceiling, streamed samples, names given
 # twice, declared-but-unstored datasets, output names too long.
 add_executable(test_cli_outputs host/cli/test_cli_hostile_outputs_run.cpp)
-target_link_libraries(test_cli_outputs PRIVATE kpe_host_hdf5 kpe_engine GTest::gtest_main)
+target_link_libraries(test_cli_outputs PRIVATE kpe_host_hdf5 kpe_engine_motion_kp GTest::gtest_main)
 target_compile_definitions(test_cli_outputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_cli_outputs kpe)
 gtest_discover_tests(test_cli_outputs TEST_PREFIX "cli_outputs." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
@@ -225,13 +225,13 @@ gtest_discover_tests(test_cli_kpg TEST_PREFIX "cli_kpg." PROPERTIES ENVIRONMENT 
 # between stages and the progress bar.
 add_executable(test_pipeline host/pipeline/test_batch_plan.cpp host/pipeline/test_bounded_queue.cpp
   host/pipeline/test_progress.cpp)
-target_link_libraries(test_pipeline PRIVATE kpe_pipeline GTest::gtest_main)
+target_link_libraries(test_pipeline PRIVATE kpe_host_pipeline GTest::gtest_main)
 gtest_discover_tests(test_pipeline TEST_PREFIX "pipeline.")
 
 # Importers: HumanML3D feature recovery, the restricted unpickler, MDM's
 # results (pickles written by NumPy when /usr/bin/python3 has it).
 add_executable(test_import_hml3d engine/import/test_humanml3d.cpp engine/io/test_pickle.cpp)
-target_link_libraries(test_import_hml3d PRIVATE kpe_import GTest::gtest_main)
+target_link_libraries(test_import_hml3d PRIVATE kpe_engine_import GTest::gtest_main)
 target_compile_definitions(test_import_hml3d PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_hml3d TEST_PREFIX "import_hml3d.")
 
@@ -246,7 +246,7 @@ add_executable(test_import_smpl
   engine/import/test_hostile_shapes.cpp
   engine/io/test_zip_archive.cpp
 )
-target_link_libraries(test_import_smpl PRIVATE kpe_import PkgConfig::LIBZIP GTest::gtest_main)
+target_link_libraries(test_import_smpl PRIVATE kpe_engine_import PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_smpl PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
 
@@ -258,7 +258,7 @@ gtest_discover_tests(test_import_smpl TEST_PREFIX "import_smpl.")
 add_executable(test_import_run host/import/test_import_run.cpp host/import/test_import_resume.cpp
                host/import/test_import_recordings.cpp
                host/import/test_import_plausibility.cpp)
-target_link_libraries(test_import_run PRIVATE kpe_import_run PkgConfig::LIBZIP GTest::gtest_main)
+target_link_libraries(test_import_run PRIVATE kpe_host_import PkgConfig::LIBZIP GTest::gtest_main)
 target_compile_definitions(test_import_run PRIVATE KPE_SHARED_DIR="${KPE_SHARED_DIR}")
 target_compile_definitions(test_import_run PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_import_run kpe)
@@ -266,7 +266,7 @@ gtest_discover_tests(test_import_run TEST_PREFIX "import_run.")
 
 # The decoder's ops in their CPU form against naive float64 evaluations.
 add_executable(test_decode_ops_cpu engine/decode/test_decode_ops_cpu.cpp)
-target_link_libraries(test_decode_ops_cpu PRIVATE kpe_decode GTest::gtest_main)
+target_link_libraries(test_decode_ops_cpu PRIVATE kpe_engine_decode_ops GTest::gtest_main)
 gtest_discover_tests(test_decode_ops_cpu TEST_PREFIX "decode_ops_cpu.")
 
 # The CPU decoder against PyTorch's own modules (the fixtures of
@@ -281,7 +281,7 @@ gtest_discover_tests(test_decode TEST_PREFIX "decode.")
 
 # The model graph's checks and every builder's graph against them.
 add_executable(test_model_graph engine/model/test_graph.cpp)
-target_link_libraries(test_model_graph PRIVATE kpe_model GTest::gtest_main)
+target_link_libraries(test_model_graph PRIVATE kpe_engine_model GTest::gtest_main)
 gtest_discover_tests(test_model_graph TEST_PREFIX "model_graph.")
 
 # The CPU executor beyond today's decoders: cross-attention over several
@@ -293,7 +293,7 @@ gtest_discover_tests(test_cpu_executor TEST_PREFIX "cpu_executor.")
 
 # The encoder's checks of its config, weights and inputs.
 add_executable(test_encode_checks engine/encode/test_encoder_checks.cpp)
-target_link_libraries(test_encode_checks PRIVATE kpe_encoder GTest::gtest_main)
+target_link_libraries(test_encode_checks PRIVATE kpe_engine_encoder GTest::gtest_main)
 gtest_discover_tests(test_encode_checks TEST_PREFIX "encode_checks.")
 
 # The CPU encoder against PyTorch's own classes (the fixtures of
@@ -383,7 +383,7 @@ endif()
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
 add_executable(test_decode_ops host/decode/test_decode_ops.cpp host/decode/test_decode_ops_rows.cpp)
-target_link_libraries(test_decode_ops PRIVATE kpe_decode_vulkan GTest::gtest_main)
+target_link_libraries(test_decode_ops PRIVATE kpe_host_decode_ops GTest::gtest_main)
 gtest_discover_tests(test_decode_ops TEST_PREFIX "decode_ops." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 
 # The Vulkan decoder against PyTorch's fixtures and the CPU decoder, batch
@@ -432,7 +432,7 @@ add_subdirectory(install)
 # The Vulkan encoder against the PyTorch fixtures of tests/data/encode, the
 # CPU encoder, and itself over split batches.
 add_executable(test_vulkan_encoder host/encode/test_vulkan_encoder.cpp)
-target_link_libraries(test_vulkan_encoder PRIVATE kpe_vulkan_encoder kpe_host_decode GTest::gtest_main)
+target_link_libraries(test_vulkan_encoder PRIVATE kpe_host_encode_vulkan kpe_host_decode GTest::gtest_main)
 target_compile_definitions(test_vulkan_encoder PRIVATE KPE_ENCODE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/encode"
   KPE_DECODE_FIXTURES="${KPE_DECODE_FIXTURES}")
 gtest_discover_tests(test_vulkan_encoder TEST_PREFIX "vulkan_encoder." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)

@@ -2,7 +2,7 @@
 # catalog, compiled once per class-store width (int64 stores two class words
 # at a time, for devices with shaderInt64).
 add_executable(kp_shader_gen kp_shader_gen.cpp)
-target_link_libraries(kp_shader_gen PRIVATE kpe_engine)
+target_link_libraries(kp_shader_gen PRIVATE kpe_engine_motion_kp)
 
 set(kp_extract_sources "")
 foreach(profile paper official)
