@@ -210,6 +210,7 @@ target_link_libraries(kpe_engine_kpg PUBLIC kpe_engine_motion_kp)
 
 # Motion descriptions: phrase runs as sentences, the KP timeline as SVG.
 add_library(kpe_engine_describe STATIC
+  describe/kp_difference.cpp
   describe/kp_timeline_svg.cpp
   describe/motion_description.cpp
   describe/salient_rows.cpp

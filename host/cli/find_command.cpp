@@ -7,6 +7,7 @@
 #include "engine/base/error.h"
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
+#include "host/cli/criterion_options.h"
 #include "host/find/find_run.h"
 
 namespace kpe::cli {

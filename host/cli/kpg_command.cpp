@@ -9,6 +9,7 @@
 #include "engine/kpg/prompt_generation.h"
 #include "host/cli/commands.h"
 #include "host/cli/common_options.h"
+#include "host/cli/criterion_options.h"
 #include "host/hdf5/atomic_output.h"
 #include "host/hdf5/same_file.h"
 #include "host/kpg/kpg_report.h"
