@@ -23,6 +23,7 @@
 #include "engine/motion/conform.h"
 #include "engine/motion/skeleton.h"
 #include "engine/motion/synthetic_motion.h"
+#include "tests/engine/kp/released_limbs.h"
 #include "tests/support/engine_test_support.h"
 
 namespace {
@@ -36,6 +37,8 @@ using kpe::Phrase;
 using kpe::PhraseType;
 using kpe::Profile;
 using kpe_test::kProfiles;
+using kpe_test::limb_def;
+using kpe_test::LimbDef;
 using kpe_test::KpResult;
 using kpe_test::run_cpu;
 
@@ -54,61 +57,6 @@ double length(D3 a) { return std::sqrt(dot(a, a)); }
 D3 unit(D3 a) {
   const double n = length(a);
   return {a.x / n, a.y / n, a.z / n};
-}
-
-// Limb vectors as the released code defines them (JOI2KP in kp.py of
-// Foruck/Kinematic-Phrases), by name, not from engine/kp/catalog.cpp: eleven
-// segments, each x_first - x_second of two joints (its `limbs`), and each
-// limb angle's two segments v1, v2 (its `fullLimbs`; v2 is the one it
-// normalises). Looked up through the names the catalog gives its limbs and
-// joints, so that a wrong limb table in the engine disagrees with this one.
-struct NamedSegment {
-  std::string_view name, first, second;
-};
-constexpr NamedSegment kReleasedSegments[] = {
-    {"left lower arm", "left wrist", "left elbow"},    {"left upper arm", "left shoulder", "left elbow"},
-    {"left shank", "left foot", "left knee"},          {"left thigh", "left hip", "left knee"},
-    {"left body", "left shoulder", "left hip"},        {"right lower arm", "right wrist", "right elbow"},
-    {"right upper arm", "right shoulder", "right elbow"}, {"right shank", "right foot", "right knee"},
-    {"right thigh", "right hip", "right knee"},        {"right body", "right shoulder", "right hip"},
-    {"upper body", "pelvis", "neck"},
-};
-struct NamedAngle {
-  std::string_view limb, v1, v2;
-};
-constexpr NamedAngle kReleasedAngles[] = {
-    {"left arm", "left lower arm", "left upper arm"},     {"left leg", "left shank", "left thigh"},
-    {"left upper arm", "left body", "left upper arm"},    {"left thigh", "upper body", "left thigh"},
-    {"right arm", "right lower arm", "right upper arm"},  {"right leg", "right shank", "right thigh"},
-    {"right upper arm", "right body", "right upper arm"}, {"right thigh", "upper body", "right thigh"},
-};
-
-Joint joint_named(std::string_view text) {
-  for (int j = 0; j < kNumJoints; ++j)
-    if (kpe::joint_text(static_cast<Joint>(j)) == text) return static_cast<Joint>(j);
-  ADD_FAILURE() << "no joint named " << text;
-  return Joint::pelvis;
-}
-
-const NamedSegment& segment_named(std::string_view name) {
-  for (const NamedSegment& segment : kReleasedSegments)
-    if (segment.name == name) return segment;
-  ADD_FAILURE() << "no segment named " << name;
-  return kReleasedSegments[0];
-}
-
-// (v1, v2) with "a-b" meaning x_a - x_b.
-struct LimbDef {
-  Joint v1a, v1b, v2a, v2b;
-};
-LimbDef limb_def(Limb limb) {
-  for (const NamedAngle& angle : kReleasedAngles) {
-    if (angle.limb != kpe::limb_text(limb)) continue;
-    const NamedSegment &v1 = segment_named(angle.v1), &v2 = segment_named(angle.v2);
-    return {joint_named(v1.first), joint_named(v1.second), joint_named(v2.first), joint_named(v2.second)};
-  }
-  ADD_FAILURE() << "no released limb angle named " << kpe::limb_text(limb);
-  return {};
 }
 
 // One sequence [T, 17, 3] -> [T, 392] float64 indicators.

@@ -97,14 +97,14 @@ TEST(AmplitudeMatcher, MinimumsZeroAndTheSignRuleAreEvaluatePrompt) {
 }
 
 TEST(AmplitudeMatcher, RunsBelowTheMinimumDoNotCount) {
-  // pp:left_wrist:ud rises 1 cm a frame for 10 frames (10 cm), then 0.5
-  // cm a frame for 10 (5 cm); the minimum 0.04 x 1.6 m = 6.4 cm keeps the
-  // first run only.
+  // pp:left_wrist:ud rises 2 cm a frame for 10 frames (20 cm), then 1 cm a
+  // frame for 10 (10 cm); the default minimum, 0.08 x 1.6 m = 12.8 cm
+  // (amplitude_defaults.cpp), keeps the first run only.
   RandomKp r{30, std::vector<int8_t>(30 * kNumPhrases, 0), std::vector<float>(30 * kNumPhrases, 0)};
   for (int64_t f = 0; f < 21; ++f) {
     if (f == 10) continue;  // a still frame between the runs
     r.kp[f * kNumPhrases + kPp] = 1;
-    r.indicators[f * kNumPhrases + kPp] = f < 10 ? 0.01f : 0.005f;
+    r.indicators[f * kNumPhrases + kPp] = f < 10 ? 0.02f : 0.01f;
   }
   std::mt19937_64 rng(1);
   const CriterionSettings amplitude{Criterion::amplitude, m, {}};
@@ -112,17 +112,18 @@ TEST(AmplitudeMatcher, RunsBelowTheMinimumDoNotCount) {
   const AmplitudeMatches t = match_in_pieces(twice, r, amplitude, rng);
   ASSERT_TRUE(t.sign);
   EXPECT_EQ(t.sign->frames, (FrameRange{0, 20}));
-  EXPECT_NEAR(t.sign->amplitude, 0.05, 1e-6);  // the smaller of 0.1 and 0.05
+  EXPECT_NEAR(t.sign->amplitude, 0.1, 1e-6);  // the smaller of 0.2 and 0.1
   EXPECT_FALSE(t.amplitude);
   const AmplitudeMatches o = match_in_pieces(once, r, amplitude, rng);
   ASSERT_TRUE(o.amplitude);
   EXPECT_EQ(o.amplitude->frames, (FrameRange{0, 9}));
-  EXPECT_NEAR(o.amplitude->amplitude, 0.1, 1e-6);
-  // Adaptive: the intensity is 0.1, a quarter of it 0.025, above the
-  // floor (6.4 cm / 3): both runs count.
-  const AmplitudeMatches a = match_in_pieces(twice, r, {Criterion::adaptive, m, {}}, rng);
+  EXPECT_NEAR(o.amplitude->amplitude, 0.2, 1e-6);
+  // Adaptive: the intensity is 0.2, a quarter of it 0.05, below the
+  // minimum, which adaptive never lowers: as under amplitude.
+  EXPECT_FALSE(match_in_pieces(twice, r, {Criterion::adaptive, m, {}}, rng).amplitude);
+  const AmplitudeMatches a = match_in_pieces(once, r, {Criterion::adaptive, m, {}}, rng);
   ASSERT_TRUE(a.amplitude);
-  EXPECT_EQ(a.amplitude->frames, (FrameRange{0, 20}));
+  EXPECT_EQ(a.amplitude->frames, (FrameRange{0, 9}));
 }
 
 }  // namespace

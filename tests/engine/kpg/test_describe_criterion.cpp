@@ -98,22 +98,29 @@ TEST(DescribeCriterion, SalienceLeadsUnderAmplitudeOnly) {
   EXPECT_EQ(lead(Criterion::amplitude), "right wrist moves upwards");
 }
 
-// Adaptive: a quarter of the sequence's largest pp amplitude (0.3 m) is
-// 0.075 m, below pp's minimum (0.1 m) but above its floor (0.033 m).
+// Adaptive: a quarter of the sequence's largest pp amplitude (0.6 m) is
+// 0.15 m, above pp's minimum (0.1 m): the minimum is raised to it. A motion
+// whose quarter is below the minimum keeps the minimum (never lowered).
 TEST(DescribeCriterion, AdaptiveRaisesToAShareOfTheIntensity) {
   Motion m(60);
-  m.set(kUp, 0, 10, 0.03f);         // 0.3 m
-  m.set(kRightUp, 0, 10, 0.008f);   // 0.08 m: counts under adaptive only
-  m.set(kRightUp, 20, 10, -0.006f); // 0.06 m: under the raised minimum
+  m.set(kUp, 0, 10, 0.06f);          // 0.6 m
+  m.set(kRightUp, 0, 10, 0.02f);     // 0.2 m: counts under both
+  m.set(kRightUp, 20, 10, -0.012f);  // 0.12 m: under amplitude only
   const MotionDescription a =
       describe_motion(m.seq(), paper(), {}, m.indicators.data(), settings(Criterion::adaptive), kHeight, 1e-4);
-  EXPECT_NEAR(a.min_amplitude[static_cast<int>(PhraseType::pp)], 0.075, 1e-6);
+  EXPECT_NEAR(a.min_amplitude[static_cast<int>(PhraseType::pp)], 0.15, 1e-6);
   ASSERT_EQ(a.runs.size(), 2u);
   EXPECT_EQ(a.runs[1].column, kRightUp);
-  EXPECT_NEAR(a.runs[1].salience, 0.08 / 0.075, 1e-5);
+  EXPECT_NEAR(a.runs[1].salience, 0.2 / 0.15, 1e-5);
   const MotionDescription amplitude =
       describe_motion(m.seq(), paper(), {}, m.indicators.data(), settings(Criterion::amplitude), kHeight, 1e-4);
-  EXPECT_EQ(amplitude.runs.size(), 1u);
+  EXPECT_EQ(amplitude.runs.size(), 3u);
+  Motion still(60);
+  still.set(kUp, 0, 10, 0.012f);  // 0.12 m: a quarter is 0.03 m
+  const MotionDescription s =
+      describe_motion(still.seq(), paper(), {}, still.indicators.data(), settings(Criterion::adaptive), kHeight, 1e-4);
+  EXPECT_NEAR(s.min_amplitude[static_cast<int>(PhraseType::pp)], 0.1, 1e-6);
+  EXPECT_EQ(s.runs.size(), 1u);
 }
 
 // Fed in random pieces, the collector gives the description of the whole

@@ -172,9 +172,9 @@ TEST(AmplitudeCriterion, RunCountsUnderEachCriterion) {
   s.criterion = Criterion::adaptive;  // 0.25 * 0.8 = 0.2 needed
   EXPECT_FALSE(run_counts(medium, PhraseType::pp, s, minimum, intensity));
   EXPECT_TRUE(run_counts(big, PhraseType::pp, s, minimum, intensity));
-  // A still motion: the floor, a third of the minimum (0.02).
-  EXPECT_TRUE(run_counts({1, {0, 9}, 0.021}, PhraseType::pp, s, minimum, PerType{}));
-  EXPECT_FALSE(run_counts({1, {0, 9}, 0.019}, PhraseType::pp, s, minimum, PerType{}));
+  // A still motion: adaptive never lowers the amplitude minimum (0.06).
+  EXPECT_TRUE(run_counts({1, {0, 9}, 0.061}, PhraseType::pp, s, minimum, PerType{}));
+  EXPECT_FALSE(run_counts({1, {0, 9}, 0.059}, PhraseType::pp, s, minimum, PerType{}));
   // Relations: as under amplitude, whatever the intensity.
   intensity[static_cast<int>(PhraseType::prpp)] = 5.0;
   EXPECT_TRUE(run_counts({1, {0, 9}, 0.03}, PhraseType::prpp, s, minimum, intensity));

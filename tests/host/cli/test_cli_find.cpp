@@ -29,7 +29,7 @@ void write_kp(const std::string& path, const std::vector<int64_t>& lengths, uint
   for (size_t n = 0; n < lengths.size(); ++n) {
     const std::vector<int8_t> kp = kpe_test::kp_classes(lengths[n], kNumPhrases, seed + static_cast<uint32_t>(n));
     std::vector<float> ind(kp.size());
-    for (size_t i = 0; i < kp.size(); ++i) ind[i] = 0.02f * kp[i];
+    for (size_t i = 0; i < kp.size(); ++i) ind[i] = 0.03f * kp[i];
     writer.append(kp.data(), indicators ? ind.data() : nullptr, lengths[n], std::vector<int64_t>{0, lengths[n]},
                   std::vector<std::string>{"seq " + std::to_string(n)});
     if (classes) classes->push_back(kp);
@@ -61,8 +61,9 @@ TEST(CliFind, TextJsonAndLimitHoldTheRuns) {
   write_kp(kp, {400, 30, 700}, 7, true, &classes);
   const auto expected = runs_up(classes, 5);
   ASSERT_GT(expected.size(), 5u);
-  // Every class run holds 0.02 a frame: 0.1 over 5 frames, above pp's
-  // default minimum (0.064 m): the amplitude criterion keeps them all.
+  // Every class run holds 0.03 a frame: 0.15 over 5 frames, above pp's
+  // default minimum at the reference height (0.08 x 1.6 m = 0.128 m): the
+  // amplitude criterion keeps them all.
   const kpe_test::CliRun json = kpe_test::run_kpe(dir, "find " + kp + " pp:left_wrist:ud+ --json");
   ASSERT_EQ(json.status, 0) << json.err;
   EXPECT_EQ(json.err, "");
@@ -77,7 +78,7 @@ TEST(CliFind, TextJsonAndLimitHoldTheRuns) {
     EXPECT_EQ(m["last"], last);
     EXPECT_DOUBLE_EQ(m["seconds"][0].get<double>(), first / 30.0);
     EXPECT_DOUBLE_EQ(m["seconds"][1].get<double>(), (last + 1) / 30.0);
-    EXPECT_NEAR(m["amplitude"].get<double>(), 0.02 * (last - first + 1), 1e-5);
+    EXPECT_NEAR(m["amplitude"].get<double>(), 0.03 * (last - first + 1), 1e-5);
   }
   EXPECT_TRUE(std::filesystem::exists(kp + ".kpindex"));
   // The text: a line per match; --limit keeps the first.
@@ -92,7 +93,7 @@ TEST(CliFind, TextJsonAndLimitHoldTheRuns) {
     char want[200];
     std::snprintf(want, sizeof want, "%s  frames %lld-%lld (%.2f-%.2f s)  amplitude %.4g", name.c_str(),
                   static_cast<long long>(first), static_cast<long long>(last), first / 30.0, (last + 1) / 30.0,
-                  static_cast<double>(static_cast<float>(0.02 * (last - first + 1))));
+                  static_cast<double>(static_cast<float>(0.03 * (last - first + 1))));
     EXPECT_EQ(got[i], want);
   }
   const nlohmann::json two = nlohmann::json::parse(kpe_test::run_kpe(dir, "find " + kp + " pp:left_wrist:ud+ --json --limit 2").out);

@@ -124,7 +124,7 @@ class BruteForce {
     if (b - a + 1 < s_.min_run) return std::nullopt;
     if (s_.criterion == Criterion::amplitude && is_differenced(type) && amplitude < minimum_[t]) return std::nullopt;
     if (s_.criterion == Criterion::adaptive && is_differenced(type) &&
-        amplitude < std::max(minimum_[t] / 3, 0.25 * intensity_[t]))
+        amplitude < std::max(minimum_[t], 0.25 * intensity_[t]))
       return std::nullopt;
     return kpe_test::CountingRun{{a, b}, amplitude};
   }

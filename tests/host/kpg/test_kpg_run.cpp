@@ -153,7 +153,7 @@ TEST(KpgRun, AmplitudesOfConstructedMotions) {
     SCOPED_TRACE(sign.samples[k].prompt);
     ASSERT_TRUE(sign.samples[k].amplitude);
     EXPECT_NEAR(*sign.samples[k].amplitude, 0.10, 1e-5);
-    EXPECT_EQ(sign.samples[k].hit_amplitude, true);  // above 0.04 x 1.66 m
+    EXPECT_EQ(sign.samples[k].hit_amplitude, false);  // under the default 0.08 x 1.66 m = 13 cm
   }
   ASSERT_TRUE(sign.samples[n + 10].amplitude);  // "left wrist is above left knee", still
   EXPECT_NEAR(*sign.samples[n + 10].amplitude, 0.5, 1e-5);
