@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -168,17 +170,44 @@ TEST(Find, TheCacheNamesTheIndexByThePath) {
   EXPECT_EQ(run_index_path(dir.file("kp.h5")), dir.file("kp.h5") + ".kpindex");
 }
 
+// Root writes into any folder, so as root the query runs in a child that
+// has dropped to the unprivileged user 65534 (nobody), for whom the folder
+// is read-only as for any user.
 TEST(Find, AnUnwritableFolderPutsTheIndexInTheCache) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root writes into any folder";
   const TempDir dir;
-  std::filesystem::create_directory(dir.file("ro"));
+  namespace fs = std::filesystem;
+  using fs::perms;
+  fs::create_directory(dir.file("ro"));
+  fs::create_directory(dir.file("cache"));
   const std::string path = dir.file("ro/kp.h5");
   write_kp_file(path, random_frames({100}, 4), true);
-  std::filesystem::permissions(dir.file("ro"), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  const perms read_only = perms::owner_read | perms::owner_exec | perms::group_read | perms::group_exec |
+                          perms::others_read | perms::others_exec;
+  fs::permissions(dir.path(), read_only | perms::owner_write);
+  fs::permissions(dir.file("ro"), read_only);
+  fs::permissions(path, perms::owner_read | perms::group_read | perms::others_read);
+  fs::permissions(dir.file("cache"), perms::all);
   ::setenv("XDG_CACHE_HOME", dir.file("cache").c_str(), 1);
-  const FindResult r = find(path, "gvp:ud+", settings(Criterion::sign), true);
-  std::filesystem::permissions(dir.file("ro"), std::filesystem::perms::owner_all);
-  EXPECT_EQ(r.index_path.rfind(dir.file("cache/kpe/"), 0), 0u) << r.index_path;
+  const auto index_in_cache = [&] {
+    const FindResult r = find(path, "gvp:ud+", settings(Criterion::sign), true);
+    return r.index_path.rfind(dir.file("cache/kpe/"), 0) == 0;
+  };
+  if (::geteuid() != 0) {
+    EXPECT_TRUE(index_in_cache());
+  } else {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      const bool dropped = ::setgid(65534) == 0 && ::setuid(65534) == 0;
+      ::_exit(!dropped ? 2 : index_in_cache() ? 0 : 1);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the index was not put in the cache; 2: could not drop to user 65534";
+  }
+  fs::permissions(dir.file("ro"), perms::owner_all);
+  fs::permissions(dir.path(), perms::owner_all);
   ::unsetenv("XDG_CACHE_HOME");
 }
 
