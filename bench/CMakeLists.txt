@@ -42,7 +42,7 @@ target_link_libraries(bench_kpg_eval PRIVATE kpe_host_kpg)
 
 # kpe find over 10 M frames: the first query (the run index built), later ones.
 add_executable(bench_find bench_find.cpp)
-target_link_libraries(bench_find PRIVATE kpe_host_kpg)
+target_link_libraries(bench_find PRIVATE kpe_host_find)
 
 if(KPE_BUILD_TESTS)
   add_test(NAME bench.extract_cpu COMMAND bench_extract_cpu 256 2 1)

@@ -197,6 +197,7 @@ add_library(kpe_engine_kpg STATIC
   kpg/amplitude_defaults.cpp
   kpg/kpg_score.cpp
   kpg/motion_intensity.cpp
+  kpg/motion_scorer.cpp
   kpg/phrase_query.cpp
   kpg/phrase_runs.cpp
   kpg/prompt.cpp

@@ -145,16 +145,27 @@ target_link_libraries(kpe_host_export PUBLIC kpe_engine_export kpe_host_hdf5 kpe
 # KPG evaluation and motion descriptions over files (extraction on a device)
 # and their reports.
 add_library(kpe_host_kpg STATIC
+  kpg/kpg_eval_run.cpp
+  kpg/kpg_report.cpp
+)
+target_link_libraries(kpe_host_kpg PUBLIC kpe_host_extract kpe_engine_kpg)
+
+# kpe describe over a KP file or a corpus: the run and its JSON.
+add_library(kpe_host_describe STATIC
+  describe/describe_json.cpp
+  describe/describe_run.cpp
+)
+target_link_libraries(kpe_host_describe PUBLIC kpe_host_extract kpe_engine_kpg kpe_engine_describe)
+
+# kpe find: the input read in batches, the runs of a query's columns, the
+# run index, the run.
+add_library(kpe_host_find STATIC
   find/column_runs.cpp
   find/find_input.cpp
   find/find_run.cpp
   find/run_index.cpp
-  kpg/describe_json.cpp
-  kpg/describe_run.cpp
-  kpg/kpg_eval_run.cpp
-  kpg/kpg_report.cpp
 )
-target_link_libraries(kpe_host_kpg PUBLIC kpe_host_extract kpe_engine_kpg kpe_engine_describe)
+target_link_libraries(kpe_host_find PUBLIC kpe_host_extract kpe_engine_kpg)
 
 # The viewer of `kpe view` and kpe.view: its page sources (view/viewer.html,
 # viewer.css, viewer.js) embedded as strings at build time, the data of the
@@ -175,7 +186,7 @@ add_library(kpe_host_view STATIC
   view/viewed_motion.cpp
   ${KPE_VIEWER_ASSETS}
 )
-target_link_libraries(kpe_host_view PUBLIC kpe_host_extract kpe_host_kpg kpe_engine_describe)
+target_link_libraries(kpe_host_view PUBLIC kpe_host_extract kpe_host_describe kpe_engine_describe)
 
 # The kpe command line, built at the top of the build tree.
 add_executable(kpe
@@ -199,7 +210,7 @@ add_executable(kpe
   cli/verify_command.cpp
   cli/view_command.cpp
 )
-target_link_libraries(kpe PRIVATE kpe_host_extract kpe_host_import kpe_host_decode kpe_host_encode kpe_host_joint kpe_host_kpg
+target_link_libraries(kpe PRIVATE kpe_host_extract kpe_host_import kpe_host_decode kpe_host_encode kpe_host_joint kpe_host_kpg kpe_host_describe kpe_host_find
                       kpe_host_view
                       CLI11::CLI11)
 set_target_properties(kpe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -128,7 +128,7 @@ gtest_discover_tests(test_hdf5 TEST_PREFIX "hdf5." PROPERTIES TIMEOUT 120)
 # kpe find against a frame-level scan of the same query, from its run index
 # and by a scan; the index reused, rebuilt when stale or damaged.
 add_executable(test_find host/find/test_find.cpp)
-target_link_libraries(test_find PRIVATE kpe_host_kpg GTest::gtest_main)
+target_link_libraries(test_find PRIVATE kpe_host_find GTest::gtest_main)
 gtest_discover_tests(test_find TEST_PREFIX "find." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
 # KPG evaluation over corpora of constructed motions with known answers.
 add_executable(test_kpg_run host/kpg/test_kpg_run.cpp)
@@ -143,7 +143,7 @@ gtest_discover_tests(test_amplitude_devices TEST_PREFIX "amplitude_devices." PRO
 # descriptions and timelines at any budget; their peak memory on a sequence
 # of millions of frames.
 add_executable(test_kpg_split host/kpg/test_kpg_split.cpp)
-target_link_libraries(test_kpg_split PRIVATE kpe_host_kpg GTest::gtest_main)
+target_link_libraries(test_kpg_split PRIVATE kpe_host_kpg kpe_host_describe GTest::gtest_main)
 target_compile_definitions(test_kpg_split PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>")
 add_dependencies(test_kpg_split kpe)
 gtest_discover_tests(test_kpg_split TEST_PREFIX "kpg_split." PROPERTIES ENVIRONMENT LP_NUM_THREADS=2)
@@ -206,7 +206,7 @@ gtest_discover_tests(test_cli_outputs TEST_PREFIX "cli_outputs." PROPERTIES ENVI
 # fatal_signals.cpp is part of the kpe binary only: built in for its terminate handler's test.
 add_executable(test_cli_hostile_outputs host/cli/test_cli_hostile_outputs.cpp
   ${PROJECT_SOURCE_DIR}/host/cli/fatal_signals.cpp)
-target_link_libraries(test_cli_hostile_outputs PRIVATE kpe_host_kpg GTest::gtest_main)
+target_link_libraries(test_cli_hostile_outputs PRIVATE kpe_host_kpg kpe_host_describe GTest::gtest_main)
 target_compile_definitions(test_cli_hostile_outputs PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>"
   KPE_HDF5_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/hdf5")
 add_dependencies(test_cli_hostile_outputs kpe)
@@ -215,7 +215,7 @@ gtest_discover_tests(test_cli_hostile_outputs TEST_PREFIX "cli_hostile_outputs."
 
 # kpe kpg as a user runs it.
 add_executable(test_cli_kpg host/cli/test_cli_kpg.cpp host/cli/test_cli_describe.cpp)
-target_link_libraries(test_cli_kpg PRIVATE kpe_host_kpg GTest::gtest_main)
+target_link_libraries(test_cli_kpg PRIVATE kpe_host_kpg kpe_host_describe GTest::gtest_main)
 target_compile_definitions(test_cli_kpg PRIVATE KPE_BINARY="$<TARGET_FILE:kpe>" KPE_SHARED_DIR="${KPE_SHARED_DIR}"
   KPE_DESCRIBE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/describe")
 add_dependencies(test_cli_kpg kpe)

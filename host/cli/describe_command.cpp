@@ -12,9 +12,9 @@
 #include "host/cli/common_options.h"
 #include "host/cli/criterion_options.h"
 #include "host/hdf5/same_file.h"
-#include "host/kpg/describe_json.h"
-#include "host/kpg/describe_run.h"
-#include "host/kpg/kpg_report.h"
+#include "host/describe/describe_json.h"
+#include "host/describe/describe_run.h"
+#include "host/hdf5/atomic_output.h"
 
 namespace kpe::cli {
 namespace {

@@ -42,7 +42,7 @@ pybind11_add_module(kpe_python MODULE
   motion_input.cpp
   view.cpp
 )
-target_link_libraries(kpe_python PRIVATE kpe_host_extract kpe_host_kpg kpe_host_decode kpe_host_encode kpe_host_joint kpe_engine_joint kpe_host_view)
+target_link_libraries(kpe_python PRIVATE kpe_host_extract kpe_host_kpg kpe_host_describe kpe_host_find kpe_host_decode kpe_host_encode kpe_host_joint kpe_engine_joint kpe_host_view)
 set_target_properties(kpe_python PROPERTIES OUTPUT_NAME _kpe LIBRARY_OUTPUT_DIRECTORY ${KPE_PYTHON_DIR}/kpe)
 
 # The pure-Python parts, copied beside the compiled module.

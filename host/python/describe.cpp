@@ -7,7 +7,7 @@
 #include "engine/kpg/amplitude_criterion.h"
 #include "engine/kp/phrase_availability.h"
 #include "engine/motion/skeleton.h"
-#include "host/kpg/describe_run.h"
+#include "host/describe/describe_run.h"
 #include "host/python/bindings.h"
 
 namespace kpe::python {

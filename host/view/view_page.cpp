@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "host/hdf5/same_file.h"
-#include "host/kpg/kpg_report.h"
+#include "host/hdf5/atomic_output.h"
 #include "host/view/view_data.h"
 #include "host/view/viewer_assets.h"
 

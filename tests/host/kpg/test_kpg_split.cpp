@@ -18,7 +18,7 @@
 #include "host/extract/extract_run.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/kp_file.h"
-#include "host/kpg/describe_run.h"
+#include "host/describe/describe_run.h"
 #include "host/kpg/kpg_eval_run.h"
 #include "tests/support/peak_memory_support.h"
 #include "tests/support/test_hdf5_support.h"

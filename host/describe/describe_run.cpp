@@ -1,4 +1,4 @@
-#include "host/kpg/describe_run.h"
+#include "host/describe/describe_run.h"
 
 #include <algorithm>
 #include <memory>
@@ -11,7 +11,7 @@
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"
 #include "host/hdf5/kp_file.h"
-#include "host/kpg/describe_json.h"
+#include "host/describe/describe_json.h"
 #include "host/pipeline/batch_plan.h"
 
 namespace kpe {

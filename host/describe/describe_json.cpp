@@ -1,8 +1,8 @@
-#include "host/kpg/describe_json.h"
+#include "host/describe/describe_json.h"
 
 #include <nlohmann/json.hpp>
 
-#include "host/kpg/describe_run.h"
+#include "host/describe/describe_run.h"
 
 namespace kpe {
 namespace {
