@@ -4,6 +4,20 @@
 include(GoogleTest)
 include(${PROJECT_SOURCE_DIR}/cmake/KpeShaders.cmake)
 
+# A pytest file as one CTest test, run by Debian's Python (/usr/bin/python3) and
+# skipped (77) when it cannot import MODULES (e.g. "torch, h5py, pytest"); ARGS go
+# to pytest, ENVIRONMENT to the test's properties.
+function(kpe_pytest name file modules)
+  cmake_parse_arguments(PYTEST "" "" "ARGS;ENVIRONMENT" ${ARGN})
+  string(JOIN " " args ${PYTEST_ARGS})
+  add_test(NAME ${name}
+    COMMAND sh -c "/usr/bin/python3 -c 'import ${modules}' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q ${args} -p no:cacheprovider \"$0\"" ${file})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+  if(PYTEST_ENVIRONMENT)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${PYTEST_ENVIRONMENT}")
+  endif()
+endfunction()
+
 # Engine core: catalog, closed-form phrases, the float64 oracle, conformance,
 # the .npy reader.
 add_executable(test_engine
@@ -317,21 +331,15 @@ add_test(NAME decode_run.export_model_self_test
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/export_model.py --self-test)
 set_tests_properties(decode_run.export_model_self_test PROPERTIES SKIP_RETURN_CODE 77)
 # The exporter on hostile checkpoints and outputs (pytest; 77 without torch, h5py or pytest).
-add_test(NAME decode_run.export_model_hostile_checkpoints
-  COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_model_hostile.py)
-set_tests_properties(decode_run.export_model_hostile_checkpoints PROPERTIES SKIP_RETURN_CODE 77)
+kpe_pytest(decode_run.export_model_hostile_checkpoints ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_model_hostile.py "torch, h5py, pytest")
 # The exporter on every source (the encoder fixtures in each project's names),
 # a module's hyperparameters, --check against this kpe (pytest; 77 without
 # torch, h5py or pytest; the encoder --check cases skip while kpe has no encode).
-add_test(NAME decode_run.export_model_sources
-  COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -rs -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_model_sources.py)
-set_tests_properties(decode_run.export_model_sources PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT KPE_BINARY=$<TARGET_FILE:kpe>)
+kpe_pytest(decode_run.export_model_sources ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_export_model_sources.py "torch, h5py, pytest" ARGS -rs ENVIRONMENT KPE_BINARY=$<TARGET_FILE:kpe>)
 # The encoder fixtures (tests/data/encode) against a float64 numpy evaluation
 # of their /encoder group, and their /decoder through `kpe decode` (pytest;
 # 77 without h5py, numpy or pytest).
-add_test(NAME encode_fixtures.reference
-  COMMAND sh -c "/usr/bin/python3 -c 'import h5py, numpy, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_encoder_fixtures.py)
-set_tests_properties(encode_fixtures.reference PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT KPE_BINARY=$<TARGET_FILE:kpe>)
+kpe_pytest(encode_fixtures.reference ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_encoder_fixtures.py "h5py, numpy, pytest" ENVIRONMENT KPE_BINARY=$<TARGET_FILE:kpe>)
 
 # The files of `kpe encode`: encoder weights, features in every layout, the
 # output as `kpe decode` reads it.
@@ -353,32 +361,18 @@ gtest_discover_tests(test_encode_run TEST_PREFIX "encode_run." PROPERTIES ENVIRO
 # tools/train_joint_space.py: 3 steps of a tiny configuration on a tiny corpus, the export's
 # names, shapes and attributes (pytest; 77 without torch, h5py, pytest or the module).
 if(TARGET kpe_python)
-  add_test(NAME tools.train_joint_space
-    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_train_joint_space.py)
-  set_tests_properties(tools.train_joint_space PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
+  kpe_pytest(tools.train_joint_space ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_train_joint_space.py "torch, h5py, pytest" ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
   # kpe reconstruct, interpolate, modify on a tiny random model against the same pipeline in
   # PyTorch (the training script's classes), CPU and every Vulkan device; bad inputs.
-  add_test(NAME tools.joint_space_commands
-    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_commands.py)
-  set_tests_properties(tools.joint_space_commands PROPERTIES SKIP_RETURN_CODE 77
-    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};KPE_BINARY=$<TARGET_FILE:kpe>;LP_NUM_THREADS=2")
+  kpe_pytest(tools.joint_space_commands ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_commands.py "torch, h5py, pytest" ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};KPE_BINARY=$<TARGET_FILE:kpe>;LP_NUM_THREADS=2")
   # The reference model (models/joint_space.h5) on both devices against its PyTorch classes
   # (skipped while the model is absent).
-  add_test(NAME tools.joint_space_reference_model
-    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_reference_model.py)
-  set_tests_properties(tools.joint_space_reference_model PROPERTIES SKIP_RETURN_CODE 77
-    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};LP_NUM_THREADS=2")
+  kpe_pytest(tools.joint_space_reference_model ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_reference_model.py "torch, h5py, pytest" ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};LP_NUM_THREADS=2")
   # kpe.JointSpace: encode, decode from each memory, interpolate and modify against PyTorch.
-  add_test(NAME tools.joint_space_python
-    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_python.py)
-  set_tests_properties(tools.joint_space_python PROPERTIES SKIP_RETURN_CODE 77
-    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};KPE_BINARY=$<TARGET_FILE:kpe>;LP_NUM_THREADS=2")
+  kpe_pytest(tools.joint_space_python ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_python.py "torch, h5py, pytest" ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR};KPE_BINARY=$<TARGET_FILE:kpe>;LP_NUM_THREADS=2")
   # bench/joint_space_measurements.py's baselines, seams, masks, edits and input checks
   # against closed forms (pytest; 77 as above).
-  add_test(NAME tools.joint_space_measurements
-    COMMAND sh -c "/usr/bin/python3 -c 'import torch, h5py, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_measurements.py)
-  set_tests_properties(tools.joint_space_measurements PROPERTIES SKIP_RETURN_CODE 77
-    ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
+  kpe_pytest(tools.joint_space_measurements ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_joint_space_measurements.py "torch, h5py, pytest" ENVIRONMENT "PYTHONPATH=${KPE_PYTHON_DIR}")
 endif()
 
 # The decoder's ops on Vulkan against their CPU form, one harness for all.
@@ -413,16 +407,13 @@ if(TARGET kpe_python)
   endif()
 endif()
 
-# The command synopsis of docs/commands.md (and README.md's short one) against every
-# `kpe SUBCOMMAND --help`, both ways; every relative link of README.md and docs/ resolves.
 # kpe export end to end: BVH through kpe import and an independent NumPy BVH reader, the
 # shared samples' round trip and its error, npy and json, hostile input (pytest; 77
 # without h5py, numpy or pytest).
-add_test(NAME export.cli
-  COMMAND sh -c "/usr/bin/python3 -c 'import h5py, numpy, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -rs -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/host/export/test_export_cli.py)
-set_tests_properties(export.cli PROPERTIES SKIP_RETURN_CODE 77
-  ENVIRONMENT "KPE_BINARY=$<TARGET_FILE:kpe>;KPE_SHARED_DIR=${KPE_SHARED_DIR}")
+kpe_pytest(export.cli ${CMAKE_CURRENT_SOURCE_DIR}/host/export/test_export_cli.py "h5py, numpy, pytest" ARGS -rs ENVIRONMENT "KPE_BINARY=$<TARGET_FILE:kpe>;KPE_SHARED_DIR=${KPE_SHARED_DIR}")
 
+# The command synopsis of docs/commands.md (and README.md's short one) against every
+# `kpe SUBCOMMAND --help`, both ways; every relative link of README.md and docs/ resolves.
 add_test(NAME docs.synopsis
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_synopsis.py $<TARGET_FILE:kpe> ${PROJECT_SOURCE_DIR})
 
@@ -449,7 +440,5 @@ gtest_discover_tests(test_vulkan_executor TEST_PREFIX "vulkan_executor." PROPERT
 # the playhead, a timeline click, the skeleton's pixels (skipped without
 # chromium, failed under CI=true).
 foreach(area view_page viewer_chromium)
-  add_test(NAME view.${area}
-    COMMAND sh -c "/usr/bin/python3 -c 'import h5py, numpy, pytest' 2>/dev/null || exit 77; exec /usr/bin/python3 -m pytest -q -rs -p no:cacheprovider \"$0\"" ${CMAKE_CURRENT_SOURCE_DIR}/host/view/test_${area}.py)
-  set_tests_properties(view.${area} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "KPE_CLI=$<TARGET_FILE:kpe>")
+  kpe_pytest(view.${area} ${CMAKE_CURRENT_SOURCE_DIR}/host/view/test_${area}.py "h5py, numpy, pytest" ARGS -rs ENVIRONMENT "KPE_CLI=$<TARGET_FILE:kpe>")
 endforeach()
