@@ -92,10 +92,11 @@ add_library(kpe_host_extract STATIC
   extract/dispatch_plan.cpp
   extract/extract_run.cpp
   extract/extractor_factory.cpp
+  extract/sequence_height.cpp
   extract/verify_run.cpp
   extract/vulkan_extractor.cpp
 )
-target_link_libraries(kpe_host_extract PUBLIC kpe_engine_motion_kp kpe_host_vulkan kpe_host_hdf5 kpe_host_pipeline kpe_kp_shaders)
+target_link_libraries(kpe_host_extract PUBLIC kpe_engine_motion_kp kpe_engine_kpg kpe_host_vulkan kpe_host_hdf5 kpe_host_pipeline kpe_kp_shaders)
 
 # Decoding runtime: weights, latents and output files, the decoder choice,
 # the Vulkan decoder on the ops of kpe_host_decode_ops, the decode pipeline.

@@ -47,7 +47,7 @@ std::vector<DescribedPhrase> phrases_of(const std::vector<PhraseRun>& runs, cons
 
 // A run's amplitude over its type's minimum: `minimum` (the criterion's, for
 // this sequence), or under sign, and where a minimum was set to 0, the
-// amplitude criterion's `reference`.
+// `reference`: the default minimum for this body.
 double salience(const PhraseRun& r, const Catalog& catalog, const PerType& reference, const PerType& minimum,
                 Criterion criterion) {
   const int t = static_cast<int>(catalog[r.column].type);
@@ -70,7 +70,9 @@ PhraseRunCollector::PhraseRunCollector(const Catalog& catalog, std::span<const u
       criterion_(criterion),
       height_(height),
       minimum_(min_amplitudes(criterion, height)),
-      reference_minimum_(min_amplitudes({Criterion::amplitude, criterion.min_run, criterion.min_amplitude}, height)),
+      // The defaults alone: a --min-amplitude of 0 must not make its type's
+      // runs unsalient.
+      reference_minimum_(min_amplitudes({Criterion::amplitude, criterion.min_run, {}}, height)),
       max_runs_(max_runs) {
   for (int c = 0; c < catalog.size(); ++c)
     if (available.empty() || available[c]) {
@@ -150,7 +152,7 @@ MotionDescription PhraseRunCollector::finish(int64_t frames, double fps) {
     });
     for (int t = 0; t < kNumPhraseTypes; ++t)
       if (is_differenced(static_cast<PhraseType>(t)))
-        d.min_amplitude[t] = std::max(kAdaptiveFloorShare * minimum_[t], kAdaptiveShareOfIntensity * intensity_[t]);
+        d.min_amplitude[t] = adaptive_minimum(minimum_[t], intensity_[t]);
   }
   for (PhraseRun& r : runs_) r.salience = salience(r, catalog, reference_minimum_, d.min_amplitude, criterion_.criterion);
   d.runs = std::move(runs_);

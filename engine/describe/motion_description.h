@@ -115,7 +115,7 @@ class PhraseRunCollector {
   CriterionSettings criterion_;
   double height_;
   PerType minimum_;    // min_amplitudes of criterion_
-  PerType reference_minimum_;  // of the amplitude criterion with criterion_'s minimums (salience under sign)
+  PerType reference_minimum_;  // the default minimums for this body (salience where no minimum applies)
   PerType intensity_{};  // the largest amplitude of a run of each type so far
   int64_t max_runs_;
   std::optional<int64_t> stopped_at_;  // the frame the run limit stopped the description at

@@ -1,5 +1,6 @@
-// The rows of a KP timeline: which phrases it draws and in what order. The
-// SVG of `kpe describe --svg` and the viewer of `kpe view` draw the same rows.
+// The rows of a KP timeline: which phrases it draws and in what order, every
+// phrase with a run of min_run frames (the sign rule). The viewer of `kpe
+// view` draws them, and `describe --svg` under --criterion sign.
 #pragma once
 
 #include <cstdint>

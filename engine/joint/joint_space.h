@@ -42,7 +42,6 @@ class JointSpace {
   JointSpace(const JointSpaceModel& model, NetworkFactory factory);
   ~JointSpace();
 
-  const JointSpaceModel& model() const { return model_; }
   std::string device_name();
 
   // mu of E_m over features (not normalised) [offsets.back(), kFeatureDim] -> [N, d].

@@ -8,11 +8,12 @@
 #include <vector>
 
 #include "engine/decode/decoder_weights.h"
+#include "engine/kp/catalog.h"
 #include "engine/encode/encoder_weights.h"
 
 namespace kpe::joint {
 
-inline constexpr int kKpDim = 392;
+inline constexpr int kKpDim = kNumPhrases;
 
 struct JointSpaceModel {
   encode::EncoderWeights motion_encoder, kp_encoder;  // E_m, E_p

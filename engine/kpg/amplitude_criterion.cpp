@@ -84,7 +84,7 @@ bool run_counts(const AmplitudeRun& run, PhraseType type, const CriterionSetting
     case Criterion::amplitude: return run.amplitude >= minimum[t];
     case Criterion::adaptive:
       if (!is_differenced(type)) return run.amplitude >= minimum[t];
-      return run.amplitude >= std::max(kAdaptiveFloorShare * minimum[t], kAdaptiveShareOfIntensity * intensity[t]);
+      return run.amplitude >= adaptive_minimum(minimum[t], intensity[t]);
   }
   return true;
 }

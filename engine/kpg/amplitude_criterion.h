@@ -16,6 +16,7 @@
 //              under amplitude
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <span>
@@ -36,10 +37,14 @@ using PerType = std::array<double, kNumPhraseTypes>;  // indexed by PhraseType
 // pp, pdp, prpp, lop and gvp; radians for lap.
 const PerType& default_min_amplitude_per_height();
 
-// Adaptive: the share of the type's intensity a run must reach, and the
-// floor as a share of the amplitude minimum (1: adaptive only raises it).
+// Adaptive: the share of the type's intensity a run must reach.
 inline constexpr double kAdaptiveShareOfIntensity = 0.25;
-inline constexpr double kAdaptiveFloorShare = 1.0;
+
+// Adaptive's minimum of a dynamic type: the amplitude `minimum`, raised to
+// the share of the sequence's `intensity` of that type (never lowered).
+inline double adaptive_minimum(double minimum, double intensity) {
+  return std::max(minimum, kAdaptiveShareOfIntensity * intensity);
+}
 
 struct CriterionSettings {
   Criterion criterion = Criterion::sign;

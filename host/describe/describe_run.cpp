@@ -8,6 +8,7 @@
 #include "engine/base/shown_text.h"
 #include "engine/kp/phrase_availability.h"
 #include "host/extract/extractor_factory.h"
+#include "host/extract/sequence_height.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"
 #include "host/hdf5/kp_file.h"
@@ -51,6 +52,9 @@ struct BatchRows {
 struct SourceRates {
   std::function<double(int64_t)> fps;      // of the file's sequence n
   std::function<int64_t(int64_t)> frames;  // of the file's sequence n
+  // The standing height of the file's sequence n from its first piece's
+  // joints and frames (sequence_height.h).
+  std::function<double(int64_t, const float*, int64_t)> height;
 };
 
 // The selected sequences, fed to the describers piece by piece as batches
@@ -80,7 +84,9 @@ class Describer {
       const BatchRows rows = read(range.first + s.first, range);
       for (const SequencePiece& p : sequence_pieces(range, lengths)) {
         if (p.first_frame == 0)
-          start(rows.joints ? standing_height(rows.joints + p.row * kNumJoints * 3, p.frames) : kReferenceHeight);
+          start(rows.joints && rates_.height
+                    ? rates_.height(s.first + p.sequence, rows.joints + p.row * kNumJoints * 3, p.frames)
+                    : kReferenceHeight);
         const KpSequence piece{rows.kp + p.row * kNumPhrases, p.frames};
         runs_->add(piece, rows.indicators ? rows.indicators + p.row * kNumPhrases : nullptr, p.first_frame);
         if (timeline_) timeline_->add(piece, p.first_frame);
@@ -175,7 +181,10 @@ void describe_corpus(const DescribeRequest& r, const DescribedMotionSink& sink) 
   const std::vector<int64_t>& source = reader.source_offsets();
   Describer describer(r, catalog, header, kKpFps, r.criterion, threshold,
                       {[&](int64_t n) { return reader.sequence_format(n).fps; },
-                       [&](int64_t n) { return source[n + 1] - source[n]; }});
+                       [&](int64_t n) { return source[n + 1] - source[n]; },
+                       [&](int64_t n, const float* joints, int64_t frames) {
+                         return sequence_height(reader, n, joints, frames);
+                       }});
   describer.run(
       reader.names(), reader.kp_lengths(), s,
       frames_per_batch(static_cast<double>(memory), bytes_per_frame, reader.kp_lengths()), sink,

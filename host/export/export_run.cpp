@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include "engine/base/closest_names.h"
 #include "engine/base/error.h"
@@ -117,8 +118,12 @@ ExportSummary run_export(const ExportRequest& r) {
   const std::vector<int64_t> chosen = selected_sequences(r, names);
   const fs::path dir(r.output_dir);
   std::vector<fs::path> paths;
+  std::set<fs::path> seen;
   for (int64_t n : chosen) {
     paths.push_back(export_path(r.input, dir, names[n], export_extension(r.format)));
+    if (!seen.insert(paths.back()).second)
+      throw InputError(r.input + ": sequence " + shown_text(names[n]) +
+                       ": named twice in the corpus (both would be written to one file)");
     check_output_name(paths.back().string());
     if (!r.force && fs::exists(fs::symlink_status(paths.back())))
       throw OutputError(paths.back().string() + ": output exists (use --force to overwrite)");

@@ -9,6 +9,7 @@
 #include "engine/motion/motion.h"
 #include "engine/motion/skeleton.h"
 #include "host/extract/extractor_factory.h"
+#include "host/extract/sequence_height.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/hdf5/file_info.h"
 #include "host/hdf5/kp_file.h"
@@ -54,14 +55,7 @@ FindInput::FindInput(FindInput&&) noexcept = default;
 // again when its first piece is shorter (a long sequence starts in what is
 // left of a batch), so that it does not depend on the batches.
 double FindInput::corpus_height(int64_t n, const SequencePiece& first, const float* joints) const {
-  const int64_t wanted = std::min(header_.lengths[n], kHeightFrames);
-  if (first.frames >= wanted) return standing_height(joints, first.frames);
-  const int64_t length = header_.lengths[n];
-  SequenceRange head{n, 1, wanted, false, wanted < length, 0, wanted};
-  MotionBatch batch;
-  ThreadPool pool(1);
-  readers_->corpus->read_into(head, batch, pool);
-  return standing_height(batch.joints.data(), wanted);
+  return sequence_height(*readers_->corpus, n, joints, first.frames);
 }
 
 void FindInput::read(const std::function<void(const FindPiece&)>& piece) const {

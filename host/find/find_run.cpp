@@ -169,7 +169,7 @@ FindResult run_find(const FindRequest& request) {
       try {
         RunIndex::build(input, path, request.input.memory_budget);
       } catch (const OutputError& e) {
-        result.note += (result.note.empty() ? "" : "\n") + std::string(e.what()) + "; scanned the input instead";
+        result.note += (result.note.empty() ? "" : "; ") + std::string(e.what()) + "; scanned the input instead";
         scan(input, keys, effective, matcher);
         return result;
       }

@@ -81,6 +81,13 @@ uint64_t words_hash(const void* data, size_t bytes) {
     h = (h ^ w) * 0xff51afd7ed558ccdull;
     h ^= h >> 32;
   }
+  // A tail shorter than a word (a path's last bytes), zero-padded.
+  if (const size_t tail = bytes % 8) {
+    uint64_t w = 0;
+    std::memcpy(&w, p + bytes - tail, tail);
+    h = (h ^ w) * 0xff51afd7ed558ccdull;
+    h ^= h >> 32;
+  }
   return h;
 }
 
@@ -130,8 +137,7 @@ std::string run_index_path(const std::string& input) {
   char hash[17];
   const std::string name = absolute.string();
   std::snprintf(hash, sizeof hash, "%016llx",
-                static_cast<unsigned long long>(words_hash(name.data(), name.size()) ^ name.size() ^
-                                                (name.empty() ? 0 : static_cast<unsigned char>(name.back()))));
+                static_cast<unsigned long long>(words_hash(name.data(), name.size())));
   return (cache / (std::string(hash) + "-" + absolute.filename().string() + ".kpindex")).string();
 }
 
@@ -144,11 +150,17 @@ std::optional<RunIndex> RunIndex::open(const std::string& path, const std::strin
   RunIndexHeader h;
   if (!read_all(f.get(), &h, sizeof h) || !answers_for(h, header_for(*identity, settings, sequences)))
     return std::nullopt;
-  const auto index_size = identity_of(path);
-  const uint64_t footer_bytes = h.sequences * sizeof(SequenceRunFacts) + h.lists * 8 + h.flushes * h.lists * 24;
-  if (h.lists > 4 * kNumPhrases || h.flushes > (uint64_t{1} << 32) ||
-      index_size->size != sizeof h + h.records * sizeof(IndexedRun) + footer_bytes)
+  // Every count is checked against the file's own size (and the lists
+  // against those this input has) before it sizes anything: the header is
+  // not hashed, so a crafted index must not choose an allocation.
+  struct stat st {};
+  if (::fstat(::fileno(f.get()), &st) != 0 || st.st_size < static_cast<off_t>(sizeof h)) return std::nullopt;
+  const uint64_t body = static_cast<uint64_t>(st.st_size) - sizeof h;
+  const uint64_t expected_lists = all_run_lists(Catalog::get(settings.profile), settings.with_indicators).size();
+  if (h.lists != expected_lists || h.records > body / sizeof(IndexedRun) || h.flushes > body / (h.lists * 24 + 1))
     return std::nullopt;
+  const uint64_t footer_bytes = h.sequences * sizeof(SequenceRunFacts) + h.lists * 8 + h.flushes * h.lists * 24;
+  if (body != h.records * sizeof(IndexedRun) + footer_bytes) return std::nullopt;
   FooterTables t;
   t.facts.resize(h.sequences);
   t.keys.resize(2 * h.lists);
@@ -162,18 +174,19 @@ std::optional<RunIndex> RunIndex::open(const std::string& path, const std::strin
   index.path_ = path;
   index.facts_ = std::move(t.facts);
   for (uint64_t k = 0; k < h.lists; ++k) index.lists_.push_back({static_cast<int>(t.keys[2 * k]), t.keys[2 * k + 1] != 0});
+  // The slices tile the records in the order they were written, so the
+  // runs a query reads add up to what the file holds.
   index.slices_.resize(h.flushes);
+  uint64_t next = 0;
   for (uint64_t b = 0; b < h.flushes; ++b)
     for (uint64_t k = 0; k < h.lists; ++k) {
       const uint64_t* s = &t.slices[3 * (b * h.lists + k)];
-      if (s[0] + s[1] > h.records || s[0] + s[1] < s[0]) return std::nullopt;
+      if (s[0] != next || s[1] > h.records - next) return std::nullopt;
+      next += s[1];
       index.slices_[b].push_back({s[0], s[1], s[2]});
     }
+  if (next != h.records) return std::nullopt;
   return index;
-}
-
-bool RunIndex::has(const RunListKey& key) const {
-  return std::find(lists_.begin(), lists_.end(), key) != lists_.end();
 }
 
 std::optional<std::vector<IndexedRun>> RunIndex::runs(const RunListKey& key) const {

@@ -67,7 +67,6 @@ class RunIndex {
   static void build(const FindInput& input, const std::string& path, int64_t memory_budget);
 
   const std::vector<SequenceRunFacts>& facts() const { return facts_; }
-  bool has(const RunListKey& key) const;
   // The runs of list `key`, in time order by sequence; nullopt when a slice
   // is damaged (its hash disagrees): the caller rebuilds.
   std::optional<std::vector<IndexedRun>> runs(const RunListKey& key) const;

@@ -91,6 +91,9 @@ struct CorpusReader::Impl {
   void set_kp_lengths();
   // Source frames of the last read, kept to reuse their storage.
   mutable std::vector<float> source;
+  // read_source reads whole sequences: /joints is checked against what the
+  // file stores before the first (a crafted /offsets must not size it).
+  mutable bool stored_checked = false;
 
   // Into `source`, on `pool` where given and the layout allows.
   void read_frames(int64_t first_frame, int64_t count, ThreadPool* pool = nullptr) const;
@@ -271,6 +274,11 @@ void CorpusReader::read_into(const SequenceRange& range, MotionBatch& batch, Thr
 std::vector<float> CorpusReader::read_source(int64_t n) const {
   const Impl& c = *impl_;
   c.check_range(n, 1);
+  if (!c.stored_checked) {
+    Hdf5Lock lock;
+    stored_value_count(c.joints.get(), sizeof(float), c.path, "dataset '/joints'");
+    c.stored_checked = true;
+  }
   c.read_frames(c.offsets[n], c.offsets[n + 1] - c.offsets[n]);
   check_coordinate_frames(c.path, c.names[n], 0, c.num_joints, c.format.metres_per_unit, c.source);
   return c.source;

@@ -60,6 +60,8 @@ struct InventoryItem {
 
 class Hdf5Inventory {
  public:
+  // At most an eighth of the probe's memory limit of them (a listing
+  // longer than that is cut; no reader relies on it being whole).
   std::vector<InventoryLink> links;
   std::vector<InventoryObject> objects;
   std::map<InventoryItem, std::vector<std::string>> strings;

@@ -25,21 +25,32 @@ namespace {
 struct Walk {
   int out_fd;
   size_t budget;
+  // The listing's own budget: a deep chain of groups has names whose total
+  // grows with the square of its depth, so the link and object records
+  // stop at that many bytes (the listing is then incomplete; no reader
+  // relies on it being whole).
+  size_t listing_budget;
   std::string sent;
   size_t string_bytes = 0;       // of `sent`, those of string records
   haddr_t object = HADDR_UNDEF;  // whose attributes are being read
+
+  bool listing_full(size_t name_bytes) const {
+    return sent.size() - string_bytes + name_bytes + 64 > listing_budget;
+  }
 };
 
 // The records of the message, each led by its kind.
 enum class Record : uint64_t { link = 1, object = 2, strings = 3 };
 
 void append_link(Walk& walk, const char* name, H5L_type_t type) {
+  if (walk.listing_full(std::strlen(name))) return;
   append_uint64(walk.sent, static_cast<uint64_t>(Record::link));
   append_string(walk.sent, name);
   append_uint64(walk.sent, static_cast<uint64_t>(type));
 }
 
 void append_object(Walk& walk, const InventoryObject& object) {
+  if (walk.listing_full(object.name.size())) return;
   append_uint64(walk.sent, static_cast<uint64_t>(Record::object));
   append_uint64(walk.sent, object.address);
   append_string(walk.sent, object.name);
@@ -254,7 +265,7 @@ Hdf5Inventory inventory_of(std::string_view message, const std::string& path) {
 Hdf5Inventory probe_hdf5_metadata(const std::string& path, const ContainmentLimits& limits, bool keep_strings) {
   const std::string sent = run_contained(path, "its metadata", limits, [&](int out_fd) {
     // The rest of the memory limit is for reading the items, one at a time.
-    Walk walk{out_fd, keep_strings ? limits.extra_bytes / 8 : 0, {}};
+    Walk walk{out_fd, keep_strings ? limits.extra_bytes / 8 : 0, limits.extra_bytes / 8, {}};
     const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
     if (!file) return after_failure(walk);
     if (H5Lvisit(file.get(), H5_INDEX_NAME, H5_ITER_INC, check_link, &walk) < 0) after_failure(walk);

@@ -395,7 +395,7 @@ CorpusWriter CorpusWriter::reopen_resumable(const std::string& path, bool force)
   Descriptor fd = open_partial(partial, O_RDWR);
   const std::optional<RecordSlot> slot = read_record_slots(fd.get(), partial).newest;
   if (!slot) no_whole_record(partial);
-  open_hdf5_file(partial);  // the probe of any HDF5 input, though kpe just wrote it
+  open_hdf5_file(partial, /*keep_strings=*/false);  // the probe of any HDF5 input, though kpe just wrote it; its strings are read again below
   H5Handle file = checked_h5(H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), partial,
                              "cannot open the partial file for writing", ErrorCategory::input);
   const hid_t f = file.get();

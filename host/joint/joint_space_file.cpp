@@ -1,5 +1,7 @@
 #include "host/joint/joint_space_file.h"
 
+#include "engine/base/error.h"
+#include "engine/base/shown_text.h"
 #include "host/decode/decoder_file.h"
 #include "host/decode/h5_arrays.h"
 #include "host/encode/encoder_file.h"
@@ -33,6 +35,11 @@ joint::JointSpaceModel read_joint_space(const std::string& path) {
     m.std = vector_of(file.get(), "std", path);
     m.skeleton = read_string_attribute(file.get(), "skeleton", path, &input.inventory);
     m.kp_profile = read_optional_string_attribute(file.get(), "kp_profile", path, &input.inventory).value_or("paper");
+    // The commands extract the model's KP with the paper profile: a model of
+    // another profile's columns would read and edit the wrong ones.
+    if (m.kp_profile != "paper")
+      throw InputError(path + ": attribute kp_profile " + shown_text(m.kp_profile) +
+                       ": the joint space runs on the paper profile's KP (\"paper\")");
   }
   m.motion_encoder = read_encoder_weights(path, "motion_encoder");
   m.kp_encoder = read_encoder_weights(path, "kp_encoder");

@@ -12,6 +12,7 @@
 #include "engine/kpg/prompt_eval.h"
 #include "engine/kpg/prompt_parser.h"
 #include "host/extract/extractor_factory.h"
+#include "host/extract/sequence_height.h"
 #include "host/hdf5/corpus_file.h"
 #include "host/pipeline/batch_plan.h"
 #include "host/pipeline/progress.h"
@@ -121,16 +122,6 @@ MotionPrompts prompts_of(const CorpusReader& reader, const KpgEvalRequest& reque
   return out;
 }
 
-// The standing height of sequence `n` from its first frames, read alone.
-double head_height(const CorpusReader& reader, int64_t n, ThreadPool& pool) {
-  const int64_t length = reader.kp_lengths()[n];
-  const int64_t frames = std::min(length, kHeightFrames);
-  SequenceRange head{n, 1, frames, false, frames < length, 0, frames};
-  MotionBatch batch;
-  reader.read_into(head, batch, pool);
-  return standing_height(batch.joints.data(), frames);
-}
-
 }  // namespace
 
 void score_result(KpgEvalResult& result, const Catalog& catalog) {
@@ -177,17 +168,17 @@ KpgEvalResult run_kpg_eval(const KpgEvalRequest& request) {
     indicators.resize(kp.size());
     extractor->extract(view_of(batch), {kp.data(), indicators.data()});
     const std::vector<SequencePiece> pieces = sequence_pieces(range, reader.kp_lengths());
-    // A sequence that starts at the end of this batch with fewer frames than
-    // its height is measured on: its first frames read alone, so that its
-    // height does not depend on where the batch ends.
-    std::optional<double> last_height;
-    if (const SequencePiece& p = pieces.back(); p.first_frame == 0 && !p.last && p.frames < kHeightFrames)
-      last_height = head_height(reader, p.sequence, pool);
-    std::vector<std::optional<MotionScorer>> scorers(pieces.size());
-    if (range.split_before) scorers.front() = std::move(carried);
     const int8_t* own = kp.data() + range.halo_before() * kNumPhrases;
     const float* own_indicators = indicators.data() + range.halo_before() * kNumPhrases;
     const float* own_joints = batch.joints.data() + range.halo_before() * kNumJoints * 3;
+    // Only the batch's last sequence can start here with fewer frames than
+    // its height is measured on; its height is taken before the parallel
+    // loop, which must not read the corpus.
+    std::optional<double> last_height;
+    if (const SequencePiece& p = pieces.back(); p.first_frame == 0 && !p.last)
+      last_height = sequence_height(reader, p.sequence, own_joints + p.row * kNumJoints * 3, p.frames);
+    std::vector<std::optional<MotionScorer>> scorers(pieces.size());
+    if (range.split_before) scorers.front() = std::move(carried);
     pool.parallel_for(static_cast<int64_t>(pieces.size()), 64, [&](int64_t begin, int64_t end) {
       for (int64_t i = begin; i < end; ++i) {
         const SequencePiece& p = pieces[i];

@@ -85,8 +85,8 @@ std::string kpg_samples_csv(const KpgEvalResult& r) {
   for (const KpgSample& x : r.samples) {
     out += csv_field(x.name) + "," + csv_field(x.prompt) + "," + std::string(category_id(x.target.category)) + ",";
     out += x.hit ? (*x.hit ? "1" : "0") : "";
-    // Six fields on every row: a miss or a prompt not evaluated has no frames,
-    // two empty fields (",," after hit), not one.
+    // Eight fields on every row: a miss or a prompt not evaluated has no
+    // frames, two empty fields (",," after hit), not one.
     out += x.frames ? "," + std::to_string(x.frames->first) + "," + std::to_string(x.frames->last) : std::string(",,");
     out += ",";
     out += x.hit_amplitude ? (*x.hit_amplitude ? "1" : "0") : "";

@@ -72,7 +72,7 @@ json runs_json(const KpTimeline& timeline, const std::vector<int>& columns) {
   return runs;
 }
 
-// The phrases of a span the page lists, most salient first; the rest are
+// The phrases of a span the page lists, in describe's order; the rest are
 // counted (as `describe --max-phrases` does), which keeps a span's text
 // the same size however many relations hold in it.
 constexpr size_t kSpanPhrases = 12;

@@ -70,10 +70,11 @@ Instance Instance::create() {
   if (debug_utils) {
     auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
-    if (create_messenger != nullptr) {
-      check(create_messenger(instance, &messenger_info, nullptr, &created.messenger_),
-            "vkCreateDebugUtilsMessengerEXT");
-    }
+    // The messenger only reports validation messages: an instance without
+    // one still computes (the ValidationLayer tests find a missing one).
+    if (create_messenger != nullptr &&
+        create_messenger(instance, &messenger_info, nullptr, &created.messenger_) != VK_SUCCESS)
+      created.messenger_ = VK_NULL_HANDLE;
   }
   return created;
 }

@@ -10,7 +10,6 @@ kpe of KPE_BINARY has `kpe encode`.)"""
 import glob
 import json
 import os
-import re
 import subprocess
 import sys
 
@@ -24,6 +23,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 EXPORTER = os.path.join(HERE, "..", "..", "tools", "export_model.py")
 FIXTURES = sorted(glob.glob(os.path.join(HERE, "..", "data", "encode", "*.h5")))
 KPE = os.environ.get("KPE_BINARY")
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+from export_check import has_command  # noqa: E402  (the exporter's own test of a command)
 
 
 def run_exporter(*args, cwd, env=None):
@@ -222,9 +223,8 @@ def test_a_module_saved_whole_whose_class_is_gone_is_one_line(tmp_path):
 def kpe_has(command):
     if not KPE:
         pytest.skip("KPE_BINARY (the kpe --check runs) is not set")
-    done = subprocess.run([KPE, command, "--help"], capture_output=True, text=True)
-    if not re.search(rf"^Usage: \S+ {command}\b", done.stdout, re.MULTILINE):
-        pytest.skip(f"{KPE} has no `kpe {command}` yet (the encoder command is another branch's)")
+    # This kpe has every command the exporter checks against: a missing one is a failure.
+    assert has_command(KPE, command), f"{KPE} has no `kpe {command}`"
 
 
 @pytest.mark.parametrize("parts", ["decoder", "encoder", "both"])

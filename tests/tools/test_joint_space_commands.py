@@ -15,7 +15,7 @@ import pytest
 
 torch = pytest.importorskip("torch")
 h5py = pytest.importorskip("h5py")
-kpe = pytest.importorskip("kpe")
+import kpe  # noqa: E402  (registered only where the module is built: a broken one must fail, not skip)
 
 import joint_space_reference as R  # noqa: E402
 

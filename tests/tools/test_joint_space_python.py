@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 torch = pytest.importorskip("torch")
-kpe = pytest.importorskip("kpe")
+import kpe  # noqa: E402  (registered only where the module is built: a broken one must fail, not skip)
 
 import joint_space_reference as R  # noqa: E402
 from test_joint_space_commands import fill, join  # noqa: E402

@@ -18,7 +18,7 @@ import pytest
 
 torch = pytest.importorskip("torch")
 h5py = pytest.importorskip("h5py")
-kpe = pytest.importorskip("kpe")
+import kpe  # noqa: E402  (registered only where the module is built: a broken one must fail, not skip)
 
 TRAINER = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "train_joint_space.py")
 D, FF, LAYERS = 16, 32, 2

@@ -14,6 +14,7 @@
 #include "host/kpg/kpg_eval_run.h"
 #include "tests/support/standing_pose.h"
 #include "tests/support/test_hdf5_support.h"
+#include "tests/support/vulkan_test_support.h"  // a validation message fails the Vulkan case
 
 namespace kpe {
 namespace {

@@ -48,11 +48,11 @@ def page_data(page):
 
 
 def chromium():
-    """Debian's chromium, or a skip; under CI=true its absence fails."""
+    """Debian's chromium, or a skip; under CI (any value) its absence fails."""
     path = os.environ.get("KPE_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
     if path:
         return path
-    if os.environ.get("CI") == "true":
+    if os.environ.get("CI"):
         pytest.fail("chromium is not installed (apt-get install chromium; .ci/setup installs it)")
     pytest.skip("chromium is not installed")
 
